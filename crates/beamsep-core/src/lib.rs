@@ -1,0 +1,12 @@
+//! The physics of beamsep: an Euler–Bernoulli beam crossed by a moving two-mass oscillator that may
+//! separate from the beam and land again (Stăncioiu, Ouyang & Mottershead, J. Sound Vib. 2008).
+//!
+//! Nothing here knows of a terminal: the explorer and the command line are thin layers over it.
+
+pub mod integrator;
+pub mod modes;
+pub mod contact;
+pub mod output;
+pub mod scenario;
+pub mod simulation;
+pub mod sweep;

@@ -1,0 +1,134 @@
+//! Results for scripts: JSON documents and CSV tables of runs and sweeps.
+
+use std::io::Write;
+
+use serde::Serialize;
+
+use crate::simulation::Run;
+use crate::sweep::{SweepLayer, SweepPlan};
+
+/// Why a result could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    #[error("{0}")]
+    Io(#[from] std::io::Error),
+    #[error("{0}")]
+    Csv(#[from] csv::Error),
+    #[error("{0}")]
+    Json(#[from] serde_json::Error),
+    #[error("refusing to write a non-finite number ({what})")]
+    NonFinite { what: String },
+}
+
+impl OutputError {
+    /// The reader closed the pipe (`beamsep run | head`): not a failure worth a message.
+    pub fn is_broken_pipe(&self) -> bool {
+        use std::io::ErrorKind::BrokenPipe;
+        match self {
+            OutputError::Io(e) => e.kind() == BrokenPipe,
+            OutputError::Csv(e) => matches!(e.kind(), csv::ErrorKind::Io(io) if io.kind() == BrokenPipe),
+            OutputError::Json(e) => e.io_error_kind() == Some(BrokenPipe),
+            OutputError::NonFinite { .. } => false,
+        }
+    }
+}
+
+/// The JSON document of one run: separations, events, series, summary, warnings.
+pub fn run_json(run: &Run) -> Result<serde_json::Value, OutputError> {
+    check_finite(run)?;
+    Ok(serde_json::to_value(run)?)
+}
+
+/// The series of one run as CSV, one row per sample, with a header.
+pub fn write_run_csv(run: &Run, out: impl Write) -> Result<(), OutputError> {
+    check_finite(run)?;
+    let mut csv = csv::Writer::from_writer(out);
+    csv.write_record(["t", "xi", "w_load", "u", "z", "contact_force", "w_midspan", "in_contact"])?;
+    let s = &run.series;
+    for i in 0..s.len() {
+        let numbers = [s.t[i], s.xi[i], s.w_load[i], s.u[i], s.z[i], s.contact_force[i], s.w_midspan[i]];
+        let mut row: Vec<String> = numbers.iter().map(|x| x.to_string()).collect();
+        row.push(u8::from(s.in_contact[i]).to_string());
+        csv.write_record(&row)?;
+    }
+    csv.flush()?;
+    Ok(())
+}
+
+#[derive(Serialize)]
+struct SweepDocument<'a> {
+    param: &'a str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    overlay: Option<&'a str>,
+    /// The runs of the first layer (the only one without an overlay).
+    runs: &'a [crate::sweep::SweepRun],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    layers: Option<&'a [SweepLayer]>,
+}
+
+/// `{"param": KEY, "runs": [{"value", "separations"}]}`, plus `overlay` and `layers` when the sweep has an overlay.
+pub fn sweep_json(plan: &SweepPlan, layers: &[SweepLayer]) -> Result<serde_json::Value, OutputError> {
+    let doc = SweepDocument {
+        param: &plan.param,
+        overlay: plan.overlay.as_deref(),
+        runs: layers.first().map_or(&[], |l| l.runs.as_slice()),
+        layers: plan.overlay.is_some().then_some(layers),
+    };
+    Ok(serde_json::to_value(doc)?)
+}
+
+/// One row per separation interval (a run without separation has one row with empty interval fields).
+pub fn write_sweep_csv(plan: &SweepPlan, layers: &[SweepLayer], out: impl Write) -> Result<(), OutputError> {
+    let mut csv = csv::Writer::from_writer(out);
+    let overlay = plan.overlay.clone().unwrap_or_default();
+    csv.write_record([plan.param.as_str(), overlay.as_str(), "xi_start", "xi_end", "t_start", "t_end"])?;
+    for layer in layers {
+        let label = layer.overlay_value.clone().unwrap_or_default();
+        for run in &layer.runs {
+            let value = run.value.to_string();
+            if run.separations.is_empty() {
+                csv.write_record([value.as_str(), &label, "", "", "", ""])?;
+            }
+            for s in &run.separations {
+                let fields = [s.xi_start, s.xi_end, s.t_start, s.t_end].map(|x| x.to_string());
+                csv.write_record([value.as_str(), &label, &fields[0], &fields[1], &fields[2], &fields[3]])?;
+            }
+        }
+    }
+    csv.flush()?;
+    Ok(())
+}
+
+fn check_finite(run: &Run) -> Result<(), OutputError> {
+    let s = &run.series;
+    let columns = [
+        ("t", &s.t),
+        ("xi", &s.xi),
+        ("w_load", &s.w_load),
+        ("u", &s.u),
+        ("z", &s.z),
+        ("contact_force", &s.contact_force),
+        ("w_midspan", &s.w_midspan),
+    ];
+    for (name, column) in columns {
+        if let Some(i) = column.iter().position(|x| !x.is_finite()) {
+            return Err(OutputError::NonFinite {
+                what: format!("series.{name}[{i}]"),
+            });
+        }
+    }
+    let m = &run.summary;
+    for (name, x) in [
+        ("max_contact_force", m.max_contact_force),
+        ("min_contact_force", m.min_contact_force),
+        ("min_w_load", m.min_w_load),
+        ("max_abs_w_midspan", m.max_abs_w_midspan),
+    ] {
+        if !x.is_finite() {
+            return Err(OutputError::NonFinite {
+                what: format!("summary.{name}"),
+            });
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,376 @@
+//! The headless command line: run, sweep, render and list the same scenarios as the explorer, for scripts.
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, bail};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+use beamsep_core::output;
+use beamsep_core::scenario::{Scenario, SetValue, ViewName};
+use beamsep_core::simulation::{RunOptions, simulate};
+use beamsep_core::sweep::{SweepPlan, SweepProgress};
+
+use crate::presets;
+use crate::tui::{self, ExplorerOptions, MarkerSet};
+
+#[derive(Parser, Debug)]
+#[command(name = "beamsep", version, about = "A beam under a moving oscillator that may lose contact and land again")]
+#[command(long_about = "A beam under a moving oscillator that may lose contact and land again.\n\n\
+    With no command, opens the terminal explorer on the built-in default scenario.")]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Open the terminal explorer (the default).
+    Tui(TuiArgs),
+    /// Run one scenario and write its events, series and summary.
+    Run(RunArgs),
+    /// Vary one numeric key and report the separation regions of each run.
+    Sweep(SweepArgs),
+    /// Print one frame of the explorer as plain text.
+    Render(RenderArgs),
+    /// List the presets built into the binary and those in a folder.
+    Presets(PresetsArgs),
+}
+
+/// The scenario: a preset and edits of it.
+#[derive(Args, Debug, Default)]
+struct ScenarioArgs {
+    /// A preset file (TOML), or the name of a built-in preset (see `beamsep presets`).
+    #[arg(long, value_name = "FILE")]
+    preset: Option<String>,
+    /// Set one dotted key of the preset, e.g. --set oscillator.speed_kmh=260 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+}
+
+impl ScenarioArgs {
+    fn scenario(&self) -> anyhow::Result<Scenario> {
+        let mut scenario = match &self.preset {
+            Some(spec) => presets::load(spec)?,
+            None => Scenario::default(),
+        };
+        for assignment in &self.set {
+            let Some((key, value)) = assignment.split_once('=') else {
+                bail!("--set {assignment}: expected KEY=VALUE, e.g. --set oscillator.speed_kmh=260");
+            };
+            scenario.set(key.trim(), value).with_context(|| format!("--set {assignment}"))?;
+        }
+        Ok(scenario)
+    }
+}
+
+#[derive(Args, Debug)]
+struct TuiArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// Open on this view instead of the preset's.
+    #[arg(long, value_parser = parse_view)]
+    view: Option<ViewName>,
+    /// Plot glyphs; ASCII is chosen when the locale is not UTF-8.
+    #[arg(long, value_parser = parse_marker)]
+    marker: Option<MarkerSet>,
+    /// Folder whose .toml files the preset picker lists, and where presets are saved.
+    #[arg(long, value_name = "DIR", default_value = "presets")]
+    presets_dir: PathBuf,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Format {
+    Json,
+    Csv,
+}
+
+/// Where a result goes.
+#[derive(Args, Debug)]
+struct OutputArgs {
+    #[arg(long, value_enum, default_value = "json")]
+    format: Format,
+    /// Write to this file instead of standard output (never over an existing file without --force).
+    #[arg(long, value_name = "FILE")]
+    output: Option<PathBuf>,
+    /// Allow --output to replace an existing file.
+    #[arg(long)]
+    force: bool,
+}
+
+#[derive(Args, Debug)]
+struct RunArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// Number of uniform time samples in the series.
+    #[arg(long, default_value_t = 1001, value_parser = clap::value_parser!(u32).range(2..=10_000_000))]
+    samples: u32,
+    #[command(flatten)]
+    output: OutputArgs,
+}
+
+#[derive(Args, Debug)]
+struct SweepArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// The numeric key to vary (default: the preset's sweep.param), e.g. oscillator.speed_kmh, oscillator.stiffness,
+    /// oscillator.mass_ratio (m_u/m_s at the same total mass).
+    #[arg(long, value_name = "KEY")]
+    param: Option<String>,
+    #[arg(long, allow_negative_numbers = true)]
+    from: Option<f64>,
+    #[arg(long, allow_negative_numbers = true)]
+    to: Option<f64>,
+    /// Number of values from --from to --to.
+    #[arg(long)]
+    steps: Option<usize>,
+    /// A second key whose values are overlaid as layers (default: none unless the preset has one; "" for none).
+    #[arg(long, value_name = "KEY")]
+    overlay: Option<String>,
+    /// The overlay's values, comma separated, e.g. velocity-matching,plastic.
+    #[arg(long, value_name = "A,B,...", value_delimiter = ',')]
+    overlay_values: Vec<String>,
+    #[command(flatten)]
+    output: OutputArgs,
+}
+
+#[derive(Args, Debug)]
+struct RenderArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// deflection, trajectory, contact, map or shape (default: the preset's view.open).
+    #[arg(long, value_parser = parse_view)]
+    view: Option<ViewName>,
+    #[arg(long, default_value_t = 80, value_parser = clap::value_parser!(u16).range(1..=1000))]
+    width: u16,
+    #[arg(long, default_value_t = 24, value_parser = clap::value_parser!(u16).range(1..=1000))]
+    height: u16,
+    #[arg(long, value_parser = parse_marker)]
+    marker: Option<MarkerSet>,
+}
+
+#[derive(Args, Debug)]
+struct PresetsArgs {
+    /// Also list the .toml files of this folder.
+    #[arg(long, value_name = "DIR", default_value = "presets")]
+    dir: PathBuf,
+}
+
+fn parse_view(text: &str) -> Result<ViewName, String> {
+    text.parse()
+}
+
+fn parse_marker(text: &str) -> Result<MarkerSet, String> {
+    text.parse()
+}
+
+/// Parses the arguments, runs the command and turns any error into a message on stderr and a non-zero exit.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match execute(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// A reader that closed the pipe (`beamsep run | head`) has all it wants: that ends quietly.
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    use std::io::ErrorKind::BrokenPipe;
+    e.chain().any(|cause| {
+        cause.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == BrokenPipe)
+            || cause.downcast_ref::<output::OutputError>().is_some_and(output::OutputError::is_broken_pipe)
+            || cause
+                .downcast_ref::<serde_json::Error>()
+                .is_some_and(|j| j.io_error_kind() == Some(BrokenPipe))
+    })
+}
+
+fn execute(cli: Cli) -> anyhow::Result<()> {
+    match cli.command.unwrap_or(Command::Tui(TuiArgs {
+        scenario: ScenarioArgs::default(),
+        view: None,
+        marker: None,
+        presets_dir: PathBuf::from("presets"),
+    })) {
+        Command::Tui(args) => explore(args),
+        Command::Run(args) => run(args),
+        Command::Sweep(args) => sweep(args),
+        Command::Render(args) => render(args),
+        Command::Presets(args) => list_presets(args),
+    }
+}
+
+fn explore(args: TuiArgs) -> anyhow::Result<()> {
+    let mut scenario = args.scenario.scenario()?;
+    if let Some(view) = args.view {
+        scenario.view.open = view;
+    }
+    let preset_path = args
+        .scenario
+        .preset
+        .as_ref()
+        .map(PathBuf::from)
+        .filter(|p| p.exists());
+    tui::run_explorer(
+        scenario,
+        ExplorerOptions {
+            marker: MarkerSet::resolve(args.marker),
+            presets_dir: args.presets_dir,
+            preset_path,
+        },
+    )
+}
+
+fn run(args: RunArgs) -> anyhow::Result<()> {
+    let scenario = args.scenario.scenario()?;
+    let result = simulate(
+        &scenario,
+        &RunOptions {
+            samples: args.samples as usize,
+            cancel: None,
+        },
+    )?;
+    for warning in &result.warnings {
+        eprintln!("warning: {warning}");
+    }
+    write_output(&args.output, |out, format| match format {
+        Format::Json => {
+            let mut doc = output::run_json(&result)?;
+            doc["name"] = scenario.name.clone().into();
+            serde_json::to_writer_pretty(&mut *out, &doc)?;
+            writeln!(out)?;
+            Ok(())
+        }
+        Format::Csv => Ok(output::write_run_csv(&result, out)?),
+    })
+}
+
+fn sweep(args: SweepArgs) -> anyhow::Result<()> {
+    let scenario = args.scenario.scenario()?;
+    let mut spec = scenario.sweep.clone();
+    if let Some(param) = &args.param {
+        spec.param.clone_from(param);
+    }
+    spec.from = args.from.unwrap_or(spec.from);
+    spec.to = args.to.unwrap_or(spec.to);
+    spec.steps = args.steps.unwrap_or(spec.steps);
+    if spec.steps == 0 {
+        bail!("--steps must be at least 1");
+    }
+    match &args.overlay {
+        Some(key) => {
+            spec.overlay.clone_from(key);
+            spec.overlay_values = args.overlay_values.iter().map(|v| SetValue::Text(v.clone())).collect();
+            if !key.is_empty() && spec.overlay_values.is_empty() {
+                bail!("--overlay {key} needs --overlay-values, e.g. --overlay-values velocity-matching,plastic");
+            }
+        }
+        None if !args.overlay_values.is_empty() => bail!("--overlay-values needs --overlay KEY"),
+        // A sweep named on the command line has no overlay unless it asks for one.
+        None if args.param.is_some() => spec.overlay.clear(),
+        None => {}
+    }
+    let overlay = (!spec.overlay.is_empty()).then(|| (spec.overlay.as_str(), spec.overlay_values.as_slice()));
+    let plan = SweepPlan::new(&scenario, &spec.param, &spec.values(), overlay)?;
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let bar = indicatif::ProgressBar::new(plan.run_count() as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left")
+                .expect("the progress template is valid"),
+        );
+        bar
+    });
+    let progress = |_: SweepProgress| {
+        if let Some(bar) = &bar {
+            bar.inc(1);
+        }
+    };
+    let layers = plan.run(&progress, None)?;
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    for (layer, run) in layers.iter().flat_map(|l| l.runs.iter().map(move |r| (l, r))) {
+        let label = layer.overlay_value.as_deref().map(|v| format!(" ({v})")).unwrap_or_default();
+        if let Some(e) = &run.error {
+            eprintln!("warning: {} = {}{label}: {e}", plan.param, run.value);
+        }
+        for w in &run.warnings {
+            eprintln!("warning: {} = {}{label}: {w}", plan.param, run.value);
+        }
+    }
+    write_output(&args.output, |out, format| match format {
+        Format::Json => {
+            serde_json::to_writer_pretty(&mut *out, &output::sweep_json(&plan, &layers)?)?;
+            writeln!(out)?;
+            Ok(())
+        }
+        Format::Csv => Ok(output::write_sweep_csv(&plan, &layers, out)?),
+    })
+}
+
+fn render(args: RenderArgs) -> anyhow::Result<()> {
+    let scenario = args.scenario.scenario()?;
+    let view = args.view.unwrap_or(scenario.view.open);
+    let frame = tui::render_frame(&scenario, view, args.width, args.height, MarkerSet::resolve(args.marker))?;
+    let mut out = std::io::stdout().lock();
+    out.write_all(frame.as_bytes())?;
+    out.flush()?;
+    Ok(())
+}
+
+fn list_presets(args: PresetsArgs) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    for preset in presets::built_in() {
+        writeln!(out, "{:<16} {}", preset.name, preset.description)?;
+    }
+    for (path, loaded) in presets::list_dir(&args.dir) {
+        match loaded {
+            Ok(s) => writeln!(out, "{:<16} {}", path.display(), s.description)?,
+            Err(e) => writeln!(out, "{:<16} (cannot be read: {e})", path.display())?,
+        }
+    }
+    Ok(())
+}
+
+/// Writes a result to stdout, or atomically to a new file (a temporary file renamed into place, so a failure never
+/// leaves half a file, and an existing file is kept unless --force).
+fn write_output(
+    args: &OutputArgs,
+    write: impl FnOnce(&mut dyn Write, Format) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
+    let Some(path) = &args.output else {
+        let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+        write(&mut out, args.format)?;
+        out.flush()?;
+        return Ok(());
+    };
+    if path.exists() && !args.force {
+        bail!("--output {}: the file exists; pass --force to replace it", path.display());
+    }
+    let temporary = temporary_beside(path)?;
+    let result = (|| -> anyhow::Result<()> {
+        let file = std::fs::File::create(&temporary)?;
+        let mut out = std::io::BufWriter::new(file);
+        write(&mut out, args.format)?;
+        out.flush()?;
+        std::fs::rename(&temporary, path)?;
+        Ok(())
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&temporary);
+    }
+    result.with_context(|| format!("--output {}", path.display()))
+}
+
+fn temporary_beside(path: &Path) -> anyhow::Result<PathBuf> {
+    let Some(name) = path.file_name() else {
+        bail!("--output {}: the path names no file", path.display());
+    };
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    Ok(dir.join(format!(".{}.tmp-{}", name.to_string_lossy(), std::process::id())))
+}

@@ -1,0 +1,5 @@
+//! beamsep as a library: the command line, the presets and the terminal explorer, thin layers over `beamsep-core`.
+
+pub mod cli;
+pub mod presets;
+pub mod tui;

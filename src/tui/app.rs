@@ -1,0 +1,232 @@
+//! The explorer's state: the scenario being edited, the latest runs and the sweep as it fills, the form, the open
+//! view and overlay, and the status. The view is a pure function of it; only `update` changes it.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use beamsep_core::scenario::{ContactLaw, Scenario, ViewName};
+use beamsep_core::simulation::Run;
+use beamsep_core::sweep::SweepRun;
+
+use super::form::Form;
+use super::glyphs::MarkerSet;
+use super::keys::Context;
+use super::line_edit::LineEdit;
+use super::message::{JobKind, PresetEntry};
+
+/// What a solver job is doing.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub enum Activity {
+    #[default]
+    Idle,
+    Running,
+    /// Asked to stop; the job has not answered yet.
+    Cancelling,
+    Cancelled,
+    Failed(String),
+}
+
+impl Activity {
+    pub fn is_busy(&self) -> bool {
+        matches!(self, Activity::Running | Activity::Cancelling)
+    }
+}
+
+/// A finished run as the charts show it.
+#[derive(Clone, Debug)]
+pub struct ShownRun {
+    pub run: Box<Run>,
+    /// The contact law it ran with (the legend names runs by law).
+    pub law: ContactLaw,
+    pub elapsed: Duration,
+}
+
+/// The main run or the comparison run.
+#[derive(Clone, Debug, Default)]
+pub struct RunSlot {
+    /// Of the job last started; results of older ones are stale.
+    pub generation: u64,
+    /// The scenario of the job last started, to know when an edit needs a new run.
+    pub inputs: Option<Scenario>,
+    pub activity: Activity,
+    /// The latest finished run, shown until a newer one finishes.
+    pub shown: Option<ShownRun>,
+}
+
+/// The separation map of the scenario's `[sweep]`, filled as its runs finish.
+#[derive(Clone, Debug, Default)]
+pub struct SweepMap {
+    pub generation: u64,
+    pub inputs: Option<Scenario>,
+    pub activity: Activity,
+    /// The swept key and its values (rows of the map).
+    pub param: String,
+    pub values: Vec<f64>,
+    /// The label of each layer (an overlay value, or the scenario's law without an overlay).
+    pub labels: Vec<String>,
+    /// `runs[layer][index]`, None until that run finishes.
+    pub runs: Vec<Vec<Option<SweepRun>>>,
+    pub done: usize,
+    /// Runs whose integrator failed (the others stand).
+    pub failures: usize,
+    /// Since the sweep started, as of its latest report.
+    pub elapsed: Duration,
+}
+
+impl SweepMap {
+    pub fn total(&self) -> usize {
+        self.labels.len() * self.values.len()
+    }
+
+    /// The time left, estimated from the mean time per finished run so far.
+    pub fn time_left(&self) -> Option<Duration> {
+        (self.done > 0 && self.activity == Activity::Running)
+            .then(|| self.elapsed.mul_f64((self.total() - self.done) as f64 / self.done as f64))
+    }
+}
+
+/// How serious a notice is: shown with a word, never by colour alone.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Level {
+    Info,
+    Warning,
+    Error,
+}
+
+/// A message for the status area (a preset loaded, a save refused, a worker that failed).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Notice {
+    pub level: Level,
+    pub text: String,
+}
+
+/// The preset picker.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Picker {
+    pub entries: Vec<PresetEntry>,
+    pub selected: usize,
+}
+
+/// The save prompt: the path being typed, then, if the file exists, the question whether to overwrite it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SavePrompt {
+    pub path: LineEdit,
+    pub confirm_overwrite: bool,
+    /// Why the last attempt failed (the old file, if any, is untouched).
+    pub error: Option<String>,
+}
+
+/// What lies over the main screen.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum Overlay {
+    #[default]
+    None,
+    Help {
+        scroll: u16,
+    },
+    Picker(Picker),
+    Save(SavePrompt),
+}
+
+/// The explorer's settings from the command line.
+#[derive(Clone, Debug)]
+pub struct AppConfig {
+    pub marker: MarkerSet,
+    /// False with NO_COLOR: styles then use only bold, reverse and underline.
+    pub color: bool,
+    pub presets_dir: PathBuf,
+    /// The file the scenario came from, offered when saving.
+    pub preset_path: Option<PathBuf>,
+}
+
+/// The whole state.
+#[derive(Clone, Debug)]
+pub struct App {
+    /// The scenario as edited; its `[view]` holds the open view, the comparison switch and the playback instant.
+    pub scenario: Scenario,
+    pub config: AppConfig,
+    pub form: Form,
+    pub main: RunSlot,
+    pub compare: RunSlot,
+    pub sweep: SweepMap,
+    pub playing: bool,
+    pub overlay: Overlay,
+    pub notice: Option<Notice>,
+    /// Ticks left before an edit starts its runs.
+    pub debounce: Option<u8>,
+    /// Set when the explorer should end; with a message when it ends on an error.
+    pub quit: bool,
+    pub fatal: Option<String>,
+    generations: u64,
+}
+
+impl App {
+    pub fn new(scenario: Scenario, config: AppConfig) -> App {
+        App {
+            form: Form::new(&scenario),
+            scenario,
+            config,
+            main: RunSlot::default(),
+            compare: RunSlot::default(),
+            sweep: SweepMap::default(),
+            playing: false,
+            overlay: Overlay::None,
+            notice: None,
+            debounce: None,
+            quit: false,
+            fatal: None,
+            generations: 0,
+        }
+    }
+
+    pub fn view(&self) -> ViewName {
+        self.scenario.view.open
+    }
+
+    pub fn marker(&self) -> MarkerSet {
+        self.config.marker
+    }
+
+    /// A new job generation; every job gets its own.
+    pub fn next_generation(&mut self) -> u64 {
+        self.generations += 1;
+        self.generations
+    }
+
+    /// Whether the charts draw a comparison run: switched on, with a law other than the scenario's.
+    pub fn compare_active(&self) -> bool {
+        self.scenario.view.compare && self.scenario.view.compare_law != self.scenario.contact.law
+    }
+
+    /// The comparison run to draw, if any.
+    pub fn compare_run(&self) -> Option<&ShownRun> {
+        self.compare_active().then_some(self.compare.shown.as_ref()).flatten()
+    }
+
+    pub fn slot(&self, kind: JobKind) -> Option<&RunSlot> {
+        match kind {
+            JobKind::Main => Some(&self.main),
+            JobKind::Compare => Some(&self.compare),
+            JobKind::Sweep => None,
+        }
+    }
+
+    /// The contexts whose bindings are live, first match first.
+    pub fn contexts(&self) -> Vec<Context> {
+        match &self.overlay {
+            Overlay::Help { .. } => vec![Context::Always, Context::Help],
+            Overlay::Picker(_) => vec![Context::Always, Context::Picker],
+            Overlay::Save(prompt) if prompt.confirm_overwrite => vec![Context::Always, Context::SaveConfirm],
+            Overlay::Save(_) => vec![Context::Always, Context::SavePath, Context::Typing],
+            Overlay::None if self.form.editing.is_some() => vec![Context::Always, Context::Edit, Context::Typing],
+            Overlay::None => {
+                let mut contexts = vec![Context::Always, Context::Form, Context::Views];
+                if self.view() == ViewName::Shape {
+                    contexts.push(Context::Shape);
+                }
+                contexts.push(Context::General);
+                contexts
+            }
+        }
+    }
+}

@@ -1,0 +1,342 @@
+//! The one key table: the bindings that `update` looks keys up in, the hints of the bottom line and the `?` help
+//! overlay all come from [`BINDINGS`].
+
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+
+use super::glyphs::MarkerSet;
+
+/// Where a binding applies. The explorer's state says which contexts are active ([`super::app::App::contexts`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Context {
+    /// Everywhere, even while typing.
+    Always,
+    /// The main screen: quitting, help, presets.
+    General,
+    /// The form panel, not editing.
+    Form,
+    /// The charts.
+    Views,
+    /// The shape view's playback.
+    Shape,
+    /// Typing into a field or a path.
+    Typing,
+    /// Editing a form field.
+    Edit,
+    Help,
+    Picker,
+    /// Typing the path of a preset to save.
+    SavePath,
+    /// Asked whether to overwrite a preset.
+    SaveConfirm,
+}
+
+impl Context {
+    /// The heading of the context's section in the help overlay.
+    pub fn title(self) -> &'static str {
+        match self {
+            Context::Always => "Anywhere",
+            Context::General => "Explorer",
+            Context::Form => "Form",
+            Context::Views => "Views",
+            Context::Shape => "Shape view",
+            Context::Typing => "Typing",
+            Context::Edit => "Editing a field",
+            Context::Help => "Help",
+            Context::Picker => "Preset picker",
+            Context::SavePath => "Saving a preset",
+            Context::SaveConfirm => "Overwrite?",
+        }
+    }
+}
+
+/// What a key does. The context decides what the generic moves act on (fields, help lines, presets).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Action {
+    Quit,
+    OpenHelp,
+    CloseOverlay,
+    Up,
+    Down,
+    First,
+    Last,
+    PreviousGroup,
+    NextGroup,
+    Edit,
+    Commit,
+    CancelEdit,
+    CycleNext,
+    CyclePrevious,
+    CursorLeft,
+    CursorRight,
+    CursorHome,
+    CursorEnd,
+    DeleteBack,
+    DeleteForward,
+    /// Keys 1–5: the view is the digit's.
+    ShowView,
+    NextView,
+    PreviousView,
+    ToggleCompare,
+    Rerun,
+    Cancel,
+    PlayPause,
+    StepBack,
+    StepForward,
+    ScrubBack,
+    ScrubForward,
+    OpenPicker,
+    LoadPreset,
+    OpenSave,
+    Save,
+    Overwrite,
+    KeepFile,
+}
+
+/// A key with the modifiers that matter (Ctrl, Alt; Shift is part of the character).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Chord {
+    pub code: KeyCode,
+    pub modifiers: KeyModifiers,
+}
+
+const fn key(code: KeyCode) -> Chord {
+    Chord {
+        code,
+        modifiers: KeyModifiers::NONE,
+    }
+}
+
+const fn ch(c: char) -> Chord {
+    key(KeyCode::Char(c))
+}
+
+const fn ctrl(c: char) -> Chord {
+    Chord {
+        code: KeyCode::Char(c),
+        modifiers: KeyModifiers::CONTROL,
+    }
+}
+
+impl Chord {
+    pub fn matches(&self, event: &KeyEvent) -> bool {
+        let significant = KeyModifiers::CONTROL | KeyModifiers::ALT;
+        self.code == event.code && (event.modifiers & significant) == (self.modifiers & significant)
+    }
+
+    /// The key's name in the help and the hints (arrows only where the glyphs are not ASCII).
+    pub fn label(&self, marker: MarkerSet) -> String {
+        let ascii = marker.is_ascii();
+        let name = match self.code {
+            KeyCode::Up if !ascii => "↑".to_string(),
+            KeyCode::Down if !ascii => "↓".to_string(),
+            KeyCode::Left if !ascii => "←".to_string(),
+            KeyCode::Right if !ascii => "→".to_string(),
+            KeyCode::Up => "Up".to_string(),
+            KeyCode::Down => "Down".to_string(),
+            KeyCode::Left => "Left".to_string(),
+            KeyCode::Right => "Right".to_string(),
+            KeyCode::Enter => "Enter".to_string(),
+            KeyCode::Esc => "Esc".to_string(),
+            KeyCode::Tab => "Tab".to_string(),
+            KeyCode::BackTab => "S-Tab".to_string(),
+            KeyCode::Backspace => "Bksp".to_string(),
+            KeyCode::Delete => "Del".to_string(),
+            KeyCode::Home => "Home".to_string(),
+            KeyCode::End => "End".to_string(),
+            KeyCode::PageUp => "PgUp".to_string(),
+            KeyCode::PageDown => "PgDn".to_string(),
+            KeyCode::Char(' ') => "Space".to_string(),
+            KeyCode::Char(c) => c.to_string(),
+            other => other.to_string(),
+        };
+        if self.modifiers.contains(KeyModifiers::CONTROL) {
+            format!("Ctrl-{name}")
+        } else {
+            name
+        }
+    }
+}
+
+/// One line of the key table.
+#[derive(Clone, Copy, Debug)]
+pub struct Binding {
+    pub context: Context,
+    pub keys: &'static [Chord],
+    pub action: Action,
+    /// What the key does, for the help overlay.
+    pub help: &'static str,
+    /// A word or two for the hint line; None keeps the binding out of it.
+    pub hint: Option<&'static str>,
+    /// How the keys are named in the hint line and help when not one by one (e.g. "1-5").
+    pub keys_label: Option<&'static str>,
+}
+
+const fn bind(context: Context, keys: &'static [Chord], action: Action, help: &'static str) -> Binding {
+    Binding {
+        context,
+        keys,
+        action,
+        help,
+        hint: None,
+        keys_label: None,
+    }
+}
+
+const fn hinted(binding: Binding, hint: &'static str) -> Binding {
+    Binding {
+        hint: Some(hint),
+        ..binding
+    }
+}
+
+use Action as A;
+use Context as C;
+use KeyCode as K;
+
+/// Every binding of the explorer, in the order the help shows them.
+pub const BINDINGS: &[Binding] = &[
+    hinted(bind(C::Form, &[key(K::Up), ch('k'), key(K::BackTab)], A::Up, "previous field"), "field"),
+    bind(C::Form, &[key(K::Down), ch('j'), key(K::Tab)], A::Down, "next field"),
+    bind(C::Form, &[key(K::PageUp)], A::PreviousGroup, "previous group"),
+    bind(C::Form, &[key(K::PageDown)], A::NextGroup, "next group"),
+    bind(C::Form, &[key(K::Home), ch('g')], A::First, "first field"),
+    bind(C::Form, &[key(K::End), ch('G')], A::Last, "last field"),
+    hinted(bind(C::Form, &[key(K::Enter)], A::Edit, "edit the field"), "edit"),
+    hinted(bind(C::Form, &[key(K::Right), ch('l')], A::CycleNext, "next choice (supports, model, law, on/off)"), "cycle"),
+    bind(C::Form, &[key(K::Left), ch('h')], A::CyclePrevious, "previous choice"),
+    Binding {
+        keys_label: Some("1-5"),
+        ..hinted(
+            bind(
+                C::Views,
+                &[ch('1'), ch('2'), ch('3'), ch('4'), ch('5')],
+                A::ShowView,
+                "deflection, trajectory, contact, map, shape",
+            ),
+            "view",
+        )
+    },
+    bind(C::Views, &[ch(']')], A::NextView, "next view"),
+    bind(C::Views, &[ch('[')], A::PreviousView, "previous view"),
+    hinted(bind(C::Views, &[ch('c')], A::ToggleCompare, "comparison run on/off"), "compare"),
+    bind(C::Views, &[ch('r')], A::Rerun, "run again (and the sweep, in the map view)"),
+    hinted(bind(C::Views, &[ch('x')], A::Cancel, "cancel the running run or sweep"), "cancel"),
+    hinted(bind(C::Shape, &[ch(' ')], A::PlayPause, "play / pause the traverse"), "play"),
+    bind(C::Shape, &[ch(',')], A::StepBack, "step back 1% of the traverse"),
+    bind(C::Shape, &[ch('.')], A::StepForward, "step forward 1%"),
+    bind(C::Shape, &[ch('<')], A::ScrubBack, "scrub back 10%"),
+    bind(C::Shape, &[ch('>')], A::ScrubForward, "scrub forward 10%"),
+    hinted(bind(C::General, &[ch('o')], A::OpenPicker, "open a preset"), "open"),
+    hinted(bind(C::General, &[ch('w')], A::OpenSave, "save the state as a preset"), "save"),
+    hinted(bind(C::General, &[ch('?')], A::OpenHelp, "this help"), "help"),
+    hinted(bind(C::General, &[ch('q'), key(K::Esc)], A::Quit, "quit"), "quit"),
+    bind(C::Always, &[ctrl('c')], A::Quit, "quit"),
+    hinted(bind(C::Edit, &[key(K::Enter)], A::Commit, "keep the value (a bad one is refused)"), "keep"),
+    hinted(bind(C::Edit, &[key(K::Esc)], A::CancelEdit, "drop the edit, keep the old value"), "drop"),
+    bind(C::Typing, &[key(K::Left)], A::CursorLeft, "cursor left"),
+    bind(C::Typing, &[key(K::Right)], A::CursorRight, "cursor right"),
+    bind(C::Typing, &[key(K::Home)], A::CursorHome, "to the start"),
+    bind(C::Typing, &[key(K::End)], A::CursorEnd, "to the end"),
+    bind(C::Typing, &[key(K::Backspace)], A::DeleteBack, "delete before the cursor"),
+    bind(C::Typing, &[key(K::Delete)], A::DeleteForward, "delete under the cursor"),
+    hinted(bind(C::Help, &[key(K::Up), ch('k')], A::Up, "scroll up"), "scroll"),
+    bind(C::Help, &[key(K::Down), ch('j')], A::Down, "scroll down"),
+    hinted(bind(C::Help, &[key(K::Esc), ch('?'), ch('q')], A::CloseOverlay, "close the help"), "close"),
+    hinted(bind(C::Picker, &[key(K::Up), ch('k')], A::Up, "previous preset"), "preset"),
+    bind(C::Picker, &[key(K::Down), ch('j')], A::Down, "next preset"),
+    hinted(bind(C::Picker, &[key(K::Enter)], A::LoadPreset, "load it and run it"), "load"),
+    hinted(bind(C::Picker, &[key(K::Esc), ch('q')], A::CloseOverlay, "close the picker"), "close"),
+    hinted(bind(C::SavePath, &[key(K::Enter)], A::Save, "save to this path"), "save"),
+    hinted(bind(C::SavePath, &[key(K::Esc)], A::CloseOverlay, "do not save"), "cancel"),
+    hinted(bind(C::SaveConfirm, &[ch('y')], A::Overwrite, "overwrite the file"), "overwrite"),
+    hinted(bind(C::SaveConfirm, &[ch('n'), key(K::Esc)], A::KeepFile, "keep the file, choose another path"), "keep"),
+];
+
+/// The binding of a key in the first of `contexts` that binds it.
+pub fn lookup(contexts: &[Context], event: &KeyEvent) -> Option<&'static Binding> {
+    contexts.iter().find_map(|context| {
+        BINDINGS
+            .iter()
+            .find(|b| b.context == *context && b.keys.iter().any(|k| k.matches(event)))
+    })
+}
+
+impl Binding {
+    /// The keys as the help shows them ("↑/k/S-Tab", "1-5").
+    pub fn keys_text(&self, marker: MarkerSet) -> String {
+        if let Some(label) = self.keys_label {
+            return label.to_string();
+        }
+        self.keys.iter().map(|k| k.label(marker)).collect::<Vec<_>>().join("/")
+    }
+
+    /// The first key only, for the hint line.
+    pub fn hint_key(&self, marker: MarkerSet) -> String {
+        self.keys_label
+            .map(str::to_string)
+            .or_else(|| self.keys.first().map(|k| k.label(marker)))
+            .unwrap_or_default()
+    }
+}
+
+/// The hints of the bottom line for the active contexts: (key, word) pairs in table order.
+pub fn hints(contexts: &[Context], marker: MarkerSet) -> Vec<(String, &'static str)> {
+    contexts
+        .iter()
+        .flat_map(|context| BINDINGS.iter().filter(move |b| b.context == *context))
+        .filter_map(|b| b.hint.map(|hint| (b.hint_key(marker), hint)))
+        .collect()
+}
+
+/// Whether a key types a character (no Ctrl or Alt).
+pub fn typed_char(event: &KeyEvent) -> Option<char> {
+    match event.code {
+        KeyCode::Char(c) if !event.modifiers.intersects(KeyModifiers::CONTROL | KeyModifiers::ALT) => Some(c),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn press(code: KeyCode, modifiers: KeyModifiers) -> KeyEvent {
+        KeyEvent::new(code, modifiers)
+    }
+
+    #[test]
+    fn no_key_is_bound_twice_in_one_context() {
+        for (i, a) in BINDINGS.iter().enumerate() {
+            for b in &BINDINGS[i + 1..] {
+                if a.context == b.context {
+                    for k in a.keys {
+                        assert!(!b.keys.contains(k), "{k:?} is bound twice in {:?}", a.context);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn shift_is_part_of_the_character_and_ctrl_is_not() {
+        let contexts = [Context::Always, Context::Form, Context::General];
+        let end = lookup(&contexts, &press(KeyCode::Char('G'), KeyModifiers::SHIFT)).unwrap();
+        assert_eq!(end.action, Action::Last);
+        let quit = lookup(&contexts, &press(KeyCode::Char('c'), KeyModifiers::CONTROL)).unwrap();
+        assert_eq!(quit.action, Action::Quit);
+        assert!(lookup(&[Context::Form], &press(KeyCode::Char('j'), KeyModifiers::CONTROL)).is_none());
+    }
+
+    #[test]
+    fn the_first_context_wins() {
+        let up = press(KeyCode::Up, KeyModifiers::NONE);
+        assert_eq!(lookup(&[Context::Help, Context::Form], &up).unwrap().context, Context::Help);
+    }
+
+    #[test]
+    fn labels_follow_the_marker_set() {
+        let binding = lookup(&[Context::Form], &press(KeyCode::Up, KeyModifiers::NONE)).unwrap();
+        assert_eq!(binding.keys_text(MarkerSet::Braille), "↑/k/S-Tab");
+        assert_eq!(binding.keys_text(MarkerSet::Ascii), "Up/k/S-Tab");
+    }
+}

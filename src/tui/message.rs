@@ -1,0 +1,126 @@
+//! Everything that can happen to the explorer ([`Message`]) and everything `update` can ask the runtime to do
+//! ([`Command`]). Keys, resizes and ticks come from the input thread; results from the worker threads; all of them
+//! through one channel.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use ratatui::crossterm::event::KeyEvent;
+
+use beamsep_core::scenario::Scenario;
+use beamsep_core::simulation::Run;
+use beamsep_core::sweep::SweepProgress;
+
+use crate::presets::{PresetSource, SaveError};
+
+/// The solver jobs, at most one of each running at a time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum JobKind {
+    /// The scenario as edited.
+    Main,
+    /// The scenario with the comparison law.
+    Compare,
+    /// The separation map.
+    Sweep,
+}
+
+impl JobKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            JobKind::Main => "run",
+            JobKind::Compare => "comparison run",
+            JobKind::Sweep => "sweep",
+        }
+    }
+}
+
+/// Why a solver job gave no result.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum JobError {
+    Cancelled,
+    Failed(String),
+}
+
+/// A job for the solver threads. `generation` tells a result from a stale one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolverJob {
+    pub kind: JobKind,
+    pub generation: u64,
+    pub scenario: Scenario,
+}
+
+/// Quick file work, done by the runtime on its own thread.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Task {
+    /// The built-in presets and the `.toml` files of a folder.
+    ListPresets { dir: PathBuf },
+    LoadPreset { name: String, source: PresetSource },
+    SavePreset {
+        scenario: Box<Scenario>,
+        path: PathBuf,
+        overwrite: bool,
+    },
+}
+
+/// What `update` asks the runtime to do.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    /// Start a solver job, cancelling the running one of the same kind.
+    Solve(SolverJob),
+    Cancel(JobKind),
+    Io(Task),
+}
+
+/// One preset of the picker: a built-in one, or a file of the presets folder (which may not load).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PresetEntry {
+    pub name: String,
+    pub description: String,
+    pub source: PresetSource,
+    /// Why the file does not load, if it does not.
+    pub problem: Option<String>,
+}
+
+/// Everything that can happen.
+#[derive(Debug)]
+pub enum Message {
+    Key(KeyEvent),
+    Resize(u16, u16),
+    /// Every 50 ms from the input thread: debouncing and playback count these.
+    Tick,
+    RunFinished {
+        kind: JobKind,
+        generation: u64,
+        result: Result<Box<Run>, JobError>,
+        /// How long the solver took.
+        elapsed: Duration,
+    },
+    SweepProgress {
+        generation: u64,
+        progress: SweepProgress,
+        /// Since the sweep started.
+        elapsed: Duration,
+    },
+    SweepFinished {
+        generation: u64,
+        result: Result<(), JobError>,
+        elapsed: Duration,
+    },
+    /// A worker thread panicked; the panic was caught.
+    WorkerFailed {
+        kind: JobKind,
+        generation: u64,
+        message: String,
+    },
+    PresetsListed(Vec<PresetEntry>),
+    PresetLoaded {
+        source: PresetSource,
+        result: Result<Box<Scenario>, String>,
+    },
+    Saved {
+        path: PathBuf,
+        result: Result<(), SaveError>,
+    },
+    /// The input thread stopped (a terminal error, or a panic): the explorer cannot go on.
+    InputFailed(String),
+}
