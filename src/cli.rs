@@ -275,7 +275,7 @@ fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         None if args.param.is_some() => spec.overlay.clear(),
         None => {}
     }
-    let overlay = (!spec.overlay.is_empty()).then(|| (spec.overlay.as_str(), spec.overlay_values.as_slice()));
+    let overlay = (!spec.overlay.is_empty()).then_some((spec.overlay.as_str(), spec.overlay_values.as_slice()));
     let plan = SweepPlan::new(&scenario, &spec.param, &spec.values(), overlay)?;
     let bar = std::io::stderr().is_terminal().then(|| {
         let bar = indicatif::ProgressBar::new(plan.run_count() as u64);

@@ -107,6 +107,11 @@ mod tests {
         let i = impact(ContactLaw::Restitution, 0.8);
         assert!(!i.landing(-1e-4, 0.0).bounces);
         assert!(i.landing(-1.0, 0.0).bounces);
-        assert_eq!(impact(ContactLaw::VelocityMatching, 0.0).landing(-1.0, 0.0).impulse, 0.0);
+        assert_eq!(
+            impact(ContactLaw::VelocityMatching, 0.0)
+                .landing(-1.0, 0.0)
+                .impulse,
+            0.0
+        );
     }
 }

@@ -3,9 +3,9 @@
 //!
 //! Nothing here knows of a terminal: the explorer and the command line are thin layers over it.
 
+pub mod contact;
 pub mod integrator;
 pub mod modes;
-pub mod contact;
 pub mod output;
 pub mod scenario;
 pub mod simulation;

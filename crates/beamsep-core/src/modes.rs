@@ -8,9 +8,9 @@
 //!
 //! [`ModeShapes::evaluate`] sits in the integrator's hot loop, so it calls exp and sin/cos a fixed handful of
 //! times, not once per mode. The roots approach their asymptotes (n + const)π exponentially fast, and
-//! consecutive asymptotes differ by π: from the third or fourth mode on, e^(a−βL), e^(−a), sin a, cos a of
-//! mode n + 1 are those of the asymptote of mode n times those of π x/L (a complex rotation and two products,
-//! [`Phasor::times`]), corrected by a short Taylor series in the small remaining detuning.
+//! consecutive asymptotes differ by π: from the second to fourth mode on (the first for pinned-pinned),
+//! e^(a−βL), e^(−a), sin a, cos a of mode n + 1 are those of the asymptote of mode n times those of πx/L
+//! (a complex rotation and two products), corrected by a short Taylor series in the small remaining detuning.
 
 use std::f64::consts::{FRAC_PI_4, PI, SQRT_2};
 use std::fmt;
@@ -489,8 +489,8 @@ mod tests {
         }
     }
 
-    /// Full double precision: the characteristic function changes sign across a few ulps of each root, and the
-    /// roots stay within a quarter period of their asymptotes and increase by about π.
+    /// Full double precision: the characteristic function changes sign across a few ulps of each root; no root
+    /// is skipped or found twice (consecutive roots lie about π apart).
     #[test]
     fn roots_are_accurate_to_a_few_ulps_for_400_modes() {
         for supports in Supports::ALL {

@@ -26,7 +26,9 @@ impl OutputError {
         use std::io::ErrorKind::BrokenPipe;
         match self {
             OutputError::Io(e) => e.kind() == BrokenPipe,
-            OutputError::Csv(e) => matches!(e.kind(), csv::ErrorKind::Io(io) if io.kind() == BrokenPipe),
+            OutputError::Csv(e) => {
+                matches!(e.kind(), csv::ErrorKind::Io(io) if io.kind() == BrokenPipe)
+            }
             OutputError::Json(e) => e.io_error_kind() == Some(BrokenPipe),
             OutputError::NonFinite { .. } => false,
         }
@@ -43,10 +45,27 @@ pub fn run_json(run: &Run) -> Result<serde_json::Value, OutputError> {
 pub fn write_run_csv(run: &Run, out: impl Write) -> Result<(), OutputError> {
     check_finite(run)?;
     let mut csv = csv::Writer::from_writer(out);
-    csv.write_record(["t", "xi", "w_load", "u", "z", "contact_force", "w_midspan", "in_contact"])?;
+    csv.write_record([
+        "t",
+        "xi",
+        "w_load",
+        "u",
+        "z",
+        "contact_force",
+        "w_midspan",
+        "in_contact",
+    ])?;
     let s = &run.series;
     for i in 0..s.len() {
-        let numbers = [s.t[i], s.xi[i], s.w_load[i], s.u[i], s.z[i], s.contact_force[i], s.w_midspan[i]];
+        let numbers = [
+            s.t[i],
+            s.xi[i],
+            s.w_load[i],
+            s.u[i],
+            s.z[i],
+            s.contact_force[i],
+            s.w_midspan[i],
+        ];
         let mut row: Vec<String> = numbers.iter().map(|x| x.to_string()).collect();
         row.push(u8::from(s.in_contact[i]).to_string());
         csv.write_record(&row)?;
@@ -67,7 +86,10 @@ struct SweepDocument<'a> {
 }
 
 /// `{"param": KEY, "runs": [{"value", "separations"}]}`, plus `overlay` and `layers` when the sweep has an overlay.
-pub fn sweep_json(plan: &SweepPlan, layers: &[SweepLayer]) -> Result<serde_json::Value, OutputError> {
+pub fn sweep_json(
+    plan: &SweepPlan,
+    layers: &[SweepLayer],
+) -> Result<serde_json::Value, OutputError> {
     let doc = SweepDocument {
         param: &plan.param,
         overlay: plan.overlay.as_deref(),
@@ -78,10 +100,21 @@ pub fn sweep_json(plan: &SweepPlan, layers: &[SweepLayer]) -> Result<serde_json:
 }
 
 /// One row per separation interval (a run without separation has one row with empty interval fields).
-pub fn write_sweep_csv(plan: &SweepPlan, layers: &[SweepLayer], out: impl Write) -> Result<(), OutputError> {
+pub fn write_sweep_csv(
+    plan: &SweepPlan,
+    layers: &[SweepLayer],
+    out: impl Write,
+) -> Result<(), OutputError> {
     let mut csv = csv::Writer::from_writer(out);
     let overlay = plan.overlay.clone().unwrap_or_default();
-    csv.write_record([plan.param.as_str(), overlay.as_str(), "xi_start", "xi_end", "t_start", "t_end"])?;
+    csv.write_record([
+        plan.param.as_str(),
+        overlay.as_str(),
+        "xi_start",
+        "xi_end",
+        "t_start",
+        "t_end",
+    ])?;
     for layer in layers {
         let label = layer.overlay_value.clone().unwrap_or_default();
         for run in &layer.runs {
@@ -91,7 +124,14 @@ pub fn write_sweep_csv(plan: &SweepPlan, layers: &[SweepLayer], out: impl Write)
             }
             for s in &run.separations {
                 let fields = [s.xi_start, s.xi_end, s.t_start, s.t_end].map(|x| x.to_string());
-                csv.write_record([value.as_str(), &label, &fields[0], &fields[1], &fields[2], &fields[3]])?;
+                csv.write_record([
+                    value.as_str(),
+                    &label,
+                    &fields[0],
+                    &fields[1],
+                    &fields[2],
+                    &fields[3],
+                ])?;
             }
         }
     }

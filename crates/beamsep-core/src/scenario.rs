@@ -28,7 +28,11 @@ pub enum LoadModel {
 }
 
 impl LoadModel {
-    pub const ALL: [LoadModel; 3] = [LoadModel::TwoMass, LoadModel::MovingMass, LoadModel::MovingForce];
+    pub const ALL: [LoadModel; 3] = [
+        LoadModel::TwoMass,
+        LoadModel::MovingMass,
+        LoadModel::MovingForce,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -234,8 +238,8 @@ pub struct Solver {
 impl Default for Solver {
     fn default() -> Self {
         Solver {
-            rtol: 1e-7,
-            atol: 1e-10,
+            rtol: 1e-6,
+            atol: 1e-8,
             event_tolerance: 1e-10,
             max_events: 200,
             max_steps: 2_000_000,
@@ -397,7 +401,9 @@ impl ScenarioError {
     /// The dotted key the error is about, where there is one (the explorer marks that field).
     pub fn field(&self) -> Option<&str> {
         match self {
-            ScenarioError::UnknownKey { key, .. } | ScenarioError::BadValue { key, .. } => Some(key),
+            ScenarioError::UnknownKey { key, .. } | ScenarioError::BadValue { key, .. } => {
+                Some(key)
+            }
             ScenarioError::OutOfRange { field, .. } => Some(field),
             _ => None,
         }
@@ -433,7 +439,8 @@ impl Scenario {
 
     /// The preset as TOML that [`Scenario::from_toml`] reads back to the same scenario.
     pub fn to_toml(&self) -> String {
-        toml::to_string(self).expect("a scenario always serialises: it holds only numbers, strings and tables")
+        toml::to_string(self)
+            .expect("a scenario always serialises: it holds only numbers, strings and tables")
     }
 
     /// Every dotted key a scenario has, in file order (plus the derived [`MASS_RATIO_KEY`]).
@@ -458,7 +465,8 @@ impl Scenario {
             *self = changed;
             return Ok(());
         }
-        let mut root = toml::Value::try_from(&*self).expect("a scenario always converts to a TOML value");
+        let mut root =
+            toml::Value::try_from(&*self).expect("a scenario always converts to a TOML value");
         let unknown = || ScenarioError::UnknownKey {
             key: key.into(),
             known: Scenario::keys().join(", "),
@@ -509,11 +517,13 @@ impl Scenario {
             }
             _ => toml::Value::String(value.trim_matches('"').into()),
         };
-        let changed: Scenario = root.try_into().map_err(|e: toml::de::Error| ScenarioError::BadValue {
-            key: key.into(),
-            value: value.into(),
-            reason: e.message().trim().to_string(),
-        })?;
+        let changed: Scenario =
+            root.try_into()
+                .map_err(|e: toml::de::Error| ScenarioError::BadValue {
+                    key: key.into(),
+                    value: value.into(),
+                    reason: e.message().trim().to_string(),
+                })?;
         changed.validate()?;
         *self = changed;
         Ok(())
@@ -525,7 +535,9 @@ impl Scenario {
             return Some(self.oscillator.unsprung_mass / self.oscillator.sprung_mass);
         }
         let root = toml::Value::try_from(self).ok()?;
-        let leaf = key.split('.').try_fold(&root, |node, part| node.get(part))?;
+        let leaf = key
+            .split('.')
+            .try_fold(&root, |node, part| node.get(part))?;
         match leaf {
             toml::Value::Float(x) => Some(*x),
             toml::Value::Integer(n) => Some(*n as f64),
@@ -536,7 +548,11 @@ impl Scenario {
     /// m_u/m_s = ratio with m_s + m_u unchanged (the paper's Fig. 10).
     fn set_mass_ratio(&mut self, ratio: f64) -> Result<(), ScenarioError> {
         if !(ratio.is_finite() && ratio >= 0.0) {
-            return Err(ScenarioError::range(MASS_RATIO_KEY, ratio, "must be a finite number >= 0 (m_u/m_s)"));
+            return Err(ScenarioError::range(
+                MASS_RATIO_KEY,
+                ratio,
+                "must be a finite number >= 0 (m_u/m_s)",
+            ));
         }
         let total = self.oscillator.sprung_mass + self.oscillator.unsprung_mass;
         self.oscillator.sprung_mass = total / (1.0 + ratio);
@@ -553,7 +569,13 @@ impl Scenario {
     pub fn validate(&self) -> Result<(), ScenarioError> {
         let b = &self.beam;
         positive("beam.length", b.length, 1e-3, 1e4, "m")?;
-        positive("beam.flexural_rigidity", b.flexural_rigidity, 1e-6, 1e15, "N m²")?;
+        positive(
+            "beam.flexural_rigidity",
+            b.flexural_rigidity,
+            1e-6,
+            1e15,
+            "N m²",
+        )?;
         positive("beam.mass_per_length", b.mass_per_length, 1e-6, 1e9, "kg/m")?;
         if !(1..=MAX_MODES).contains(&b.modes) {
             return Err(ScenarioError::range(
@@ -616,16 +638,32 @@ impl Scenario {
         let s = &self.solver;
         positive("solver.rtol", s.rtol, 1e-13, 1e-2, "")?;
         positive("solver.atol", s.atol, 1e-16, 1e-2, "")?;
-        positive("solver.event_tolerance", s.event_tolerance, 1e-15, 1e-3, "s")?;
+        positive(
+            "solver.event_tolerance",
+            s.event_tolerance,
+            1e-15,
+            1e-3,
+            "s",
+        )?;
         if !(1..=100_000).contains(&s.max_events) {
-            return Err(ScenarioError::range("solver.max_events", s.max_events, "must be from 1 to 100000"));
+            return Err(ScenarioError::range(
+                "solver.max_events",
+                s.max_events,
+                "must be from 1 to 100000",
+            ));
         }
         if !(1..=100_000_000).contains(&s.max_steps) {
-            return Err(ScenarioError::range("solver.max_steps", s.max_steps, "must be from 1 to 100000000"));
+            return Err(ScenarioError::range(
+                "solver.max_steps",
+                s.max_steps,
+                "must be from 1 to 100000000",
+            ));
         }
 
         let w = &self.sweep;
-        if !w.param.is_empty() && !Scenario::keys().contains(&w.param) || self.get(&w.param).is_none() {
+        if !w.param.is_empty() && !Scenario::keys().contains(&w.param)
+            || self.get(&w.param).is_none()
+        {
             return Err(ScenarioError::range(
                 "sweep.param",
                 format!("'{}'", w.param),
@@ -634,10 +672,18 @@ impl Scenario {
             ));
         }
         if !(w.from.is_finite() && w.to.is_finite()) {
-            return Err(ScenarioError::range("sweep.from", w.from, "sweep.from and sweep.to must be finite numbers"));
+            return Err(ScenarioError::range(
+                "sweep.from",
+                w.from,
+                "sweep.from and sweep.to must be finite numbers",
+            ));
         }
         if !(1..=10_000).contains(&w.steps) {
-            return Err(ScenarioError::range("sweep.steps", w.steps, "must be from 1 to 10000"));
+            return Err(ScenarioError::range(
+                "sweep.steps",
+                w.steps,
+                "must be from 1 to 10000",
+            ));
         }
         if !w.overlay.is_empty() {
             if w.overlay == w.param || !Scenario::keys().contains(&w.overlay) {
@@ -741,14 +787,22 @@ mod tests {
 
     #[test]
     fn empty_file_is_the_default_scenario() {
-        assert_eq!(Scenario::from_toml("", "empty").unwrap(), Scenario::default());
+        assert_eq!(
+            Scenario::from_toml("", "empty").unwrap(),
+            Scenario::default()
+        );
     }
 
     #[test]
     fn unknown_key_is_refused_with_its_position() {
         let err = Scenario::from_toml("[beam]\nlength = 4.5\nlenght = 3\n", "x.toml").unwrap_err();
         match err {
-            ScenarioError::Syntax { line, column, message, .. } => {
+            ScenarioError::Syntax {
+                line,
+                column,
+                message,
+                ..
+            } => {
                 assert_eq!((line, column), (3, 1));
                 assert!(message.contains("lenght"), "{message}");
             }
@@ -765,8 +819,12 @@ mod tests {
 
     #[test]
     fn wrong_type_in_file_is_an_error() {
-        let err = Scenario::from_toml("[oscillator]\nspeed_kmh = \"fast\"\n", "f.toml").unwrap_err();
-        assert!(matches!(err, ScenarioError::Syntax { line: 2, .. }), "{err}");
+        let err =
+            Scenario::from_toml("[oscillator]\nspeed_kmh = \"fast\"\n", "f.toml").unwrap_err();
+        assert!(
+            matches!(err, ScenarioError::Syntax { line: 2, .. }),
+            "{err}"
+        );
     }
 
     #[test]
@@ -787,7 +845,10 @@ mod tests {
         s.set("view.compare", "false").unwrap();
         assert!(!s.view.compare);
         s.set("sweep.overlay_values", "10000, 200000").unwrap();
-        assert_eq!(s.sweep.overlay_values, vec![SetValue::Number(1e4), SetValue::Number(2e5)]);
+        assert_eq!(
+            s.sweep.overlay_values,
+            vec![SetValue::Number(1e4), SetValue::Number(2e5)]
+        );
 
         let before = s.clone();
         for (key, value) in [
@@ -804,7 +865,10 @@ mod tests {
         ] {
             let err = s.set(key, value).unwrap_err();
             assert_eq!(err.field(), Some(key), "{err}");
-            assert_eq!(s, before, "a refused --set {key}={value} must leave the scenario unchanged");
+            assert_eq!(
+                s, before,
+                "a refused --set {key}={value} must leave the scenario unchanged"
+            );
         }
     }
 
@@ -836,7 +900,12 @@ mod tests {
 
     #[test]
     fn sweep_values_span_the_range() {
-        let w = Sweep { from: 100.0, to: 400.0, steps: 4, ..Sweep::default() };
+        let w = Sweep {
+            from: 100.0,
+            to: 400.0,
+            steps: 4,
+            ..Sweep::default()
+        };
         assert_eq!(w.values(), vec![100.0, 200.0, 300.0, 400.0]);
     }
 }

@@ -150,7 +150,11 @@ impl Run {
         let mut psi = vec![0.0; n];
         (0..points)
             .map(|i| {
-                let xi = if points > 1 { i as f64 / (points - 1) as f64 } else { 0.0 };
+                let xi = if points > 1 {
+                    i as f64 / (points - 1) as f64
+                } else {
+                    0.0
+                };
                 self.modes.values(xi * self.modes.length(), &mut psi);
                 (xi, dot(&psi, q))
             })
@@ -301,7 +305,9 @@ impl Model {
 
     /// Initial state: beam at rest, oscillator in static equilibrium at the entry (u = 0, z = −m_s g/k).
     fn initial_state(&self) -> DVector<f64> {
-        let layout = Layout { n: self.modes.count() };
+        let layout = Layout {
+            n: self.modes.count(),
+        };
         let mut y = DVector::zeros(layout.dimension());
         if self.has_sprung_mass() {
             y[layout.z()] = -self.sprung_mass * GRAVITY / self.stiffness;
@@ -310,28 +316,32 @@ impl Model {
     }
 
     fn sums(&self, t: f64, y: &DVector<f64>, k: &mut Kinematics) -> PointSums {
-        let layout = Layout { n: self.modes.count() };
-        self.modes.evaluate(self.position(t), &mut k.psi, &mut k.dpsi, &mut k.ddpsi);
+        let n = self.modes.count();
+        self.modes
+            .evaluate(self.position(t), &mut k.psi, &mut k.dpsi, &mut k.ddpsi);
         let xd = self.velocity(t);
         let xdd = self.acceleration;
+        let (q, rest) = y.as_slice().split_at(n);
+        let qd = &rest[..n];
         let mut s = PointSums::default();
-        for i in 0..layout.n {
-            let (q, qd) = (y[layout.q(i)], y[layout.qd(i)]);
+        for i in 0..n {
+            let (q, qd) = (q[i], qd[i]);
             let (p, dp, ddp) = (k.psi[i], k.dpsi[i], k.ddpsi[i]);
             s.w += p * q;
             s.w_dot += p * qd + xd * dp * q;
             s.psi_sq += p * p;
             s.free_accel_deficit += p * (self.omega_sq[i] * q + self.two_zeta_omega[i] * qd)
-                - 2.0 * xd * dp * qd
-                - xd * xd * ddp * q
-                - xdd * dp * q;
+                - dp * (2.0 * xd * qd + xdd * q)
+                - xd * xd * ddp * q;
         }
         s
     }
 
     /// Spring + damper force on the unsprung mass (N), k(z − u) + c(ż − u̇), upward positive.
     fn suspension_force(&self, y: &DVector<f64>, u: f64, u_dot: f64) -> f64 {
-        let layout = Layout { n: self.modes.count() };
+        let layout = Layout {
+            n: self.modes.count(),
+        };
         if !self.has_sprung_mass() {
             return 0.0;
         }
@@ -345,14 +355,17 @@ impl Model {
             return force;
         }
         let mu = self.unsprung_mass / self.beam_mass;
-        let numerator = -self.unsprung_mass * s.free_accel_deficit - self.suspension_force(y, s.w, s.w_dot)
+        let numerator = -self.unsprung_mass * s.free_accel_deficit
+            - self.suspension_force(y, s.w, s.w_dot)
             + self.unsprung_mass * GRAVITY;
         numerator / (1.0 + mu * s.psi_sq)
     }
 
     /// Beam energy ½ρAL Σ(q̇² + ω²q²) (J), with modal mass ρAL.
     pub fn beam_energy(&self, y: &DVector<f64>) -> f64 {
-        let layout = Layout { n: self.modes.count() };
+        let layout = Layout {
+            n: self.modes.count(),
+        };
         0.5 * self.beam_mass
             * (0..layout.n)
                 .map(|i| y[layout.qd(i)].powi(2) + self.omega_sq[i] * y[layout.q(i)].powi(2))
@@ -361,11 +374,15 @@ impl Model {
 
     /// Oscillator energy in flight (J): kinetic + spring + gravity, with u, u̇ from the state.
     pub fn oscillator_energy(&self, y: &DVector<f64>) -> f64 {
-        let l = Layout { n: self.modes.count() };
+        let l = Layout {
+            n: self.modes.count(),
+        };
         let (z, zd, u, ud) = (y[l.z()], y[l.zd()], y[l.u()], y[l.ud()]);
         let mut e = 0.5 * self.unsprung_mass * ud * ud + self.unsprung_mass * GRAVITY * u;
         if self.has_sprung_mass() {
-            e += 0.5 * self.sprung_mass * zd * zd + 0.5 * self.stiffness * (z - u).powi(2) + self.sprung_mass * GRAVITY * z;
+            e += 0.5 * self.sprung_mass * zd * zd
+                + 0.5 * self.stiffness * (z - u).powi(2)
+                + self.sprung_mass * GRAVITY * z;
         }
         e
     }
@@ -403,7 +420,10 @@ impl<'m> Dynamics<'m> {
 
     /// u − w under the oscillator (m); positive in flight.
     fn gap(&mut self, t: f64, y: &DVector<f64>) -> f64 {
-        let u = y[Layout { n: self.model.modes.count() }.u()];
+        let u = y[Layout {
+            n: self.model.modes.count(),
+        }
+        .u()];
         u - self.sums(t, y).w
     }
 }
@@ -421,8 +441,9 @@ impl OdeSystem for Dynamics<'_> {
         let load = force / m.beam_mass;
         for i in 0..l.n {
             dydt[l.q(i)] = y[l.qd(i)];
-            dydt[l.qd(i)] =
-                -m.omega_sq[i] * y[l.q(i)] - m.two_zeta_omega[i] * y[l.qd(i)] - self.kin.psi[i] * load;
+            dydt[l.qd(i)] = -m.omega_sq[i] * y[l.q(i)]
+                - m.two_zeta_omega[i] * y[l.qd(i)]
+                - self.kin.psi[i] * load;
         }
         let suspension = m.suspension_force(y, u, u_dot);
         // m_s z̈ = −k(z − u) − c(ż − u̇) − m_s g (Eq. 2).
@@ -445,6 +466,10 @@ impl OdeSystem for Dynamics<'_> {
         }
     }
 }
+
+/// Interior points per step at which the event functions are sampled besides the ends, so that a contact force or a
+/// gap that dips through zero and back inside one step is still seen. Steps resolve the highest mode, so one suffices.
+const EVENT_INTERIOR_SAMPLES: usize = 1;
 
 /// Runs one traverse of the scenario.
 pub fn simulate(scenario: &Scenario, options: &RunOptions) -> Result<Run, SimError> {
@@ -474,13 +499,21 @@ struct Simulation<'m, 'o> {
 
 impl<'m, 'o> Simulation<'m, 'o> {
     fn new(model: &'m Model, scenario: &Scenario, options: &'o RunOptions<'o>) -> Self {
-        let layout = Layout { n: model.modes.count() };
+        let layout = Layout {
+            n: model.modes.count(),
+        };
         let t_end = model.exit_time();
         let mut psi_midspan = vec![0.0; layout.n];
         model.modes.values(0.5 * model.length, &mut psi_midspan);
         let samples = options.samples;
         let sample_times = (0..samples)
-            .map(|i| if samples > 1 { t_end * i as f64 / (samples - 1) as f64 } else { 0.0 })
+            .map(|i| {
+                if samples > 1 {
+                    t_end * i as f64 / (samples - 1) as f64
+                } else {
+                    0.0
+                }
+            })
             .collect();
         let mut warnings = Vec::new();
         if model.constant_force.is_some() && scenario.contact.law != ContactLaw::Bilateral {
@@ -537,11 +570,21 @@ impl<'m, 'o> Simulation<'m, 'o> {
         self.observe(t, &y);
         integrator.reset(&mut self.dynamics, t, &y);
         while t < self.t_end {
-            if self.options.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            if self
+                .options
+                .cancel
+                .is_some_and(|c| c.load(Ordering::Relaxed))
+            {
                 return Err(SimError::Cancelled);
             }
             if integrator.stats().accepted >= self.max_steps {
-                self.stop(t, format!("the step bound solver.max_steps = {} was reached", self.max_steps));
+                self.stop(
+                    t,
+                    format!(
+                        "the step bound solver.max_steps = {} was reached",
+                        self.max_steps
+                    ),
+                );
                 break;
             }
             let step = integrator
@@ -564,7 +607,10 @@ impl<'m, 'o> Simulation<'m, 'o> {
             if self.run.events.len() >= self.max_events {
                 self.stop(
                     t,
-                    format!("the event bound solver.max_events = {} was reached", self.max_events),
+                    format!(
+                        "the event bound solver.max_events = {} was reached",
+                        self.max_events
+                    ),
                 );
                 break;
             }
@@ -579,40 +625,33 @@ impl<'m, 'o> Simulation<'m, 'o> {
     fn stop(&mut self, t: f64, why: String) {
         self.run.complete = false;
         self.run.t_end = t;
-        self.run
-            .warnings
-            .push(format!("{why} at t = {t:.6} s, x/L = {:.4}; the run stopped there", self.xi(t)));
+        self.run.warnings.push(format!(
+            "{why} at t = {t:.6} s, x/L = {:.4}; the run stopped there",
+            self.xi(t)
+        ));
     }
 
     /// The first event inside the step, if any: the contact force falling through zero in contact, the gap closing
     /// (falling through −tolerance, so that a gap starting at zero after separation is not taken for a landing) in flight.
     fn locate_event(&mut self, step: &DenseStep) -> Option<f64> {
-        let tol = self.event_tolerance;
-        let dynamics = &mut self.dynamics;
-        match dynamics.phase {
-            Phase::Contact if !self.model.law.allows_separation() => None,
-            Phase::Contact => find_crossing(
-                step,
-                |t, y| dynamics.contact_force(t, y),
-                Crossing::Falling,
-                2,
-                tol,
-                &mut self.scratch,
-                &mut self.y_event,
-            ),
-            Phase::Flight => {
-                let gap_tolerance = self.gap_tolerance;
-                find_crossing(
-                    step,
-                    |t, y| dynamics.gap(t, y) + gap_tolerance,
-                    Crossing::Falling,
-                    2,
-                    tol,
-                    &mut self.scratch,
-                    &mut self.y_event,
-                )
-            }
+        let phase = self.dynamics.phase;
+        if phase == Phase::Contact && !self.model.law.allows_separation() {
+            return None;
         }
+        let gap_tolerance = self.gap_tolerance;
+        let dynamics = &mut self.dynamics;
+        find_crossing(
+            step,
+            |t, y| match phase {
+                Phase::Contact => dynamics.contact_force(t, y),
+                Phase::Flight => dynamics.gap(t, y) + gap_tolerance,
+            },
+            Crossing::Falling,
+            EVENT_INTERIOR_SAMPLES,
+            self.event_tolerance,
+            &mut self.scratch,
+            &mut self.y_event,
+        )
     }
 
     /// Applies the event at t to the state: separation starts a flight, a landing applies the contact law.
@@ -675,10 +714,11 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 });
                 // After a landing the contact force may already be ≤ 0: then the oscillator leaves again at once
                 // (PHYSICS.md "Pitfalls"), counted against solver.max_events.
-                if kind == EventKind::Reattachment && self.dynamics.contact_force(t, y) <= 0.0 {
-                    if self.run.events.len() < self.max_events {
-                        self.switch_phase(t, y);
-                    }
+                if kind == EventKind::Reattachment
+                    && self.dynamics.contact_force(t, y) <= 0.0
+                    && self.run.events.len() < self.max_events
+                {
+                    self.switch_phase(t, y);
                 }
             }
         }
@@ -706,10 +746,16 @@ impl<'m, 'o> Simulation<'m, 'o> {
         series.xi.push(self.model.position(t) / self.model.length);
         series.w_load.push(w);
         series.u.push(u);
-        series.z.push(if self.model.has_sprung_mass() { y[l.z()] } else { u });
+        series.z.push(if self.model.has_sprung_mass() {
+            y[l.z()]
+        } else {
+            u
+        });
         series.contact_force.push(force);
         series.w_midspan.push(midspan);
-        series.in_contact.push(self.dynamics.phase == Phase::Contact);
+        series
+            .in_contact
+            .push(self.dynamics.phase == Phase::Contact);
         series.modal.extend((0..l.n).map(|i| y[l.q(i)]));
         self.next_sample += 1;
     }
@@ -747,5 +793,223 @@ impl<'m, 'o> Simulation<'m, 'o> {
         summary.steps = stats.accepted;
         summary.rhs_evaluations = stats.rhs_evaluations;
         self.run
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn undamped_paper_case() -> Scenario {
+        let mut s = Scenario::default();
+        s.oscillator.damping = 0.0;
+        s.solver.rtol = 1e-10;
+        s.solver.atol = 1e-13;
+        s
+    }
+
+    /// A flight state at x/L ≈ 0.4: the beam vibrating in its first modes, the unsprung mass 1 cm above it.
+    fn flight_state(model: &Model) -> DVector<f64> {
+        let l = Layout {
+            n: model.modes.count(),
+        };
+        let mut y = DVector::zeros(l.dimension());
+        for i in 0..l.n {
+            let n = (i + 1) as f64;
+            y[l.q(i)] = -2e-3 / (n * n);
+            y[l.qd(i)] = 0.05 / n;
+        }
+        y[l.u()] = 0.01;
+        y[l.ud()] = -0.3;
+        y[l.z()] = 0.01 - 0.03;
+        y[l.zd()] = 0.1;
+        y
+    }
+
+    /// In flight without damping the beam's modal energy and the oscillator's energy are each conserved
+    /// (PHYSICS.md "Checks"): they do not exchange energy while apart.
+    #[test]
+    fn energies_are_conserved_separately_in_flight() {
+        let scenario = undamped_paper_case();
+        let model = Model::new(&scenario).unwrap();
+        let mut dynamics = Dynamics::new(&model);
+        dynamics.phase = Phase::Flight;
+        let y0 = flight_state(&model);
+        let t0 = 0.018;
+        let (beam0, osc0) = (model.beam_energy(&y0), model.oscillator_energy(&y0));
+        let mut integrator = Dopri5::new(
+            y0.len(),
+            Tolerances {
+                rtol: 1e-10,
+                atol: 1e-13,
+            },
+        );
+        integrator.reset(&mut dynamics, t0, &y0);
+        while integrator.t() < t0 + 0.02 {
+            integrator.step(&mut dynamics, t0 + 0.02).unwrap();
+        }
+        let y1 = integrator.y();
+        let beam_drift = (model.beam_energy(y1) - beam0).abs() / beam0;
+        let osc_drift = (model.oscillator_energy(y1) - osc0).abs() / osc0.abs();
+        assert!(beam_drift < 1e-8, "beam energy drifted by {beam_drift:e}");
+        assert!(
+            osc_drift < 1e-8,
+            "oscillator energy drifted by {osc_drift:e}"
+        );
+        // The check can fail: with contact the two energies do exchange.
+        dynamics.phase = Phase::Contact;
+        let mut y = y0.clone();
+        let l = Layout {
+            n: model.modes.count(),
+        };
+        y[l.u()] = 0.0;
+        integrator.reset(&mut dynamics, t0, &y);
+        while integrator.t() < t0 + 0.02 {
+            integrator.step(&mut dynamics, t0 + 0.02).unwrap();
+        }
+        assert!(
+            (model.beam_energy(integrator.y()) - model.beam_energy(&y)).abs()
+                / model.beam_energy(&y)
+                > 1e-3
+        );
+    }
+
+    /// A plastic landing (Eq. 18): the impulse balances the unsprung mass's and the beam's modal momenta,
+    /// u̇ = ẇ after it, and the kinetic energy lost is ½(u̇⁻ − ẇ⁻)²/(1/m_u + 1/M) (PHYSICS.md "Reattachment").
+    #[test]
+    fn plastic_landing_conserves_momentum_and_loses_the_predicted_energy() {
+        let scenario = Scenario::default();
+        let model = Model::new(&scenario).unwrap();
+        let options = RunOptions::default();
+        let mut sim = Simulation::new(&model, &scenario, &options);
+        sim.dynamics.phase = Phase::Flight;
+        let l = sim.layout;
+        let t = 0.02;
+        // Beam undeflected but moving (q = 0), so ẇ = Ψq̇ and all kinetic energy is in the listed terms.
+        let mut y = DVector::zeros(l.dimension());
+        for i in 0..l.n {
+            y[l.qd(i)] = 0.04 / (i + 1) as f64;
+        }
+        let before = sim.dynamics.sums(t, &y);
+        y[l.u()] = before.w;
+        y[l.ud()] = before.w_dot - 1.5;
+        // The spring at its static compression, pressing the unsprung mass down.
+        y[l.z()] = before.w - model.sprung_mass * GRAVITY / model.stiffness;
+        let psi = sim.dynamics.kin.psi.clone();
+        let y_before = y.clone();
+        sim.switch_phase(t, &mut y);
+
+        let event = sim.run.events[0];
+        assert_eq!(event.kind, EventKind::Reattachment);
+        let p = event.impulse.unwrap();
+        let m_u = model.unsprung_mass;
+        let beam_mass = model.beam_mass;
+        // Momentum: m_u Δu̇ = p and ρAL Δq̇ₙ = −p ψₙ for every mode.
+        assert!((m_u * (y[l.ud()] - y_before[l.ud()]) - p).abs() < 1e-12);
+        for i in 0..l.n {
+            let modal = beam_mass * (y[l.qd(i)] - y_before[l.qd(i)]);
+            assert!(
+                (modal + p * psi[i]).abs() < 1e-12,
+                "mode {i}: {modal} vs {}",
+                -p * psi[i]
+            );
+        }
+        // Velocities match after the impact.
+        let after = sim.dynamics.sums(t, &y);
+        assert!((y[l.ud()] - after.w_dot).abs() < 1e-12);
+        // Energy: ½ρAL Σq̇² + ½m_u u̇².
+        let kinetic = |y: &DVector<f64>| {
+            0.5 * beam_mass * (0..l.n).map(|i| y[l.qd(i)].powi(2)).sum::<f64>()
+                + 0.5 * m_u * y[l.ud()].powi(2)
+        };
+        let inverse_point_mass = before.psi_sq / beam_mass;
+        let predicted = 0.5 * 1.5f64.powi(2) / (1.0 / m_u + inverse_point_mass);
+        let lost = kinetic(&y_before) - kinetic(&y);
+        assert!(
+            (lost - predicted).abs() < 1e-9 * predicted,
+            "lost {lost}, predicted {predicted}"
+        );
+    }
+
+    /// The plastic impulse shrinks as the mode count grows: 1/M = ΣΨₙ²/(ρAL) has no finite limit (PHYSICS.md "Pitfalls").
+    #[test]
+    fn point_mass_of_the_beam_shrinks_with_the_mode_count() {
+        let point_mass = |modes: usize| {
+            let mut s = Scenario::default();
+            s.beam.modes = modes;
+            let model = Model::new(&s).unwrap();
+            let mut psi = vec![0.0; modes];
+            model.modes.values(0.37 * model.length, &mut psi);
+            model.beam_mass / psi.iter().map(|p| p * p).sum::<f64>()
+        };
+        let (m10, m40, m160) = (point_mass(10), point_mass(40), point_mass(160));
+        assert!(m10 > m40 && m40 > m160, "{m10} {m40} {m160}");
+        // ΣΨₙ² ≈ N for √2 sin shapes at a generic point, so M ≈ ρAL/N.
+        assert!((m160 * 160.0 / (20.245 * 4.5) - 1.0).abs() < 0.05);
+    }
+
+    /// A bilateral run never separates, and its contact force may go negative where a unilateral one would lift off.
+    #[test]
+    fn bilateral_contact_holds_through_negative_force() {
+        let mut s = Scenario::default();
+        s.contact.law = ContactLaw::Bilateral;
+        let r = simulate(&s, &RunOptions::default()).unwrap();
+        assert!(r.events.is_empty() && r.separations.is_empty());
+        assert!(r.summary.min_contact_force < 0.0, "{:?}", r.summary);
+    }
+
+    /// Restitution bounces, and the stick rule ends the bouncing: the run completes within the event bound.
+    #[test]
+    fn restitution_bounces_then_sticks() {
+        let mut s = Scenario::default();
+        s.contact.law = ContactLaw::Restitution;
+        s.contact.restitution = 0.7;
+        let r = simulate(&s, &RunOptions::default()).unwrap();
+        assert!(r.complete, "{:?}", r.warnings);
+        assert!(
+            r.events.iter().any(|e| e.kind == EventKind::Bounce),
+            "{:?}",
+            r.events
+        );
+    }
+
+    /// A braking oscillator takes longer than L/v to cross.
+    #[test]
+    fn braking_lengthens_the_traverse() {
+        let mut s = Scenario::default();
+        s.oscillator.acceleration = -500.0;
+        let model = Model::new(&s).unwrap();
+        let v = s.speed();
+        let t = model.exit_time();
+        assert!((v * t - 250.0 * t * t - 4.5).abs() < 1e-12);
+        assert!(t > 4.5 / v);
+    }
+
+    /// The event bound stops a run and says so.
+    #[test]
+    fn the_event_bound_stops_the_run_with_a_warning() {
+        let mut s = Scenario::default();
+        s.solver.max_events = 1;
+        let r = simulate(&s, &RunOptions::default()).unwrap();
+        assert!(!r.complete);
+        assert_eq!(r.events.len(), 1);
+        assert!(
+            r.warnings[0].contains("solver.max_events"),
+            "{:?}",
+            r.warnings
+        );
+    }
+
+    #[test]
+    fn cancellation_is_reported() {
+        let cancel = AtomicBool::new(true);
+        let options = RunOptions {
+            samples: 10,
+            cancel: Some(&cancel),
+        };
+        assert!(matches!(
+            simulate(&Scenario::default(), &options),
+            Err(SimError::Cancelled)
+        ));
     }
 }

@@ -54,7 +54,8 @@ impl SweepPlan {
     /// The sweep a scenario's own `[sweep]` section describes.
     pub fn from_scenario(scenario: &Scenario) -> Result<SweepPlan, ScenarioError> {
         let w = &scenario.sweep;
-        let overlay = (!w.overlay.is_empty()).then(|| (w.overlay.as_str(), w.overlay_values.as_slice()));
+        let overlay =
+            (!w.overlay.is_empty()).then_some((w.overlay.as_str(), w.overlay_values.as_slice()));
         SweepPlan::new(scenario, &w.param, &w.values(), overlay)
     }
 
@@ -143,7 +144,12 @@ impl SweepPlan {
         Ok(layers)
     }
 
-    fn run_one(&self, layer: usize, index: usize, cancel: Option<&AtomicBool>) -> Result<SweepRun, SimError> {
+    fn run_one(
+        &self,
+        layer: usize,
+        index: usize,
+        cancel: Option<&AtomicBool>,
+    ) -> Result<SweepRun, SimError> {
         let value = self.values[index];
         let mut scenario = self.layers[layer].1.clone();
         scenario.set(&self.param, &value.to_string())?;
@@ -200,21 +206,33 @@ mod tests {
             &base,
             "oscillator.speed_kmh",
             &[150.0, 250.0, 350.0],
-            Some(("contact.law", &[SetValue::Text("plastic".into()), SetValue::Text("bilateral".into())])),
+            Some((
+                "contact.law",
+                &[
+                    SetValue::Text("plastic".into()),
+                    SetValue::Text("bilateral".into()),
+                ],
+            )),
         )
         .unwrap();
         let count = std::sync::atomic::AtomicUsize::new(0);
         let layers = plan
-            .run(&|_| {
-                count.fetch_add(1, Ordering::Relaxed);
-            }, None)
+            .run(
+                &|_| {
+                    count.fetch_add(1, Ordering::Relaxed);
+                },
+                None,
+            )
             .unwrap();
         assert_eq!(count.into_inner(), 6);
         assert_eq!(layers.len(), 2);
         assert_eq!(layers[1].overlay_value.as_deref(), Some("bilateral"));
         let values: Vec<f64> = layers[0].runs.iter().map(|r| r.value).collect();
         assert_eq!(values, vec![150.0, 250.0, 350.0]);
-        assert!(layers[1].runs.iter().all(|r| r.separations.is_empty()), "bilateral contact never separates");
+        assert!(
+            layers[1].runs.iter().all(|r| r.separations.is_empty()),
+            "bilateral contact never separates"
+        );
     }
 
     #[test]

@@ -16,7 +16,11 @@ fn paper() -> Scenario {
 /// solved from rest in closed form, w(L/2, t) = Σ qₙ √2 sin(nπ/2), maximised over the traverse on a fine grid.
 fn fryba_midspan_amplification(alpha: f64, modes: usize) -> f64 {
     let s = paper();
-    let (l, ei, rho_a) = (s.beam.length, s.beam.flexural_rigidity, s.beam.mass_per_length);
+    let (l, ei, rho_a) = (
+        s.beam.length,
+        s.beam.flexural_rigidity,
+        s.beam.mass_per_length,
+    );
     let omega1 = (std::f64::consts::PI / l).powi(2) * (ei / rho_a).sqrt();
     let v = alpha * omega1 * l / std::f64::consts::PI;
     let p = 1.0;
@@ -34,7 +38,8 @@ fn fryba_midspan_amplification(alpha: f64, modes: usize) -> f64 {
                     let load = -p * 2f64.sqrt() / (rho_a * l);
                     let q = if ((omega - forcing) / omega).abs() < 1e-6 {
                         // Resonance (α = 1/n²): the limit of the formula below.
-                        load * ((omega * t).sin() - omega * t * (omega * t).cos()) / (2.0 * omega * omega)
+                        load * ((omega * t).sin() - omega * t * (omega * t).cos())
+                            / (2.0 * omega * omega)
                     } else {
                         load / (omega * omega - forcing * forcing)
                             * ((forcing * t).sin() - forcing / omega * (omega * t).sin())
@@ -86,9 +91,16 @@ fn fryba_moving_force_matches_the_closed_form_within_one_percent() {
     let (alpha_peak, value_peak) = fine
         .map(|a| (a, fryba_midspan_amplification(a, 60)))
         .fold((0.0, 0.0), |best, x| if x.1 > best.1 { x } else { best });
-    assert!((value_peak - 1.73).abs() < 0.02, "peak {value_peak:.4} at α = {alpha_peak}");
+    assert!(
+        (value_peak - 1.73).abs() < 0.02,
+        "peak {value_peak:.4} at α = {alpha_peak}"
+    );
     assert!((alpha_peak - 0.62).abs() < 0.05, "peak at α = {alpha_peak}");
-    assert!((peak.0 - 0.6f64).abs() < 0.11, "coarse peak at α = {}", peak.0);
+    assert!(
+        (peak.0 - 0.6f64).abs() < 0.11,
+        "coarse peak at α = {}",
+        peak.0
+    );
 }
 
 /// At walking pace the deflection under the load is the static one: PL³/48EI at midspan (PHYSICS.md: 0.0207 m).
@@ -103,7 +115,10 @@ fn quasi_static_midspan_deflection() {
     assert!((expected + 0.0207).abs() < 1e-4);
     let i = r.series.xi.iter().position(|&x| x >= 0.5).unwrap();
     let w = r.series.w_load[i];
-    assert!((w - expected).abs() < 0.01 * expected.abs(), "w(L/2) = {w}, PL³/48EI = {expected}");
+    assert!(
+        (w - expected).abs() < 0.01 * expected.abs(),
+        "w(L/2) = {w}, PL³/48EI = {expected}"
+    );
 }
 
 /// A cantilever clamped at the entry: the tip deflection under the load at the tip is PL³/3EI.
@@ -117,7 +132,10 @@ fn quasi_static_cantilever_tip_deflection() {
     let p = 70.0 * GRAVITY;
     let expected = -p * 4.5f64.powi(3) / (3.0 * 63_000.0);
     let w = *r.series.w_load.last().unwrap();
-    assert!((w - expected).abs() < 0.01 * expected.abs(), "tip w = {w}, PL³/3EI = {expected}");
+    assert!(
+        (w - expected).abs() < 0.01 * expected.abs(),
+        "tip w = {w}, PL³/3EI = {expected}"
+    );
 }
 
 /// The paper's 360 km/h case: first separation interval and min deflection converged at 10 modes (PHYSICS.md).
@@ -130,8 +148,14 @@ fn paper_case_is_converged_in_the_mode_count() {
     let (a, b) = (run(&s10), run(&s20));
     let (first_a, first_b) = (a.separations[0], b.separations[0]);
     let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
-    assert!(rel(first_a.xi_start, first_b.xi_start) < 0.005, "{first_a:?} vs {first_b:?}");
-    assert!(rel(first_a.xi_end, first_b.xi_end) < 0.005, "{first_a:?} vs {first_b:?}");
+    assert!(
+        rel(first_a.xi_start, first_b.xi_start) < 0.005,
+        "{first_a:?} vs {first_b:?}"
+    );
+    assert!(
+        rel(first_a.xi_end, first_b.xi_end) < 0.005,
+        "{first_a:?} vs {first_b:?}"
+    );
     assert!(rel(a.summary.min_w_load, b.summary.min_w_load) < 0.005);
 }
 
@@ -153,8 +177,15 @@ fn paper_case_separates_and_lands() {
     for pair in kinds.windows(2) {
         assert_ne!(pair[0], pair[1], "events alternate: {kinds:?}");
     }
-    for e in r.events.iter().filter(|e| e.kind == EventKind::Reattachment) {
-        assert!(e.impulse.unwrap() > 0.0, "a plastic landing has an impulse: {e:?}");
+    for e in r
+        .events
+        .iter()
+        .filter(|e| e.kind == EventKind::Reattachment)
+    {
+        assert!(
+            e.impulse.unwrap() > 0.0,
+            "a plastic landing has an impulse: {e:?}"
+        );
     }
     for (i, &f) in r.series.contact_force.iter().enumerate() {
         if !r.series.in_contact[i] {

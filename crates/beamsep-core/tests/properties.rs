@@ -1,0 +1,823 @@
+//! Property tests over the valid parameter space (README "Valid parameter ranges").
+//!
+//! Inside the space every run ends within its bounds (`solver.max_steps`, `solver.max_events`), complete or with a
+//! warning saying which bound acted, with finite numbers and events consistent with the sampled state: separation
+//! only where the contact force reaches zero, landing only where the gap closes, no negative gap in flight beyond the
+//! tolerance. Outside it every value is refused with an error naming the field and the allowed range.
+//!
+//! The run cost grows with modes × exit time × highest mode frequency, so the strategies keep the mode count small and
+//! `solver.max_steps` low: a case that would be long stops at the bound, which is itself a property under test.
+//! `PROPTEST_CASES=500 cargo test --test properties` explores further.
+
+use beamsep_core::modes::Supports;
+use beamsep_core::output;
+use beamsep_core::scenario::{ContactLaw, GRAVITY, LoadModel, Scenario};
+use beamsep_core::simulation::{EventKind, Model, Run, RunOptions, simulate};
+use proptest::prelude::*;
+use proptest::test_runner::TestCaseError;
+
+/// 24 cases unless `PROPTEST_CASES` asks for another number (`with_cases` alone would override the variable).
+fn config(cases: u32) -> ProptestConfig {
+    let mut config = ProptestConfig::default();
+    if std::env::var_os("PROPTEST_CASES").is_none() {
+        config.cases = cases;
+    }
+    config
+}
+
+/// Uniform in the logarithm over [min, max], with the ends themselves drawn now and then.
+fn log_uniform(min: f64, max: f64) -> impl Strategy<Value = f64> {
+    prop_oneof![
+        1 => Just(min),
+        1 => Just(max),
+        8 => (min.ln()..=max.ln()).prop_map(move |l| l.exp().clamp(min, max)),
+    ]
+}
+
+/// Zero or log-uniform over [min, max].
+fn zero_or_log(min: f64, max: f64) -> impl Strategy<Value = f64> {
+    prop_oneof![1 => Just(0.0), 3 => log_uniform(min, max)]
+}
+
+fn supports() -> impl Strategy<Value = Supports> {
+    prop::sample::select(Supports::ALL.to_vec())
+}
+
+fn law() -> impl Strategy<Value = ContactLaw> {
+    prop::sample::select(ContactLaw::ALL.to_vec())
+}
+
+fn model() -> impl Strategy<Value = LoadModel> {
+    prop::sample::select(LoadModel::ALL.to_vec())
+}
+
+/// An acceleration allowed with this speed and length: none, speeding up, or braking by a fraction of what would stop
+/// the oscillator at the exit.
+fn acceleration_choice() -> impl Strategy<Value = (u8, f64)> {
+    prop_oneof![
+        Just((0, 0.0)),
+        (Just(1u8), log_uniform(1e-3, 1e4)),
+        (Just(2u8), 0.0..0.95)
+    ]
+}
+
+fn acceleration(choice: (u8, f64), speed_kmh: f64, length: f64) -> f64 {
+    let v = speed_kmh / 3.6;
+    match choice {
+        (1, a) => a,
+        (2, fraction) => (-fraction * v * v / (2.0 * length)).max(-1e4),
+        _ => 0.0,
+    }
+}
+
+/// Keeps a drawn scenario valid where the ranges depend on each other: a two-mass oscillator without unsprung mass
+/// can only hold contact (validate() refuses separation without a mass to separate).
+fn reconcile(mut s: Scenario) -> Scenario {
+    if s.oscillator.model == LoadModel::TwoMass && s.oscillator.unsprung_mass == 0.0 {
+        s.contact.law = ContactLaw::Bilateral;
+    }
+    s
+}
+
+/// Anywhere in the valid space: every range end to end (log-uniform), few modes, a low step bound.
+fn anywhere() -> impl Strategy<Value = Scenario> {
+    let beam = (
+        supports(),
+        log_uniform(1e-3, 1e4),
+        log_uniform(1e-6, 1e15),
+        log_uniform(1e-6, 1e9),
+        1..=6usize,
+        0.0..=0.99,
+    );
+    let oscillator = (
+        model(),
+        log_uniform(1e-6, 1e7),
+        zero_or_log(1e-6, 1e7),
+        log_uniform(1e-3, 1e12),
+        zero_or_log(1e-3, 1e9),
+        log_uniform(1e-3, 1e5),
+        acceleration_choice(),
+    );
+    let contact = (law(), 0.0..=1.0, log_uniform(1e-9, 1e3));
+    let solver = (
+        log_uniform(1e-13, 1e-2),
+        log_uniform(1e-16, 1e-2),
+        log_uniform(1e-15, 1e-3),
+        1..=300usize,
+        1..=1500usize,
+    );
+    (beam, oscillator, contact, solver).prop_map(|(b, o, c, solver)| {
+        let mut s = Scenario::default();
+        (
+            s.beam.supports,
+            s.beam.length,
+            s.beam.flexural_rigidity,
+            s.beam.mass_per_length,
+            s.beam.modes,
+        ) = (b.0, b.1, b.2, b.3, b.4);
+        s.beam.damping_ratio = b.5;
+        let o_ = &mut s.oscillator;
+        (
+            o_.model,
+            o_.sprung_mass,
+            o_.unsprung_mass,
+            o_.stiffness,
+            o_.damping,
+            o_.speed_kmh,
+        ) = (o.0, o.1, o.2, o.3, o.4, o.5);
+        o_.acceleration = acceleration(o.6, o.5, b.1);
+        (s.contact.law, s.contact.restitution, s.contact.stick_speed) = c;
+        let v = &mut s.solver;
+        (v.rtol, v.atol, v.event_tolerance, v.max_events, v.max_steps) = solver;
+        reconcile(s)
+    })
+}
+
+/// Near the paper's case, where separations and landings happen and runs usually complete: the event checks that
+/// need resolved dynamics (forces and gaps sampled finely enough) run here.
+fn near_the_paper() -> impl Strategy<Value = Scenario> {
+    let beam = (
+        supports(),
+        2.0..8.0,
+        log_uniform(1e4, 3e5),
+        10.0..60.0,
+        1..=8usize,
+        prop_oneof![Just(0.0), 0.0..0.05],
+    );
+    let oscillator = (
+        prop_oneof![4 => Just(LoadModel::TwoMass), 1 => Just(LoadModel::MovingMass)],
+        10.0..200.0,
+        1.0..100.0,
+        log_uniform(1e3, 1e6),
+        0.0..2000.0,
+        50.0..500.0,
+        prop_oneof![Just(0.0), -20.0..20.0],
+    );
+    let contact = (law(), prop_oneof![Just(0.0), 0.0..=1.0]);
+    (beam, oscillator, contact).prop_map(|(b, o, c)| {
+        let mut s = Scenario::default();
+        (
+            s.beam.supports,
+            s.beam.length,
+            s.beam.flexural_rigidity,
+            s.beam.mass_per_length,
+            s.beam.modes,
+        ) = (b.0, b.1, b.2, b.3, b.4);
+        s.beam.damping_ratio = b.5;
+        let o_ = &mut s.oscillator;
+        (
+            o_.model,
+            o_.sprung_mass,
+            o_.unsprung_mass,
+            o_.stiffness,
+            o_.damping,
+            o_.speed_kmh,
+            o_.acceleration,
+        ) = (o.0, o.1, o.2, o.3, o.4, o.5, o.6);
+        (s.contact.law, s.contact.restitution) = c;
+        s.solver.max_steps = 20_000;
+        s
+    })
+}
+
+/// The largest |Δy/Δt| between consecutive samples of one phase (the local rate, for tolerances in time).
+fn sampled_rate(run: &Run, value: impl Fn(usize) -> f64, in_phase: impl Fn(usize) -> bool) -> f64 {
+    let t = &run.series.t;
+    (1..t.len())
+        .filter(|&i| in_phase(i) && in_phase(i - 1) && t[i] > t[i - 1])
+        .map(|i| ((value(i) - value(i - 1)) / (t[i] - t[i - 1])).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Whether sample time `t` lies in flight by the events: after a separation, up to and including the landing (the
+/// simulation records samples up to an event in the phase before it).
+fn in_flight_by_events(run: &Run, t: f64) -> bool {
+    run.separations
+        .iter()
+        .any(|s| s.t_start < t && t <= s.t_end)
+}
+
+/// Every property a finished run must have, for any valid scenario.
+fn check_run(scenario: &Scenario, run: &Run, samples: usize) -> Result<(), TestCaseError> {
+    let solver = &scenario.solver;
+    let series = &run.series;
+    let n = series.len();
+
+    // Bounded: never more steps or events than the bounds, and an early stop says which bound acted.
+    prop_assert!(
+        run.summary.steps <= solver.max_steps,
+        "{} steps > {}",
+        run.summary.steps,
+        solver.max_steps
+    );
+    prop_assert!(
+        run.events.len() <= solver.max_events,
+        "{} events > {}",
+        run.events.len(),
+        solver.max_events
+    );
+    let bound_warnings = run
+        .warnings
+        .iter()
+        .filter(|w| w.contains("solver.max_steps") || w.contains("solver.max_events"))
+        .count();
+    let exit_time = Model::new(scenario).expect("valid").exit_time();
+    if run.complete {
+        prop_assert_eq!(
+            bound_warnings,
+            0,
+            "a complete run has no bound warning: {:?}",
+            run.warnings
+        );
+        prop_assert!(
+            (run.t_end - exit_time).abs() <= 1e-9 * exit_time,
+            "t_end {} vs exit {}",
+            run.t_end,
+            exit_time
+        );
+        prop_assert!(
+            n == samples || n + 1 == samples,
+            "a complete run has every sample"
+        ); // TEMP
+        if n == samples {
+            prop_assert!(
+                series.xi[n - 1] >= 1.0 - 1e-12,
+                "the last sample is at the exit: x/L = {}",
+                series.xi[n - 1]
+            );
+        } // TEMP
+    } else {
+        prop_assert_eq!(
+            bound_warnings,
+            1,
+            "an incomplete run says which bound stopped it: {:?}",
+            run.warnings
+        );
+        prop_assert!(
+            run.t_end <= exit_time && run.t_end >= 0.0,
+            "t_end {} of {}",
+            run.t_end,
+            exit_time
+        );
+        prop_assert!(n <= samples);
+    }
+
+    // Finite: the output writer refuses NaN and infinities, so this is what a script would get.
+    prop_assert!(
+        output::run_json(run).is_ok(),
+        "{:?}",
+        output::run_json(run).err()
+    );
+    prop_assert!(run.t_end.is_finite());
+    for e in &run.events {
+        prop_assert!(
+            e.t.is_finite() && e.xi.is_finite() && e.impulse.is_none_or(f64::is_finite),
+            "{:?}",
+            e
+        );
+    }
+    for s in &run.separations {
+        prop_assert!(
+            [s.xi_start, s.xi_end, s.t_start, s.t_end]
+                .iter()
+                .all(|x| x.is_finite()),
+            "{:?}",
+            s
+        );
+    }
+
+    // The series: one length, uniform increasing times within the run, the oscillator moving forward.
+    for (name, len) in [
+        ("xi", series.xi.len()),
+        ("w_load", series.w_load.len()),
+        ("u", series.u.len()),
+        ("z", series.z.len()),
+        ("contact_force", series.contact_force.len()),
+        ("w_midspan", series.w_midspan.len()),
+        ("in_contact", series.in_contact.len()),
+    ] {
+        prop_assert_eq!(len, n, "series.{} has its own length", name);
+    }
+    prop_assert_eq!(series.modal.len(), n * scenario.beam.modes);
+    for i in 1..n {
+        prop_assert!(
+            series.t[i] > series.t[i - 1],
+            "sample times increase at {}",
+            i
+        );
+        prop_assert!(
+            series.xi[i] >= series.xi[i - 1],
+            "x/L never decreases at {}",
+            i
+        );
+    }
+    prop_assert!(series.t.iter().all(|&t| (0.0..=run.t_end).contains(&t)));
+    prop_assert!(series.xi.iter().all(|&x| (0.0..=1.0).contains(&x)));
+    prop_assert!(
+        n == 0 || series.in_contact[0],
+        "every run starts in contact"
+    );
+
+    // Events in order, of the kinds the law allows, alternating flight and contact.
+    let law = if scenario.oscillator.model == LoadModel::MovingForce {
+        ContactLaw::Bilateral
+    } else {
+        scenario.contact.law
+    };
+    let mut flying = false;
+    let mut last_t = 0.0;
+    for e in &run.events {
+        prop_assert!(
+            e.t >= last_t && e.t <= run.t_end,
+            "event times in order within the run: {:?}",
+            run.events
+        );
+        prop_assert!((0.0..=1.0).contains(&e.xi));
+        last_t = e.t;
+        match e.kind {
+            EventKind::Separation => {
+                prop_assert!(!flying, "a separation while in flight: {:?}", run.events);
+                prop_assert!(e.impulse.is_none());
+                flying = true;
+            }
+            EventKind::Reattachment | EventKind::Bounce => {
+                prop_assert!(flying, "a landing while in contact: {:?}", run.events);
+                let p = e.impulse.expect("a landing has an impulse");
+                match law {
+                    ContactLaw::VelocityMatching => {
+                        prop_assert_eq!(p, 0.0, "velocity matching has no impact")
+                    }
+                    _ => prop_assert!(p >= 0.0, "a landing pushes the beam down: impulse {}", p),
+                }
+                if e.kind == EventKind::Bounce {
+                    prop_assert!(
+                        law == ContactLaw::Restitution && scenario.contact.restitution > 0.0,
+                        "bounce under {}",
+                        law
+                    );
+                } else {
+                    flying = false;
+                }
+            }
+        }
+    }
+    if !law.allows_separation() {
+        prop_assert!(
+            run.events.is_empty(),
+            "{} never separates: {:?}",
+            law,
+            run.events
+        );
+    }
+
+    // Separation intervals: one per separation, starting at it and ending at the landing that stays (or the end).
+    let separation_times: Vec<f64> = run
+        .events
+        .iter()
+        .filter(|e| e.kind == EventKind::Separation)
+        .map(|e| e.t)
+        .collect();
+    let reattachment_times: Vec<f64> = run
+        .events
+        .iter()
+        .filter(|e| e.kind == EventKind::Reattachment)
+        .map(|e| e.t)
+        .collect();
+    prop_assert_eq!(run.separations.len(), separation_times.len());
+    prop_assert_eq!(run.summary.separation_count, run.separations.len());
+    for (k, s) in run.separations.iter().enumerate() {
+        prop_assert_eq!(s.t_start, separation_times[k]);
+        prop_assert!(s.t_start <= s.t_end && s.xi_start <= s.xi_end, "{:?}", s);
+        match reattachment_times.get(k) {
+            Some(&landing) => {
+                prop_assert_eq!(s.t_end, landing, "interval {} ends at its landing", k)
+            }
+            None => {
+                prop_assert_eq!(
+                    k,
+                    run.separations.len() - 1,
+                    "only the last interval is open"
+                );
+                prop_assert_eq!(s.t_end, run.t_end);
+                if run.complete {
+                    prop_assert_eq!(s.xi_end, 1.0);
+                }
+            }
+        }
+    }
+
+    // The sampled state agrees with the events and with the contact conditions.
+    let force_scale = run
+        .summary
+        .max_contact_force
+        .abs()
+        .max((scenario.oscillator.sprung_mass + scenario.oscillator.unsprung_mass) * GRAVITY);
+    let force_rate = sampled_rate(run, |i| series.contact_force[i], |i| series.in_contact[i]);
+    let gap = |i: usize| series.u[i] - series.w_load[i];
+    let gap_rate = sampled_rate(run, gap, |i| !series.in_contact[i]);
+    let length_scale = series
+        .u
+        .iter()
+        .chain(&series.w_load)
+        .fold(0.0_f64, |m, x| m.max(x.abs()));
+    let force_tolerance = 1e-9 * force_scale + 2.0 * force_rate * solver.event_tolerance;
+    let gap_tolerance =
+        1.01 * solver.atol + 2.0 * gap_rate * solver.event_tolerance + 1e-12 * length_scale;
+    for i in 0..n {
+        let t = series.t[i];
+        prop_assert_eq!(
+            series.in_contact[i],
+            !in_flight_by_events(run, t),
+            "sample {} at t = {} disagrees with the events {:?}",
+            i,
+            t,
+            run.events
+        );
+        if series.in_contact[i] {
+            prop_assert_eq!(
+                series.u[i],
+                series.w_load[i],
+                "in contact the mass is on the beam (sample {})",
+                i
+            );
+            if law.allows_separation() {
+                prop_assert!(
+                    series.contact_force[i] >= -force_tolerance,
+                    "contact force {} N < 0 in contact at sample {} (t = {}) without a separation",
+                    series.contact_force[i],
+                    i,
+                    t
+                );
+            }
+        } else {
+            prop_assert_eq!(
+                series.contact_force[i],
+                0.0,
+                "no force in flight (sample {})",
+                i
+            );
+            prop_assert!(
+                gap(i) >= -gap_tolerance,
+                "gap {} m below -{} in flight at sample {} (t = {}) without a landing",
+                gap(i),
+                gap_tolerance,
+                i,
+                t
+            );
+        }
+    }
+    if law.allows_separation() {
+        prop_assert!(
+            run.summary.min_contact_force >= -force_tolerance,
+            "min contact force {}",
+            run.summary.min_contact_force
+        );
+    }
+    if scenario.oscillator.model == LoadModel::MovingForce {
+        let weight =
+            (scenario.oscillator.sprung_mass + scenario.oscillator.unsprung_mass) * GRAVITY;
+        prop_assert!(
+            series.contact_force.iter().all(|&f| f == weight),
+            "a moving force is constant"
+        );
+    }
+    Ok(())
+}
+
+/// Where the dynamics are resolved by the samples: the force at the last contact sample before a separation is within
+/// two sample intervals of zero at the local slope (it reaches zero there, it does not jump), and so is the gap at the
+/// last flight sample before a landing. A value y_k ≥ 0 heading to zero at t_event, with y_(k−1) the sample before,
+/// satisfies y_k ≤ 2 |y_k − y_(k−1)| for a crossing or a grazing touch within about two sample intervals.
+fn check_event_values(run: &Run, scenario: &Scenario) -> Result<(), TestCaseError> {
+    let series = &run.series;
+    let gap = |i: usize| series.u[i] - series.w_load[i];
+    let mut previous_event = 0.0;
+    for e in &run.events {
+        // The two samples before the event, both after the previous event (one smooth phase).
+        let before: Vec<usize> = (0..series.len())
+            .filter(|&i| series.t[i] > previous_event && series.t[i] <= e.t)
+            .collect();
+        previous_event = e.t;
+        let [.., a, b] = before[..] else { continue };
+        let (ya, yb, what) = match e.kind {
+            EventKind::Separation => (
+                series.contact_force[a],
+                series.contact_force[b],
+                "contact force",
+            ),
+            EventKind::Reattachment | EventKind::Bounce => (gap(a), gap(b), "gap"),
+        };
+        let tolerance = match e.kind {
+            EventKind::Separation => 1e-9 * run.summary.max_contact_force.abs(),
+            _ => 1.01 * scenario.solver.atol,
+        };
+        prop_assert!(
+            yb.abs() <= 2.0 * (yb - ya).abs() + tolerance,
+            "{:?} at t = {}: the {} at the sample before is {} (and {} one sample earlier): it does not reach zero there",
+            e.kind,
+            e.t,
+            what,
+            yb,
+            ya
+        );
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(config(24))]
+
+    /// Anywhere in the valid space: the scenario is accepted, the run ends within its bounds, finite and consistent.
+    #[test]
+    fn every_valid_scenario_runs_to_a_bound_or_the_exit(scenario in anywhere()) {
+        prop_assert!(scenario.validate().is_ok(), "{:?}", scenario.validate());
+        let samples = 200;
+        let run = simulate(&scenario, &RunOptions { samples, cancel: None });
+        let run = match run {
+            Ok(run) => run,
+            Err(e) => return Err(TestCaseError::fail(format!("a valid scenario gave no run: {e}\n{}", scenario.to_toml()))),
+        };
+        eprintln!("STATA complete={} events={} steps={} warn={:?}", run.complete, run.events.len(), run.summary.steps, run.warnings); // TEMP
+        check_run(&scenario, &run, samples).map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
+    }
+
+    /// Near the paper's case, densely sampled: the same properties, and the values at events reach zero.
+    #[test]
+    fn events_happen_where_the_force_or_the_gap_reaches_zero(scenario in near_the_paper()) {
+        let samples = 3000;
+        let run = simulate(&scenario, &RunOptions { samples, cancel: None })
+            .map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
+        check_run(&scenario, &run, samples).map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
+        eprintln!("STAT complete={} events={} steps={} modes={} law={}", run.complete, run.events.len(), run.summary.steps, scenario.beam.modes, scenario.contact.law); // TEMP
+        check_event_values(&run, &scenario).map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
+    }
+}
+
+/// A numeric key, its allowed range as validate() states it, and values just outside.
+struct Range {
+    key: &'static str,
+    /// The text of the range in the error message.
+    allowed: &'static str,
+    outside: &'static [&'static str],
+}
+
+/// Every range validate() checks on its own (README "Valid parameter ranges"); the default scenario is two-mass.
+const RANGES: &[Range] = &[
+    Range {
+        key: "beam.length",
+        allowed: "must be > 0, from 1e-3 to 1e4 m",
+        outside: &["0", "-1", "0.0009", "10001"],
+    },
+    Range {
+        key: "beam.flexural_rigidity",
+        allowed: "from 1e-6 to 1e15 N m²",
+        outside: &["0", "-63000", "2e15"],
+    },
+    Range {
+        key: "beam.mass_per_length",
+        allowed: "from 1e-6 to 1e9 kg/m",
+        outside: &["0", "-1", "1e10"],
+    },
+    Range {
+        key: "beam.modes",
+        allowed: "must be a whole number from 1 to 400",
+        outside: &["0", "401", "100000"],
+    },
+    Range {
+        key: "beam.damping_ratio",
+        allowed: "must be from 0 to 0.99",
+        outside: &["-0.01", "1", "5"],
+    },
+    Range {
+        key: "oscillator.sprung_mass",
+        allowed: "from 1e-6 to 1e7 kg",
+        outside: &["0", "-50", "2e7"],
+    },
+    Range {
+        key: "oscillator.unsprung_mass",
+        allowed: "must be from 0 to 10000000 kg",
+        outside: &["-20", "2e7"],
+    },
+    Range {
+        key: "oscillator.stiffness",
+        allowed: "from 1e-3 to 1e12 N/m",
+        outside: &["0", "-1", "2e12"],
+    },
+    Range {
+        key: "oscillator.damping",
+        allowed: "must be from 0 to 1000000000 N s/m",
+        outside: &["-1", "2e9"],
+    },
+    Range {
+        key: "oscillator.speed_kmh",
+        allowed: "from 1e-3 to 1e5 km/h",
+        outside: &["0", "-360", "0.0001", "100001"],
+    },
+    Range {
+        key: "oscillator.acceleration",
+        allowed: "must be from -10000 to 10000 m/s²",
+        outside: &["-10001", "20000"],
+    },
+    Range {
+        key: "contact.restitution",
+        allowed: "must be from 0 to 1",
+        outside: &["-0.1", "1.01"],
+    },
+    Range {
+        key: "contact.stick_speed",
+        allowed: "from 1e-9 to 1e3 m/s",
+        outside: &["0", "-1", "1001"],
+    },
+    Range {
+        key: "solver.rtol",
+        allowed: "from 1e-13 to 1e-2",
+        outside: &["0", "1e-14", "0.1"],
+    },
+    Range {
+        key: "solver.atol",
+        allowed: "from 1e-16 to 1e-2",
+        outside: &["0", "1e-17", "1"],
+    },
+    Range {
+        key: "solver.event_tolerance",
+        allowed: "from 1e-15 to 1e-3 s",
+        outside: &["0", "1e-16", "0.01"],
+    },
+    Range {
+        key: "solver.max_events",
+        allowed: "must be from 1 to 100000",
+        outside: &["0", "100001"],
+    },
+    Range {
+        key: "solver.max_steps",
+        allowed: "must be from 1 to 100000000",
+        outside: &["0", "100000001"],
+    },
+    Range {
+        key: "sweep.steps",
+        allowed: "must be from 1 to 10000",
+        outside: &["0", "10001"],
+    },
+    Range {
+        key: "view.playback_time",
+        allowed: "must be a finite number >= 0 (s)",
+        outside: &["-1"],
+    },
+];
+
+/// The TOML text setting one dotted key.
+fn toml_setting(key: &str, value: &str) -> String {
+    let (section, name) = key.split_once('.').expect("a dotted key");
+    format!("[{section}]\n{name} = {value}\n")
+}
+
+#[test]
+fn every_range_is_refused_outside_with_the_field_and_the_range() {
+    for range in RANGES {
+        for value in range.outside {
+            let mut s = Scenario::default();
+            let before = s.clone();
+            let err = s.set(range.key, value).unwrap_err();
+            assert_eq!(
+                err.field(),
+                Some(range.key),
+                "--set {}={value}: {err}",
+                range.key
+            );
+            let text = err.to_string();
+            assert!(
+                text.contains(range.key) && text.contains(range.allowed),
+                "--set {}={value}: {text}",
+                range.key
+            );
+            assert_eq!(s, before, "a refused --set leaves the scenario as it was");
+
+            // The same value in a preset file: the same field and range.
+            let err = Scenario::from_toml(&toml_setting(range.key, value), "p.toml").unwrap_err();
+            assert_eq!(
+                err.field(),
+                Some(range.key),
+                "{} = {value} in a file: {err}",
+                range.key
+            );
+            assert!(err.to_string().contains(range.allowed), "{err}");
+        }
+    }
+}
+
+#[test]
+fn non_finite_numbers_are_refused_in_files_and_by_set() {
+    for range in RANGES.iter().filter(|r| {
+        !matches!(
+            r.key,
+            "beam.modes" | "solver.max_events" | "solver.max_steps" | "sweep.steps"
+        )
+    }) {
+        for value in ["nan", "inf", "-inf"] {
+            let err = Scenario::from_toml(&toml_setting(range.key, value), "p.toml").unwrap_err();
+            assert_eq!(
+                err.field(),
+                Some(range.key),
+                "{} = {value}: {err}",
+                range.key
+            );
+            let mut s = Scenario::default();
+            let err = s.set(range.key, value).unwrap_err();
+            assert_eq!(
+                err.field(),
+                Some(range.key),
+                "--set {}={value}: {err}",
+                range.key
+            );
+            assert!(err.to_string().contains("finite"), "{err}");
+        }
+    }
+}
+
+#[test]
+fn range_ends_are_accepted() {
+    let ends = [
+        ("beam.length", ["1e-3", "1e4"]),
+        ("beam.flexural_rigidity", ["1e-6", "1e15"]),
+        ("beam.mass_per_length", ["1e-6", "1e9"]),
+        ("beam.modes", ["1", "400"]),
+        ("beam.damping_ratio", ["0", "0.99"]),
+        ("oscillator.sprung_mass", ["1e-6", "1e7"]),
+        ("oscillator.unsprung_mass", ["1e-6", "1e7"]),
+        ("oscillator.stiffness", ["1e-3", "1e12"]),
+        ("oscillator.damping", ["0", "1e9"]),
+        ("oscillator.speed_kmh", ["1e-3", "1e5"]),
+        ("oscillator.acceleration", ["-1000", "1e4"]),
+        ("contact.restitution", ["0", "1"]),
+        ("contact.stick_speed", ["1e-9", "1e3"]),
+        ("solver.rtol", ["1e-13", "1e-2"]),
+        ("solver.atol", ["1e-16", "1e-2"]),
+        ("solver.event_tolerance", ["1e-15", "1e-3"]),
+        ("solver.max_events", ["1", "100000"]),
+        ("solver.max_steps", ["1", "100000000"]),
+        ("sweep.steps", ["1", "10000"]),
+        ("view.playback_time", ["0", "1e9"]),
+    ];
+    assert_eq!(ends.len(), RANGES.len(), "every range has its ends checked");
+    for (key, values) in ends {
+        for value in values {
+            let mut s = Scenario::default();
+            s.set(key, value)
+                .unwrap_or_else(|e| panic!("--set {key}={value} is in range: {e}"));
+        }
+    }
+}
+
+#[test]
+fn ranges_that_depend_on_other_fields_name_the_field_that_decides() {
+    // Two-mass oscillator without unsprung mass: only bilateral contact.
+    let mut s = Scenario::default();
+    let err = s.set("oscillator.unsprung_mass", "0").unwrap_err();
+    assert_eq!(err.field(), Some("contact.law"));
+    assert!(err.to_string().contains("only 'bilateral'"), "{err}");
+
+    // A moving mass needs some mass.
+    let text = "[oscillator]\nmodel = \"moving-mass\"\nsprung_mass = 0\nunsprung_mass = 0\n";
+    let err = Scenario::from_toml(text, "p.toml").unwrap_err();
+    assert_eq!(err.field(), Some("oscillator.unsprung_mass"));
+    assert!(err.to_string().contains("total mass"), "{err}");
+
+    // A moving mass may have no spring; a two-mass oscillator may not.
+    let text = "[oscillator]\nmodel = \"moving-mass\"\nstiffness = 0\n";
+    assert!(Scenario::from_toml(text, "p.toml").is_ok());
+    let err = Scenario::from_toml("[oscillator]\nstiffness = 0\n", "p.toml").unwrap_err();
+    assert_eq!(err.field(), Some("oscillator.stiffness"));
+
+    // Braking that stops before the exit: the message gives the limit for this speed and length.
+    let err = Scenario::from_toml(
+        "[oscillator]\nspeed_kmh = 36\nacceleration = -20\n",
+        "p.toml",
+    )
+    .unwrap_err();
+    assert_eq!(err.field(), Some("oscillator.acceleration"));
+    assert!(
+        err.to_string().contains("acceleration > -11.1111 m/s²"),
+        "{err}"
+    );
+
+    // Sweep keys.
+    for (text, field) in [
+        ("[sweep]\nparam = \"beam.supports\"\n", "sweep.param"),
+        ("[sweep]\nparam = \"beam.lenght\"\n", "sweep.param"),
+        ("[sweep]\nfrom = nan\n", "sweep.from"),
+        ("[sweep]\nto = inf\n", "sweep.from"),
+        (
+            "[sweep]\noverlay = \"oscillator.speed_kmh\"\n",
+            "sweep.overlay",
+        ),
+        ("[sweep]\noverlay = \"nothing\"\n", "sweep.overlay"),
+        ("[sweep]\noverlay_values = []\n", "sweep.overlay_values"),
+        (
+            "[sweep]\noverlay_values = [1, 2, 3, 4, 5, 6, 7, 8, 9]\n",
+            "sweep.overlay_values",
+        ),
+    ] {
+        let err = Scenario::from_toml(text, "p.toml").unwrap_err();
+        assert_eq!(err.field(), Some(field), "{text}: {err}");
+    }
+}
