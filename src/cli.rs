@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use anyhow::{Context, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+use beamsep_core::convergence::mode_convergence;
 use beamsep_core::output;
 use beamsep_core::scenario::{Scenario, SetValue, ViewName};
 use beamsep_core::simulation::{RunOptions, simulate};
@@ -16,9 +17,15 @@ use crate::presets;
 use crate::tui::{self, ExplorerOptions, MarkerSet};
 
 #[derive(Parser, Debug)]
-#[command(name = "beamsep", version, about = "A beam under a moving oscillator that may lose contact and land again")]
-#[command(long_about = "A beam under a moving oscillator that may lose contact and land again.\n\n\
-    With no command, opens the terminal explorer on the built-in default scenario.")]
+#[command(
+    name = "beamsep",
+    version,
+    about = "A beam under a moving oscillator that may lose contact and land again"
+)]
+#[command(
+    long_about = "A beam under a moving oscillator that may lose contact and land again.\n\n\
+    With no command, opens the terminal explorer on the built-in default scenario."
+)]
 pub struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -34,6 +41,8 @@ enum Command {
     Sweep(SweepArgs),
     /// Print one frame of the explorer as plain text.
     Render(RenderArgs),
+    /// Run the scenario at several mode counts and compare (the plastic impulse and force peaks depend on N).
+    Convergence(ConvergenceArgs),
     /// List the presets built into the binary and those in a folder.
     Presets(PresetsArgs),
 }
@@ -57,9 +66,13 @@ impl ScenarioArgs {
         };
         for assignment in &self.set {
             let Some((key, value)) = assignment.split_once('=') else {
-                bail!("--set {assignment}: expected KEY=VALUE, e.g. --set oscillator.speed_kmh=260");
+                bail!(
+                    "--set {assignment}: expected KEY=VALUE, e.g. --set oscillator.speed_kmh=260"
+                );
             };
-            scenario.set(key.trim(), value).with_context(|| format!("--set {assignment}"))?;
+            scenario
+                .set(key.trim(), value)
+                .with_context(|| format!("--set {assignment}"))?;
         }
         Ok(scenario)
     }
@@ -151,6 +164,18 @@ struct RenderArgs {
 }
 
 #[derive(Args, Debug)]
+struct ConvergenceArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// The mode counts to compare.
+    #[arg(long, value_delimiter = ',', default_values_t = [5, 10, 20, 40, 80])]
+    modes: Vec<usize>,
+    /// Write JSON instead of a table.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args, Debug)]
 struct PresetsArgs {
     /// Also list the .toml files of this folder.
     #[arg(long, value_name = "DIR", default_value = "presets")]
@@ -182,8 +207,12 @@ pub fn main() -> ExitCode {
 fn is_broken_pipe(e: &anyhow::Error) -> bool {
     use std::io::ErrorKind::BrokenPipe;
     e.chain().any(|cause| {
-        cause.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == BrokenPipe)
-            || cause.downcast_ref::<output::OutputError>().is_some_and(output::OutputError::is_broken_pipe)
+        cause
+            .downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == BrokenPipe)
+            || cause
+                .downcast_ref::<output::OutputError>()
+                .is_some_and(output::OutputError::is_broken_pipe)
             || cause
                 .downcast_ref::<serde_json::Error>()
                 .is_some_and(|j| j.io_error_kind() == Some(BrokenPipe))
@@ -201,6 +230,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Run(args) => run(args),
         Command::Sweep(args) => sweep(args),
         Command::Render(args) => render(args),
+        Command::Convergence(args) => convergence(args),
         Command::Presets(args) => list_presets(args),
     }
 }
@@ -265,9 +295,15 @@ fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     match &args.overlay {
         Some(key) => {
             spec.overlay.clone_from(key);
-            spec.overlay_values = args.overlay_values.iter().map(|v| SetValue::Text(v.clone())).collect();
+            spec.overlay_values = args
+                .overlay_values
+                .iter()
+                .map(|v| SetValue::Text(v.clone()))
+                .collect();
             if !key.is_empty() && spec.overlay_values.is_empty() {
-                bail!("--overlay {key} needs --overlay-values, e.g. --overlay-values velocity-matching,plastic");
+                bail!(
+                    "--overlay {key} needs --overlay-values, e.g. --overlay-values velocity-matching,plastic"
+                );
             }
         }
         None if !args.overlay_values.is_empty() => bail!("--overlay-values needs --overlay KEY"),
@@ -275,13 +311,16 @@ fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         None if args.param.is_some() => spec.overlay.clear(),
         None => {}
     }
-    let overlay = (!spec.overlay.is_empty()).then_some((spec.overlay.as_str(), spec.overlay_values.as_slice()));
+    let overlay = (!spec.overlay.is_empty())
+        .then_some((spec.overlay.as_str(), spec.overlay_values.as_slice()));
     let plan = SweepPlan::new(&scenario, &spec.param, &spec.values(), overlay)?;
     let bar = std::io::stderr().is_terminal().then(|| {
         let bar = indicatif::ProgressBar::new(plan.run_count() as u64);
         bar.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left")
-                .expect("the progress template is valid"),
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left",
+            )
+            .expect("the progress template is valid"),
         );
         bar
     });
@@ -294,8 +333,15 @@ fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
-    for (layer, run) in layers.iter().flat_map(|l| l.runs.iter().map(move |r| (l, r))) {
-        let label = layer.overlay_value.as_deref().map(|v| format!(" ({v})")).unwrap_or_default();
+    for (layer, run) in layers
+        .iter()
+        .flat_map(|l| l.runs.iter().map(move |r| (l, r)))
+    {
+        let label = layer
+            .overlay_value
+            .as_deref()
+            .map(|v| format!(" ({v})"))
+            .unwrap_or_default();
         if let Some(e) = &run.error {
             eprintln!("warning: {} = {}{label}: {e}", plan.param, run.value);
         }
@@ -316,10 +362,65 @@ fn sweep(args: SweepArgs) -> anyhow::Result<()> {
 fn render(args: RenderArgs) -> anyhow::Result<()> {
     let scenario = args.scenario.scenario()?;
     let view = args.view.unwrap_or(scenario.view.open);
-    let frame = tui::render_frame(&scenario, view, args.width, args.height, MarkerSet::resolve(args.marker))?;
+    let frame = tui::render_frame(
+        &scenario,
+        view,
+        args.width,
+        args.height,
+        MarkerSet::resolve(args.marker),
+    )?;
     let mut out = std::io::stdout().lock();
     out.write_all(frame.as_bytes())?;
     out.flush()?;
+    Ok(())
+}
+
+fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
+    let scenario = args.scenario.scenario()?;
+    for &modes in &args.modes {
+        let mut s = scenario.clone();
+        s.set("beam.modes", &modes.to_string())
+            .with_context(|| format!("--modes {modes}"))?;
+    }
+    let rows = mode_convergence(&scenario, &args.modes)?;
+    let mut out = std::io::stdout().lock();
+    if args.json {
+        serde_json::to_writer_pretty(&mut out, &rows)?;
+        writeln!(out)?;
+        return Ok(());
+    }
+    writeln!(
+        out,
+        "{:>5}  {:>21}  {:>5}  {:>12}  {:>15}  {:>13}  {:>6}",
+        "modes", "first flight x/L", "count", "min w (mm)", "max f_c (N)", "1st impulse", "steps"
+    )?;
+    for r in &rows {
+        let flight = r.first_separation.map_or("none".to_string(), |i| {
+            format!("{:.4} - {:.4}", i.xi_start, i.xi_end)
+        });
+        let impulse = r
+            .first_impulse
+            .map_or("-".to_string(), |p| format!("{p:.4} N s"));
+        let bound = if r.complete {
+            ""
+        } else {
+            "  (stopped at a bound)"
+        };
+        writeln!(
+            out,
+            "{:>5}  {flight:>21}  {:>5}  {:>12.4}  {:>15.1}  {impulse:>13}  {:>6}{bound}",
+            r.modes,
+            r.separation_count,
+            r.min_w_load * 1e3,
+            r.max_contact_force,
+            r.steps
+        )?;
+    }
+    writeln!(
+        out,
+        "Deflections and the first separation converge with the mode count; the plastic impulse (1/M = ΣΨₙ²/ρAL)\n\
+         and contact-force peaks near a support (m_u v² w″) do not: compare before trusting them."
+    )?;
     Ok(())
 }
 
@@ -350,7 +451,10 @@ fn write_output(
         return Ok(());
     };
     if path.exists() && !args.force {
-        bail!("--output {}: the file exists; pass --force to replace it", path.display());
+        bail!(
+            "--output {}: the file exists; pass --force to replace it",
+            path.display()
+        );
     }
     let temporary = temporary_beside(path)?;
     let result = (|| -> anyhow::Result<()> {
@@ -371,6 +475,13 @@ fn temporary_beside(path: &Path) -> anyhow::Result<PathBuf> {
     let Some(name) = path.file_name() else {
         bail!("--output {}: the path names no file", path.display());
     };
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    Ok(dir.join(format!(".{}.tmp-{}", name.to_string_lossy(), std::process::id())))
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    Ok(dir.join(format!(
+        ".{}.tmp-{}",
+        name.to_string_lossy(),
+        std::process::id()
+    )))
 }

@@ -4,6 +4,7 @@
 //! Nothing here knows of a terminal: the explorer and the command line are thin layers over it.
 
 pub mod contact;
+pub mod convergence;
 pub mod integrator;
 pub mod modes;
 pub mod output;

@@ -99,39 +99,34 @@ pub fn sweep_json(
     Ok(serde_json::to_value(doc)?)
 }
 
-/// One row per separation interval (a run without separation has one row with empty interval fields).
+/// One row per separation interval (a run without separation has one row with empty interval fields); the overlay
+/// column is there only when the sweep has an overlay.
 pub fn write_sweep_csv(
     plan: &SweepPlan,
     layers: &[SweepLayer],
     out: impl Write,
 ) -> Result<(), OutputError> {
     let mut csv = csv::Writer::from_writer(out);
-    let overlay = plan.overlay.clone().unwrap_or_default();
-    csv.write_record([
-        plan.param.as_str(),
-        overlay.as_str(),
-        "xi_start",
-        "xi_end",
-        "t_start",
-        "t_end",
-    ])?;
+    let mut header = vec![plan.param.clone()];
+    header.extend(plan.overlay.clone());
+    header.extend(["xi_start", "xi_end", "t_start", "t_end"].map(String::from));
+    csv.write_record(&header)?;
     for layer in layers {
-        let label = layer.overlay_value.clone().unwrap_or_default();
         for run in &layer.runs {
-            let value = run.value.to_string();
+            let mut lead = vec![run.value.to_string()];
+            if plan.overlay.is_some() {
+                lead.push(layer.overlay_value.clone().unwrap_or_default());
+            }
             if run.separations.is_empty() {
-                csv.write_record([value.as_str(), &label, "", "", "", ""])?;
+                csv.write_record(
+                    lead.iter()
+                        .cloned()
+                        .chain(std::iter::repeat_n(String::new(), 4)),
+                )?;
             }
             for s in &run.separations {
-                let fields = [s.xi_start, s.xi_end, s.t_start, s.t_end].map(|x| x.to_string());
-                csv.write_record([
-                    value.as_str(),
-                    &label,
-                    &fields[0],
-                    &fields[1],
-                    &fields[2],
-                    &fields[3],
-                ])?;
+                let interval = [s.xi_start, s.xi_end, s.t_start, s.t_end].map(|x| x.to_string());
+                csv.write_record(lead.iter().cloned().chain(interval))?;
             }
         }
     }

@@ -587,7 +587,6 @@ impl Scenario {
         within("beam.damping_ratio", b.damping_ratio, 0.0, 0.99, "")?;
 
         let o = &self.oscillator;
-        within("oscillator.sprung_mass", o.sprung_mass, 0.0, 1e7, "kg")?;
         within("oscillator.unsprung_mass", o.unsprung_mass, 0.0, 1e7, "kg")?;
         within("oscillator.damping", o.damping, 0.0, 1e9, "N s/m")?;
         positive("oscillator.speed_kmh", o.speed_kmh, 1e-3, 1e5, "km/h")?;
@@ -606,6 +605,7 @@ impl Scenario {
                 }
             }
             LoadModel::MovingMass | LoadModel::MovingForce => {
+                within("oscillator.sprung_mass", o.sprung_mass, 0.0, 1e7, "kg")?;
                 within("oscillator.stiffness", o.stiffness, 0.0, 1e12, "N/m")?;
                 if o.sprung_mass + o.unsprung_mass <= 0.0 {
                     return Err(ScenarioError::range(
