@@ -15,7 +15,7 @@ pub enum PresetSource {
 /// A preset as listed by `beamsep presets` and the explorer's picker.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Preset {
-    /// The file stem, e.g. `fig3a`, which `--preset` also accepts for a built-in preset.
+    /// The file stem, e.g. `fig03a`, which `--preset` also accepts for a built-in preset.
     pub name: String,
     pub description: String,
     pub source: PresetSource,
@@ -23,7 +23,19 @@ pub struct Preset {
 }
 
 /// (file stem, text) of every file in `presets/`, compiled in.
-const BUILT_IN: &[(&str, &str)] = &[("default", include_str!("../presets/default.toml"))];
+const BUILT_IN: &[(&str, &str)] = &[
+    ("default", include_str!("../presets/default.toml")),
+    ("fig03a", include_str!("../presets/fig03a.toml")),
+    ("fig03b", include_str!("../presets/fig03b.toml")),
+    ("fig04", include_str!("../presets/fig04.toml")),
+    ("fig05", include_str!("../presets/fig05.toml")),
+    ("fig06", include_str!("../presets/fig06.toml")),
+    ("fig07", include_str!("../presets/fig07.toml")),
+    ("fig08", include_str!("../presets/fig08.toml")),
+    ("fig09", include_str!("../presets/fig09.toml")),
+    ("fig10", include_str!("../presets/fig10.toml")),
+    ("fig11", include_str!("../presets/fig11.toml")),
+];
 
 /// The presets built into the binary, in file-name order. They are checked by the tests, so a broken one cannot ship.
 pub fn built_in() -> Vec<Preset> {
@@ -43,13 +55,16 @@ pub fn built_in() -> Vec<Preset> {
 
 /// The text of a built-in preset by name.
 pub fn built_in_text(name: &str) -> Option<&'static str> {
-    BUILT_IN.iter().find(|(n, _)| *n == name).map(|(_, text)| *text)
+    BUILT_IN
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, text)| *text)
 }
 
 /// Why a preset could not be loaded: always names the file, and the line and column of a syntax error.
 pub type PresetError = ScenarioError;
 
-/// Reads a preset file; `spec` may also name a built-in preset (`fig3a`) when no such file exists.
+/// Reads a preset file; `spec` may also name a built-in preset (`fig03a`) when no such file exists.
 pub fn load(spec: &str) -> Result<Scenario, PresetError> {
     let path = Path::new(spec);
     if !path.exists()
@@ -115,12 +130,19 @@ pub fn save(scenario: &Scenario, path: &Path, overwrite: bool) -> Result<(), Sav
         path: shown.clone(),
         message: e.to_string(),
     };
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     let file_name = path.file_name().ok_or_else(|| SaveError::Io {
         path: shown.clone(),
         message: "the path names no file".into(),
     })?;
-    let temporary = dir.join(format!(".{}.tmp-{}", file_name.to_string_lossy(), std::process::id()));
+    let temporary = dir.join(format!(
+        ".{}.tmp-{}",
+        file_name.to_string_lossy(),
+        std::process::id()
+    ));
     let text = scenario.to_toml();
     let written = std::fs::write(&temporary, text).and_then(|()| std::fs::rename(&temporary, path));
     if let Err(e) = written {

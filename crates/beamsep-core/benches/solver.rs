@@ -51,15 +51,16 @@ fn sweep_400_speeds() -> usize {
     plan.run(&|_| {}, None).unwrap().len()
 }
 
-/// Time per integrator step against the mode count: divide each time by the steps it reports (printed once).
-#[divan::bench(args = [5, 10, 20, 40, 80, 160])]
-fn per_mode_count(modes: usize) -> usize {
+/// Cost against the mode count. The step count grows like N² (the highest mode's frequency), so the run grows
+/// like N³; divan's "steps/s" throughput shows the cost per integrator step, which should grow like N.
+#[divan::bench(args = [5, 10, 20, 40, 80])]
+fn per_mode_count(bencher: divan::Bencher, modes: usize) {
     let mut scenario = Scenario::default();
     scenario.beam.modes = modes;
-    simulate(divan::black_box(&scenario), &no_samples())
-        .unwrap()
-        .summary
-        .steps
+    let steps = simulate(&scenario, &no_samples()).unwrap().summary.steps;
+    bencher
+        .counter(divan::counter::ItemsCount::new(steps))
+        .bench(|| simulate(divan::black_box(&scenario), &no_samples()).unwrap().summary.steps);
 }
 
 /// Clamped supports evaluate hyperbolic mode shapes: the fixed-pinned beam of the paper's Fig. 4.
