@@ -12,7 +12,7 @@ use super::form::Form;
 use super::glyphs::MarkerSet;
 use super::keys::Context;
 use super::line_edit::LineEdit;
-use super::message::{JobKind, PresetEntry};
+use super::message::PresetEntry;
 
 /// What a solver job is doing.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -80,8 +80,10 @@ impl SweepMap {
 
     /// The time left, estimated from the mean time per finished run so far.
     pub fn time_left(&self) -> Option<Duration> {
-        (self.done > 0 && self.activity == Activity::Running)
-            .then(|| self.elapsed.mul_f64((self.total() - self.done) as f64 / self.done as f64))
+        (self.done > 0 && self.activity == Activity::Running).then(|| {
+            self.elapsed
+                .mul_f64((self.total() - self.done) as f64 / self.done as f64)
+        })
     }
 }
 
@@ -89,7 +91,6 @@ impl SweepMap {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Level {
     Info,
-    Warning,
     Error,
 }
 
@@ -200,15 +201,9 @@ impl App {
 
     /// The comparison run to draw, if any.
     pub fn compare_run(&self) -> Option<&ShownRun> {
-        self.compare_active().then_some(self.compare.shown.as_ref()).flatten()
-    }
-
-    pub fn slot(&self, kind: JobKind) -> Option<&RunSlot> {
-        match kind {
-            JobKind::Main => Some(&self.main),
-            JobKind::Compare => Some(&self.compare),
-            JobKind::Sweep => None,
-        }
+        self.compare_active()
+            .then_some(self.compare.shown.as_ref())
+            .flatten()
     }
 
     /// The contexts whose bindings are live, first match first.
@@ -216,9 +211,13 @@ impl App {
         match &self.overlay {
             Overlay::Help { .. } => vec![Context::Always, Context::Help],
             Overlay::Picker(_) => vec![Context::Always, Context::Picker],
-            Overlay::Save(prompt) if prompt.confirm_overwrite => vec![Context::Always, Context::SaveConfirm],
+            Overlay::Save(prompt) if prompt.confirm_overwrite => {
+                vec![Context::Always, Context::SaveConfirm]
+            }
             Overlay::Save(_) => vec![Context::Always, Context::SavePath, Context::Typing],
-            Overlay::None if self.form.editing.is_some() => vec![Context::Always, Context::Edit, Context::Typing],
+            Overlay::None if self.form.editing.is_some() => {
+                vec![Context::Always, Context::Edit, Context::Typing]
+            }
             Overlay::None => {
                 let mut contexts = vec![Context::Always, Context::Form, Context::Views];
                 if self.view() == ViewName::Shape {

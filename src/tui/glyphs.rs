@@ -32,7 +32,11 @@ impl MarkerSet {
     pub fn resolve(requested: Option<MarkerSet>) -> MarkerSet {
         requested.unwrap_or_else(|| {
             let var = |name| std::env::var(name).ok();
-            if locale_is_utf8(var("LC_ALL").as_deref(), var("LC_CTYPE").as_deref(), var("LANG").as_deref()) {
+            if locale_is_utf8(
+                var("LC_ALL").as_deref(),
+                var("LC_CTYPE").as_deref(),
+                var("LANG").as_deref(),
+            ) {
                 MarkerSet::Braille
             } else {
                 MarkerSet::Ascii
@@ -48,19 +52,46 @@ impl MarkerSet {
     /// in shape (a chart has at most four curves).
     pub fn curve(self, slot: usize) -> Glyph {
         const UNICODE: [Glyph; 3] = [
-            Glyph { marker: Marker::Dot, sample: "•" },
-            Glyph { marker: Marker::Custom('+'), sample: "+" },
-            Glyph { marker: Marker::Custom('x'), sample: "x" },
+            Glyph {
+                marker: Marker::Dot,
+                sample: "•",
+            },
+            Glyph {
+                marker: Marker::Custom('+'),
+                sample: "+",
+            },
+            Glyph {
+                marker: Marker::Custom('x'),
+                sample: "x",
+            },
         ];
         const ASCII: [Glyph; 3] = [
-            Glyph { marker: Marker::Custom('o'), sample: "o" },
-            Glyph { marker: Marker::Custom('+'), sample: "+" },
-            Glyph { marker: Marker::Custom('x'), sample: "x" },
+            Glyph {
+                marker: Marker::Custom('o'),
+                sample: "o",
+            },
+            Glyph {
+                marker: Marker::Custom('+'),
+                sample: "+",
+            },
+            Glyph {
+                marker: Marker::Custom('x'),
+                sample: "x",
+            },
         ];
         match (self, slot) {
-            (MarkerSet::Braille, 0) => Glyph { marker: Marker::Braille, sample: "⣿" },
-            (MarkerSet::HalfBlock, 0) => Glyph { marker: Marker::HalfBlock, sample: "▀" },
-            (MarkerSet::Ascii, 0) => Glyph { marker: Marker::Custom('*'), sample: "*" },
+            (MarkerSet::Braille, 0) => Glyph {
+                marker: Marker::Braille,
+                sample: "⣿",
+            },
+            (MarkerSet::HalfBlock, 0) => Glyph {
+                marker: Marker::HalfBlock,
+                sample: "▀",
+            },
+            (MarkerSet::Ascii, 0) => Glyph {
+                marker: Marker::Custom('*'),
+                sample: "*",
+            },
             (MarkerSet::Ascii, n) => ASCII[(n - 1) % ASCII.len()],
             (_, n) => UNICODE[(n - 1) % UNICODE.len()],
         }
@@ -82,10 +113,13 @@ impl FromStr for MarkerSet {
     type Err = String;
 
     fn from_str(text: &str) -> Result<Self, String> {
-        MarkerSet::ALL.into_iter().find(|m| m.name() == text).ok_or_else(|| {
-            let names: Vec<&str> = MarkerSet::ALL.iter().map(|m| m.name()).collect();
-            format!("'{text}' is not one of {}", names.join(", "))
-        })
+        MarkerSet::ALL
+            .into_iter()
+            .find(|m| m.name() == text)
+            .ok_or_else(|| {
+                let names: Vec<&str> = MarkerSet::ALL.iter().map(|m| m.name()).collect();
+                format!("'{text}' is not one of {}", names.join(", "))
+            })
     }
 }
 
@@ -161,7 +195,12 @@ mod tests {
         for marker in MarkerSet::ALL {
             assert_eq!(marker.to_string().parse::<MarkerSet>(), Ok(marker));
         }
-        assert!("dots".parse::<MarkerSet>().unwrap_err().contains("braille, halfblock, ascii"));
+        assert!(
+            "dots"
+                .parse::<MarkerSet>()
+                .unwrap_err()
+                .contains("braille, halfblock, ascii")
+        );
     }
 
     #[test]
@@ -176,7 +215,10 @@ mod tests {
 
     #[test]
     fn a_requested_set_wins() {
-        assert_eq!(MarkerSet::resolve(Some(MarkerSet::HalfBlock)), MarkerSet::HalfBlock);
+        assert_eq!(
+            MarkerSet::resolve(Some(MarkerSet::HalfBlock)),
+            MarkerSet::HalfBlock
+        );
     }
 
     #[test]

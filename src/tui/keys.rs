@@ -171,7 +171,12 @@ pub struct Binding {
     pub keys_label: Option<&'static str>,
 }
 
-const fn bind(context: Context, keys: &'static [Chord], action: Action, help: &'static str) -> Binding {
+const fn bind(
+    context: Context,
+    keys: &'static [Chord],
+    action: Action,
+    help: &'static str,
+) -> Binding {
     Binding {
         context,
         keys,
@@ -195,15 +200,49 @@ use KeyCode as K;
 
 /// Every binding of the explorer, in the order the help shows them.
 pub const BINDINGS: &[Binding] = &[
-    hinted(bind(C::Form, &[key(K::Up), ch('k'), key(K::BackTab)], A::Up, "previous field"), "field"),
-    bind(C::Form, &[key(K::Down), ch('j'), key(K::Tab)], A::Down, "next field"),
-    bind(C::Form, &[key(K::PageUp)], A::PreviousGroup, "previous group"),
+    hinted(
+        bind(
+            C::Form,
+            &[key(K::Up), ch('k'), key(K::BackTab)],
+            A::Up,
+            "previous field",
+        ),
+        "field",
+    ),
+    bind(
+        C::Form,
+        &[key(K::Down), ch('j'), key(K::Tab)],
+        A::Down,
+        "next field",
+    ),
+    bind(
+        C::Form,
+        &[key(K::PageUp)],
+        A::PreviousGroup,
+        "previous group",
+    ),
     bind(C::Form, &[key(K::PageDown)], A::NextGroup, "next group"),
     bind(C::Form, &[key(K::Home), ch('g')], A::First, "first field"),
     bind(C::Form, &[key(K::End), ch('G')], A::Last, "last field"),
-    hinted(bind(C::Form, &[key(K::Enter)], A::Edit, "edit the field"), "edit"),
-    hinted(bind(C::Form, &[key(K::Right), ch('l')], A::CycleNext, "next choice (supports, model, law, on/off)"), "cycle"),
-    bind(C::Form, &[key(K::Left), ch('h')], A::CyclePrevious, "previous choice"),
+    hinted(
+        bind(C::Form, &[key(K::Enter)], A::Edit, "edit the field"),
+        "edit",
+    ),
+    hinted(
+        bind(
+            C::Form,
+            &[key(K::Right), ch('l')],
+            A::CycleNext,
+            "next choice (supports, model, law, on/off)",
+        ),
+        "cycle",
+    ),
+    bind(
+        C::Form,
+        &[key(K::Left), ch('h')],
+        A::CyclePrevious,
+        "previous choice",
+    ),
     Binding {
         keys_label: Some("1-5"),
         ..hinted(
@@ -218,38 +257,167 @@ pub const BINDINGS: &[Binding] = &[
     },
     bind(C::Views, &[ch(']')], A::NextView, "next view"),
     bind(C::Views, &[ch('[')], A::PreviousView, "previous view"),
-    hinted(bind(C::Views, &[ch('c')], A::ToggleCompare, "comparison run on/off"), "compare"),
-    bind(C::Views, &[ch('r')], A::Rerun, "run again (and the sweep, in the map view)"),
-    hinted(bind(C::Views, &[ch('x')], A::Cancel, "cancel the running run or sweep"), "cancel"),
-    hinted(bind(C::Shape, &[ch(' ')], A::PlayPause, "play / pause the traverse"), "play"),
-    bind(C::Shape, &[ch(',')], A::StepBack, "step back 1% of the traverse"),
+    hinted(
+        bind(
+            C::Views,
+            &[ch('c')],
+            A::ToggleCompare,
+            "comparison run on/off",
+        ),
+        "compare",
+    ),
+    bind(
+        C::Views,
+        &[ch('r')],
+        A::Rerun,
+        "run again (and the sweep, in the map view)",
+    ),
+    hinted(
+        bind(
+            C::Views,
+            &[ch('x')],
+            A::Cancel,
+            "cancel the running run or sweep",
+        ),
+        "cancel",
+    ),
+    hinted(
+        bind(
+            C::Shape,
+            &[ch(' ')],
+            A::PlayPause,
+            "play / pause the traverse",
+        ),
+        "play",
+    ),
+    bind(
+        C::Shape,
+        &[ch(',')],
+        A::StepBack,
+        "step back 1% of the traverse",
+    ),
     bind(C::Shape, &[ch('.')], A::StepForward, "step forward 1%"),
     bind(C::Shape, &[ch('<')], A::ScrubBack, "scrub back 10%"),
     bind(C::Shape, &[ch('>')], A::ScrubForward, "scrub forward 10%"),
-    hinted(bind(C::General, &[ch('o')], A::OpenPicker, "open a preset"), "open"),
-    hinted(bind(C::General, &[ch('w')], A::OpenSave, "save the state as a preset"), "save"),
-    hinted(bind(C::General, &[ch('?')], A::OpenHelp, "this help"), "help"),
-    hinted(bind(C::General, &[ch('q'), key(K::Esc)], A::Quit, "quit"), "quit"),
+    hinted(
+        bind(C::General, &[ch('o')], A::OpenPicker, "open a preset"),
+        "open",
+    ),
+    hinted(
+        bind(
+            C::General,
+            &[ch('w')],
+            A::OpenSave,
+            "save the state as a preset",
+        ),
+        "save",
+    ),
+    hinted(
+        bind(C::General, &[ch('?')], A::OpenHelp, "this help"),
+        "help",
+    ),
+    hinted(
+        bind(C::General, &[ch('q'), key(K::Esc)], A::Quit, "quit"),
+        "quit",
+    ),
     bind(C::Always, &[ctrl('c')], A::Quit, "quit"),
-    hinted(bind(C::Edit, &[key(K::Enter)], A::Commit, "keep the value (a bad one is refused)"), "keep"),
-    hinted(bind(C::Edit, &[key(K::Esc)], A::CancelEdit, "drop the edit, keep the old value"), "drop"),
+    hinted(
+        bind(
+            C::Edit,
+            &[key(K::Enter)],
+            A::Commit,
+            "keep the value (a bad one is refused)",
+        ),
+        "keep",
+    ),
+    hinted(
+        bind(
+            C::Edit,
+            &[key(K::Esc)],
+            A::CancelEdit,
+            "drop the edit, keep the old value",
+        ),
+        "drop",
+    ),
     bind(C::Typing, &[key(K::Left)], A::CursorLeft, "cursor left"),
     bind(C::Typing, &[key(K::Right)], A::CursorRight, "cursor right"),
     bind(C::Typing, &[key(K::Home)], A::CursorHome, "to the start"),
     bind(C::Typing, &[key(K::End)], A::CursorEnd, "to the end"),
-    bind(C::Typing, &[key(K::Backspace)], A::DeleteBack, "delete before the cursor"),
-    bind(C::Typing, &[key(K::Delete)], A::DeleteForward, "delete under the cursor"),
-    hinted(bind(C::Help, &[key(K::Up), ch('k')], A::Up, "scroll up"), "scroll"),
+    bind(
+        C::Typing,
+        &[key(K::Backspace)],
+        A::DeleteBack,
+        "delete before the cursor",
+    ),
+    bind(
+        C::Typing,
+        &[key(K::Delete)],
+        A::DeleteForward,
+        "delete under the cursor",
+    ),
+    hinted(
+        bind(C::Help, &[key(K::Up), ch('k')], A::Up, "scroll up"),
+        "scroll",
+    ),
     bind(C::Help, &[key(K::Down), ch('j')], A::Down, "scroll down"),
-    hinted(bind(C::Help, &[key(K::Esc), ch('?'), ch('q')], A::CloseOverlay, "close the help"), "close"),
-    hinted(bind(C::Picker, &[key(K::Up), ch('k')], A::Up, "previous preset"), "preset"),
+    hinted(
+        bind(
+            C::Help,
+            &[key(K::Esc), ch('?'), ch('q')],
+            A::CloseOverlay,
+            "close the help",
+        ),
+        "close",
+    ),
+    hinted(
+        bind(C::Picker, &[key(K::Up), ch('k')], A::Up, "previous preset"),
+        "preset",
+    ),
     bind(C::Picker, &[key(K::Down), ch('j')], A::Down, "next preset"),
-    hinted(bind(C::Picker, &[key(K::Enter)], A::LoadPreset, "load it and run it"), "load"),
-    hinted(bind(C::Picker, &[key(K::Esc), ch('q')], A::CloseOverlay, "close the picker"), "close"),
-    hinted(bind(C::SavePath, &[key(K::Enter)], A::Save, "save to this path"), "save"),
-    hinted(bind(C::SavePath, &[key(K::Esc)], A::CloseOverlay, "do not save"), "cancel"),
-    hinted(bind(C::SaveConfirm, &[ch('y')], A::Overwrite, "overwrite the file"), "overwrite"),
-    hinted(bind(C::SaveConfirm, &[ch('n'), key(K::Esc)], A::KeepFile, "keep the file, choose another path"), "keep"),
+    hinted(
+        bind(
+            C::Picker,
+            &[key(K::Enter)],
+            A::LoadPreset,
+            "load it and run it",
+        ),
+        "load",
+    ),
+    hinted(
+        bind(
+            C::Picker,
+            &[key(K::Esc), ch('q')],
+            A::CloseOverlay,
+            "close the picker",
+        ),
+        "close",
+    ),
+    hinted(
+        bind(C::SavePath, &[key(K::Enter)], A::Save, "save to this path"),
+        "save",
+    ),
+    hinted(
+        bind(C::SavePath, &[key(K::Esc)], A::CloseOverlay, "do not save"),
+        "cancel",
+    ),
+    hinted(
+        bind(
+            C::SaveConfirm,
+            &[ch('y')],
+            A::Overwrite,
+            "overwrite the file",
+        ),
+        "overwrite",
+    ),
+    hinted(
+        bind(
+            C::SaveConfirm,
+            &[ch('n'), key(K::Esc)],
+            A::KeepFile,
+            "keep the file, choose another path",
+        ),
+        "keep",
+    ),
 ];
 
 /// The binding of a key in the first of `contexts` that binds it.
@@ -267,7 +435,11 @@ impl Binding {
         if let Some(label) = self.keys_label {
             return label.to_string();
         }
-        self.keys.iter().map(|k| k.label(marker)).collect::<Vec<_>>().join("/")
+        self.keys
+            .iter()
+            .map(|k| k.label(marker))
+            .collect::<Vec<_>>()
+            .join("/")
     }
 
     /// The first key only, for the hint line.
@@ -291,7 +463,13 @@ pub fn hints(contexts: &[Context], marker: MarkerSet) -> Vec<(String, &'static s
 /// Whether a key types a character (no Ctrl or Alt).
 pub fn typed_char(event: &KeyEvent) -> Option<char> {
     match event.code {
-        KeyCode::Char(c) if !event.modifiers.intersects(KeyModifiers::CONTROL | KeyModifiers::ALT) => Some(c),
+        KeyCode::Char(c)
+            if !event
+                .modifiers
+                .intersects(KeyModifiers::CONTROL | KeyModifiers::ALT) =>
+        {
+            Some(c)
+        }
         _ => None,
     }
 }
@@ -310,7 +488,11 @@ mod tests {
             for b in &BINDINGS[i + 1..] {
                 if a.context == b.context {
                     for k in a.keys {
-                        assert!(!b.keys.contains(k), "{k:?} is bound twice in {:?}", a.context);
+                        assert!(
+                            !b.keys.contains(k),
+                            "{k:?} is bound twice in {:?}",
+                            a.context
+                        );
                     }
                 }
             }
@@ -324,13 +506,24 @@ mod tests {
         assert_eq!(end.action, Action::Last);
         let quit = lookup(&contexts, &press(KeyCode::Char('c'), KeyModifiers::CONTROL)).unwrap();
         assert_eq!(quit.action, Action::Quit);
-        assert!(lookup(&[Context::Form], &press(KeyCode::Char('j'), KeyModifiers::CONTROL)).is_none());
+        assert!(
+            lookup(
+                &[Context::Form],
+                &press(KeyCode::Char('j'), KeyModifiers::CONTROL)
+            )
+            .is_none()
+        );
     }
 
     #[test]
     fn the_first_context_wins() {
         let up = press(KeyCode::Up, KeyModifiers::NONE);
-        assert_eq!(lookup(&[Context::Help, Context::Form], &up).unwrap().context, Context::Help);
+        assert_eq!(
+            lookup(&[Context::Help, Context::Form], &up)
+                .unwrap()
+                .context,
+            Context::Help
+        );
     }
 
     #[test]

@@ -20,12 +20,11 @@ impl LineEdit {
         &self.text
     }
 
-    pub fn cursor(&self) -> usize {
-        self.cursor
-    }
-
     fn byte_index(&self, chars: usize) -> usize {
-        self.text.char_indices().nth(chars).map_or(self.text.len(), |(i, _)| i)
+        self.text
+            .char_indices()
+            .nth(chars)
+            .map_or(self.text.len(), |(i, _)| i)
     }
 
     pub fn insert(&mut self, c: char) {
@@ -89,14 +88,15 @@ mod tests {
         edit.delete_back();
         assert_eq!(edit.text(), "45");
         edit.insert('0');
-        assert_eq!((edit.text(), edit.cursor()), ("405", 2));
+        assert_eq!(edit.text(), "405");
+        assert_eq!(edit.window(10), ("405".to_string(), 2));
         edit.home();
         edit.delete_forward();
         edit.end();
         edit.insert('ζ');
         assert_eq!(edit.text(), "05ζ");
         edit.right();
-        assert_eq!(edit.cursor(), 3);
+        assert_eq!(edit.window(10).1, 3);
     }
 
     #[test]

@@ -46,15 +46,20 @@ pub enum JobError {
 pub struct SolverJob {
     pub kind: JobKind,
     pub generation: u64,
-    pub scenario: Scenario,
+    pub scenario: Box<Scenario>,
 }
 
 /// Quick file work, done by the runtime on its own thread.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Task {
     /// The built-in presets and the `.toml` files of a folder.
-    ListPresets { dir: PathBuf },
-    LoadPreset { name: String, source: PresetSource },
+    ListPresets {
+        dir: PathBuf,
+    },
+    LoadPreset {
+        name: String,
+        source: PresetSource,
+    },
     SavePreset {
         scenario: Box<Scenario>,
         path: PathBuf,

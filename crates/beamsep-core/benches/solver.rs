@@ -60,7 +60,12 @@ fn per_mode_count(bencher: divan::Bencher, modes: usize) {
     let steps = simulate(&scenario, &no_samples()).unwrap().summary.steps;
     bencher
         .counter(divan::counter::ItemsCount::new(steps))
-        .bench(|| simulate(divan::black_box(&scenario), &no_samples()).unwrap().summary.steps);
+        .bench(|| {
+            simulate(divan::black_box(&scenario), &no_samples())
+                .unwrap()
+                .summary
+                .steps
+        });
 }
 
 /// Clamped supports evaluate hyperbolic mode shapes: the fixed-pinned beam of the paper's Fig. 4.

@@ -531,6 +531,35 @@ pub fn find_crossing(
     scratch: &mut DVector<f64>,
     y_event: &mut DVector<f64>,
 ) -> Option<f64> {
+    step.interpolate(step.t0(), scratch);
+    let g0 = g(step.t0(), scratch);
+    step.interpolate(step.t1(), scratch);
+    let g1 = g(step.t1(), scratch);
+    find_crossing_with_ends(
+        step,
+        g,
+        (g0, g1),
+        crossing,
+        interior_samples,
+        time_tolerance,
+        scratch,
+        y_event,
+    )
+}
+
+/// [`find_crossing`] for a caller that already knows g at both ends of the step (the end of the previous step, and
+/// the step's last stage, which the FSAL property evaluates at exactly (t1, y1)): saves two evaluations per step.
+#[allow(clippy::too_many_arguments)]
+pub fn find_crossing_with_ends(
+    step: &DenseStep,
+    mut g: impl FnMut(f64, &DVector<f64>) -> f64,
+    (g_start, g_end): (f64, f64),
+    crossing: Crossing,
+    interior_samples: usize,
+    time_tolerance: f64,
+    scratch: &mut DVector<f64>,
+    y_event: &mut DVector<f64>,
+) -> Option<f64> {
     // Signed so that the near side is positive for either direction.
     let sign = match crossing {
         Crossing::Falling => 1.0,
@@ -544,15 +573,15 @@ pub fn find_crossing(
     let (t0, t1) = (step.t0(), step.t1());
     let intervals = interior_samples + 1;
     let mut left = t0;
-    let mut g_left = signed_g(left);
+    let mut g_left = sign * g_start;
     let mut bracket = None;
     for i in 1..=intervals {
-        let right = if i == intervals {
-            t1
+        let (right, g_right) = if i == intervals {
+            (t1, sign * g_end)
         } else {
-            t0 + (t1 - t0) * (i as f64 / intervals as f64)
+            let right = t0 + (t1 - t0) * (i as f64 / intervals as f64);
+            (right, signed_g(right))
         };
-        let g_right = signed_g(right);
         if g_left > 0.0 && g_right <= 0.0 {
             bracket = Some((right, g_right));
             break;

@@ -11,7 +11,8 @@ use serde::Serialize;
 
 use crate::contact::Impact;
 use crate::integrator::{
-    Crossing, DenseStep, Dopri5, IntegratorError, OdeSystem, Stats, Tolerances, find_crossing,
+    Crossing, DenseStep, Dopri5, IntegratorError, OdeSystem, Stats, Tolerances,
+    find_crossing_with_ends,
 };
 use crate::modes::ModeShapes;
 use crate::scenario::{ContactLaw, GRAVITY, LoadModel, Scenario, ScenarioError};
@@ -393,6 +394,21 @@ struct Dynamics<'m> {
     model: &'m Model,
     phase: Phase,
     kin: Kinematics,
+    /// The values at the last right-hand side evaluated: after an accepted step that is the FSAL stage, at exactly
+    /// (t1, y1), so the step's end costs no extra evaluation.
+    last: PointValues,
+}
+
+/// What the event functions and the extremes need at one state.
+#[derive(Clone, Copy, Debug, Default)]
+struct PointValues {
+    t: f64,
+    /// Beam deflection under the oscillator (m).
+    w: f64,
+    /// Contact force (N), 0 in flight.
+    force: f64,
+    /// u − w (m), 0 in contact.
+    gap: f64,
 }
 
 impl<'m> Dynamics<'m> {
@@ -406,6 +422,7 @@ impl<'m> Dynamics<'m> {
                 dpsi: vec![0.0; n],
                 ddpsi: vec![0.0; n],
             },
+            last: PointValues::default(),
         }
     }
 
@@ -418,13 +435,41 @@ impl<'m> Dynamics<'m> {
         self.model.contact_force_from(y, &s)
     }
 
-    /// u − w under the oscillator (m); positive in flight.
-    fn gap(&mut self, t: f64, y: &DVector<f64>) -> f64 {
-        let u = y[Layout {
-            n: self.model.modes.count(),
+    /// The values of the current phase at (t, y).
+    fn values(&mut self, t: f64, y: &DVector<f64>) -> PointValues {
+        let s = self.sums(t, y);
+        self.values_from(t, y, &s)
+    }
+
+    fn values_from(&self, t: f64, y: &DVector<f64>, s: &PointSums) -> PointValues {
+        let (force, gap) = match self.phase {
+            Phase::Contact => (self.model.contact_force_from(y, s), 0.0),
+            Phase::Flight => (
+                0.0,
+                y[Layout {
+                    n: self.model.modes.count(),
+                }
+                .u()]
+                    - s.w,
+            ),
+        };
+        PointValues {
+            t,
+            w: s.w,
+            force,
+            gap,
         }
-        .u()];
-        u - self.sums(t, y).w
+    }
+
+    /// The values at the end of the step just taken, from its last stage when that was evaluated there.
+    fn step_end(&mut self, step: &DenseStep, scratch: &mut DVector<f64>) -> PointValues {
+        let t1 = step.t1();
+        if (self.last.t - t1).abs() <= 4.0 * f64::EPSILON * t1.abs() {
+            PointValues { t: t1, ..self.last }
+        } else {
+            step.interpolate(t1, scratch);
+            self.values(t1, scratch)
+        }
     }
 }
 
@@ -433,9 +478,11 @@ impl OdeSystem for Dynamics<'_> {
         let m = self.model;
         let l = Layout { n: m.modes.count() };
         let s = self.sums(t, y);
-        let (force, u, u_dot) = match self.phase {
-            Phase::Contact => (m.contact_force_from(y, &s), s.w, s.w_dot),
-            Phase::Flight => (0.0, y[l.u()], y[l.ud()]),
+        self.last = self.values_from(t, y, &s);
+        let force = self.last.force;
+        let (u, u_dot) = match self.phase {
+            Phase::Contact => (s.w, s.w_dot),
+            Phase::Flight => (y[l.u()], y[l.ud()]),
         };
         // q̈ = −Ω²q − 2ζΩq̇ − Ψᵀ f_c/(ρAL) (PHYSICS.md "In contact").
         let load = force / m.beam_mass;
@@ -567,8 +614,9 @@ impl<'m, 'o> Simulation<'m, 'o> {
         let mut y = self.model.initial_state();
         let mut t = 0.0;
         let mut integrator = Dopri5::new(self.layout.dimension(), self.tolerances);
-        self.observe(t, &y);
         integrator.reset(&mut self.dynamics, t, &y);
+        let mut start = self.dynamics.values(t, &y);
+        self.observe(&y, &start);
         while t < self.t_end {
             if self
                 .options
@@ -578,13 +626,11 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 return Err(SimError::Cancelled);
             }
             if integrator.stats().accepted >= self.max_steps {
-                self.stop(
-                    t,
-                    format!(
-                        "the step bound solver.max_steps = {} was reached",
-                        self.max_steps
-                    ),
+                let why = format!(
+                    "the step bound solver.max_steps = {} was reached",
+                    self.max_steps
                 );
+                self.stop(t, why);
                 break;
             }
             let step = integrator
@@ -593,30 +639,33 @@ impl<'m, 'o> Simulation<'m, 'o> {
                     xi: self.xi(t),
                     source,
                 })?;
-            let Some(t_event) = self.locate_event(step) else {
+            let end = self.dynamics.step_end(step, &mut self.scratch);
+            let Some(t_event) = self.locate_event(step, &start, &end) else {
                 let t1 = step.t1();
                 self.sample_until(step, t1);
                 t = t1;
                 y.copy_from(integrator.y());
-                self.observe(t, &y);
+                self.observe(&y, &end);
+                start = end;
                 continue;
             };
             self.sample_until(step, t_event);
             t = t_event;
             y.copy_from(&self.y_event);
+            let before = self.dynamics.values(t, &y);
+            self.observe(&y, &before);
             if self.run.events.len() >= self.max_events {
-                self.stop(
-                    t,
-                    format!(
-                        "the event bound solver.max_events = {} was reached",
-                        self.max_events
-                    ),
+                let why = format!(
+                    "the event bound solver.max_events = {} was reached",
+                    self.max_events
                 );
+                self.stop(t, why);
                 break;
             }
             self.switch_phase(t, &mut y);
-            self.observe(t, &y);
             integrator.reset(&mut self.dynamics, t, &y);
+            start = self.dynamics.values(t, &y);
+            self.observe(&y, &start);
         }
         Ok(self.finish(t, integrator.stats()))
     }
@@ -633,19 +682,26 @@ impl<'m, 'o> Simulation<'m, 'o> {
 
     /// The first event inside the step, if any: the contact force falling through zero in contact, the gap closing
     /// (falling through −tolerance, so that a gap starting at zero after separation is not taken for a landing) in flight.
-    fn locate_event(&mut self, step: &DenseStep) -> Option<f64> {
+    fn locate_event(
+        &mut self,
+        step: &DenseStep,
+        start: &PointValues,
+        end: &PointValues,
+    ) -> Option<f64> {
         let phase = self.dynamics.phase;
         if phase == Phase::Contact && !self.model.law.allows_separation() {
             return None;
         }
         let gap_tolerance = self.gap_tolerance;
+        let event_value = |v: &PointValues| match phase {
+            Phase::Contact => v.force,
+            Phase::Flight => v.gap + gap_tolerance,
+        };
         let dynamics = &mut self.dynamics;
-        find_crossing(
+        find_crossing_with_ends(
             step,
-            |t, y| match phase {
-                Phase::Contact => dynamics.contact_force(t, y),
-                Phase::Flight => dynamics.gap(t, y) + gap_tolerance,
-            },
+            |t, y| event_value(&dynamics.values(t, y)),
+            (event_value(start), event_value(end)),
             Crossing::Falling,
             EVENT_INTERIOR_SAMPLES,
             self.event_tolerance,
@@ -740,18 +796,20 @@ impl<'m, 'o> Simulation<'m, 'o> {
     /// Adds one sample (the next uniform time) to the series.
     fn record(&mut self, t: f64, y: &DVector<f64>) {
         let l = self.layout;
-        let (w, force, u, midspan) = self.observe(t, y);
+        let values = self.dynamics.values(t, y);
+        let midspan = self.observe(y, &values);
+        let u = values.w + values.gap;
         let series = &mut self.run.series;
         series.t.push(t);
         series.xi.push(self.model.position(t) / self.model.length);
-        series.w_load.push(w);
+        series.w_load.push(values.w);
         series.u.push(u);
         series.z.push(if self.model.has_sprung_mass() {
             y[l.z()]
         } else {
             u
         });
-        series.contact_force.push(force);
+        series.contact_force.push(values.force);
         series.w_midspan.push(midspan);
         series
             .in_contact
@@ -760,21 +818,16 @@ impl<'m, 'o> Simulation<'m, 'o> {
         self.next_sample += 1;
     }
 
-    /// Updates the extremes with the state at t; returns (w under the load, contact force, u, w at midspan).
-    fn observe(&mut self, t: f64, y: &DVector<f64>) -> (f64, f64, f64, f64) {
+    /// Updates the extremes with a state and its values; returns the deflection at midspan (m).
+    fn observe(&mut self, y: &DVector<f64>, values: &PointValues) -> f64 {
         let l = self.layout;
-        let s = self.dynamics.sums(t, y);
-        let (force, u) = match self.dynamics.phase {
-            Phase::Contact => (self.model.contact_force_from(y, &s), s.w),
-            Phase::Flight => (0.0, y[l.u()]),
-        };
         let midspan: f64 = (0..l.n).map(|i| self.psi_midspan[i] * y[l.q(i)]).sum();
         let summary = &mut self.run.summary;
-        summary.max_contact_force = summary.max_contact_force.max(force);
-        summary.min_contact_force = summary.min_contact_force.min(force);
-        summary.min_w_load = summary.min_w_load.min(s.w);
+        summary.max_contact_force = summary.max_contact_force.max(values.force);
+        summary.min_contact_force = summary.min_contact_force.min(values.force);
+        summary.min_w_load = summary.min_w_load.min(values.w);
         summary.max_abs_w_midspan = summary.max_abs_w_midspan.max(midspan.abs());
-        (s.w, force, u, midspan)
+        midspan
     }
 
     fn finish(mut self, t: f64, stats: Stats) -> Run {

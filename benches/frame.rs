@@ -1,0 +1,64 @@
+//! How long the explorer takes to draw one frame at 200×60, for each view, with the default preset's runs and sweep
+//! finished (the budget is 5 ms a frame: the explorer redraws up to 20 times a second).
+
+use std::path::PathBuf;
+use std::sync::LazyLock;
+
+use divan::Bencher;
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+
+use beamsep::tui::MarkerSet;
+use beamsep::tui::app::{App, AppConfig};
+use beamsep::tui::runtime::settle;
+use beamsep::tui::view;
+use beamsep_core::scenario::{Scenario, ViewName};
+
+fn main() {
+    divan::main();
+}
+
+static SETTLED: LazyLock<App> = LazyLock::new(|| {
+    let mut scenario = Scenario::default();
+    scenario.view.open = ViewName::Map;
+    let mut app = App::new(
+        scenario,
+        AppConfig {
+            marker: MarkerSet::Braille,
+            color: true,
+            presets_dir: PathBuf::from("presets"),
+            preset_path: None,
+        },
+    );
+    settle(&mut app);
+    app
+});
+
+/// A full redraw: a new terminal each time, so that no cell is left over from the last frame.
+#[divan::bench(args = ViewName::ALL)]
+fn frame_200x60(bencher: Bencher, view: ViewName) {
+    let mut app = SETTLED.clone();
+    app.scenario.view.open = view;
+    if view == ViewName::Shape {
+        app.scenario.view.playback_time =
+            0.5 * app.main.shown.as_ref().map_or(0.0, |s| s.run.t_end);
+    }
+    bencher.bench_local(|| {
+        let Ok(mut terminal) = Terminal::new(TestBackend::new(200, 60));
+        let Ok(_) = terminal.draw(|frame| view::draw(frame, &app));
+        terminal
+    });
+}
+
+/// The ASCII marker set folds every cell of the frame.
+#[divan::bench]
+fn ascii_trajectory_200x60(bencher: Bencher) {
+    let mut app = SETTLED.clone();
+    app.scenario.view.open = ViewName::Trajectory;
+    app.config.marker = MarkerSet::Ascii;
+    bencher.bench_local(|| {
+        let Ok(mut terminal) = Terminal::new(TestBackend::new(200, 60));
+        let Ok(_) = terminal.draw(|frame| view::draw(frame, &app));
+        terminal
+    });
+}

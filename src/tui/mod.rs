@@ -1,0 +1,98 @@
+//! The terminal explorer: parameter forms, a background solver and live charts, in the Elm shape: the state
+//! ([`app`]), everything that can happen ([`message`]), the one function that changes the state ([`update`]) and the
+//! view, a pure function of the state ([`view`]). Solver jobs run on worker threads ([`worker`]) and report through the
+//! channel the input thread feeds ([`terminal`], [`runtime`]); every key is in one table ([`keys`]).
+
+pub mod app;
+pub mod form;
+pub mod glyphs;
+pub mod keys;
+pub mod line_edit;
+pub mod message;
+pub mod runtime;
+pub mod terminal;
+pub mod update;
+pub mod view;
+pub mod worker;
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use anyhow::Context;
+
+use beamsep_core::scenario::{Scenario, ViewName};
+
+pub use glyphs::MarkerSet;
+
+use app::{App, AppConfig};
+use runtime::Runtime;
+
+/// How the command line opens the explorer.
+#[derive(Clone, Debug)]
+pub struct ExplorerOptions {
+    pub marker: MarkerSet,
+    /// The folder the preset picker lists and saves go to by default.
+    pub presets_dir: PathBuf,
+    /// The file the scenario was loaded from, if any.
+    pub preset_path: Option<PathBuf>,
+}
+
+/// Whether to use colours: not when NO_COLOR is set to anything but the empty string (no-color.org).
+pub fn color_enabled() -> bool {
+    std::env::var_os("NO_COLOR").is_none_or(|value| value.is_empty())
+}
+
+/// Opens the explorer on a scenario and runs it until the user quits. The terminal is restored however it ends.
+pub fn run_explorer(scenario: Scenario, options: ExplorerOptions) -> anyhow::Result<()> {
+    let app = App::new(
+        scenario,
+        AppConfig {
+            marker: options.marker,
+            color: color_enabled(),
+            presets_dir: options.presets_dir,
+            preset_path: options.preset_path,
+        },
+    );
+    let mut session =
+        terminal::Session::start().context("cannot open the terminal for the explorer")?;
+    let mut runtime = Runtime::new(app);
+    let stop = Arc::new(AtomicBool::new(false));
+    let input = terminal::spawn_input(runtime.sender(), stop.clone())
+        .context("cannot start the input thread")?;
+    let result = runtime.run(session.terminal());
+    stop.store(true, Ordering::Relaxed);
+    let _ = input.join();
+    let fatal = runtime.app.fatal.take();
+    drop(runtime);
+    drop(session);
+    result?;
+    match fatal {
+        Some(message) => Err(anyhow::anyhow!(message)),
+        None => Ok(()),
+    }
+}
+
+/// One frame as plain text, exactly what the explorer draws at that size after the runs it needs have finished
+/// (synchronously): the main run, the comparison run if view.compare, the sweep if the view is the map.
+pub fn render_frame(
+    scenario: &Scenario,
+    view: ViewName,
+    width: u16,
+    height: u16,
+    marker: MarkerSet,
+) -> anyhow::Result<String> {
+    let mut scenario = scenario.clone();
+    scenario.view.open = view;
+    let mut app = App::new(
+        scenario,
+        AppConfig {
+            marker,
+            color: false,
+            presets_dir: PathBuf::from("presets"),
+            preset_path: None,
+        },
+    );
+    runtime::settle(&mut app);
+    Ok(view::render_text(&app, width, height))
+}

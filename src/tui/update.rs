@@ -1,0 +1,569 @@
+//! `update`: the only place the explorer's state changes. It answers each [`Message`] with the [`Command`]s the
+//! runtime is to carry out (start or cancel solver jobs, read or write presets); it does no work itself, so that it
+//! can be tested by feeding it messages.
+
+use std::path::PathBuf;
+
+use ratatui::crossterm::event::{KeyCode, KeyEvent};
+
+use beamsep_core::scenario::{ContactLaw, Scenario, ViewName};
+
+use crate::presets::{PresetSource, SaveError};
+
+use super::app::{
+    Activity, App, Level, Notice, Overlay, Picker, RunSlot, SavePrompt, ShownRun, SweepMap,
+};
+use super::form::{self, FIELDS, FieldError, Form};
+use super::keys::{self, Action};
+use super::line_edit::LineEdit;
+use super::message::{Command, JobError, JobKind, Message, SolverJob, Task};
+
+/// Ticks (50 ms each) between the last edit and the runs it starts.
+pub const DEBOUNCE_TICKS: u8 = 3;
+/// Ticks one traverse takes to play back in the shape view (5 s).
+pub const PLAYBACK_TICKS: f64 = 100.0;
+
+/// The commands that bring the runs (and the map, in the map view) up to date with the scenario; the first thing the
+/// runtime does with a new state.
+pub fn start(app: &mut App) -> Vec<Command> {
+    refresh(app)
+}
+
+/// Changes the state for one message and says what the runtime must do.
+pub fn update(app: &mut App, message: Message) -> Vec<Command> {
+    match message {
+        Message::Key(event) => on_key(app, &event),
+        Message::Resize(..) => Vec::new(),
+        Message::Tick => on_tick(app),
+        Message::RunFinished {
+            kind,
+            generation,
+            result,
+            elapsed,
+        } => {
+            let slot = slot_mut(app, kind);
+            if slot.generation == generation {
+                match result {
+                    Ok(run) => {
+                        let law = slot
+                            .inputs
+                            .as_ref()
+                            .map_or(ContactLaw::default(), |s| s.contact.law);
+                        slot.shown = Some(ShownRun { run, law, elapsed });
+                        slot.activity = Activity::Idle;
+                        if kind == JobKind::Main {
+                            clamp_playback(app);
+                        }
+                    }
+                    Err(error) => slot.activity = failed(error),
+                }
+            }
+            Vec::new()
+        }
+        Message::SweepProgress {
+            generation,
+            progress,
+            elapsed,
+        } => {
+            let sweep = &mut app.sweep;
+            if sweep.generation == generation {
+                let failed = progress.run.error.is_some();
+                if let Some(cell) = sweep
+                    .runs
+                    .get_mut(progress.layer)
+                    .and_then(|l| l.get_mut(progress.index))
+                {
+                    if cell.is_none() {
+                        sweep.done += 1;
+                        sweep.failures += usize::from(failed);
+                    }
+                    *cell = Some(progress.run);
+                }
+                sweep.elapsed = elapsed;
+            }
+            Vec::new()
+        }
+        Message::SweepFinished {
+            generation,
+            result,
+            elapsed,
+        } => {
+            if app.sweep.generation == generation {
+                app.sweep.activity = result.map_or_else(failed, |()| Activity::Idle);
+                app.sweep.elapsed = elapsed;
+            }
+            Vec::new()
+        }
+        Message::WorkerFailed {
+            kind,
+            generation,
+            message,
+        } => {
+            let text = format!("the {} thread panicked: {message}", kind.name());
+            match kind {
+                JobKind::Sweep if app.sweep.generation == generation => {
+                    app.sweep.activity = Activity::Failed(text)
+                }
+                JobKind::Sweep => {}
+                _ => {
+                    let slot = slot_mut(app, kind);
+                    if slot.generation == generation {
+                        slot.activity = Activity::Failed(text);
+                    }
+                }
+            }
+            Vec::new()
+        }
+        Message::PresetsListed(entries) => {
+            app.overlay = Overlay::Picker(Picker {
+                entries,
+                selected: 0,
+            });
+            Vec::new()
+        }
+        Message::PresetLoaded { source, result } => match result {
+            Ok(scenario) => load_scenario(app, *scenario, source),
+            Err(message) => {
+                app.overlay = Overlay::None;
+                app.notice = Some(Notice {
+                    level: Level::Error,
+                    text: message,
+                });
+                Vec::new()
+            }
+        },
+        Message::Saved { path, result } => {
+            on_saved(app, path, result);
+            Vec::new()
+        }
+        Message::InputFailed(message) => {
+            app.fatal = Some(message);
+            app.quit = true;
+            cancel_all(app)
+        }
+    }
+}
+
+fn failed(error: JobError) -> Activity {
+    match error {
+        JobError::Cancelled => Activity::Cancelled,
+        JobError::Failed(message) => Activity::Failed(message),
+    }
+}
+
+fn slot_mut(app: &mut App, kind: JobKind) -> &mut RunSlot {
+    match kind {
+        JobKind::Compare => &mut app.compare,
+        _ => &mut app.main,
+    }
+}
+
+/// The scenario one run needs: the sweep and view sections do not change a run, so editing them starts none.
+fn run_inputs(scenario: &Scenario, law: ContactLaw) -> Scenario {
+    let mut inputs = sweep_inputs(scenario);
+    inputs.contact.law = law;
+    inputs.sweep = Default::default();
+    inputs
+}
+
+/// The scenario a sweep needs: all but the view.
+fn sweep_inputs(scenario: &Scenario) -> Scenario {
+    Scenario {
+        name: String::new(),
+        description: String::new(),
+        view: Default::default(),
+        ..scenario.clone()
+    }
+}
+
+/// Starts every job whose inputs differ from those of its last start.
+fn refresh(app: &mut App) -> Vec<Command> {
+    app.debounce = None;
+    let mut commands = Vec::new();
+    let main = run_inputs(&app.scenario, app.scenario.contact.law);
+    if app.main.inputs.as_ref() != Some(&main) {
+        commands.push(start_run(app, JobKind::Main, main));
+    }
+    if app.compare_active() {
+        let compare = run_inputs(&app.scenario, app.scenario.view.compare_law);
+        if app.compare.inputs.as_ref() != Some(&compare) {
+            commands.push(start_run(app, JobKind::Compare, compare));
+        }
+    }
+    if app.view() == ViewName::Map {
+        let inputs = sweep_inputs(&app.scenario);
+        if app.sweep.inputs.as_ref() != Some(&inputs) {
+            commands.push(start_sweep(app, inputs));
+        }
+    }
+    commands
+}
+
+fn start_run(app: &mut App, kind: JobKind, inputs: Scenario) -> Command {
+    let generation = app.next_generation();
+    let slot = slot_mut(app, kind);
+    slot.generation = generation;
+    slot.inputs = Some(inputs.clone());
+    slot.activity = Activity::Running;
+    Command::Solve(SolverJob {
+        kind,
+        generation,
+        scenario: Box::new(inputs),
+    })
+}
+
+fn start_sweep(app: &mut App, inputs: Scenario) -> Command {
+    let generation = app.next_generation();
+    let sweep = &inputs.sweep;
+    let labels: Vec<String> = if sweep.overlay.is_empty() {
+        vec![inputs.contact.law.name().to_string()]
+    } else {
+        sweep
+            .overlay_values
+            .iter()
+            .map(ToString::to_string)
+            .collect()
+    };
+    let values = sweep.values();
+    app.sweep = SweepMap {
+        generation,
+        activity: Activity::Running,
+        param: sweep.param.clone(),
+        runs: vec![vec![None; values.len()]; labels.len()],
+        values,
+        labels,
+        inputs: Some(inputs.clone()),
+        ..SweepMap::default()
+    };
+    Command::Solve(SolverJob {
+        kind: JobKind::Sweep,
+        generation,
+        scenario: Box::new(inputs),
+    })
+}
+
+/// Asks every busy job to stop.
+fn cancel_all(app: &mut App) -> Vec<Command> {
+    app.debounce = None;
+    let mut commands = Vec::new();
+    for kind in [JobKind::Main, JobKind::Compare] {
+        let slot = slot_mut(app, kind);
+        if slot.activity == Activity::Running {
+            slot.activity = Activity::Cancelling;
+            commands.push(Command::Cancel(kind));
+        }
+    }
+    if app.sweep.activity == Activity::Running {
+        app.sweep.activity = Activity::Cancelling;
+        commands.push(Command::Cancel(JobKind::Sweep));
+    }
+    commands
+}
+
+fn on_tick(app: &mut App) -> Vec<Command> {
+    let mut commands = Vec::new();
+    match app.debounce {
+        Some(ticks) if ticks <= 1 => commands = refresh(app),
+        Some(ticks) => app.debounce = Some(ticks - 1),
+        None => {}
+    }
+    if app.playing && app.view() == ViewName::Shape {
+        let t_end = traverse_time(app);
+        let time = app.scenario.view.playback_time + t_end / PLAYBACK_TICKS;
+        if time >= t_end {
+            app.playing = false;
+        }
+        app.scenario.view.playback_time = time.min(t_end);
+    }
+    commands
+}
+
+/// The length (s) of the main run shown, 0 before there is one.
+fn traverse_time(app: &App) -> f64 {
+    app.main.shown.as_ref().map_or(0.0, |shown| shown.run.t_end)
+}
+
+fn clamp_playback(app: &mut App) {
+    let t_end = traverse_time(app);
+    let time = &mut app.scenario.view.playback_time;
+    *time = time.clamp(0.0, t_end);
+}
+
+/// Moves the playback by a fraction of the traverse and pauses it.
+fn seek(app: &mut App, fraction: f64) {
+    app.playing = false;
+    let t_end = traverse_time(app);
+    let time = &mut app.scenario.view.playback_time;
+    *time = (*time + fraction * t_end).clamp(0.0, t_end);
+}
+
+fn on_key(app: &mut App, event: &KeyEvent) -> Vec<Command> {
+    match keys::lookup(&app.contexts(), event) {
+        Some(binding) => act(app, binding.action, event),
+        None => {
+            if let Some(c) = keys::typed_char(event)
+                && let Some(edit) = line_edit(app)
+            {
+                edit.insert(c);
+            }
+            Vec::new()
+        }
+    }
+}
+
+/// The text being typed, if any: a form field's or the save path.
+fn line_edit(app: &mut App) -> Option<&mut LineEdit> {
+    match &mut app.overlay {
+        Overlay::Save(prompt) if !prompt.confirm_overwrite => {
+            prompt.error = None;
+            Some(&mut prompt.path)
+        }
+        Overlay::None => app.form.editing.as_mut(),
+        _ => None,
+    }
+}
+
+fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
+    match action {
+        Action::Quit => {
+            app.quit = true;
+            return cancel_all(app);
+        }
+        Action::OpenHelp => app.overlay = Overlay::Help { scroll: 0 },
+        Action::CloseOverlay => app.overlay = Overlay::None,
+        Action::Up => move_by(app, -1),
+        Action::Down => move_by(app, 1),
+        Action::First => app.form.select(0),
+        Action::Last => app.form.select(FIELDS.len() - 1),
+        Action::PreviousGroup => app.form.select_group(false),
+        Action::NextGroup => app.form.select_group(true),
+        Action::Edit => {
+            app.form.editing = Some(LineEdit::new(app.form.value()));
+            app.form.error = None;
+        }
+        Action::Commit => commit(app),
+        Action::CancelEdit => {
+            app.form.editing = None;
+            app.form.error = None;
+        }
+        Action::CycleNext => cycle(app, true),
+        Action::CyclePrevious => cycle(app, false),
+        Action::CursorLeft => edit_with(app, LineEdit::left),
+        Action::CursorRight => edit_with(app, LineEdit::right),
+        Action::CursorHome => edit_with(app, LineEdit::home),
+        Action::CursorEnd => edit_with(app, LineEdit::end),
+        Action::DeleteBack => edit_with(app, LineEdit::delete_back),
+        Action::DeleteForward => edit_with(app, LineEdit::delete_forward),
+        Action::ShowView => {
+            if let KeyCode::Char(digit) = event.code
+                && let Some(view) = digit
+                    .to_digit(10)
+                    .and_then(|d| ViewName::ALL.get((d as usize).wrapping_sub(1)))
+            {
+                return show_view(app, *view);
+            }
+        }
+        Action::NextView | Action::PreviousView => {
+            let n = ViewName::ALL.len();
+            let index = ViewName::ALL
+                .iter()
+                .position(|v| *v == app.view())
+                .unwrap_or(0);
+            let step = if action == Action::NextView { 1 } else { n - 1 };
+            return show_view(app, ViewName::ALL[(index + step) % n]);
+        }
+        Action::ToggleCompare => {
+            app.scenario.view.compare = !app.scenario.view.compare;
+            app.form.refresh(&app.scenario);
+            return refresh(app);
+        }
+        Action::Rerun => {
+            app.main.inputs = None;
+            app.compare.inputs = None;
+            if app.view() == ViewName::Map {
+                app.sweep.inputs = None;
+            }
+            return refresh(app);
+        }
+        Action::Cancel => return cancel_all(app),
+        Action::PlayPause => {
+            let t_end = traverse_time(app);
+            if !app.playing && app.scenario.view.playback_time >= t_end {
+                app.scenario.view.playback_time = 0.0;
+            }
+            app.playing = !app.playing && t_end > 0.0;
+        }
+        Action::StepBack => seek(app, -0.01),
+        Action::StepForward => seek(app, 0.01),
+        Action::ScrubBack => seek(app, -0.1),
+        Action::ScrubForward => seek(app, 0.1),
+        Action::OpenPicker => {
+            return vec![Command::Io(Task::ListPresets {
+                dir: app.config.presets_dir.clone(),
+            })];
+        }
+        Action::LoadPreset => {
+            if let Overlay::Picker(picker) = &app.overlay
+                && let Some(entry) = picker.entries.get(picker.selected)
+            {
+                return vec![Command::Io(Task::LoadPreset {
+                    name: entry.name.clone(),
+                    source: entry.source.clone(),
+                })];
+            }
+        }
+        Action::OpenSave => {
+            app.overlay = Overlay::Save(SavePrompt {
+                path: LineEdit::new(&default_save_path(app).display().to_string()),
+                confirm_overwrite: false,
+                error: None,
+            });
+        }
+        Action::Save | Action::Overwrite => {
+            if let Overlay::Save(prompt) = &app.overlay {
+                let path = PathBuf::from(prompt.path.text().trim());
+                return vec![Command::Io(Task::SavePreset {
+                    scenario: Box::new(app.scenario.clone()),
+                    path,
+                    overwrite: action == Action::Overwrite,
+                })];
+            }
+        }
+        Action::KeepFile => {
+            if let Overlay::Save(prompt) = &mut app.overlay {
+                prompt.confirm_overwrite = false;
+            }
+        }
+    }
+    Vec::new()
+}
+
+/// Up and down move what the overlay shows, or the form's cursor.
+fn move_by(app: &mut App, delta: isize) {
+    match &mut app.overlay {
+        Overlay::Help { scroll } => {
+            // The help has fewer lines than bindings and headings; the view stops at its last line.
+            let most = (keys::BINDINGS.len() * 2) as u16;
+            *scroll = scroll.saturating_add_signed(delta as i16).min(most);
+        }
+        Overlay::Picker(picker) => {
+            let last = picker.entries.len().saturating_sub(1);
+            picker.selected = picker.selected.saturating_add_signed(delta).min(last);
+        }
+        _ => app.form.select_by(delta),
+    }
+}
+
+fn edit_with(app: &mut App, edit: fn(&mut LineEdit)) {
+    if let Some(line) = line_edit(app) {
+        edit(line);
+    }
+}
+
+fn show_view(app: &mut App, view: ViewName) -> Vec<Command> {
+    app.scenario.view.open = view;
+    if view == ViewName::Map {
+        refresh(app)
+    } else {
+        Vec::new()
+    }
+}
+
+/// Commits the edit: an accepted value starts new runs after the debounce; a refused one leaves the scenario as it
+/// was and the edit open, with the reason beside the field.
+fn commit(app: &mut App) {
+    let Some(edit) = app.form.editing.clone() else {
+        return;
+    };
+    let key = app.form.field().key;
+    match app.scenario.set(key, edit.text()) {
+        Ok(()) => {
+            app.form.editing = None;
+            scenario_edited(app);
+        }
+        Err(error) => {
+            app.form.error = Some(FieldError {
+                key,
+                message: form::reason(&error, key),
+            })
+        }
+    }
+}
+
+fn cycle(app: &mut App, forward: bool) {
+    let field = app.form.field();
+    let raw = app.form.value().to_string();
+    match field.cycle(&mut app.scenario, &raw, forward) {
+        Ok(()) => scenario_edited(app),
+        Err(error) => {
+            app.form.error = Some(FieldError {
+                key: field.key,
+                message: form::reason(&error, field.key),
+            })
+        }
+    }
+}
+
+fn scenario_edited(app: &mut App) {
+    app.form.error = None;
+    app.form.refresh(&app.scenario);
+    app.debounce = Some(DEBOUNCE_TICKS);
+}
+
+/// Replaces the scenario by a loaded preset and runs it.
+fn load_scenario(app: &mut App, scenario: Scenario, source: PresetSource) -> Vec<Command> {
+    let cursor = app.form.cursor;
+    app.notice = Some(Notice {
+        level: Level::Info,
+        text: format!("loaded {}", scenario.name),
+    });
+    app.config.preset_path = match source {
+        PresetSource::File(path) => Some(path),
+        PresetSource::BuiltIn => None,
+    };
+    app.form = Form::new(&scenario);
+    app.form.cursor = cursor;
+    app.scenario = scenario;
+    app.main = RunSlot::default();
+    app.compare = RunSlot::default();
+    app.sweep = SweepMap::default();
+    app.playing = false;
+    app.overlay = Overlay::None;
+    refresh(app)
+}
+
+fn default_save_path(app: &App) -> PathBuf {
+    app.config.preset_path.clone().unwrap_or_else(|| {
+        let name = if app.scenario.name.is_empty() {
+            "preset"
+        } else {
+            &app.scenario.name
+        };
+        app.config.presets_dir.join(format!("{name}.toml"))
+    })
+}
+
+fn on_saved(app: &mut App, path: PathBuf, result: Result<(), SaveError>) {
+    match result {
+        Ok(()) => {
+            app.overlay = Overlay::None;
+            app.notice = Some(Notice {
+                level: Level::Info,
+                text: format!("saved {}", path.display()),
+            });
+            app.config.preset_path = Some(path);
+        }
+        Err(error) => match &mut app.overlay {
+            Overlay::Save(prompt) => {
+                prompt.confirm_overwrite = matches!(error, SaveError::Exists { .. });
+                prompt.error = (!prompt.confirm_overwrite).then(|| error.to_string());
+            }
+            _ => {
+                app.notice = Some(Notice {
+                    level: Level::Error,
+                    text: error.to_string(),
+                })
+            }
+        },
+    }
+}

@@ -1,0 +1,58 @@
+//! View 1: the beam's deflection under the oscillator against x/L, for the run and the comparison run.
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+
+use super::super::app::App;
+use super::chart::{
+    self, Curve, Plot, against_xi, extreme, figure, glyph, legend, shown_runs, y_extent,
+};
+use super::{Theme, panel};
+
+pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
+    let inner = panel(
+        frame,
+        area,
+        Line::from(" 1 Beam deflection under the oscillator "),
+        theme,
+    );
+    let runs = shown_runs(app);
+    if runs.is_empty() {
+        return chart::placeholder(frame, inner, app, theme);
+    }
+    let mut entries = Vec::new();
+    let mut curves = Vec::new();
+    for (slot, shown) in runs.into_iter().enumerate() {
+        let series = &shown.run.series;
+        let readout = match (
+            extreme(series, &series.w_load, false),
+            extreme(series, &series.w_load, true),
+        ) {
+            (Some((low, at)), Some((high, _))) => format!(
+                "min {} mm at x/L {at:.2}, max {} mm",
+                figure(low * 1e3),
+                figure(high * 1e3)
+            ),
+            _ => "no samples".to_string(),
+        };
+        entries.push((
+            vec![
+                glyph(app.marker(), slot, theme),
+                Span::raw(format!(" {}", shown.law)),
+            ],
+            readout,
+        ));
+        curves.insert(
+            0,
+            Curve::line(against_xi(series, &series.w_load, 1e3), slot),
+        );
+    }
+    let plot = Plot {
+        header: legend(entries, inner.width),
+        y_range: y_extent(&curves).unwrap_or((-1.0, 1.0)),
+        curves,
+        y_title: "w under the oscillator (mm)".to_string(),
+    };
+    chart::draw(frame, inner, plot, app, theme);
+}

@@ -1,0 +1,174 @@
+//! The form panel: the fields grouped by section, the selected one marked `›`, an edit in brackets, and a refused
+//! value's reason under its field. Scrolls to keep the selection in view; the selected key is in the bottom border.
+
+use ratatui::Frame;
+use ratatui::layout::{Position, Rect};
+use ratatui::style::Style;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Paragraph};
+
+use super::super::app::App;
+use super::super::form::{FIELDS, Field, FieldKind};
+use super::super::line_edit::LineEdit;
+use super::{Theme, truncate, wrap};
+
+/// Room kept for units so that numbers line up ("N s/m").
+const UNIT_WIDTH: usize = 5;
+/// The most lines a refused value's reason takes.
+const ERROR_LINES: usize = 4;
+
+/// The panel's width in a terminal `total` columns wide.
+pub fn width(total: u16) -> u16 {
+    (total * 2 / 5).clamp(26, 36)
+}
+
+pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
+    let form = &app.form;
+    let title = if app.scenario.name.is_empty() {
+        " Scenario ".to_string()
+    } else {
+        format!(" {} ", app.scenario.name)
+    };
+    let block = Block::bordered()
+        .title(title)
+        .title_bottom(Line::from(format!(" {} ", form.field().key)).style(theme.dim()))
+        .border_style(theme.dim());
+    let inner = block.inner(area);
+    frame.render_widget(block, area);
+    let width = usize::from(inner.width);
+
+    let mut lines: Vec<Line<'static>> = Vec::new();
+    let mut selected = (0, 1);
+    let mut cursor = None;
+    let mut group = None;
+    for (i, field) in FIELDS.iter().enumerate() {
+        if group != Some(field.group) {
+            lines.push(Line::styled(field.group.title(), theme.heading()));
+            group = Some(field.group);
+        }
+        let is_selected = i == form.cursor;
+        let editing = form.editing.as_ref().filter(|_| is_selected);
+        let (line, cursor_column) = field_line(
+            field,
+            &form.values[i],
+            is_selected,
+            editing,
+            width,
+            app,
+            theme,
+        );
+        if is_selected {
+            selected.0 = lines.len();
+            cursor = cursor_column.map(|column| (lines.len(), column));
+        }
+        lines.push(line);
+        if let Some(error) = form
+            .error
+            .as_ref()
+            .filter(|e| is_selected && e.key == field.key)
+        {
+            let reason = wrap(&error.message, width.saturating_sub(4));
+            selected.1 += reason.len().min(ERROR_LINES);
+            for (n, text) in reason.into_iter().take(ERROR_LINES).enumerate() {
+                let prefix = if n == 0 { "  ! " } else { "    " };
+                lines.push(Line::styled(format!("{prefix}{text}"), theme.error()));
+            }
+        }
+    }
+    let offset = scroll_offset(lines.len(), usize::from(inner.height), selected);
+    frame.render_widget(Paragraph::new(lines).scroll((offset as u16, 0)), inner);
+    if let Some((line, column)) = cursor
+        && line >= offset
+        && line - offset < usize::from(inner.height)
+    {
+        frame.set_cursor_position(Position::new(
+            inner.x + column as u16,
+            inner.y + (line - offset) as u16,
+        ));
+    }
+}
+
+/// The first line to show so that the selected field and its error lines sit mid-panel.
+fn scroll_offset(total: usize, height: usize, (line, extent): (usize, usize)) -> usize {
+    if total <= height {
+        return 0;
+    }
+    (line + extent / 2)
+        .saturating_sub(height / 2)
+        .min(total - height)
+}
+
+/// One field's line, and the cursor's column in it while editing.
+fn field_line(
+    field: &Field,
+    raw: &str,
+    selected: bool,
+    editing: Option<&LineEdit>,
+    width: usize,
+    app: &App,
+    theme: &Theme,
+) -> (Line<'static>, Option<usize>) {
+    let mark = if selected { "›" } else { " " };
+    let label = field.label;
+    let label_width = label.chars().count();
+    let unit = field.unit(&app.scenario);
+    let head = format!("{mark} {label}");
+    let line_style = if selected && editing.is_none() {
+        theme.selected()
+    } else {
+        Style::new()
+    };
+    if let Some(edit) = editing {
+        let unit_part = if unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {unit}")
+        };
+        let room = width
+            .saturating_sub(2 + label_width + 3 + unit_part.chars().count())
+            .max(1);
+        let (shown, column) = edit.window(room);
+        let padding = room.saturating_sub(shown.chars().count());
+        let line = Line::from(vec![
+            Span::raw(format!("{head} [")),
+            Span::styled(format!("{shown}{}", " ".repeat(padding)), theme.editing()),
+            Span::raw(format!("]{unit_part}")),
+        ]);
+        return (line, Some(2 + label_width + 2 + column));
+    }
+    let text = match field.kind {
+        FieldKind::Number => {
+            let room = width.saturating_sub(2 + label_width + 2 + UNIT_WIDTH);
+            let value = truncate(raw, room);
+            format!("{head} {value:>room$} {unit:<UNIT_WIDTH$}")
+        }
+        FieldKind::Choice(_) | FieldKind::Text => {
+            let room = width.saturating_sub(2 + label_width + 1);
+            let shown = field.display(raw);
+            let arrows = format!("‹{shown}›");
+            let value = if selected
+                && matches!(field.kind, FieldKind::Choice(_))
+                && arrows.chars().count() <= room
+            {
+                arrows
+            } else {
+                truncate(&shown, room)
+            };
+            format!("{head} {value:>room$}")
+        }
+    };
+    (Line::styled(text, line_style), None)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_selection_stays_in_view() {
+        assert_eq!(scroll_offset(10, 20, (9, 1)), 0);
+        assert_eq!(scroll_offset(40, 20, (2, 1)), 0);
+        assert_eq!(scroll_offset(40, 20, (25, 3)), 16);
+        assert_eq!(scroll_offset(40, 20, (39, 1)), 20);
+    }
+}

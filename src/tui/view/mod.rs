@@ -1,0 +1,280 @@
+//! The view: a pure function of the state that draws one frame. Each screen region has its file: the tab bar, the
+//! form, one file per chart, the status and hint lines, and the overlays (help, preset picker, save prompt).
+
+mod chart;
+mod contact;
+mod deflection;
+mod form;
+mod help;
+mod map;
+mod picker;
+mod prompt;
+mod shape;
+mod status;
+mod tabs;
+mod trajectory;
+
+use ratatui::backend::TestBackend;
+use ratatui::buffer::Buffer;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Clear, Paragraph, Wrap};
+use ratatui::{Frame, Terminal};
+
+use beamsep_core::scenario::ViewName;
+
+use super::app::{App, Overlay};
+use super::glyphs::fold_to_ascii;
+
+/// Below this size the explorer says so instead of drawing.
+pub const MIN_WIDTH: u16 = 60;
+pub const MIN_HEIGHT: u16 = 16;
+
+/// Draws the whole frame.
+pub fn draw(frame: &mut Frame, app: &App) {
+    let area = frame.area();
+    if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
+        too_small(frame, area);
+    } else {
+        main_screen(frame, app, area);
+    }
+    if app.marker().is_ascii() {
+        fold_to_ascii(frame.buffer_mut());
+    }
+}
+
+fn main_screen(frame: &mut Frame, app: &App, area: Rect) {
+    let theme = Theme::new(app.config.color);
+    let status = status::lines(app, &theme, area.width);
+    let [tabs_area, body, status_area, hints_area] = Layout::vertical([
+        Constraint::Length(1),
+        Constraint::Fill(1),
+        Constraint::Length(status.len() as u16),
+        Constraint::Length(1),
+    ])
+    .areas(area);
+    tabs::draw(frame, tabs_area, app, &theme);
+    let [form_area, chart_area] = Layout::horizontal([
+        Constraint::Length(form::width(area.width)),
+        Constraint::Fill(1),
+    ])
+    .areas(body);
+    form::draw(frame, form_area, app, &theme);
+    match app.view() {
+        ViewName::Deflection => deflection::draw(frame, chart_area, app, &theme),
+        ViewName::Trajectory => trajectory::draw(frame, chart_area, app, &theme),
+        ViewName::Contact => contact::draw(frame, chart_area, app, &theme),
+        ViewName::Map => map::draw(frame, chart_area, app, &theme),
+        ViewName::Shape => shape::draw(frame, chart_area, app, &theme),
+    }
+    frame.render_widget(Paragraph::new(status), status_area);
+    status::draw_hints(frame, hints_area, app, &theme);
+    match &app.overlay {
+        Overlay::None => {}
+        Overlay::Help { scroll } => help::draw(frame, area, app, *scroll, &theme),
+        Overlay::Picker(picker) => picker::draw(frame, area, picker, app.marker(), &theme),
+        Overlay::Save(prompt) => prompt::draw(frame, area, prompt, app.marker(), &theme),
+    }
+}
+
+fn too_small(frame: &mut Frame, area: Rect) {
+    let text = format!(
+        "The terminal is {}x{}: too small. The explorer needs at least {MIN_WIDTH}x{MIN_HEIGHT}. Enlarge it, or press q \
+         to quit.",
+        area.width, area.height
+    );
+    let rows = wrap(&text, area.width.into()).len() as u16;
+    let top = area.height.saturating_sub(rows) / 2;
+    let notice = Rect::new(area.x, area.y + top, area.width, area.height - top);
+    frame.render_widget(
+        Paragraph::new(text).centered().wrap(Wrap { trim: true }),
+        notice,
+    );
+}
+
+/// One frame of the state at a size, as plain text: what the explorer draws there, row by row (trailing blanks
+/// trimmed).
+pub fn render_text(app: &App, width: u16, height: u16) -> String {
+    let Ok(mut terminal) = Terminal::new(TestBackend::new(width, height));
+    let Ok(_) = terminal.draw(|frame| draw(frame, app));
+    buffer_text(terminal.backend().buffer())
+}
+
+/// The text of a buffer, one line per row, a wide character counted once.
+pub fn buffer_text(buffer: &Buffer) -> String {
+    let area = buffer.area;
+    let mut rows = Vec::with_capacity(area.height.into());
+    for y in area.top()..area.bottom() {
+        let mut row = String::new();
+        let mut covered = 0;
+        for x in area.left()..area.right() {
+            if covered > 0 {
+                covered -= 1;
+                continue;
+            }
+            let symbol = buffer[(x, y)].symbol();
+            row.push_str(symbol);
+            covered = Span::raw(symbol).width().saturating_sub(1);
+        }
+        rows.push(row.trim_end().to_string());
+    }
+    rows.join("\n")
+}
+
+/// Styles, with or without colour (NO_COLOR). Whatever a colour says, a glyph, a word or a modifier says too.
+#[derive(Clone, Copy, Debug)]
+pub struct Theme {
+    color: bool,
+}
+
+impl Theme {
+    pub fn new(color: bool) -> Theme {
+        Theme { color }
+    }
+
+    fn fg(&self, color: Color) -> Style {
+        if self.color {
+            Style::new().fg(color)
+        } else {
+            Style::new()
+        }
+    }
+
+    /// Curve `slot` of a chart, or layer `slot` of the map.
+    pub fn curve(&self, slot: usize) -> Style {
+        const COLORS: [Color; 8] = [
+            Color::Cyan,
+            Color::Yellow,
+            Color::Magenta,
+            Color::Green,
+            Color::LightRed,
+            Color::LightBlue,
+            Color::White,
+            Color::LightGreen,
+        ];
+        self.fg(COLORS[slot % COLORS.len()])
+    }
+
+    pub fn selected(&self) -> Style {
+        Style::new().add_modifier(Modifier::REVERSED)
+    }
+
+    pub fn heading(&self) -> Style {
+        Style::new().add_modifier(Modifier::BOLD)
+    }
+
+    pub fn error(&self) -> Style {
+        self.fg(Color::LightRed).add_modifier(Modifier::BOLD)
+    }
+
+    pub fn warning(&self) -> Style {
+        self.fg(Color::Yellow)
+    }
+
+    pub fn dim(&self) -> Style {
+        if self.color {
+            Style::new().fg(Color::DarkGray)
+        } else {
+            Style::new()
+        }
+    }
+
+    pub fn editing(&self) -> Style {
+        Style::new().add_modifier(Modifier::UNDERLINED)
+    }
+}
+
+/// A bordered panel with a title; returns the area inside.
+fn panel(frame: &mut Frame, area: Rect, title: Line<'_>, theme: &Theme) -> Rect {
+    let block = Block::bordered().title(title).border_style(theme.dim());
+    let inner = block.inner(area);
+    frame.render_widget(block, area);
+    inner
+}
+
+/// A popup centered in `area`: cleared, bordered, titled; returns the area inside.
+fn popup(
+    frame: &mut Frame,
+    area: Rect,
+    width: u16,
+    height: u16,
+    title: Line<'_>,
+    footer: Line<'_>,
+) -> Rect {
+    let rect = area.centered(
+        Constraint::Length(width.min(area.width)),
+        Constraint::Length(height.min(area.height)),
+    );
+    frame.render_widget(Clear, rect);
+    let block = Block::bordered().title(title).title_bottom(footer);
+    let inner = block.inner(rect);
+    frame.render_widget(block, rect);
+    inner
+}
+
+/// Greedy word wrap to `width` columns; a word longer than a line is cut.
+pub fn wrap(text: &str, width: usize) -> Vec<String> {
+    let width = width.max(1);
+    let mut lines = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        let mut word: Vec<char> = word.chars().collect();
+        loop {
+            let used = line.chars().count();
+            let gap = usize::from(used > 0);
+            if used + gap + word.len() <= width {
+                if gap > 0 {
+                    line.push(' ');
+                }
+                line.extend(word.iter());
+                break;
+            }
+            if used > 0 {
+                lines.push(std::mem::take(&mut line));
+                continue;
+            }
+            let rest = word.split_off(width);
+            lines.push(word.iter().collect());
+            word = rest;
+        }
+    }
+    if !line.is_empty() || lines.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
+/// `text` cut to `width` columns, with an ellipsis when cut.
+pub fn truncate(text: &str, width: usize) -> String {
+    if text.chars().count() <= width {
+        text.to_string()
+    } else if width == 0 {
+        String::new()
+    } else {
+        let mut cut: String = text.chars().take(width - 1).collect();
+        cut.push('…');
+        cut
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrapping_keeps_every_word() {
+        assert_eq!(
+            wrap("must be > 0, from 1e-3 to 1e4 m", 12),
+            ["must be > 0,", "from 1e-3 to", "1e4 m"]
+        );
+        assert_eq!(wrap("abcdefghij", 4), ["abcd", "efgh", "ij"]);
+        assert_eq!(wrap("", 4), [""]);
+    }
+
+    #[test]
+    fn truncation_marks_the_cut() {
+        assert_eq!(truncate("velocity-matching", 8), "velocit…");
+        assert_eq!(truncate("plastic", 8), "plastic");
+    }
+}

@@ -1,0 +1,151 @@
+//! View 5: the beam's shape along its length at one instant, with the oscillator drawn on it, played back over the
+//! traverse (space plays and pauses, `,` `.` step, `<` `>` scrub).
+
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::GraphType;
+
+use beamsep_core::simulation::Series;
+
+use super::super::app::App;
+use super::chart::{self, Curve, Plot, figure, glyph, legend, shown_runs};
+use super::{Theme, panel};
+
+/// The sample of a uniform series nearest to time `t` (s).
+pub fn nearest_sample(series: &Series, t: f64) -> usize {
+    let after = series.t.partition_point(|&ts| ts < t);
+    let before = after.saturating_sub(1);
+    let closer = match series.t.get(after) {
+        Some(&ts) if ts - t < t - series.t[before] => after,
+        _ => before,
+    };
+    closer.min(series.len().saturating_sub(1))
+}
+
+pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
+    let inner = panel(
+        frame,
+        area,
+        Line::from(" 5 Beam shape at one instant "),
+        theme,
+    );
+    let runs = shown_runs(app);
+    let Some(main) = runs.first().filter(|m| !m.run.series.is_empty()) else {
+        return chart::placeholder(frame, inner, app, theme);
+    };
+    let marker = app.marker();
+    let time = app.scenario.view.playback_time;
+    let sample = nearest_sample(&main.run.series, time);
+    let xi = main.run.series.xi[sample];
+    let playing = match (app.playing, marker.is_ascii()) {
+        (true, false) => "▶ playing",
+        (true, true) => "> playing",
+        (false, _) => "|| paused",
+    };
+    let mut header = vec![Line::from(format!(
+        "t = {} of {} s, x/L = {xi:.3}  {playing}",
+        figure(main.run.series.t[sample]),
+        figure(main.run.t_end)
+    ))];
+
+    // One y range for the whole traverse, so that the playback does not rescale: the extremes under the load, of
+    // the unsprung mass and at midspan (mm), with a margin for the shape elsewhere.
+    let (mut low, mut high) = (0.0f64, 0.0f64);
+    for shown in &runs {
+        let series = &shown.run.series;
+        for &w in series
+            .w_load
+            .iter()
+            .chain(&series.u)
+            .chain(&series.w_midspan)
+        {
+            low = low.min(w * 1e3);
+            high = high.max(w * 1e3);
+        }
+    }
+    let margin = 0.1 * (high - low).max(1e-6);
+    let (low, high) = (low - margin, high + margin);
+    let span = high - low;
+
+    let points = (usize::from(inner.width) * 2).clamp(16, 400);
+    let mass = if marker.is_ascii() { 'o' } else { '●' };
+    let mut entries = Vec::new();
+    // Curves are drawn in order, the last on top: the comparison run's first, the run's beam and mass last.
+    let mut curves = Vec::new();
+    let mut on_top = Vec::new();
+    for (slot, shown) in runs.iter().enumerate() {
+        let series = &shown.run.series;
+        let k = nearest_sample(series, time);
+        let beam: Vec<(f64, f64)> = shown
+            .run
+            .beam_shape(k, points)
+            .into_iter()
+            .map(|(x, w)| (x, w * 1e3))
+            .collect();
+        let (u, w) = (series.u[k] * 1e3, series.w_load[k] * 1e3);
+        let group = [
+            Curve::line(beam, slot),
+            Curve::marked(vec![(series.xi[k], u)], slot, GraphType::Scatter, mass),
+        ];
+        if slot == 0 {
+            on_top.extend(group);
+        } else {
+            curves.extend(group);
+        }
+        let contact = if series.in_contact[k] {
+            "in contact"
+        } else {
+            "in flight"
+        };
+        entries.push((
+            vec![
+                glyph(marker, slot, theme),
+                Span::raw(format!(" {}", shown.law)),
+            ],
+            format!("w {} mm, u {} mm, {contact}", figure(w), figure(u)),
+        ));
+    }
+    header.extend(legend(entries, inner.width));
+
+    // The oscillator above its unsprung mass: the suspension as a strut, the sprung mass as a box (not to scale).
+    let u = main.run.series.u[sample] * 1e3;
+    let (box_low, box_high, half_width) = (high + 0.25 * span, high + 0.45 * span, 0.03);
+    curves.push(Curve::line(vec![(xi, u), (xi, box_low)], 0));
+    curves.push(Curve::line(
+        vec![
+            (xi - half_width, box_low),
+            (xi + half_width, box_low),
+            (xi + half_width, box_high),
+            (xi - half_width, box_high),
+            (xi - half_width, box_low),
+        ],
+        0,
+    ));
+    curves.extend(on_top);
+    let plot = Plot {
+        header,
+        curves,
+        y_title: "w (mm)".to_string(),
+        y_range: (low, high + 0.45 * span),
+    };
+    chart::draw(frame, inner, plot, app, theme);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_nearest_sample_is_found() {
+        let series = Series {
+            t: vec![0.0, 0.1, 0.2, 0.3],
+            ..Series::default()
+        };
+        assert_eq!(nearest_sample(&series, 0.0), 0);
+        assert_eq!(nearest_sample(&series, 0.14), 1);
+        assert_eq!(nearest_sample(&series, 0.16), 2);
+        assert_eq!(nearest_sample(&series, 9.0), 3);
+        assert_eq!(nearest_sample(&series, -1.0), 0);
+    }
+}

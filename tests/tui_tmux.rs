@@ -1,0 +1,175 @@
+//! The explorer in a real terminal: tmux runs the binary at 80×24, keys go in with send-keys and the screen comes
+//! back with capture-pane. Skipped, with a printed reason, only where tmux is not installed.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+/// A tmux server of this test's own (its own socket), killed when the test ends however it ends.
+struct Tmux {
+    socket: String,
+    cwd: PathBuf,
+}
+
+impl Tmux {
+    fn start(width: u16, height: u16, program: &[&str]) -> Tmux {
+        let socket = format!("beamsep-test-{}", std::process::id());
+        let cwd = std::env::temp_dir().join(&socket);
+        std::fs::create_dir_all(&cwd).unwrap();
+        let tmux = Tmux { socket, cwd };
+        let (w, h) = (width.to_string(), height.to_string());
+        let cwd = tmux.cwd.display().to_string();
+        let mut args = vec![
+            "new-session",
+            "-d",
+            "-s",
+            "explorer",
+            "-x",
+            &w,
+            "-y",
+            &h,
+            "-c",
+            &cwd,
+        ];
+        args.extend(program);
+        tmux.run(&args);
+        tmux.run(&["set-option", "-t", "explorer", "remain-on-exit", "on"]);
+        tmux
+    }
+
+    fn run(&self, args: &[&str]) -> Output {
+        let output = Command::new("tmux")
+            .arg("-L")
+            .arg(&self.socket)
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(
+            output.status.success(),
+            "tmux {args:?}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        output
+    }
+
+    fn keys(&self, keys: &[&str]) {
+        let mut args = vec!["send-keys", "-t", "explorer"];
+        args.extend(keys);
+        self.run(&args);
+    }
+
+    fn screen(&self) -> String {
+        String::from_utf8_lossy(&self.run(&["capture-pane", "-p", "-t", "explorer"]).stdout)
+            .into_owned()
+    }
+
+    /// Waits (at most a minute) for the screen to satisfy `done`, and returns it.
+    fn wait_for(&self, what: &str, done: impl Fn(&str) -> bool) -> String {
+        let deadline = Instant::now() + Duration::from_secs(60);
+        loop {
+            let screen = self.screen();
+            if done(&screen) {
+                return screen;
+            }
+            assert!(
+                Instant::now() < deadline,
+                "timed out waiting for {what}; the screen:\n{screen}"
+            );
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
+}
+
+impl Drop for Tmux {
+    fn drop(&mut self) {
+        let _ = Command::new("tmux")
+            .arg("-L")
+            .arg(&self.socket)
+            .arg("kill-server")
+            .output();
+        let _ = std::fs::remove_dir_all(&self.cwd);
+    }
+}
+
+#[test]
+fn the_explorer_in_a_real_terminal_at_80x24() {
+    if Command::new("tmux").arg("-V").output().is_err() {
+        eprintln!(
+            "skipped: tmux is not installed, so the explorer cannot be driven in a real terminal"
+        );
+        return;
+    }
+    let binary = env!("CARGO_BIN_EXE_beamsep");
+    // A locale that is not UTF-8: the explorer falls back to ASCII glyphs, which any terminal shows. The shell
+    // around it writes its exit status to a file in the session's folder.
+    let script = r#"env LC_ALL=C LANG=C NO_COLOR=1 "$0"; echo "exit $?" > exit-status"#;
+    let tmux = Tmux::start(80, 24, &["sh", "-c", script, binary]);
+
+    let screen = tmux.wait_for("the first runs", |s| {
+        s.contains("[2 trajectory]") && s.contains("steps")
+    });
+    assert!(screen.is_ascii(), "{screen}");
+    assert!(screen.contains("Unsprung mass u and beam w"), "{screen}");
+    assert!(screen.lines().all(|line| line.chars().count() <= 80));
+    assert_eq!(screen.lines().count(), 24, "{screen}");
+
+    tmux.keys(&["1"]);
+    tmux.wait_for("the deflection view", |s| s.contains("[1 deflection]"));
+
+    // Beam length 4.5 m -> 5 m: down one field, edit, clear, type, commit; the run follows.
+    tmux.keys(&["j", "Enter", "BSpace", "BSpace", "BSpace", "5", "Enter"]);
+    tmux.wait_for("the new length", |s| {
+        s.lines()
+            .any(|l| l.contains("length L") && l.contains(" 5 m"))
+    });
+    tmux.wait_for("the run of the new length", |s| !s.contains("running"));
+
+    // A refused value keeps the old one and says why.
+    tmux.keys(&["Enter", "BSpace", "-", "2", "Enter"]);
+    tmux.wait_for("the reason", |s| s.contains("! must be > 0"));
+    tmux.keys(&["Escape"]);
+    tmux.wait_for("the edit dropped", |s| {
+        !s.contains("! must be") && s.contains(" 5 m")
+    });
+
+    tmux.run(&["resize-window", "-t", "explorer", "-x", "50", "-y", "14"]);
+    tmux.wait_for("the too-small notice", |s| s.contains("too small"));
+    tmux.run(&["resize-window", "-t", "explorer", "-x", "80", "-y", "24"]);
+    tmux.wait_for("the explorer again", |s| s.contains("[1 deflection]"));
+
+    tmux.keys(&["?"]);
+    tmux.wait_for("the help", |s| {
+        s.contains("Keys") && s.contains("previous field")
+    });
+    tmux.keys(&["Escape"]);
+    tmux.wait_for("the help closed", |s| !s.contains("previous field"));
+
+    tmux.keys(&["4"]);
+    tmux.wait_for("the map's sweep", |s| {
+        s.contains("Separation map") && s.contains("runs")
+    });
+    tmux.keys(&["x"]);
+
+    tmux.keys(&["q"]);
+    let exit_file = tmux.cwd.join("exit-status");
+    let deadline = Instant::now() + Duration::from_secs(20);
+    let exit = loop {
+        if let Ok(text) = std::fs::read_to_string(&exit_file)
+            && text.ends_with('\n')
+        {
+            break text;
+        }
+        assert!(
+            Instant::now() < deadline,
+            "the explorer did not quit:\n{}",
+            tmux.screen()
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    assert_eq!(exit.trim(), "exit 0", "the explorer exits cleanly");
+    let after = tmux.screen();
+    assert!(
+        !after.contains("deflection"),
+        "the alternate screen is left on exit:\n{after}"
+    );
+}

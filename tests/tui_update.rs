@@ -1,0 +1,611 @@
+//! The explorer's update logic, driven by messages as the runtime would send them: key sequences that edit, commit
+//! and refuse values, switch views, start and cancel sweeps; stale and failed results; presets loaded and saved.
+
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+
+use beamsep::tui::MarkerSet;
+use beamsep::tui::app::{Activity, App, AppConfig, Level, Overlay};
+use beamsep::tui::keys::BINDINGS;
+use beamsep::tui::message::{Command, JobError, JobKind, Message, SolverJob, Task};
+use beamsep::tui::update::{DEBOUNCE_TICKS, start, update};
+use beamsep::tui::view::render_text;
+use beamsep::tui::worker::perform;
+use beamsep_core::scenario::{ContactLaw, Scenario, ViewName};
+use beamsep_core::simulation::{RunOptions, simulate};
+
+fn app_with(scenario: Scenario) -> App {
+    App::new(
+        scenario,
+        AppConfig {
+            marker: MarkerSet::Braille,
+            color: false,
+            presets_dir: PathBuf::from("presets"),
+            preset_path: None,
+        },
+    )
+}
+
+fn press(app: &mut App, code: KeyCode) -> Vec<Command> {
+    update(app, Message::Key(KeyEvent::new(code, KeyModifiers::NONE)))
+}
+
+fn type_text(app: &mut App, text: &str) {
+    for c in text.chars() {
+        press(app, KeyCode::Char(c));
+    }
+}
+
+/// Moves the form's cursor down to a field.
+fn select(app: &mut App, key: &str) {
+    press(app, KeyCode::Home);
+    for _ in 0..100 {
+        if app.form.field().key == key {
+            return;
+        }
+        press(app, KeyCode::Char('j'));
+    }
+    panic!("no field {key}");
+}
+
+fn clear_edit(app: &mut App) {
+    for _ in 0..40 {
+        press(app, KeyCode::Backspace);
+    }
+}
+
+fn solver_jobs(commands: &[Command]) -> Vec<&SolverJob> {
+    commands
+        .iter()
+        .filter_map(|c| match c {
+            Command::Solve(job) => Some(job),
+            _ => None,
+        })
+        .collect()
+}
+
+fn ticks(app: &mut App, n: u8) -> Vec<Command> {
+    (0..n).flat_map(|_| update(app, Message::Tick)).collect()
+}
+
+#[test]
+fn an_edit_is_committed_and_runs_after_the_debounce() {
+    let mut app = app_with(Scenario::default());
+    let first = start(&mut app);
+    assert_eq!(
+        solver_jobs(&first).len(),
+        2,
+        "the run and the comparison run start at once"
+    );
+
+    select(&mut app, "oscillator.speed_kmh");
+    press(&mut app, KeyCode::Enter);
+    assert_eq!(app.form.editing.as_ref().map(|e| e.text()), Some("360"));
+    clear_edit(&mut app);
+    type_text(&mut app, "260");
+    assert!(
+        press(&mut app, KeyCode::Enter).is_empty(),
+        "a commit waits for the debounce"
+    );
+    assert_eq!(app.scenario.oscillator.speed_kmh, 260.0);
+    assert!(app.form.editing.is_none() && app.form.error.is_none());
+    assert_eq!(app.form.value(), "260");
+
+    assert!(ticks(&mut app, DEBOUNCE_TICKS - 1).is_empty());
+    let commands = ticks(&mut app, 1);
+    let jobs = solver_jobs(&commands);
+    assert_eq!(jobs.len(), 2);
+    assert!(
+        jobs.iter()
+            .all(|j| j.scenario.oscillator.speed_kmh == 260.0)
+    );
+    assert_eq!(jobs[1].scenario.contact.law, ContactLaw::VelocityMatching);
+    assert!(ticks(&mut app, 5).is_empty(), "nothing new to run");
+}
+
+#[test]
+fn a_bad_value_is_refused_with_its_reason_and_nothing_is_lost() {
+    let mut app = app_with(Scenario::default());
+    start(&mut app);
+    let before = app.scenario.clone();
+    select(&mut app, "oscillator.sprung_mass");
+    for (text, reason) in [
+        ("-5", "must be"),
+        ("heavy", "expected a finite number"),
+        ("1e99", "must be"),
+    ] {
+        press(&mut app, KeyCode::Enter);
+        clear_edit(&mut app);
+        type_text(&mut app, text);
+        press(&mut app, KeyCode::Enter);
+        let error = app.form.error.clone().expect("the value is refused");
+        assert_eq!(error.key, "oscillator.sprung_mass");
+        assert!(error.message.contains(reason), "{text}: {}", error.message);
+        assert_eq!(app.scenario, before, "the scenario keeps its value");
+        assert_eq!(
+            app.form.editing.as_ref().map(|e| e.text()),
+            Some(text),
+            "the typed text is kept to fix"
+        );
+        assert!(render_text(&app, 80, 24).contains(&format!("! {}", &error.message[..10])));
+        press(&mut app, KeyCode::Esc);
+        assert!(app.form.editing.is_none() && app.form.error.is_none());
+        assert!(!app.quit, "Esc in an edit only drops the edit");
+    }
+    assert_eq!(app.form.value(), "50");
+    assert!(
+        ticks(&mut app, 10).is_empty(),
+        "a refused value starts no run"
+    );
+}
+
+#[test]
+fn an_error_about_another_field_is_shown_whole() {
+    let mut app = app_with(Scenario::default());
+    select(&mut app, "oscillator.unsprung_mass");
+    press(&mut app, KeyCode::Enter);
+    clear_edit(&mut app);
+    type_text(&mut app, "0");
+    press(&mut app, KeyCode::Enter);
+    let message = app.form.error.clone().unwrap().message;
+    assert!(message.starts_with("contact.law"), "{message}");
+}
+
+#[test]
+fn choice_fields_cycle_with_the_arrows() {
+    let mut app = app_with(Scenario::default());
+    select(&mut app, "contact.law");
+    press(&mut app, KeyCode::Right);
+    assert_eq!(app.scenario.contact.law, ContactLaw::Restitution);
+    press(&mut app, KeyCode::Left);
+    press(&mut app, KeyCode::Char('h'));
+    assert_eq!(app.scenario.contact.law, ContactLaw::VelocityMatching);
+    assert_eq!(app.debounce, Some(DEBOUNCE_TICKS));
+
+    select(&mut app, "beam.supports");
+    press(&mut app, KeyCode::Char('l'));
+    assert_eq!(app.scenario.beam.supports.name(), "fixed-pinned");
+
+    // A choice that does not validate is refused beside its field.
+    let mut one_mass = Scenario::default();
+    one_mass.contact.law = ContactLaw::Bilateral;
+    one_mass.oscillator.unsprung_mass = 0.0;
+    let mut app = app_with(one_mass);
+    select(&mut app, "contact.law");
+    press(&mut app, KeyCode::Right);
+    assert_eq!(app.scenario.contact.law, ContactLaw::Bilateral);
+    assert!(app.form.error.is_some());
+    press(&mut app, KeyCode::Down);
+    assert!(
+        app.form.error.is_none(),
+        "leaving the field drops its error"
+    );
+}
+
+#[test]
+fn views_switch_by_number_and_bracket() {
+    let mut app = app_with(Scenario::default());
+    start(&mut app);
+    assert_eq!(app.view(), ViewName::Trajectory, "the preset's view");
+    for (key, view) in [
+        ('1', ViewName::Deflection),
+        ('3', ViewName::Contact),
+        ('5', ViewName::Shape),
+    ] {
+        assert!(press(&mut app, KeyCode::Char(key)).is_empty());
+        assert_eq!(app.view(), view);
+    }
+    press(&mut app, KeyCode::Char(']'));
+    assert_eq!(app.view(), ViewName::Deflection, "wraps around");
+    press(&mut app, KeyCode::Char('['));
+    let commands = press(&mut app, KeyCode::Char('['));
+    assert_eq!(app.view(), ViewName::Map);
+    let jobs = solver_jobs(&commands);
+    assert_eq!(jobs.len(), 1, "the map view starts its sweep");
+    assert_eq!(jobs[0].kind, JobKind::Sweep);
+    assert_eq!(app.sweep.total(), 122);
+    assert!(
+        press(&mut app, KeyCode::Char('4')).is_empty(),
+        "the sweep is not started twice"
+    );
+}
+
+#[test]
+fn a_sweep_is_cancelled_and_keeps_what_it_found() {
+    let mut app = app_with(Scenario::default());
+    start(&mut app);
+    let commands = press(&mut app, KeyCode::Char('4'));
+    let generation = solver_jobs(&commands)[0].generation;
+    let run = beamsep_core::sweep::SweepRun {
+        value: 100.0,
+        separations: Vec::new(),
+        warnings: Vec::new(),
+        error: None,
+    };
+    let progress = |index| Message::SweepProgress {
+        generation,
+        progress: beamsep_core::sweep::SweepProgress {
+            layer: 0,
+            index,
+            run: run.clone(),
+        },
+        elapsed: Duration::from_millis(100),
+    };
+    update(&mut app, progress(0));
+    update(&mut app, progress(1));
+    assert_eq!(app.sweep.done, 2);
+    assert_eq!(app.sweep.time_left(), Some(Duration::from_millis(6000)));
+
+    let commands = press(&mut app, KeyCode::Char('x'));
+    assert!(
+        commands.contains(&Command::Cancel(JobKind::Sweep)),
+        "{commands:?}"
+    );
+    assert_eq!(app.sweep.activity, Activity::Cancelling);
+    update(
+        &mut app,
+        Message::SweepFinished {
+            generation,
+            result: Err(JobError::Cancelled),
+            elapsed: Duration::from_millis(300),
+        },
+    );
+    assert_eq!(app.sweep.activity, Activity::Cancelled);
+    assert_eq!(app.sweep.done, 2, "the finished runs stay on the map");
+    assert!(render_text(&app, 80, 24).contains("cancelled at 2/122"));
+    assert!(
+        press(&mut app, KeyCode::Char('4')).is_empty(),
+        "a cancelled sweep is not restarted by itself"
+    );
+    let commands = press(&mut app, KeyCode::Char('r'));
+    assert!(
+        solver_jobs(&commands)
+            .iter()
+            .any(|j| j.kind == JobKind::Sweep),
+        "r runs it again"
+    );
+    assert_eq!(app.sweep.done, 0);
+}
+
+#[test]
+fn stale_results_are_ignored_and_fresh_ones_shown() {
+    let mut app = app_with(Scenario::default());
+    app.scenario.view.compare = false;
+    let old = solver_jobs(&start(&mut app))[0].clone();
+    select(&mut app, "beam.modes");
+    press(&mut app, KeyCode::Enter);
+    clear_edit(&mut app);
+    type_text(&mut app, "4");
+    press(&mut app, KeyCode::Enter);
+    let new = solver_jobs(&ticks(&mut app, DEBOUNCE_TICKS))[0].clone();
+    assert!(new.generation > old.generation);
+
+    let finished = |job: &SolverJob| {
+        let run = simulate(
+            &job.scenario,
+            &RunOptions {
+                samples: 11,
+                cancel: None,
+            },
+        )
+        .unwrap();
+        Message::RunFinished {
+            kind: job.kind,
+            generation: job.generation,
+            result: Ok(Box::new(run)),
+            elapsed: Duration::from_millis(3),
+        }
+    };
+    update(&mut app, finished(&old));
+    assert!(
+        app.main.shown.is_none(),
+        "the result of a replaced run is dropped"
+    );
+    assert_eq!(app.main.activity, Activity::Running);
+    update(&mut app, finished(&new));
+    assert_eq!(app.main.activity, Activity::Idle);
+    assert_eq!(app.main.shown.as_ref().unwrap().run.modes.count(), 4);
+}
+
+#[test]
+fn a_worker_panic_is_shown_as_an_error() {
+    let mut app = app_with(Scenario::default());
+    let job = solver_jobs(&start(&mut app))[0].clone();
+    update(
+        &mut app,
+        Message::WorkerFailed {
+            kind: job.kind,
+            generation: job.generation,
+            message: "index out of bounds".into(),
+        },
+    );
+    assert!(
+        matches!(&app.main.activity, Activity::Failed(m) if m.contains("panicked: index out of bounds"))
+    );
+    let frame = render_text(&app, 80, 24);
+    assert!(
+        frame.contains("error: the run failed: the run thread panicked"),
+        "{frame}"
+    );
+    assert!(!app.quit);
+}
+
+#[test]
+fn quitting_keys() {
+    for (code, modifiers) in [
+        (KeyCode::Char('q'), KeyModifiers::NONE),
+        (KeyCode::Esc, KeyModifiers::NONE),
+        (KeyCode::Char('c'), KeyModifiers::CONTROL),
+    ] {
+        let mut app = app_with(Scenario::default());
+        start(&mut app);
+        let commands = update(&mut app, Message::Key(KeyEvent::new(code, modifiers)));
+        assert!(app.quit, "{code:?}");
+        assert!(
+            commands.contains(&Command::Cancel(JobKind::Main)),
+            "quitting stops the running jobs"
+        );
+    }
+    let mut app = app_with(Scenario::default());
+    press(&mut app, KeyCode::Enter);
+    type_text(&mut app, "q");
+    assert!(!app.quit, "q is typed into an edit");
+    update(
+        &mut app,
+        Message::Key(KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL)),
+    );
+    assert!(app.quit, "Ctrl-C quits even while editing");
+}
+
+#[test]
+fn the_help_lists_every_binding_of_the_key_table() {
+    let mut app = app_with(Scenario::default());
+    press(&mut app, KeyCode::Char('?'));
+    assert!(matches!(app.overlay, Overlay::Help { .. }));
+    let frame = render_text(&app, 200, 80);
+    for binding in BINDINGS {
+        assert!(
+            frame.contains(binding.help),
+            "the help misses '{}'",
+            binding.help
+        );
+    }
+    press(&mut app, KeyCode::Esc);
+    assert_eq!(app.overlay, Overlay::None);
+    assert!(!app.quit, "Esc closes the help first");
+}
+
+#[test]
+fn playback_plays_steps_and_stops_at_the_exit() {
+    let mut app = app_with(Scenario::default());
+    app.scenario.view.compare = false;
+    let job = solver_jobs(&start(&mut app))[0].clone();
+    let run = simulate(
+        &job.scenario,
+        &RunOptions {
+            samples: 101,
+            cancel: None,
+        },
+    )
+    .unwrap();
+    let t_end = run.t_end;
+    update(
+        &mut app,
+        Message::RunFinished {
+            kind: JobKind::Main,
+            generation: job.generation,
+            result: Ok(Box::new(run)),
+            elapsed: Duration::ZERO,
+        },
+    );
+    press(&mut app, KeyCode::Char('5'));
+    press(&mut app, KeyCode::Char('.'));
+    assert!((app.scenario.view.playback_time - 0.01 * t_end).abs() < 1e-12);
+    press(&mut app, KeyCode::Char('>'));
+    press(&mut app, KeyCode::Char(','));
+    assert!((app.scenario.view.playback_time - 0.1 * t_end).abs() < 1e-12);
+    press(&mut app, KeyCode::Char(' '));
+    assert!(app.playing);
+    ticks(&mut app, 200);
+    assert!(!app.playing, "the playback stops at the exit");
+    assert_eq!(app.scenario.view.playback_time, t_end);
+    press(&mut app, KeyCode::Char(' '));
+    assert!(
+        app.playing && app.scenario.view.playback_time == 0.0,
+        "and plays again from the entry"
+    );
+}
+
+/// A folder of its own under the system's temporary folder, removed at the end.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(name: &str) -> Scratch {
+        let dir = std::env::temp_dir().join(format!("beamsep-tui-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Scratch(dir)
+    }
+
+    fn path(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Carries out the file tasks among commands, as the runtime does, and feeds back their messages.
+fn perform_io(app: &mut App, commands: Vec<Command>) -> Vec<Command> {
+    let mut rest = Vec::new();
+    for command in commands {
+        match command {
+            Command::Io(task) => rest.extend(update(app, perform(task))),
+            other => rest.push(other),
+        }
+    }
+    rest
+}
+
+#[test]
+fn a_preset_that_fails_to_load_says_where_and_the_explorer_goes_on() {
+    let scratch = Scratch::new("load");
+    std::fs::write(scratch.path().join("broken.toml"), "[beam]\nlength = = 4\n").unwrap();
+    let mut good = Scenario {
+        name: "slow".into(),
+        ..Scenario::default()
+    };
+    good.oscillator.speed_kmh = 120.0;
+    std::fs::write(scratch.path().join("slow.toml"), good.to_toml()).unwrap();
+
+    let mut app = app_with(Scenario::default());
+    app.config.presets_dir = scratch.path().to_path_buf();
+    start(&mut app);
+    let commands = press(&mut app, KeyCode::Char('o'));
+    perform_io(&mut app, commands);
+    let Overlay::Picker(picker) = &app.overlay else {
+        panic!("the picker opens")
+    };
+    let names: Vec<&str> = picker.entries.iter().map(|e| e.name.as_str()).collect();
+    let built_in = beamsep::presets::built_in().len();
+    assert_eq!(names[0], "default", "the built-in presets come first");
+    assert_eq!(
+        names[built_in..],
+        ["broken", "slow"],
+        "then the folder's files"
+    );
+    let problem = picker.entries[built_in].problem.as_deref();
+    assert!(
+        problem.is_some_and(|p| p.contains("broken.toml:2:")),
+        "{problem:?}"
+    );
+
+    for _ in 0..built_in {
+        press(&mut app, KeyCode::Down);
+    }
+    let commands = press(&mut app, KeyCode::Enter);
+    assert!(perform_io(&mut app, commands).is_empty());
+    let notice = app.notice.clone().expect("the failure is told");
+    assert_eq!(notice.level, Level::Error);
+    assert!(notice.text.contains("broken.toml:2:10"), "{}", notice.text);
+    assert_eq!(
+        app.scenario,
+        Scenario::default(),
+        "the scenario is untouched"
+    );
+    assert!(render_text(&app, 80, 24).contains("broken.toml:2:10"));
+
+    let commands = press(&mut app, KeyCode::Char('o'));
+    perform_io(&mut app, commands);
+    for _ in 0..built_in + 1 {
+        press(&mut app, KeyCode::Down);
+    }
+    let commands = press(&mut app, KeyCode::Enter);
+    let jobs = perform_io(&mut app, commands);
+    assert_eq!(
+        app.scenario.oscillator.speed_kmh, 120.0,
+        "loading a preset replaces the scenario"
+    );
+    assert_eq!(
+        app.config.preset_path.as_deref(),
+        Some(scratch.path().join("slow.toml").as_path())
+    );
+    assert_eq!(solver_jobs(&jobs).len(), 2, "and runs it");
+}
+
+#[test]
+fn saving_asks_before_overwriting_and_a_failed_save_says_why() {
+    let scratch = Scratch::new("save");
+    let target = scratch.path().join("mine.toml");
+    let mut app = app_with(Scenario::default());
+    app.config.presets_dir = scratch.path().to_path_buf();
+    press(&mut app, KeyCode::Char('w'));
+    let Overlay::Save(prompt) = &app.overlay else {
+        panic!("the save prompt opens")
+    };
+    assert_eq!(
+        prompt.path.text(),
+        scratch.path().join("default.toml").display().to_string()
+    );
+    clear_edit(&mut app);
+    for _ in 0..400 {
+        press(&mut app, KeyCode::Backspace);
+    }
+    type_text(&mut app, &target.display().to_string());
+    let commands = press(&mut app, KeyCode::Enter);
+    assert!(perform_io(&mut app, commands).is_empty());
+    assert_eq!(app.overlay, Overlay::None);
+    assert!(
+        app.notice
+            .as_ref()
+            .is_some_and(|n| n.text.starts_with("saved"))
+    );
+    let saved = std::fs::read_to_string(&target).unwrap();
+    assert_eq!(Scenario::from_toml(&saved, "saved").unwrap(), app.scenario);
+
+    app.scenario.oscillator.speed_kmh = 200.0;
+    press(&mut app, KeyCode::Char('w'));
+    let commands = press(&mut app, KeyCode::Enter);
+    perform_io(&mut app, commands);
+    assert!(
+        matches!(&app.overlay, Overlay::Save(p) if p.confirm_overwrite),
+        "an existing file needs a yes"
+    );
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), saved);
+    press(&mut app, KeyCode::Char('n'));
+    assert!(matches!(&app.overlay, Overlay::Save(p) if !p.confirm_overwrite));
+    let commands = press(&mut app, KeyCode::Enter);
+    perform_io(&mut app, commands);
+    let commands = press(&mut app, KeyCode::Char('y'));
+    perform_io(&mut app, commands);
+    assert_eq!(app.overlay, Overlay::None);
+    assert!(
+        std::fs::read_to_string(&target)
+            .unwrap()
+            .contains("speed_kmh = 200.0")
+    );
+
+    press(&mut app, KeyCode::Char('w'));
+    for _ in 0..400 {
+        press(&mut app, KeyCode::Backspace);
+    }
+    let nowhere = scratch.path().join("no such folder").join("x.toml");
+    type_text(&mut app, &nowhere.display().to_string());
+    let commands = press(&mut app, KeyCode::Enter);
+    perform_io(&mut app, commands);
+    let Overlay::Save(prompt) = &app.overlay else {
+        panic!("the prompt stays open")
+    };
+    assert!(
+        prompt
+            .error
+            .as_deref()
+            .is_some_and(|e| e.contains("cannot save")),
+        "{:?}",
+        prompt.error
+    );
+    assert!(
+        std::fs::read_to_string(&target)
+            .unwrap()
+            .contains("speed_kmh = 200.0"),
+        "the old file is kept"
+    );
+}
+
+#[test]
+fn task_commands_name_the_presets_folder() {
+    let mut app = app_with(Scenario::default());
+    app.config.presets_dir = PathBuf::from("elsewhere");
+    let commands = press(&mut app, KeyCode::Char('o'));
+    assert_eq!(
+        commands,
+        [Command::Io(Task::ListPresets {
+            dir: PathBuf::from("elsewhere")
+        })]
+    );
+}

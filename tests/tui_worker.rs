@@ -1,0 +1,106 @@
+//! The explorer's runtime with real worker threads and no terminal: keys are handled while a 400-speed sweep or a
+//! slow run (200 modes at 1 km/h) is busy, and both can be cancelled.
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+
+use beamsep::tui::MarkerSet;
+use beamsep::tui::app::{Activity, App, AppConfig};
+use beamsep::tui::message::Message;
+use beamsep::tui::runtime::Runtime;
+use beamsep_core::scenario::{Scenario, ViewName};
+
+fn runtime(scenario: Scenario) -> Runtime {
+    Runtime::new(App::new(
+        scenario,
+        AppConfig {
+            marker: MarkerSet::Braille,
+            color: false,
+            presets_dir: PathBuf::from("presets"),
+            preset_path: None,
+        },
+    ))
+}
+
+fn key(c: char) -> Message {
+    Message::Key(KeyEvent::new(KeyCode::Char(c), KeyModifiers::NONE))
+}
+
+/// Handles messages from the workers until `done` holds, for at most a minute.
+fn pump_until(runtime: &mut Runtime, what: &str, done: impl Fn(&App) -> bool) {
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while !done(&runtime.app) {
+        assert!(Instant::now() < deadline, "timed out waiting for {what}");
+        if let Some(message) = runtime.next_message(Duration::from_millis(50)) {
+            runtime.dispatch(message);
+        }
+    }
+}
+
+#[test]
+fn input_is_handled_while_a_400_speed_sweep_runs() {
+    let mut scenario = Scenario::default();
+    scenario.view.open = ViewName::Map;
+    scenario.view.compare = false;
+    scenario.sweep.steps = 400;
+    let mut runtime = runtime(scenario);
+    assert_eq!(runtime.app.sweep.activity, Activity::Running);
+    assert_eq!(runtime.app.sweep.total(), 800);
+
+    // Keys go through update at once, whatever the workers are doing.
+    let busy =
+        |app: &App| app.sweep.activity == Activity::Running && app.sweep.done < app.sweep.total();
+    for (message, check) in [
+        (
+            key('j'),
+            (|app: &App| app.form.cursor == 1) as fn(&App) -> bool,
+        ),
+        (key('1'), |app| app.view() == ViewName::Deflection),
+        (key('c'), |app| app.scenario.view.compare),
+        (key('4'), |app| app.view() == ViewName::Map),
+    ] {
+        runtime.dispatch(message);
+        assert!(check(&runtime.app));
+        assert!(busy(&runtime.app), "the sweep is still running");
+    }
+    pump_until(&mut runtime, "the first sweep runs", |app| {
+        app.sweep.done >= 4
+    });
+    assert!(busy(&runtime.app), "the map fills while the sweep goes on");
+
+    runtime.dispatch(key('x'));
+    pump_until(&mut runtime, "the sweep to stop", |app| {
+        app.sweep.activity == Activity::Cancelled
+    });
+    assert!(runtime.app.sweep.done < runtime.app.sweep.total());
+}
+
+#[test]
+fn a_slow_run_stays_responsive_and_can_be_cancelled() {
+    let mut scenario = Scenario::default();
+    scenario.view.compare = false;
+    scenario.beam.modes = 200;
+    scenario.oscillator.speed_kmh = 1.0;
+    let mut runtime = runtime(scenario);
+    assert_eq!(runtime.app.main.activity, Activity::Running);
+    for c in "jjj2]".chars() {
+        runtime.dispatch(key(c));
+    }
+    assert_eq!(runtime.app.form.cursor, 3);
+    assert_eq!(runtime.app.view(), ViewName::Contact);
+    assert_eq!(
+        runtime.app.main.activity,
+        Activity::Running,
+        "keys did not wait for the solver"
+    );
+
+    runtime.dispatch(key('x'));
+    assert_eq!(runtime.app.main.activity, Activity::Cancelling);
+    pump_until(&mut runtime, "the run to stop", |app| {
+        app.main.activity == Activity::Cancelled
+    });
+    let frame = beamsep::tui::view::render_text(&runtime.app, 80, 24);
+    assert!(frame.contains("run: cancelled"), "{frame}");
+}
