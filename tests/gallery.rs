@@ -1,0 +1,80 @@
+//! The README's gallery: one explorer frame per figure preset of the paper, kept in sync with what the program draws.
+//! Each frame is also pinned as an insta snapshot.
+//!
+//! After an intended change: `BEAMSEP_UPDATE_README=1 cargo test --test gallery` rewrites the README section, and
+//! `cargo insta review` (or `INSTA_UPDATE=always`) the snapshots.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use beamsep::presets;
+use beamsep::tui::MarkerSet;
+use beamsep::tui::app::{App, AppConfig};
+use beamsep::tui::runtime::settle;
+use beamsep::tui::view::render_text;
+
+const START: &str = "<!-- GALLERY START: written by tests/gallery.rs -->";
+const END: &str = "<!-- GALLERY END -->";
+const WIDTH: u16 = 100;
+const HEIGHT: u16 = 30;
+
+/// A figure preset's frame as the explorer draws it once its runs are done, wall-clock times pinned (12 ms a run,
+/// 1.5 s a sweep) so the text is the same on every machine.
+fn frame(preset: &presets::Preset) -> String {
+    let mut app = App::new(
+        preset.scenario.clone(),
+        AppConfig {
+            marker: MarkerSet::Braille,
+            color: false,
+            presets_dir: PathBuf::from("presets"),
+            preset_path: None,
+        },
+    );
+    settle(&mut app);
+    for slot in [&mut app.main, &mut app.compare] {
+        if let Some(shown) = slot.shown.as_mut() {
+            shown.elapsed = Duration::from_millis(12);
+        }
+    }
+    app.sweep.elapsed = Duration::from_millis(1500);
+    render_text(&app, WIDTH, HEIGHT)
+}
+
+fn gallery() -> String {
+    let mut text = String::new();
+    for preset in presets::built_in().iter().filter(|p| p.name.starts_with("fig")) {
+        let frame = frame(preset);
+        insta::assert_snapshot!(preset.name.clone(), frame);
+        text.push_str(&format!(
+            "### {}: {}\n\n`beamsep tui --preset presets/{}.toml` (or `beamsep render --preset {} --width {WIDTH} --height {HEIGHT}`)\n\n```text\n{}\n```\n\n",
+            preset.name,
+            preset.description,
+            preset.name,
+            preset.name,
+            frame.trim_end()
+        ));
+    }
+    text
+}
+
+#[test]
+fn readme_gallery_matches_the_rendered_frames() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("README.md");
+    let readme = std::fs::read_to_string(&path).expect("README.md is readable");
+    let (Some(start), Some(end)) = (readme.find(START), readme.find(END)) else {
+        panic!("README.md has no gallery markers ({START} … {END})");
+    };
+    let current = &readme[start + START.len()..end];
+    let expected = format!("\n\n{}", gallery());
+    if current != expected {
+        if std::env::var_os("BEAMSEP_UPDATE_README").is_some() {
+            let updated = format!("{}{START}{expected}{}", &readme[..start], &readme[end..]);
+            std::fs::write(&path, updated).expect("README.md is writable");
+        } else {
+            panic!(
+                "the README gallery differs from the frames the program draws; \
+                 run `BEAMSEP_UPDATE_README=1 cargo test --test gallery` and review the diff"
+            );
+        }
+    }
+}
