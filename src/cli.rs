@@ -371,6 +371,9 @@ fn render(args: RenderArgs) -> anyhow::Result<()> {
     )?;
     let mut out = std::io::stdout().lock();
     out.write_all(frame.as_bytes())?;
+    if !frame.ends_with('\n') {
+        out.write_all(b"\n")?;
+    }
     out.flush()?;
     Ok(())
 }

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent};
 
-use beamsep_core::scenario::{ContactLaw, Scenario, ViewName};
+use beamsep_core::scenario::{ContactLaw, Scenario, SetValue, ViewName};
 
 use crate::presets::{PresetSource, SaveError};
 
@@ -218,10 +218,19 @@ fn start_sweep(app: &mut App, inputs: Scenario) -> Command {
     let labels: Vec<String> = if sweep.overlay.is_empty() {
         vec![inputs.contact.law.name().to_string()]
     } else {
+        // A number alone says little on the legend: name the field and its unit ("stiffness k 200000 N/m").
+        let field = form::field_of(&sweep.overlay)
+            .filter(|f| matches!(f.kind, form::FieldKind::Number));
         sweep
             .overlay_values
             .iter()
-            .map(ToString::to_string)
+            .map(|value| match (field, value) {
+                (Some(f), SetValue::Number(_)) => match f.unit {
+                    form::Unit::Fixed(unit) if !unit.is_empty() => format!("{} {value} {unit}", f.label),
+                    _ => format!("{} {value}", f.label),
+                },
+                _ => value.to_string(),
+            })
             .collect()
     };
     let values = sweep.values();
