@@ -242,11 +242,11 @@ impl Field {
             Choices::LoadModel => names(LoadModel::ALL.iter().map(|m| m.name()).collect()),
             Choices::ContactLaw => names(ContactLaw::ALL.iter().map(|l| l.name()).collect()),
             Choices::Toggle => names(vec!["true", "false"]),
-            Choices::SweepParam => numeric_keys(scenario),
+            Choices::SweepParam => numeric_keys(),
             Choices::OverlayKey => {
                 let mut keys = names(vec!["", "contact.law", "oscillator.model", "beam.supports"]);
                 keys.extend(
-                    numeric_keys(scenario)
+                    numeric_keys()
                         .into_iter()
                         .filter(|k| *k != scenario.sweep.param),
                 );

@@ -219,14 +219,16 @@ fn start_sweep(app: &mut App, inputs: Scenario) -> Command {
         vec![inputs.contact.law.name().to_string()]
     } else {
         // A number alone says little on the legend: name the field and its unit ("stiffness k 200000 N/m").
-        let field = form::field_of(&sweep.overlay)
-            .filter(|f| matches!(f.kind, form::FieldKind::Number));
+        let field =
+            form::field_of(&sweep.overlay).filter(|f| matches!(f.kind, form::FieldKind::Number));
         sweep
             .overlay_values
             .iter()
             .map(|value| match (field, value) {
                 (Some(f), SetValue::Number(_)) => match f.unit {
-                    form::Unit::Fixed(unit) if !unit.is_empty() => format!("{} {value} {unit}", f.label),
+                    form::Unit::Fixed(unit) if !unit.is_empty() => {
+                        format!("{} {value} {unit}", f.label)
+                    }
                     _ => format!("{} {value}", f.label),
                 },
                 _ => value.to_string(),

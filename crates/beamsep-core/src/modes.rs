@@ -164,6 +164,24 @@ impl ModeShapes {
             psi.len() == n && dpsi.len() == n && ddpsi.len() == n,
             "slices must have count() entries"
         );
+        if self.supports == Supports::PinnedPinned {
+            // √2 sin(nπx/L) and its derivatives by rotating (sin, cos) of πx/L: the hot path of most runs.
+            let (sin1, cos1) = (PI * x / self.length).sin_cos();
+            let (mut sin, mut cos) = (sin1, cos1);
+            for (((p, dp), ddp), mode) in psi
+                .iter_mut()
+                .zip(dpsi.iter_mut())
+                .zip(ddpsi.iter_mut())
+                .zip(&self.modes)
+            {
+                let beta = mode.beta;
+                *p = SQRT_2 * sin;
+                *dp = SQRT_2 * beta * cos;
+                *ddp = -SQRT_2 * beta * beta * sin;
+                (sin, cos) = (sin * cos1 + cos * sin1, cos * cos1 - sin * sin1);
+            }
+            return;
+        }
         self.for_each_mode(x, |i, beta, t| {
             psi[i] = t.value();
             dpsi[i] = beta * t.first_derivative();

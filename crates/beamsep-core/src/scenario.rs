@@ -445,12 +445,12 @@ impl Scenario {
 
     /// Every dotted key a scenario has, in file order (plus the derived [`MASS_RATIO_KEY`]).
     pub fn keys() -> Vec<String> {
-        let mut keys = Vec::new();
-        if let Ok(toml::Value::Table(table)) = toml::Value::try_from(Scenario::default()) {
-            collect_keys(&table, "", &mut keys);
-        }
-        keys.push(MASS_RATIO_KEY.into());
-        keys
+        key_table().iter().map(|(key, _)| key.clone()).collect()
+    }
+
+    /// Whether `key` names a number of the scenario (a key that sweeps and [`Scenario::get`] accept).
+    pub fn is_numeric_key(key: &str) -> bool {
+        key_table().iter().any(|(k, numeric)| k == key && *numeric)
     }
 
     /// Sets one dotted key from text, as `--set KEY=VALUE` and the explorer's forms do. The value is parsed as the
@@ -661,9 +661,7 @@ impl Scenario {
         }
 
         let w = &self.sweep;
-        if !w.param.is_empty() && !Scenario::keys().contains(&w.param)
-            || self.get(&w.param).is_none()
-        {
+        if !Scenario::is_numeric_key(&w.param) {
             return Err(ScenarioError::range(
                 "sweep.param",
                 format!("'{}'", w.param),
@@ -686,7 +684,7 @@ impl Scenario {
             ));
         }
         if !w.overlay.is_empty() {
-            if w.overlay == w.param || !Scenario::keys().contains(&w.overlay) {
+            if w.overlay == w.param || !key_table().iter().any(|(k, _)| *k == w.overlay) {
                 return Err(ScenarioError::range(
                     "sweep.overlay",
                     format!("'{}'", w.overlay),
@@ -715,7 +713,20 @@ impl Scenario {
 /// The most modes a scenario may ask for.
 pub const MAX_MODES: usize = 400;
 
-fn collect_keys(table: &toml::Table, prefix: &str, keys: &mut Vec<String>) {
+/// Every dotted key in file order, and whether it holds a number; built once (validation runs on every `set`).
+fn key_table() -> &'static [(String, bool)] {
+    static TABLE: std::sync::OnceLock<Vec<(String, bool)>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let mut keys = Vec::new();
+        if let Ok(toml::Value::Table(table)) = toml::Value::try_from(Scenario::default()) {
+            collect_keys(&table, "", &mut keys);
+        }
+        keys.push((MASS_RATIO_KEY.into(), true));
+        keys
+    })
+}
+
+fn collect_keys(table: &toml::Table, prefix: &str, keys: &mut Vec<(String, bool)>) {
     for (name, value) in table {
         let key = if prefix.is_empty() {
             name.clone()
@@ -724,7 +735,8 @@ fn collect_keys(table: &toml::Table, prefix: &str, keys: &mut Vec<String>) {
         };
         match value {
             toml::Value::Table(inner) => collect_keys(inner, &key, keys),
-            _ => keys.push(key),
+            toml::Value::Float(_) | toml::Value::Integer(_) => keys.push((key, true)),
+            _ => keys.push((key, false)),
         }
     }
 }

@@ -325,13 +325,17 @@ impl Model {
         let (q, rest) = y.as_slice().split_at(n);
         let qd = &rest[..n];
         let mut s = PointSums::default();
-        for i in 0..n {
-            let (q, qd) = (q[i], qd[i]);
-            let (p, dp, ddp) = (k.psi[i], k.dpsi[i], k.ddpsi[i]);
+        let modal = q
+            .iter()
+            .zip(qd)
+            .zip(&self.omega_sq)
+            .zip(&self.two_zeta_omega);
+        let shapes = k.psi.iter().zip(&k.dpsi).zip(&k.ddpsi);
+        for ((((&q, &qd), &omega_sq), &two_zeta_omega), ((&p, &dp), &ddp)) in modal.zip(shapes) {
             s.w += p * q;
             s.w_dot += p * qd + xd * dp * q;
             s.psi_sq += p * p;
-            s.free_accel_deficit += p * (self.omega_sq[i] * q + self.two_zeta_omega[i] * qd)
+            s.free_accel_deficit += p * (omega_sq * q + two_zeta_omega * qd)
                 - dp * (2.0 * xd * qd + xdd * q)
                 - xd * xd * ddp * q;
         }

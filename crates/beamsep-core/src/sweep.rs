@@ -66,10 +66,10 @@ impl SweepPlan {
         values: &[f64],
         overlay: Option<(&str, &[SetValue])>,
     ) -> Result<SweepPlan, ScenarioError> {
-        if base.get(param).is_none() {
+        if !Scenario::is_numeric_key(param) {
             return Err(ScenarioError::UnknownKey {
                 key: param.into(),
-                known: numeric_keys(base).join(", "),
+                known: numeric_keys().join(", "),
             });
         }
         let layers = match overlay {
@@ -173,11 +173,11 @@ impl SweepPlan {
 }
 
 /// The keys a sweep can vary.
-pub fn numeric_keys(scenario: &Scenario) -> Vec<String> {
+pub fn numeric_keys() -> Vec<String> {
     Scenario::keys()
         .into_iter()
         .filter(|k| {
-            scenario.get(k).is_some()
+            Scenario::is_numeric_key(k)
                 && !k.starts_with("sweep.")
                 && !k.starts_with("view.")
                 && !k.starts_with("solver.max")
