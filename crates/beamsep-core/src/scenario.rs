@@ -577,13 +577,7 @@ impl Scenario {
             "N m²",
         )?;
         positive("beam.mass_per_length", b.mass_per_length, 1e-6, 1e9, "kg/m")?;
-        if !(1..=MAX_MODES).contains(&b.modes) {
-            return Err(ScenarioError::range(
-                "beam.modes",
-                b.modes,
-                format!("must be a whole number from 1 to {MAX_MODES}"),
-            ));
-        }
+        whole("beam.modes", b.modes, 1, MAX_MODES)?;
         within("beam.damping_ratio", b.damping_ratio, 0.0, 0.99, "")?;
 
         let o = &self.oscillator;
@@ -645,20 +639,8 @@ impl Scenario {
             1e-3,
             "s",
         )?;
-        if !(1..=100_000).contains(&s.max_events) {
-            return Err(ScenarioError::range(
-                "solver.max_events",
-                s.max_events,
-                "must be from 1 to 100000",
-            ));
-        }
-        if !(1..=100_000_000).contains(&s.max_steps) {
-            return Err(ScenarioError::range(
-                "solver.max_steps",
-                s.max_steps,
-                "must be from 1 to 100000000",
-            ));
-        }
+        whole("solver.max_events", s.max_events, 1, 100_000)?;
+        whole("solver.max_steps", s.max_steps, 1, 100_000_000)?;
 
         let w = &self.sweep;
         if !Scenario::is_numeric_key(&w.param) {
@@ -676,13 +658,7 @@ impl Scenario {
                 "sweep.from and sweep.to must be finite numbers",
             ));
         }
-        if !(1..=10_000).contains(&w.steps) {
-            return Err(ScenarioError::range(
-                "sweep.steps",
-                w.steps,
-                "must be from 1 to 10000",
-            ));
-        }
+        whole("sweep.steps", w.steps, 1, 10_000)?;
         if !w.overlay.is_empty() {
             if w.overlay == w.param || !key_table().iter().any(|(k, _)| *k == w.overlay) {
                 return Err(ScenarioError::range(
@@ -769,6 +745,19 @@ fn positive(field: &str, value: f64, min: f64, max: f64, unit: &str) -> Result<(
             field,
             value,
             format!("must be > 0, from {min:e} to {max:e}{}", unit_suffix(unit)),
+        ))
+    }
+}
+
+/// A count `value` must lie in [min, max].
+fn whole(field: &str, value: usize, min: usize, max: usize) -> Result<(), ScenarioError> {
+    if (min..=max).contains(&value) {
+        Ok(())
+    } else {
+        Err(ScenarioError::range(
+            field,
+            value,
+            format!("must be a whole number from {min} to {max}"),
         ))
     }
 }
