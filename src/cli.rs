@@ -1,7 +1,7 @@
 //! The headless command line: run, sweep, render and list the same scenarios as the explorer, for scripts.
 
 use std::io::{IsTerminal, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, bail};
@@ -13,6 +13,7 @@ use beamsep_core::scenario::{Scenario, SetValue, ViewName};
 use beamsep_core::simulation::{RunOptions, simulate};
 use beamsep_core::sweep::{SweepPlan, SweepProgress};
 
+use crate::atomic_file::write_atomically;
 use crate::presets;
 use crate::tui::{self, ExplorerOptions, MarkerSet};
 
@@ -459,32 +460,6 @@ fn write_output(
             path.display()
         );
     }
-    let temporary = temporary_beside(path)?;
-    let result = (|| -> anyhow::Result<()> {
-        let file = std::fs::File::create(&temporary)?;
-        let mut out = std::io::BufWriter::new(file);
-        write(&mut out, args.format)?;
-        out.flush()?;
-        std::fs::rename(&temporary, path)?;
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temporary);
-    }
-    result.with_context(|| format!("--output {}", path.display()))
-}
-
-fn temporary_beside(path: &Path) -> anyhow::Result<PathBuf> {
-    let Some(name) = path.file_name() else {
-        bail!("--output {}: the path names no file", path.display());
-    };
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    Ok(dir.join(format!(
-        ".{}.tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    )))
+    write_atomically(path, |out| write(out, args.format))
+        .with_context(|| format!("--output {}", path.display()))
 }

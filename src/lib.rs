@@ -1,5 +1,6 @@
 //! beamsep as a library: the command line, the presets and the terminal explorer, thin layers over `beamsep-core`.
 
+pub mod atomic_file;
 pub mod cli;
 pub mod presets;
 pub mod tui;

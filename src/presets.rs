@@ -126,28 +126,12 @@ pub fn save(scenario: &Scenario, path: &Path, overwrite: bool) -> Result<(), Sav
     if path.exists() && !overwrite {
         return Err(SaveError::Exists { path: shown });
     }
-    let io = |e: std::io::Error| SaveError::Io {
-        path: shown.clone(),
-        message: e.to_string(),
-    };
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let file_name = path.file_name().ok_or_else(|| SaveError::Io {
-        path: shown.clone(),
-        message: "the path names no file".into(),
-    })?;
-    let temporary = dir.join(format!(
-        ".{}.tmp-{}",
-        file_name.to_string_lossy(),
-        std::process::id()
-    ));
     let text = scenario.to_toml();
-    let written = std::fs::write(&temporary, text).and_then(|()| std::fs::rename(&temporary, path));
-    if let Err(e) = written {
-        let _ = std::fs::remove_file(&temporary);
-        return Err(io(e));
-    }
+    crate::atomic_file::write_atomically(path, |out| out.write_all(text.as_bytes())).map_err(
+        |e| SaveError::Io {
+            path: shown,
+            message: e.to_string(),
+        },
+    )?;
     Ok(())
 }

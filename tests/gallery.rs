@@ -42,7 +42,10 @@ fn frame(preset: &presets::Preset) -> String {
 
 fn gallery() -> String {
     let mut text = String::new();
-    for preset in presets::built_in().iter().filter(|p| p.name.starts_with("fig")) {
+    for preset in presets::built_in()
+        .iter()
+        .filter(|p| p.name.starts_with("fig"))
+    {
         let frame = frame(preset);
         insta::assert_snapshot!(preset.name.clone(), frame);
         text.push_str(&format!(

@@ -36,7 +36,8 @@ impl Impact {
     /// Plastic: p = (ẇ⁻ − u̇⁻)/(1/m_u + 1/M) (Eq. 18), so that u̇⁺ = ẇ⁺. Restitution: (1 + e) times that, so that
     /// u̇⁺ − ẇ⁺ = −e (u̇⁻ − ẇ⁻). Velocity matching: no impulse; the mass takes the beam's velocity.
     pub fn landing(&self, u_dot: f64, w_dot: f64) -> Landing {
-        let closing = w_dot - u_dot;
+        // A gap closing at a negative speed is rounding (a landing located a hair late): never pull the beam up.
+        let closing = (w_dot - u_dot).max(0.0);
         let plastic = closing / (1.0 / self.unsprung_mass + self.inverse_point_mass);
         match self.law {
             ContactLaw::Bilateral | ContactLaw::VelocityMatching => Landing {

@@ -547,6 +547,57 @@ pub fn find_crossing(
     )
 }
 
+/// The most sampling intervals per step [`find_crossing_with_ends`] uses.
+const MAX_SAMPLE_INTERVALS: usize = 16;
+
+/// Sampled values that stay positive can still hide a dip through zero between them: a contact force grazing zero
+/// for a few microseconds. When the smallest sample is a local minimum close to zero (below a quarter of the largest
+/// |g| sampled), a golden-section search of the two intervals around it looks for the dip's bottom; a bottom at or
+/// below zero gives the bracket (the sample on its left, the bottom).
+fn graze(
+    samples: &[(f64, f64)],
+    g: &mut impl FnMut(f64) -> f64,
+) -> Option<((f64, f64), (f64, f64))> {
+    let (k, &(_, lowest)) = samples
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.1.total_cmp(&b.1.1))?;
+    let largest = samples.iter().map(|s| s.1.abs()).fold(0.0, f64::max);
+    if !(lowest > 0.0 && lowest < 0.25 * largest) {
+        return None;
+    }
+    let (mut a, mut b) = (
+        samples[k.saturating_sub(1)].0,
+        samples[(k + 1).min(samples.len() - 1)].0,
+    );
+    const RATIO: f64 = 0.618_033_988_749_895;
+    let (mut c, mut d) = (b - RATIO * (b - a), a + RATIO * (b - a));
+    let (mut gc, mut gd) = (g(c), g(d));
+    for _ in 0..GRAZE_ITERATIONS {
+        if gc.min(gd) <= 0.0 {
+            break;
+        }
+        if gc < gd {
+            (b, d, gd) = (d, c, gc);
+            c = b - RATIO * (b - a);
+            gc = g(c);
+        } else {
+            (a, c, gc) = (c, d, gd);
+            d = a + RATIO * (b - a);
+            gd = g(d);
+        }
+    }
+    let (bottom, g_bottom) = if gc <= gd { (c, gc) } else { (d, gd) };
+    if g_bottom > 0.0 {
+        return None;
+    }
+    let left = samples.iter().rev().find(|s| s.0 < bottom && s.1 > 0.0)?;
+    Some((*left, (bottom, g_bottom)))
+}
+
+/// Golden-section steps of [`graze`]: they shrink the searched span to 0.618¹⁶ ≈ 5e-4 of two sampling intervals.
+const GRAZE_ITERATIONS: usize = 16;
+
 /// [`find_crossing`] for a caller that already knows g at both ends of the step (the end of the previous step, and
 /// the step's last stage, which the FSAL property evaluates at exactly (t1, y1)): saves two evaluations per step.
 #[allow(clippy::too_many_arguments)]
@@ -571,25 +622,24 @@ pub fn find_crossing_with_ends(
     };
 
     let (t0, t1) = (step.t0(), step.t1());
-    let intervals = interior_samples + 1;
-    let mut left = t0;
-    let mut g_left = sign * g_start;
+    let intervals = (interior_samples + 1).min(MAX_SAMPLE_INTERVALS);
+    let mut samples = [(0.0, 0.0); MAX_SAMPLE_INTERVALS + 1];
+    samples[0] = (t0, sign * g_start);
     let mut bracket = None;
     for i in 1..=intervals {
-        let (right, g_right) = if i == intervals {
+        samples[i] = if i == intervals {
             (t1, sign * g_end)
         } else {
-            let right = t0 + (t1 - t0) * (i as f64 / intervals as f64);
-            (right, signed_g(right))
+            let t = t0 + (t1 - t0) * (i as f64 / intervals as f64);
+            (t, signed_g(t))
         };
-        if g_left > 0.0 && g_right <= 0.0 {
-            bracket = Some((right, g_right));
+        if samples[i - 1].1 > 0.0 && samples[i].1 <= 0.0 {
+            bracket = Some((samples[i - 1], samples[i]));
             break;
         }
-        left = right;
-        g_left = g_right;
     }
-    let (mut right, mut g_right) = bracket?;
+    let bracket = bracket.or_else(|| graze(&samples[..=intervals], &mut signed_g));
+    let ((mut left, mut g_left), (mut right, mut g_right)) = bracket?;
 
     let tolerance = time_tolerance.max(4.0 * f64::EPSILON * t0.abs().max(t1.abs()));
     let mut widths_before = [f64::INFINITY; 2];

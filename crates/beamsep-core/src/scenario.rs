@@ -373,6 +373,14 @@ pub enum ScenarioError {
     },
     #[error("{origin}: {message}")]
     Read { origin: String, message: String },
+    /// A value of a preset file outside its range, with where the key stands in the file.
+    #[error("{origin}:{line}:{column}: {source}")]
+    InFile {
+        origin: String,
+        line: usize,
+        column: usize,
+        source: Box<ScenarioError>,
+    },
     #[error("unknown key '{key}'; known keys: {known}")]
     UnknownKey { key: String, known: String },
     #[error("{key} = '{value}': {reason}")]
@@ -405,9 +413,31 @@ impl ScenarioError {
                 Some(key)
             }
             ScenarioError::OutOfRange { field, .. } => Some(field),
+            ScenarioError::InFile { source, .. } => source.field(),
             _ => None,
         }
     }
+}
+
+/// Line and column of `section.key = …` in a preset's text: the first line assigning `key` after the `[section]`
+/// header (or before any header for a top-level key).
+fn locate_key(text: &str, dotted: &str) -> Option<(usize, usize)> {
+    let (section, key) = dotted.rsplit_once('.').unwrap_or(("", dotted));
+    let mut current = String::new();
+    for (number, line) in text.lines().enumerate() {
+        let trimmed = line.trim_start();
+        if let Some(header) = trimmed.strip_prefix('[') {
+            current = header.split(']').next().unwrap_or("").trim().to_string();
+            continue;
+        }
+        let assigns = trimmed
+            .strip_prefix(key)
+            .is_some_and(|rest| rest.trim_start().starts_with('='));
+        if current == section && assigns {
+            return Some((number + 1, line.len() - trimmed.len() + 1));
+        }
+    }
+    None
 }
 
 /// Line and column (both from 1) of a byte offset in a text.
@@ -433,7 +463,19 @@ impl Scenario {
                 message: e.message().trim().to_string(),
             }
         })?;
-        scenario.validate()?;
+        scenario.validate().map_err(|e| {
+            // Point at the key in the file; a key left at its default (a rule between two keys) points at line 1.
+            let (line, column) = e
+                .field()
+                .and_then(|key| locate_key(text, key))
+                .unwrap_or((1, 1));
+            ScenarioError::InFile {
+                origin: origin.into(),
+                line,
+                column,
+                source: Box::new(e),
+            }
+        })?;
         Ok(scenario)
     }
 
@@ -824,6 +866,18 @@ mod tests {
             Scenario::from_toml("[oscillator]\nspeed_kmh = \"fast\"\n", "f.toml").unwrap_err();
         assert!(
             matches!(err, ScenarioError::Syntax { line: 2, .. }),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn range_error_in_a_file_names_the_file_line_and_field() {
+        let text = "name = \"x\"\n[oscillator]\nspeed_kmh = 100\n  sprung_mass = -50\n";
+        let err = Scenario::from_toml(text, "bad.toml").unwrap_err();
+        assert_eq!(err.field(), Some("oscillator.sprung_mass"));
+        assert!(
+            err.to_string()
+                .starts_with("bad.toml:4:3: oscillator.sprung_mass = -50"),
             "{err}"
         );
     }

@@ -519,8 +519,9 @@ impl OdeSystem for Dynamics<'_> {
 }
 
 /// Interior points per step at which the event functions are sampled besides the ends, so that a contact force or a
-/// gap that dips through zero and back inside one step is still seen. Steps resolve the highest mode, so one suffices.
-const EVENT_INTERIOR_SAMPLES: usize = 1;
+/// gap that dips through zero and back inside one step is still seen: a dip at least a quarter of a step wide is found
+/// (a step is about a tenth of the highest mode's period); a shorter graze can be missed.
+const EVENT_INTERIOR_SAMPLES: usize = 3;
 
 /// Runs one traverse of the scenario.
 pub fn simulate(scenario: &Scenario, options: &RunOptions) -> Result<Run, SimError> {
@@ -560,7 +561,8 @@ impl<'m, 'o> Simulation<'m, 'o> {
         let sample_times = (0..samples)
             .map(|i| {
                 if samples > 1 {
-                    t_end * i as f64 / (samples - 1) as f64
+                    // The fraction first, so that the last sample is t_end exactly and is not lost to rounding.
+                    t_end * (i as f64 / (samples - 1) as f64)
                 } else {
                     0.0
                 }
@@ -667,6 +669,20 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 break;
             }
             self.switch_phase(t, &mut y);
+            // A landing whose contact force already pulls would leave again at once; with no event left, stop
+            // rather than hold a pulling contact.
+            if self.run.events.len() >= self.max_events
+                && self.dynamics.phase == Phase::Contact
+                && self.model.law.allows_separation()
+                && self.dynamics.contact_force(t, &y) <= 0.0
+            {
+                let why = format!(
+                    "the event bound solver.max_events = {} was reached",
+                    self.max_events
+                );
+                self.stop(t, why);
+                break;
+            }
             integrator.reset(&mut self.dynamics, t, &y);
             start = self.dynamics.values(t, &y);
             self.observe(&y, &start);

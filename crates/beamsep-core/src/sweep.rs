@@ -79,7 +79,11 @@ impl SweepPlan {
                 .map(|value| {
                     let mut layer = base.clone();
                     let text = value.to_string();
-                    layer.set(key, &text)?;
+                    layer.set(key, &text).map_err(|e| ScenarioError::BadValue {
+                        key: "sweep.overlay_values".into(),
+                        value: text.clone(),
+                        reason: format!("not a value of sweep.overlay = {key}: {e}"),
+                    })?;
                     Ok((Some(text), layer))
                 })
                 .collect::<Result<_, ScenarioError>>()?,

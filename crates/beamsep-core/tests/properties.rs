@@ -12,18 +12,25 @@
 use beamsep_core::modes::Supports;
 use beamsep_core::output;
 use beamsep_core::scenario::{ContactLaw, GRAVITY, LoadModel, Scenario};
-use beamsep_core::simulation::{EventKind, Model, Run, RunOptions, simulate};
+use beamsep_core::simulation::{EventKind, Model, Run, RunOptions, SimError, simulate};
 use proptest::prelude::*;
-use proptest::test_runner::TestCaseError;
+use proptest::test_runner::{RngSeed, TestCaseError};
 
-/// 24 cases unless `PROPTEST_CASES` asks for another number (`with_cases` alone would override the variable).
+/// `cases` fixed cases by default, the same on every run so that CI is reproducible; `PROPTEST_CASES=n` explores n
+/// fresh random ones instead, and `PROPTEST_RNG_SEED` replays a seed. (`with_cases` alone would override the variable.)
 fn config(cases: u32) -> ProptestConfig {
     let mut config = ProptestConfig::default();
     if std::env::var_os("PROPTEST_CASES").is_none() {
         config.cases = cases;
+        if std::env::var_os("PROPTEST_RNG_SEED").is_none() {
+            config.rng_seed = RngSeed::Fixed(SEED);
+        }
     }
     config
 }
+
+/// The seed of the default cases.
+const SEED: u64 = 0x0062_6561_6d73_6570;
 
 /// Uniform in the logarithm over [min, max], with the ends themselves drawn now and then.
 fn log_uniform(min: f64, max: f64) -> impl Strategy<Value = f64> {
@@ -235,17 +242,12 @@ fn check_run(scenario: &Scenario, run: &Run, samples: usize) -> Result<(), TestC
             run.t_end,
             exit_time
         );
+        prop_assert_eq!(n, samples, "a complete run has every sample");
         prop_assert!(
-            n == samples || n + 1 == samples,
-            "a complete run has every sample"
-        ); // TEMP
-        if n == samples {
-            prop_assert!(
-                series.xi[n - 1] >= 1.0 - 1e-12,
-                "the last sample is at the exit: x/L = {}",
-                series.xi[n - 1]
-            );
-        } // TEMP
+            series.xi[n - 1] >= 1.0 - 1e-12,
+            "the last sample is at the exit: x/L = {}",
+            series.xi[n - 1]
+        );
     } else {
         prop_assert_eq!(
             bound_warnings,
@@ -466,13 +468,6 @@ fn check_run(scenario: &Scenario, run: &Run, samples: usize) -> Result<(), TestC
             );
         }
     }
-    if law.allows_separation() {
-        prop_assert!(
-            run.summary.min_contact_force >= -force_tolerance,
-            "min contact force {}",
-            run.summary.min_contact_force
-        );
-    }
     if scenario.oscillator.model == LoadModel::MovingForce {
         let weight =
             (scenario.oscillator.sprung_mass + scenario.oscillator.unsprung_mass) * GRAVITY;
@@ -491,9 +486,24 @@ const MIN_RESOLVED_SAMPLES: usize = 8;
 /// two sample intervals of zero at the local slope (it reaches zero there, it does not jump), and so is the gap at the
 /// last flight sample before a landing. A value y_k ≥ 0 heading to zero at t_event, with y_(k−1) the sample before,
 /// satisfies y_k ≤ 2 |y_k − y_(k−1)| for a crossing or a grazing touch within about two sample intervals.
+///
+/// The extremes of the summary include every step end and the state at each event (where the force is zero to within
+/// the event tolerance), so with a unilateral law its least contact force is not below zero beyond that.
 fn check_event_values(run: &Run, scenario: &Scenario) -> Result<(), TestCaseError> {
     let series = &run.series;
     let gap = |i: usize| series.u[i] - series.w_load[i];
+    let force_rate = sampled_rate(run, |i| series.contact_force[i], |i| series.in_contact[i]);
+    let force_tolerance = 1e-9 * run.summary.max_contact_force.abs()
+        + 10.0 * force_rate * scenario.solver.event_tolerance;
+    if scenario.contact.law.allows_separation()
+        && scenario.oscillator.model != LoadModel::MovingForce
+    {
+        prop_assert!(
+            run.summary.min_contact_force >= -force_tolerance,
+            "the least contact force {} N is below zero: a unilateral contact pulled the beam",
+            run.summary.min_contact_force
+        );
+    }
     let mut previous_event = 0.0;
     for e in &run.events {
         // The two samples before the event, both after the previous event (one smooth phase).
@@ -532,7 +542,7 @@ fn check_event_values(run: &Run, scenario: &Scenario) -> Result<(), TestCaseErro
 }
 
 proptest! {
-    #![proptest_config(config(24))]
+    #![proptest_config(config(64))]
 
     /// Anywhere in the valid space: the scenario is accepted, the run ends within its bounds, finite and consistent.
     #[test]
@@ -542,9 +552,15 @@ proptest! {
         let run = simulate(&scenario, &RunOptions { samples, cancel: None });
         let run = match run {
             Ok(run) => run,
+            // Where the explicit integrator cannot follow (a damper of 10⁹ N s/m on a 1 mg mass, say) the run ends with
+            // an error that says where and why; that is an end too, not a hang or a panic.
+            Err(e @ SimError::Integrator { .. }) => {
+                let text = e.to_string();
+                prop_assert!(text.contains("x/L = ") && text.contains(" s"), "{}", text);
+                return Ok(());
+            }
             Err(e) => return Err(TestCaseError::fail(format!("a valid scenario gave no run: {e}\n{}", scenario.to_toml()))),
         };
-        eprintln!("STATA complete={} events={} steps={} warn={:?}", run.complete, run.events.len(), run.summary.steps, run.warnings); // TEMP
         check_run(&scenario, &run, samples).map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
     }
 
@@ -555,7 +571,6 @@ proptest! {
         let run = simulate(&scenario, &RunOptions { samples, cancel: None })
             .map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
         check_run(&scenario, &run, samples).map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
-        eprintln!("STAT complete={} events={} steps={} modes={} law={}", run.complete, run.events.len(), run.summary.steps, scenario.beam.modes, scenario.contact.law); // TEMP
         check_event_values(&run, &scenario).map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
     }
 }
@@ -652,17 +667,17 @@ const RANGES: &[Range] = &[
     },
     Range {
         key: "solver.max_events",
-        allowed: "must be from 1 to 100000",
+        allowed: "from 1 to 100000",
         outside: &["0", "100001"],
     },
     Range {
         key: "solver.max_steps",
-        allowed: "must be from 1 to 100000000",
+        allowed: "from 1 to 100000000",
         outside: &["0", "100000001"],
     },
     Range {
         key: "sweep.steps",
-        allowed: "must be from 1 to 10000",
+        allowed: "from 1 to 10000",
         outside: &["0", "10001"],
     },
     Range {
@@ -846,4 +861,80 @@ fn a_complete_run_has_every_requested_sample() {
     assert!(run.complete, "{:?}", run.warnings);
     assert_eq!(run.series.len(), 1001, "the sample at the exit is missing");
     assert_eq!(run.series.t.last().copied(), Some(run.t_end));
+}
+
+/// The contact force of a unilateral law never goes below zero while in contact: where it would, the oscillator
+/// separates. `scenario` is the paper's with `settings`; the series is sampled densely enough to see a short dip.
+fn assert_no_pulling_contact(settings: &[(&str, &str)]) -> Run {
+    let mut s = Scenario::default();
+    for (key, value) in settings {
+        s.set(key, value).unwrap();
+    }
+    let run = simulate(
+        &s,
+        &RunOptions {
+            samples: 3000,
+            cancel: None,
+        },
+    )
+    .unwrap();
+    let series = &run.series;
+    let pulling = (0..series.len())
+        .filter(|&i| series.in_contact[i] && series.contact_force[i] < 0.0)
+        .map(|i| (series.xi[i], series.contact_force[i]))
+        .collect::<Vec<_>>();
+    assert!(
+        pulling.is_empty(),
+        "{} samples in contact with a pulling force, (x/L, N) from {:?} to {:?}; events {:?}",
+        pulling.len(),
+        pulling.first(),
+        pulling.last(),
+        run.events
+    );
+    run
+}
+
+/// A moving mass whose contact force falls below zero for 0.3 ms (to −30 N, 1 % of its weight) around x/L = 0.68:
+/// the oscillator must leave the beam there (with two interior event samples per step it does, from x/L = 0.6775 to
+/// 0.6892); with one, the negative lobe falls between the points where the force is checked and the contact holds.
+#[test]
+fn a_separation_shorter_than_a_step_is_found() {
+    let run = assert_no_pulling_contact(&[
+        ("beam.length", "4.99219900826403"),
+        ("beam.flexural_rigidity", "11774.161995392005"),
+        ("beam.mass_per_length", "57.53060179166779"),
+        ("beam.modes", "8"),
+        ("beam.damping_ratio", "0.01898850201815482"),
+        ("oscillator.model", "moving-mass"),
+        ("oscillator.sprung_mass", "175.5287042876217"),
+        ("oscillator.unsprung_mass", "67.51703954207711"),
+        ("oscillator.speed_kmh", "337.8597091428305"),
+        ("contact.law", "velocity-matching"),
+    ]);
+    assert!(
+        run.separations
+            .iter()
+            .any(|s| s.xi_start < 0.68 && s.xi_end > 0.68),
+        "{:?}",
+        run.separations
+    );
+}
+
+/// A stiff two-mass oscillator whose contact force grazes zero (down to −1 N for 25 µs, against a peak of kN) near
+/// x/L = 0.84 after its landings: a brief separation, missed by a sign check at a few points per step.
+#[test]
+fn a_grazing_separation_is_found() {
+    assert_no_pulling_contact(&[
+        ("beam.length", "4.184811158103813"),
+        ("beam.flexural_rigidity", "300000"),
+        ("beam.mass_per_length", "46.555466787735206"),
+        ("beam.modes", "8"),
+        ("oscillator.sprung_mass", "172.0206486144347"),
+        ("oscillator.unsprung_mass", "51.23461557379569"),
+        ("oscillator.stiffness", "983350.8523765665"),
+        ("oscillator.damping", "26.150967511776518"),
+        ("oscillator.speed_kmh", "409.04071009252306"),
+        ("contact.law", "restitution"),
+        ("contact.restitution", "0.10797092688191437"),
+    ]);
 }

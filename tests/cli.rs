@@ -1,0 +1,674 @@
+//! The command line driven as a user would: the built binary in a scratch folder, with bad presets, bad `--set`s,
+//! outputs that cannot be written and readers that close the pipe. Each case checks the exit status and the facts of
+//! the message a person needs (the path, line and column, the field, the allowed range), not only that it failed.
+//!
+//! Tests run as root in CI, where `chmod 000` does not stop a read: an unreadable preset is given as a directory.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use beamsep::presets;
+use beamsep_core::scenario::Scenario;
+
+/// A folder of its own under the system's temporary folder, removed when dropped.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(name: &str) -> Scratch {
+        static COUNT: AtomicUsize = AtomicUsize::new(0);
+        let unique = COUNT.fetch_add(1, Ordering::Relaxed);
+        let dir = std::env::temp_dir().join(format!(
+            "beamsep-cli-{name}-{}-{unique}",
+            std::process::id()
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Scratch(dir)
+    }
+
+    fn path(&self) -> &Path {
+        &self.0
+    }
+
+    /// Writes a file in the folder and returns its name (relative to the folder, where the binary runs).
+    fn write(&self, name: &str, text: &str) -> String {
+        std::fs::write(self.0.join(name), text).unwrap();
+        name.to_string()
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// The binary, run in `dir` (so that relative paths and the default `presets` folder are the scratch folder's).
+fn beamsep(dir: &Path) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_beamsep"));
+    command.current_dir(dir).env_remove("RUST_BACKTRACE");
+    command
+}
+
+fn run(dir: &Path, args: &[&str]) -> Output {
+    beamsep(dir).args(args).output().expect("the binary starts")
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+/// The command failed with exit status 1 and one line of message starting `error: ` and containing every fact.
+fn assert_refused(output: &Output, facts: &[&str]) {
+    let message = stderr(output);
+    assert_eq!(
+        output.status.code(),
+        Some(1),
+        "exit status; stderr: {message}"
+    );
+    assert!(
+        output.stdout.is_empty(),
+        "nothing on stdout: {}",
+        String::from_utf8_lossy(&output.stdout)
+    );
+    assert!(message.starts_with("error: "), "{message}");
+    assert_eq!(
+        message.trim_end().lines().count(),
+        1,
+        "one message: {message}"
+    );
+    assert!(!message.contains("panicked"), "{message}");
+    for fact in facts {
+        assert!(
+            message.contains(fact),
+            "the message names {fact:?}: {message}"
+        );
+    }
+}
+
+// --- Presets that cannot be read ---------------------------------------------------------------------------------
+
+#[test]
+fn a_missing_preset_names_the_path() {
+    let scratch = Scratch::new("missing");
+    let output = run(scratch.path(), &["run", "--preset", "no-such-preset.toml"]);
+    assert_refused(
+        &output,
+        &["error: no-such-preset.toml: ", "No such file or directory"],
+    );
+}
+
+/// As root `chmod 000` does not stop a read, so a directory stands in for an unreadable file.
+#[test]
+fn an_unreadable_preset_names_the_path_and_the_reason() {
+    let scratch = Scratch::new("unreadable");
+    std::fs::create_dir(scratch.path().join("folder.toml")).unwrap();
+    let output = run(scratch.path(), &["run", "--preset", "folder.toml"]);
+    assert_refused(&output, &["error: folder.toml: ", "Is a directory"]);
+}
+
+#[test]
+fn an_empty_preset_says_it_is_empty() {
+    let scratch = Scratch::new("empty");
+    for (name, text) in [("empty.toml", ""), ("blank.toml", "  \n\n\t\n")] {
+        scratch.write(name, text);
+        let output = run(scratch.path(), &["run", "--preset", name]);
+        assert_refused(&output, &[&format!("error: {name}: the file is empty")]);
+    }
+}
+
+#[test]
+fn a_corrupt_preset_gives_path_line_and_column() {
+    let scratch = Scratch::new("corrupt");
+    let name = scratch.write("corrupt.toml", "name = \"x\"\n[beam]\nlength = = 4\n");
+    let output = run(scratch.path(), &["run", "--preset", &name]);
+    assert_refused(&output, &["error: corrupt.toml:3:10: ", "extra `=`"]);
+
+    let name = scratch.write("unclosed.toml", "[beam\nlength = 4\n");
+    let output = run(scratch.path(), &["run", "--preset", &name]);
+    assert_refused(&output, &["error: unclosed.toml:1:"]);
+
+    // Bytes that are not UTF-8: the reader says so, with the path.
+    std::fs::write(scratch.path().join("binary.toml"), [0xff, 0xfe, 0x00, 0x9f]).unwrap();
+    let output = run(scratch.path(), &["run", "--preset", "binary.toml"]);
+    assert_refused(&output, &["error: binary.toml: ", "UTF-8"]);
+}
+
+#[test]
+fn an_unknown_key_in_a_preset_gives_its_place_and_the_known_ones() {
+    let scratch = Scratch::new("unknown-key");
+    let name = scratch.write("typo.toml", "[beam]\nlength = 4.5\nlenght = 3\n");
+    let output = run(scratch.path(), &["run", "--preset", &name]);
+    assert_refused(
+        &output,
+        &[
+            "error: typo.toml:3:1: ",
+            "unknown field `lenght`",
+            "`length`",
+        ],
+    );
+}
+
+#[test]
+fn a_wrong_type_in_a_preset_gives_its_place_and_the_type() {
+    let scratch = Scratch::new("wrong-type");
+    let name = scratch.write("wrong.toml", "[oscillator]\nspeed_kmh = \"fast\"\n");
+    let output = run(scratch.path(), &["run", "--preset", &name]);
+    assert_refused(
+        &output,
+        &["error: wrong.toml:2:13: ", "invalid type", "expected f64"],
+    );
+
+    let name = scratch.write("fraction.toml", "[beam]\nmodes = 2.5\n");
+    let output = run(scratch.path(), &["run", "--preset", &name]);
+    assert_refused(&output, &["error: fraction.toml:2:9: "]);
+}
+
+#[test]
+fn a_negative_mass_in_a_preset_names_the_field_and_the_range() {
+    let scratch = Scratch::new("negative-mass");
+    let name = scratch.write("negative.toml", "[oscillator]\nsprung_mass = -50\n");
+    let output = run(scratch.path(), &["run", "--preset", &name]);
+    assert_refused(
+        &output,
+        &[
+            "oscillator.sprung_mass = -50",
+            "must be > 0, from 1e-6 to 1e7 kg",
+        ],
+    );
+}
+
+/// A value out of range in a file should say which file, as a syntax error does (and ideally its line).
+#[test]
+fn a_range_error_in_a_preset_names_the_file() {
+    let scratch = Scratch::new("range-file");
+    let name = scratch.write("negative.toml", "[oscillator]\nsprung_mass = -50\n");
+    let output = run(scratch.path(), &["run", "--preset", &name]);
+    assert_refused(&output, &["negative.toml", "oscillator.sprung_mass"]);
+}
+
+// --- Bad --set ---------------------------------------------------------------------------------------------------
+
+#[test]
+fn zero_speed_names_the_field_and_the_range() {
+    let scratch = Scratch::new("zero-speed");
+    let output = run(scratch.path(), &["run", "--set", "oscillator.speed_kmh=0"]);
+    assert_refused(
+        &output,
+        &[
+            "--set oscillator.speed_kmh=0: ",
+            "oscillator.speed_kmh = 0: must be > 0, from 1e-3 to 1e5 km/h",
+        ],
+    );
+}
+
+#[test]
+fn zero_modes_names_the_field_and_the_range() {
+    let scratch = Scratch::new("zero-modes");
+    let output = run(scratch.path(), &["run", "--set", "beam.modes=0"]);
+    assert_refused(
+        &output,
+        &[
+            "--set beam.modes=0: ",
+            "beam.modes = 0: must be a whole number from 1 to 400",
+        ],
+    );
+    let output = run(scratch.path(), &["run", "--set", "beam.modes=ten"]);
+    assert_refused(&output, &["beam.modes = 'ten': expected a whole number"]);
+}
+
+#[test]
+fn a_negative_mass_by_set_names_the_field_and_the_range() {
+    let scratch = Scratch::new("negative-set");
+    let output = run(
+        scratch.path(),
+        &["run", "--set", "oscillator.sprung_mass=-50"],
+    );
+    assert_refused(
+        &output,
+        &["oscillator.sprung_mass = -50: must be > 0, from 1e-6 to 1e7 kg"],
+    );
+}
+
+#[test]
+fn a_set_without_equals_shows_the_form() {
+    let scratch = Scratch::new("set-form");
+    let output = run(scratch.path(), &["run", "--set", "beam.modes"]);
+    assert_refused(
+        &output,
+        &["--set beam.modes: expected KEY=VALUE, e.g. --set oscillator.speed_kmh=260"],
+    );
+}
+
+#[test]
+fn an_unknown_set_key_lists_the_known_ones() {
+    let scratch = Scratch::new("set-key");
+    let output = run(scratch.path(), &["run", "--set", "beam.lenght=3"]);
+    assert_refused(
+        &output,
+        &[
+            "--set beam.lenght=3: unknown key 'beam.lenght'; known keys: ",
+            "beam.length,",
+        ],
+    );
+}
+
+// --- What `run` writes -------------------------------------------------------------------------------------------
+
+#[test]
+fn run_json_has_the_documented_keys_and_one_value_per_sample() {
+    let scratch = Scratch::new("json");
+    let output = run(scratch.path(), &["run", "--samples", "50"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(stderr(&output).is_empty(), "{}", stderr(&output));
+    let doc: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON on stdout");
+    for key in ["separations", "events", "series", "summary"] {
+        assert!(
+            doc.get(key).is_some(),
+            "key {key} in {:?}",
+            doc.as_object().map(|o| o.keys().collect::<Vec<_>>())
+        );
+    }
+    assert!(doc["separations"].is_array() && doc["events"].is_array());
+    assert!(doc["summary"].is_object());
+    let series = doc["series"]
+        .as_object()
+        .expect("series is an object of columns");
+    for column in [
+        "t",
+        "xi",
+        "w_load",
+        "u",
+        "z",
+        "contact_force",
+        "w_midspan",
+        "in_contact",
+    ] {
+        let values = series[column]
+            .as_array()
+            .unwrap_or_else(|| panic!("series.{column} is an array"));
+        assert_eq!(values.len(), 50, "series.{column} has --samples values");
+    }
+}
+
+#[test]
+fn run_csv_has_a_header_and_one_row_per_sample() {
+    let scratch = Scratch::new("csv");
+    let output = run(
+        scratch.path(),
+        &["run", "--format", "csv", "--samples", "40"],
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = String::from_utf8(output.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        lines[0],
+        "t,xi,w_load,u,z,contact_force,w_midspan,in_contact"
+    );
+    assert_eq!(lines.len(), 41, "a header and --samples rows");
+    assert!(
+        lines[1..].iter().all(|l| l.split(',').count() == 8),
+        "every row has 8 fields"
+    );
+}
+
+/// Where t_end·i/(n − 1) at i = n − 1 rounds above t_end, the last row (at the exit) was missing: 265 km/h with the
+/// default 1001 samples.
+#[test]
+fn run_csv_has_every_sample_at_any_speed() {
+    let scratch = Scratch::new("csv-rounding");
+    let output = run(
+        scratch.path(),
+        &[
+            "run",
+            "--format",
+            "csv",
+            "--set",
+            "oscillator.speed_kmh=265",
+        ],
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_eq!(
+        String::from_utf8(output.stdout).unwrap().lines().count(),
+        1 + 1001
+    );
+}
+
+/// A run stopped by a bound is a result, not a failure: status 0, the warning on stderr, `complete: false` and the
+/// samples up to where it stopped.
+#[test]
+fn a_run_stopped_by_a_bound_warns_and_says_it_is_incomplete() {
+    let scratch = Scratch::new("bound");
+    let output = run(
+        scratch.path(),
+        &["run", "--samples", "20", "--set", "solver.max_steps=10"],
+    );
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let message = stderr(&output);
+    assert!(
+        message.starts_with("warning: the step bound solver.max_steps = 10 was reached at t = "),
+        "{message}"
+    );
+    assert!(message.contains("the run stopped there"), "{message}");
+    let doc: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(doc["complete"], false);
+    let samples = doc["series"]["t"].as_array().unwrap().len();
+    assert!(
+        samples < 20,
+        "{samples} samples, up to where the run stopped"
+    );
+}
+
+// --- --output ----------------------------------------------------------------------------------------------------
+
+#[test]
+fn output_refuses_an_existing_file_without_force_and_keeps_it() {
+    let scratch = Scratch::new("output-exists");
+    let name = scratch.write("result.json", "keep me\n");
+    let output = run(
+        scratch.path(),
+        &["run", "--samples", "10", "--output", &name],
+    );
+    assert_refused(
+        &output,
+        &["--output result.json: the file exists; pass --force to replace it"],
+    );
+    assert_eq!(
+        std::fs::read_to_string(scratch.path().join(&name)).unwrap(),
+        "keep me\n"
+    );
+
+    let output = run(
+        scratch.path(),
+        &["run", "--samples", "10", "--output", &name, "--force"],
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert!(output.stdout.is_empty(), "the result goes to the file");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(scratch.path().join(&name)).unwrap())
+            .unwrap();
+    assert_eq!(doc["series"]["t"].as_array().map(Vec::len), Some(10));
+    assert_only_files(scratch.path(), &["result.json"]);
+}
+
+#[test]
+fn output_into_a_missing_folder_is_an_error() {
+    let scratch = Scratch::new("output-missing-dir");
+    let output = run(
+        scratch.path(),
+        &[
+            "run",
+            "--samples",
+            "10",
+            "--output",
+            "no/such/folder/out.json",
+        ],
+    );
+    assert_refused(
+        &output,
+        &[
+            "--output no/such/folder/out.json",
+            "No such file or directory",
+        ],
+    );
+    assert_only_files(scratch.path(), &[]);
+}
+
+/// A directory where the file should go cannot be replaced, even with --force; it is left as it was and no temporary
+/// file is left beside it.
+#[test]
+fn output_over_a_directory_is_an_error_that_leaves_nothing_behind() {
+    let scratch = Scratch::new("output-dir");
+    std::fs::create_dir(scratch.path().join("taken")).unwrap();
+    std::fs::write(scratch.path().join("taken").join("inside"), "x").unwrap();
+    let output = run(
+        scratch.path(),
+        &["run", "--samples", "10", "--output", "taken", "--force"],
+    );
+    assert_refused(&output, &["--output taken"]);
+    assert_eq!(
+        std::fs::read_to_string(scratch.path().join("taken").join("inside")).unwrap(),
+        "x"
+    );
+    assert_only_files(scratch.path(), &["taken"]);
+}
+
+#[test]
+fn sweep_output_is_written_whole_or_not_at_all() {
+    let scratch = Scratch::new("sweep-output");
+    let args = [
+        "sweep",
+        "--set",
+        "beam.modes=4",
+        "--param",
+        "oscillator.speed_kmh",
+        "--from",
+        "150",
+        "--to",
+        "350",
+    ];
+    let output = run(
+        scratch.path(),
+        &[&args[..], &["--steps", "3", "--output", "map.json"]].concat(),
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    assert_only_files(scratch.path(), &["map.json"]);
+    let output = run(
+        scratch.path(),
+        &[&args[..], &["--steps", "3", "--output", "map.json"]].concat(),
+    );
+    assert_refused(&output, &["--output map.json: the file exists"]);
+}
+
+/// The folder holds exactly these names (no temporary file left over).
+fn assert_only_files(dir: &Path, names: &[&str]) {
+    let mut found: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    found.sort();
+    let mut wanted: Vec<String> = names.iter().map(|s| s.to_string()).collect();
+    wanted.sort();
+    assert_eq!(found, wanted);
+}
+
+// --- A reader that closes the pipe -------------------------------------------------------------------------------
+
+/// `beamsep run … | head -c 100`: the binary is spawned with stdout piped, a little is read, the pipe is dropped.
+/// It ends with status 0 and says nothing on stderr (no broken-pipe panic).
+fn ends_quietly_when_the_reader_leaves(args: &[&str]) {
+    let scratch = Scratch::new("pipe");
+    let mut child = beamsep(scratch.path())
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary starts");
+    let mut stdout = child.stdout.take().unwrap();
+    let mut head = [0u8; 100];
+    stdout.read_exact(&mut head).expect("some output first");
+    drop(stdout);
+    let output = child.wait_with_output().unwrap();
+    assert_eq!(output.status.code(), Some(0), "stderr: {}", stderr(&output));
+    assert_eq!(stderr(&output), "");
+}
+
+#[test]
+fn run_json_into_a_closed_pipe_ends_quietly() {
+    ends_quietly_when_the_reader_leaves(&["run", "--samples", "200000"]);
+}
+
+#[test]
+fn run_csv_into_a_closed_pipe_ends_quietly() {
+    ends_quietly_when_the_reader_leaves(&["run", "--format", "csv", "--samples", "200000"]);
+}
+
+// --- sweep and presets -------------------------------------------------------------------------------------------
+
+#[test]
+fn sweep_json_has_the_documented_shape() {
+    let scratch = Scratch::new("sweep");
+    let output = run(
+        scratch.path(),
+        &[
+            "sweep",
+            "--set",
+            "beam.modes=4",
+            "--param",
+            "oscillator.speed_kmh",
+            "--from",
+            "150",
+            "--to",
+            "350",
+            "--steps",
+            "3",
+        ],
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    let doc: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON on stdout");
+    assert_eq!(doc["param"], "oscillator.speed_kmh");
+    assert!(doc.get("layers").is_none(), "no layers without an overlay");
+    let runs = doc["runs"].as_array().expect("runs is an array");
+    let values: Vec<f64> = runs
+        .iter()
+        .map(|r| r["value"].as_f64().expect("each run has a value"))
+        .collect();
+    assert_eq!(values, vec![150.0, 250.0, 350.0]);
+    for r in runs {
+        for interval in r["separations"]
+            .as_array()
+            .expect("each run has separations")
+        {
+            for key in ["xi_start", "xi_end", "t_start", "t_end"] {
+                assert!(interval[key].is_f64(), "{key} in {interval}");
+            }
+        }
+    }
+    assert!(
+        !runs[2]["separations"].as_array().unwrap().is_empty(),
+        "at 350 km/h the oscillator separates"
+    );
+}
+
+#[test]
+fn sweep_refuses_a_bad_parameter_with_the_field() {
+    let scratch = Scratch::new("sweep-bad");
+    let output = run(
+        scratch.path(),
+        &[
+            "sweep",
+            "--param",
+            "oscillator.speed_kmh",
+            "--from",
+            "0",
+            "--to",
+            "100",
+            "--steps",
+            "2",
+        ],
+    );
+    assert_refused(&output, &["oscillator.speed_kmh = 0: must be > 0"]);
+    let output = run(
+        scratch.path(),
+        &["sweep", "--param", "beam.supports", "--steps", "2"],
+    );
+    assert_refused(&output, &["unknown key 'beam.supports'"]);
+}
+
+#[test]
+fn presets_lists_the_built_in_ones() {
+    let scratch = Scratch::new("presets");
+    let output = run(scratch.path(), &["presets"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = String::from_utf8(output.stdout).unwrap();
+    for preset in presets::built_in() {
+        assert!(
+            text.lines()
+                .any(|l| l.starts_with(&preset.name) && l.contains(&preset.description)),
+            "{} listed: {text}",
+            preset.name
+        );
+    }
+    assert!(text.lines().any(|l| l.starts_with("default ")), "{text}");
+}
+
+#[test]
+fn presets_lists_a_broken_file_with_its_error() {
+    let scratch = Scratch::new("presets-dir");
+    std::fs::create_dir(scratch.path().join("mine")).unwrap();
+    std::fs::write(
+        scratch.path().join("mine").join("bad.toml"),
+        "[beam]\nlength = = 4\n",
+    )
+    .unwrap();
+    std::fs::write(
+        scratch.path().join("mine").join("good.toml"),
+        "description = \"my own\"\n",
+    )
+    .unwrap();
+    let output = run(scratch.path(), &["presets", "--dir", "mine"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = String::from_utf8(output.stdout).unwrap();
+    assert!(
+        text.contains("(cannot be read: mine/bad.toml:2:10: extra `=`"),
+        "{text}"
+    );
+    assert!(
+        text.lines()
+            .any(|l| l.contains("good.toml") && l.contains("my own")),
+        "{text}"
+    );
+}
+
+// --- Saving a preset ---------------------------------------------------------------------------------------------
+
+#[test]
+fn saving_replaces_the_file_by_a_rename_and_reads_back() {
+    let scratch = Scratch::new("save");
+    let target = scratch.path().join("mine.toml");
+    let mut scenario = Scenario::default();
+    presets::save(&scenario, &target, false).unwrap();
+    assert!(matches!(
+        presets::save(&scenario, &target, false),
+        Err(presets::SaveError::Exists { .. })
+    ));
+    scenario.set("oscillator.speed_kmh", "200").unwrap();
+    presets::save(&scenario, &target, true).unwrap();
+    assert_eq!(presets::load_file(&target).unwrap(), scenario);
+    assert_only_files(scratch.path(), &["mine.toml"]);
+}
+
+/// The rename cannot replace the target (a non-empty directory stands at its path): the save fails, says why, and
+/// what was there is what it was, with no temporary file left beside it.
+#[test]
+fn a_failed_save_keeps_the_old_file_and_says_why() {
+    let scratch = Scratch::new("save-fails");
+    let target = scratch.path().join("mine.toml");
+    std::fs::create_dir(&target).unwrap();
+    let old = scratch.write("mine.toml/inside.txt", "the old one\n");
+    let err = presets::save(&Scenario::default(), &target, true).unwrap_err();
+    let message = err.to_string();
+    assert!(
+        message.starts_with(&format!("cannot save {}: ", target.display())),
+        "{message}"
+    );
+    assert!(message.contains("directory"), "says why: {message}");
+    assert_eq!(
+        std::fs::read_to_string(scratch.path().join(old)).unwrap(),
+        "the old one\n"
+    );
+    assert_only_files(scratch.path(), &["mine.toml"]);
+
+    let err = presets::save(
+        &Scenario::default(),
+        &scratch.path().join("no").join("x.toml"),
+        false,
+    )
+    .unwrap_err();
+    assert!(
+        err.to_string().contains("No such file or directory"),
+        "{err}"
+    );
+}
