@@ -374,12 +374,12 @@ pub enum ScenarioError {
     #[error("{origin}: {message}")]
     Read { origin: String, message: String },
     /// A value of a preset file outside its range, with where the key stands in the file.
-    #[error("{origin}:{line}:{column}: {source}")]
+    #[error("{origin}:{line}:{column}: {inner}")]
     InFile {
         origin: String,
         line: usize,
         column: usize,
-        source: Box<ScenarioError>,
+        inner: Box<ScenarioError>,
     },
     #[error("unknown key '{key}'; known keys: {known}")]
     UnknownKey { key: String, known: String },
@@ -413,7 +413,7 @@ impl ScenarioError {
                 Some(key)
             }
             ScenarioError::OutOfRange { field, .. } => Some(field),
-            ScenarioError::InFile { source, .. } => source.field(),
+            ScenarioError::InFile { inner, .. } => inner.field(),
             _ => None,
         }
     }
@@ -473,7 +473,7 @@ impl Scenario {
                 origin: origin.into(),
                 line,
                 column,
-                source: Box::new(e),
+                inner: Box::new(e),
             }
         })?;
         Ok(scenario)

@@ -60,9 +60,9 @@ fn check_error_says_where(error: &ScenarioError, text: &str) -> Result<(), TestC
             origin,
             line,
             column,
-            source,
+            inner,
         } => {
-            let ScenarioError::OutOfRange { field, .. } = source.as_ref() else {
+            let ScenarioError::OutOfRange { field, .. } = inner.as_ref() else {
                 return Err(TestCaseError::fail(format!(
                     "a range error inside: {message}"
                 )));
