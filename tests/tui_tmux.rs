@@ -12,8 +12,9 @@ struct Tmux {
 }
 
 impl Tmux {
-    fn start(width: u16, height: u16, program: &[&str]) -> Tmux {
-        let socket = format!("beamsep-test-{}", std::process::id());
+    /// `name` keeps the servers of tests running at once apart.
+    fn start(name: &str, width: u16, height: u16, program: &[&str]) -> Tmux {
+        let socket = format!("beamsep-test-{name}-{}", std::process::id());
         let cwd = std::env::temp_dir().join(&socket);
         std::fs::create_dir_all(&cwd).unwrap();
         let tmux = Tmux { socket, cwd };
@@ -91,19 +92,96 @@ impl Drop for Tmux {
     }
 }
 
-#[test]
-fn the_explorer_in_a_real_terminal_at_80x24() {
-    if Command::new("tmux").arg("-V").output().is_err() {
+fn tmux_missing() -> bool {
+    let missing = Command::new("tmux").arg("-V").output().is_err();
+    if missing {
         eprintln!(
             "skipped: tmux is not installed, so the explorer cannot be driven in a real terminal"
         );
+    }
+    missing
+}
+
+impl Tmux {
+    /// The text of a file the session's shell writes, once it is complete (ends with a newline).
+    fn file(&self, name: &str) -> String {
+        let path = self.cwd.join(name);
+        let deadline = Instant::now() + Duration::from_secs(30);
+        loop {
+            if let Ok(text) = std::fs::read_to_string(&path)
+                && text.ends_with('\n')
+            {
+                return text;
+            }
+            assert!(
+                Instant::now() < deadline,
+                "{name} was not written; the screen:\n{}",
+                self.screen()
+            );
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
+}
+
+/// A panic on the UI thread (injected with BEAMSEP_FAULT) ends the explorer with its message, and the terminal is
+/// back as it was: line discipline on (echo, canonical input), alternate screen left.
+#[test]
+fn the_terminal_is_restored_after_a_panic_in_the_ui_thread() {
+    if tmux_missing() {
+        return;
+    }
+    let binary = env!("CARGO_BIN_EXE_beamsep");
+    let script = r#"env BEAMSEP_FAULT=ui-panic LC_ALL=C "$0" 2> panic.txt; echo "exit $?" > exit-status; stty -a > stty.txt"#;
+    let tmux = Tmux::start("ui-panic", 80, 24, &["sh", "-c", script, binary]);
+    let exit = tmux.file("exit-status");
+    assert_ne!(exit.trim(), "exit 0", "a panic is a failure");
+    let stty = tmux.file("stty.txt");
+    let flags: Vec<&str> = stty.split_whitespace().collect();
+    for flag in ["echo", "icanon", "icrnl"] {
+        assert!(flags.contains(&flag), "{flag} is restored: {stty}");
+    }
+    let message = std::fs::read_to_string(tmux.cwd.join("panic.txt")).unwrap();
+    assert!(
+        message.contains("injected by BEAMSEP_FAULT=ui-panic"),
+        "{message}"
+    );
+    let screen = tmux.screen();
+    assert!(
+        !screen.contains("deflection"),
+        "the alternate screen is left:\n{screen}"
+    );
+}
+
+/// A panic in a solver worker is shown in the explorer, which goes on and quits cleanly.
+#[test]
+fn a_worker_panic_is_shown_and_the_explorer_goes_on() {
+    if tmux_missing() {
+        return;
+    }
+    let binary = env!("CARGO_BIN_EXE_beamsep");
+    let script = r#"env BEAMSEP_FAULT=worker-panic LC_ALL=C "$0"; echo "exit $?" > exit-status"#;
+    let tmux = Tmux::start("worker-panic", 80, 24, &["sh", "-c", script, binary]);
+    tmux.wait_for("the worker's error", |s| {
+        s.contains("thread panicked: injected")
+    });
+    tmux.keys(&["1"]);
+    tmux.wait_for("the explorer still answering", |s| {
+        s.contains("[1 deflection]")
+    });
+    tmux.keys(&["q"]);
+    assert_eq!(tmux.file("exit-status").trim(), "exit 0");
+}
+
+#[test]
+fn the_explorer_in_a_real_terminal_at_80x24() {
+    if tmux_missing() {
         return;
     }
     let binary = env!("CARGO_BIN_EXE_beamsep");
     // A locale that is not UTF-8: the explorer falls back to ASCII glyphs, which any terminal shows. The shell
     // around it writes its exit status to a file in the session's folder.
     let script = r#"env LC_ALL=C LANG=C NO_COLOR=1 "$0"; echo "exit $?" > exit-status"#;
-    let tmux = Tmux::start(80, 24, &["sh", "-c", script, binary]);
+    let tmux = Tmux::start("drive", 80, 24, &["sh", "-c", script, binary]);
 
     let screen = tmux.wait_for("the first runs", |s| {
         s.contains("[2 trajectory]") && s.contains("steps")

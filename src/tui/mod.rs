@@ -43,6 +43,25 @@ pub fn color_enabled() -> bool {
     std::env::var_os("NO_COLOR").is_none_or(|value| value.is_empty())
 }
 
+/// Faults the explorer can be told to suffer, so that a test in a real terminal can check that the terminal is
+/// restored after a panic on the UI thread and that a worker's panic is shown, not fatal: `BEAMSEP_FAULT=ui-panic`
+/// panics after the first frame, `BEAMSEP_FAULT=worker-panic` in every solver job.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fault {
+    UiPanic,
+    WorkerPanic,
+}
+
+/// Whether the environment asks for `fault` (read once).
+pub fn fault_injected(fault: Fault) -> bool {
+    static FAULT: std::sync::OnceLock<Option<Fault>> = std::sync::OnceLock::new();
+    *FAULT.get_or_init(|| match std::env::var("BEAMSEP_FAULT").as_deref() {
+        Ok("ui-panic") => Some(Fault::UiPanic),
+        Ok("worker-panic") => Some(Fault::WorkerPanic),
+        _ => None,
+    }) == Some(fault)
+}
+
 /// Opens the explorer on a scenario and runs it until the user quits. The terminal is restored however it ends.
 pub fn run_explorer(scenario: Scenario, options: ExplorerOptions) -> anyhow::Result<()> {
     let app = App::new(

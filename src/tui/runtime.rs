@@ -71,6 +71,9 @@ impl Runtime {
                 terminal.draw(|frame| view::draw(frame, &self.app))?;
                 last_draw = Some(Instant::now());
                 dirty = false;
+                if super::fault_injected(super::Fault::UiPanic) {
+                    panic!("injected by BEAMSEP_FAULT=ui-panic");
+                }
             }
             let Some(message) = self.next_message(FRAME_INTERVAL) else {
                 continue;

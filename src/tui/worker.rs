@@ -83,6 +83,12 @@ pub fn guarded(
     send: &(dyn Fn(Message) + Sync),
     work: impl FnOnce(),
 ) {
+    let work = || {
+        if super::fault_injected(super::Fault::WorkerPanic) {
+            panic!("injected by BEAMSEP_FAULT=worker-panic");
+        }
+        work()
+    };
     if let Err(payload) = catch_unwind(AssertUnwindSafe(work)) {
         send(Message::WorkerFailed {
             kind,
