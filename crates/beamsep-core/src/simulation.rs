@@ -300,6 +300,11 @@ impl Model {
         2.0 * self.length / (v + (v * v + 2.0 * self.acceleration * self.length).sqrt())
     }
 
+    /// The static load (m_s + m_u) g (N).
+    fn weight(&self) -> f64 {
+        (self.sprung_mass + self.unsprung_mass) * GRAVITY
+    }
+
     fn has_sprung_mass(&self) -> bool {
         self.sprung_mass > 0.0
     }
@@ -519,9 +524,15 @@ impl OdeSystem for Dynamics<'_> {
 }
 
 /// Interior points per step at which the event functions are sampled besides the ends, so that a contact force or a
-/// gap that dips through zero and back inside one step is still seen: a dip at least a quarter of a step wide is found
-/// (a step is about a tenth of the highest mode's period); a shorter graze can be missed.
-const EVENT_INTERIOR_SAMPLES: usize = 3;
+/// gap that dips through zero and back inside one step is still seen: where an event is near (in flight, or a
+/// contact force below half the static weight at an end of the step) a dip at least a quarter of a step wide is found,
+/// elsewhere one at least half a step wide (a step is about a tenth of the highest mode's period); a shorter graze can
+/// be missed unless its sampled minimum comes near zero.
+const EVENT_SAMPLES_NEAR: usize = 3;
+
+/// The fewest integrator steps a traverse takes (the step is capped at 1/MIN_STEPS of the traverse time).
+const MIN_STEPS: f64 = 64.0;
+const EVENT_SAMPLES_FAR: usize = 1;
 
 /// Runs one traverse of the scenario.
 pub fn simulate(scenario: &Scenario, options: &RunOptions) -> Result<Run, SimError> {
@@ -619,7 +630,10 @@ impl<'m, 'o> Simulation<'m, 'o> {
     fn run(mut self) -> Result<Run, SimError> {
         let mut y = self.model.initial_state();
         let mut t = 0.0;
-        let mut integrator = Dopri5::new(self.layout.dimension(), self.tolerances);
+        // At least MIN_STEPS steps per traverse, so that event sampling never spans a large part of it (a first
+        // step guessed from a quiet start can be long).
+        let mut integrator = Dopri5::new(self.layout.dimension(), self.tolerances)
+            .with_max_step(self.t_end / MIN_STEPS);
         integrator.reset(&mut self.dynamics, t, &y);
         let mut start = self.dynamics.values(t, &y);
         self.observe(&y, &start);
@@ -717,13 +731,19 @@ impl<'m, 'o> Simulation<'m, 'o> {
             Phase::Contact => v.force,
             Phase::Flight => v.gap + gap_tolerance,
         };
+        let near = phase == Phase::Flight || start.force.min(end.force) < 0.5 * self.model.weight();
+        let interior_samples = if near {
+            EVENT_SAMPLES_NEAR
+        } else {
+            EVENT_SAMPLES_FAR
+        };
         let dynamics = &mut self.dynamics;
         find_crossing_with_ends(
             step,
             |t, y| event_value(&dynamics.values(t, y)),
             (event_value(start), event_value(end)),
             Crossing::Falling,
-            EVENT_INTERIOR_SAMPLES,
+            interior_samples,
             self.event_tolerance,
             &mut self.scratch,
             &mut self.y_event,
