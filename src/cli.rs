@@ -430,13 +430,22 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
 
 fn list_presets(args: PresetsArgs) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
+    writeln!(out, "Built in (--preset NAME):")?;
     for preset in presets::built_in() {
-        writeln!(out, "{:<16} {}", preset.name, preset.description)?;
+        writeln!(out, "  {:<10} {}", preset.name, preset.description)?;
     }
-    for (path, loaded) in presets::list_dir(&args.dir) {
+    let files = presets::list_dir(&args.dir);
+    if !files.is_empty() {
+        writeln!(out, "In {} (--preset PATH):", args.dir.display())?;
+    }
+    for (path, loaded) in files {
+        let name = path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
         match loaded {
-            Ok(s) => writeln!(out, "{:<16} {}", path.display(), s.description)?,
-            Err(e) => writeln!(out, "{:<16} (cannot be read: {e})", path.display())?,
+            Ok(s) => writeln!(out, "  {name:<15} {}", s.description)?,
+            Err(e) => writeln!(out, "  {name:<15} (cannot be read: {e})")?,
         }
     }
     Ok(())

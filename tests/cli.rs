@@ -585,13 +585,17 @@ fn presets_lists_the_built_in_ones() {
     let text = String::from_utf8(output.stdout).unwrap();
     for preset in presets::built_in() {
         assert!(
-            text.lines()
-                .any(|l| l.starts_with(&preset.name) && l.contains(&preset.description)),
+            text.lines().any(
+                |l| l.trim_start().starts_with(&preset.name) && l.contains(&preset.description)
+            ),
             "{} listed: {text}",
             preset.name
         );
     }
-    assert!(text.lines().any(|l| l.starts_with("default ")), "{text}");
+    assert!(
+        text.starts_with("Built in (--preset NAME):\n  default "),
+        "{text}"
+    );
 }
 
 #[test]
