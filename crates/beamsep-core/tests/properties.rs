@@ -114,15 +114,7 @@ fn anywhere() -> impl Strategy<Value = Scenario> {
         1..=1500usize,
     );
     (beam, oscillator, contact, solver).prop_map(|(b, o, c, solver)| {
-        let mut s = Scenario::default();
-        (
-            s.beam.supports,
-            s.beam.length,
-            s.beam.flexural_rigidity,
-            s.beam.mass_per_length,
-            s.beam.modes,
-        ) = (b.0, b.1, b.2, b.3, b.4);
-        s.beam.damping_ratio = b.5;
+        let mut s = with_beam(b);
         let o_ = &mut s.oscillator;
         (
             o_.model,
@@ -162,15 +154,7 @@ fn near_the_paper() -> impl Strategy<Value = Scenario> {
     );
     let contact = (law(), prop_oneof![Just(0.0), 0.0..=1.0]);
     (beam, oscillator, contact).prop_map(|(b, o, c)| {
-        let mut s = Scenario::default();
-        (
-            s.beam.supports,
-            s.beam.length,
-            s.beam.flexural_rigidity,
-            s.beam.mass_per_length,
-            s.beam.modes,
-        ) = (b.0, b.1, b.2, b.3, b.4);
-        s.beam.damping_ratio = b.5;
+        let mut s = with_beam(b);
         let o_ = &mut s.oscillator;
         (
             o_.model,
@@ -185,6 +169,21 @@ fn near_the_paper() -> impl Strategy<Value = Scenario> {
         s.solver.max_steps = 20_000;
         s
     })
+}
+
+/// The default scenario with a drawn beam: supports, L, EI, ρA, modes, ζ.
+fn with_beam(b: (Supports, f64, f64, f64, usize, f64)) -> Scenario {
+    let mut s = Scenario::default();
+    let beam = &mut s.beam;
+    (
+        beam.supports,
+        beam.length,
+        beam.flexural_rigidity,
+        beam.mass_per_length,
+        beam.modes,
+        beam.damping_ratio,
+    ) = b;
+    s
 }
 
 /// The largest |Δy/Δt| between consecutive samples of one phase (the local rate, for tolerances in time).
