@@ -166,27 +166,19 @@ fn a_wrong_type_in_a_preset_gives_its_place_and_the_type() {
     assert_refused(&output, &["error: fraction.toml:2:9: "]);
 }
 
+/// A value out of range in a file names the file, the line and column of the key, the field and the range.
 #[test]
-fn a_negative_mass_in_a_preset_names_the_field_and_the_range() {
+fn a_negative_mass_in_a_preset_names_its_place_the_field_and_the_range() {
     let scratch = Scratch::new("negative-mass");
     let name = scratch.write("negative.toml", "[oscillator]\nsprung_mass = -50\n");
     let output = run(scratch.path(), &["run", "--preset", &name]);
     assert_refused(
         &output,
         &[
-            "oscillator.sprung_mass = -50",
+            "error: negative.toml:2:1: oscillator.sprung_mass = -50",
             "must be > 0, from 1e-6 to 1e7 kg",
         ],
     );
-}
-
-/// A value out of range in a file should say which file, as a syntax error does (and ideally its line).
-#[test]
-fn a_range_error_in_a_preset_names_the_file() {
-    let scratch = Scratch::new("range-file");
-    let name = scratch.write("negative.toml", "[oscillator]\nsprung_mass = -50\n");
-    let output = run(scratch.path(), &["run", "--preset", &name]);
-    assert_refused(&output, &["negative.toml", "oscillator.sprung_mass"]);
 }
 
 // --- Bad --set ---------------------------------------------------------------------------------------------------

@@ -460,6 +460,15 @@ pub fn hints(contexts: &[Context], marker: MarkerSet) -> Vec<(String, &'static s
         .collect()
 }
 
+/// The hints of the contexts as one footer line of a popup: "key word  key word".
+pub fn hint_line(contexts: &[Context], marker: MarkerSet) -> String {
+    hints(contexts, marker)
+        .into_iter()
+        .map(|(key, word)| format!("{key} {word}"))
+        .collect::<Vec<_>>()
+        .join("  ")
+}
+
 /// Whether a key types a character (no Ctrl or Alt).
 pub fn typed_char(event: &KeyEvent) -> Option<char> {
     match event.code {

@@ -6,7 +6,7 @@ use ratatui::text::Line;
 use ratatui::widgets::Paragraph;
 
 use super::super::app::App;
-use super::super::keys::{BINDINGS, Context, hints};
+use super::super::keys::{BINDINGS, Context, hint_line};
 use super::{Theme, popup, truncate};
 
 /// The order of the help's sections.
@@ -70,11 +70,7 @@ fn columns(sections: Vec<Vec<Line<'static>>>, count: usize) -> Vec<Vec<Line<'sta
 }
 
 pub fn draw(frame: &mut Frame, area: Rect, app: &App, scroll: u16, theme: &Theme) {
-    let footer = hints(&[Context::Help], app.marker())
-        .into_iter()
-        .map(|(key, word)| format!("{key} {word}"))
-        .collect::<Vec<_>>()
-        .join("  ");
+    let footer = hint_line(&[Context::Help], app.marker());
     let inner = popup(
         frame,
         area,

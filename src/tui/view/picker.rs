@@ -10,15 +10,11 @@ use crate::presets::PresetSource;
 
 use super::super::app::Picker;
 use super::super::glyphs::MarkerSet;
-use super::super::keys::{Context, hints};
+use super::super::keys::{Context, hint_line};
 use super::{Theme, popup, truncate};
 
 pub fn draw(frame: &mut Frame, area: Rect, picker: &Picker, marker: MarkerSet, theme: &Theme) {
-    let footer = hints(&[Context::Picker], marker)
-        .into_iter()
-        .map(|(key, word)| format!("{key} {word}"))
-        .collect::<Vec<_>>()
-        .join("  ");
+    let footer = hint_line(&[Context::Picker], marker);
     let height = (picker.entries.len() as u16).saturating_add(2).max(3);
     let inner = popup(
         frame,

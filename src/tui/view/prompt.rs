@@ -8,7 +8,7 @@ use ratatui::widgets::{Paragraph, Wrap};
 
 use super::super::app::SavePrompt;
 use super::super::glyphs::MarkerSet;
-use super::super::keys::{Context, hints};
+use super::super::keys::{Context, hint_line};
 use super::{Theme, popup};
 
 pub fn draw(frame: &mut Frame, area: Rect, prompt: &SavePrompt, marker: MarkerSet, theme: &Theme) {
@@ -17,11 +17,7 @@ pub fn draw(frame: &mut Frame, area: Rect, prompt: &SavePrompt, marker: MarkerSe
     } else {
         Context::SavePath
     };
-    let footer = hints(&[context], marker)
-        .into_iter()
-        .map(|(key, word)| format!("{key} {word}"))
-        .collect::<Vec<_>>()
-        .join("  ");
+    let footer = hint_line(&[context], marker);
     let inner = popup(
         frame,
         area,
