@@ -109,6 +109,16 @@ pub fn glyph(marker: MarkerSet, slot: usize, theme: &Theme) -> Span<'static> {
     Span::styled(marker.curve(slot).sample, theme.curve(slot))
 }
 
+/// A run's legend label: its curve's glyph and its contact law.
+pub fn law_label(
+    marker: MarkerSet,
+    slot: usize,
+    law: impl std::fmt::Display,
+    theme: &Theme,
+) -> Vec<Span<'static>> {
+    vec![glyph(marker, slot, theme), Span::raw(format!(" {law}"))]
+}
+
 /// A chart to draw: header lines (legend and readouts) over curves against x/L, drawn in order, the last on top (the
 /// main run's).
 pub struct Plot {

@@ -2,12 +2,13 @@
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
-use ratatui::text::{Line, Span};
+use ratatui::text::Line;
 use ratatui::widgets::GraphType;
 
 use super::super::app::App;
 use super::chart::{
-    self, Curve, Plot, against_xi, extreme, figure, force_unit, glyph, legend, shown_runs, y_extent,
+    self, Curve, Plot, against_xi, extreme, figure, force_unit, law_label, legend, shown_runs,
+    y_extent,
 };
 use super::{Theme, panel};
 
@@ -53,13 +54,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
                 FLIGHT_MARKS[slot]
             ));
         }
-        entries.push((
-            vec![
-                glyph(app.marker(), slot, theme),
-                Span::raw(format!(" {}", shown.law)),
-            ],
-            readout,
-        ));
+        entries.push((law_label(app.marker(), slot, shown.law, theme), readout));
         curves.insert(
             0,
             Curve::line(against_xi(series, &series.contact_force, scale), slot),

@@ -2,11 +2,11 @@
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
-use ratatui::text::{Line, Span};
+use ratatui::text::Line;
 
 use super::super::app::App;
 use super::chart::{
-    self, Curve, Plot, against_xi, extreme, figure, glyph, legend, shown_runs, y_extent,
+    self, Curve, Plot, against_xi, extreme, figure, law_label, legend, shown_runs, y_extent,
 };
 use super::{Theme, panel};
 
@@ -36,13 +36,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             ),
             _ => "no samples".to_string(),
         };
-        entries.push((
-            vec![
-                glyph(app.marker(), slot, theme),
-                Span::raw(format!(" {}", shown.law)),
-            ],
-            readout,
-        ));
+        entries.push((law_label(app.marker(), slot, shown.law, theme), readout));
         curves.insert(
             0,
             Curve::line(against_xi(series, &series.w_load, 1e3), slot),

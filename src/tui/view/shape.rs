@@ -3,13 +3,13 @@
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
-use ratatui::text::{Line, Span};
+use ratatui::text::Line;
 use ratatui::widgets::GraphType;
 
 use beamsep_core::simulation::Series;
 
 use super::super::app::App;
-use super::chart::{self, Curve, Plot, figure, glyph, legend, shown_runs};
+use super::chart::{self, Curve, Plot, figure, law_label, legend, shown_runs};
 use super::{Theme, panel};
 
 /// The sample of a uniform series nearest to time `t` (s).
@@ -99,10 +99,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             "in flight"
         };
         entries.push((
-            vec![
-                glyph(marker, slot, theme),
-                Span::raw(format!(" {}", shown.law)),
-            ],
+            law_label(marker, slot, shown.law, theme),
             format!("w {} mm, u {} mm, {contact}", figure(w), figure(u)),
         ));
     }
