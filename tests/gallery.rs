@@ -23,12 +23,7 @@ const HEIGHT: u16 = 30;
 fn frame(preset: &presets::Preset) -> String {
     let mut app = App::new(
         preset.scenario.clone(),
-        AppConfig {
-            marker: MarkerSet::Braille,
-            color: false,
-            presets_dir: PathBuf::from("presets"),
-            preset_path: None,
-        },
+        AppConfig::plain(MarkerSet::Braille),
     );
     settle(&mut app);
     for slot in [&mut app.main, &mut app.compare] {

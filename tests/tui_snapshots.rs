@@ -20,12 +20,7 @@ use beamsep::tui::view::render_text;
 use beamsep_core::scenario::{Scenario, ViewName};
 
 fn config(marker: MarkerSet) -> AppConfig {
-    AppConfig {
-        marker,
-        color: false,
-        presets_dir: PathBuf::from("presets"),
-        preset_path: None,
-    }
+    AppConfig::plain(marker)
 }
 
 /// Pins what the clock would say.

@@ -17,15 +17,7 @@ use beamsep_core::scenario::{ContactLaw, Scenario, ViewName};
 use beamsep_core::simulation::{RunOptions, simulate};
 
 fn app_with(scenario: Scenario) -> App {
-    App::new(
-        scenario,
-        AppConfig {
-            marker: MarkerSet::Braille,
-            color: false,
-            presets_dir: PathBuf::from("presets"),
-            preset_path: None,
-        },
-    )
+    App::new(scenario, AppConfig::plain(MarkerSet::Braille))
 }
 
 fn press(app: &mut App, code: KeyCode) -> Vec<Command> {

@@ -1,7 +1,6 @@
 //! The explorer's runtime with real worker threads and no terminal: keys are handled while a 400-speed sweep or a
 //! slow run (200 modes at 1 km/h) is busy, and both can be cancelled.
 
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
@@ -13,15 +12,7 @@ use beamsep::tui::runtime::Runtime;
 use beamsep_core::scenario::{Scenario, ViewName};
 
 fn runtime(scenario: Scenario) -> Runtime {
-    Runtime::new(App::new(
-        scenario,
-        AppConfig {
-            marker: MarkerSet::Braille,
-            color: false,
-            presets_dir: PathBuf::from("presets"),
-            preset_path: None,
-        },
-    ))
+    Runtime::new(App::new(scenario, AppConfig::plain(MarkerSet::Braille)))
 }
 
 fn key(c: char) -> Message {

@@ -140,6 +140,19 @@ pub struct AppConfig {
     pub preset_path: Option<PathBuf>,
 }
 
+impl AppConfig {
+    /// Settings for a frame drawn without a terminal (`render_frame`, tests): no colour, the `presets` folder, no
+    /// preset file.
+    pub fn plain(marker: MarkerSet) -> AppConfig {
+        AppConfig {
+            marker,
+            color: false,
+            presets_dir: PathBuf::from("presets"),
+            preset_path: None,
+        }
+    }
+}
+
 /// The whole state.
 #[derive(Clone, Debug)]
 pub struct App {

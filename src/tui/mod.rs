@@ -103,15 +103,7 @@ pub fn render_frame(
 ) -> anyhow::Result<String> {
     let mut scenario = scenario.clone();
     scenario.view.open = view;
-    let mut app = App::new(
-        scenario,
-        AppConfig {
-            marker,
-            color: false,
-            presets_dir: PathBuf::from("presets"),
-            preset_path: None,
-        },
-    );
+    let mut app = App::new(scenario, AppConfig::plain(marker));
     runtime::settle(&mut app);
     Ok(view::render_text(&app, width, height))
 }
