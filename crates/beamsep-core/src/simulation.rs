@@ -675,11 +675,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
             let before = self.dynamics.values(t, &y);
             self.observe(&y, &before);
             if self.run.events.len() >= self.max_events {
-                let why = format!(
-                    "the event bound solver.max_events = {} was reached",
-                    self.max_events
-                );
-                self.stop(t, why);
+                self.stop(t, self.event_bound());
                 break;
             }
             self.switch_phase(t, &mut y);
@@ -690,11 +686,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 && self.model.law.allows_separation()
                 && self.dynamics.contact_force(t, &y) <= 0.0
             {
-                let why = format!(
-                    "the event bound solver.max_events = {} was reached",
-                    self.max_events
-                );
-                self.stop(t, why);
+                self.stop(t, self.event_bound());
                 break;
             }
             integrator.reset(&mut self.dynamics, t, &y);
@@ -702,6 +694,14 @@ impl<'m, 'o> Simulation<'m, 'o> {
             self.observe(&y, &start);
         }
         Ok(self.finish(t, integrator.stats()))
+    }
+
+    /// What a warning says when the event bound acts.
+    fn event_bound(&self) -> String {
+        format!(
+            "the event bound solver.max_events = {} was reached",
+            self.max_events
+        )
     }
 
     /// Stops the run early at t with a warning (a bound acted).
