@@ -1,25 +1,41 @@
-//! The claims of the paper's Section 4 (Stăncioiu, Ouyang & Mottershead 2008), checked on the presets that replay its
-//! figures (`presets/fig*.toml`). The numbers in the assertions were measured with this program; each tolerance says
-//! why it is what it is. Where the program and the paper disagree the test pins the program's answer and says so.
+//! The claims of the paper (Stăncioiu, Ouyang & Mottershead 2008, Sections 4.1–4.2 and the abstract), each asserted
+//! in the form the paper states it: an ordering, "higher", "smaller", "near the end", "near 160 km/h", "a new
+//! region". Where a claim needs a threshold (how near, how large a region), the threshold is stated and justified
+//! next to it from the claim's wording and the paper's figures, never from what this program measured. The numbers
+//! this program produces for the same figures are pinned, as regression tests only, in `regression_pins.rs`.
 //!
-//! The presets use 20 modes. Sweeps here run on coarser grids than the presets' (5 km/h) to stay fast in debug builds,
-//! some at 10 modes where the claim holds the same at 10, 20 and 40 modes. The presets' own full sweeps run with
+//! Where the program disagrees with the paper, the test asserts the part that holds and its comment says what does
+//! not (README, "The paper's claims, measured", lists the same).
+//!
+//! The runs use the figure presets (`presets/fig*.toml`, 20 modes). Sweeps here run on coarser grids than the
+//! presets' (5 km/h) to stay fast in debug builds, some at 10 modes where a claim is about the first separation,
+//! which is converged at 10 modes (docs/model.md, "Pitfalls"). The presets' own full maps run with
 //! `cargo test --release -p beamsep-core --test paper_claims -- --ignored`.
 
-use beamsep_core::scenario::{ContactLaw, Scenario};
-use beamsep_core::simulation::{EventKind, Interval, Run, RunOptions, simulate};
-use beamsep_core::sweep::{SweepLayer, SweepPlan, SweepRun};
+#[macro_use]
+mod figures;
 
-/// A figure preset, compiled in from `presets/`.
-macro_rules! figure {
-    ($name:literal) => {
-        Scenario::from_toml(
-            include_str!(concat!("../../../presets/", $name, ".toml")),
-            $name,
-        )
-        .expect("the figure preset loads")
-    };
-}
+use beamsep_core::modes::ModeShapes;
+use beamsep_core::scenario::Scenario;
+use beamsep_core::simulation::{EventKind, Run};
+use beamsep_core::sweep::{SweepLayer, SweepRun};
+use figures::*;
+
+/// A difference between two curves that the eye sees on one of the paper's plots: 5 % of the curve's peak (on a plot
+/// a few centimetres tall, a millimetre or more).
+const VISIBLE: f64 = 0.05;
+
+/// An "important difference" between two curves of the paper's plots (Figs. 4a, 5a): a tenth of the curve's peak.
+const IMPORTANT: f64 = 0.1;
+
+/// A separation region on a map, as opposed to a graze: flights over at least 0.5 % of the span (5 of the map's 1000
+/// cells across x/L), wider than one column of the paper's plotted maps.
+const REGION: f64 = 0.005;
+
+/// "About 160 km/h" (Section 4.1): the paper reads the minimum off a speed map whose grid it does not state; ±10 %
+/// (144–176 km/h) admits a grid of up to 15 km/h either side of the value read.
+const PAPER_ONSET_KMH: f64 = 160.0;
+const ONSET_BAND: f64 = 0.1;
 
 fn all_figures() -> Vec<Scenario> {
     vec![
@@ -36,159 +52,14 @@ fn all_figures() -> Vec<Scenario> {
     ]
 }
 
-fn run(scenario: &Scenario) -> Run {
-    let options = RunOptions {
-        samples: 2001,
-        cancel: None,
-    };
-    let run = simulate(scenario, &options).expect("the scenario runs");
-    assert!(run.complete, "{}: {:?}", scenario.name, run.warnings);
-    run
-}
-
-fn with(scenario: &Scenario, key: &str, value: &str) -> Scenario {
-    let mut changed = scenario.clone();
-    changed.set(key, value).expect("a valid setting");
-    changed
-}
-
-/// The preset's run with impact (plastic) and without (velocity matching), sampled at the same instants.
-fn with_and_without_impact(scenario: &Scenario) -> (Run, Run) {
-    let law = |law: ContactLaw| with(scenario, "contact.law", law.name());
-    (
-        run(&law(ContactLaw::Plastic)),
-        run(&law(ContactLaw::VelocityMatching)),
-    )
-}
-
-/// The largest difference of the deflection under the load between two runs of one traverse, as a fraction of the
-/// second run's largest deflection.
-fn deflection_difference(a: &Run, b: &Run) -> f64 {
-    let peak = b.series.w_load.iter().fold(0.0_f64, |m, w| m.max(w.abs()));
-    let difference = (a.series.w_load.iter())
-        .zip(&b.series.w_load)
-        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()));
-    difference / peak
-}
-
-/// The largest contact force (N) at x/L ≥ `from`, and where it is (x/L).
-fn peak_contact_force_after(run: &Run, from: f64) -> (f64, f64) {
-    let s = &run.series;
-    (s.xi.iter().zip(&s.contact_force))
-        .filter(|(xi, _)| **xi >= from)
-        .fold(
-            (0.0, from),
-            |peak, (xi, f)| if *f > peak.0 { (*f, *xi) } else { peak },
-        )
-}
-
-/// How much higher (as a fraction) the contact force peaks past x/L = 0.85 with impact than without.
-fn contact_force_excess(plastic: &Run, matching: &Run) -> f64 {
-    peak_contact_force_after(plastic, 0.85).0 / peak_contact_force_after(matching, 0.85).0 - 1.0
-}
-
-/// Time in flight over the traverse (s).
-fn flight_time(run: &Run) -> f64 {
-    run.separations.iter().map(|i| i.t_end - i.t_start).sum()
-}
-
-fn largest_impulse(run: &Run) -> f64 {
-    run.events
-        .iter()
-        .filter_map(|e| e.impulse)
-        .fold(0.0, f64::max)
-}
-
-/// A sweep of `param` over `values` on the scenario, in the layers of the scenario's overlay (if any).
-fn sweep(scenario: &Scenario, param: &str, values: &[f64]) -> Vec<SweepLayer> {
-    let w = &scenario.sweep;
-    let overlay =
-        (!w.overlay.is_empty()).then_some((w.overlay.as_str(), w.overlay_values.as_slice()));
-    let plan = SweepPlan::new(scenario, param, values, overlay).expect("a valid sweep");
-    checked(plan.run(&|_| {}, None).expect("the sweep runs"))
-}
-
-/// The scenario's own sweep, as the preset sets it.
-fn own_sweep(scenario: &Scenario) -> Vec<SweepLayer> {
-    let plan = SweepPlan::from_scenario(scenario).expect("a valid sweep");
-    checked(plan.run(&|_| {}, None).expect("the sweep runs"))
-}
-
-/// Every run of the sweep finished cleanly: no integrator error, no bound reached.
-fn checked(layers: Vec<SweepLayer>) -> Vec<SweepLayer> {
-    for run in layers.iter().flat_map(|l| &l.runs) {
-        assert!(run.error.is_none() && run.warnings.is_empty(), "{run:?}");
-    }
-    layers
-}
-
-fn labels(layers: &[SweepLayer]) -> Vec<String> {
-    layers
-        .iter()
-        .map(|l| l.overlay_value.clone().unwrap_or_default())
-        .collect()
-}
-
-fn range(from: f64, to: f64, step: f64) -> Vec<f64> {
-    let count = ((to - from) / step).round() as usize + 1;
-    (0..count).map(|i| from + step * i as f64).collect()
-}
-
-/// The lowest swept value at which the oscillator leaves the beam, if any.
-fn onset(layer: &SweepLayer) -> Option<f64> {
-    (layer.runs.iter())
-        .find(|r| !r.separations.is_empty())
-        .map(|r| r.value)
-}
-
-fn reaches_exit(interval: &Interval) -> bool {
-    interval.xi_end == 1.0
-}
-
-/// The lowest swept value from which on every run flies to the exit, if any.
-fn lasting_onset(layer: &SweepLayer) -> Option<f64> {
-    let runs = &layer.runs;
-    let flies_out = |r: &SweepRun| r.separations.iter().any(reaches_exit);
-    (0..runs.len())
-        .find(|&i| runs[i..].iter().all(flies_out))
-        .map(|i| runs[i].value)
-}
-
-/// x/L where the first flight of the run starts (1 for a run that never leaves the beam).
-fn first_flight(run: &SweepRun) -> f64 {
-    run.separations.first().map_or(1.0, |i| i.xi_start)
-}
-
-/// Of the map's cells (1000 across x/L per run) in flight in either layer, the fraction in flight in both.
-fn overlap(a: &SweepLayer, b: &SweepLayer) -> f64 {
-    let cells = 1000;
-    let flying = |r: &SweepRun, cell: usize| {
-        let xi = (cell as f64 + 0.5) / cells as f64;
-        (r.separations.iter()).any(|i| (i.xi_start..i.xi_end).contains(&xi))
-    };
-    let (mut both, mut either) = (0, 0);
-    for (ra, rb) in a.runs.iter().zip(&b.runs) {
-        for cell in 0..cells {
-            let (fa, fb) = (flying(ra, cell), flying(rb, cell));
-            both += usize::from(fa && fb);
-            either += usize::from(fa || fb);
-        }
-    }
-    both as f64 / either as f64
-}
-
-/// A flight that starts after the first landing near the exit, x/L in [0.84, 0.95) (Fig. 8 at high speed).
-fn late_flight(run: &SweepRun) -> bool {
-    (run.separations.iter()).any(|i| (0.84..0.95).contains(&i.xi_start))
-}
-
 #[test]
 fn every_figure_preset_names_itself_and_its_sweep_is_valid() {
     for scenario in all_figures() {
         let name = &scenario.name;
         assert!(scenario.description.starts_with("Fig. "), "{name}");
         assert_eq!(scenario.beam.modes, 20, "{name}: one mode count for all");
-        let plan = SweepPlan::from_scenario(&scenario).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let plan = beamsep_core::sweep::SweepPlan::from_scenario(&scenario)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(plan.layer_count(), scenario.sweep.overlay_values.len());
     }
 }
@@ -207,31 +78,49 @@ fn fig10_overlays_the_mass_ratio_at_constant_total_mass() {
     }
 }
 
-/// Figs. 3a and 3b: separation at x/L = 0.668, landing at x/L = 0.870 (measured; from 10 to 40 modes both move by
-/// less than 0.001, so 0.005 is asked). "No change in the system dynamics occurs before the reattachment": the two
-/// laws share the integrator's steps until the landing, so the deflections agree there to rounding; the plastic
-/// landing then jolts the beam (impulse 1.89 N s at 20 modes; PHYSICS.md: it shrinks as modes are added, 3.4 N s at
-/// 10 and 1.1 at 40, hence > 1 asked) and the deflections part (by 23 % of their peak; asked: 10 %).
+/// The first landing of a run.
+fn landing(run: &Run) -> beamsep_core::simulation::Event {
+    *run.events
+        .iter()
+        .find(|e| e.kind == EventKind::Reattachment)
+        .expect("the run lands")
+}
+
+/// The jump of the beam's velocity under the load across the first landing (m/s), measured on the sampled deflection
+/// under the load: the slope of the two samples after the landing minus that of the two before it.
+fn measured_velocity_jump(run: &Run) -> f64 {
+    let s = &run.series;
+    let after = s.t.iter().position(|t| *t > landing(run).t).unwrap();
+    let dt = s.t[1] - s.t[0];
+    let slope = |i: usize| (s.w_load[i + 1] - s.w_load[i]) / dt;
+    slope(after) - slope(after - 2)
+}
+
+/// Abstract, Section 3 and Fig. 3 (360 km/h, simply supported): the oscillator separates and reattaches; "no change in
+/// the system dynamics occurs before the reattachment"; with impact "there is normally a 'jump' in the velocity of the
+/// beam at the instant of reattachment" (Eq. 15: Δẇ = −p ΣΨₙ²/ρAL under the load), which without impact (Fig. 3a)
+/// there is not, and the impact alters the beam's motion after it.
+///
+/// The runs share every integrator step until the landing, so before it they agree to rounding (1e-12 m against
+/// deflections of millimetres). The jump is measured from the sampled deflection, not taken from the solver: it must
+/// match Eq. (15) within 10 % (the two-sample slopes straddle the landing by two sample intervals, 45 µs, over
+/// which the smooth part of the velocity changes by under 1 %), and without impact it must be under 2 % of that.
 #[test]
-fn fig03_the_impact_changes_nothing_before_the_landing_and_jolts_the_beam_at_it() {
+fn fig03_the_impact_changes_nothing_before_the_landing_and_makes_the_beam_velocity_jump() {
     let without = run(&figure!("fig03a"));
-    let with_impact = run(&figure!("fig03b"));
-    let landing = |r: &Run| {
-        *r.events
-            .iter()
-            .find(|e| e.kind == EventKind::Reattachment)
-            .unwrap()
-    };
+    let scenario = figure!("fig03b");
+    let with_impact = run(&scenario);
     for r in [&without, &with_impact] {
-        assert!(
-            (r.separations[0].xi_start - 0.668).abs() < 0.005,
-            "{:?}",
-            r.events
+        let kinds: Vec<EventKind> = r.events.iter().map(|e| e.kind).collect();
+        assert_eq!(
+            kinds[..2],
+            [EventKind::Separation, EventKind::Reattachment],
+            "{kinds:?}"
         );
-        assert!((landing(r).xi - 0.870).abs() < 0.005, "{:?}", r.events);
     }
+    let landed = landing(&with_impact);
     let before = (without.series.t.iter())
-        .take_while(|t| **t < landing(&with_impact).t)
+        .take_while(|t| **t < landed.t)
         .count();
     for i in 0..before {
         let (a, b) = (without.series.w_load[i], with_impact.series.w_load[i]);
@@ -240,18 +129,39 @@ fn fig03_the_impact_changes_nothing_before_the_landing_and_jolts_the_beam_at_it(
             "the runs differ at sample {i}: {a} {b}"
         );
     }
+
+    let beam = &scenario.beam;
+    let shapes = ModeShapes::new(beam.supports, beam.length, beam.modes);
+    let mut psi = vec![0.0; beam.modes];
+    shapes.values(landed.xi * beam.length, &mut psi);
+    let impulse = landed.impulse.expect("a landing carries its impulse");
+    let predicted =
+        -impulse * psi.iter().map(|p| p * p).sum::<f64>() / (beam.mass_per_length * beam.length);
+    let jump = measured_velocity_jump(&with_impact);
+    let smooth = measured_velocity_jump(&without);
+    eprintln!(
+        "fig03: velocity jump {jump:.4} m/s, Eq. (15) {predicted:.4} m/s, without impact {smooth:.4} m/s"
+    );
+    assert!(
+        predicted < 0.0,
+        "a landing pushes the beam down: {predicted}"
+    );
+    assert!(
+        (jump / predicted - 1.0).abs() < 0.1,
+        "{jump} vs {predicted}"
+    );
     assert_eq!(landing(&without).impulse, Some(0.0));
-    assert!(landing(&with_impact).impulse.unwrap() > 1.0);
-    assert!(deflection_difference(&with_impact, &without) > 0.1);
+    assert!(smooth.abs() < 0.02 * predicted.abs(), "{smooth}");
+    assert!(deflection_difference(&with_impact, &without) > VISIBLE);
 }
 
-/// Figs. 4 and 5: "when the impact is taken into account, the contact force near the end of the beam becomes higher",
-/// and the deflections differ noticeably. Measured at 20 modes: the contact force past x/L = 0.85 peaks 33 %
-/// (fixed-pinned) and 49 % (simply supported) higher with impact, at x/L = 0.98; the deflections differ by 19.7 % and
-/// 23.0 % of their peak. From 5 to 40 modes the excess stays within 33–60 % although the peaks themselves (N) grow
-/// with the mode count, so 20 % is asked; the deflection difference stays within 18–23 %, so 10 % is asked.
+/// Figs. 4 and 5 (360 km/h, fixed-pinned and simply supported): "the impact produces an important difference in the
+/// beam deflection" (asked: the deflections part by more than [`IMPORTANT`] of their peak), and "when the impact is
+/// taken into account, the contact force near the end of the beam becomes higher" (asked: the peak past
+/// x/L = [`NEAR_THE_EXIT`] is higher with impact, by more than [`VISIBLE`], and the largest contact force of the run
+/// with impact lies there).
 #[test]
-fn fig04_fig05_the_impact_raises_the_contact_force_near_the_exit() {
+fn fig04_fig05_the_impact_raises_the_contact_force_near_the_end() {
     for scenario in [figure!("fig04"), figure!("fig05")] {
         let name = &scenario.name;
         let (plastic, matching) = with_and_without_impact(&scenario);
@@ -259,104 +169,121 @@ fn fig04_fig05_the_impact_raises_the_contact_force_near_the_exit() {
         let (_, peak_at) = peak_contact_force_after(&plastic, 0.0);
         let difference = deflection_difference(&plastic, &matching);
         eprintln!("{name}: excess {excess:.3} peak at {peak_at:.3} difference {difference:.3}");
-        assert!(excess > 0.2, "{name}: {excess}");
-        assert!(peak_at > 0.95, "{name}: {peak_at}");
-        assert!(difference > 0.1, "{name}: {difference}");
+        assert!(excess > VISIBLE, "{name}: {excess}");
+        assert!(peak_at >= NEAR_THE_EXIT, "{name}: {peak_at}");
+        assert!(difference > IMPORTANT, "{name}: {difference}");
     }
 }
 
-/// Fig. 6: on the cantilever the impact matters less, and the separation is shorter. Measured at 20 modes: deflections
-/// with and without impact differ by 0.05 % of their peak (the one landing, at x/L = 0.643, is nearly at the beam's
-/// speed: impulse 1.4e-3 N s) against 23 % on the simply supported beam (fig05); time in flight 4.4 ms against
-/// 10.4 ms. The paper shows a small difference; here there is almost none. Asked: 1 % (0.3 % at 5 modes, the most
-/// measured), and a flight shorter by a factor 0.7.
+/// Fig. 6 and Section 4.1: for the cantilever "the differences between the beam deflections determined using the
+/// separation model with and without impact ... are less significant" than for the fixed-pinned and simply supported
+/// beams (Figs. 4a, 5a), and "the duration of separation is shorter".
+///
+/// **Differs in part:** the paper concludes that "as the rigidity of the supporting structure decreases due to the
+/// boundary conditions, the effect of the impact becomes smaller", i.e. fixed-pinned > simply supported > fixed-free.
+/// The cantilever is the smallest here too, but the fixed-pinned beam's deflections differ less than the simply
+/// supported beam's (regression_pins.rs has the numbers), so only the cantilever's place is asserted.
 #[test]
-fn fig06_the_impact_matters_less_for_a_cantilever() {
-    let (plastic, matching) = with_and_without_impact(&figure!("fig06"));
-    let (simply_supported, _) = with_and_without_impact(&figure!("fig05"));
-    let difference = deflection_difference(&plastic, &matching);
-    eprintln!(
-        "fig06: difference {difference:.5}, impulse {:.2e} N s, flight {:.4} s (fig05 {:.4} s)",
-        largest_impulse(&plastic),
-        flight_time(&plastic),
-        flight_time(&simply_supported)
-    );
-    assert!(difference < 0.01, "{difference}");
-    assert!(flight_time(&plastic) < 0.7 * flight_time(&simply_supported));
+fn fig06_the_impact_matters_less_for_a_cantilever_and_its_flight_is_shorter() {
+    let (cantilever, cantilever_matching) = with_and_without_impact(&figure!("fig06"));
+    let cantilever_difference = deflection_difference(&cantilever, &cantilever_matching);
+    for scenario in [figure!("fig04"), figure!("fig05")] {
+        let (plastic, matching) = with_and_without_impact(&scenario);
+        let difference = deflection_difference(&plastic, &matching);
+        eprintln!(
+            "fig06 vs {}: difference {cantilever_difference:.5} vs {difference:.5}, flight {:.4} s vs {:.4} s",
+            scenario.name,
+            flight_time(&cantilever),
+            flight_time(&plastic)
+        );
+        assert!(cantilever_difference < difference, "{}", scenario.name);
+        assert!(
+            flight_time(&cantilever) < flight_time(&plastic),
+            "{}",
+            scenario.name
+        );
+    }
 }
 
-/// Fig. 7: the impact matters less at 260 km/h than at 360 km/h. Measured at 20 modes: the deflections differ by 6.3 %
-/// of their peak (23.0 % at 360 km/h), the largest impulse is 0.49 N s (1.89), the contact force near the exit peaks
-/// 5 % higher with impact (49 %). Asked: less than half of each at 360 km/h (the two speeds differ by a factor 3.7–16
-/// in each from 5 to 40 modes).
+/// Fig. 7 and Section 4.1: the effect of the impact "also becomes smaller for a lower moving speed": the deflections
+/// with and without impact differ less at 260 km/h than at 360 km/h (Fig. 5a), and so does the landing's impulse.
 #[test]
 fn fig07_the_impact_matters_less_at_260_kmh() {
     let (slow_plastic, slow_matching) = with_and_without_impact(&figure!("fig07"));
     let (fast_plastic, fast_matching) = with_and_without_impact(&figure!("fig05"));
     let slow = deflection_difference(&slow_plastic, &slow_matching);
     let fast = deflection_difference(&fast_plastic, &fast_matching);
-    let slow_excess = contact_force_excess(&slow_plastic, &slow_matching);
-    let fast_excess = contact_force_excess(&fast_plastic, &fast_matching);
     let (slow_impulse, fast_impulse) = (
         largest_impulse(&slow_plastic),
         largest_impulse(&fast_plastic),
     );
     eprintln!(
-        "fig07: difference {slow:.3} vs {fast:.3}, impulse {slow_impulse:.3} vs {fast_impulse:.3}, \
-         excess {slow_excess:.3} vs {fast_excess:.3}"
+        "fig07: difference {slow:.3} vs {fast:.3}, impulse {slow_impulse:.3} vs {fast_impulse:.3} N s"
     );
-    assert!(slow < 0.5 * fast);
-    assert!(slow_impulse < 0.5 * fast_impulse);
-    assert!(slow_excess < 0.5 * fast_excess);
+    assert!(slow < fast);
+    assert!(slow_impulse < fast_impulse);
 }
 
-/// Fig. 8 and Section 4.1: "a speed of 160 km/h is found to be approximately the minimum speed at which separation
-/// might occur", near the exit. Measured in 5 km/h steps (10, 20 and 40 modes alike): the oscillator flies from
-/// x/L = 0.97 to the exit at every speed from 155 km/h up, in line with the paper. But it also flies briefly at
-/// 125–135 km/h (x/L = 0.975–0.994) and 150 km/h, below the paper's minimum, which a sweep in 20 km/h steps would
-/// miss. Until it first lands both laws make the same run, so one law suffices here.
+/// Section 4.1 and Fig. 8: "a speed of 160 km/h is found to be approximately the minimum speed at which separation
+/// might occur", and the map shows that first separation region at the exit end. Asked: the speed from which every
+/// run separates lies within [`ONSET_BAND`] of 160 km/h, and every flight up to 200 km/h starts past
+/// x/L = [`NEAR_THE_EXIT`]. The first separation is converged at 10 modes (docs/model.md, "Pitfalls"), and until the
+/// first landing both laws make the same run, so one layer at 10 modes suffices.
+///
+/// **Differs:** below that speed the program also finds brief flights near the exit at a few isolated speeds
+/// (regression_pins.rs), which the paper's map does not show; a speed grid of 20 km/h would miss them.
 #[test]
 fn fig08_separation_first_appears_near_160_kmh_near_the_exit() {
     let mut scenario = with(&figure!("fig08"), "beam.modes", "10");
     scenario.sweep.overlay.clear();
     let layers = sweep(&scenario, "oscillator.speed_kmh", &range(100.0, 200.0, 5.0));
-    let layer = &layers[0];
-    assert_eq!(
-        lasting_onset(layer),
-        Some(155.0),
-        "the paper: about 160 km/h"
+    assert_first_region_near_160_kmh_at_the_exit(&layers[0]);
+}
+
+fn assert_first_region_near_160_kmh_at_the_exit(layer: &SweepLayer) {
+    let lasting = lasting_onset(layer).expect("the oscillator separates at high speed");
+    assert!(
+        (lasting / PAPER_ONSET_KMH - 1.0).abs() <= ONSET_BAND,
+        "separation from {lasting} km/h on; the paper: about {PAPER_ONSET_KMH} km/h"
     );
-    assert_eq!(
-        onset(layer),
-        Some(125.0),
-        "brief flights below the paper's minimum"
-    );
-    for r in &layer.runs {
-        assert!(r.separations.iter().all(|i| i.xi_start > 0.96), "{r:?}");
+    for r in layer.runs.iter().filter(|r| r.value <= 200.0) {
+        assert!(
+            r.separations.iter().all(|i| i.xi_start >= NEAR_THE_EXIT),
+            "{r:?}"
+        );
     }
 }
 
-/// Fig. 8: "the effect of the impact influences the occurrence of the separation". At 20 modes (the presets') the
-/// plastic landing brings extra flights at x/L = 0.84–0.93 at every speed from 295 km/h up that velocity matching
-/// never has (at 40 modes more of them, from 280 km/h; at 10 modes none: PHYSICS.md, secondary separations after an
-/// impact are not converged in the mode count).
+/// Whether the plastic run flies over a region of the span where the velocity-matching run stays on the beam.
+fn impact_brings_a_region(plastic: &SweepRun, matching: &SweepRun) -> bool {
+    flying_alone(plastic, matching) >= REGION
+}
+
+/// Section 4.1 and Fig. 8: "the separation process is also influenced by the impact at high travelling speeds ... the
+/// effect of the impact influences the occurrence of the separation". Asked: at 320, 360 and 400 km/h the run with
+/// impact flies over a [`REGION`] of the span where the run without impact stays on the beam.
 #[test]
-fn fig08_the_impact_brings_flights_that_velocity_matching_lacks() {
+fn fig08_at_high_speed_the_impact_brings_separation_where_there_was_none() {
     let layers = sweep(
         &figure!("fig08"),
         "oscillator.speed_kmh",
         &[320.0, 360.0, 400.0],
     );
     assert_eq!(labels(&layers), ["velocity-matching", "plastic"]);
-    assert!(!layers[0].runs.iter().any(late_flight));
-    assert!(layers[1].runs.iter().all(late_flight));
+    for (matching, plastic) in layers[0].runs.iter().zip(&layers[1].runs) {
+        assert!(impact_brings_a_region(plastic, matching), "{plastic:?}");
+    }
 }
 
-/// Fig. 9: "for a stiffer moving structure, a new SR appears at high speeds". Measured at 20 modes (10 modes within
-/// 0.003 x/L): at 230, 240 and 250 km/h the 200 kN/m spring leaves the beam at x/L = 0.552, 0.560 and 0.574, where the
-/// 10 kN/m spring stays on it (its first flight starts at x/L = 0.643, 0.653, 0.664); asked: before and after
-/// x/L = 0.6. Not in the paper: the hard spring also flies from near the exit at 40–65 km/h (from x/L = 0.93 at
-/// 50 km/h), as a rigid 70 kg mass does, and the soft spring does not.
+/// Whether the stiff spring's run has a separation region of its own that starts before the soft spring's run first
+/// leaves the beam.
+fn stiff_spring_brings_an_earlier_region(soft: &SweepRun, stiff: &SweepRun) -> bool {
+    flying_alone(stiff, soft) >= REGION && first_flight(stiff) < first_flight(soft)
+}
+
+/// Section 4.2 and Fig. 9: "for a stiffer moving structure, a new SR appears at high speeds". Asked: at 230, 240 and
+/// 250 km/h (well above the 160 km/h onset) the 200 kN/m spring flies over a [`REGION`] of the span where the
+/// 10 kN/m spring stays on the beam, and it leaves the beam earlier on the span than the soft spring does.
 #[test]
 fn fig09_the_stiff_spring_has_a_separation_region_the_soft_one_lacks() {
     let layers = sweep(
@@ -365,83 +292,125 @@ fn fig09_the_stiff_spring_has_a_separation_region_the_soft_one_lacks() {
         &[230.0, 240.0, 250.0],
     );
     assert_eq!(labels(&layers), ["10000", "200000"]);
-    for (soft, hard) in layers[0].runs.iter().zip(&layers[1].runs) {
-        assert!(first_flight(hard) < 0.6, "{hard:?}");
-        assert!(first_flight(soft) > 0.6, "{soft:?}");
+    for (soft, stiff) in layers[0].runs.iter().zip(&layers[1].runs) {
+        assert!(
+            stiff_spring_brings_an_earlier_region(soft, stiff),
+            "{soft:?} {stiff:?}"
+        );
     }
-    // At 10 modes to save time: the low-speed flights are the same at 10 and 20 modes to 0.001 x/L.
-    let slow = with(&figure!("fig09"), "beam.modes", "10");
-    let slow = sweep(&slow, "oscillator.speed_kmh", &[50.0]);
-    assert!(slow[0].runs[0].separations.is_empty());
-    let exit = |i: &Interval| i.xi_start > 0.9 && reaches_exit(i);
-    assert!(slow[1].runs[0].separations.iter().any(exit));
 }
 
-/// Fig. 10: "the ratio m_s/m_u at the same total mass pushes the separation towards higher speed". Measured in 5 km/h
-/// steps (10 and 20 modes alike): first separation at 125, 90, 65 and 50 km/h for m_u/m_s = 20/50, 30/40, 40/30,
-/// 50/20. Here in 10 km/h steps at 10 modes: 130, 90, 70, 50.
+/// Whether the speeds at which separation first appears fall strictly from one layer to the next.
+fn onsets_fall(layers: &[SweepLayer]) -> bool {
+    let onsets: Vec<f64> = layers
+        .iter()
+        .map(|l| onset(l).expect("every layer separates"))
+        .collect();
+    onsets.windows(2).all(|pair| pair[1] < pair[0])
+}
+
+/// Section 4.2 and Fig. 10: "the ratio m_s/m_u at the same total mass pushes the separation towards higher speed".
+/// The layers go m_u/m_s = 20/50, 30/40, 40/30, 50/20, i.e. m_s/m_u falling, so the speed of the first separation
+/// must fall strictly from layer to layer. The first separation is converged at 10 modes; the speed grid of 10 km/h
+/// must still tell the four apart, or the ordering is not shown.
 #[test]
 fn fig10_a_larger_sprung_to_unsprung_ratio_moves_separation_to_higher_speed() {
     let scenario = with(&figure!("fig10"), "beam.modes", "10");
     let layers = sweep(&scenario, "oscillator.speed_kmh", &range(40.0, 130.0, 10.0));
-    let onsets: Vec<Option<f64>> = layers.iter().map(onset).collect();
-    assert_eq!(onsets, [Some(130.0), Some(90.0), Some(70.0), Some(50.0)]);
+    assert!(
+        onsets_fall(&layers),
+        "{:?}",
+        layers.iter().map(onset).collect::<Vec<_>>()
+    );
 }
 
-/// Fig. 11: at 250 km/h, "the influence of the impact is seen to be small as the SRs with and without impact overlap",
-/// and the stiffness acts in "a complicated pattern". Measured at 20 modes, on the preset's 100 stiffnesses and on the
-/// 9 here alike: of the map's cells in flight for either law, 94 % are in flight for both (what differs comes after a
-/// first landing: shifted ends and flights shorter than 0.02 L); asked: 90 %. The number of flights goes 2, 3, 1, 2
-/// at 10, 200, 550, 800 kN/m. (Fig. 8's map overlaps as much below 300 km/h, 99 %, and less above, 92 %.)
+/// Section 4.2: "as the ratio (m_s + m_u)/ρAL increases, separation starts at lower speeds irrespective of the value of
+/// the spring stiffness". Asked: the paper's oscillator (70 kg) and one twice as heavy with the same m_s/m_u, on the
+/// simply supported beam with the soft (10 kN/m) and the stiff (200 kN/m) spring: at both stiffnesses the heavier one
+/// first separates at a lower speed (5 km/h grid, 10 modes).
 #[test]
-fn fig11_the_laws_overlap_on_the_stiffness_map() {
+fn a_heavier_oscillator_separates_at_lower_speed_whatever_the_spring() {
+    for stiffness in ["10000", "200000"] {
+        let light = with(
+            &with(&figure!("fig08"), "beam.modes", "10"),
+            "oscillator.stiffness",
+            stiffness,
+        );
+        let heavy = with(
+            &with(&light, "oscillator.sprung_mass", "100"),
+            "oscillator.unsprung_mass",
+            "40",
+        );
+        let layers: Vec<SweepLayer> = [light, heavy]
+            .iter()
+            .map(|scenario| {
+                let mut scenario = scenario.clone();
+                scenario.sweep.overlay.clear();
+                sweep(&scenario, "oscillator.speed_kmh", &range(20.0, 160.0, 5.0)).remove(0)
+            })
+            .collect();
+        assert!(
+            onsets_fall(&layers),
+            "k = {stiffness}: {:?}",
+            layers.iter().map(onset).collect::<Vec<_>>()
+        );
+    }
+}
+
+/// Whether a sequence both rises and falls somewhere: not monotone.
+fn rises_and_falls(counts: &[usize]) -> bool {
+    let rises = counts.windows(2).any(|pair| pair[1] > pair[0]);
+    let falls = counts.windows(2).any(|pair| pair[1] < pair[0]);
+    rises && falls
+}
+
+/// The share of the airborne map common to both laws at which "the SRs with and without impact overlap" (Fig. 11):
+/// nine tenths; a map on which more than a tenth of the airborne area belonged to one law alone would show two
+/// visibly different sets of regions.
+const OVERLAP: f64 = 0.9;
+
+/// Section 4.2 and Fig. 11, at 250 km/h: "the influence of the spring stiffness over the separation process shows a
+/// complicated pattern" (asked: the number of separations is not monotone in the stiffness) and "the influence of the
+/// impact is seen to be small as the SRs with and without impact overlap" (asked: [`OVERLAP`]).
+#[test]
+fn fig11_the_stiffness_acts_in_a_complicated_pattern_and_the_laws_overlap() {
     let stiffness = [10e3, 50e3, 100e3, 200e3, 300e3, 400e3, 550e3, 800e3, 1000e3];
     let layers = sweep(&figure!("fig11"), "oscillator.stiffness", &stiffness);
     assert_eq!(labels(&layers), ["velocity-matching", "plastic"]);
     let common = overlap(&layers[0], &layers[1]);
-    assert!(common > 0.9, "{common}");
+    assert!(common >= OVERLAP, "{common}");
     let flights: Vec<usize> = layers[0].runs.iter().map(|r| r.separations.len()).collect();
-    assert_eq!(
-        [flights[0], flights[3], flights[6], flights[7]],
-        [2, 3, 1, 2],
-        "{flights:?}"
-    );
+    assert!(rises_and_falls(&flights), "{flights:?}");
 }
 
-/// The presets' own maps (Figs. 8–11, 146 to 292 runs each at 20 modes), with the numbers the tests above check on
-/// coarser grids, as measured on these full ones.
+/// The same claims on the presets' own maps (Figs. 8–11, 146 to 292 runs each at 20 modes and 5 km/h or 10 kN/m
+/// apart): the first region near 160 km/h at the exit, the impact's own regions from 300 km/h on, the stiff spring's
+/// region somewhere from 200 km/h on, the falling onsets, the complicated stiffness pattern and the overlap.
 #[test]
 #[ignore = "the presets' full sweeps: about 15 s in release, minutes in debug"]
 fn the_figures_full_maps_show_the_measured_regions() {
     let fig08 = own_sweep(&figure!("fig08"));
     for layer in &fig08 {
-        assert_eq!(
-            (onset(layer), lasting_onset(layer)),
-            (Some(125.0), Some(155.0))
-        );
+        assert_first_region_near_160_kmh_at_the_exit(layer);
     }
-    assert!(!fig08[0].runs.iter().any(late_flight));
-    assert!((fig08[1].runs.iter().filter(|r| r.value >= 295.0)).all(late_flight));
+    let fast = |runs: &[SweepRun]| runs.iter().filter(|r| r.value >= 300.0).cloned().collect();
+    let (matching, plastic): (Vec<SweepRun>, Vec<SweepRun>) =
+        (fast(&fig08[0].runs), fast(&fig08[1].runs));
+    assert!(
+        (plastic.iter().zip(&matching)).all(|(p, m)| impact_brings_a_region(p, m)),
+        "{plastic:?}"
+    );
 
     let fig09 = own_sweep(&figure!("fig09"));
-    assert!(fig09[0].runs.iter().all(|r| first_flight(r) > 0.59));
     assert!(
-        (fig09[1]
-            .runs
-            .iter()
-            .filter(|r| (225.0..=260.0).contains(&r.value)))
-        .all(|r| first_flight(r) < 0.59)
-    );
-    assert_eq!(
-        (onset(&fig09[0]), onset(&fig09[1])),
-        (Some(125.0), Some(40.0))
+        (fig09[0].runs.iter().zip(&fig09[1].runs)).any(|(soft, stiff)| soft.value >= 200.0
+            && stiff_spring_brings_an_earlier_region(soft, stiff))
     );
 
-    let fig10 = own_sweep(&figure!("fig10"));
-    let onsets: Vec<Option<f64>> = fig10.iter().map(onset).collect();
-    assert_eq!(onsets, [Some(125.0), Some(90.0), Some(65.0), Some(50.0)]);
+    assert!(onsets_fall(&own_sweep(&figure!("fig10"))));
 
     let fig11 = own_sweep(&figure!("fig11"));
-    let common = overlap(&fig11[0], &fig11[1]);
-    assert!(common > 0.9, "{common}");
+    assert!(overlap(&fig11[0], &fig11[1]) >= OVERLAP);
+    let flights: Vec<usize> = fig11[0].runs.iter().map(|r| r.separations.len()).collect();
+    assert!(rises_and_falls(&flights), "{flights:?}");
 }
