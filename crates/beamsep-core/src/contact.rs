@@ -1,4 +1,4 @@
-//! What happens when the unsprung mass lands on the beam (PHYSICS.md "Reattachment").
+//! What happens when the unsprung mass lands on the beam (docs/model.md "Landing laws").
 //!
 //! The beam's point under the oscillator behaves, for an impulse, like a mass M = ρAL / ΣΨₙ² (the paper's Eq. 19).
 //! With N modes M is finite; it shrinks as N grows (a point of an Euler–Bernoulli beam has no finite effective mass),

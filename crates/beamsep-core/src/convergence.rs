@@ -1,4 +1,4 @@
-//! The same scenario at several mode counts, side by side (PHYSICS.md "Pitfalls"): deflections and the first
+//! The same scenario at several mode counts, side by side (docs/model.md "Pitfalls"): deflections and the first
 //! separation converge by about 10 modes, but the plastic impulse (1/M = ΣΨₙ²/ρAL grows with N), contact-force peaks
 //! (they carry m_u v² w″) and what follows an impact do not. The user is shown this rather than one number.
 

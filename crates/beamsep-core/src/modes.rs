@@ -1,9 +1,9 @@
-//! Normal modes of a uniform Euler–Bernoulli beam: the basis of w(x,t) = Σₙ qₙ(t) ψₙ(x) (PHYSICS.md "Modal basis").
+//! Normal modes of a uniform Euler–Bernoulli beam: the basis of w(x,t) = Σₙ qₙ(t) ψₙ(x) (docs/model.md "Modal basis").
 //!
 //! Every shape is kept in one form, ψ(a) = g e^(a−βL) + h e^(−a) + s sin a + c cos a with a = βx, because
 //! - derivatives only permute and negate the four terms, so ψ, ψ′, ψ″ (and ψ‴) come from the same four numbers;
 //! - the growing exponential is anchored at the exit end (e^(a−βL) ≤ 1), so nothing overflows even at 400 modes,
-//!   and g is computed without the catastrophic cancellation of cosh a − σ sinh a (PHYSICS.md "Numerical trap");
+//!   and g is computed without the cancellation of cosh a − σ sinh a (docs/model.md "Clamped shapes without cancellation");
 //! - pinned-pinned is the special case g = h = c = 0, s = √2.
 //!
 //! [`ModeShapes::evaluate`] sits in the integrator's hot loop, so it calls exp and sin/cos a fixed handful of
@@ -151,7 +151,7 @@ impl ModeShapes {
         &self.beta_l
     }
 
-    /// ωₙ = (βₙL)² √(EI/(ρA L⁴)) in rad/s (PHYSICS.md "Modal basis"), from EI (N m²) and ρA (kg/m).
+    /// ωₙ = (βₙL)² √(EI/(ρA L⁴)) in rad/s (docs/model.md "Modal basis"), from EI (N m²) and ρA (kg/m).
     pub fn angular_frequencies(&self, flexural_rigidity: f64, mass_per_length: f64) -> Vec<f64> {
         let scale = (flexural_rigidity / mass_per_length).sqrt() / (self.length * self.length);
         self.beta_l.iter().map(|bl| bl * bl * scale).collect()
@@ -273,7 +273,7 @@ fn characteristic_root(supports: Supports, n: usize) -> f64 {
     bl
 }
 
-/// The characteristic equation of PHYSICS.md's table and its slope in βL, divided through by cosh βL so that it
+/// The characteristic equation (docs/model.md "Characteristic equations") and its slope in βL, divided through by cosh βL so that it
 /// stays bounded (no overflow at 400 modes) and its slope near each root is about ±1.
 fn characteristic(supports: Supports, bl: f64) -> (f64, f64) {
     let (sin, cos) = bl.sin_cos();
@@ -310,10 +310,10 @@ struct ModeConstants {
 impl ModeConstants {
     fn new(supports: Supports, bl: f64, asymptote: f64, length: f64) -> Self {
         let (growing, decaying, sine, cosine) = match clamped_one_minus_sigma(supports, bl) {
-            // √2 sin a (PHYSICS.md table)
+            // √2 sin a (docs/model.md "Characteristic equations")
             None => (0.0, 0.0, SQRT_2, 0.0),
-            // cosh a − cos a − σ(sinh a − sin a) = ((1−σ)eᵃ + (1+σ)e⁻ᵃ)/2 − cos a + σ sin a (PHYSICS.md
-            // "Numerical trap"), with (1−σ)eᵃ = [(1−σ)e^(βL)] e^(a−βL).
+            // cosh a − cos a − σ(sinh a − sin a) = ((1−σ)eᵃ + (1+σ)e⁻ᵃ)/2 − cos a + σ sin a (docs/model.md
+            // "Clamped shapes without cancellation"), with (1−σ)eᵃ = [(1−σ)e^(βL)] e^(a−βL).
             Some(one_minus_sigma_over_e) => {
                 let one_minus_sigma = one_minus_sigma_over_e * (-bl).exp();
                 (
@@ -347,7 +347,7 @@ impl ModeConstants {
     }
 }
 
-/// (1 − σ) e^(βL) for the clamped shapes, free of cancellation and overflow (PHYSICS.md "Numerical trap"):
+/// (1 − σ) e^(βL) for the clamped shapes, free of cancellation and overflow (docs/model.md "Clamped shapes without cancellation"):
 /// σ's numerator and denominator are multiplied by 2e^(−βL) before 1 − σ is formed. None for pinned-pinned,
 /// whose shape has no σ.
 fn clamped_one_minus_sigma(supports: Supports, bl: f64) -> Option<f64> {

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::modes::Supports;
 
-/// Standard gravity (m/s²), PHYSICS.md "Conventions".
+/// Standard gravity (m/s²), docs/model.md "Conventions".
 pub const GRAVITY: f64 = 9.81;
 
 /// A derived key accepted by [`Scenario::set`] and by sweeps: the ratio m_u/m_s at constant total mass m_s + m_u.
@@ -43,7 +43,7 @@ impl LoadModel {
     }
 }
 
-/// How the unsprung mass and the beam stay together, part and land again (PHYSICS.md "Reattachment").
+/// How the unsprung mass and the beam stay together, part and land again (docs/model.md "Landing laws").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum ContactLaw {

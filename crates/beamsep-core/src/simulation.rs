@@ -1,5 +1,5 @@
 //! One traverse of the beam: contact and flight phases integrated by modal superposition, with separation and
-//! reattachment located as events on the integrator's dense output (PHYSICS.md, all sections).
+//! reattachment located as events on the integrator's dense output (docs/model.md).
 //!
 //! The state vector is y = (q, q̇, z, ż, u, u̇) with N modal coordinates. In contact u and u̇ are not free (u = Ψq) and
 //! their slots are frozen; in flight all of it evolves.
@@ -358,7 +358,7 @@ impl Model {
         self.stiffness * (y[layout.z()] - u) + self.damping * (y[layout.zd()] - u_dot)
     }
 
-    /// The contact force in closed form, O(N) (PHYSICS.md "In contact"): f_c = [m_u(−Ψ(Ω²q + 2ζΩq̇) + 2ẋΨ′q̇ + ẋ²Ψ″q
+    /// The contact force in closed form, O(N) (docs/model.md "The contact force"): f_c = [m_u(−Ψ(Ω²q + 2ζΩq̇) + 2ẋΨ′q̇ + ẋ²Ψ″q
     /// + ẍΨ′q) − k(z − u) − c(ż − u̇) + m_u g] / (1 + μΨΨᵀ), the paper's Eq. (5)–(6) with Sherman–Morrison by hand.
     fn contact_force_from(&self, y: &DVector<f64>, s: &PointSums) -> f64 {
         if let Some(force) = self.constant_force {
@@ -493,7 +493,7 @@ impl OdeSystem for Dynamics<'_> {
             Phase::Contact => (s.w, s.w_dot),
             Phase::Flight => (y[l.u()], y[l.ud()]),
         };
-        // q̈ = −Ω²q − 2ζΩq̇ − Ψᵀ f_c/(ρAL) (PHYSICS.md "In contact").
+        // q̈ = −Ω²q − 2ζΩq̇ − Ψᵀ f_c/(ρAL) (docs/model.md "The oscillator and the load models").
         let load = force / m.beam_mass;
         for i in 0..l.n {
             dydt[l.q(i)] = y[l.qd(i)];
@@ -809,7 +809,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
                     impulse: Some(p),
                 });
                 // After a landing the contact force may already be ≤ 0: then the oscillator leaves again at once
-                // (PHYSICS.md "Pitfalls"), counted against solver.max_events.
+                // (docs/model.md "Leaving again at once, and the event bound"), counted against solver.max_events.
                 if kind == EventKind::Reattachment
                     && self.dynamics.contact_force(t, y) <= 0.0
                     && self.run.events.len() < self.max_events
@@ -920,7 +920,7 @@ mod tests {
     }
 
     /// In flight without damping the beam's modal energy and the oscillator's energy are each conserved
-    /// (PHYSICS.md "Checks"): they do not exchange energy while apart.
+    /// (docs/model.md "Energy balance"): they do not exchange energy while apart.
     #[test]
     fn energies_are_conserved_separately_in_flight() {
         let scenario = undamped_paper_case();
@@ -968,7 +968,7 @@ mod tests {
     }
 
     /// A plastic landing (Eq. 18): the impulse balances the unsprung mass's and the beam's modal momenta,
-    /// u̇ = ẇ after it, and the kinetic energy lost is ½(u̇⁻ − ẇ⁻)²/(1/m_u + 1/M) (PHYSICS.md "Reattachment").
+    /// u̇ = ẇ after it, and the kinetic energy lost is ½(u̇⁻ − ẇ⁻)²/(1/m_u + 1/M) (docs/model.md "Energy balance").
     #[test]
     fn plastic_landing_conserves_momentum_and_loses_the_predicted_energy() {
         let scenario = Scenario::default();
@@ -1024,7 +1024,7 @@ mod tests {
         );
     }
 
-    /// The plastic impulse shrinks as the mode count grows: 1/M = ΣΨₙ²/(ρAL) has no finite limit (PHYSICS.md "Pitfalls").
+    /// The plastic impulse shrinks as the mode count grows: 1/M = ΣΨₙ²/(ρAL) has no finite limit (docs/model.md "Pitfalls").
     #[test]
     fn point_mass_of_the_beam_shrinks_with_the_mode_count() {
         let point_mass = |modes: usize| {

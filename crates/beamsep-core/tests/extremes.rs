@@ -168,7 +168,7 @@ fn one_km_h_reaches_the_exit_with_few_modes_and_stops_at_the_step_bound_with_mor
 fn one_km_h_with_ten_modes_reaches_the_exit() {
     let (run, end) = run_to_an_end(&scenario(&[("oscillator.speed_kmh", "1")]));
     assert_eq!(end, End::Exit);
-    // Quasi-static: the deflection under the load at midspan is PL³/48EI = 0.0207 m (PHYSICS.md "Checks").
+    // Quasi-static: the deflection under the load at midspan is PL³/48EI = 0.0207 m (docs/model.md "Validation").
     assert!(
         (run.summary.max_abs_w_midspan - 0.0207).abs() < 2e-4,
         "{:?}",

@@ -1,4 +1,4 @@
-//! The solver against published answers and closed forms (PHYSICS.md "Checks with public answers").
+//! The solver against published answers and closed forms (docs/model.md "Validation").
 
 use beamsep_core::modes::Supports;
 use beamsep_core::scenario::{ContactLaw, GRAVITY, LoadModel, Scenario};
@@ -53,7 +53,7 @@ fn fryba_midspan_amplification(alpha: f64, modes: usize) -> f64 {
         / static_midspan
 }
 
-/// v_cr = ω₁L/π (m/s) of the paper's simply supported beam; PHYSICS.md quotes 38.94 m/s.
+/// v_cr = ω₁L/π (m/s) of the paper's simply supported beam; docs/model.md "Modal basis" quotes 38.94 m/s.
 fn critical_speed() -> f64 {
     let b = paper().beam;
     std::f64::consts::PI / b.length * (b.flexural_rigidity / b.mass_per_length).sqrt()
@@ -103,7 +103,7 @@ fn fryba_moving_force_matches_the_closed_form_within_one_percent() {
     );
 }
 
-/// At walking pace the deflection under the load is the static one: PL³/48EI at midspan (PHYSICS.md: 0.0207 m).
+/// At walking pace the deflection under the load is the static one: PL³/48EI at midspan (0.0207 m for the paper's 70 kg).
 #[test]
 fn quasi_static_midspan_deflection() {
     let mut s = paper();
@@ -138,7 +138,7 @@ fn quasi_static_cantilever_tip_deflection() {
     );
 }
 
-/// The paper's 360 km/h case: first separation interval and min deflection converged at 10 modes (PHYSICS.md).
+/// The paper's 360 km/h case: first separation interval and min deflection converged at 10 modes (docs/model.md "Pitfalls").
 #[test]
 fn paper_case_is_converged_in_the_mode_count() {
     let mut s10 = paper();
@@ -159,7 +159,7 @@ fn paper_case_is_converged_in_the_mode_count() {
     assert!(rel(a.summary.min_w_load, b.summary.min_w_load) < 0.005);
 }
 
-/// The initial contact force is the static weight (m_s + m_u) g (PHYSICS.md "Initial state").
+/// The initial contact force is the static weight (m_s + m_u) g (docs/model.md "Initial state").
 #[test]
 fn contact_force_starts_at_the_weight() {
     let r = run(&paper());
