@@ -16,7 +16,7 @@
 mod figures;
 
 use beamsep_core::simulation::{EventKind, Run};
-use beamsep_core::sweep::SweepLayer;
+use beamsep_core::sweep::{SweepLayer, SweepRun};
 use figures::*;
 
 /// Asserts that a measured value is still the pinned one, within `tolerance` (absolute).
@@ -178,6 +178,13 @@ fn fig08_onsets() {
     assert_eq!(flying[2], 155.0, "{flying:?}");
 }
 
+/// Where the plastic run starts a flight over a stretch where the velocity-matching run stays on the beam, if it does.
+fn extra_flight_start(matching: &SweepRun, plastic: &SweepRun) -> Option<f64> {
+    (plastic.separations.iter())
+        .find(|i| !flying_at(matching, 0.5 * (i.xi_start + i.xi_end)))
+        .map(|i| i.xi_start)
+}
+
 /// Fig. 8 at 20 modes, high speed: the flight that follows the plastic landing, which velocity matching lacks, starts
 /// at x/L = 0.8639, 0.8918, 0.9223 at 320, 360, 400 km/h and covers 2.2 %, 2.2 %, 1.3 % of the span.
 #[test]
@@ -193,13 +200,9 @@ fn fig08_flights_after_the_impact() {
         layers[0].runs.iter().zip(&layers[1].runs).zip(pinned)
     {
         let v = plastic.value;
-        let extra = plastic
-            .separations
-            .iter()
-            .find(|i| !flying_at(matching, 0.5 * (i.xi_start + i.xi_end)));
         pin(
             &format!("{v} km/h: extra flight start"),
-            extra.expect("an extra flight").xi_start,
+            extra_flight_start(matching, plastic).expect("an extra flight"),
             start,
             1e-4,
         );
@@ -305,16 +308,28 @@ fn the_figures_full_maps_pins() {
             (Some(125.0), Some(155.0))
         );
     }
-    let extra_from = (fig08[0].runs.iter().zip(&fig08[1].runs))
-        .find(|(m, p)| flying_alone(p, m) >= 0.005)
-        .map(|(m, _)| m.value);
-    assert_eq!(extra_from, Some(295.0));
+    // The flights after a plastic landing that velocity matching lacks: every run has one from 295 km/h on, starting
+    // between x/L = 0.8426 and 0.9223.
+    let extra: Vec<(f64, Option<f64>)> = (fig08[0].runs.iter().zip(&fig08[1].runs))
+        .map(|(matching, plastic)| (plastic.value, extra_flight_start(matching, plastic)))
+        .collect();
+    let from = (0..extra.len())
+        .find(|&i| extra[i..].iter().all(|(_, start)| start.is_some()))
+        .map(|i| extra[i].0);
+    assert_eq!(from, Some(295.0), "{extra:?}");
+    let starts = extra.iter().filter_map(|(_, start)| *start);
+    let (first, last) = starts.fold((1.0_f64, 0.0_f64), |(lo, hi), x| (lo.min(x), hi.max(x)));
+    pin("fig08 earliest extra flight start", first, 0.8426, 1e-4);
+    pin("fig08 latest extra flight start", last, 0.9223, 1e-4);
 
     let fig09 = own_sweep(&figure!("fig09"));
-    assert_eq!(
-        (onset(&fig09[0]), onset(&fig09[1])),
-        (Some(125.0), Some(40.0))
-    );
+    // The soft spring never leaves before x/L = 0.59; the stiff one does at every speed from 225 to 260 km/h.
+    assert!(fig09[0].runs.iter().all(|r| first_flight(r) > 0.59));
+    let stiff_early: Vec<&SweepRun> = (fig09[1].runs.iter())
+        .filter(|r| (225.0..=260.0).contains(&r.value))
+        .collect();
+    assert_eq!(stiff_early.len(), 8);
+    assert!(stiff_early.iter().all(|r| first_flight(r) < 0.59));
 
     let fig10 = own_sweep(&figure!("fig10"));
     assert_eq!(
