@@ -17,7 +17,7 @@ mod figures;
 
 use beamsep_core::modes::ModeShapes;
 use beamsep_core::scenario::Scenario;
-use beamsep_core::simulation::{EventKind, Run};
+use beamsep_core::simulation::EventKind;
 use beamsep_core::sweep::{SweepLayer, SweepRun};
 use figures::*;
 
@@ -76,24 +76,6 @@ fn fig10_overlays_the_mass_ratio_at_constant_total_mass() {
         assert!((o.unsprung_mass - unsprung).abs() < 1e-8, "{value}: {o:?}");
         assert!((o.sprung_mass - sprung).abs() < 1e-8, "{value}: {o:?}");
     }
-}
-
-/// The first landing of a run.
-fn landing(run: &Run) -> beamsep_core::simulation::Event {
-    *run.events
-        .iter()
-        .find(|e| e.kind == EventKind::Reattachment)
-        .expect("the run lands")
-}
-
-/// The jump of the beam's velocity under the load across the first landing (m/s), measured on the sampled deflection
-/// under the load: the slope of the two samples after the landing minus that of the two before it.
-fn measured_velocity_jump(run: &Run) -> f64 {
-    let s = &run.series;
-    let after = s.t.iter().position(|t| *t > landing(run).t).unwrap();
-    let dt = s.t[1] - s.t[0];
-    let slope = |i: usize| (s.w_load[i + 1] - s.w_load[i]) / dt;
-    slope(after) - slope(after - 2)
 }
 
 /// Abstract, Section 3 and Fig. 3 (360 km/h, simply supported): the oscillator separates and reattaches; "no change in

@@ -69,13 +69,16 @@ fn flight_counts(layer: &SweepLayer) -> Vec<usize> {
 }
 
 /// Figs. 3a, 3b at 20 modes: both laws leave at x/L = 0.6683 and land at 0.8695; the plastic landing's impulse is
-/// 1.889 N s (3.42 at 10 modes, 1.13 at 40: docs/model.md, "Pitfalls") and brings a second flight.
+/// 1.889 N s (3.42 at 10 modes, 1.13 at 40: docs/model.md, "Pitfalls") and brings a second flight; the beam's velocity
+/// under the load, read off the samples, jumps by −0.4442 m/s at the plastic landing and by 0.0022 m/s without impact.
 #[test]
 fn fig03_events() {
     use EventKind::{Reattachment, Separation};
+    let without = run(&figure!("fig03a"));
+    let with_impact = run(&figure!("fig03b"));
     pin_events(
         "fig03a",
-        &run(&figure!("fig03a")),
+        &without,
         &[
             (Separation, 0.6683, None),
             (Reattachment, 0.8695, Some(0.0)),
@@ -84,7 +87,7 @@ fn fig03_events() {
     );
     pin_events(
         "fig03b",
-        &run(&figure!("fig03b")),
+        &with_impact,
         &[
             (Separation, 0.6683, None),
             (Reattachment, 0.8695, Some(1.8888)),
@@ -92,6 +95,18 @@ fn fig03_events() {
             (Reattachment, 0.9132, Some(0.88734)),
             (Separation, 0.9921, None),
         ],
+    );
+    pin_relative(
+        "fig03b velocity jump",
+        measured_velocity_jump(&with_impact),
+        -0.4442,
+        1e-3,
+    );
+    pin(
+        "fig03a velocity jump",
+        measured_velocity_jump(&without),
+        0.0022,
+        1e-4,
     );
 }
 

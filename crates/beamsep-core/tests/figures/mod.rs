@@ -3,7 +3,7 @@
 //! numbers, pinned).
 
 use beamsep_core::scenario::{ContactLaw, Scenario};
-use beamsep_core::simulation::{Interval, Run, RunOptions, simulate};
+use beamsep_core::simulation::{Event, EventKind, Interval, Run, RunOptions, simulate};
 use beamsep_core::sweep::{SweepLayer, SweepPlan, SweepRun};
 
 /// A figure preset, compiled in from `presets/`.
@@ -178,4 +178,22 @@ pub fn flying_alone(a: &SweepRun, b: &SweepRun) -> f64 {
         .filter(|&xi| flying_at(a, xi) && !flying_at(b, xi))
         .count();
     alone as f64 / CELLS as f64
+}
+
+/// The first landing of a run.
+pub fn landing(run: &Run) -> Event {
+    *run.events
+        .iter()
+        .find(|e| e.kind == EventKind::Reattachment)
+        .expect("the run lands")
+}
+
+/// The jump of the beam's velocity under the load across the first landing (m/s), measured on the sampled deflection
+/// under the load: the slope of the two samples after the landing minus that of the two before it.
+pub fn measured_velocity_jump(run: &Run) -> f64 {
+    let s = &run.series;
+    let after = s.t.iter().position(|t| *t > landing(run).t).unwrap();
+    let dt = s.t[1] - s.t[0];
+    let slope = |i: usize| (s.w_load[i + 1] - s.w_load[i]) / dt;
+    slope(after) - slope(after - 2)
 }
