@@ -1,7 +1,6 @@
 //! How long the explorer takes to draw one frame at 200×60, for each view, with the default preset's runs and sweep
 //! finished (the budget is 5 ms a frame: the explorer redraws up to 20 times a second).
 
-use std::path::PathBuf;
 use std::sync::LazyLock;
 
 use divan::Bencher;
@@ -26,8 +25,7 @@ static SETTLED: LazyLock<App> = LazyLock::new(|| {
         AppConfig {
             marker: MarkerSet::Braille,
             color: true,
-            presets_dir: PathBuf::from("presets"),
-            preset_path: None,
+            presets_dir: None,
         },
     );
     settle(&mut app);

@@ -1,78 +1,121 @@
-//! Writing a file so that a failure never leaves half of it: the text goes to a temporary file beside the target,
-//! is flushed to disk, and is renamed over the target only when complete. Used by `--output` and by preset saving.
+//! Writing a file so that a failure never leaves half of it: the text goes to a temporary file beside the target
+//! (`tempfile`), is flushed to disk, and only then takes the target's name, in one step that either keeps or replaces
+//! an existing file as asked, so no other writer can slip in between a check and the rename. Used by `--output` and
+//! by preset saving.
 
 use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::path::Path;
 
-/// Writes `path` atomically with what `write` produces. On any error the target is untouched and the temporary file
-/// removed. Whether an existing target may be replaced is the caller's decision, made before.
-pub fn write_atomically<E: From<std::io::Error>>(
-    path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> Result<(), E>,
-) -> Result<(), E> {
-    let temporary = temporary_beside(path)?;
-    let result = (|| {
-        let mut out = BufWriter::new(std::fs::File::create(&temporary)?);
-        write(&mut out)?;
-        let file = out.into_inner().map_err(|e| e.into_error())?;
-        file.sync_all()?;
-        std::fs::rename(&temporary, path)?;
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temporary);
-    }
-    result
+/// Whether the write may replace a file that exists.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Existing {
+    Keep,
+    Replace,
 }
 
-/// A name beside `path` that no other write of this process uses at the same time.
-fn temporary_beside(path: &Path) -> std::io::Result<PathBuf> {
-    static COUNTER: AtomicUsize = AtomicUsize::new(0);
-    let name = path.file_name().ok_or_else(|| {
-        std::io::Error::new(std::io::ErrorKind::InvalidInput, "the path names no file")
-    })?;
+/// Why a file was not written. The target is then as it was, and no temporary file is left.
+#[derive(Debug, thiserror::Error)]
+pub enum WriteError<E> {
+    /// The target exists and [`Existing::Keep`] was asked.
+    #[error("the file exists")]
+    Exists,
+    /// The caller's writer failed.
+    #[error(transparent)]
+    Write(E),
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
+}
+
+/// Writes `path` atomically with what `write` produces: to a new temporary file in the target's folder, synced, then
+/// renamed to the target (failing with [`WriteError::Exists`] if the target exists and `existing` is
+/// [`Existing::Keep`]), and the folder synced so that the new name survives a crash.
+pub fn write_atomically<E>(
+    path: &Path,
+    existing: Existing,
+    write: impl FnOnce(&mut dyn Write) -> Result<(), E>,
+) -> Result<(), WriteError<E>> {
     let dir = path
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    let unique = COUNTER.fetch_add(1, Ordering::Relaxed);
-    Ok(dir.join(format!(
-        ".{}.tmp-{}-{unique}",
-        name.to_string_lossy(),
-        std::process::id()
-    )))
+    let temporary = tempfile::Builder::new()
+        .prefix(".beamsep-")
+        .suffix(".tmp")
+        .tempfile_in(dir)?;
+    let mut out = BufWriter::new(temporary);
+    write(&mut out).map_err(WriteError::Write)?;
+    let temporary = out.into_inner().map_err(|e| e.into_error())?;
+    temporary.as_file().sync_all()?;
+    let persisted = match existing {
+        Existing::Keep => temporary.persist_noclobber(path),
+        Existing::Replace => temporary.persist(path),
+    };
+    persisted.map_err(|e| match e.error.kind() {
+        std::io::ErrorKind::AlreadyExists if existing == Existing::Keep => WriteError::Exists,
+        _ => WriteError::Io(e.error),
+    })?;
+    sync_dir(dir)?;
+    Ok(())
+}
+
+/// Syncs a folder, so that a rename into it is on disk. Only Unix can open a folder to sync it.
+fn sync_dir(dir: &Path) -> std::io::Result<()> {
+    #[cfg(unix)]
+    std::fs::File::open(dir)?.sync_all()?;
+    #[cfg(not(unix))]
+    let _ = dir;
+    Ok(())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn scratch(name: &str) -> PathBuf {
-        let dir =
-            std::env::temp_dir().join(format!("beamsep-atomic-{name}-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        dir
+    fn scratch(name: &str) -> tempfile::TempDir {
+        tempfile::Builder::new()
+            .prefix(&format!("beamsep-atomic-{name}-"))
+            .tempdir()
+            .unwrap()
+    }
+
+    fn write_text(
+        path: &Path,
+        existing: Existing,
+        text: &str,
+    ) -> Result<(), WriteError<std::io::Error>> {
+        write_atomically(path, existing, |out| out.write_all(text.as_bytes()))
     }
 
     #[test]
     fn a_failed_write_keeps_the_old_file_and_leaves_nothing() {
         let dir = scratch("fail");
-        let target = dir.join("keep.txt");
+        let target = dir.path().join("keep.txt");
         std::fs::write(&target, "old").unwrap();
-        let result: std::io::Result<()> = write_atomically(&target, |out| {
+        let result = write_atomically(&target, Existing::Replace, |out| {
             out.write_all(b"half")?;
             Err(std::io::Error::other("disk full"))
         });
-        assert!(result.is_err());
+        assert!(matches!(result, Err(WriteError::Write(_))));
         assert_eq!(std::fs::read_to_string(&target).unwrap(), "old");
         assert_eq!(
-            std::fs::read_dir(&dir).unwrap().count(),
+            std::fs::read_dir(dir.path()).unwrap().count(),
             1,
             "no temporary file is left"
         );
-        write_atomically::<std::io::Error>(&target, |out| out.write_all(b"new")).unwrap();
+        write_text(&target, Existing::Replace, "new").unwrap();
         assert_eq!(std::fs::read_to_string(&target).unwrap(), "new");
-        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn keeping_an_existing_file_refuses_and_leaves_it_whole() {
+        let dir = scratch("keep");
+        let target = dir.path().join("taken.txt");
+        write_text(&target, Existing::Keep, "first").unwrap();
+        assert!(matches!(
+            write_text(&target, Existing::Keep, "second"),
+            Err(WriteError::Exists)
+        ));
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "first");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
     }
 }

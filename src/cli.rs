@@ -13,8 +13,8 @@ use beamsep_core::scenario::{Scenario, SetValue, ViewName};
 use beamsep_core::simulation::{RunOptions, simulate};
 use beamsep_core::sweep::{SweepPlan, SweepProgress};
 
-use crate::atomic_file::write_atomically;
-use crate::presets;
+use crate::atomic_file::{Existing, WriteError, write_atomically};
+use crate::presets::{self, PresetSource};
 use crate::tui::{self, ExplorerOptions, MarkerSet};
 
 #[derive(Parser, Debug)]
@@ -61,9 +61,17 @@ struct ScenarioArgs {
 
 impl ScenarioArgs {
     fn scenario(&self) -> anyhow::Result<Scenario> {
-        let mut scenario = match &self.preset {
-            Some(spec) => presets::load(spec)?,
-            None => Scenario::default(),
+        self.scenario_and_text().map(|(scenario, _)| scenario)
+    }
+
+    /// The scenario, and the text of the preset it came from (None for the default scenario).
+    fn scenario_and_text(&self) -> anyhow::Result<(Scenario, Option<String>)> {
+        let (mut scenario, text) = match &self.preset {
+            Some(spec) => {
+                let loaded = presets::load_with_text(spec)?;
+                (loaded.scenario, Some(loaded.text))
+            }
+            None => (Scenario::default(), None),
         };
         for assignment in &self.set {
             let Some((key, value)) = assignment.split_once('=') else {
@@ -75,7 +83,7 @@ impl ScenarioArgs {
                 .set(key.trim(), value)
                 .with_context(|| format!("--set {assignment}"))?;
         }
-        Ok(scenario)
+        Ok((scenario, text))
     }
 }
 
@@ -89,9 +97,10 @@ struct TuiArgs {
     /// Plot glyphs; ASCII is chosen when the locale is not UTF-8.
     #[arg(long, value_parser = parse_marker)]
     marker: Option<MarkerSet>,
-    /// Folder whose .toml files the preset picker lists, and where presets are saved.
-    #[arg(long, value_name = "DIR", default_value = "presets")]
-    presets_dir: PathBuf,
+    /// A folder whose .toml files the preset picker lists (besides the current directory's), and where presets are
+    /// saved instead of the current directory.
+    #[arg(long, value_name = "DIR")]
+    presets_dir: Option<PathBuf>,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -178,9 +187,9 @@ struct ConvergenceArgs {
 
 #[derive(Args, Debug)]
 struct PresetsArgs {
-    /// Also list the .toml files of this folder.
-    #[arg(long, value_name = "DIR", default_value = "presets")]
-    dir: PathBuf,
+    /// Also list the .toml files of this folder (the current directory's are always listed).
+    #[arg(long, value_name = "DIR")]
+    dir: Option<PathBuf>,
 }
 
 fn parse_view(text: &str) -> Result<ViewName, String> {
@@ -225,7 +234,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
         scenario: ScenarioArgs::default(),
         view: None,
         marker: None,
-        presets_dir: PathBuf::from("presets"),
+        presets_dir: None,
     })) {
         Command::Tui(args) => explore(args),
         Command::Run(args) => run(args),
@@ -237,22 +246,16 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
 }
 
 fn explore(args: TuiArgs) -> anyhow::Result<()> {
-    let mut scenario = args.scenario.scenario()?;
+    let (mut scenario, original) = args.scenario.scenario_and_text()?;
     if let Some(view) = args.view {
         scenario.view.open = view;
     }
-    let preset_path = args
-        .scenario
-        .preset
-        .as_ref()
-        .map(PathBuf::from)
-        .filter(|p| p.exists());
     tui::run_explorer(
         scenario,
         ExplorerOptions {
             marker: MarkerSet::resolve(args.marker),
             presets_dir: args.presets_dir,
-            preset_path,
+            original,
         },
     )
 }
@@ -430,29 +433,41 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
 
 fn list_presets(args: PresetsArgs) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
-    writeln!(out, "Built in (--preset NAME):")?;
-    for preset in presets::built_in() {
-        writeln!(out, "  {:<10} {}", preset.name, preset.description)?;
-    }
-    let files = presets::list_dir(&args.dir);
-    if !files.is_empty() {
-        writeln!(out, "In {} (--preset PATH):", args.dir.display())?;
-    }
-    for (path, loaded) in files {
-        let name = path.file_name().map_or_else(
-            || path.display().to_string(),
-            |n| n.to_string_lossy().into_owned(),
-        );
-        match loaded {
-            Ok(s) => writeln!(out, "  {name:<15} {}", s.description)?,
-            Err(e) => writeln!(out, "  {name:<15} (cannot be read: {e})")?,
+    for group in presets::catalog(args.dir.as_deref()) {
+        let Some(dir) = &group.dir else {
+            writeln!(out, "Built in (--preset NAME):")?;
+            for entry in &group.entries {
+                writeln!(out, "  {:<10} {}", entry.name, entry.description)?;
+            }
+            continue;
+        };
+        if dir.as_os_str() == "." {
+            writeln!(out, "In the current directory (--preset PATH):")?;
+        } else {
+            writeln!(out, "In {} (--preset PATH):", dir.display())?;
+        }
+        if group.entries.is_empty() {
+            writeln!(out, "  (no presets)")?;
+        }
+        for entry in &group.entries {
+            let PresetSource::File(path) = &entry.source else {
+                continue;
+            };
+            let name = path.file_name().map_or_else(
+                || path.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            );
+            match &entry.problem {
+                None => writeln!(out, "  {name:<15} {}", entry.description)?,
+                Some(e) => writeln!(out, "  {name:<15} (cannot be read: {e})")?,
+            }
         }
     }
     Ok(())
 }
 
 /// Writes a result to stdout, or atomically to a new file (a temporary file renamed into place, so a failure never
-/// leaves half a file, and an existing file is kept unless --force).
+/// leaves half a file, and an existing file is kept unless --force, even one created while the result was written).
 fn write_output(
     args: &OutputArgs,
     write: impl FnOnce(&mut dyn Write, Format) -> anyhow::Result<()>,
@@ -463,12 +478,19 @@ fn write_output(
         out.flush()?;
         return Ok(());
     };
-    if path.exists() && !args.force {
-        bail!(
-            "--output {}: the file exists; pass --force to replace it",
-            path.display()
-        );
-    }
-    write_atomically(path, |out| write(out, args.format))
-        .with_context(|| format!("--output {}", path.display()))
+    let existing = if args.force {
+        Existing::Replace
+    } else {
+        Existing::Keep
+    };
+    write_atomically(path, existing, |out| write(out, args.format)).map_err(|e| {
+        let shown = path.display();
+        match e {
+            WriteError::Exists => {
+                anyhow::anyhow!("--output {shown}: the file exists; pass --force to replace it")
+            }
+            WriteError::Write(e) => e.context(format!("--output {shown}")),
+            WriteError::Io(e) => anyhow::Error::new(e).context(format!("--output {shown}")),
+        }
+    })
 }

@@ -618,6 +618,34 @@ fn presets_lists_a_broken_file_with_its_error() {
     );
 }
 
+/// Without --dir the current directory's presets are listed: a copy of a built-in one only as the built-in, and a
+/// TOML file that is no preset (a Cargo.toml) not at all, while a broken preset says why.
+#[test]
+fn presets_lists_the_current_directory_each_preset_once() {
+    let scratch = Scratch::new("presets-cwd");
+    scratch.write("mine.toml", "name = \"mine\"\ndescription = \"my own\"\n");
+    scratch.write("fig05.toml", presets::built_in_text("fig05").unwrap());
+    scratch.write("Cargo.toml", "[package]\nname = \"x\"\n");
+    scratch.write("broken.toml", "[beam]\nlength = = 4\n");
+    let output = run(scratch.path(), &["presets"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = String::from_utf8(output.stdout).unwrap();
+    let (built_in, here) = text
+        .split_once("In the current directory (--preset PATH):\n")
+        .unwrap_or_else(|| panic!("{text}"));
+    assert_eq!(built_in.matches("fig05").count(), 1, "{text}");
+    let here: Vec<&str> = here.lines().map(str::trim).collect();
+    assert_eq!(here.len(), 2, "{text}");
+    assert!(
+        here[0].starts_with("broken.toml") && here[0].contains("(cannot be read: "),
+        "{text}"
+    );
+    assert!(
+        here[1].starts_with("mine.toml") && here[1].ends_with("my own"),
+        "{text}"
+    );
+}
+
 // --- Saving a preset ---------------------------------------------------------------------------------------------
 
 #[test]
@@ -625,13 +653,20 @@ fn saving_replaces_the_file_by_a_rename_and_reads_back() {
     let scratch = Scratch::new("save");
     let target = scratch.path().join("mine.toml");
     let mut scenario = Scenario::default();
-    presets::save(&scenario, &target, false).unwrap();
+    let text = |s: &Scenario| presets::preset_document(s, &s.view, None);
+    presets::save(&text(&scenario), &target, false).unwrap();
+    let first = std::fs::read_to_string(&target).unwrap();
+    scenario.set("oscillator.speed_kmh", "200").unwrap();
     assert!(matches!(
-        presets::save(&scenario, &target, false),
+        presets::save(&text(&scenario), &target, false),
         Err(presets::SaveError::Exists { .. })
     ));
-    scenario.set("oscillator.speed_kmh", "200").unwrap();
-    presets::save(&scenario, &target, true).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(&target).unwrap(),
+        first,
+        "kept whole"
+    );
+    presets::save(&text(&scenario), &target, true).unwrap();
     assert_eq!(presets::load_file(&target).unwrap(), scenario);
     assert_only_files(scratch.path(), &["mine.toml"]);
 }
@@ -644,7 +679,7 @@ fn a_failed_save_keeps_the_old_file_and_says_why() {
     let target = scratch.path().join("mine.toml");
     std::fs::create_dir(&target).unwrap();
     let old = scratch.write("mine.toml/inside.txt", "the old one\n");
-    let err = presets::save(&Scenario::default(), &target, true).unwrap_err();
+    let err = presets::save("name = \"x\"\n", &target, true).unwrap_err();
     let message = err.to_string();
     assert!(
         message.starts_with(&format!("cannot save {}: ", target.display())),
@@ -658,7 +693,7 @@ fn a_failed_save_keeps_the_old_file_and_says_why() {
     assert_only_files(scratch.path(), &["mine.toml"]);
 
     let err = presets::save(
-        &Scenario::default(),
+        "name = \"x\"\n",
         &scratch.path().join("no").join("x.toml"),
         false,
     )

@@ -176,7 +176,7 @@ fn the_shape_mid_traverse() {
 #[test]
 fn the_picker_and_the_overwrite_question() {
     let mut app = in_view(ViewName::Deflection);
-    app.config.presets_dir = PathBuf::from("a folder that does not exist");
+    app.config.presets_dir = Some(PathBuf::from("a folder that does not exist"));
     let commands = update(&mut app, key(KeyCode::Char('o')));
     for command in commands {
         if let Command::Io(task) = command {
@@ -189,9 +189,10 @@ fn the_picker_and_the_overwrite_question() {
     update(
         &mut app,
         Message::Saved {
-            path: PathBuf::from("presets/default.toml"),
+            path: PathBuf::from("default.toml"),
+            text: String::new(),
             result: Err(beamsep::presets::SaveError::Exists {
-                path: "presets/default.toml".into(),
+                path: "default.toml".into(),
             }),
         },
     );
@@ -234,7 +235,7 @@ fn no_size_makes_a_frame_panic() {
     let mut states: Vec<App> = ViewName::ALL.into_iter().map(in_view).collect();
     for overlay in ['?', 'w', 'o'] {
         let mut app = in_view(ViewName::Shape);
-        app.config.presets_dir = PathBuf::from("a folder that does not exist");
+        app.config.presets_dir = Some(PathBuf::from("a folder that does not exist"));
         let commands = update(&mut app, key(KeyCode::Char(overlay)));
         for command in commands {
             if let Command::Io(task) = command {

@@ -456,7 +456,7 @@ fn a_preset_that_fails_to_load_says_where_and_the_explorer_goes_on() {
     std::fs::write(scratch.path().join("slow.toml"), good.to_toml()).unwrap();
 
     let mut app = app_with(Scenario::default());
-    app.config.presets_dir = scratch.path().to_path_buf();
+    app.config.presets_dir = Some(scratch.path().to_path_buf());
     start(&mut app);
     let commands = press(&mut app, KeyCode::Char('o'));
     perform_io(&mut app, commands);
@@ -469,7 +469,7 @@ fn a_preset_that_fails_to_load_says_where_and_the_explorer_goes_on() {
     assert_eq!(
         names[built_in..],
         ["broken", "slow"],
-        "then the folder's files"
+        "then the folder's files (the current directory's Cargo.toml is no preset)"
     );
     let problem = picker.entries[built_in].problem.as_deref();
     assert!(
@@ -504,31 +504,45 @@ fn a_preset_that_fails_to_load_says_where_and_the_explorer_goes_on() {
         "loading a preset replaces the scenario"
     );
     assert_eq!(
-        app.config.preset_path.as_deref(),
-        Some(scratch.path().join("slow.toml").as_path())
+        app.original.as_deref(),
+        Some(good.to_toml().as_str()),
+        "and keeps its text for a save"
     );
     assert_eq!(solver_jobs(&jobs).len(), 2, "and runs it");
 }
 
+/// Opens the save prompt and types `name` over the one it offers; returns the file it names.
+fn name_the_save(app: &mut App, name: &str) -> PathBuf {
+    press(app, KeyCode::Char('w'));
+    for _ in 0..100 {
+        press(app, KeyCode::Backspace);
+    }
+    type_text(app, name);
+    let Overlay::Save(prompt) = &app.overlay else {
+        panic!("the save prompt opens")
+    };
+    prompt.target().expect("the name names a file")
+}
+
 #[test]
-fn saving_asks_before_overwriting_and_a_failed_save_says_why() {
+fn saving_asks_for_the_name_and_before_overwriting_and_a_failed_save_says_why() {
     let scratch = Scratch::new("save");
-    let target = scratch.path().join("mine.toml");
     let mut app = app_with(Scenario::default());
-    app.config.presets_dir = scratch.path().to_path_buf();
+    app.config.presets_dir = Some(scratch.path().to_path_buf());
     press(&mut app, KeyCode::Char('w'));
     let Overlay::Save(prompt) = &app.overlay else {
         panic!("the save prompt opens")
     };
     assert_eq!(
-        prompt.path.text(),
-        scratch.path().join("default.toml").display().to_string()
+        prompt.name.text(),
+        "default",
+        "prefilled with the current name"
     );
-    clear_edit(&mut app);
-    for _ in 0..400 {
-        press(&mut app, KeyCode::Backspace);
-    }
-    type_text(&mut app, &target.display().to_string());
+    assert_eq!(prompt.target(), Some(scratch.path().join("default.toml")));
+    press(&mut app, KeyCode::Esc);
+
+    let target = name_the_save(&mut app, "my run / 2");
+    assert_eq!(target, scratch.path().join("my-run---2.toml"));
     let commands = press(&mut app, KeyCode::Enter);
     assert!(perform_io(&mut app, commands).is_empty());
     assert_eq!(app.overlay, Overlay::None);
@@ -537,8 +551,13 @@ fn saving_asks_before_overwriting_and_a_failed_save_says_why() {
             .as_ref()
             .is_some_and(|n| n.text.starts_with("saved"))
     );
+    assert_eq!(
+        app.scenario.name, "my run / 2",
+        "the scenario takes the name"
+    );
     let saved = std::fs::read_to_string(&target).unwrap();
     assert_eq!(Scenario::from_toml(&saved, "saved").unwrap(), app.scenario);
+    assert_eq!(app.original.as_deref(), Some(saved.as_str()));
 
     app.scenario.oscillator.speed_kmh = 200.0;
     press(&mut app, KeyCode::Char('w'));
@@ -556,18 +575,39 @@ fn saving_asks_before_overwriting_and_a_failed_save_says_why() {
     let commands = press(&mut app, KeyCode::Char('y'));
     perform_io(&mut app, commands);
     assert_eq!(app.overlay, Overlay::None);
-    assert!(
-        std::fs::read_to_string(&target)
-            .unwrap()
-            .contains("speed_kmh = 200.0")
+    let resaved = std::fs::read_to_string(&target).unwrap();
+    assert_eq!(
+        saved
+            .lines()
+            .zip(resaved.lines())
+            .filter(|(a, b)| a != b)
+            .collect::<Vec<_>>(),
+        [("speed_kmh = 360.0", "speed_kmh = 200.0")],
+        "the second save changes only what changed"
     );
 
     press(&mut app, KeyCode::Char('w'));
-    for _ in 0..400 {
+    for _ in 0..100 {
         press(&mut app, KeyCode::Backspace);
     }
-    let nowhere = scratch.path().join("no such folder").join("x.toml");
-    type_text(&mut app, &nowhere.display().to_string());
+    type_text(&mut app, "  / ");
+    let commands = press(&mut app, KeyCode::Enter);
+    assert!(commands.is_empty(), "no name, no file");
+    let Overlay::Save(prompt) = &app.overlay else {
+        panic!("the prompt stays open")
+    };
+    assert!(
+        prompt
+            .error
+            .as_deref()
+            .is_some_and(|e| e.contains("needs a name")),
+        "{:?}",
+        prompt.error
+    );
+    press(&mut app, KeyCode::Esc);
+
+    app.config.presets_dir = Some(scratch.path().join("no such folder"));
+    name_the_save(&mut app, "x");
     let commands = press(&mut app, KeyCode::Enter);
     perform_io(&mut app, commands);
     let Overlay::Save(prompt) = &app.overlay else {
@@ -581,23 +621,65 @@ fn saving_asks_before_overwriting_and_a_failed_save_says_why() {
         "{:?}",
         prompt.error
     );
-    assert!(
-        std::fs::read_to_string(&target)
-            .unwrap()
-            .contains("speed_kmh = 200.0"),
+    assert_eq!(
+        std::fs::read_to_string(&target).unwrap(),
+        resaved,
         "the old file is kept"
     );
+}
+
+/// A preset opened from a file and saved keeps that file's comments.
+#[test]
+fn a_loaded_preset_saved_keeps_its_comments() {
+    let scratch = Scratch::new("save-comments");
+    let mut app = app_with(Scenario::default());
+    app.config.presets_dir = Some(scratch.path().to_path_buf());
+    let commands = vec![Command::Io(Task::LoadPreset {
+        name: "fig05".into(),
+        source: beamsep::presets::PresetSource::BuiltIn,
+    })];
+    perform_io(&mut app, commands);
+    assert_eq!(app.scenario.name, "fig05");
+    select(&mut app, "oscillator.speed_kmh");
+    press(&mut app, KeyCode::Enter);
+    clear_edit(&mut app);
+    type_text(&mut app, "250");
+    press(&mut app, KeyCode::Enter);
+    let target = name_the_save(&mut app, "fig05-250");
+    let commands = press(&mut app, KeyCode::Enter);
+    perform_io(&mut app, commands);
+    let original = beamsep::presets::built_in_text("fig05").unwrap();
+    let saved = std::fs::read_to_string(target).unwrap();
+    let changed: Vec<(&str, &str)> = original
+        .lines()
+        .zip(saved.lines())
+        .filter(|(a, b)| a != b)
+        .collect();
+    assert_eq!(
+        changed,
+        [
+            ("name = \"fig05\"", "name = \"fig05-250\""),
+            (
+                "speed_kmh = 360.0            # km/h",
+                "speed_kmh = 250.0            # km/h"
+            )
+        ]
+    );
+    assert_eq!(original.lines().count(), saved.lines().count());
 }
 
 #[test]
 fn task_commands_name_the_presets_folder() {
     let mut app = app_with(Scenario::default());
-    app.config.presets_dir = PathBuf::from("elsewhere");
+    let commands = press(&mut app, KeyCode::Char('o'));
+    assert_eq!(commands, [Command::Io(Task::ListPresets { dir: None })]);
+    app.overlay = Overlay::None;
+    app.config.presets_dir = Some(PathBuf::from("elsewhere"));
     let commands = press(&mut app, KeyCode::Char('o'));
     assert_eq!(
         commands,
         [Command::Io(Task::ListPresets {
-            dir: PathBuf::from("elsewhere")
+            dir: Some(PathBuf::from("elsewhere"))
         })]
     );
 }

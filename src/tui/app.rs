@@ -1,7 +1,7 @@
 //! The explorer's state: the scenario being edited, the latest runs and the sweep as it fills, the form, the open
 //! view and overlay, and the status. The view is a pure function of it; only `update` changes it.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use beamsep_core::scenario::{ContactLaw, Scenario, ViewName};
@@ -108,13 +108,23 @@ pub struct Picker {
     pub selected: usize,
 }
 
-/// The save prompt: the path being typed, then, if the file exists, the question whether to overwrite it.
+/// The save prompt: the preset's name being typed (the file name follows from it), then, if the file exists, the
+/// question whether to overwrite it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SavePrompt {
-    pub path: LineEdit,
+    pub name: LineEdit,
+    /// The folder the file goes to.
+    pub dir: PathBuf,
     pub confirm_overwrite: bool,
     /// Why the last attempt failed (the old file, if any, is untouched).
     pub error: Option<String>,
+}
+
+impl SavePrompt {
+    /// The file the name typed so far is saved to; None while it names none.
+    pub fn target(&self) -> Option<PathBuf> {
+        crate::presets::file_for_name(&self.dir, self.name.text())
+    }
 }
 
 /// What lies over the main screen.
@@ -135,21 +145,24 @@ pub struct AppConfig {
     pub marker: MarkerSet,
     /// False with NO_COLOR: styles then use only bold, reverse and underline.
     pub color: bool,
-    pub presets_dir: PathBuf,
-    /// The file the scenario came from, offered when saving.
-    pub preset_path: Option<PathBuf>,
+    /// `--presets-dir`: a folder the picker lists besides the current directory, and where saves go instead of the
+    /// current directory.
+    pub presets_dir: Option<PathBuf>,
 }
 
 impl AppConfig {
-    /// Settings for a frame drawn without a terminal (`render_frame`, tests): no colour, the `presets` folder, no
-    /// preset file.
+    /// Settings for a frame drawn without a terminal (`render_frame`, tests): no colour, no presets folder.
     pub fn plain(marker: MarkerSet) -> AppConfig {
         AppConfig {
             marker,
             color: false,
-            presets_dir: PathBuf::from("presets"),
-            preset_path: None,
+            presets_dir: None,
         }
+    }
+
+    /// Where a preset is saved: the presets folder, or else the current directory.
+    pub fn save_dir(&self) -> &Path {
+        self.presets_dir.as_deref().unwrap_or(Path::new("."))
     }
 }
 
@@ -159,6 +172,8 @@ pub struct App {
     /// The scenario as edited; its `[view]` holds the open view, the comparison switch and the playback instant.
     pub scenario: Scenario,
     pub config: AppConfig,
+    /// The text of the preset the scenario was loaded from (or last saved to): a save keeps its comments and order.
+    pub original: Option<String>,
     pub form: Form,
     pub main: RunSlot,
     pub compare: RunSlot,
@@ -180,6 +195,7 @@ impl App {
             form: Form::new(&scenario),
             scenario,
             config,
+            original: None,
             main: RunSlot::default(),
             compare: RunSlot::default(),
             sweep: SweepMap::default(),

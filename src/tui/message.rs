@@ -11,7 +11,9 @@ use beamsep_core::scenario::Scenario;
 use beamsep_core::simulation::Run;
 use beamsep_core::sweep::SweepProgress;
 
-use crate::presets::{PresetSource, SaveError};
+use crate::presets::{LoadedPreset, PresetSource, SaveError};
+
+pub use crate::presets::PresetEntry;
 
 /// The solver jobs, at most one of each running at a time.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -52,16 +54,17 @@ pub struct SolverJob {
 /// Quick file work, done by the runtime on its own thread.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Task {
-    /// The built-in presets and the `.toml` files of a folder.
+    /// The built-in presets and the `.toml` files of the presets folder (if one was given) and the current directory.
     ListPresets {
-        dir: PathBuf,
+        dir: Option<PathBuf>,
     },
     LoadPreset {
         name: String,
         source: PresetSource,
     },
+    /// Write a preset file (its text made by `update`, so that the state knows what the file now holds).
     SavePreset {
-        scenario: Box<Scenario>,
+        text: String,
         path: PathBuf,
         overwrite: bool,
     },
@@ -74,16 +77,6 @@ pub enum Command {
     Solve(SolverJob),
     Cancel(JobKind),
     Io(Task),
-}
-
-/// One preset of the picker: a built-in one, or a file of the presets folder (which may not load).
-#[derive(Clone, Debug, PartialEq)]
-pub struct PresetEntry {
-    pub name: String,
-    pub description: String,
-    pub source: PresetSource,
-    /// Why the file does not load, if it does not.
-    pub problem: Option<String>,
 }
 
 /// Everything that can happen.
@@ -120,10 +113,12 @@ pub enum Message {
     PresetsListed(Vec<PresetEntry>),
     PresetLoaded {
         source: PresetSource,
-        result: Result<Box<Scenario>, String>,
+        result: Result<Box<LoadedPreset>, String>,
     },
     Saved {
         path: PathBuf,
+        /// What was written (or was to be).
+        text: String,
         result: Result<(), SaveError>,
     },
     /// The input thread stopped (a terminal error, or a panic): the explorer cannot go on.

@@ -32,10 +32,10 @@ use runtime::Runtime;
 #[derive(Clone, Debug)]
 pub struct ExplorerOptions {
     pub marker: MarkerSet,
-    /// The folder the preset picker lists and saves go to by default.
-    pub presets_dir: PathBuf,
-    /// The file the scenario was loaded from, if any.
-    pub preset_path: Option<PathBuf>,
+    /// `--presets-dir`: listed by the preset picker, and where saves go (else the current directory).
+    pub presets_dir: Option<PathBuf>,
+    /// The text of the preset the scenario was loaded from, if any (a save keeps its comments).
+    pub original: Option<String>,
 }
 
 /// Whether to use colours: not when NO_COLOR is set to anything but the empty string (no-color.org).
@@ -64,15 +64,15 @@ pub fn fault_injected(fault: Fault) -> bool {
 
 /// Opens the explorer on a scenario and runs it until the user quits. The terminal is restored however it ends.
 pub fn run_explorer(scenario: Scenario, options: ExplorerOptions) -> anyhow::Result<()> {
-    let app = App::new(
+    let mut app = App::new(
         scenario,
         AppConfig {
             marker: options.marker,
             color: color_enabled(),
             presets_dir: options.presets_dir,
-            preset_path: options.preset_path,
         },
     );
+    app.original = options.original;
     let mut session =
         terminal::Session::start().context("cannot open the terminal for the explorer")?;
     let mut runtime = Runtime::new(app);

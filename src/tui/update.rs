@@ -8,7 +8,7 @@ use ratatui::crossterm::event::{KeyCode, KeyEvent};
 
 use beamsep_core::scenario::{ContactLaw, Scenario, SetValue, ViewName};
 
-use crate::presets::{PresetSource, SaveError};
+use crate::presets::{LoadedPreset, PresetSource, SaveError, preset_document};
 
 use super::app::{
     Activity, App, Level, Notice, Overlay, Picker, RunSlot, SavePrompt, ShownRun, SweepMap,
@@ -122,7 +122,7 @@ pub fn update(app: &mut App, message: Message) -> Vec<Command> {
             Vec::new()
         }
         Message::PresetLoaded { source, result } => match result {
-            Ok(scenario) => load_scenario(app, *scenario, source),
+            Ok(loaded) => load_scenario(app, *loaded, source),
             Err(message) => {
                 app.overlay = Overlay::None;
                 app.notice = Some(Notice {
@@ -132,8 +132,8 @@ pub fn update(app: &mut App, message: Message) -> Vec<Command> {
                 Vec::new()
             }
         },
-        Message::Saved { path, result } => {
-            on_saved(app, path, result);
+        Message::Saved { path, text, result } => {
+            on_saved(app, path, text, result);
             Vec::new()
         }
         Message::InputFailed(message) => {
@@ -322,12 +322,12 @@ fn on_key(app: &mut App, event: &KeyEvent) -> Vec<Command> {
     }
 }
 
-/// The text being typed, if any: a form field's or the save path.
+/// The text being typed, if any: a form field's or the preset's name in the save prompt.
 fn line_edit(app: &mut App) -> Option<&mut LineEdit> {
     match &mut app.overlay {
         Overlay::Save(prompt) if !prompt.confirm_overwrite => {
             prompt.error = None;
-            Some(&mut prompt.path)
+            Some(&mut prompt.name)
         }
         Overlay::None => app.form.editing.as_mut(),
         _ => None,
@@ -425,21 +425,13 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
         }
         Action::OpenSave => {
             app.overlay = Overlay::Save(SavePrompt {
-                path: LineEdit::new(&default_save_path(app).display().to_string()),
+                name: LineEdit::new(&app.scenario.name),
+                dir: app.config.save_dir().to_path_buf(),
                 confirm_overwrite: false,
                 error: None,
             });
         }
-        Action::Save | Action::Overwrite => {
-            if let Overlay::Save(prompt) = &app.overlay {
-                let path = PathBuf::from(prompt.path.text().trim());
-                return vec![Command::Io(Task::SavePreset {
-                    scenario: Box::new(app.scenario.clone()),
-                    path,
-                    overwrite: action == Action::Overwrite,
-                })];
-            }
-        }
+        Action::Save | Action::Overwrite => return save(app, action == Action::Overwrite),
         Action::KeepFile => {
             if let Overlay::Save(prompt) = &mut app.overlay {
                 prompt.confirm_overwrite = false;
@@ -522,16 +514,18 @@ fn scenario_edited(app: &mut App) {
 }
 
 /// Replaces the scenario by a loaded preset and runs it.
-fn load_scenario(app: &mut App, scenario: Scenario, source: PresetSource) -> Vec<Command> {
+fn load_scenario(app: &mut App, loaded: LoadedPreset, source: PresetSource) -> Vec<Command> {
+    let LoadedPreset { scenario, text } = loaded;
     let cursor = app.form.cursor;
+    let from = match source {
+        PresetSource::File(path) => format!(" from {}", path.display()),
+        PresetSource::BuiltIn => " (built in)".to_string(),
+    };
     app.notice = Some(Notice {
         level: Level::Info,
-        text: format!("loaded {}", scenario.name),
+        text: format!("loaded {}{from}", scenario.name),
     });
-    app.config.preset_path = match source {
-        PresetSource::File(path) => Some(path),
-        PresetSource::BuiltIn => None,
-    };
+    app.original = Some(text);
     app.form = Form::new(&scenario);
     app.form.cursor = cursor;
     app.scenario = scenario;
@@ -543,26 +537,45 @@ fn load_scenario(app: &mut App, scenario: Scenario, source: PresetSource) -> Vec
     refresh(app)
 }
 
-fn default_save_path(app: &App) -> PathBuf {
-    app.config.preset_path.clone().unwrap_or_else(|| {
-        let name = if app.scenario.name.is_empty() {
-            "preset"
-        } else {
-            &app.scenario.name
-        };
-        app.config.presets_dir.join(format!("{name}.toml"))
-    })
+/// Writes the scenario under the name typed in the save prompt (into the file that name gives), keeping the comments
+/// of the preset it was loaded from.
+fn save(app: &mut App, overwrite: bool) -> Vec<Command> {
+    let Overlay::Save(prompt) = &mut app.overlay else {
+        return Vec::new();
+    };
+    let name = prompt.name.text().trim().to_string();
+    let Some(path) = prompt.target() else {
+        prompt.confirm_overwrite = false;
+        prompt.error = Some(
+            "a preset needs a name with a letter or digit in it (the file is named after it)"
+                .into(),
+        );
+        return Vec::new();
+    };
+    let scenario = Scenario {
+        name,
+        ..app.scenario.clone()
+    };
+    let text = preset_document(&scenario, &scenario.view, app.original.as_deref());
+    vec![Command::Io(Task::SavePreset {
+        text,
+        path,
+        overwrite,
+    })]
 }
 
-fn on_saved(app: &mut App, path: PathBuf, result: Result<(), SaveError>) {
+fn on_saved(app: &mut App, path: PathBuf, text: String, result: Result<(), SaveError>) {
     match result {
         Ok(()) => {
+            if let Overlay::Save(prompt) = &app.overlay {
+                app.scenario.name = prompt.name.text().trim().to_string();
+            }
             app.overlay = Overlay::None;
             app.notice = Some(Notice {
                 level: Level::Info,
                 text: format!("saved {}", path.display()),
             });
-            app.config.preset_path = Some(path);
+            app.original = Some(text);
         }
         Err(error) => match &mut app.overlay {
             Overlay::Save(prompt) => {

@@ -15,7 +15,7 @@ use beamsep_core::sweep::SweepPlan;
 
 use crate::presets::{self, PresetSource};
 
-use super::message::{Command, JobError, JobKind, Message, PresetEntry, SolverJob, Task};
+use super::message::{Command, JobError, JobKind, Message, SolverJob, Task};
 
 /// Samples of a run's series: enough for a 200-column chart, as the command line's default.
 pub const SAMPLES: usize = 1001;
@@ -110,54 +110,32 @@ pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 /// Does one file task and says how it went.
 pub fn perform(task: Task) -> Message {
     match task {
-        Task::ListPresets { dir } => Message::PresetsListed(list_presets(&dir)),
+        Task::ListPresets { dir } => Message::PresetsListed(
+            presets::catalog(dir.as_deref())
+                .into_iter()
+                .flat_map(|group| group.entries)
+                .collect(),
+        ),
         Task::LoadPreset { name, source } => {
             let result = match &source {
-                PresetSource::BuiltIn => presets::built_in()
-                    .into_iter()
-                    .find(|p| p.name == name)
-                    .map(|p| Box::new(p.scenario))
+                PresetSource::BuiltIn => presets::load_built_in(&name)
+                    .map(Box::new)
                     .ok_or_else(|| format!("no built-in preset is named {name}")),
-                PresetSource::File(path) => presets::load_file(path)
+                PresetSource::File(path) => presets::load_file_with_text(path)
                     .map(Box::new)
                     .map_err(|e| e.to_string()),
             };
             Message::PresetLoaded { source, result }
         }
         Task::SavePreset {
-            scenario,
+            text,
             path,
             overwrite,
         } => {
-            let result = presets::save(&scenario, &path, overwrite);
-            Message::Saved { path, result }
+            let result = presets::save(&text, &path, overwrite);
+            Message::Saved { path, text, result }
         }
     }
-}
-
-fn list_presets(dir: &std::path::Path) -> Vec<PresetEntry> {
-    let built_in = presets::built_in().into_iter().map(|p| PresetEntry {
-        name: p.name,
-        description: p.description,
-        source: PresetSource::BuiltIn,
-        problem: None,
-    });
-    let files = presets::list_dir(dir).into_iter().map(|(path, loaded)| {
-        let name = path
-            .file_stem()
-            .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
-        let (description, problem) = match loaded {
-            Ok(scenario) => (scenario.description, None),
-            Err(e) => (String::new(), Some(e.to_string())),
-        };
-        PresetEntry {
-            name,
-            description,
-            source: PresetSource::File(path),
-            problem,
-        }
-    });
-    built_in.chain(files).collect()
 }
 
 /// Carries out commands: solver jobs on threads of their own, file tasks at once.

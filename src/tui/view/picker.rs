@@ -1,5 +1,5 @@
-//! The preset picker: the presets built into the binary, then the files of the presets folder (one that does not load
-//! says why), the selected one marked `›`.
+//! The preset picker: the presets built into the binary, then the files of the presets folder and of the current
+//! directory (one that does not load says why), each with where it is, the selected one marked `›`.
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
@@ -32,23 +32,28 @@ pub fn draw(frame: &mut Frame, area: Rect, picker: &Picker, marker: MarkerSet, t
         .max()
         .unwrap_or(0)
         .min(24);
+    let origins: Vec<String> = picker.entries.iter().map(|e| origin(&e.source)).collect();
+    let origin_width = origins
+        .iter()
+        .map(|o| o.chars().count())
+        .max()
+        .unwrap_or(0)
+        .min(16);
     let lines: Vec<Line<'static>> = picker
         .entries
         .iter()
+        .zip(&origins)
         .enumerate()
-        .map(|(i, entry)| {
+        .map(|(i, (entry, origin))| {
             let mark = if i == picker.selected { "›" } else { " " };
-            let origin = match entry.source {
-                PresetSource::BuiltIn => "built-in",
-                PresetSource::File(_) => "file",
-            };
+            let origin = truncate(origin, origin_width);
             let about = match &entry.problem {
                 Some(problem) => format!("! {problem}"),
                 None => entry.description.clone(),
             };
             let name = truncate(&entry.name, name_width);
             let text = truncate(
-                &format!("{mark} {name:<name_width$}  {origin:<8}  {about}"),
+                &format!("{mark} {name:<name_width$}  {origin:<origin_width$}  {about}"),
                 width,
             );
             let style = match (i == picker.selected, entry.problem.is_some()) {
@@ -65,5 +70,16 @@ pub fn draw(frame: &mut Frame, area: Rect, picker: &Picker, marker: MarkerSet, t
         frame.render_widget(Paragraph::new("no presets"), inner);
     } else {
         frame.render_widget(Paragraph::new(lines).scroll((offset as u16, 0)), inner);
+    }
+}
+
+/// Where a preset is: `built-in`, or the folder of its file (`./` for the current directory).
+fn origin(source: &PresetSource) -> String {
+    match source {
+        PresetSource::BuiltIn => "built-in".to_string(),
+        PresetSource::File(path) => match path.parent().map(|p| p.display().to_string()) {
+            Some(dir) if !dir.is_empty() && dir != "." => format!("{dir}/"),
+            _ => "./".to_string(),
+        },
     }
 }

@@ -1,5 +1,5 @@
-//! The save prompt: the path to write the preset to, then, for a file that exists, the y/n question; a failed save
-//! says why (the old file is kept).
+//! The save prompt: the preset's name (prefilled with the current one) and the file it gives, then, for a file that
+//! exists, the y/n question; a failed save says why (the old file is kept).
 
 use ratatui::Frame;
 use ratatui::layout::{Position, Rect};
@@ -22,25 +22,30 @@ pub fn draw(frame: &mut Frame, area: Rect, prompt: &SavePrompt, marker: MarkerSe
         frame,
         area,
         area.width.saturating_sub(4).min(72),
-        7,
+        8,
         Line::from(" Save preset "),
         Line::from(format!(" {footer} ")),
     );
     let room = usize::from(inner.width.saturating_sub(2)).max(1);
-    let (shown, column) = prompt.path.window(room);
+    let (shown, column) = prompt.name.window(room);
+    let target = prompt.target().map_or_else(
+        || "(no file: type a name)".to_string(),
+        |p| p.display().to_string(),
+    );
     let mut lines = if prompt.confirm_overwrite {
         vec![
-            Line::from(format!("{} exists.", prompt.path.text())),
-            Line::from("Overwrite it? y: yes, n: no (choose another path)"),
+            Line::from(format!("{target} exists.")),
+            Line::from("Overwrite it? y: yes, n: no (choose another name)"),
         ]
     } else {
         vec![
-            Line::from("Write the scenario as a preset (TOML) to:"),
+            Line::from("Save the scenario as a preset named:"),
             Line::from(vec![
                 Span::raw("["),
                 Span::styled(format!("{shown:<room$}"), theme.editing()),
                 Span::raw("]"),
             ]),
+            Line::from(format!("to {target}")),
         ]
     };
     if let Some(error) = &prompt.error {
