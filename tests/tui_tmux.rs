@@ -1,5 +1,6 @@
 //! The explorer in a real terminal: tmux runs the binary at 80×24, keys go in with send-keys and the screen comes
-//! back with capture-pane. Skipped, with a printed reason, only where tmux is not installed.
+//! back with capture-pane. Where tmux is not installed the tests skip with a printed reason, except in CI (`CI=true`),
+//! where a missing tmux fails them: `.ci/run` installs it.
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
@@ -92,14 +93,63 @@ impl Drop for Tmux {
     }
 }
 
+/// Whether the environment says it is CI (`CI=true`, as GitHub, GitLab and most others set it, or `CI=1`).
+fn in_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| v.eq_ignore_ascii_case("true") || v == "1")
+}
+
+/// Whether to skip for want of tmux: only outside CI, saying so; in CI a missing tmux fails the test.
 fn tmux_missing() -> bool {
-    let missing = Command::new("tmux").arg("-V").output().is_err();
-    if missing {
-        eprintln!(
-            "skipped: tmux is not installed, so the explorer cannot be driven in a real terminal"
-        );
+    if Command::new("tmux").arg("-V").output().is_ok() {
+        return false;
     }
-    missing
+    assert!(
+        !in_ci(),
+        "tmux is not installed, and CI is set: the explorer must be driven in a real terminal in CI \
+         (.ci/run installs tmux with apt-get)"
+    );
+    eprintln!(
+        "skipped: tmux is not installed, so the explorer cannot be driven in a real terminal"
+    );
+    true
+}
+
+/// The skip above, checked: this test binary run again with no tmux on its PATH passes with the skip message
+/// outside CI and fails with the reason in CI.
+#[test]
+fn without_tmux_the_tests_skip_locally_and_fail_in_ci() {
+    let run = |ci: Option<&str>| {
+        let mut command = Command::new(std::env::current_exe().unwrap());
+        command
+            .args([
+                "--exact",
+                "the_explorer_in_a_real_terminal_at_80x24",
+                "--nocapture",
+                "--test-threads=1",
+            ])
+            .env("PATH", "/nonexistent-beamsep-test");
+        match ci {
+            Some(value) => command.env("CI", value),
+            None => command.env_remove("CI"),
+        };
+        let output = command.output().unwrap();
+        let text = format!(
+            "{}{}",
+            String::from_utf8_lossy(&output.stdout),
+            String::from_utf8_lossy(&output.stderr)
+        );
+        (output.status.success(), text)
+    };
+    let (passed, text) = run(None);
+    assert!(
+        passed && text.contains("skipped: tmux is not installed"),
+        "{text}"
+    );
+    let (passed, text) = run(Some("true"));
+    assert!(
+        !passed && text.contains("tmux is not installed, and CI is set"),
+        "{text}"
+    );
 }
 
 impl Tmux {
@@ -221,6 +271,19 @@ fn the_explorer_in_a_real_terminal_at_80x24() {
     });
     tmux.keys(&["Escape"]);
     tmux.wait_for("the help closed", |s| !s.contains("previous field"));
+
+    // A save goes into the current directory (the session's folder), under the preset's name.
+    tmux.keys(&["w"]);
+    tmux.wait_for("the save prompt", |s| {
+        s.contains("Save preset") && s.contains("to ./default.toml")
+    });
+    tmux.keys(&["Enter"]);
+    tmux.wait_for("the save", |s| s.contains("saved ./default.toml"));
+    let saved = std::fs::read_to_string(tmux.cwd.join("default.toml")).unwrap();
+    assert!(
+        saved.lines().any(|l| l == "length = 5.0"),
+        "the edited length is saved:\n{saved}"
+    );
 
     tmux.keys(&["4"]);
     tmux.wait_for("the map's sweep", |s| {
