@@ -1,6 +1,10 @@
 //! The README's gallery: one explorer frame per figure preset of the paper, kept in sync with what the program draws.
 //! Each frame is also pinned as an insta snapshot.
 //!
+//! These are the only frames drawn from real runs (the layout snapshots of tests/tui_snapshots.rs use a synthetic
+//! one), so they change whenever the physics or the integrator does: a step count, a peak, a flight's end. That is
+//! expected; regenerate them and review the diff as the change's visible effect.
+//!
 //! After an intended change: `BEAMSEP_UPDATE_README=1 cargo test --test gallery` rewrites the README section, and
 //! `cargo insta review` (or `INSTA_UPDATE=always`) the snapshots.
 

@@ -1,8 +1,10 @@
-//! Snapshots of explorer frames, drawn into ratatui's TestBackend with no terminal: each view of the default preset
-//! at 80×24 and 120×40, the help, a refused field value, the too-small notice, the ASCII marker set, a map filling, the
-//! shape view mid-traverse, the preset picker and the overwrite question.
+//! Snapshots of explorer frames, drawn into ratatui's TestBackend with no terminal: each view at 80×24 and 120×40,
+//! the help, a refused field value, the too-small notice, the ASCII marker set, a map filling, the shape view
+//! mid-traverse, the preset picker and the save prompts.
 //!
-//! The runs are real and deterministic; only the wall-clock times are pinned (to 12 ms a run, 1.5 s a sweep).
+//! They test the layout, so they are drawn from a fixed synthetic run built in one place ([`synthetic_app`]): closed
+//! forms for the series, one flight, fixed step counts and times. A better integrator changes none of them; a change
+//! of the `Run` or `Series` types is fixed in that one function. Real runs are drawn by the gallery (tests/gallery.rs).
 
 use std::path::PathBuf;
 use std::sync::OnceLock;
@@ -13,41 +15,188 @@ use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
 use beamsep::tui::MarkerSet;
 use beamsep::tui::app::{App, AppConfig};
-use beamsep::tui::message::{Command, Message};
-use beamsep::tui::runtime::settle;
+use beamsep::tui::message::{Command, JobKind, Message};
 use beamsep::tui::update::{start, update};
 use beamsep::tui::view::render_text;
+use beamsep_core::modes::{ModeShapes, Supports};
 use beamsep_core::scenario::{Scenario, ViewName};
+use beamsep_core::simulation::{Event, EventKind, Interval, Run, Series, Summary};
+use beamsep_core::sweep::{SweepProgress, SweepRun};
 
 fn config(marker: MarkerSet) -> AppConfig {
     AppConfig::plain(marker)
 }
 
-/// Pins what the clock would say.
-fn freeze(app: &mut App) {
-    for slot in [&mut app.main, &mut app.compare] {
-        if let Some(shown) = slot.shown.as_mut() {
-            shown.elapsed = Duration::from_millis(12);
-        }
+/// A traverse of 4.5 m at 100 m/s (0.045 s) over a beam of one sine mode, with the unsprung mass in flight over
+/// `flight` (x/L): deflection under the load w = −a·sin²(πx/L) (the mode −a·sin(πt/T) at the load's place), at
+/// midspan −a·sin(πt/T); in flight the mass rises by up to 1 mm above the beam; the contact force swings by
+/// 120 N/mm·a about the weight of 70 kg, and is zero in flight. Fixed step counts; nothing here comes from the solver.
+fn synthetic_run(amplitude: f64, flight: (f64, f64), impulse: f64) -> Run {
+    const SAMPLES: usize = 401;
+    const T_END: f64 = 0.045;
+    const LENGTH: f64 = 4.5;
+    let pi = std::f64::consts::PI;
+    let mut series = Series::default();
+    let in_flight = |xi: f64| xi > flight.0 && xi < flight.1;
+    for i in 0..SAMPLES {
+        let xi = i as f64 / (SAMPLES - 1) as f64;
+        // `+ 0.0`: at the entry the beam is at rest at +0, as the solver's is (not −0).
+        let w_midspan = -amplitude * (pi * xi).sin() + 0.0;
+        let w_load = w_midspan * (pi * xi).sin() + 0.0;
+        let gap = if in_flight(xi) {
+            1e-3 * (pi * (xi - flight.0) / (flight.1 - flight.0)).sin()
+        } else {
+            0.0
+        };
+        series.t.push(xi * T_END);
+        series.xi.push(xi);
+        series.w_load.push(w_load);
+        series.u.push(w_load + gap);
+        series.z.push(w_load + gap + 0.3e-3 * (2.0 * pi * xi).sin());
+        series.contact_force.push(if in_flight(xi) {
+            0.0
+        } else {
+            70.0 * 9.81 + 120e3 * amplitude * (4.0 * pi * xi).sin()
+        });
+        series.w_midspan.push(w_midspan);
+        series.in_contact.push(!in_flight(xi));
+        // One mode ψ₁ = √2·sin(πx/L) (normalised to ∫ψ² dx = L): q = w_midspan/√2 draws w(x) = w_midspan·sin(πx/L).
+        series.modal.push(w_midspan / 2f64.sqrt());
     }
-    app.sweep.elapsed = Duration::from_millis(1500);
+    let extreme =
+        |values: &[f64], pick: fn(f64, f64) -> f64| values.iter().copied().fold(values[0], pick);
+    let summary = Summary {
+        max_contact_force: extreme(&series.contact_force, f64::max),
+        min_contact_force: extreme(&series.contact_force, f64::min),
+        min_w_load: extreme(&series.w_load, f64::min),
+        max_abs_w_midspan: amplitude,
+        separation_count: 1,
+        steps: 250,
+        rhs_evaluations: 3250,
+    };
+    let at = |xi: f64| xi * T_END;
+    Run {
+        t_end: T_END,
+        complete: true,
+        separations: vec![Interval {
+            xi_start: flight.0,
+            xi_end: flight.1,
+            t_start: at(flight.0),
+            t_end: at(flight.1),
+        }],
+        events: vec![
+            Event {
+                kind: EventKind::Separation,
+                t: at(flight.0),
+                xi: flight.0,
+                impulse: None,
+            },
+            Event {
+                kind: EventKind::Reattachment,
+                t: at(flight.1),
+                xi: flight.1,
+                impulse: Some(impulse),
+            },
+        ],
+        series,
+        summary,
+        warnings: Vec::new(),
+        modes: ModeShapes::new(Supports::PinnedPinned, LENGTH, 1),
+    }
 }
 
-/// The default preset with its runs and its sweep finished, computed once for all the snapshots.
-fn settled() -> &'static App {
+/// The flights of one sweep run at `speed` (km/h): none below the layer's onset, then one from an x/L that falls
+/// from 0.9 at the onset to 0.5 at 400 km/h, to `xi_end`.
+fn synthetic_sweep_run(speed: f64, onset: f64, xi_end: f64) -> SweepRun {
+    let separations = if speed < onset {
+        Vec::new()
+    } else {
+        let xi_start = 0.9 - 0.4 * (speed - onset) / (400.0 - onset);
+        vec![Interval {
+            xi_start,
+            xi_end,
+            t_start: 0.0,
+            t_end: 0.0,
+        }]
+    };
+    SweepRun {
+        value: speed,
+        separations,
+        warnings: Vec::new(),
+        error: None,
+    }
+}
+
+/// The default preset in the map view, with its runs and its sweep answered by synthetic results through `update`,
+/// as the worker would answer them: the main run (plastic), the comparison run (velocity matching) and a map of two
+/// layers. Built once for all the snapshots.
+fn synthetic_app() -> &'static App {
     static APP: OnceLock<App> = OnceLock::new();
     APP.get_or_init(|| {
         let mut scenario = Scenario::default();
         scenario.view.open = ViewName::Map;
         let mut app = App::new(scenario, config(MarkerSet::Braille));
-        settle(&mut app);
-        freeze(&mut app);
+        for command in start(&mut app) {
+            let Command::Solve(job) = command else {
+                continue;
+            };
+            let generation = job.generation;
+            let run = match job.kind {
+                JobKind::Main => synthetic_run(2.5e-3, (0.62, 0.84), 0.42),
+                JobKind::Compare => synthetic_run(2.3e-3, (0.65, 0.82), 0.0),
+                JobKind::Sweep => {
+                    for (layer, (onset, xi_end)) in
+                        [(150.0, 1.0), (125.0, 0.9)].into_iter().enumerate()
+                    {
+                        for (index, speed) in app.sweep.values.clone().into_iter().enumerate() {
+                            let progress = SweepProgress {
+                                layer,
+                                index,
+                                run: synthetic_sweep_run(speed, onset, xi_end),
+                            };
+                            update(
+                                &mut app,
+                                Message::SweepProgress {
+                                    generation,
+                                    progress,
+                                    elapsed: Duration::from_millis(1500),
+                                },
+                            );
+                        }
+                    }
+                    update(
+                        &mut app,
+                        Message::SweepFinished {
+                            generation,
+                            result: Ok(()),
+                            elapsed: Duration::from_millis(1500),
+                        },
+                    );
+                    continue;
+                }
+            };
+            update(
+                &mut app,
+                Message::RunFinished {
+                    kind: job.kind,
+                    generation,
+                    result: Ok(Box::new(run)),
+                    elapsed: Duration::from_millis(12),
+                },
+            );
+        }
+        assert!(
+            app.main.shown.is_some()
+                && app.compare.shown.is_some()
+                && app.sweep.done == app.sweep.total(),
+            "the default preset starts a run, a comparison run and a sweep"
+        );
         app
     })
 }
 
 fn in_view(view: ViewName) -> App {
-    let mut app = settled().clone();
+    let mut app = synthetic_app().clone();
     app.scenario.view.open = view;
     app
 }
@@ -122,14 +271,12 @@ fn ascii_marker_set() {
 
 #[test]
 fn the_map_fills_as_runs_finish() {
-    let finished = settled();
+    let finished = synthetic_app();
     let mut app = App::new(finished.scenario.clone(), config(MarkerSet::Braille));
     let generation = start(&mut app)
         .into_iter()
         .find_map(|c| match c {
-            Command::Solve(job) if job.kind == beamsep::tui::message::JobKind::Sweep => {
-                Some(job.generation)
-            }
+            Command::Solve(job) if job.kind == JobKind::Sweep => Some(job.generation),
             _ => None,
         })
         .expect("the map view starts its sweep");
@@ -150,7 +297,7 @@ fn the_map_fills_as_runs_finish() {
                     &mut app,
                     Message::SweepProgress {
                         generation,
-                        progress: beamsep_core::sweep::SweepProgress {
+                        progress: SweepProgress {
                             layer,
                             index,
                             run: run.clone().expect("the settled sweep finished"),
@@ -173,26 +320,48 @@ fn the_shape_mid_traverse() {
     assert_snapshot!("shape_mid_traverse_80x24", render_text(&app, 80, 24));
 }
 
+/// The picker with fixed entries (the current directory's files would make the frame depend on where the test runs):
+/// the built-in presets, a file of a presets folder and one that does not load.
 #[test]
-fn the_picker_and_the_overwrite_question() {
+fn the_picker_and_the_save_prompts() {
+    use beamsep::presets::{PresetEntry, PresetSource};
+
     let mut app = in_view(ViewName::Deflection);
-    app.config.presets_dir = Some(PathBuf::from("a folder that does not exist"));
     let commands = update(&mut app, key(KeyCode::Char('o')));
-    for command in commands {
-        if let Command::Io(task) = command {
-            update(&mut app, beamsep::tui::worker::perform(task));
-        }
-    }
+    assert!(matches!(&commands[..], [Command::Io(_)]), "{commands:?}");
+    let mut entries: Vec<PresetEntry> = beamsep::presets::built_in()
+        .into_iter()
+        .map(|p| PresetEntry {
+            name: p.name,
+            description: p.description,
+            source: PresetSource::BuiltIn,
+            problem: None,
+        })
+        .collect();
+    entries.push(PresetEntry {
+        name: "soft".into(),
+        description: "my own: a softer spring".into(),
+        source: PresetSource::File(PathBuf::from("mine/soft.toml")),
+        problem: None,
+    });
+    entries.push(PresetEntry {
+        name: "broken".into(),
+        description: String::new(),
+        source: PresetSource::File(PathBuf::from("./broken.toml")),
+        problem: Some("./broken.toml:2:10: extra `=`".into()),
+    });
+    update(&mut app, Message::PresetsListed(entries));
     assert_snapshot!("picker_80x24", render_text(&app, 80, 24));
     update(&mut app, key(KeyCode::Esc));
     keys(&mut app, "w");
+    assert_snapshot!("save_prompt_80x24", render_text(&app, 80, 24));
     update(
         &mut app,
         Message::Saved {
-            path: PathBuf::from("default.toml"),
+            path: PathBuf::from("./default.toml"),
             text: String::new(),
             result: Err(beamsep::presets::SaveError::Exists {
-                path: "default.toml".into(),
+                path: "./default.toml".into(),
             }),
         },
     );
