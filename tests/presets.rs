@@ -190,9 +190,11 @@ fn a_key_the_file_left_out_is_added_only_when_it_changes() {
 
 #[test]
 fn a_new_preset_is_written_in_key_order_with_readable_numbers() {
-    let mut scenario = Scenario::default();
-    scenario.name = "mine".into();
-    scenario.description = "my own".into();
+    let mut scenario = Scenario {
+        name: "mine".into(),
+        description: "my own".into(),
+        ..Scenario::default()
+    };
     scenario.beam.flexural_rigidity = 2.1e11;
     scenario.contact.stick_speed = 0.0108 + 4e-18;
     let written = presets::preset_document(&scenario, &scenario.view, None);
