@@ -18,13 +18,13 @@ pub enum Context {
     Views,
     /// The shape view's playback.
     Shape,
-    /// Typing into a field or a path.
+    /// Typing into a field or a preset's name.
     Typing,
     /// Editing a form field.
     Edit,
     Help,
     Picker,
-    /// Typing the path of a preset to save.
+    /// Typing the name of a preset to save (its file is named after it).
     SavePath,
     /// Asked whether to overwrite a preset.
     SaveConfirm,
@@ -393,7 +393,7 @@ pub const BINDINGS: &[Binding] = &[
         "close",
     ),
     hinted(
-        bind(C::SavePath, &[key(K::Enter)], A::Save, "save to this path"),
+        bind(C::SavePath, &[key(K::Enter)], A::Save, "save under this name"),
         "save",
     ),
     hinted(
@@ -414,7 +414,7 @@ pub const BINDINGS: &[Binding] = &[
             C::SaveConfirm,
             &[ch('n'), key(K::Esc)],
             A::KeepFile,
-            "keep the file, choose another path",
+            "keep the file, choose another name",
         ),
         "keep",
     ),
