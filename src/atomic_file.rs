@@ -38,10 +38,19 @@ pub fn write_atomically<E>(
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    let temporary = tempfile::Builder::new()
-        .prefix(".beamsep-")
-        .suffix(".tmp")
-        .tempfile_in(dir)?;
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".beamsep-").suffix(".tmp");
+    // A new file gets the permissions `File::create` would give it (0666 less the umask), not tempfile's private
+    // 0600; a file replaced keeps its own.
+    #[cfg(unix)]
+    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+    let temporary = builder.tempfile_in(dir)?;
+    if existing == Existing::Replace
+        && let Ok(old) = std::fs::metadata(path)
+        && old.is_file()
+    {
+        temporary.as_file().set_permissions(old.permissions())?;
+    }
     let mut out = BufWriter::new(temporary);
     write(&mut out).map_err(WriteError::Write)?;
     let temporary = out.into_inner().map_err(|e| e.into_error())?;
@@ -104,6 +113,22 @@ mod tests {
         );
         write_text(&target, Existing::Replace, "new").unwrap();
         assert_eq!(std::fs::read_to_string(&target).unwrap(), "new");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_new_file_has_the_usual_permissions_and_a_replaced_one_keeps_its_own() {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = |path: &Path| std::fs::metadata(path).unwrap().permissions().mode() & 0o777;
+        let dir = scratch("mode");
+        let usual = dir.path().join("usual");
+        std::fs::File::create(&usual).unwrap();
+        let target = dir.path().join("new.txt");
+        write_text(&target, Existing::Keep, "new").unwrap();
+        assert_eq!(mode(&target), mode(&usual), "as File::create makes it");
+        std::fs::set_permissions(&target, std::fs::Permissions::from_mode(0o640)).unwrap();
+        write_text(&target, Existing::Replace, "newer").unwrap();
+        assert_eq!(mode(&target), 0o640);
     }
 
     #[test]

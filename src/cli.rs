@@ -447,7 +447,7 @@ fn list_presets(args: PresetsArgs) -> anyhow::Result<()> {
             writeln!(out, "In {} (--preset PATH):", dir.display())?;
         }
         if group.entries.is_empty() {
-            writeln!(out, "  (no presets)")?;
+            writeln!(out, "  (nothing besides the built-in presets)")?;
         }
         for entry in &group.entries {
             let PresetSource::File(path) = &entry.source else {

@@ -393,7 +393,12 @@ pub const BINDINGS: &[Binding] = &[
         "close",
     ),
     hinted(
-        bind(C::SavePath, &[key(K::Enter)], A::Save, "save under this name"),
+        bind(
+            C::SavePath,
+            &[key(K::Enter)],
+            A::Save,
+            "save under this name",
+        ),
         "save",
     ),
     hinted(
