@@ -644,6 +644,15 @@ fn presets_lists_the_current_directory_each_preset_once() {
         here[1].starts_with("mine.toml") && here[1].ends_with("my own"),
         "{text}"
     );
+
+    // The same folder given as --dir is listed once, and as the folder asked for: every file that does not load.
+    let output = run(scratch.path(), &["presets", "--dir", "."]);
+    let text = String::from_utf8(output.stdout).unwrap();
+    assert_eq!(text.matches("In ").count(), 1, "{text}");
+    assert!(
+        text.contains("Cargo.toml") && text.contains("mine.toml"),
+        "{text}"
+    );
 }
 
 // --- Saving a preset ---------------------------------------------------------------------------------------------
