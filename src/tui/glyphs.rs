@@ -143,9 +143,8 @@ pub struct Glyph {
     pub sample: &'static str,
 }
 
-/// The glyphs of the layers of a separation map (at most 8 layers), and the one for a cell airborne in several.
+/// The glyphs of the layers of a separation map (at most 8 layers; a cell where several fly shows their count).
 pub const LAYER_GLYPHS: [char; 8] = ['o', 'x', '+', '*', '=', '%', '@', '&'];
-pub const OVERLAP_GLYPH: char = '#';
 
 /// Replaces every character that is not ASCII in a drawn frame by its nearest ASCII look-alike (box lines by `-`, `|`,
 /// `+`; blocks by `#`; arrows by `<`, `>`, `^`, `v`), so that an ASCII frame shows no character the terminal lacks.

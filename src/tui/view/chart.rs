@@ -2,6 +2,7 @@
 //! per curve with a legend that shows it, readouts, and the message shown before there is a run to draw.
 
 use ratatui::Frame;
+use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::Style;
 use ratatui::symbols::Marker;
@@ -13,6 +14,7 @@ use beamsep_core::simulation::Series;
 use super::super::app::{Activity, App, ShownRun};
 use super::super::glyphs::MarkerSet;
 use super::Theme;
+use super::number::{Scale, significant, write};
 
 /// One curve: its points (x/L, y in the chart's unit) and its slot, which picks its style and, unless `marker` says
 /// otherwise, its glyph.
@@ -66,13 +68,13 @@ pub fn shown_runs(app: &App) -> Vec<&ShownRun> {
     app.main.shown.iter().chain(app.compare_run()).collect()
 }
 
-/// A series against x/L, scaled (1000 for mm).
-pub fn against_xi(series: &Series, values: &[f64], scale: f64) -> Vec<(f64, f64)> {
+/// A series against x/L.
+pub fn against_xi(series: &Series, values: &[f64]) -> Vec<(f64, f64)> {
     series
         .xi
         .iter()
-        .zip(values)
-        .map(|(&xi, &v)| (xi, v * scale))
+        .copied()
+        .zip(values.iter().copied())
         .collect()
 }
 
@@ -120,12 +122,13 @@ pub fn law_label(
 }
 
 /// A chart to draw: header lines (legend and readouts) over curves against x/L, drawn in order, the last on top (the
-/// main run's).
+/// main run's). Curves are in SI units; the y axis picks the prefix that reads best (mm, kN).
 pub struct Plot {
     pub header: Vec<Line<'static>>,
     pub curves: Vec<Curve>,
-    /// The y axis's quantity and unit, e.g. "w (mm)".
-    pub y_title: String,
+    /// The y axis's quantity, e.g. "w under the oscillator", and its SI unit, e.g. "m".
+    pub y_quantity: String,
+    pub y_unit: &'static str,
     pub y_range: (f64, f64),
 }
 
@@ -134,23 +137,41 @@ pub fn draw(frame: &mut Frame, area: Rect, plot: Plot, app: &App, theme: &Theme)
     let Plot {
         header,
         curves,
-        y_title,
+        y_quantity,
+        y_unit,
         y_range,
     } = plot;
     let [header_area, chart_area] =
         Layout::vertical([Constraint::Length(header.len() as u16), Constraint::Fill(1)])
             .areas(area);
     frame.render_widget(Paragraph::new(header), header_area);
-    let (y_bounds, y_labels) = nice_axis(
-        y_range.0,
-        y_range.1,
-        usize::from(chart_area.height / 2).clamp(3, 6),
-    );
-    let x_labels: &[&str] = if chart_area.width >= 50 {
-        &["0", "0.25", "0.5", "0.75", "1"]
-    } else {
-        &["0", "0.5", "1"]
+    let Some(rows) = plot_rows(chart_area) else {
+        return;
     };
+    let y = YAxis::fit(y_range.0, y_range.1, rows);
+    let scale = Scale::for_magnitude(y.bounds[0].abs().max(y.bounds[1].abs()), y_unit);
+    let y_labels: Vec<(f64, String)> = y.labelled(scale);
+    let label_width = y_labels
+        .iter()
+        .map(|(_, l)| l.chars().count() as u16)
+        .max()
+        .unwrap_or(1);
+    let Some(axes) = Axes::layout(chart_area, label_width) else {
+        return;
+    };
+    let plot_area = axes.plot;
+    let x_range = [0.0, 1.0];
+    let column = |xi: f64| plot_area.x + cell(fraction(xi, x_range), plot_area.width);
+    let row = |v: f64| plot_area.y + cell(1.0 - fraction(v, y.bounds), plot_area.height);
+    let x_labels = x_ticks(x_range, plot_area.width, &column);
+    let y_title = if y_unit.is_empty() {
+        y_quantity
+    } else {
+        format!("{y_quantity} ({})", scale.unit(y_unit))
+    };
+    let y_labels: Vec<(u16, String)> = y_labels.into_iter().map(|(v, l)| (row(v), l)).collect();
+    axes.draw(frame.buffer_mut(), &y_title, &y_labels, &x_labels, theme);
+
     let marker = app.marker();
     let datasets = curves
         .iter()
@@ -162,23 +183,209 @@ pub fn draw(frame: &mut Frame, area: Rect, plot: Plot, app: &App, theme: &Theme)
                 .style(theme.curve(curve.slot))
         })
         .collect();
+    // Axes with bounds and no labels: ratatui draws only the curves, over the whole plot area.
     let chart = Chart::new(datasets)
-        .x_axis(
-            Axis::default()
-                .title("x/L")
-                .bounds([0.0, 1.0])
-                .labels(x_labels.iter().copied())
-                .style(theme.dim()),
-        )
-        .y_axis(
-            Axis::default()
-                .title(y_title)
-                .bounds(y_bounds)
-                .labels(y_labels)
-                .style(theme.dim()),
-        )
+        .x_axis(Axis::default().bounds(x_range))
+        .y_axis(Axis::default().bounds(y.bounds))
         .legend_position(None);
-    frame.render_widget(chart, chart_area);
+    frame.render_widget(chart, plot_area);
+}
+
+/// The one of `cells` equal cells that holds a point `fraction` of the way along them (the last holds the end), as
+/// ratatui's canvas places a point: cell `c` holds the fractions from c/cells to (c + 1)/cells.
+pub fn cell(fraction: f64, cells: u16) -> u16 {
+    ((fraction * f64::from(cells)) as u16).min(cells.saturating_sub(1))
+}
+
+/// Where `value` lies between `bounds`, 0 at the first and 1 at the second.
+fn fraction(value: f64, bounds: [f64; 2]) -> f64 {
+    ((value - bounds[0]) / (bounds[1] - bounds[0])).clamp(0.0, 1.0)
+}
+
+/// The rows of the plot inside a chart area, under its title row and above its x axis and labels; None when there are
+/// none.
+pub fn plot_rows(area: Rect) -> Option<u16> {
+    area.height.checked_sub(3).filter(|&rows| rows > 0)
+}
+
+/// The frame of a plot drawn by hand, so that every tick sits at its value: the y axis's title on the top row, its
+/// labels right-aligned left of the axis line, the x axis under the plot and its labels (with "x/L" at the left) on
+/// the bottom row, a blank column right of the plot.
+pub struct Axes {
+    /// The column of the y axis line and the row of the x axis line.
+    axis_x: u16,
+    axis_y: u16,
+    area: Rect,
+    /// Where the data goes: right of the y axis, between the title row and the x axis.
+    pub plot: Rect,
+}
+
+/// The title of the x axis, written at the left of the label row.
+const X_TITLE: &str = "x/L";
+
+impl Axes {
+    /// The axes in `area` for y labels `label_width` columns wide; None when no plot would fit.
+    pub fn layout(area: Rect, label_width: u16) -> Option<Axes> {
+        // The x axis's title goes under the y labels, a blank after it.
+        let label_width = label_width.max(X_TITLE.len() as u16 + 1);
+        let rows = plot_rows(area)?;
+        // A column is kept free right of the plot, for the half of the last x label that is past its tick.
+        let columns = area
+            .width
+            .checked_sub(label_width + 2)
+            .filter(|&c| c >= 2)?;
+        let axis_x = area.x + label_width;
+        let axis_y = area.y + 1 + rows;
+        Some(Axes {
+            axis_x,
+            axis_y,
+            area,
+            plot: Rect::new(axis_x + 1, area.y + 1, columns, rows),
+        })
+    }
+
+    /// Draws the title, the axis lines with a tick at each label, and the labels: `y_labels` at their rows, `x_labels`
+    /// centred on their columns (shifted inside the area at its edges).
+    pub fn draw(
+        &self,
+        buf: &mut Buffer,
+        y_title: &str,
+        y_labels: &[(u16, String)],
+        x_labels: &[(u16, String)],
+        theme: &Theme,
+    ) {
+        let style = theme.dim();
+        buf.set_stringn(
+            self.area.x,
+            self.area.y,
+            y_title,
+            self.area.width.into(),
+            style,
+        );
+        for y in self.plot.top()..self.plot.bottom() {
+            buf[(self.axis_x, y)].set_symbol("│").set_style(style);
+        }
+        for (y, label) in y_labels {
+            buf[(self.axis_x, *y)].set_symbol("┤").set_style(style);
+            let width = label.chars().count() as u16;
+            buf.set_string(self.axis_x.saturating_sub(width), *y, label, style);
+        }
+        buf[(self.axis_x, self.axis_y)]
+            .set_symbol("└")
+            .set_style(style);
+        for x in self.plot.left()..self.plot.right() {
+            buf[(x, self.axis_y)].set_symbol("─").set_style(style);
+        }
+        let label_y = self.axis_y + 1;
+        buf.set_string(self.area.x, label_y, X_TITLE, style);
+        for (x, label) in x_labels {
+            buf[(*x, self.axis_y)].set_symbol("┬").set_style(style);
+            let width = label.chars().count() as u16;
+            let start = x
+                .saturating_sub(width / 2)
+                .max(self.axis_x)
+                .min(self.area.right().saturating_sub(width));
+            buf.set_string(start, label_y, label, style);
+        }
+    }
+}
+
+/// The 1–2–5 steps from fine to coarse for an axis spanning `span`: from a thousandth of it to ten times it.
+pub fn steps(span: f64) -> impl Iterator<Item = f64> {
+    let span = if span.is_finite() && span > 0.0 {
+        span
+    } else {
+        1.0
+    };
+    let first = (span / 1000.0).log10().floor() as i32;
+    (first..first + 5).flat_map(|decade| [1.0, 2.0, 5.0].map(|m| m * 10f64.powi(decade)))
+}
+
+/// The decimals a tick label needs for ticks `step` apart (in the label's scale).
+pub fn decimals(step: f64) -> usize {
+    (0..10)
+        .find(|&d| {
+            let scaled = step * 10f64.powi(d as i32);
+            (scaled - scaled.round()).abs() < 1e-6 * scaled.max(1.0)
+        })
+        .unwrap_or(10)
+}
+
+/// The ticks of `range` (1–2–5 apart, within it) with their columns and labels: the finest whose labels, centred on
+/// `column(tick)`, keep two blanks between them and at least [`X_TICK_COLUMNS`] columns apart.
+pub fn x_ticks(range: [f64; 2], width: u16, column: &dyn Fn(f64) -> u16) -> Vec<(u16, String)> {
+    for step in steps(range[1] - range[0]) {
+        let first = (range[0] / step - 1e-9).ceil() as i64;
+        let last = (range[1] / step + 1e-9).floor() as i64;
+        if last - first > i64::from(width) {
+            continue;
+        }
+        let places = decimals(step);
+        let ticks: Vec<(u16, String)> = (first..=last)
+            .map(|i| {
+                let value = i as f64 * step;
+                (column(value), write(value, places, Scale::ONE, ""))
+            })
+            .collect();
+        let fits = ticks.windows(2).all(|pair| {
+            let apart = pair[1].0.saturating_sub(pair[0].0);
+            let widest = pair[0].1.len().max(pair[1].1.len()) as u16;
+            apart >= X_TICK_COLUMNS.max(widest + 2)
+        });
+        if fits {
+            return ticks;
+        }
+    }
+    Vec::new()
+}
+
+/// The fewest columns between two x ticks.
+const X_TICK_COLUMNS: u16 = 8;
+/// The fewest rows between two y ticks.
+pub const Y_TICK_ROWS: u16 = 3;
+
+/// A y axis: round bounds covering the data, ticks 1–2–5 apart.
+#[derive(Clone, Debug, PartialEq)]
+pub struct YAxis {
+    pub bounds: [f64; 2],
+    pub step: f64,
+}
+
+impl YAxis {
+    /// The finest 1–2–5 step whose ticks, over round bounds covering `lo..hi`, are at least [`Y_TICK_ROWS`] apart on
+    /// a plot `rows` high. A range that is empty or not finite is widened.
+    pub fn fit(lo: f64, hi: f64, rows: u16) -> YAxis {
+        let (mut lo, mut hi) = if lo.is_finite() && hi.is_finite() && lo <= hi {
+            (lo, hi)
+        } else {
+            (0.0, 1.0)
+        };
+        if hi - lo <= 1e-12 * hi.abs().max(lo.abs()).max(1e-300) {
+            let pad = if hi == 0.0 { 1.0 } else { hi.abs() * 0.1 };
+            lo -= pad;
+            hi += pad;
+        }
+        let intervals = (f64::from(rows.saturating_sub(1)) / f64::from(Y_TICK_ROWS)).max(1.0);
+        let step = steps(hi - lo)
+            .find(|step| (hi / step).ceil() - (lo / step).floor() <= intervals)
+            .unwrap_or(hi - lo);
+        YAxis {
+            bounds: [(lo / step).floor() * step, (hi / step).ceil() * step],
+            step,
+        }
+    }
+
+    /// The ticks from bound to bound with their labels in `scale`.
+    pub fn labelled(&self, scale: Scale) -> Vec<(f64, String)> {
+        let count = ((self.bounds[1] - self.bounds[0]) / self.step).round() as usize;
+        let places = decimals(scale.apply(self.step));
+        (0..=count)
+            .map(|i| {
+                let value = self.bounds[0] + i as f64 * self.step;
+                (value, write(scale.apply(value), places, scale, ""))
+            })
+            .collect()
+    }
 }
 
 /// What the chart area says while there is no run to draw: running, cancelled or failed.
@@ -197,110 +404,211 @@ pub fn placeholder(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     );
 }
 
-/// Round bounds covering `lo..hi` and their labels, evenly spaced: of the steps that give 3 to `max_labels`
-/// labels, the one that wastes the least of the chart.
-pub fn nice_axis(lo: f64, hi: f64, max_labels: usize) -> ([f64; 2], Vec<String>) {
-    let (mut lo, mut hi) = if lo.is_finite() && hi.is_finite() {
-        (lo, hi)
-    } else {
-        (0.0, 1.0)
-    };
-    if hi - lo <= 1e-12 * hi.abs().max(lo.abs()).max(1e-300) {
-        let pad = if hi == 0.0 { 1.0 } else { hi.abs() * 0.1 };
-        lo -= pad;
-        hi += pad;
-    }
-    let (first, last, step) = (3..=max_labels.max(3))
-        .map(|labels| {
-            let step = nice_step((hi - lo) / (labels - 1) as f64);
-            ((lo / step).floor(), (hi / step).ceil(), step)
-        })
-        .min_by(|a, b| ((a.1 - a.0) * a.2).total_cmp(&((b.1 - b.0) * b.2)))
-        .unwrap_or((0.0, 1.0, 1.0));
-    let count = (last - first).round() as usize + 1;
-    let labels = (0..count)
-        .map(|i| tick_label((first + i as f64) * step, step))
-        .collect();
-    ([first * step, last * step], labels)
-}
-
-/// 1, 2, 2.5 or 5 times a power of ten, at least `raw`.
-fn nice_step(raw: f64) -> f64 {
-    let power = 10f64.powf(raw.log10().floor());
-    [1.0, 2.0, 2.5, 5.0, 10.0]
-        .into_iter()
-        .map(|m| m * power)
-        .find(|step| *step >= raw * (1.0 - 1e-9))
-        .unwrap_or(10.0 * power)
-}
-
-/// A tick with as many decimals as its step needs.
-fn tick_label(value: f64, step: f64) -> String {
-    let decimals = (0..10).find(|d| {
-        let scaled = step * 10f64.powi(*d);
-        (scaled - scaled.round()).abs() < 1e-6 * scaled.max(1.0)
-    });
-    let text = format!("{value:.*}", decimals.unwrap_or(10) as usize);
-    if text
-        .trim_start_matches('-')
-        .chars()
-        .all(|c| c == '0' || c == '.')
-    {
-        "0".to_string()
-    } else {
-        text
-    }
-}
-
-/// A readout value with three significant figures.
-pub fn figure(value: f64) -> String {
-    if value == 0.0 || !value.is_finite() {
-        return format!("{value}");
-    }
-    let magnitude = value.abs().log10().floor() as i32;
-    let decimals = (2 - magnitude).clamp(0, 9) as usize;
-    format!("{value:.decimals$}")
-}
-
-/// A duration for the status: milliseconds below a second, seconds above, two or three digits.
+/// A duration for the status: two significant digits below ten seconds ("4.3 ms", "2.4 s"), whole seconds above.
 pub fn duration(d: std::time::Duration) -> String {
     let seconds = d.as_secs_f64();
-    match seconds {
-        s if s < 0.01 => format!("{:.1} ms", s * 1e3),
-        s if s < 1.0 => format!("{:.0} ms", s * 1e3),
-        s if s < 10.0 => format!("{s:.1} s"),
-        s => format!("{s:.0} s"),
-    }
-}
-
-/// The unit a force is best read in: (name, factor from N).
-pub fn force_unit(max_abs: f64) -> (&'static str, f64) {
-    if max_abs >= 1000.0 {
-        ("kN", 1e-3)
+    if seconds < 10.0 {
+        significant(seconds, "s", 2)
     } else {
-        ("N", 1.0)
+        write(seconds, 0, Scale::ONE, "s")
     }
 }
 
 #[cfg(test)]
 mod tests {
+    use ratatui::Terminal;
+    use ratatui::backend::TestBackend;
+
+    use beamsep_core::scenario::Scenario;
+
+    use super::super::super::app::AppConfig;
     use super::*;
 
+    /// `plot` drawn over a whole `width` × 40 terminal.
+    fn drawn(width: u16, plot: Plot) -> Buffer {
+        let app = App::new(Scenario::default(), AppConfig::plain(MarkerSet::Braille));
+        let Ok(mut terminal) = Terminal::new(TestBackend::new(width, 40)) else {
+            panic!("a test terminal");
+        };
+        let drawn =
+            terminal.draw(|frame| draw(frame, frame.area(), plot, &app, &Theme::new(false)));
+        assert!(drawn.is_ok());
+        terminal.backend().buffer().clone()
+    }
+
+    /// The plot area as the drawn axes show it: over the x axis line right of the `└` corner, under the title row.
+    fn plot_area(buffer: &Buffer) -> Rect {
+        let area = buffer.area;
+        let (x, y) = (area.top()..area.bottom())
+            .flat_map(|y| (area.left()..area.right()).map(move |x| (x, y)))
+            .find(|&p| buffer[p].symbol() == "└")
+            .expect("the axes have a corner");
+        let width = (x + 1..area.right())
+            .take_while(|&c| ["─", "┬"].contains(&buffer[(c, y)].symbol()))
+            .count() as u16;
+        Rect::new(x + 1, 1, width, y - 1)
+    }
+
+    /// The numbers written on row `y` between columns `from..to`, each with the position of its middle, counting a
+    /// cell `c` as the span from c to c + 1.
+    fn numbers(buffer: &Buffer, y: u16, from: u16, to: u16) -> Vec<(f64, f64)> {
+        let mut found = Vec::new();
+        let mut word = String::new();
+        for x in from..=to {
+            let symbol = if x < to { buffer[(x, y)].symbol() } else { " " };
+            if symbol
+                .chars()
+                .all(|c| c.is_ascii_digit() || c == '.' || c == '-')
+            {
+                word.push_str(symbol);
+            } else if !word.is_empty() {
+                let start = x - word.len() as u16;
+                let value = word.parse().expect("a tick label is a number");
+                found.push((value, f64::from(start) + word.len() as f64 / 2.0));
+                word.clear();
+            }
+        }
+        found
+    }
+
+    /// The columns (or rows) of the plot where anything was drawn.
+    fn inked(buffer: &Buffer, plot: Rect, columns: bool) -> Vec<u16> {
+        let ink = |x, y| buffer[(x, y)].symbol() != " ";
+        if columns {
+            (plot.left()..plot.right())
+                .filter(|&x| (plot.top()..plot.bottom()).any(|y| ink(x, y)))
+                .collect()
+        } else {
+            (plot.top()..plot.bottom())
+                .filter(|&y| (plot.left()..plot.right()).any(|x| ink(x, y)))
+                .collect()
+        }
+    }
+
+    fn plot_of(curves: Vec<Curve>) -> Plot {
+        Plot {
+            header: Vec::new(),
+            curves,
+            y_quantity: "w".to_string(),
+            y_unit: "m",
+            y_range: (-3.94e-3, 0.12e-3),
+        }
+    }
+
     #[test]
-    fn axes_are_round_and_tight() {
-        let (bounds, labels) = nice_axis(-3.94, 0.12, 6);
-        assert_eq!(bounds, [-4.0, 1.0]);
+    fn x_ticks_sit_at_their_values() {
+        for width in [120, 200] {
+            // Vertical lines at every tenth of x/L: ratatui's canvas puts each in the column of its value.
+            let lines = (0..=10)
+                .map(|k| {
+                    let xi = f64::from(k) / 10.0;
+                    Curve::line(vec![(xi, -3e-3), (xi, 0.0)], 0)
+                })
+                .collect();
+            let buffer = drawn(width, plot_of(lines));
+            let plot = plot_area(&buffer);
+            let labels = numbers(&buffer, plot.bottom() + 1, 0, width);
+            assert!(labels.len() >= 5, "{width} columns: {labels:?}");
+            let inked = inked(&buffer, plot, true);
+            for (value, centre) in labels {
+                let expected = f64::from(plot.x) + value * f64::from(plot.width);
+                assert!(
+                    (centre - expected).abs() <= 1.0,
+                    "{width} columns: {value} centred at {centre}, its column is {expected}"
+                );
+                // A tick label of a tenth lies over the line drawn there.
+                if (value * 10.0 - (value * 10.0).round()).abs() < 1e-9 {
+                    assert!(
+                        inked
+                            .iter()
+                            .any(|&x| (f64::from(x) + 0.5 - centre).abs() <= 1.0),
+                        "{width} columns: no line under {value} at {centre}: {inked:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn y_ticks_sit_at_their_values() {
+        for width in [120, 200] {
+            // Horizontal lines at -1, -2 and -3 mm.
+            let lines = (1..=3)
+                .map(|k| {
+                    let w = -f64::from(k) * 1e-3;
+                    Curve::line(vec![(0.0, w), (1.0, w)], 0)
+                })
+                .collect();
+            let buffer = drawn(width, plot_of(lines));
+            assert!(
+                super::super::buffer_text(&buffer).starts_with("w (mm)"),
+                "the unit takes its prefix"
+            );
+            let plot = plot_area(&buffer);
+            let labels: Vec<(f64, u16)> = (plot.top()..plot.bottom())
+                .flat_map(|y| {
+                    numbers(&buffer, y, 0, plot.x - 1)
+                        .into_iter()
+                        .map(move |(v, _)| (v, y))
+                })
+                .collect();
+            assert!(labels.len() >= 4, "{width} columns: {labels:?}");
+            let (top, bottom) = (labels[0].0, labels[labels.len() - 1].0);
+            assert!(top >= 0.12 && bottom <= -3.94, "{labels:?} cover the data");
+            let inked = inked(&buffer, plot, false);
+            for &(value, row) in &labels {
+                let expected =
+                    f64::from(plot.y) + (top - value) / (top - bottom) * f64::from(plot.height);
+                assert!(
+                    (f64::from(row) + 0.5 - expected).abs() <= 1.0,
+                    "{width} columns: {value} on row {row}, its row is {expected}"
+                );
+                if [-1.0, -2.0, -3.0].contains(&value) {
+                    assert!(
+                        inked.iter().any(|&y| y.abs_diff(row) <= 1),
+                        "{width} columns: no line beside {value} on row {row}: {inked:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn ticks_are_one_two_five_apart() {
+        let axis = YAxis::fit(-3.94, 0.12, 16);
+        assert_eq!(
+            axis,
+            YAxis {
+                bounds: [-4.0, 1.0],
+                step: 1.0
+            }
+        );
+        let labels: Vec<String> = axis
+            .labelled(Scale::ONE)
+            .into_iter()
+            .map(|(_, l)| l)
+            .collect();
         assert_eq!(labels, ["-4", "-3", "-2", "-1", "0", "1"]);
-        let (bounds, labels) = nice_axis(-7.1, 4.9, 6);
-        assert_eq!(bounds, [-7.5, 5.0]);
-        assert_eq!(labels, ["-7.5", "-5.0", "-2.5", "0", "2.5", "5.0"]);
-        let (bounds, labels) = nice_axis(0.0, 19.5, 3);
-        assert_eq!(bounds, [0.0, 20.0]);
-        assert_eq!(labels, ["0", "10", "20"]);
-        let (bounds, _) = nice_axis(0.0, 0.0, 3);
-        assert!(bounds[0] < 0.0 && bounds[1] > 0.0);
-        let (bounds, _) = nice_axis(f64::NAN, 1.0, 3);
-        assert_eq!(bounds, [0.0, 1.0]);
+        let axis = YAxis::fit(-7.1e-3, 4.9e-3, 10);
+        assert_eq!(axis.step, 5e-3);
+        let scale = Scale::for_magnitude(10e-3, "m");
+        let labels: Vec<String> = axis.labelled(scale).into_iter().map(|(_, l)| l).collect();
+        assert_eq!(labels, ["-10", "-5", "0", "5"]);
+        let axis = YAxis::fit(0.0, 19.5, 4);
+        assert_eq!(axis.bounds, [0.0, 20.0]);
+        assert!(YAxis::fit(0.0, 0.0, 10).bounds[0] < 0.0);
+        assert_eq!(YAxis::fit(f64::NAN, 1.0, 10).bounds, [0.0, 1.0]);
+        // Labels 0.5 apart keep one decimal, zero and the ends included.
+        let axis = YAxis {
+            bounds: [-1.0, 0.5],
+            step: 0.5,
+        };
+        let labels: Vec<String> = axis
+            .labelled(Scale::ONE)
+            .into_iter()
+            .map(|(_, l)| l)
+            .collect();
+        assert_eq!(labels, ["-1.0", "-0.5", "0.0", "0.5"]);
     }
 
     #[test]
@@ -310,13 +618,5 @@ mod tests {
         assert_eq!(duration(Duration::from_millis(12)), "12 ms");
         assert_eq!(duration(Duration::from_millis(2440)), "2.4 s");
         assert_eq!(duration(Duration::from_secs(75)), "75 s");
-    }
-
-    #[test]
-    fn figures_have_three_significant_digits() {
-        assert_eq!(figure(-3.9412), "-3.94");
-        assert_eq!(figure(1523.4), "1523");
-        assert_eq!(figure(0.012345), "0.0123");
-        assert_eq!(figure(0.0), "0");
     }
 }

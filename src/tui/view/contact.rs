@@ -7,9 +7,9 @@ use ratatui::widgets::GraphType;
 
 use super::super::app::App;
 use super::chart::{
-    self, Curve, Plot, against_xi, extreme, figure, force_unit, law_label, legend, shown_runs,
-    y_extent,
+    self, Curve, Plot, against_xi, extreme, law_label, legend, shown_runs, y_extent,
 };
+use super::number::quantity;
 use super::{Theme, panel};
 
 /// The characters that mark the flight intervals of the run and of the comparison run.
@@ -21,30 +21,19 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     if runs.is_empty() {
         return chart::placeholder(frame, inner, app, theme);
     }
-    let largest = runs
-        .iter()
-        .map(|s| {
-            s.run
-                .summary
-                .max_contact_force
-                .abs()
-                .max(s.run.summary.min_contact_force.abs())
-        })
-        .fold(0.0, f64::max);
-    let (unit, scale) = force_unit(largest);
     let mut entries = Vec::new();
     let mut curves: Vec<Curve> = Vec::new();
     for (slot, shown) in runs.iter().enumerate() {
         let series = &shown.run.series;
         let mut readout = match extreme(series, &series.contact_force, true) {
-            Some((high, at)) => format!("max {} {unit} at x/L {at:.2}", figure(high * scale)),
+            Some((high, at)) => format!("max {} at x/L {at:.2}", quantity(high, "N")),
             None => "no samples".to_string(),
         };
         // Only the bilateral law pulls: a negative minimum is where a unilateral contact would have let go.
         if let Some((low, at)) =
             extreme(series, &series.contact_force, false).filter(|(low, _)| *low < 0.0)
         {
-            readout.push_str(&format!(", min {} {unit} at {at:.2}", figure(low * scale)));
+            readout.push_str(&format!(", min {} at {at:.2}", quantity(low, "N")));
         }
         let flights = shown.run.separations.len();
         if flights > 0 {
@@ -57,7 +46,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         entries.push((law_label(app.marker(), slot, shown.law, theme), readout));
         curves.insert(
             0,
-            Curve::line(against_xi(series, &series.contact_force, scale), slot),
+            Curve::line(against_xi(series, &series.contact_force), slot),
         );
     }
     let (low, high) = y_extent(&curves).unwrap_or((0.0, 1.0));
@@ -80,7 +69,8 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         header: legend(entries, inner.width),
         y_range: (low - span * 0.06 * runs.len() as f64, high),
         curves,
-        y_title: format!("contact force ({unit})"),
+        y_quantity: "contact force".to_string(),
+        y_unit: "N",
     };
     chart::draw(frame, inner, plot, app, theme);
 }

@@ -6,8 +6,9 @@ use ratatui::text::Line;
 
 use super::super::app::App;
 use super::chart::{
-    self, Curve, Plot, against_xi, extreme, figure, law_label, legend, shown_runs, y_extent,
+    self, Curve, Plot, against_xi, extreme, law_label, legend, shown_runs, y_extent,
 };
+use super::number::quantity;
 use super::{Theme, panel};
 
 pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
@@ -30,23 +31,21 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             extreme(series, &series.w_load, true),
         ) {
             (Some((low, at)), Some((high, _))) => format!(
-                "min {} mm at x/L {at:.2}, max {} mm",
-                figure(low * 1e3),
-                figure(high * 1e3)
+                "min {} at x/L {at:.2}, max {}",
+                quantity(low, "m"),
+                quantity(high, "m")
             ),
             _ => "no samples".to_string(),
         };
         entries.push((law_label(app.marker(), slot, shown.law, theme), readout));
-        curves.insert(
-            0,
-            Curve::line(against_xi(series, &series.w_load, 1e3), slot),
-        );
+        curves.insert(0, Curve::line(against_xi(series, &series.w_load), slot));
     }
     let plot = Plot {
         header: legend(entries, inner.width),
         y_range: y_extent(&curves).unwrap_or((-1.0, 1.0)),
         curves,
-        y_title: "w under the oscillator (mm)".to_string(),
+        y_quantity: "w under the oscillator".to_string(),
+        y_unit: "m",
     };
     chart::draw(frame, inner, plot, app, theme);
 }

@@ -1,71 +1,142 @@
 //! View 4: the separation-region map of a sweep (the paper's Fig. 8): x/L across, the swept value up, a cell marked
-//! where the oscillator is in flight, one glyph per layer of the overlay (two contact laws, say) and `#` where several
-//! layers fly. It fills as the sweep's runs finish, under a progress gauge.
+//! where the oscillator is in flight, one glyph and colour per layer of the overlay (two contact laws, four mass
+//! ratios): side by side in each x/L step when the width allows, else the count of layers in flight where several
+//! fly. It fills as the sweep's runs finish, under a progress gauge.
 
 use ratatui::Frame;
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
-use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Gauge, Paragraph, Wrap};
 
 use beamsep_core::simulation::Interval;
 
+use beamsep_core::scenario::SetValue;
+
 use super::super::app::{Activity, App, SweepMap};
-use super::super::form::{label_of, unit_of};
-use super::super::glyphs::{LAYER_GLYPHS, OVERLAP_GLYPH};
-use super::chart::{duration, figure};
+use super::super::form::{FieldKind, Unit, field_of, label_of, unit_of};
+use super::super::glyphs::LAYER_GLYPHS;
+use super::chart::{Axes, Y_TICK_ROWS, cell, decimals, duration, plot_rows, steps, x_ticks};
+use super::number::{Scale, plain, quantity, write};
 use super::{Theme, panel};
 
 pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let sweep = &app.sweep;
     let title = format!(" 4 Separation map: {} against x/L ", label_of(&sweep.param));
     let inner = panel(frame, area, Line::from(title), theme);
-    let legend = legend_lines(app, theme, inner.width);
-    let [legend_area, progress_area, map_area] = Layout::vertical([
-        Constraint::Length(legend.len() as u16),
-        Constraint::Length(1),
-        Constraint::Fill(1),
-    ])
-    .areas(inner);
+    // The legend says how layers are packed, which depends on the grid's width, which depends on the y labels, which
+    // depend on the rows the legend leaves: start from the panel's width less an axis and labels of 4 columns, then
+    // settle.
+    let layers = sweep.runs.len();
+    let mut packing = Packing::of(layers, usize::from(inner.width).saturating_sub(5));
+    let mut legend;
+    let mut areas;
+    let mut grid;
+    let mut rounds = 0;
+    loop {
+        legend = legend_lines(app, packing, theme, inner.width);
+        areas = Layout::vertical([
+            Constraint::Length(legend.len() as u16),
+            Constraint::Length(1),
+            Constraint::Fill(1),
+        ])
+        .areas(inner);
+        grid = Grid::layout(areas[2], sweep);
+        let fitted = grid
+            .as_ref()
+            .map_or(packing, |g| Packing::of(layers, g.axes.plot.width.into()));
+        rounds += 1;
+        if fitted == packing || rounds == 3 {
+            break;
+        }
+        packing = fitted;
+    }
+    let [legend_area, progress_area, _] = areas;
     frame.render_widget(Paragraph::new(legend), legend_area);
     draw_progress(frame, progress_area, app, theme);
-    let unit = unit_of(&sweep.param);
-    let y_title = if unit.is_empty() {
-        label_of(&sweep.param).to_string()
-    } else {
-        format!("{} ({unit})", label_of(&sweep.param))
-    };
-    draw_grid(frame.buffer_mut(), map_area, sweep, &y_title, app, theme);
+    if let Some(grid) = grid {
+        grid.draw(frame.buffer_mut(), app, packing, theme);
+    }
 }
 
-/// The layers' glyphs and labels, packed into as few lines as the width allows.
-fn legend_lines(app: &App, theme: &Theme, width: u16) -> Vec<Line<'static>> {
-    let sweep = &app.sweep;
-    let mut entries: Vec<Vec<Span<'static>>> = sweep
-        .labels
+/// The label of each layer: its overlay value with the field's label and unit ("m_u/m_s 1.33", "stiffness k
+/// 200 kN/m"), or, without an overlay, the labels the sweep was started with.
+pub fn layer_labels(sweep: &SweepMap) -> Vec<String> {
+    let Some(inputs) = sweep
+        .inputs
+        .as_ref()
+        .filter(|s| !s.sweep.overlay.is_empty())
+    else {
+        return sweep.labels.clone();
+    };
+    let field = field_of(&inputs.sweep.overlay).filter(|f| matches!(f.kind, FieldKind::Number));
+    inputs
+        .sweep
+        .overlay_values
         .iter()
+        .map(|value| match (field, value) {
+            (Some(f), SetValue::Number(x)) => match f.unit {
+                Unit::Fixed(unit) if !unit.is_empty() => {
+                    format!("{} {}", f.label, quantity(*x, unit))
+                }
+                _ => format!("{} {}", f.label, plain(*x)),
+            },
+            _ => value.to_string(),
+        })
+        .collect()
+}
+
+/// How the layers share a cell of the map: side by side, one column per layer in each x/L step, when the width
+/// leaves at least [`SIDE_BY_SIDE_STEPS`] steps; otherwise one cell per step, with the layer's glyph when one layer
+/// flies there and the count of layers in flight when several do.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Packing {
+    SideBySide { steps: usize },
+    Counted,
+}
+
+/// The fewest x/L steps a map drawn side by side must have.
+const SIDE_BY_SIDE_STEPS: usize = 24;
+
+impl Packing {
+    fn of(layers: usize, columns: usize) -> Packing {
+        if layers > 1 && columns / layers >= SIDE_BY_SIDE_STEPS {
+            Packing::SideBySide {
+                steps: columns / layers,
+            }
+        } else {
+            Packing::Counted
+        }
+    }
+}
+
+/// The layers' glyphs and labels, then how overlaps are drawn, packed into as few lines as the width allows.
+fn legend_lines(app: &App, packing: Packing, theme: &Theme, width: u16) -> Vec<Line<'static>> {
+    let sweep = &app.sweep;
+    let labels = layer_labels(sweep);
+    let layers = labels.len();
+    let mut entries: Vec<Vec<Span<'static>>> = labels
+        .into_iter()
         .enumerate()
         .map(|(i, label)| {
             vec![
-                Span::styled(
-                    LAYER_GLYPHS[i % LAYER_GLYPHS.len()].to_string(),
-                    theme.curve(i),
-                ),
+                Span::styled(layer_glyph(i).to_string(), theme.curve(i)),
                 Span::raw(format!(" {label}")),
             ]
         })
         .collect();
-    if sweep.labels.len() > 1 {
-        let several = if sweep.labels.len() == 2 {
-            "both"
-        } else {
-            "several"
-        };
-        entries.push(vec![
-            Span::styled(OVERLAP_GLYPH.to_string(), theme.heading()),
-            Span::raw(format!(" {several}")),
-        ]);
+    match packing {
+        Packing::SideBySide { .. } => entries.push(vec![Span::raw(
+            "(side by side in each x/L step)".to_string(),
+        )]),
+        Packing::Counted if layers == 2 => {
+            entries.push(vec![Span::styled("2", theme.heading()), Span::raw(" both")])
+        }
+        Packing::Counted if layers > 2 => entries.push(vec![
+            Span::styled(format!("2-{layers}"), theme.heading()),
+            Span::raw(" layers in flight"),
+        ]),
+        Packing::Counted => {}
     }
     if sweep.done < sweep.total() {
         entries.push(vec![
@@ -91,6 +162,10 @@ fn legend_lines(app: &App, theme: &Theme, width: u16) -> Vec<Line<'static>> {
     }
     lines.push(Line::from(line));
     lines
+}
+
+fn layer_glyph(layer: usize) -> char {
+    LAYER_GLYPHS[layer % LAYER_GLYPHS.len()]
 }
 
 fn draw_progress(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
@@ -140,111 +215,198 @@ fn draw_progress(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     frame.render_widget(Paragraph::new(text).wrap(Wrap { trim: true }), area);
 }
 
-/// The map itself, with its axes: the swept value up the left, x/L along the bottom.
-fn draw_grid(
-    buf: &mut Buffer,
-    area: Rect,
-    sweep: &SweepMap,
-    y_title: &str,
-    app: &App,
-    theme: &Theme,
-) {
-    let values = &sweep.values;
-    if area.height < 4 || area.width < 12 || values.is_empty() {
-        return;
+/// The rows of the map, 0 at the bottom: row r shows the sweep's values of indices `first(r)..first(r + 1)`, at least
+/// one, so that the first value is at the bottom and the last at the top.
+struct Rows {
+    rows: usize,
+    values: usize,
+}
+
+impl Rows {
+    fn first(&self, r: usize) -> usize {
+        r * self.values / self.rows
     }
-    let rows = usize::from(area.height - 3);
-    // Row r (0 at the bottom) shows the values of indices first(r)..first(r + 1), at least one.
-    let first = |r: usize| r * values.len() / rows;
-    let range = |r: usize| first(r)..first(r + 1).max(first(r) + 1).min(values.len());
-    // The axis runs from the first value (bottom row) to the last (top row).
-    let label_rows = [rows - 1, (rows - 1) / 2, 0];
-    let labelled = [values.len() - 1, first((rows - 1) / 2), 0];
-    let labels: Vec<String> = labelled.iter().map(|&i| figure(values[i])).collect();
-    let label_width = labels
-        .iter()
-        .map(|l| l.chars().count())
-        .max()
-        .unwrap_or(1)
-        .max(3) as u16;
-    let axis_x = area.x + label_width;
-    let grid_x = axis_x + 1;
-    let columns = usize::from(area.right().saturating_sub(grid_x));
-    if columns == 0 {
-        return;
+
+    fn indices(&self, r: usize) -> std::ops::Range<usize> {
+        let first = self.first(r);
+        first..self.first(r + 1).max(first + 1).min(self.values)
     }
-    let top = area.y + 1;
-    buf.set_stringn(area.x, area.y, y_title, area.width.into(), theme.dim());
-    let layers = sweep.runs.len();
-    let pending = app.marker().pending();
-    for r in 0..rows {
-        let y = top + (rows - 1 - r) as u16;
-        buf[(axis_x, y)].set_symbol("│").set_style(theme.dim());
-        if let Some(i) = label_rows.iter().position(|&lr| lr == r) {
-            let label = &labels[i];
-            buf.set_string(axis_x - label.chars().count() as u16, y, label, theme.dim());
-        }
-        let indices = range(r);
-        // The flights of each layer in this row, and whether any of its runs has finished.
-        let flights: Vec<Vec<Interval>> = sweep
-            .runs
-            .iter()
-            .map(|layer| {
-                layer[indices.clone()]
-                    .iter()
-                    .flatten()
-                    .flat_map(|run| run.separations.iter().copied())
-                    .collect()
-            })
+
+    /// The middle one of the rows that show index `i`.
+    fn of_index(&self, i: usize) -> usize {
+        let showing: Vec<usize> = (0..self.rows)
+            .filter(|&r| self.indices(r).contains(&i))
             .collect();
-        let finished = sweep
-            .runs
-            .iter()
-            .any(|layer| layer[indices.clone()].iter().any(Option::is_some));
-        for c in 0..columns {
-            let (x0, x1) = (c as f64 / columns as f64, (c + 1) as f64 / columns as f64);
-            let airborne: Vec<usize> = (0..layers)
-                .filter(|&l| flights[l].iter().any(|f| f.xi_start < x1 && f.xi_end > x0))
+        showing.get(showing.len() / 2).copied().unwrap_or(0)
+    }
+}
+
+/// The y ticks of the map: round values (1–2–5 apart) within the swept range, each on the row that shows the swept
+/// value nearest to it, the finest step that keeps labels [`Y_TICK_ROWS`] rows apart; labels in `scale`. One value
+/// alone is labelled as it is.
+fn y_ticks(values: &[f64], rows: &Rows, scale: Scale) -> Vec<(usize, String)> {
+    let (lo, hi) = values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    if !(hi > lo) {
+        return vec![(0, plain(scale.apply(values[0])))];
+    }
+    let nearest = |v: f64| {
+        (0..values.len())
+            .min_by(|&a, &b| (values[a] - v).abs().total_cmp(&(values[b] - v).abs()))
+            .unwrap_or(0)
+    };
+    for step in steps(hi - lo) {
+        let first = (lo / step - 1e-9).ceil() as i64;
+        let last = (hi / step + 1e-9).floor() as i64;
+        if (last - first) as usize > rows.rows {
+            continue;
+        }
+        let ticks: Vec<(usize, f64)> = (first..=last)
+            .map(|i| i as f64 * step)
+            .map(|v| (rows.of_index(nearest(v)), v))
+            .collect();
+        let apart = ticks
+            .windows(2)
+            .all(|pair| pair[1].0 >= pair[0].0 + usize::from(Y_TICK_ROWS));
+        if apart {
+            let places = decimals(scale.apply(step));
+            return ticks
+                .into_iter()
+                .map(|(r, v)| (r, write(scale.apply(v), places, scale, "")))
                 .collect();
-            let cell = &mut buf[(grid_x + c as u16, y)];
-            match airborne[..] {
-                [] if !finished => cell.set_symbol(pending).set_style(theme.dim()),
-                [] => cell.set_symbol(" ").set_style(Style::new()),
-                [layer] => cell
-                    .set_symbol(&LAYER_GLYPHS[layer % LAYER_GLYPHS.len()].to_string())
-                    .set_style(theme.curve(layer)),
-                _ => cell
-                    .set_symbol(&OVERLAP_GLYPH.to_string())
-                    .set_style(theme.heading()),
-            };
         }
     }
-    let axis_y = top + rows as u16;
-    buf[(axis_x, axis_y)].set_symbol("└").set_style(theme.dim());
-    for c in 0..columns {
-        buf[(grid_x + c as u16, axis_y)]
-            .set_symbol("─")
-            .set_style(theme.dim());
+    Vec::new()
+}
+
+/// The map's axes and rows in an area: the y axis labelled with the swept values, scaled to one SI prefix.
+struct Grid {
+    axes: Axes,
+    rows: Rows,
+    y_title: String,
+    ticks: Vec<(usize, String)>,
+}
+
+impl Grid {
+    /// None when the area is too small or nothing was swept.
+    fn layout(area: Rect, sweep: &SweepMap) -> Option<Grid> {
+        let values = &sweep.values;
+        if values.is_empty() {
+            return None;
+        }
+        let rows = Rows {
+            rows: usize::from(plot_rows(area)?),
+            values: values.len(),
+        };
+        let unit = unit_of(&sweep.param);
+        let magnitude = values.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+        let scale = Scale::for_magnitude(magnitude, unit);
+        let y_title = if unit.is_empty() {
+            label_of(&sweep.param).to_string()
+        } else {
+            format!("{} ({})", label_of(&sweep.param), scale.unit(unit))
+        };
+        let ticks = y_ticks(values, &rows, scale);
+        let label_width = ticks
+            .iter()
+            .map(|(_, l)| l.chars().count() as u16)
+            .max()
+            .unwrap_or(1);
+        Some(Grid {
+            axes: Axes::layout(area, label_width)?,
+            rows,
+            y_title,
+            ticks,
+        })
     }
-    let label_y = axis_y + 1;
-    buf.set_string(area.x, label_y, "x/L", theme.dim());
-    let ticks: &[(f64, &str)] = if columns >= 40 {
-        &[
-            (0.0, "0"),
-            (0.25, "0.25"),
-            (0.5, "0.5"),
-            (0.75, "0.75"),
-            (1.0, "1"),
-        ]
-    } else {
-        &[(0.0, "0"), (0.5, "0.5"), (1.0, "1")]
-    };
-    for &(at, text) in ticks {
-        let width = text.len();
-        let centre = (at * (columns - 1) as f64).round() as usize;
-        let start = centre
-            .saturating_sub(width / 2)
-            .min(columns - width.min(columns));
-        buf.set_string(grid_x + start as u16, label_y, text, theme.dim());
+
+    /// The map itself, with its axes: the swept value up the left, x/L along the bottom.
+    fn draw(self, buf: &mut Buffer, app: &App, packing: Packing, theme: &Theme) {
+        let Grid {
+            axes,
+            rows,
+            y_title,
+            ticks,
+        } = self;
+        let sweep = &app.sweep;
+        let plot = axes.plot;
+        let columns = usize::from(plot.width);
+        let row_y = |r: usize| plot.bottom() - 1 - r as u16;
+        // The x/L steps across and the column of step `s`, layer `l`.
+        let (x_steps, stride, packing) = match packing {
+            Packing::SideBySide { steps } if steps * sweep.runs.len() <= columns => {
+                (steps, sweep.runs.len(), packing)
+            }
+            _ => (columns, 1, Packing::Counted),
+        };
+        let column = |xi: f64| {
+            let step = usize::from(cell(xi, x_steps as u16));
+            plot.x + (step * stride + (stride - 1) / 2) as u16
+        };
+        let y_labels: Vec<(u16, String)> = ticks.into_iter().map(|(r, l)| (row_y(r), l)).collect();
+        let x_labels = x_ticks([0.0, 1.0], plot.width, &column);
+        axes.draw(buf, &y_title, &y_labels, &x_labels, theme);
+
+        let pending = app.marker().pending();
+        for r in 0..rows.rows {
+            let y = row_y(r);
+            let indices = rows.indices(r);
+            // The flights of each layer in this row, and whether its runs there have all finished.
+            let flights: Vec<Vec<Interval>> = sweep
+                .runs
+                .iter()
+                .map(|layer| {
+                    layer[indices.clone()]
+                        .iter()
+                        .flatten()
+                        .flat_map(|run| run.separations.iter().copied())
+                        .collect()
+                })
+                .collect();
+            let finished: Vec<bool> = sweep
+                .runs
+                .iter()
+                .map(|layer| layer[indices.clone()].iter().all(Option::is_some))
+                .collect();
+            for s in 0..x_steps {
+                let (x0, x1) = (s as f64 / x_steps as f64, (s + 1) as f64 / x_steps as f64);
+                let flies = |l: usize| flights[l].iter().any(|f| f.xi_start < x1 && f.xi_end > x0);
+                match packing {
+                    Packing::SideBySide { .. } => {
+                        for (l, done) in finished.iter().enumerate() {
+                            let cell = &mut buf[(plot.x + (s * stride + l) as u16, y)];
+                            if flies(l) {
+                                cell.set_char(layer_glyph(l)).set_style(theme.curve(l));
+                            } else if !done {
+                                cell.set_symbol(pending).set_style(theme.dim());
+                            }
+                        }
+                    }
+                    Packing::Counted => {
+                        let airborne: Vec<usize> =
+                            (0..flights.len()).filter(|&l| flies(l)).collect();
+                        let cell = &mut buf[(plot.x + s as u16, y)];
+                        match airborne[..] {
+                            [] if finished.iter().all(|&done| done) => {}
+                            [] => {
+                                cell.set_symbol(pending).set_style(theme.dim());
+                            }
+                            [layer] => {
+                                cell.set_char(layer_glyph(layer))
+                                    .set_style(theme.curve(layer));
+                            }
+                            _ => {
+                                let count =
+                                    char::from_digit(airborne.len() as u32, 10).unwrap_or('#');
+                                cell.set_char(count).set_style(theme.heading());
+                            }
+                        }
+                    }
+                }
+            }
+        }
     }
 }

@@ -7,6 +7,7 @@ mod deflection;
 mod form;
 mod help;
 mod map;
+mod number;
 mod picker;
 mod prompt;
 mod shape;

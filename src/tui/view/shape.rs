@@ -9,7 +9,8 @@ use ratatui::widgets::GraphType;
 use beamsep_core::simulation::Series;
 
 use super::super::app::App;
-use super::chart::{self, Curve, Plot, figure, law_label, legend, shown_runs};
+use super::chart::{self, Curve, Plot, law_label, legend, shown_runs};
+use super::number::quantity;
 use super::{Theme, panel};
 
 /// The sample of a uniform series nearest to time `t` (s).
@@ -44,13 +45,13 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         (false, _) => "|| paused",
     };
     let mut header = vec![Line::from(format!(
-        "t = {} of {} s, x/L = {xi:.3}  {playing}",
-        figure(main.run.series.t[sample]),
-        figure(main.run.t_end)
+        "t = {} of {}, x/L = {xi:.3}  {playing}",
+        quantity(main.run.series.t[sample], "s"),
+        quantity(main.run.t_end, "s")
     ))];
 
     // One y range for the whole traverse, so that the playback does not rescale: the extremes under the load, of
-    // the unsprung mass and at midspan (mm), with a margin for the shape elsewhere.
+    // the unsprung mass and at midspan (m), with a margin for the shape elsewhere.
     let (mut low, mut high) = (0.0f64, 0.0f64);
     for shown in &runs {
         let series = &shown.run.series;
@@ -60,11 +61,11 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             .chain(&series.u)
             .chain(&series.w_midspan)
         {
-            low = low.min(w * 1e3);
-            high = high.max(w * 1e3);
+            low = low.min(w);
+            high = high.max(w);
         }
     }
-    let margin = 0.1 * (high - low).max(1e-6);
+    let margin = 0.1 * (high - low).max(1e-9);
     let (low, high) = (low - margin, high + margin);
     let span = high - low;
 
@@ -77,13 +78,8 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     for (slot, shown) in runs.iter().enumerate() {
         let series = &shown.run.series;
         let k = nearest_sample(series, time);
-        let beam: Vec<(f64, f64)> = shown
-            .run
-            .beam_shape(k, points)
-            .into_iter()
-            .map(|(x, w)| (x, w * 1e3))
-            .collect();
-        let (u, w) = (series.u[k] * 1e3, series.w_load[k] * 1e3);
+        let beam = shown.run.beam_shape(k, points);
+        let (u, w) = (series.u[k], series.w_load[k]);
         let group = [
             Curve::line(beam, slot),
             Curve::marked(vec![(series.xi[k], u)], slot, GraphType::Scatter, mass),
@@ -100,13 +96,13 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         };
         entries.push((
             law_label(marker, slot, shown.law, theme),
-            format!("w {} mm, u {} mm, {contact}", figure(w), figure(u)),
+            format!("w {}, u {}, {contact}", quantity(w, "m"), quantity(u, "m")),
         ));
     }
     header.extend(legend(entries, inner.width));
 
     // The oscillator above its unsprung mass: the suspension as a strut, the sprung mass as a box (not to scale).
-    let u = main.run.series.u[sample] * 1e3;
+    let u = main.run.series.u[sample];
     let (box_low, box_high, half_width) = (high + 0.25 * span, high + 0.45 * span, 0.03);
     curves.push(Curve::line(vec![(xi, u), (xi, box_low)], 0));
     curves.push(Curve::line(
@@ -123,7 +119,8 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let plot = Plot {
         header,
         curves,
-        y_title: "w (mm)".to_string(),
+        y_quantity: "w".to_string(),
+        y_unit: "m",
         y_range: (low, high + 0.45 * span),
     };
     chart::draw(frame, inner, plot, app, theme);

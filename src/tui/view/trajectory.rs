@@ -6,7 +6,8 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 
 use super::super::app::App;
-use super::chart::{self, Curve, Plot, against_xi, figure, glyph, legend, shown_runs, y_extent};
+use super::chart::{self, Curve, Plot, against_xi, glyph, legend, shown_runs, y_extent};
+use super::number::{percent, quantity};
 use super::{Theme, panel};
 
 pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
@@ -42,17 +43,17 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             Span::raw(format!(" w  {}", shown.law)),
         ];
         let readout = format!(
-            "max gap {} mm, in flight over {:.0}% of x/L",
-            figure(gap * 1e3),
-            flight * 100.0
+            "max gap {}, in flight over {} of x/L",
+            quantity(gap, "m"),
+            percent(flight)
         );
         entries.push((label, readout));
         // The comparison run under the run: each run's curves go in front of those pushed before.
         curves.splice(
             0..0,
             [
-                Curve::line(against_xi(series, &series.w_load, 1e3), w_slot),
-                Curve::line(against_xi(series, &series.u, 1e3), u_slot),
+                Curve::line(against_xi(series, &series.w_load), w_slot),
+                Curve::line(against_xi(series, &series.u), u_slot),
             ],
         );
     }
@@ -60,7 +61,8 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         header: legend(entries, inner.width),
         y_range: y_extent(&curves).unwrap_or((-1.0, 1.0)),
         curves,
-        y_title: "u, w (mm)".to_string(),
+        y_quantity: "u, w".to_string(),
+        y_unit: "m",
     };
     chart::draw(frame, inner, plot, app, theme);
 }

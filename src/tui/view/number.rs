@@ -1,0 +1,217 @@
+//! How the explorer writes a number: significant digits, an SI prefix on the unit where the unit takes one
+//! (`-3.57 mm`, `1.52 kN`, `1 MN/m`), never `-0`, and `—` for a value that is not a number. Readouts, axis ticks and
+//! legends all go through [`write`], so one value reads the same everywhere.
+
+/// What a value that is not a number (NaN, ±∞) is shown as.
+pub const MISSING: &str = "—";
+
+/// The SI prefixes from 10⁻²⁴ to 10²⁴, three decades apart.
+const PREFIXES: [&str; 17] = [
+    "y", "z", "a", "f", "p", "n", "µ", "m", "", "k", "M", "G", "T", "P", "E", "Z", "Y",
+];
+/// The decade exponent of `PREFIXES[0]`.
+const SMALLEST_PREFIX: i32 = -24;
+
+/// The power of ten a value is written in: 0 with its unit as given, or a multiple of 3 with its SI prefix.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Scale {
+    pub exponent: i32,
+}
+
+impl Scale {
+    pub const ONE: Scale = Scale { exponent: 0 };
+
+    /// The scale that writes `magnitude` (its absolute value) with 1 to 3 digits before the point, when `unit` takes a
+    /// prefix and one exists; otherwise [`Scale::ONE`].
+    pub fn for_magnitude(magnitude: f64, unit: &str) -> Scale {
+        let magnitude = magnitude.abs();
+        if !takes_prefix(unit) || magnitude == 0.0 || !magnitude.is_finite() {
+            return Scale::ONE;
+        }
+        let decade = magnitude.log10().floor() as i32;
+        let exponent = decade.div_euclid(3) * 3;
+        if prefix(exponent).is_some() {
+            Scale { exponent }
+        } else {
+            Scale::ONE
+        }
+    }
+
+    /// `unit` with this scale's prefix: "mm" for m at 10⁻³.
+    pub fn unit(self, unit: &str) -> String {
+        format!("{}{unit}", prefix(self.exponent).unwrap_or(""))
+    }
+
+    /// `value` in this scale.
+    pub fn apply(self, value: f64) -> f64 {
+        value / 10f64.powi(self.exponent)
+    }
+}
+
+/// Whether a unit is written with an SI prefix: not when it has none (a ratio) or already carries one (kg, km/h).
+fn takes_prefix(unit: &str) -> bool {
+    !unit.is_empty() && !unit.starts_with("kg") && !unit.starts_with("km") && unit != "%"
+}
+
+fn prefix(exponent: i32) -> Option<&'static str> {
+    if exponent % 3 != 0 {
+        return None;
+    }
+    usize::try_from((exponent - SMALLEST_PREFIX) / 3)
+        .ok()
+        .and_then(|i| PREFIXES.get(i).copied())
+}
+
+/// `value` (already in `scale`) with `decimals` decimals, then a space and `unit` with the scale's prefix when there
+/// is a unit. A value that rounds to zero is written without a sign; one that is not a number as [`MISSING`]. The one
+/// place a number becomes text.
+pub fn write(value: f64, decimals: usize, scale: Scale, unit: &str) -> String {
+    if !value.is_finite() {
+        return MISSING.to_string();
+    }
+    let mut text = format!("{value:.decimals$}");
+    if text.starts_with('-') && text[1..].chars().all(|c| c == '0' || c == '.') {
+        text.remove(0);
+    }
+    if unit.is_empty() {
+        text
+    } else {
+        format!("{text} {}", scale.unit(unit))
+    }
+}
+
+/// `value` with three significant digits (trailing zeros dropped), in `unit` with the prefix that fits it:
+/// `quantity(-0.003571, "m")` is "-3.57 mm", `quantity(1e6, "N/m")` "1 MN/m".
+pub fn quantity(value: f64, unit: &str) -> String {
+    significant(value, unit, 3)
+}
+
+/// A number without a unit, three significant digits: "1.33", "0.000123", "12300"; beyond 10⁶ or below 10⁻⁴ with
+/// an exponent ("1.2e-7").
+pub fn plain(value: f64) -> String {
+    significant(value, "", 3)
+}
+
+/// `value` with `digits` significant digits (at least 1), trailing zeros dropped, in `unit` with its SI prefix.
+pub fn significant(value: f64, unit: &str, digits: usize) -> String {
+    let digits = digits.max(1);
+    if !value.is_finite() {
+        return MISSING.to_string();
+    }
+    if value == 0.0 {
+        return write(0.0, 0, Scale::ONE, unit);
+    }
+    // Round first, so that 999.7 becomes "1 k" and not "1000".
+    let rounded = round_significant(value, digits);
+    let scale = Scale::for_magnitude(rounded, unit);
+    let scaled = scale.apply(rounded);
+    let decade = scaled.abs().log10().floor() as i32;
+    let unprefixed = scale == Scale::ONE;
+    if unprefixed && !(-4..6).contains(&decade) {
+        let mantissa = trim_zeros(format!("{:.*}", digits - 1, scaled / 10f64.powi(decade)));
+        let text = format!("{mantissa}e{decade}");
+        return if unit.is_empty() {
+            text
+        } else {
+            format!("{text} {unit}")
+        };
+    }
+    let decimals = (digits as i32 - 1 - decade).max(0) as usize;
+    let text = write(scaled, decimals, scale, "");
+    let text = trim_zeros(text);
+    if unit.is_empty() {
+        text
+    } else {
+        format!("{text} {}", scale.unit(unit))
+    }
+}
+
+/// A share (0.25 for 25 %) as a whole percentage: "25%", never "-0%".
+pub fn percent(share: f64) -> String {
+    let text = write(share * 100.0, 0, Scale::ONE, "");
+    if text == MISSING {
+        text
+    } else {
+        format!("{text}%")
+    }
+}
+
+/// `value` to `digits` significant digits.
+fn round_significant(value: f64, digits: usize) -> f64 {
+    let decade = value.abs().log10().floor() as i32;
+    let factor = 10f64.powi(digits as i32 - 1 - decade);
+    let rounded = (value * factor).round() / factor;
+    if rounded.is_finite() { rounded } else { value }
+}
+
+/// "3.50" as "3.5", "1.00" as "1"; a number without a point as it is.
+fn trim_zeros(text: String) -> String {
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zero_has_no_sign() {
+        assert_eq!(quantity(0.0, "m"), "0 m");
+        assert_eq!(quantity(-0.0, "m"), "0 m");
+        assert_eq!(plain(-0.0), "0");
+        assert_eq!(write(-0.0004, 2, Scale::ONE, "mm"), "0.00 mm");
+        assert_eq!(write(-0.0, 1, Scale { exponent: -3 }, ""), "0.0");
+        assert_eq!(percent(-0.0), "0%");
+        assert_eq!(percent(-0.001), "0%");
+    }
+
+    #[test]
+    fn tiny_and_huge_values_take_a_prefix() {
+        assert_eq!(quantity(1e-12, "m"), "1 pm");
+        assert_eq!(quantity(0.000123, "m"), "123 µm");
+        assert_eq!(quantity(12345.6, "N"), "12.3 kN");
+        assert_eq!(quantity(1e6, "N/m"), "1 MN/m");
+        assert_eq!(quantity(999.7, "N"), "1 kN");
+        assert_eq!(quantity(0.0035, "s"), "3.5 ms");
+        assert_eq!(quantity(1e-30, "m"), "1e-30 m");
+    }
+
+    #[test]
+    fn negatives_keep_their_sign() {
+        assert_eq!(quantity(-0.003571, "m"), "-3.57 mm");
+        assert_eq!(quantity(-1523.4, "N"), "-1.52 kN");
+        assert_eq!(plain(-3.9412), "-3.94");
+    }
+
+    #[test]
+    fn units_that_carry_a_prefix_or_none_are_left_alone() {
+        assert_eq!(quantity(12345.6, "kg"), "12300 kg");
+        assert_eq!(quantity(360.0, "km/h"), "360 km/h");
+        assert_eq!(plain(1.3333333333), "1.33");
+        assert_eq!(plain(0.000123), "0.000123");
+        assert_eq!(plain(12345.6), "12300");
+        assert_eq!(plain(2e6), "2e6");
+        assert_eq!(plain(1.2e-7), "1.2e-7");
+    }
+
+    #[test]
+    fn what_is_not_a_number_is_a_dash() {
+        assert_eq!(quantity(f64::NAN, "m"), MISSING);
+        assert_eq!(quantity(f64::INFINITY, "N"), MISSING);
+        assert_eq!(plain(f64::NEG_INFINITY), MISSING);
+        assert_eq!(percent(f64::NAN), MISSING);
+        assert_eq!(write(f64::NAN, 2, Scale::ONE, "m"), MISSING);
+    }
+
+    #[test]
+    fn scales_name_their_prefix() {
+        assert_eq!(Scale::for_magnitude(0.004, "m").unit("m"), "mm");
+        assert_eq!(Scale::for_magnitude(2e5, "N/m").unit("N/m"), "kN/m");
+        assert_eq!(Scale::for_magnitude(400.0, "km/h"), Scale::ONE);
+        assert_eq!(Scale::for_magnitude(0.0, "m"), Scale::ONE);
+        assert_eq!(Scale::for_magnitude(1e-27, "m"), Scale::ONE);
+    }
+}
