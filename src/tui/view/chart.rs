@@ -311,8 +311,8 @@ pub fn decimals(step: f64) -> usize {
         .unwrap_or(10)
 }
 
-/// The ticks of `range` (1–2–5 apart, within it) with their columns and labels: the finest whose labels, centred on
-/// `column(tick)`, keep two blanks between them and at least [`X_TICK_COLUMNS`] columns apart.
+/// The ticks of `range` (1–2–5 apart, within it) with their columns and labels: the finest step at least
+/// [`X_TICK_COLUMNS`] columns long whose labels, centred on `column(tick)`, do not touch.
 pub fn x_ticks(range: [f64; 2], width: u16, column: &dyn Fn(f64) -> u16) -> Vec<(u16, String)> {
     for step in steps(range[1] - range[0]) {
         let first = (range[0] / step - 1e-9).ceil() as i64;
@@ -327,11 +327,14 @@ pub fn x_ticks(range: [f64; 2], width: u16, column: &dyn Fn(f64) -> u16) -> Vec<
                 (column(value), write(value, places, Scale::ONE, ""))
             })
             .collect();
-        let fits = ticks.windows(2).all(|pair| {
-            let apart = pair[1].0.saturating_sub(pair[0].0);
-            let widest = pair[0].1.len().max(pair[1].1.len()) as u16;
-            apart >= X_TICK_COLUMNS.max(widest + 2)
-        });
+        // Ticks a step apart, and labels a blank apart where the last cell, which holds the end, brings them closer.
+        let spacing = step / (range[1] - range[0]) * f64::from(width);
+        let fits = spacing >= f64::from(X_TICK_COLUMNS)
+            && ticks.windows(2).all(|pair| {
+                let apart = pair[1].0.saturating_sub(pair[0].0);
+                let widest = pair[0].1.len().max(pair[1].1.len()) as u16;
+                apart > widest
+            });
         if fits {
             return ticks;
         }

@@ -410,3 +410,71 @@ impl Grid {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn evenly(from: f64, to: f64, n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|i| from + (to - from) * i as f64 / (n - 1) as f64)
+            .collect()
+    }
+
+    /// Each tick's row shows the swept value nearest to the tick, ticks are round and rows apart.
+    fn check(values: &[f64], rows: usize, scale: Scale, expected: &[&str]) {
+        let layout = Rows {
+            rows,
+            values: values.len(),
+        };
+        let ticks = y_ticks(values, &layout, scale);
+        let labels: Vec<&str> = ticks.iter().map(|(_, l)| l.as_str()).collect();
+        assert_eq!(labels, expected, "{rows} rows");
+        for pair in ticks.windows(2) {
+            assert!(
+                pair[1].0 >= pair[0].0 + usize::from(Y_TICK_ROWS),
+                "{ticks:?}"
+            );
+        }
+        for (row, label) in &ticks {
+            let value: f64 = label.parse().expect("a number");
+            let value = value * 10f64.powi(scale.exponent);
+            let nearest = (0..values.len())
+                .min_by(|&a, &b| {
+                    (values[a] - value)
+                        .abs()
+                        .total_cmp(&(values[b] - value).abs())
+                })
+                .expect("values");
+            assert!(
+                layout.indices(*row).contains(&nearest),
+                "{label} on row {row}, which shows {:?}",
+                layout.indices(*row)
+            );
+        }
+    }
+
+    #[test]
+    fn y_ticks_are_round_values_on_the_rows_that_show_them() {
+        let speeds = evenly(40.0, 400.0, 73);
+        check(&speeds, 12, Scale::ONE, &["100", "200", "300", "400"]);
+        check(
+            &speeds,
+            40,
+            Scale::ONE,
+            &["50", "100", "150", "200", "250", "300", "350", "400"],
+        );
+        // More rows than values: a value spans several rows, its tick sits on the middle one.
+        check(
+            &evenly(100.0, 400.0, 4),
+            30,
+            Scale::ONE,
+            &["100", "200", "300", "400"],
+        );
+        let stiffness = evenly(1e4, 1e6, 100);
+        let scale = Scale::for_magnitude(1e6, "N/m");
+        assert_eq!(scale.unit("N/m"), "MN/m");
+        check(&stiffness, 20, scale, &["0.2", "0.4", "0.6", "0.8", "1.0"]);
+        check(&[250.0], 10, Scale::ONE, &["250"]);
+    }
+}
