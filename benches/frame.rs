@@ -1,5 +1,6 @@
 //! How long the explorer takes to draw one frame at 200×60, for each view, with the default preset's runs and sweep
-//! finished (the budget is 5 ms a frame: the explorer redraws up to 20 times a second).
+//! finished, and for the map of fig10's four layers (the budget is 5 ms a frame: the explorer redraws up to 20 times a
+//! second).
 
 use std::path::PathBuf;
 use std::sync::LazyLock;
@@ -8,6 +9,7 @@ use divan::Bencher;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 
+use beamsep::presets;
 use beamsep::tui::MarkerSet;
 use beamsep::tui::app::{App, AppConfig};
 use beamsep::tui::runtime::settle;
@@ -34,6 +36,20 @@ static SETTLED: LazyLock<App> = LazyLock::new(|| {
     app
 });
 
+/// The fig10 preset (four mass ratios over the map) with its runs and sweep finished.
+static FOUR_LAYERS: LazyLock<App> = LazyLock::new(|| {
+    let preset = presets::built_in()
+        .into_iter()
+        .find(|p| p.name == "fig10")
+        .expect("fig10 is built in");
+    let mut scenario = preset.scenario;
+    scenario.view.open = ViewName::Map;
+    let mut app = App::new(scenario, AppConfig::plain(MarkerSet::Braille));
+    app.config.color = true;
+    settle(&mut app);
+    app
+});
+
 /// A full redraw: a new terminal each time, so that no cell is left over from the last frame.
 #[divan::bench(args = ViewName::ALL)]
 fn frame_200x60(bencher: Bencher, view: ViewName) {
@@ -56,6 +72,17 @@ fn ascii_trajectory_200x60(bencher: Bencher) {
     let mut app = SETTLED.clone();
     app.scenario.view.open = ViewName::Trajectory;
     app.config.marker = MarkerSet::Ascii;
+    bencher.bench_local(|| {
+        let Ok(mut terminal) = Terminal::new(TestBackend::new(200, 60));
+        let Ok(_) = terminal.draw(|frame| view::draw(frame, &app));
+        terminal
+    });
+}
+
+/// The map of four layers, side by side at this width.
+#[divan::bench]
+fn map_4_layers_200x60(bencher: Bencher) {
+    let app = FOUR_LAYERS.clone();
     bencher.bench_local(|| {
         let Ok(mut terminal) = Terminal::new(TestBackend::new(200, 60));
         let Ok(_) = terminal.draw(|frame| view::draw(frame, &app));

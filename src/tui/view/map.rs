@@ -250,7 +250,7 @@ fn y_ticks(values: &[f64], rows: &Rows, scale: Scale) -> Vec<(usize, String)> {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
             (lo.min(v), hi.max(v))
         });
-    if !(hi > lo) {
+    if hi <= lo || !(hi - lo).is_finite() {
         return vec![(0, plain(scale.apply(values[0])))];
     }
     let nearest = |v: f64| {
