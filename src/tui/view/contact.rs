@@ -9,7 +9,7 @@ use super::super::app::App;
 use super::chart::{
     self, Curve, Plot, against_xi, extreme, law_label, legend, shown_runs, y_extent,
 };
-use super::number::quantity;
+use super::number::{position, quantity};
 use super::{Theme, panel};
 
 /// The characters that mark the flight intervals of the run and of the comparison run.
@@ -26,14 +26,18 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     for (slot, shown) in runs.iter().enumerate() {
         let series = &shown.run.series;
         let mut readout = match extreme(series, &series.contact_force, true) {
-            Some((high, at)) => format!("max {} at x/L {at:.2}", quantity(high, "N")),
+            Some((high, at)) => format!("max {} at x/L {}", quantity(high, "N"), position(at, 2)),
             None => "no samples".to_string(),
         };
         // Only the bilateral law pulls: a negative minimum is where a unilateral contact would have let go.
         if let Some((low, at)) =
             extreme(series, &series.contact_force, false).filter(|(low, _)| *low < 0.0)
         {
-            readout.push_str(&format!(", min {} at {at:.2}", quantity(low, "N")));
+            readout.push_str(&format!(
+                ", min {} at {}",
+                quantity(low, "N"),
+                position(at, 2)
+            ));
         }
         let flights = shown.run.separations.len();
         if flights > 0 {

@@ -8,7 +8,7 @@ use super::super::app::App;
 use super::chart::{
     self, Curve, Plot, against_xi, extreme, law_label, legend, shown_runs, y_extent,
 };
-use super::number::quantity;
+use super::number::{position, quantity};
 use super::{Theme, panel};
 
 pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
@@ -31,8 +31,9 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             extreme(series, &series.w_load, true),
         ) {
             (Some((low, at)), Some((high, _))) => format!(
-                "min {} at x/L {at:.2}, max {}",
+                "min {} at x/L {}, max {}",
                 quantity(low, "m"),
+                position(at, 2),
                 quantity(high, "m")
             ),
             _ => "no samples".to_string(),

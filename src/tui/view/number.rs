@@ -126,6 +126,11 @@ pub fn significant(value: f64, unit: &str, digits: usize) -> String {
     }
 }
 
+/// A position along the beam (x/L) with `decimals` decimals: "0.84".
+pub fn position(xi: f64, decimals: usize) -> String {
+    write(xi, decimals, Scale::ONE, "")
+}
+
 /// A share (0.25 for 25 %) as a whole percentage: "25%", never "-0%".
 pub fn percent(share: f64) -> String {
     let text = write(share * 100.0, 0, Scale::ONE, "");
@@ -166,6 +171,8 @@ mod tests {
         assert_eq!(write(-0.0, 1, Scale { exponent: -3 }, ""), "0.0");
         assert_eq!(percent(-0.0), "0%");
         assert_eq!(percent(-0.001), "0%");
+        assert_eq!(position(-0.0001, 2), "0.00");
+        assert_eq!(position(0.8412, 2), "0.84");
     }
 
     #[test]

@@ -10,7 +10,7 @@ use beamsep_core::simulation::Series;
 
 use super::super::app::App;
 use super::chart::{self, Curve, Plot, law_label, legend, shown_runs};
-use super::number::quantity;
+use super::number::{position, quantity};
 use super::{Theme, panel};
 
 /// The sample of a uniform series nearest to time `t` (s).
@@ -45,9 +45,10 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         (false, _) => "|| paused",
     };
     let mut header = vec![Line::from(format!(
-        "t = {} of {}, x/L = {xi:.3}  {playing}",
+        "t = {} of {}, x/L = {}  {playing}",
         quantity(main.run.series.t[sample], "s"),
-        quantity(main.run.t_end, "s")
+        quantity(main.run.t_end, "s"),
+        position(xi, 3)
     ))];
 
     // One y range for the whole traverse, so that the playback does not rescale: the extremes under the load, of
