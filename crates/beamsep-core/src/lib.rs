@@ -5,6 +5,7 @@
 
 pub mod contact;
 pub mod convergence;
+pub mod dop853;
 pub mod integrator;
 pub mod modes;
 pub mod output;

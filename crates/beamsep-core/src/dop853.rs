@@ -1,0 +1,816 @@
+//! Dormand & Prince's explicit Runge–Kutta pair of order 8 with error estimators of orders 5 and 3, and its
+//! continuous extension of order 7: Hairer's DOP853 (P. J. Prince & J. R. Dormand, "High order embedded Runge–Kutta
+//! formulae", J. Comput. Appl. Math. 7 (1981) 67–75; E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary
+//! Differential Equations I*, 2nd ed., Springer 1993, Sect. II.5 and II.10, and its Fortran code `dop853.f`).
+//!
+//! Its stability region reaches |hω| ≈ 5.96 on the imaginary axis, where DOPRI5's ends at |hω| ≈ 1 (measured in
+//! the tests below), so on a lightly damped beam whose highest mode sets the step it takes steps about six times
+//! longer for twice the evaluations each.
+//!
+//! The 7th-order interpolant needs three stages beyond the twelve of a step. They are evaluated only when a step's
+//! interior is asked for ([`DenseOutput::prepare`]), since a simulation interpolates only on the steps near an event
+//! or a sample. The ends of a step need no extra stage: the end state is [`Dop853::y`].
+//!
+//! [`Stepper`] and [`DenseOutput`] describe what an event loop needs of either method, so that it can be written
+//! once for [`Dopri5`] and [`Dop853`].
+//!
+//! Like [`Dopri5`], nothing here allocates after [`Dop853::new`].
+
+use nalgebra::DVector;
+
+use crate::integrator::{DenseStep, Dopri5, IntegratorError, OdeSystem, Stats, Tolerances};
+
+/// The continuous extension of one accepted step on [t0, t1].
+pub trait DenseOutput {
+    /// Start of the step (s).
+    fn t0(&self) -> f64;
+    /// End of the step (s).
+    fn t1(&self) -> f64;
+    /// Evaluates whatever the interpolant still lacks (DOP853's three extra stages), at most once per step; nothing
+    /// for DOPRI5. Call it before [`DenseOutput::interpolate`]. It takes the system apart from `interpolate` so
+    /// that an event function may borrow the system while the step is interpolated.
+    fn prepare<S: OdeSystem>(&mut self, system: &mut S);
+    /// The interpolated state at t ∈ [t0, t1], written into `out` (of the state dimension); outside the step the
+    /// polynomial extrapolates with no accuracy promised.
+    ///
+    /// # Panics
+    /// If `out` has not the state dimension, or if [`DenseOutput::prepare`] was not called for this step.
+    fn interpolate(&self, t: f64, out: &mut DVector<f64>);
+}
+
+/// An adaptive one-step method with dense output, restartable after an event changes the state.
+pub trait Stepper {
+    /// What [`Stepper::step`] hands back: a view of the accepted step's dense output.
+    type Dense<'a>: DenseOutput
+    where
+        Self: 'a;
+    /// (Re)start at (t, y), evaluating f(t, y); keeps the last step size as the next guess if there was one.
+    fn reset<S: OdeSystem>(&mut self, system: &mut S, t: f64, y: &DVector<f64>);
+    /// One accepted step, never past `t_max`; rejected trials are retried inside.
+    fn step<S: OdeSystem>(
+        &mut self,
+        system: &mut S,
+        t_max: f64,
+    ) -> Result<Self::Dense<'_>, IntegratorError>;
+    /// Time of the current state (s).
+    fn t(&self) -> f64;
+    /// Current state, at [`Stepper::t`].
+    fn y(&self) -> &DVector<f64>;
+    /// Work done since the stepper was made.
+    fn stats(&self) -> Stats;
+}
+
+impl DenseOutput for &DenseStep {
+    fn t0(&self) -> f64 {
+        DenseStep::t0(self)
+    }
+
+    fn t1(&self) -> f64 {
+        DenseStep::t1(self)
+    }
+
+    /// DOPRI5's interpolant is complete when the step is accepted.
+    fn prepare<S: OdeSystem>(&mut self, _system: &mut S) {}
+
+    fn interpolate(&self, t: f64, out: &mut DVector<f64>) {
+        DenseStep::interpolate(self, t, out);
+    }
+}
+
+impl Stepper for Dopri5 {
+    type Dense<'a> = &'a DenseStep;
+
+    fn reset<S: OdeSystem>(&mut self, system: &mut S, t: f64, y: &DVector<f64>) {
+        Dopri5::reset(self, system, t, y);
+    }
+
+    fn step<S: OdeSystem>(
+        &mut self,
+        system: &mut S,
+        t_max: f64,
+    ) -> Result<&DenseStep, IntegratorError> {
+        Dopri5::step(self, system, t_max)
+    }
+
+    fn t(&self) -> f64 {
+        Dopri5::t(self)
+    }
+
+    fn y(&self) -> &DVector<f64> {
+        Dopri5::y(self)
+    }
+
+    fn stats(&self) -> Stats {
+        Dopri5::stats(self)
+    }
+}
+
+/// Stages of a step, with the three of the dense output: 12 for the step, the 13th is f at the new point (FSAL).
+const STAGES: usize = 16;
+/// Stages evaluated by a trial step (the 13th only once the step is accepted).
+const STEP_STAGES: usize = 12;
+
+/// Nodes c of stages 1…16 (`dop853.f`, C2…C16; stage 13 is at the new point).
+const C: [f64; STAGES] = [
+    0.0,
+    0.05260015195876773,
+    0.0789002279381516,
+    0.1183503419072274,
+    0.2816496580927726,
+    0.3333333333333333,
+    0.25,
+    0.3076923076923077,
+    0.6512820512820513,
+    0.6,
+    0.8571428571428571,
+    1.0,
+    1.0,
+    0.1,
+    0.2,
+    0.7777777777777778,
+];
+
+/// The Runge–Kutta matrix of stages 2…16, row by row, as (stage index from 0, coefficient) for its non-zero
+/// entries (`dop853.f`, A21…A1615, rounded to f64; they agree to the last bit with the 30-digit values of SciPy's
+/// `dop853_coefficients.py` and with the `differential-equations` crate). Row 13 is the 8th-order weights b, so
+/// stage 13 is f at the new point and serves as stage 1 of the next step.
+const A: [&[(usize, f64)]; STAGES] = [
+    &[],
+    &[(0, 0.05260015195876773)],
+    &[(0, 0.0197250569845379), (1, 0.0591751709536137)],
+    &[(0, 0.02958758547680685), (2, 0.08876275643042054)],
+    &[
+        (0, 0.2413651341592667),
+        (2, -0.8845494793282861),
+        (3, 0.924834003261792),
+    ],
+    &[
+        (0, 0.037037037037037035),
+        (3, 0.17082860872947386),
+        (4, 0.12546768756682242),
+    ],
+    &[
+        (0, 0.037109375),
+        (3, 0.17025221101954405),
+        (4, 0.06021653898045596),
+        (5, -0.017578125),
+    ],
+    &[
+        (0, 0.03709200011850479),
+        (3, 0.17038392571223998),
+        (4, 0.10726203044637328),
+        (5, -0.015319437748624402),
+        (6, 0.008273789163814023),
+    ],
+    &[
+        (0, 0.6241109587160757),
+        (3, -3.3608926294469414),
+        (4, -0.868219346841726),
+        (5, 27.59209969944671),
+        (6, 20.154067550477894),
+        (7, -43.48988418106996),
+    ],
+    &[
+        (0, 0.47766253643826434),
+        (3, -2.4881146199716677),
+        (4, -0.590290826836843),
+        (5, 21.230051448181193),
+        (6, 15.279233632882423),
+        (7, -33.28821096898486),
+        (8, -0.020331201708508627),
+    ],
+    &[
+        (0, -0.9371424300859873),
+        (3, 5.186372428844064),
+        (4, 1.0914373489967295),
+        (5, -8.149787010746927),
+        (6, -18.52006565999696),
+        (7, 22.739487099350505),
+        (8, 2.4936055526796523),
+        (9, -3.0467644718982196),
+    ],
+    &[
+        (0, 2.273310147516538),
+        (3, -10.53449546673725),
+        (4, -2.0008720582248625),
+        (5, -17.9589318631188),
+        (6, 27.94888452941996),
+        (7, -2.8589982771350235),
+        (8, -8.87285693353063),
+        (9, 12.360567175794303),
+        (10, 0.6433927460157636),
+    ],
+    // Stage 13 is f at the new state, whose increment uses the weights B.
+    &[],
+    &[
+        (0, 0.056167502283047954),
+        (6, 0.25350021021662483),
+        (7, -0.2462390374708025),
+        (8, -0.12419142326381637),
+        (9, 0.15329179827876568),
+        (10, 0.00820105229563469),
+        (11, 0.007567897660545699),
+        (12, -0.008298),
+    ],
+    &[
+        (0, 0.03183464816350214),
+        (5, 0.028300909672366776),
+        (6, 0.053541988307438566),
+        (7, -0.05492374857139099),
+        (10, -0.00010834732869724932),
+        (11, 0.0003825710908356584),
+        (12, -0.00034046500868740456),
+        (13, 0.1413124436746325),
+    ],
+    &[
+        (0, -0.42889630158379194),
+        (5, -4.697621415361164),
+        (6, 7.683421196062599),
+        (7, 4.06898981839711),
+        (8, 0.3567271874552811),
+        (12, -0.0013990241651590145),
+        (13, 2.9475147891527724),
+        (14, -9.15095847217987),
+    ],
+];
+
+/// The 8th-order weights b of stages 1…12 (`dop853.f`, B1…B12).
+const B: [f64; STEP_STAGES] = [
+    0.054293734116568765,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    4.450312892752409,
+    1.8915178993145003,
+    -5.801203960010585,
+    0.3111643669578199,
+    -0.1521609496625161,
+    0.20136540080403034,
+    0.04471061572777259,
+];
+
+/// The 3rd-order weights b̂ (`dop853.f`, BHH1…BHH3, on stages 1, 9 and 12): Σ (b − b̂) k estimates the error of
+/// order 3.
+const BHH: [f64; STEP_STAGES] = [
+    0.2440944881889764,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    0.7338466882816118,
+    0.0,
+    0.0,
+    0.022058823529411766,
+];
+
+/// Weights of the 5th-order error estimate (`dop853.f`, ER1…ER12).
+const ER: [f64; STEP_STAGES] = [
+    0.01312004499419488,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    -1.2251564463762044,
+    -0.4957589496572502,
+    1.6643771824549864,
+    -0.35032884874997366,
+    0.3341791187130175,
+    0.08192320648511571,
+    -0.022355307863886294,
+];
+
+/// Coefficients of the four highest terms of the 7th-order interpolant, as (stage index from 0, coefficient) over
+/// stages 1…16 (`dop853.f`, D41…D716).
+const D: [&[(usize, f64)]; 4] = [
+    &[
+        (0, -8.428938276109013),
+        (5, 0.5667149535193777),
+        (6, -3.0689499459498917),
+        (7, 2.38466765651207),
+        (8, 2.117034582445028),
+        (9, -0.871391583777973),
+        (10, 2.2404374302607883),
+        (11, 0.6315787787694688),
+        (12, -0.08899033645133331),
+        (13, 18.148505520854727),
+        (14, -9.194632392478356),
+        (15, -4.436036387594894),
+    ],
+    &[
+        (0, 10.427508642579134),
+        (5, 242.28349177525817),
+        (6, 165.20045171727028),
+        (7, -374.5467547226902),
+        (8, -22.113666853125306),
+        (9, 7.733432668472264),
+        (10, -30.674084731089398),
+        (11, -9.332130526430229),
+        (12, 15.697238121770845),
+        (13, -31.139403219565178),
+        (14, -9.35292435884448),
+        (15, 35.81684148639408),
+    ],
+    &[
+        (0, 19.985053242002433),
+        (5, -387.0373087493518),
+        (6, -189.17813819516758),
+        (7, 527.8081592054236),
+        (8, -11.57390253995963),
+        (9, 6.8812326946963),
+        (10, -1.0006050966910838),
+        (11, 0.7777137798053443),
+        (12, -2.778205752353508),
+        (13, -60.19669523126412),
+        (14, 84.32040550667716),
+        (15, 11.99229113618279),
+    ],
+    &[
+        (0, -25.69393346270375),
+        (5, -154.18974869023643),
+        (6, -231.5293791760455),
+        (7, 357.6391179106141),
+        (8, 93.40532418362432),
+        (9, -37.45832313645163),
+        (10, 104.0996495089623),
+        (11, 29.8402934266605),
+        (12, -43.53345659001114),
+        (13, 96.32455395918828),
+        (14, -39.17726167561544),
+        (15, -149.72683625798564),
+    ],
+];
+
+/// Safety factor on the optimal step (`dop853.f` default SAFE).
+const SAFETY: f64 = 0.9;
+/// Smallest allowed ratio h_new / h (`dop853.f` default FAC1).
+const FAC_MIN: f64 = 0.333;
+/// Largest allowed ratio h_new / h (`dop853.f` default FAC2).
+const FAC_MAX: f64 = 6.0;
+/// Exponent of the error in the step ratio: 1/8 for the order of the pair. `dop853.f` defaults to BETA = 0, no PI
+/// term: the stabilised control DOPRI5 needs at its edge of stability is not needed by this method's wider region.
+const EXPONENT: f64 = 1.0 / 8.0;
+/// Weight of the 3rd-order estimate in Hairer's combined error (`dop853.f`: DENO = ERR + 0.01 ERR2).
+const THIRD_ORDER_WEIGHT: f64 = 0.01;
+
+/// DOP853: the 8(5,3) pair of Dormand & Prince with FSAL, Hairer's combined error estimate, his step-size control
+/// (safety 0.9, facmin 0.333, facmax 6, no PI term) and starting step, and the 7th-order dense output.
+///
+/// Hairer's stiffness detection is left out: it only warns, and the simulation's step bound and step-size underflow
+/// already report a run that stalls.
+///
+/// Used like [`Dopri5`]: `reset` at the initial state, then `step` repeatedly; after an event, cut the step at the
+/// event time, change the state and `reset` there. Integrates forward in time only.
+#[derive(Clone, Debug)]
+pub struct Dop853 {
+    tolerances: Tolerances,
+    max_step: f64,
+    t: f64,
+    y: DVector<f64>,
+    /// Stage derivatives k1…k13 of the current trial; between steps k1 = f(t, y), the k13 of the last accepted step.
+    k: [DVector<f64>; STEP_STAGES + 1],
+    /// Argument of stages 2…12.
+    y_stage: DVector<f64>,
+    /// The 8th-order solution of the current trial (the argument of stage 13).
+    y_new: DVector<f64>,
+    /// Size of the next trial step; `None` until the first reset.
+    step_guess: Option<f64>,
+    /// Hairer's rule: right after a rejection the step must not grow, or the controller oscillates.
+    last_rejected: bool,
+    /// Whether t, y and f(t, y) at the last reset were finite; no step size can repair a bad start.
+    start_is_finite: bool,
+    dense: Dop853Dense,
+    stats: Stats,
+}
+
+impl Dop853 {
+    /// An integrator for states of `dimension` components, with all work vectors allocated here.
+    ///
+    /// # Panics
+    /// If `dimension` is zero or a tolerance is negative, non-finite, or both are zero (the error norm would
+    /// divide by zero).
+    pub fn new(dimension: usize, tolerances: Tolerances) -> Self {
+        assert!(
+            dimension > 0,
+            "Dop853 needs a state of at least one component"
+        );
+        let Tolerances { rtol, atol } = tolerances;
+        assert!(
+            rtol.is_finite() && atol.is_finite() && rtol >= 0.0 && atol >= 0.0 && rtol + atol > 0.0,
+            "Dop853 tolerances must be finite, non-negative and not both zero (got rtol = {rtol}, atol = {atol})"
+        );
+        Self {
+            tolerances,
+            max_step: f64::INFINITY,
+            t: 0.0,
+            y: DVector::zeros(dimension),
+            k: std::array::from_fn(|_| DVector::zeros(dimension)),
+            y_stage: DVector::zeros(dimension),
+            y_new: DVector::zeros(dimension),
+            step_guess: None,
+            last_rejected: false,
+            start_is_finite: false,
+            dense: Dop853Dense::new(dimension),
+            stats: Stats::default(),
+        }
+    }
+
+    /// Caps every step at `max_step` (s), so that no feature of an event function shorter than that can hide inside
+    /// one step between the samples of the event search.
+    ///
+    /// # Panics
+    /// If `max_step` is not positive.
+    pub fn with_max_step(mut self, max_step: f64) -> Self {
+        assert!(
+            max_step > 0.0,
+            "the maximum step must be positive (got {max_step} s)"
+        );
+        self.max_step = max_step;
+        self
+    }
+
+    /// (Re)start at (t, y): evaluates f(t, y) (FSAL invalidated: needed after an event changes the state). Keeps the
+    /// last step size as the next guess if there was one, else uses Hairer's initial step guess.
+    pub fn reset<S: OdeSystem>(&mut self, system: &mut S, t: f64, y: &DVector<f64>) {
+        self.t = t;
+        self.y.copy_from(y);
+        system.rhs(t, &self.y, &mut self.k[0]);
+        self.stats.rhs_evaluations += 1;
+        self.start_is_finite = t.is_finite() && all_finite(&self.y) && all_finite(&self.k[0]);
+        self.last_rejected = false;
+        if !self.step_guess.is_some_and(|h| h.is_finite() && h > 0.0) {
+            self.step_guess = Some(self.initial_step_guess(system));
+        }
+    }
+
+    /// One accepted step, never past t_max (a remaining distance below 1.01 h is taken in one step). Rejected trials
+    /// are retried inside. Returns the accepted step's dense output, to be [`DenseOutput::prepare`]d before its
+    /// interior is interpolated.
+    ///
+    /// A trial whose values overflow or turn NaN is retried with a step three times smaller; only when that drives
+    /// the step to underflow is it reported as [`IntegratorError::NonFinite`].
+    ///
+    /// # Panics
+    /// If [`Dop853::reset`] was never called, or if `t_max` is not after the current time.
+    pub fn step<S: OdeSystem>(
+        &mut self,
+        system: &mut S,
+        t_max: f64,
+    ) -> Result<&mut Dop853Dense, IntegratorError> {
+        let mut h = self
+            .step_guess
+            .expect("Dop853::step needs Dop853::reset first, to set the initial state");
+        assert!(
+            t_max > self.t,
+            "Dop853::step integrates forward: t_max = {t_max} s must be after t = {} s",
+            self.t
+        );
+        if !self.start_is_finite {
+            return Err(IntegratorError::NonFinite { t: self.t });
+        }
+        let mut last_trial_finite = true;
+        loop {
+            h = h.min(self.max_step);
+            // dop853.f: the step is lost once 0.1 h no longer changes t in floating point.
+            if h.is_nan() || h <= 10.0 * f64::EPSILON * self.t.abs() {
+                self.step_guess = Some(h);
+                return Err(if last_trial_finite {
+                    IntegratorError::StepSizeUnderflow { t: self.t, h }
+                } else {
+                    IntegratorError::NonFinite { t: self.t }
+                });
+            }
+            let remaining = t_max - self.t;
+            let lands_on_t_max = remaining <= 1.01 * h && remaining <= self.max_step;
+            if lands_on_t_max {
+                h = remaining;
+            }
+
+            let (err, mut finite) = self.trial(system, h);
+            self.stats.rhs_evaluations += STEP_STAGES - 1;
+            let t_new = if lands_on_t_max { t_max } else { self.t + h };
+            if finite && err <= 1.0 {
+                // Stage 13, f at the new point: the interpolant's slope there and the next step's stage 1 (FSAL).
+                let (_, last) = self.k.split_at_mut(STEP_STAGES);
+                system.rhs(t_new, &self.y_new, &mut last[0]);
+                self.stats.rhs_evaluations += 1;
+                finite = all_finite(&last[0]);
+            }
+            // Optimal step ratio from the error (HNW I, Sect. II.4): h_new = h · SAFETY · err^(−1/8).
+            let error_factor = err.powf(EXPONENT);
+            if finite && err <= 1.0 {
+                let fac = (error_factor / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+                let mut h_new = h / fac;
+                if self.last_rejected {
+                    h_new = h_new.min(h);
+                }
+                self.last_rejected = false;
+                self.step_guess = Some(h_new);
+                self.stats.accepted += 1;
+                self.accept(t_new, h);
+                return Ok(&mut self.dense);
+            }
+            self.stats.rejected += 1;
+            self.last_rejected = true;
+            last_trial_finite = finite;
+            h = if finite {
+                h / (error_factor / SAFETY).min(1.0 / FAC_MIN)
+            } else {
+                h * FAC_MIN
+            };
+        }
+    }
+
+    /// Time of the current state (s).
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// Current state, at [`Dop853::t`].
+    pub fn y(&self) -> &DVector<f64> {
+        &self.y
+    }
+
+    /// Work done since [`Dop853::new`], the dense output's extra stages included.
+    pub fn stats(&self) -> Stats {
+        Stats {
+            rhs_evaluations: self.stats.rhs_evaluations + self.dense.extra_evaluations,
+            ..self.stats
+        }
+    }
+
+    /// Computes stages 2…12 of a step of size h from (t, y) into `k`, and the 8th-order solution into `y_new`.
+    /// Returns Hairer's error norm and whether the new state and the error are finite.
+    ///
+    /// The norm (`dop853.f`; HNW I, Sect. II.10) combines the 5th-order estimate e5 and the 3rd-order one e3,
+    /// each as a sum of squares scaled by atol + rtol · max(|y|, |y_new|):
+    /// err = |h| · Σe5² / √(n (Σe5² + 0.01 Σe3²)). It behaves like the 8th-order error for small h and stays
+    /// reliable when the 5th-order estimate happens to be small.
+    fn trial<S: OdeSystem>(&mut self, system: &mut S, h: f64) -> (f64, bool) {
+        for stage in 1..STEP_STAGES {
+            let (known, unknown) = self.k.split_at_mut(stage);
+            self.y_stage.copy_from(&self.y);
+            for &(j, a) in A[stage] {
+                self.y_stage.axpy(h * a, &known[j], 1.0);
+            }
+            system.rhs(self.t + C[stage] * h, &self.y_stage, &mut unknown[0]);
+        }
+
+        let Tolerances { rtol, atol } = self.tolerances;
+        let [k1, _, _, _, _, k6, k7, k8, k9, k10, k11, k12, _] = &self.k;
+        let (mut sum5, mut sum3) = (0.0, 0.0);
+        let mut finite = true;
+        for i in 0..self.y.len() {
+            let stages = [k1[i], k6[i], k7[i], k8[i], k9[i], k10[i], k11[i], k12[i]];
+            let weighted = |w: &[f64; STEP_STAGES]| {
+                w[0] * stages[0]
+                    + w[5] * stages[1]
+                    + w[6] * stages[2]
+                    + w[7] * stages[3]
+                    + w[8] * stages[4]
+                    + w[9] * stages[5]
+                    + w[10] * stages[6]
+                    + w[11] * stages[7]
+            };
+            let increment = weighted(&B);
+            self.y_new[i] = self.y[i] + h * increment;
+            let third = increment - BHH[0] * stages[0] - BHH[8] * stages[4] - BHH[11] * stages[7];
+            let fifth = weighted(&ER);
+            let scale = atol + rtol * self.y[i].abs().max(self.y_new[i].abs());
+            sum5 += (fifth / scale).powi(2);
+            sum3 += (third / scale).powi(2);
+            finite &= self.y_new[i].is_finite();
+        }
+        let denominator = sum5 + THIRD_ORDER_WEIGHT * sum3;
+        let denominator = if denominator > 0.0 { denominator } else { 1.0 };
+        let err = h.abs() * sum5 / (self.y.len() as f64 * denominator).sqrt();
+        (err, finite && err.is_finite())
+    }
+
+    /// Moves the accepted step (t → t_new, stages in `k`, new state in `y_new`) into the dense output and makes the
+    /// new state current. Vectors are swapped, not copied, except stage 13, which both need.
+    fn accept(&mut self, t_new: f64, h: f64) {
+        let dense = &mut self.dense;
+        for (ours, theirs) in self.k.iter_mut().zip(dense.k.iter_mut()) {
+            std::mem::swap(ours, theirs);
+        }
+        std::mem::swap(&mut dense.y0, &mut self.y);
+        std::mem::swap(&mut self.y, &mut self.y_new);
+        self.k[0].copy_from(&dense.k[STEP_STAGES]);
+        dense.store(self.t, t_new, h, &self.y);
+        self.t = t_new;
+    }
+
+    /// Hairer's starting step for a method of order 8 (HNW I, Sect. II.4, "Starting Step Size"; `dop853.f`
+    /// HINIT): an explicit Euler step of a size set by ‖y‖ / ‖f‖ estimates the second derivative, and the step is
+    /// chosen so that h⁸ · max(‖f‖, ‖y''‖) = 0.01. Costs one evaluation of f; needs k1 = f(t, y).
+    fn initial_step_guess<S: OdeSystem>(&mut self, system: &mut S) -> f64 {
+        let Tolerances { rtol, atol } = self.tolerances;
+        let (mut norm_f_sq, mut norm_y_sq) = (0.0, 0.0);
+        for (&y, &f) in self.y.iter().zip(self.k[0].iter()) {
+            let scale = atol + rtol * y.abs();
+            norm_f_sq += (f / scale).powi(2);
+            norm_y_sq += (y / scale).powi(2);
+        }
+        let euler_step = if norm_f_sq <= 1e-10 || norm_y_sq <= 1e-10 {
+            1e-6
+        } else {
+            0.01 * (norm_y_sq / norm_f_sq).sqrt()
+        }
+        .min(self.max_step);
+
+        self.y_stage.copy_from(&self.y);
+        self.y_stage.axpy(euler_step, &self.k[0], 1.0);
+        let (f0, rest) = self.k.split_at_mut(1);
+        system.rhs(self.t + euler_step, &self.y_stage, &mut rest[0]);
+        self.stats.rhs_evaluations += 1;
+
+        let mut second_derivative_sq = 0.0;
+        for ((&y, &f0), &f1) in self.y.iter().zip(f0[0].iter()).zip(rest[0].iter()) {
+            let scale = atol + rtol * y.abs();
+            second_derivative_sq += ((f1 - f0) / scale).powi(2);
+        }
+        let second_derivative = second_derivative_sq.sqrt() / euler_step;
+        let largest = second_derivative.max(norm_f_sq.sqrt());
+        let from_derivatives = if largest <= 1e-15 {
+            (euler_step * 1e-3).max(1e-6)
+        } else {
+            (0.01 / largest).powf(EXPONENT)
+        };
+        (100.0 * euler_step)
+            .min(from_derivatives)
+            .min(self.max_step)
+    }
+}
+
+impl Stepper for Dop853 {
+    type Dense<'a> = &'a mut Dop853Dense;
+
+    fn reset<S: OdeSystem>(&mut self, system: &mut S, t: f64, y: &DVector<f64>) {
+        Dop853::reset(self, system, t, y);
+    }
+
+    fn step<S: OdeSystem>(
+        &mut self,
+        system: &mut S,
+        t_max: f64,
+    ) -> Result<&mut Dop853Dense, IntegratorError> {
+        Dop853::step(self, system, t_max)
+    }
+
+    fn t(&self) -> f64 {
+        Dop853::t(self)
+    }
+
+    fn y(&self) -> &DVector<f64> {
+        Dop853::y(self)
+    }
+
+    fn stats(&self) -> Stats {
+        Dop853::stats(self)
+    }
+}
+
+fn all_finite(v: &DVector<f64>) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+/// The dense output of one accepted DOP853 step on [t0, t1].
+///
+/// In Hairer's form (`dop853.f`, CONTD8): with θ = (t − t0) / h and θ1 = 1 − θ,
+/// y(t) ≈ r1 + θ (r2 + θ1 (r3 + θ (r4 + θ1 (r5 + θ (r6 + θ1 (r7 + θ r8)))))),
+/// a polynomial of degree 7 that is y0 at θ = 0 and y1 at θ = 1 with slope f at both, so it is C¹ across steps.
+/// r1…r4 come from the ends of the step; r5…r8 need stages 14…16, evaluated by [`DenseOutput::prepare`].
+#[derive(Clone, Debug)]
+pub struct Dop853Dense {
+    t0: f64,
+    t1: f64,
+    h: f64,
+    /// The state at t0, also r1.
+    y0: DVector<f64>,
+    /// Stages k1…k16 of the step (k13 = f(t1, y1)); k14…k16 only once prepared.
+    k: [DVector<f64>; STAGES],
+    /// r2…r8 of the interpolant.
+    coefficients: [DVector<f64>; 7],
+    /// Argument of stages 14…16.
+    y_stage: DVector<f64>,
+    /// Whether r5…r8 belong to this step.
+    prepared: bool,
+    /// Evaluations of f by [`DenseOutput::prepare`], counted into [`Dop853::stats`].
+    extra_evaluations: usize,
+}
+
+impl Dop853Dense {
+    fn new(dimension: usize) -> Self {
+        Self {
+            t0: 0.0,
+            t1: 0.0,
+            h: 0.0,
+            y0: DVector::zeros(dimension),
+            k: std::array::from_fn(|_| DVector::zeros(dimension)),
+            coefficients: std::array::from_fn(|_| DVector::zeros(dimension)),
+            y_stage: DVector::zeros(dimension),
+            prepared: false,
+            extra_evaluations: 0,
+        }
+    }
+
+    /// Takes the step of size h from (t0, y0) to (t1, y1), whose stages 1…13 and y0 are already in place, and
+    /// computes r2…r4 (`dop853.f`, after an accepted step).
+    fn store(&mut self, t0: f64, t1: f64, h: f64, y1: &DVector<f64>) {
+        self.t0 = t0;
+        self.t1 = t1;
+        self.h = h;
+        self.prepared = false;
+        let [r2, r3, r4, ..] = &mut self.coefficients;
+        let (k1, k13) = (&self.k[0], &self.k[STEP_STAGES]);
+        for i in 0..y1.len() {
+            let increment = y1[i] - self.y0[i];
+            let bspl = h * k1[i] - increment;
+            r2[i] = increment;
+            r3[i] = bspl;
+            r4[i] = increment - h * k13[i] - bspl;
+        }
+    }
+
+    /// Whether [`DenseOutput::prepare`] has run for this step.
+    pub fn is_prepared(&self) -> bool {
+        self.prepared
+    }
+}
+
+impl DenseOutput for Dop853Dense {
+    fn t0(&self) -> f64 {
+        self.t0
+    }
+
+    fn t1(&self) -> f64 {
+        self.t1
+    }
+
+    /// Stages 14…16 (`dop853.f`, "the next three function evaluations"), then r5…r8 = h Σ d_j k_j.
+    fn prepare<S: OdeSystem>(&mut self, system: &mut S) {
+        if self.prepared {
+            return;
+        }
+        let h = self.h;
+        for stage in STEP_STAGES + 1..STAGES {
+            let (known, unknown) = self.k.split_at_mut(stage);
+            self.y_stage.copy_from(&self.y0);
+            for &(j, a) in A[stage] {
+                self.y_stage.axpy(h * a, &known[j], 1.0);
+            }
+            system.rhs(self.t0 + C[stage] * h, &self.y_stage, &mut unknown[0]);
+        }
+        self.extra_evaluations += STAGES - STEP_STAGES - 1;
+        let [_, _, _, highest @ ..] = &mut self.coefficients;
+        for (r, row) in highest.iter_mut().zip(D) {
+            r.fill(0.0);
+            for &(j, d) in row {
+                r.axpy(h * d, &self.k[j], 1.0);
+            }
+        }
+        self.prepared = true;
+    }
+
+    fn interpolate(&self, t: f64, out: &mut DVector<f64>) {
+        assert!(
+            self.prepared,
+            "Dop853Dense::interpolate needs DenseOutput::prepare first, for the step's extra stages"
+        );
+        assert_eq!(
+            out.len(),
+            self.y0.len(),
+            "interpolate needs a vector of the state dimension"
+        );
+        let [r2, r3, r4, r5, r6, r7, r8] = &self.coefficients;
+        let theta = (t - self.t0) / self.h;
+        let theta1 = 1.0 - theta;
+        for (i, value) in out.iter_mut().enumerate() {
+            let high = r5[i] + theta * (r6[i] + theta1 * (r7[i] + theta * r8[i]));
+            *value =
+                self.y0[i] + theta * (r2[i] + theta1 * (r3[i] + theta * (r4[i] + theta1 * high)));
+        }
+    }
+}
+
+impl<D: DenseOutput + ?Sized> DenseOutput for &mut D {
+    fn t0(&self) -> f64 {
+        (**self).t0()
+    }
+
+    fn t1(&self) -> f64 {
+        (**self).t1()
+    }
+
+    fn prepare<S: OdeSystem>(&mut self, system: &mut S) {
+        (**self).prepare(system);
+    }
+
+    fn interpolate(&self, t: f64, out: &mut DVector<f64>) {
+        (**self).interpolate(t, out);
+    }
+}
