@@ -814,3 +814,422 @@ impl<D: DenseOutput + ?Sized> DenseOutput for &mut D {
         (**self).interpolate(t, out);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use differential_equations::prelude::{ExplicitRungeKutta, IVP, ODE};
+
+    fn tolerances(tol: f64) -> Tolerances {
+        Tolerances {
+            rtol: tol,
+            atol: tol,
+        }
+    }
+
+    fn state(values: &[f64]) -> DVector<f64> {
+        DVector::from_column_slice(values)
+    }
+
+    /// y0'' = −ω² y0, as (position, velocity).
+    struct Harmonic {
+        omega: f64,
+    }
+
+    impl OdeSystem for Harmonic {
+        fn rhs(&mut self, _t: f64, y: &DVector<f64>, dydt: &mut DVector<f64>) {
+            dydt[0] = y[1];
+            dydt[1] = -self.omega * self.omega * y[0];
+        }
+    }
+
+    /// y'' + ω0² y = F cos(Ω t), as (position, velocity): time enters the stages, so the nodes c are tested too.
+    struct Forced {
+        omega0: f64,
+        omega: f64,
+        force: f64,
+    }
+
+    impl Forced {
+        const PAPER: Forced = Forced {
+            omega0: 3.0,
+            omega: 1.3,
+            force: 2.0,
+        };
+
+        /// The closed form through (t0, y0): the particular solution A cos Ω t, A = F / (ω0² − Ω²), plus the free
+        /// oscillation that makes up the difference at t0.
+        fn exact_from(&self, t0: f64, y0: &DVector<f64>, t: f64) -> [f64; 2] {
+            let amplitude = self.force / (self.omega0.powi(2) - self.omega.powi(2));
+            let particular = |t: f64| {
+                [
+                    amplitude * (self.omega * t).cos(),
+                    -amplitude * self.omega * (self.omega * t).sin(),
+                ]
+            };
+            let [p0, v0] = particular(t0);
+            let (d, dv) = (y0[0] - p0, y0[1] - v0);
+            let (s, c) = (self.omega0 * (t - t0)).sin_cos();
+            let [p, v] = particular(t);
+            [
+                p + d * c + dv / self.omega0 * s,
+                v - d * self.omega0 * s + dv * c,
+            ]
+        }
+    }
+
+    impl OdeSystem for Forced {
+        fn rhs(&mut self, t: f64, y: &DVector<f64>, dydt: &mut DVector<f64>) {
+            dydt[0] = y[1];
+            dydt[1] = self.force * (self.omega * t).cos() - self.omega0.powi(2) * y[0];
+        }
+    }
+
+    /// y' = 7 t⁶ and y' = 6 t⁵, whose solutions t⁷ and t⁶ the 7th-order dense output must reproduce exactly.
+    struct Polynomials;
+
+    impl OdeSystem for Polynomials {
+        fn rhs(&mut self, t: f64, _y: &DVector<f64>, dydt: &mut DVector<f64>) {
+            dydt[0] = 7.0 * t.powi(6);
+            dydt[1] = 6.0 * t.powi(5);
+        }
+    }
+
+    /// Counts its own calls, to check [`Stats`] independently.
+    struct Counted<S> {
+        inner: S,
+        calls: usize,
+    }
+
+    impl<S: OdeSystem> OdeSystem for Counted<S> {
+        fn rhs(&mut self, t: f64, y: &DVector<f64>, dydt: &mut DVector<f64>) {
+            self.calls += 1;
+            self.inner.rhs(t, y, dydt);
+        }
+    }
+
+    /// Tolerances so loose that no fixed step of the tests below is rejected.
+    const LOOSE: f64 = 1e3;
+
+    /// Takes up to `n` steps of exactly h (the stepper's maximum) from (0, y0), each prepared and shown to `visit`,
+    /// which returns whether to go on. The stepper is first warmed up on the same start, so that its step guess has
+    /// grown to h.
+    fn fixed_steps<M: Stepper, S: OdeSystem>(
+        stepper: &mut M,
+        system: &mut S,
+        y0: &[f64],
+        h: f64,
+        n: usize,
+        mut visit: impl FnMut(&mut S, &M::Dense<'_>) -> bool,
+    ) {
+        let is_h = |t0: f64, t1: f64| ((t1 - t0) - h).abs() <= 1e-9 * h;
+        stepper.reset(system, 0.0, &state(y0));
+        for warm_up in 0.. {
+            let step = stepper.step(system, f64::MAX).unwrap();
+            if is_h(step.t0(), step.t1()) {
+                break;
+            }
+            assert!(warm_up < 100, "the step did not grow to its maximum {h}");
+        }
+        stepper.reset(system, 0.0, &state(y0));
+        for _ in 0..n {
+            let mut step = stepper.step(system, f64::MAX).unwrap();
+            assert!(
+                is_h(step.t0(), step.t1()),
+                "a step of {} s, not {h}",
+                step.t1() - step.t0()
+            );
+            step.prepare(system);
+            if !visit(system, &step) {
+                break;
+            }
+        }
+        assert_eq!(stepper.stats().rejected, 0);
+    }
+
+    /// Largest error at the end of `steps` fixed steps over [0, t_end] of the forced oscillator from rest.
+    fn end_error(steps: usize, t_end: f64) -> f64 {
+        let h = t_end / steps as f64;
+        let mut stepper = Dop853::new(2, tolerances(LOOSE)).with_max_step(h);
+        let mut system = Forced::PAPER;
+        fixed_steps(&mut stepper, &mut system, &[0.0, 0.0], h, steps, |_, _| {
+            true
+        });
+        let exact = Forced::PAPER.exact_from(0.0, &state(&[0.0, 0.0]), stepper.t());
+        (stepper.y()[0] - exact[0])
+            .abs()
+            .max((stepper.y()[1] - exact[1]).abs())
+    }
+
+    /// log2 of successive error ratios when h halves: the observed orders.
+    fn observed_orders(errors: &[f64]) -> Vec<f64> {
+        errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect()
+    }
+
+    #[test]
+    fn global_error_falls_with_the_eighth_power_of_the_step() {
+        let errors: Vec<f64> = [10, 20, 40].map(|n| end_error(n, 4.0)).to_vec();
+        let orders = observed_orders(&errors);
+        for &order in &orders {
+            assert!(
+                (7.6..8.6).contains(&order),
+                "errors {errors:?}, observed orders {orders:?}"
+            );
+        }
+    }
+
+    /// Largest error, over the interior of every step, of the dense output against the closed form through the
+    /// step's own start, and of the step's end likewise: the local errors of interpolant and step.
+    fn local_errors(h: f64, steps: usize) -> (f64, f64) {
+        let mut stepper = Dop853::new(2, tolerances(LOOSE)).with_max_step(h);
+        let (mut inside, mut at_end) = (0.0_f64, 0.0_f64);
+        let (mut y0, mut value) = (DVector::zeros(2), DVector::zeros(2));
+        let mut system = Forced::PAPER;
+        fixed_steps(
+            &mut stepper,
+            &mut system,
+            &[0.5, 0.0],
+            h,
+            steps,
+            |system, step| {
+                let t0 = step.t0();
+                step.interpolate(t0, &mut y0);
+                for j in 1..10 {
+                    let t = t0 + h * f64::from(j) / 10.0;
+                    step.interpolate(t, &mut value);
+                    let exact = system.exact_from(t0, &y0, t);
+                    inside = inside.max((value[0] - exact[0]).abs());
+                }
+                step.interpolate(step.t1(), &mut value);
+                at_end = at_end.max((value[0] - system.exact_from(t0, &y0, step.t1())[0]).abs());
+                true
+            },
+        );
+        (inside, at_end)
+    }
+
+    #[test]
+    fn dense_output_has_order_seven_and_steps_order_eight() {
+        // Over a fixed span of 2 s, the largest local error of an interpolant of order 7 falls like h⁸, that of a
+        // step of order 8 like h⁹.
+        let (inside, at_end): (Vec<f64>, Vec<f64>) = [0.4, 0.2, 0.1]
+            .map(|h: f64| local_errors(h, (2.0 / h).round() as usize))
+            .into_iter()
+            .unzip();
+        let (dense_orders, step_orders) = (observed_orders(&inside), observed_orders(&at_end));
+        for &order in &dense_orders {
+            assert!(
+                (7.5..8.6).contains(&order),
+                "interior errors {inside:?}: h-exponents {dense_orders:?}"
+            );
+        }
+        for &order in &step_orders {
+            assert!(
+                (8.4..9.6).contains(&order),
+                "end errors {at_end:?}: h-exponents {step_orders:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn dense_output_is_exact_for_degree_seven_solutions_and_continuous() {
+        // The interpolant has order 7, so it reproduces t⁷ and t⁶ at any θ: a wrong coefficient of stages 14…16 or
+        // of d would show here although the step ends stay exact.
+        let mut stepper = Dop853::new(2, tolerances(1e-6)).with_max_step(0.4);
+        stepper.reset(&mut Polynomials, 0.0, &state(&[0.0, 0.0]));
+        let mut value = DVector::zeros(2);
+        let mut end_of_previous = DVector::zeros(2);
+        let mut steps = 0;
+        while stepper.t() < 2.0 {
+            let step = stepper.step(&mut Polynomials, 2.0).unwrap();
+            step.prepare(&mut Polynomials);
+            steps += 1;
+            step.interpolate(step.t0(), &mut value);
+            assert!(
+                (&value - &end_of_previous).amax() < 1e-14 * (1.0 + value.amax()),
+                "jump at t = {}",
+                step.t0()
+            );
+            for j in 0..=8 {
+                let t = step.t0() + (step.t1() - step.t0()) * f64::from(j) / 8.0;
+                step.interpolate(t, &mut value);
+                assert!(
+                    (value[0] - t.powi(7)).abs() < 1e-13 * (1.0 + t.powi(7)),
+                    "t = {t}"
+                );
+                assert!(
+                    (value[1] - t.powi(6)).abs() < 1e-13 * (1.0 + t.powi(6)),
+                    "t = {t}"
+                );
+            }
+            step.interpolate(step.t1(), &mut end_of_previous);
+            assert!((&end_of_previous - stepper.y()).amax() < 1e-14 * (1.0 + stepper.y().amax()));
+        }
+        assert_eq!(stepper.t(), 2.0);
+        assert!(steps >= 5);
+    }
+
+    #[test]
+    #[should_panic(expected = "prepare first")]
+    fn interpolating_an_unprepared_step_is_refused() {
+        let mut stepper = Dop853::new(2, tolerances(1e-8));
+        stepper.reset(&mut Polynomials, 0.0, &state(&[0.0, 0.0]));
+        let step = stepper.step(&mut Polynomials, 1.0).unwrap();
+        step.interpolate(0.5 * (step.t0() + step.t1()), &mut DVector::zeros(2));
+    }
+
+    #[test]
+    fn stats_count_twelve_evaluations_per_step_and_three_per_prepared_step() {
+        let mut system = Counted {
+            inner: Harmonic { omega: 3.0 },
+            calls: 0,
+        };
+        let mut stepper = Dop853::new(2, tolerances(1e-8));
+        stepper.reset(&mut system, 0.0, &state(&[1.0, 0.0]));
+        assert_eq!(system.calls, 2, "f(t0, y0) and Hairer's starting step");
+        let mut prepared = 0;
+        for i in 0..40 {
+            let step = stepper.step(&mut system, 100.0).unwrap();
+            if i % 4 == 0 {
+                step.prepare(&mut system);
+                step.prepare(&mut system);
+                prepared += 1;
+            }
+        }
+        let stats = stepper.stats();
+        assert_eq!(stats.accepted, 40);
+        assert_eq!(
+            stats.rhs_evaluations,
+            2 + 12 * stats.accepted + 11 * stats.rejected + 3 * prepared
+        );
+        assert_eq!(stats.rhs_evaluations, system.calls);
+    }
+
+    /// The restricted three-body problem with Arenstorf's periodic initial values (HNW I, Sect. II.0, eq. 0.1).
+    struct Arenstorf;
+
+    impl Arenstorf {
+        const MU: f64 = 0.012277471;
+        const PERIOD: f64 = 17.065_216_560_157_964;
+        const Y0: [f64; 4] = [0.994, 0.0, 0.0, -2.001_585_106_379_082_4];
+
+        fn rhs(y: &[f64], dydt: &mut [f64]) {
+            let (mu, mu1) = (Self::MU, 1.0 - Self::MU);
+            let d1 = ((y[0] + mu).powi(2) + y[1].powi(2)).powf(1.5);
+            let d2 = ((y[0] - mu1).powi(2) + y[1].powi(2)).powf(1.5);
+            dydt[0] = y[2];
+            dydt[1] = y[3];
+            dydt[2] = y[0] + 2.0 * y[3] - mu1 * (y[0] + mu) / d1 - mu * (y[0] - mu1) / d2;
+            dydt[3] = y[1] - 2.0 * y[2] - mu1 * y[1] / d1 - mu * y[1] / d2;
+        }
+    }
+
+    impl OdeSystem for Arenstorf {
+        fn rhs(&mut self, _t: f64, y: &DVector<f64>, dydt: &mut DVector<f64>) {
+            Self::rhs(y.as_slice(), dydt.as_mut_slice());
+        }
+    }
+
+    impl ODE<f64, [f64; 4]> for Arenstorf {
+        fn diff(&self, _t: f64, y: &[f64; 4], dydt: &mut [f64; 4]) {
+            Self::rhs(y, dydt);
+        }
+    }
+
+    /// Van der Pol's oscillator, μ = 1: y0'' = μ (1 − y0²) y0' − y0.
+    struct VanDerPol;
+
+    impl VanDerPol {
+        fn rhs(y: &[f64], dydt: &mut [f64]) {
+            dydt[0] = y[1];
+            dydt[1] = (1.0 - y[0] * y[0]) * y[1] - y[0];
+        }
+    }
+
+    impl OdeSystem for VanDerPol {
+        fn rhs(&mut self, _t: f64, y: &DVector<f64>, dydt: &mut DVector<f64>) {
+            Self::rhs(y.as_slice(), dydt.as_mut_slice());
+        }
+    }
+
+    impl ODE<f64, [f64; 2]> for VanDerPol {
+        fn diff(&self, _t: f64, y: &[f64; 2], dydt: &mut [f64; 2]) {
+            Self::rhs(y, dydt);
+        }
+    }
+
+    /// Largest ‖ours − reference‖∞ / ‖reference‖∞ over `times`, the reference being the DOP853 of the
+    /// `differential-equations` crate at rtol = atol = 1e-13 and ours at 1e-12 on our dense output.
+    ///
+    /// The reference is taken at the end of a solve to each time, not from its `t_eval`: its 7th-order interpolant
+    /// nests θ and 1 − θ in another order than Hairer's CONTD8 from the fifth coefficient on (0.7.0,
+    /// `methods/erk/dormandprince/ordinary.rs`), which puts errors of about 1e-8 between its steps here.
+    fn worst_relative_disagreement<S, const N: usize>(
+        system: &mut S,
+        y0: [f64; N],
+        times: &[f64],
+    ) -> f64
+    where
+        S: OdeSystem + ODE<f64, [f64; N]>,
+    {
+        let t_end = *times.last().unwrap();
+        let reference: Vec<DVector<f64>> = times
+            .iter()
+            .map(|&t| {
+                let solution = IVP::ode(&*system, 0.0, t, y0)
+                    .method(
+                        ExplicitRungeKutta::dop853()
+                            .rtol(1e-13)
+                            .atol(1e-13)
+                            .max_steps(1_000_000),
+                    )
+                    .solve()
+                    .unwrap();
+                assert_eq!(solution.t.last(), Some(&t));
+                state(solution.y.last().unwrap())
+            })
+            .collect();
+
+        let mut stepper = Dop853::new(N, tolerances(1e-12));
+        stepper.reset(system, 0.0, &state(&y0));
+        let mut ours = DVector::zeros(N);
+        let mut worst = 0.0_f64;
+        let mut next = 0;
+        while next < times.len() {
+            let step = stepper.step(system, t_end).unwrap();
+            step.prepare(system);
+            while next < times.len() && times[next] <= step.t1() {
+                step.interpolate(times[next], &mut ours);
+                let expected = &reference[next];
+                worst = worst.max((&ours - expected).amax() / expected.amax());
+                next += 1;
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn arenstorf_orbit_agrees_with_differential_equations_dop853_and_closes() {
+        let times: Vec<f64> = (1..=8)
+            .map(|i| Arenstorf::PERIOD * f64::from(i) / 8.0)
+            .collect();
+        let worst = worst_relative_disagreement(&mut Arenstorf, Arenstorf::Y0, &times);
+        assert!(worst < 2e-9, "relative disagreement {worst:e}");
+
+        // The orbit is periodic: after one period it is back at its start (to the digits of the period).
+        let mut stepper = Dop853::new(4, tolerances(1e-12));
+        stepper.reset(&mut Arenstorf, 0.0, &state(&Arenstorf::Y0));
+        while stepper.t() < Arenstorf::PERIOD {
+            stepper.step(&mut Arenstorf, Arenstorf::PERIOD).unwrap();
+        }
+        let miss = (stepper.y() - state(&Arenstorf::Y0)).amax();
+        assert!(miss < 1e-7, "misses its start by {miss:e}");
+    }
+
+    #[test]
+    fn van_der_pol_agrees_with_differential_equations_dop853() {
+        let times: Vec<f64> = (1..=10).map(|i| 2.0 * f64::from(i)).collect();
+        let worst = worst_relative_disagreement(&mut VanDerPol, [2.0, 0.0], &times);
+        assert!(worst < 1e-10, "relative disagreement {worst:e}");
+    }
+}
