@@ -1232,4 +1232,297 @@ mod tests {
         let worst = worst_relative_disagreement(&mut VanDerPol, [2.0, 0.0], &times);
         assert!(worst < 1e-10, "relative disagreement {worst:e}");
     }
+
+    /// |R(i hω)|, the amplification of one step of size h = hω on y'' = −y: the step map M has the eigenvalues
+    /// R(±i hω) of the method's stability function, so |R| = √det M, M's columns being the steps from (1, 0) and
+    /// (0, 1).
+    fn amplification<M: Stepper>(make: &impl Fn(f64) -> M, h_omega: f64) -> f64 {
+        let [first, second] = [[1.0, 0.0], [0.0, 1.0]].map(|y0| {
+            let mut stepper = make(h_omega);
+            fixed_steps(
+                &mut stepper,
+                &mut Harmonic { omega: 1.0 },
+                &y0,
+                h_omega,
+                1,
+                |_, _| true,
+            );
+            [stepper.y()[0], stepper.y()[1]]
+        });
+        (first[0] * second[1] - first[1] * second[0]).sqrt()
+    }
+
+    /// The |hω| in (stable, unstable) where |R(i hω)| passes 1, by bisection to 1e-4.
+    fn stability_boundary<M: Stepper>(make: &impl Fn(f64) -> M, stable: f64, unstable: f64) -> f64 {
+        let (mut below, mut above) = (stable, unstable);
+        assert!(amplification(make, below) <= 1.0 && amplification(make, above) > 1.0);
+        while above - below > 1e-4 {
+            let middle = 0.5 * (below + above);
+            if amplification(make, middle) > 1.0 {
+                above = middle;
+            } else {
+                below = middle;
+            }
+        }
+        above
+    }
+
+    /// Largest amplitude √(y² + y'²) over up to `steps` fixed steps h = hω on y'' = −y from (1, 0); stops once it
+    /// passes 1e6.
+    fn largest_amplitude<M: Stepper>(mut stepper: M, h_omega: f64, steps: usize) -> f64 {
+        let mut largest = 0.0_f64;
+        let mut value = DVector::zeros(2);
+        let mut system = Harmonic { omega: 1.0 };
+        fixed_steps(
+            &mut stepper,
+            &mut system,
+            &[1.0, 0.0],
+            h_omega,
+            steps,
+            |_, step| {
+                step.interpolate(step.t1(), &mut value);
+                largest = largest.max(value.norm());
+                largest <= 1e6
+            },
+        );
+        largest
+    }
+
+    fn dop853_of_step(h: f64) -> Dop853 {
+        Dop853::new(2, tolerances(LOOSE)).with_max_step(h)
+    }
+
+    fn dopri5_of_step(h: f64) -> Dopri5 {
+        Dopri5::new(2, tolerances(LOOSE)).with_max_step(h)
+    }
+
+    #[test]
+    fn dop853_is_stable_on_the_imaginary_axis_up_to_about_six() {
+        // Measured: 5.961, as |R(iy)| = 1 of the stability polynomial evaluated from the tableau on its own.
+        let boundary = stability_boundary(&dop853_of_step, 5.5, 6.5);
+        assert!(
+            (5.95..5.97).contains(&boundary),
+            "boundary at |hω| = {boundary}"
+        );
+        for h_omega in [1.5, 5.5] {
+            let largest = largest_amplitude(dop853_of_step(h_omega), h_omega, 10_000);
+            assert!(
+                largest <= 1.0 + 1e-12,
+                "|hω| = {h_omega}: amplitude {largest}"
+            );
+        }
+        let largest = largest_amplitude(dop853_of_step(6.1), 6.1, 1_000);
+        assert!(largest > 1e6, "|hω| = 6.1: amplitude {largest}");
+    }
+
+    #[test]
+    fn dopri5_leaves_the_imaginary_axis_near_one() {
+        // Measured: 0.9980; between about 1 and 3.3 its |R(i hω)| exceeds 1, by 0.3 % at 1.5 and 107 % at 3.5.
+        let boundary = stability_boundary(&dopri5_of_step, 0.5, 1.5);
+        assert!(
+            (0.99..1.01).contains(&boundary),
+            "boundary at |hω| = {boundary}"
+        );
+        let largest = largest_amplitude(dopri5_of_step(0.9), 0.9, 10_000);
+        assert!(largest <= 1.0 + 1e-12, "|hω| = 0.9: amplitude {largest}");
+        for (h_omega, steps) in [(1.5, 10_000), (3.5, 100)] {
+            let largest = largest_amplitude(dopri5_of_step(h_omega), h_omega, steps);
+            assert!(largest > 1e6, "|hω| = {h_omega}: amplitude {largest}");
+        }
+    }
+
+    /// Ten undamped modes with beam-like frequencies ω_n = 10 n² rad/s (10 … 1000 rad/s), each forced with
+    /// ω_1² cos(Ω t), Ω = 30 rad/s: q_n'' = −ω_n² q_n + ω_1² cos(Ω t), as (q_1 … q_10, q̇_1 … q̇_10).
+    struct ModalBeam;
+
+    impl ModalBeam {
+        const MODES: usize = 10;
+        const FORCING: f64 = 30.0;
+
+        fn omega(n: usize) -> f64 {
+            10.0 * ((n + 1) * (n + 1)) as f64
+        }
+
+        /// From rest: q_n = F / (ω_n² − Ω²) (cos Ω t − cos ω_n t).
+        fn exact(t: f64) -> DVector<f64> {
+            let force = Self::omega(0).powi(2);
+            DVector::from_fn(2 * Self::MODES, |i, _| {
+                let omega = Self::omega(i % Self::MODES);
+                let amplitude = force / (omega.powi(2) - Self::FORCING.powi(2));
+                if i < Self::MODES {
+                    amplitude * ((Self::FORCING * t).cos() - (omega * t).cos())
+                } else {
+                    amplitude
+                        * (omega * (omega * t).sin() - Self::FORCING * (Self::FORCING * t).sin())
+                }
+            })
+        }
+    }
+
+    impl OdeSystem for ModalBeam {
+        fn rhs(&mut self, t: f64, y: &DVector<f64>, dydt: &mut DVector<f64>) {
+            let force = Self::omega(0).powi(2) * (Self::FORCING * t).cos();
+            for n in 0..Self::MODES {
+                dydt[n] = y[Self::MODES + n];
+                dydt[Self::MODES + n] = force - Self::omega(n).powi(2) * y[n];
+            }
+        }
+    }
+
+    /// Evaluations of f and the largest error of the modal displacements, relative to the largest, after 1 s.
+    fn modal_beam_cost<M: Stepper>(mut stepper: M) -> (usize, f64) {
+        let t_end = 1.0;
+        stepper.reset(&mut ModalBeam, 0.0, &DVector::zeros(2 * ModalBeam::MODES));
+        while stepper.t() < t_end {
+            stepper.step(&mut ModalBeam, t_end).unwrap();
+        }
+        let exact = ModalBeam::exact(t_end);
+        let displacement = |y: &DVector<f64>| y.rows(0, ModalBeam::MODES).into_owned();
+        let error =
+            (displacement(stepper.y()) - displacement(&exact)).amax() / displacement(&exact).amax();
+        (stepper.stats().rhs_evaluations, error)
+    }
+
+    #[test]
+    fn dop853_needs_fewer_evaluations_than_dopri5_on_a_stiff_modal_beam() {
+        // Measured: at 1e-6, 11 123 evaluations (error 7.8e-7) against DOPRI5's 11 714 (1.0e-5); at 1e-9, 20 272
+        // (2.6e-9) against 45 932 (7.2e-9). Starting from rest puts a free oscillation into every mode, so the
+        // highest one must be followed accurately, not only stably, and the gain grows as the tolerance tightens.
+        for (tol, largest_ratio) in [(1e-6, 0.98), (1e-9, 0.5)] {
+            let dimension = 2 * ModalBeam::MODES;
+            let (dop853, dop853_error) = modal_beam_cost(Dop853::new(dimension, tolerances(tol)));
+            let (dopri5, dopri5_error) = modal_beam_cost(Dopri5::new(dimension, tolerances(tol)));
+            let report = format!(
+                "tolerance {tol:e}: DOP853 {dop853} evaluations, error {dop853_error:e}; \
+                 DOPRI5 {dopri5}, error {dopri5_error:e}"
+            );
+            assert!((dop853 as f64) < largest_ratio * dopri5 as f64, "{report}");
+            assert!(
+                dop853_error <= dopri5_error && dop853_error < 10.0 * tol,
+                "{report}"
+            );
+        }
+    }
+
+    /// y' = y², y(0) = 1: y = 1 / (1 − t) blows up at t = 1.
+    struct BlowUp;
+
+    impl OdeSystem for BlowUp {
+        fn rhs(&mut self, _t: f64, y: &DVector<f64>, dydt: &mut DVector<f64>) {
+            dydt[0] = y[0] * y[0];
+        }
+    }
+
+    /// f is finite before t = 0.5 and NaN after: no step can cross.
+    struct NanAfterHalf;
+
+    impl OdeSystem for NanAfterHalf {
+        fn rhs(&mut self, t: f64, _y: &DVector<f64>, dydt: &mut DVector<f64>) {
+            dydt[0] = if t <= 0.5 { 1.0 } else { f64::NAN };
+        }
+    }
+
+    /// Steps until an error, which must come within 100 000 steps.
+    fn first_error<S: OdeSystem>(system: &mut S, y0: f64, t_max: f64) -> (Dop853, IntegratorError) {
+        let mut stepper = Dop853::new(1, tolerances(1e-8));
+        stepper.reset(system, 0.0, &state(&[y0]));
+        loop {
+            assert!(
+                stepper.stats().accepted < 100_000,
+                "no error after 100 000 steps"
+            );
+            if let Err(error) = stepper.step(system, t_max) {
+                return (stepper, error);
+            }
+        }
+    }
+
+    #[test]
+    fn blow_up_ends_in_step_size_underflow_at_the_singularity() {
+        match first_error(&mut BlowUp, 1.0, 2.0).1 {
+            IntegratorError::StepSizeUnderflow { t, h } => {
+                assert!((t - 1.0).abs() < 1e-6, "t = {t}");
+                assert!(h < 1e-12, "h = {h}");
+            }
+            other => panic!("expected a step size underflow, got {other}"),
+        }
+    }
+
+    #[test]
+    fn non_finite_rhs_is_reported_where_it_begins() {
+        let (stepper, error) = first_error(&mut NanAfterHalf, 0.0, 1.0);
+        match error {
+            IntegratorError::NonFinite { t } => assert!((t - 0.5).abs() < 1e-9, "t = {t}"),
+            other => panic!("expected a non-finite state, got {other}"),
+        }
+        assert!(
+            (stepper.y()[0] - stepper.t()).abs() < 1e-12,
+            "y = t up to there"
+        );
+    }
+
+    #[test]
+    fn non_finite_start_is_reported_at_once() {
+        let mut stepper = Dop853::new(1, tolerances(1e-8));
+        stepper.reset(&mut BlowUp, 0.0, &state(&[f64::NAN]));
+        assert_eq!(
+            stepper.step(&mut BlowUp, 1.0).unwrap_err(),
+            IntegratorError::NonFinite { t: 0.0 }
+        );
+    }
+
+    /// Drives any [`Stepper`] to t_end with restarts every `restart_every` steps (as after events that change
+    /// nothing), sampling the dense output at `times`; the loop an event-driven simulation runs.
+    fn samples_through_the_trait<M: Stepper, S: OdeSystem>(
+        mut stepper: M,
+        system: &mut S,
+        y0: &[f64],
+        times: &[f64],
+    ) -> Vec<DVector<f64>> {
+        let t_end = *times.last().unwrap();
+        let mut samples = Vec::new();
+        stepper.reset(system, 0.0, &state(y0));
+        let mut steps = 0;
+        while samples.len() < times.len() {
+            {
+                let mut step = stepper.step(system, t_end).unwrap();
+                let t1 = step.t1();
+                if times[samples.len()] <= t1 {
+                    step.prepare(system);
+                }
+                while samples.len() < times.len() && times[samples.len()] <= t1 {
+                    let mut value = DVector::zeros(y0.len());
+                    step.interpolate(times[samples.len()], &mut value);
+                    samples.push(value);
+                }
+            }
+            steps += 1;
+            if steps % 7 == 0 {
+                let (t, y) = (stepper.t(), stepper.y().clone());
+                stepper.reset(system, t, &y);
+            }
+        }
+        samples
+    }
+
+    #[test]
+    fn both_methods_agree_with_the_closed_form_through_the_trait() {
+        let times: Vec<f64> = (1..=40).map(|i| 0.25 * f64::from(i)).collect();
+        let y0 = [0.5, -1.0];
+        let mut system = Forced::PAPER;
+        for samples in [
+            samples_through_the_trait(Dop853::new(2, tolerances(1e-10)), &mut system, &y0, &times),
+            samples_through_the_trait(Dopri5::new(2, tolerances(1e-10)), &mut system, &y0, &times),
+        ] {
+            for (&t, value) in times.iter().zip(&samples) {
+                let exact = Forced::PAPER.exact_from(0.0, &state(&y0), t);
+                assert!(
+                    (value[0] - exact[0]).abs() < 1e-8,
+                    "t = {t}: {} vs {}",
+                    value[0],
+                    exact[0]
+                );
+            }
+        }
+    }
 }
