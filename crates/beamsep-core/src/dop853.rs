@@ -1,11 +1,13 @@
-//! Dormand & Prince's explicit Runge–Kutta pair of order 8 with error estimators of orders 5 and 3, and its
-//! continuous extension of order 7: Hairer's DOP853 (P. J. Prince & J. R. Dormand, "High order embedded Runge–Kutta
-//! formulae", J. Comput. Appl. Math. 7 (1981) 67–75; E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary
-//! Differential Equations I*, 2nd ed., Springer 1993, Sect. II.5 and II.10, and its Fortran code `dop853.f`).
+//! An explicit Runge–Kutta pair of order 8 with error estimators of orders 5 and 3, and its continuous extension of
+//! order 7: Hairer's DOP853, "an explicit Runge–Kutta method of order 8(5,3) due to Dormand & Prince" in the words
+//! of its Fortran code `dop853.f` (E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I*,
+//! 2nd ed., Springer 1993, Sect. II.5–II.6; built on P. J. Prince & J. R. Dormand, "High order embedded Runge–Kutta
+//! formulae", J. Comput. Appl. Math. 7 (1981) 67–75).
 //!
-//! Its stability region reaches |hω| ≈ 5.96 on the imaginary axis, where DOPRI5's ends at |hω| ≈ 1 (measured in
-//! the tests below), so on a lightly damped beam whose highest mode sets the step it takes steps about six times
-//! longer for twice the evaluations each.
+//! Its stability region reaches |hω| ≈ 5.96 on the imaginary axis, where DOPRI5's ends at |hω| ≈ 1 (both measured
+//! in the tests below): where stability alone bounds the step on a lightly damped beam, the steps can be about six
+//! times longer for twice the evaluations each. Where accuracy bounds it, the 8th order gains as the tolerance
+//! tightens (2.3× fewer evaluations at 1e-9 on the stiff modal test system, 5 % fewer at 1e-6).
 //!
 //! The 7th-order interpolant needs three stages beyond the twelve of a step. They are evaluated only when a step's
 //! interior is asked for ([`DenseOutput::prepare`]), since a simulation interpolates only on the steps near an event
@@ -39,6 +41,10 @@ pub trait DenseOutput {
 }
 
 /// An adaptive one-step method with dense output, restartable after an event changes the state.
+///
+/// The view a step returns borrows the stepper; in code generic over `Stepper` that borrow lasts to the end of the
+/// view's scope (the compiler cannot see that the view has no destructor), so close that scope before calling the
+/// stepper again.
 pub trait Stepper {
     /// What [`Stepper::step`] hands back: a view of the accepted step's dense output.
     type Dense<'a>: DenseOutput
@@ -545,7 +551,7 @@ impl Dop853 {
     /// Computes stages 2…12 of a step of size h from (t, y) into `k`, and the 8th-order solution into `y_new`.
     /// Returns Hairer's error norm and whether the new state and the error are finite.
     ///
-    /// The norm (`dop853.f`; HNW I, Sect. II.10) combines the 5th-order estimate e5 and the 3rd-order one e3,
+    /// The norm (`dop853.f`) combines the 5th-order estimate e5 and the 3rd-order one e3,
     /// each as a sum of squares scaled by atol + rtol · max(|y|, |y_new|):
     /// err = |h| · Σe5² / √(n (Σe5² + 0.01 Σe3²)). It behaves like the 8th-order error for small h and stays
     /// reliable when the 5th-order estimate happens to be small.
@@ -735,11 +741,6 @@ impl Dop853Dense {
             r4[i] = increment - h * k13[i] - bspl;
         }
     }
-
-    /// Whether [`DenseOutput::prepare`] has run for this step.
-    pub fn is_prepared(&self) -> bool {
-        self.prepared
-    }
 }
 
 impl DenseOutput for Dop853Dense {
@@ -797,7 +798,7 @@ impl DenseOutput for Dop853Dense {
     }
 }
 
-impl<D: DenseOutput + ?Sized> DenseOutput for &mut D {
+impl<D: DenseOutput> DenseOutput for &mut D {
     fn t0(&self) -> f64 {
         (**self).t0()
     }
