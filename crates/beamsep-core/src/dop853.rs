@@ -553,8 +553,8 @@ impl Dop853 {
     ///
     /// The norm (`dop853.f`) combines the 5th-order estimate e5 and the 3rd-order one e3,
     /// each as a sum of squares scaled by atol + rtol · max(|y|, |y_new|):
-    /// err = |h| · Σe5² / √(n (Σe5² + 0.01 Σe3²)). It behaves like the 8th-order error for small h and stays
-    /// reliable when the 5th-order estimate happens to be small.
+    /// err = |h| · Σe5² / √(n (Σe5² + 0.01 Σe3²)). Where the step is large this is the 5th-order estimate; for small
+    /// h the factor e5 / (0.1 e3) ~ h² makes it fall like h⁸, so that the step size follows the pair's order 8.
     fn trial<S: OdeSystem>(&mut self, system: &mut S, h: f64) -> (f64, bool) {
         for stage in 1..STEP_STAGES {
             let (known, unknown) = self.k.split_at_mut(stage);
