@@ -5,7 +5,7 @@
 
 pub mod contact;
 pub mod convergence;
-pub mod integrator;
+pub mod integrate;
 pub mod modes;
 pub mod output;
 pub mod scenario;

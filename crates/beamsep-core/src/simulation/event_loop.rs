@@ -1,0 +1,491 @@
+//! The event loop of one traverse: steps the phase's dynamics, locates separation and landing on each step's dense
+//! output, applies the contact law at a landing, samples the series and keeps the extremes, within the event and
+//! step bounds.
+
+use std::sync::atomic::Ordering;
+
+use nalgebra::DVector;
+
+use super::dynamics::{Dynamics, Layout, Model, Phase, PointValues};
+use super::{Event, EventKind, Interval, Run, RunOptions, Series, SimError, Summary};
+use crate::contact::Impact;
+use crate::integrate::{Crossing, DenseStep, Dopri5, Stats, Tolerances, find_crossing_with_ends};
+use crate::scenario::{ContactLaw, Scenario};
+
+/// Interior points per step at which the event functions are sampled besides the ends, so that a contact force or a
+/// gap that dips through zero and back inside one step is still seen: where an event is near (in flight, or a
+/// contact force below half the static weight at an end of the step) a dip at least a quarter of a step wide is found,
+/// elsewhere one at least half a step wide (a step is about a tenth of the highest mode's period); a shorter graze can
+/// be missed unless its sampled minimum comes near zero.
+const EVENT_SAMPLES_NEAR: usize = 3;
+const EVENT_SAMPLES_FAR: usize = 1;
+
+/// The fewest integrator steps a traverse takes (the step is capped at 1/MIN_STEPS of the traverse time).
+const MIN_STEPS: f64 = 64.0;
+
+/// The event loop of one run.
+pub(super) struct Simulation<'m, 'o> {
+    model: &'m Model,
+    layout: Layout,
+    options: &'o RunOptions<'o>,
+    dynamics: Dynamics<'m>,
+    t_end: f64,
+    event_tolerance: f64,
+    gap_tolerance: f64,
+    max_events: usize,
+    max_steps: usize,
+    tolerances: Tolerances,
+    psi_midspan: Vec<f64>,
+    sample_times: Vec<f64>,
+    next_sample: usize,
+    run: Run,
+    scratch: DVector<f64>,
+    y_event: DVector<f64>,
+}
+
+impl<'m, 'o> Simulation<'m, 'o> {
+    pub(super) fn new(model: &'m Model, scenario: &Scenario, options: &'o RunOptions<'o>) -> Self {
+        let layout = Layout {
+            n: model.modes.count(),
+        };
+        let t_end = model.exit_time();
+        let mut psi_midspan = vec![0.0; layout.n];
+        model.modes.values(0.5 * model.length, &mut psi_midspan);
+        let samples = options.samples;
+        let sample_times = (0..samples)
+            .map(|i| {
+                if samples > 1 {
+                    // The fraction first, so that the last sample is t_end exactly and is not lost to rounding.
+                    t_end * (i as f64 / (samples - 1) as f64)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let mut warnings = Vec::new();
+        if model.constant_force.is_some() && scenario.contact.law != ContactLaw::Bilateral {
+            warnings.push(format!(
+                "a moving force never separates: contact.law = {} is not used",
+                scenario.contact.law
+            ));
+        }
+        Simulation {
+            model,
+            layout,
+            options,
+            dynamics: Dynamics::new(model),
+            t_end,
+            event_tolerance: scenario.solver.event_tolerance,
+            gap_tolerance: scenario.solver.atol,
+            max_events: scenario.solver.max_events,
+            max_steps: scenario.solver.max_steps,
+            tolerances: Tolerances {
+                rtol: scenario.solver.rtol,
+                atol: scenario.solver.atol,
+            },
+            psi_midspan,
+            sample_times,
+            next_sample: 0,
+            run: Run {
+                t_end,
+                complete: true,
+                separations: Vec::new(),
+                events: Vec::new(),
+                series: Series::default(),
+                summary: Summary {
+                    max_contact_force: f64::NEG_INFINITY,
+                    min_contact_force: f64::INFINITY,
+                    min_w_load: f64::INFINITY,
+                    ..Summary::default()
+                },
+                warnings,
+                modes: model.modes.clone(),
+            },
+            scratch: DVector::zeros(layout.dimension()),
+            y_event: DVector::zeros(layout.dimension()),
+        }
+    }
+
+    fn xi(&self, t: f64) -> f64 {
+        self.model.position(t) / self.model.length
+    }
+
+    pub(super) fn run(mut self) -> Result<Run, SimError> {
+        let mut y = self.model.initial_state();
+        let mut t = 0.0;
+        // At least MIN_STEPS steps per traverse, so that event sampling never spans a large part of it (a first
+        // step guessed from a quiet start can be long).
+        let mut integrator = Dopri5::new(self.layout.dimension(), self.tolerances)
+            .with_max_step(self.t_end / MIN_STEPS);
+        integrator.reset(&mut self.dynamics, t, &y);
+        let mut start = self.dynamics.values(t, &y);
+        self.observe(&y, &start);
+        while t < self.t_end {
+            if self
+                .options
+                .cancel
+                .is_some_and(|c| c.load(Ordering::Relaxed))
+            {
+                return Err(SimError::Cancelled);
+            }
+            if integrator.stats().accepted >= self.max_steps {
+                let why = format!(
+                    "the step bound solver.max_steps = {} was reached",
+                    self.max_steps
+                );
+                self.stop(t, why);
+                break;
+            }
+            let step = integrator
+                .step(&mut self.dynamics, self.t_end)
+                .map_err(|source| SimError::Integrator {
+                    xi: self.xi(t),
+                    source,
+                })?;
+            let end = self.dynamics.step_end(step, &mut self.scratch);
+            let Some(t_event) = self.locate_event(step, &start, &end) else {
+                let t1 = step.t1();
+                self.sample_until(step, t1);
+                t = t1;
+                y.copy_from(integrator.y());
+                self.observe(&y, &end);
+                start = end;
+                continue;
+            };
+            self.sample_until(step, t_event);
+            t = t_event;
+            y.copy_from(&self.y_event);
+            let before = self.dynamics.values(t, &y);
+            self.observe(&y, &before);
+            if self.run.events.len() >= self.max_events {
+                self.stop(t, self.event_bound());
+                break;
+            }
+            self.switch_phase(t, &mut y);
+            // A landing whose contact force already pulls would leave again at once; with no event left, stop
+            // rather than hold a pulling contact.
+            if self.run.events.len() >= self.max_events
+                && self.dynamics.phase == Phase::Contact
+                && self.model.law.allows_separation()
+                && self.dynamics.contact_force(t, &y) <= 0.0
+            {
+                self.stop(t, self.event_bound());
+                break;
+            }
+            integrator.reset(&mut self.dynamics, t, &y);
+            start = self.dynamics.values(t, &y);
+            self.observe(&y, &start);
+        }
+        Ok(self.finish(t, integrator.stats()))
+    }
+
+    /// What a warning says when the event bound acts.
+    fn event_bound(&self) -> String {
+        format!(
+            "the event bound solver.max_events = {} was reached",
+            self.max_events
+        )
+    }
+
+    /// Stops the run early at t with a warning (a bound acted).
+    fn stop(&mut self, t: f64, why: String) {
+        self.run.complete = false;
+        self.run.t_end = t;
+        self.run.warnings.push(format!(
+            "{why} at t = {t:.6} s, x/L = {:.4}; the run stopped there",
+            self.xi(t)
+        ));
+    }
+
+    /// The first event inside the step, if any: the contact force falling through zero in contact, the gap closing
+    /// (falling through −tolerance, so that a gap starting at zero after separation is not taken for a landing) in flight.
+    fn locate_event(
+        &mut self,
+        step: &DenseStep,
+        start: &PointValues,
+        end: &PointValues,
+    ) -> Option<f64> {
+        let phase = self.dynamics.phase;
+        if phase == Phase::Contact && !self.model.law.allows_separation() {
+            return None;
+        }
+        let gap_tolerance = self.gap_tolerance;
+        let event_value = |v: &PointValues| match phase {
+            Phase::Contact => v.force,
+            Phase::Flight => v.gap + gap_tolerance,
+        };
+        let near = phase == Phase::Flight || start.force.min(end.force) < 0.5 * self.model.weight();
+        let interior_samples = if near {
+            EVENT_SAMPLES_NEAR
+        } else {
+            EVENT_SAMPLES_FAR
+        };
+        let dynamics = &mut self.dynamics;
+        find_crossing_with_ends(
+            step,
+            |t, y| event_value(&dynamics.values(t, y)),
+            (event_value(start), event_value(end)),
+            Crossing::Falling,
+            interior_samples,
+            self.event_tolerance,
+            &mut self.scratch,
+            &mut self.y_event,
+        )
+    }
+
+    /// Applies the event at t to the state: separation starts a flight, a landing applies the contact law.
+    fn switch_phase(&mut self, t: f64, y: &mut DVector<f64>) {
+        let l = self.layout;
+        let xi = self.xi(t);
+        match self.dynamics.phase {
+            Phase::Contact => {
+                // Position and velocity are continuous at separation (paper Section 3).
+                let s = self.dynamics.sums(t, y);
+                y[l.u()] = s.w;
+                y[l.ud()] = s.w_dot;
+                self.dynamics.phase = Phase::Flight;
+                self.run.events.push(Event {
+                    kind: EventKind::Separation,
+                    t,
+                    xi,
+                    impulse: None,
+                });
+                self.run.separations.push(Interval {
+                    xi_start: xi,
+                    xi_end: 1.0,
+                    t_start: t,
+                    t_end: self.t_end,
+                });
+            }
+            Phase::Flight => {
+                let s = self.dynamics.sums(t, y);
+                let impact = Impact {
+                    law: self.model.law,
+                    restitution: self.model.restitution,
+                    stick_speed: self.model.stick_speed,
+                    unsprung_mass: self.model.unsprung_mass,
+                    inverse_point_mass: s.psi_sq / self.model.beam_mass,
+                };
+                let landing = impact.landing(y[l.ud()], s.w_dot);
+                // q̇⁺ = q̇⁻ − p Ψᵀ/(ρAL), u̇⁺ = u̇⁻ + p/m_u (Eq. 14, 16).
+                let p = landing.impulse;
+                for i in 0..l.n {
+                    y[l.qd(i)] -= p * self.dynamics.kin.psi[i] / self.model.beam_mass;
+                }
+                y[l.ud()] += p / self.model.unsprung_mass;
+                let kind = if landing.bounces {
+                    // The mass leaves from the beam's surface with the reversed relative velocity.
+                    y[l.u()] = s.w;
+                    EventKind::Bounce
+                } else {
+                    self.dynamics.phase = Phase::Contact;
+                    if let Some(open) = self.run.separations.last_mut() {
+                        open.xi_end = xi;
+                        open.t_end = t;
+                    }
+                    EventKind::Reattachment
+                };
+                self.run.events.push(Event {
+                    kind,
+                    t,
+                    xi,
+                    impulse: Some(p),
+                });
+                // After a landing the contact force may already be ≤ 0: then the oscillator leaves again at once
+                // (PHYSICS.md "Pitfalls"), counted against solver.max_events.
+                if kind == EventKind::Reattachment
+                    && self.dynamics.contact_force(t, y) <= 0.0
+                    && self.run.events.len() < self.max_events
+                {
+                    self.switch_phase(t, y);
+                }
+            }
+        }
+    }
+
+    /// Records the uniform samples that fall in the step up to `until`.
+    fn sample_until(&mut self, step: &DenseStep, until: f64) {
+        while let Some(&ts) = self.sample_times.get(self.next_sample) {
+            if ts > until {
+                break;
+            }
+            let mut y = std::mem::replace(&mut self.scratch, DVector::zeros(0));
+            step.interpolate(ts.max(step.t0()), &mut y);
+            self.record(ts, &y);
+            self.scratch = y;
+        }
+    }
+
+    /// Adds one sample (the next uniform time) to the series.
+    fn record(&mut self, t: f64, y: &DVector<f64>) {
+        let l = self.layout;
+        let values = self.dynamics.values(t, y);
+        let midspan = self.observe(y, &values);
+        let u = values.w + values.gap;
+        let series = &mut self.run.series;
+        series.t.push(t);
+        series.xi.push(self.model.position(t) / self.model.length);
+        series.w_load.push(values.w);
+        series.u.push(u);
+        series.z.push(if self.model.has_sprung_mass() {
+            y[l.z()]
+        } else {
+            u
+        });
+        series.contact_force.push(values.force);
+        series.w_midspan.push(midspan);
+        series
+            .in_contact
+            .push(self.dynamics.phase == Phase::Contact);
+        series.modal.extend((0..l.n).map(|i| y[l.q(i)]));
+        self.next_sample += 1;
+    }
+
+    /// Updates the extremes with a state and its values; returns the deflection at midspan (m).
+    fn observe(&mut self, y: &DVector<f64>, values: &PointValues) -> f64 {
+        let l = self.layout;
+        let midspan: f64 = (0..l.n).map(|i| self.psi_midspan[i] * y[l.q(i)]).sum();
+        let summary = &mut self.run.summary;
+        summary.max_contact_force = summary.max_contact_force.max(values.force);
+        summary.min_contact_force = summary.min_contact_force.min(values.force);
+        summary.min_w_load = summary.min_w_load.min(values.w);
+        summary.max_abs_w_midspan = summary.max_abs_w_midspan.max(midspan.abs());
+        midspan
+    }
+
+    fn finish(mut self, t: f64, stats: Stats) -> Run {
+        if self.run.complete {
+            self.run.t_end = t;
+        }
+        let (t_stop, xi_stop) = (self.run.t_end, self.xi(self.run.t_end));
+        for open in &mut self.run.separations {
+            if open.t_end > t_stop {
+                open.t_end = t_stop;
+                open.xi_end = xi_stop;
+            }
+        }
+        let summary = &mut self.run.summary;
+        summary.separation_count = self.run.separations.len();
+        summary.steps = stats.accepted;
+        summary.rhs_evaluations = stats.rhs_evaluations;
+        self.run
+    }
+}
+#[cfg(test)]
+mod tests {
+    use std::sync::atomic::AtomicBool;
+
+    use super::*;
+    use crate::scenario::GRAVITY;
+    use crate::simulation::simulate;
+
+    /// A plastic landing (Eq. 18): the impulse balances the unsprung mass's and the beam's modal momenta,
+    /// u̇ = ẇ after it, and the kinetic energy lost is ½(u̇⁻ − ẇ⁻)²/(1/m_u + 1/M) (PHYSICS.md "Reattachment").
+    #[test]
+    fn plastic_landing_conserves_momentum_and_loses_the_predicted_energy() {
+        let scenario = Scenario::default();
+        let model = Model::new(&scenario).unwrap();
+        let options = RunOptions::default();
+        let mut sim = Simulation::new(&model, &scenario, &options);
+        sim.dynamics.phase = Phase::Flight;
+        let l = sim.layout;
+        let t = 0.02;
+        // Beam undeflected but moving (q = 0), so ẇ = Ψq̇ and all kinetic energy is in the listed terms.
+        let mut y = DVector::zeros(l.dimension());
+        for i in 0..l.n {
+            y[l.qd(i)] = 0.04 / (i + 1) as f64;
+        }
+        let before = sim.dynamics.sums(t, &y);
+        y[l.u()] = before.w;
+        y[l.ud()] = before.w_dot - 1.5;
+        // The spring at its static compression, pressing the unsprung mass down.
+        y[l.z()] = before.w - model.sprung_mass * GRAVITY / model.stiffness;
+        let psi = sim.dynamics.kin.psi.clone();
+        let y_before = y.clone();
+        sim.switch_phase(t, &mut y);
+
+        let event = sim.run.events[0];
+        assert_eq!(event.kind, EventKind::Reattachment);
+        let p = event.impulse.unwrap();
+        let m_u = model.unsprung_mass;
+        let beam_mass = model.beam_mass;
+        // Momentum: m_u Δu̇ = p and ρAL Δq̇ₙ = −p ψₙ for every mode.
+        assert!((m_u * (y[l.ud()] - y_before[l.ud()]) - p).abs() < 1e-12);
+        for i in 0..l.n {
+            let modal = beam_mass * (y[l.qd(i)] - y_before[l.qd(i)]);
+            assert!(
+                (modal + p * psi[i]).abs() < 1e-12,
+                "mode {i}: {modal} vs {}",
+                -p * psi[i]
+            );
+        }
+        // Velocities match after the impact.
+        let after = sim.dynamics.sums(t, &y);
+        assert!((y[l.ud()] - after.w_dot).abs() < 1e-12);
+        // Energy: ½ρAL Σq̇² + ½m_u u̇².
+        let kinetic = |y: &DVector<f64>| {
+            0.5 * beam_mass * (0..l.n).map(|i| y[l.qd(i)].powi(2)).sum::<f64>()
+                + 0.5 * m_u * y[l.ud()].powi(2)
+        };
+        let inverse_point_mass = before.psi_sq / beam_mass;
+        let predicted = 0.5 * 1.5f64.powi(2) / (1.0 / m_u + inverse_point_mass);
+        let lost = kinetic(&y_before) - kinetic(&y);
+        assert!(
+            (lost - predicted).abs() < 1e-9 * predicted,
+            "lost {lost}, predicted {predicted}"
+        );
+    }
+
+    /// A bilateral run never separates, and its contact force may go negative where a unilateral one would lift off.
+    #[test]
+    fn bilateral_contact_holds_through_negative_force() {
+        let mut s = Scenario::default();
+        s.contact.law = ContactLaw::Bilateral;
+        let r = simulate(&s, &RunOptions::default()).unwrap();
+        assert!(r.events.is_empty() && r.separations.is_empty());
+        assert!(r.summary.min_contact_force < 0.0, "{:?}", r.summary);
+    }
+
+    /// Restitution bounces, and the stick rule ends the bouncing: the run completes within the event bound.
+    #[test]
+    fn restitution_bounces_then_sticks() {
+        let mut s = Scenario::default();
+        s.contact.law = ContactLaw::Restitution;
+        s.contact.restitution = 0.7;
+        let r = simulate(&s, &RunOptions::default()).unwrap();
+        assert!(r.complete, "{:?}", r.warnings);
+        assert!(
+            r.events.iter().any(|e| e.kind == EventKind::Bounce),
+            "{:?}",
+            r.events
+        );
+    }
+
+    /// The event bound stops a run and says so.
+    #[test]
+    fn the_event_bound_stops_the_run_with_a_warning() {
+        let mut s = Scenario::default();
+        s.solver.max_events = 1;
+        let r = simulate(&s, &RunOptions::default()).unwrap();
+        assert!(!r.complete);
+        assert_eq!(r.events.len(), 1);
+        assert!(
+            r.warnings[0].contains("solver.max_events"),
+            "{:?}",
+            r.warnings
+        );
+    }
+
+    #[test]
+    fn cancellation_is_reported() {
+        let cancel = AtomicBool::new(true);
+        let options = RunOptions {
+            samples: 10,
+            cancel: Some(&cancel),
+        };
+        assert!(matches!(
+            simulate(&Scenario::default(), &options),
+            Err(SimError::Cancelled)
+        ));
+    }
+}

@@ -1,0 +1,126 @@
+//! What one traverse returns: events, separation intervals, the sampled series and the summary.
+
+use serde::Serialize;
+
+use crate::modes::ModeShapes;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EventKind {
+    /// The contact force fell to zero: the oscillator leaves the beam.
+    Separation,
+    /// The gap closed and the oscillator stays on the beam.
+    Reattachment,
+    /// The gap closed and the oscillator bounced off again at once (restitution).
+    Bounce,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Event {
+    pub kind: EventKind,
+    /// s from entry.
+    pub t: f64,
+    /// x/L of the oscillator.
+    pub xi: f64,
+    /// N s; present for landings (0 without impact).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub impulse: Option<f64>,
+}
+
+/// An interval in flight. One still open at the exit ends at xi_end = 1.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Interval {
+    pub xi_start: f64,
+    pub xi_end: f64,
+    pub t_start: f64,
+    pub t_end: f64,
+}
+
+/// Uniform samples in time over the traverse (upward displacements positive, compressive force positive).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Series {
+    pub t: Vec<f64>,
+    pub xi: Vec<f64>,
+    /// Beam deflection under the oscillator (m).
+    pub w_load: Vec<f64>,
+    /// Unsprung mass displacement (m).
+    pub u: Vec<f64>,
+    /// Sprung mass displacement (m).
+    pub z: Vec<f64>,
+    /// Contact force (N), 0 in flight.
+    pub contact_force: Vec<f64>,
+    /// Beam deflection at midspan (m).
+    pub w_midspan: Vec<f64>,
+    pub in_contact: Vec<bool>,
+    /// Modal coordinates q (m), `modes` values per sample, for drawing the beam's shape.
+    #[serde(skip)]
+    pub modal: Vec<f64>,
+}
+
+impl Series {
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+}
+
+/// Extremes over every sample and every step end of the run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Summary {
+    /// N.
+    pub max_contact_force: f64,
+    /// N; below zero only with the bilateral law (where a unilateral contact would have separated).
+    pub min_contact_force: f64,
+    /// m.
+    pub min_w_load: f64,
+    /// m.
+    pub max_abs_w_midspan: f64,
+    pub separation_count: usize,
+    pub steps: usize,
+    pub rhs_evaluations: usize,
+}
+
+/// The result of one traverse.
+#[derive(Clone, Debug, Serialize)]
+pub struct Run {
+    /// Time to reach the exit (s), or where a bound stopped the run.
+    pub t_end: f64,
+    /// False when a bound (events, steps) stopped the run before the exit; `warnings` says which.
+    pub complete: bool,
+    pub separations: Vec<Interval>,
+    pub events: Vec<Event>,
+    pub series: Series,
+    pub summary: Summary,
+    pub warnings: Vec<String>,
+    #[serde(skip)]
+    pub modes: ModeShapes,
+}
+
+impl Run {
+    /// The beam's deflection w(x) (m) at `points` evenly spaced x/L from 0 to 1, at sample `sample` of the series.
+    pub fn beam_shape(&self, sample: usize, points: usize) -> Vec<(f64, f64)> {
+        let n = self.modes.count();
+        let Some(q) = self.series.modal.get(sample * n..(sample + 1) * n) else {
+            return Vec::new();
+        };
+        let mut psi = vec![0.0; n];
+        (0..points)
+            .map(|i| {
+                let xi = if points > 1 {
+                    i as f64 / (points - 1) as f64
+                } else {
+                    0.0
+                };
+                self.modes.values(xi * self.modes.length(), &mut psi);
+                (xi, dot(&psi, q))
+            })
+            .collect()
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
