@@ -14,6 +14,17 @@ const D: [f64; 7] = [
     69997945.0 / 29380423.0,
 ];
 
+/// A continuous extension of one accepted step on [t0, t1]: all that event location needs of an integrator, so that
+/// [`find_crossing`](super::find_crossing) serves every stepper that has one.
+pub trait DenseOutput {
+    /// Start of the step (s).
+    fn t0(&self) -> f64;
+    /// End of the step (s).
+    fn t1(&self) -> f64;
+    /// Writes the interpolated state at t ∈ [t0, t1] into `out`, a vector of the state dimension.
+    fn interpolate(&self, t: f64, out: &mut DVector<f64>);
+}
+
 /// Dense output of one accepted step on [t0, t1].
 ///
 /// Stored in Hairer's form (`dopri5.f`, CONTD5): with θ = (t − t0) / h,
@@ -97,6 +108,20 @@ impl DenseStep {
         for (i, value) in out.iter_mut().enumerate() {
             *value = r1[i] + theta * (r2[i] + theta1 * (r3[i] + theta * (r4[i] + theta1 * r5[i])));
         }
+    }
+}
+
+impl DenseOutput for DenseStep {
+    fn t0(&self) -> f64 {
+        DenseStep::t0(self)
+    }
+
+    fn t1(&self) -> f64 {
+        DenseStep::t1(self)
+    }
+
+    fn interpolate(&self, t: f64, out: &mut DVector<f64>) {
+        DenseStep::interpolate(self, t, out);
     }
 }
 

@@ -3,7 +3,7 @@
 
 use nalgebra::DVector;
 
-use super::DenseStep;
+use super::DenseOutput;
 
 /// Which way an event function must cross zero to count.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -39,8 +39,8 @@ enum Kept {
 /// bisection is taken whenever two iterations have not halved the bracket, which bounds the work by about three
 /// times that of bisection. A smooth g is located in about four iterations after the sampling. `time_tolerance` is
 /// raised to a few ulps of t when smaller, so that the loop ends.
-pub fn find_crossing(
-    step: &DenseStep,
+pub fn find_crossing<D: DenseOutput + ?Sized>(
+    step: &D,
     mut g: impl FnMut(f64, &DVector<f64>) -> f64,
     crossing: Crossing,
     interior_samples: usize,
@@ -118,8 +118,8 @@ const GRAZE_ITERATIONS: usize = 16;
 /// [`find_crossing`] for a caller that already knows g at both ends of the step (the end of the previous step, and
 /// the step's last stage, which the FSAL property evaluates at exactly (t1, y1)): saves two evaluations per step.
 #[allow(clippy::too_many_arguments)]
-pub fn find_crossing_with_ends(
-    step: &DenseStep,
+pub fn find_crossing_with_ends<D: DenseOutput + ?Sized>(
+    step: &D,
     mut g: impl FnMut(f64, &DVector<f64>) -> f64,
     (g_start, g_end): (f64, f64),
     crossing: Crossing,

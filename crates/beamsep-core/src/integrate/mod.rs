@@ -6,7 +6,8 @@
 //! onto them, and a restart after the state jumps (an impact changes velocities).
 //!
 //! - [`dopri5`]: the stepper, Dormand & Prince's 5(4) pair as in Hairer's DOPRI5;
-//! - [`dense`]: its continuous extension over one accepted step ([`DenseStep`]);
+//! - [`dense`]: its continuous extension over one accepted step ([`DenseStep`]), and the [`DenseOutput`] trait that
+//!   event location asks of any integrator's step;
 //! - [`events`]: the first crossing of an event function on a step's dense output, with the graze search.
 //!
 //! This is the hot loop of a run, so nothing here allocates after [`Dopri5::new`]: every work vector is owned by the
@@ -18,7 +19,7 @@ pub mod events;
 #[cfg(test)]
 mod testing;
 
-pub use dense::DenseStep;
+pub use dense::{DenseOutput, DenseStep};
 pub use dopri5::Dopri5;
 pub use events::{Crossing, find_crossing, find_crossing_with_ends};
 
