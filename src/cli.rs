@@ -10,7 +10,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use beamsep_core::convergence::mode_convergence;
 use beamsep_core::output;
 use beamsep_core::scenario::{Scenario, SetValue, ViewName};
-use beamsep_core::simulation::{RunOptions, simulate};
+use beamsep_core::simulation::{MAX_SAMPLES, RunOptions, simulate};
 use beamsep_core::sweep::{SweepPlan, SweepProgress};
 
 use crate::atomic_file::write_atomically;
@@ -117,9 +117,9 @@ struct OutputArgs {
 struct RunArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// Number of uniform time samples in the series.
-    #[arg(long, default_value_t = 1001, value_parser = clap::value_parser!(u32).range(2..=10_000_000))]
-    samples: u32,
+    /// Number of uniform time samples in the series, from 2 to 1000000 (the series is held in memory).
+    #[arg(long, default_value_t = 1001, value_parser = parse_samples)]
+    samples: usize,
     #[command(flatten)]
     output: OutputArgs,
 }
@@ -181,6 +181,19 @@ struct PresetsArgs {
     /// Also list the .toml files of this folder.
     #[arg(long, value_name = "DIR", default_value = "presets")]
     dir: PathBuf,
+}
+
+/// A sample count from 2 to [`MAX_SAMPLES`], refused with the reason (memory) rather than run out of it.
+fn parse_samples(text: &str) -> Result<usize, String> {
+    let samples: usize = text
+        .parse()
+        .map_err(|_| format!("expected a whole number from 2 to {MAX_SAMPLES}"))?;
+    if !(2..=MAX_SAMPLES).contains(&samples) {
+        return Err(format!(
+            "from 2 to {MAX_SAMPLES} samples: the series is held in memory, about 57 bytes a sample"
+        ));
+    }
+    Ok(samples)
 }
 
 fn parse_view(text: &str) -> Result<ViewName, String> {
@@ -262,8 +275,9 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
     let result = simulate(
         &scenario,
         &RunOptions {
-            samples: args.samples as usize,
+            samples: args.samples,
             cancel: None,
+            ..RunOptions::default()
         },
     )?;
     for warning in &result.warnings {

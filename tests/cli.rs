@@ -328,6 +328,24 @@ fn run_csv_has_every_sample_at_any_speed() {
     );
 }
 
+/// More samples than the stated maximum are refused before anything runs, with the bound and the reason.
+#[test]
+fn too_many_samples_are_refused_with_the_maximum() {
+    let scratch = Scratch::new("samples");
+    for samples in ["1000001", "1", "many"] {
+        let output = run(scratch.path(), &["run", "--samples", samples]);
+        assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+        assert!(output.stdout.is_empty());
+        let message = stderr(&output);
+        assert!(
+            message.contains(&format!("'{samples}' for '--samples")) && message.contains("1000000"),
+            "{message}"
+        );
+    }
+    let output = run(scratch.path(), &["run", "--samples", "1000001"]);
+    assert!(stderr(&output).contains("held in memory"));
+}
+
 /// A run stopped by a bound is a result, not a failure: status 0, the warning on stderr, `complete: false` and the
 /// samples up to where it stopped.
 #[test]

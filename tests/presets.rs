@@ -70,6 +70,7 @@ fn every_built_in_preset_runs_with_finite_results() {
             &RunOptions {
                 samples: 101,
                 cancel: None,
+                ..RunOptions::default()
             },
         )
         .unwrap_or_else(|e| panic!("{}: {e}", preset.name));

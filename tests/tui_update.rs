@@ -280,6 +280,7 @@ fn stale_results_are_ignored_and_fresh_ones_shown() {
             &RunOptions {
                 samples: 11,
                 cancel: None,
+                ..RunOptions::default()
             },
         )
         .unwrap();
@@ -379,6 +380,7 @@ fn playback_plays_steps_and_stops_at_the_exit() {
         &RunOptions {
             samples: 101,
             cancel: None,
+            ..RunOptions::default()
         },
     )
     .unwrap();

@@ -20,6 +20,11 @@ use super::message::{Command, JobError, JobKind, Message, PresetEntry, SolverJob
 /// Samples of a run's series: enough for a 200-column chart, as the command line's default.
 pub const SAMPLES: usize = 1001;
 
+/// Instants at which the shape view can draw the whole beam. Its playback steps through the series' samples, so the
+/// modal coordinates are kept at those same instants and the beam is drawn exactly under the oscillator's marker; that
+/// costs SAMPLES × N × 8 bytes (3.2 MB at the 400-mode maximum).
+pub const SHAPE_INSTANTS: usize = SAMPLES;
+
 /// Runs one solver job to its end on the calling thread, sending its progress and result.
 pub fn solve(job: SolverJob, cancel: &AtomicBool, send: &(dyn Fn(Message) + Sync)) {
     let started = Instant::now();
@@ -32,6 +37,7 @@ pub fn solve(job: SolverJob, cancel: &AtomicBool, send: &(dyn Fn(Message) + Sync
         JobKind::Main | JobKind::Compare => {
             let options = RunOptions {
                 samples: SAMPLES,
+                modal_samples: SHAPE_INSTANTS,
                 cancel: Some(cancel),
             };
             let result = simulate(&scenario, &options)

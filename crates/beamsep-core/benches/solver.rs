@@ -16,6 +16,7 @@ fn no_samples() -> RunOptions<'static> {
     RunOptions {
         samples: 0,
         cancel: None,
+        ..RunOptions::default()
     }
 }
 

@@ -39,6 +39,7 @@ pub fn mode_convergence(
                 &RunOptions {
                     samples: 0,
                     cancel: None,
+                    ..RunOptions::default()
                 },
             )?;
             Ok(ConvergenceRow {

@@ -157,7 +157,11 @@ impl SweepPlan {
         let value = self.values[index];
         let mut scenario = self.layers[layer].1.clone();
         scenario.set(&self.param, &value.to_string())?;
-        let options = RunOptions { samples: 0, cancel };
+        let options = RunOptions {
+            samples: 0,
+            cancel,
+            ..RunOptions::default()
+        };
         Ok(match simulate(&scenario, &options) {
             Ok(run) => SweepRun {
                 value,

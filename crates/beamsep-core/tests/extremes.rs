@@ -40,6 +40,7 @@ fn run_to_an_end(s: &Scenario) -> (Run, End) {
         &RunOptions {
             samples,
             cancel: None,
+            ..RunOptions::default()
         },
     )
     .expect("a valid scenario runs");

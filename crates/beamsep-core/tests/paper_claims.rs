@@ -40,6 +40,7 @@ fn run(scenario: &Scenario) -> Run {
     let options = RunOptions {
         samples: 2001,
         cancel: None,
+        ..RunOptions::default()
     };
     let run = simulate(scenario, &options).expect("the scenario runs");
     assert!(run.complete, "{}: {:?}", scenario.name, run.warnings);

@@ -299,7 +299,10 @@ fn check_run(scenario: &Scenario, run: &Run, samples: usize) -> Result<(), TestC
     ] {
         prop_assert_eq!(len, n, "series.{} has its own length", name);
     }
-    prop_assert_eq!(series.modal.len(), n * scenario.beam.modes);
+    prop_assert!(
+        run.modal.t.is_empty() && run.modal.q.is_empty(),
+        "no modal coordinates are kept unless asked for"
+    );
     for i in 1..n {
         prop_assert!(
             series.t[i] > series.t[i - 1],
@@ -548,7 +551,7 @@ proptest! {
     fn every_valid_scenario_runs_to_a_bound_or_the_exit(scenario in anywhere()) {
         prop_assert!(scenario.validate().is_ok(), "{:?}", scenario.validate());
         let samples = 200;
-        let run = simulate(&scenario, &RunOptions { samples, cancel: None });
+        let run = simulate(&scenario, &RunOptions { samples, cancel: None, ..RunOptions::default() });
         let run = match run {
             Ok(run) => run,
             // Where the explicit integrator cannot follow (a damper of 10⁹ N s/m on a 1 mg mass, say) the run ends with
@@ -567,7 +570,7 @@ proptest! {
     #[test]
     fn events_happen_where_the_force_or_the_gap_reaches_zero(scenario in near_the_paper()) {
         let samples = 3000;
-        let run = simulate(&scenario, &RunOptions { samples, cancel: None })
+        let run = simulate(&scenario, &RunOptions { samples, cancel: None, ..RunOptions::default() })
             .map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
         check_run(&scenario, &run, samples).map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
         check_event_values(&run, &scenario).map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
@@ -854,6 +857,7 @@ fn a_complete_run_has_every_requested_sample() {
         &RunOptions {
             samples: 1001,
             cancel: None,
+            ..RunOptions::default()
         },
     )
     .unwrap();
@@ -874,6 +878,7 @@ fn assert_no_pulling_contact(settings: &[(&str, &str)]) -> Run {
         &RunOptions {
             samples: 3000,
             cancel: None,
+            ..RunOptions::default()
         },
     )
     .unwrap();

@@ -79,7 +79,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         let k = nearest_sample(series, time);
         let beam: Vec<(f64, f64)> = shown
             .run
-            .beam_shape(k, points)
+            .beam_shape(series.t[k], points)
             .into_iter()
             .map(|(x, w)| (x, w * 1e3))
             .collect();

@@ -7,7 +7,10 @@ use std::sync::atomic::Ordering;
 use nalgebra::DVector;
 
 use super::dynamics::{Dynamics, Layout, Model, Phase, PointValues};
-use super::{Event, EventKind, Interval, Run, RunOptions, Series, SimError, Summary};
+use super::{
+    Event, EventKind, Interval, ModalSnapshots, Run, RunOptions, Series, SimError, Summary,
+    uniform_time,
+};
 use crate::contact::Impact;
 use crate::integrate::{Crossing, DenseStep, Dopri5, Stats, Tolerances, find_crossing_with_ends};
 use crate::scenario::{ContactLaw, Scenario};
@@ -36,8 +39,9 @@ pub(super) struct Simulation<'m, 'o> {
     max_steps: usize,
     tolerances: Tolerances,
     psi_midspan: Vec<f64>,
-    sample_times: Vec<f64>,
+    /// Index of the next series sample and of the next modal snapshot to take.
     next_sample: usize,
+    next_snapshot: usize,
     run: Run,
     scratch: DVector<f64>,
     y_event: DVector<f64>,
@@ -51,17 +55,6 @@ impl<'m, 'o> Simulation<'m, 'o> {
         let t_end = model.exit_time();
         let mut psi_midspan = vec![0.0; layout.n];
         model.modes.values(0.5 * model.length, &mut psi_midspan);
-        let samples = options.samples;
-        let sample_times = (0..samples)
-            .map(|i| {
-                if samples > 1 {
-                    // The fraction first, so that the last sample is t_end exactly and is not lost to rounding.
-                    t_end * (i as f64 / (samples - 1) as f64)
-                } else {
-                    0.0
-                }
-            })
-            .collect();
         let mut warnings = Vec::new();
         if model.constant_force.is_some() && scenario.contact.law != ContactLaw::Bilateral {
             warnings.push(format!(
@@ -84,14 +77,14 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 atol: scenario.solver.atol,
             },
             psi_midspan,
-            sample_times,
             next_sample: 0,
+            next_snapshot: 0,
             run: Run {
                 t_end,
                 complete: true,
                 separations: Vec::new(),
                 events: Vec::new(),
-                series: Series::default(),
+                series: Series::with_capacity(options.samples),
                 summary: Summary {
                     max_contact_force: f64::NEG_INFINITY,
                     min_contact_force: f64::INFINITY,
@@ -100,6 +93,10 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 },
                 warnings,
                 modes: model.modes.clone(),
+                modal: ModalSnapshots {
+                    t: Vec::with_capacity(options.modal_samples),
+                    q: Vec::with_capacity(options.modal_samples * layout.n),
+                },
             },
             scratch: DVector::zeros(layout.dimension()),
             y_event: DVector::zeros(layout.dimension()),
@@ -303,17 +300,30 @@ impl<'m, 'o> Simulation<'m, 'o> {
         }
     }
 
-    /// Records the uniform samples that fall in the step up to `until`.
+    /// Records the uniform samples and modal snapshots that fall in the step up to `until`.
     fn sample_until(&mut self, step: &DenseStep, until: f64) {
-        while let Some(&ts) = self.sample_times.get(self.next_sample) {
+        let (samples, snapshots) = (self.options.samples, self.options.modal_samples);
+        let mut y = std::mem::replace(&mut self.scratch, DVector::zeros(0));
+        while self.next_sample < samples {
+            let ts = uniform_time(self.next_sample, samples, self.t_end);
             if ts > until {
                 break;
             }
-            let mut y = std::mem::replace(&mut self.scratch, DVector::zeros(0));
             step.interpolate(ts.max(step.t0()), &mut y);
             self.record(ts, &y);
-            self.scratch = y;
         }
+        while self.next_snapshot < snapshots {
+            let ts = uniform_time(self.next_snapshot, snapshots, self.t_end);
+            if ts > until {
+                break;
+            }
+            step.interpolate(ts.max(step.t0()), &mut y);
+            let l = self.layout;
+            self.run.modal.t.push(ts);
+            self.run.modal.q.extend((0..l.n).map(|i| y[l.q(i)]));
+            self.next_snapshot += 1;
+        }
+        self.scratch = y;
     }
 
     /// Adds one sample (the next uniform time) to the series.
@@ -337,7 +347,6 @@ impl<'m, 'o> Simulation<'m, 'o> {
         series
             .in_contact
             .push(self.dynamics.phase == Phase::Contact);
-        series.modal.extend((0..l.n).map(|i| y[l.q(i)]));
         self.next_sample += 1;
     }
 
@@ -377,7 +386,7 @@ mod tests {
 
     use super::*;
     use crate::scenario::GRAVITY;
-    use crate::simulation::simulate;
+    use crate::simulation::{MAX_SAMPLES, simulate};
 
     /// A plastic landing (Eq. 18): the impulse balances the unsprung mass's and the beam's modal momenta,
     /// u̇ = ẇ after it, and the kinetic energy lost is ½(u̇⁻ − ẇ⁻)²/(1/m_u + 1/M) (PHYSICS.md "Reattachment").
@@ -482,10 +491,68 @@ mod tests {
         let options = RunOptions {
             samples: 10,
             cancel: Some(&cancel),
+            ..RunOptions::default()
         };
         assert!(matches!(
             simulate(&Scenario::default(), &options),
             Err(SimError::Cancelled)
         ));
+    }
+
+    /// The whole beam's shape at a kept instant agrees with the series at midspan, which is summed from the modal
+    /// coordinates by another path (the midspan shapes computed once), and the run keeps none unless asked.
+    #[test]
+    fn modal_snapshots_are_kept_only_when_asked_and_match_the_series() {
+        let scenario = Scenario::default();
+        let none = simulate(&scenario, &RunOptions::default()).unwrap();
+        assert!(none.modal.t.is_empty() && none.beam_shape(0.01, 3).is_empty());
+
+        let options = RunOptions {
+            samples: 101,
+            modal_samples: 101,
+            ..RunOptions::default()
+        };
+        let run = simulate(&scenario, &options).unwrap();
+        assert_eq!(run.modal.t, run.series.t);
+        assert_eq!(run.modal.q.len(), 101 * scenario.beam.modes);
+        for (k, &t) in run.series.t.iter().enumerate() {
+            let shape = run.beam_shape(t, 3);
+            assert_eq!(shape[1].0, 0.5);
+            let w = shape[1].1;
+            let expected = run.series.w_midspan[k];
+            assert!(
+                (w - expected).abs() <= 1e-12 * run.summary.max_abs_w_midspan,
+                "t = {t}: {w} vs {expected}"
+            );
+            // Pinned-pinned: no deflection at the supports.
+            assert!(shape[0].1.abs() < 1e-15 && shape[2].1.abs() < 1e-12 * w.abs().max(1e-9));
+        }
+        // Between two kept instants the shape lies between theirs (linear interpolation of q).
+        let mid = 0.5 * (run.modal.t[40] + run.modal.t[41]);
+        let (a, b) = (run.series.w_midspan[40], run.series.w_midspan[41]);
+        let w = run.beam_shape(mid, 3)[1].1;
+        assert!((w - 0.5 * (a + b)).abs() <= 1e-12 * run.summary.max_abs_w_midspan);
+    }
+
+    #[test]
+    fn more_samples_than_the_maximum_are_refused() {
+        for (samples, modal_samples, what) in [
+            (MAX_SAMPLES + 1, 0, "samples"),
+            (10, MAX_SAMPLES + 1, "modal_samples"),
+        ] {
+            let options = RunOptions {
+                samples,
+                modal_samples,
+                ..RunOptions::default()
+            };
+            let error = simulate(&Scenario::default(), &options).unwrap_err();
+            assert_eq!(
+                error.to_string(),
+                format!(
+                    "{what} = {}: at most 1000000 samples a run",
+                    MAX_SAMPLES + 1
+                )
+            );
+        }
     }
 }

@@ -18,15 +18,39 @@ mod event_loop;
 mod run;
 
 pub use dynamics::Model;
-pub use run::{Event, EventKind, Interval, Run, Series, Summary};
+pub use run::{Event, EventKind, Interval, ModalSnapshots, Run, Series, Summary};
 
 use event_loop::Simulation;
 
-/// Settings of one run that are not part of the physics.
+/// Time of sample `i` of `count` uniform samples over [0, t_end] (s): the fraction first, so that the last sample is
+/// t_end exactly and is not lost to rounding.
+fn uniform_time(i: usize, count: usize, t_end: f64) -> f64 {
+    if count > 1 {
+        t_end * (i as f64 / (count - 1) as f64)
+    } else {
+        0.0
+    }
+}
+
+/// The most samples a run keeps, in its series or its modal snapshots.
+///
+/// The series holds 7 numbers and a flag a sample (57 bytes), so a million samples are about 57 MB: more than any plot
+/// or table needs (at 360 km/h on the paper's beam that is a sample every 45 ns, far finer than the integrator's
+/// steps), and still well inside a laptop's memory. The bound turns a typo (`--samples 1000000000`) into an error
+/// instead of an exhausted machine.
+pub const MAX_SAMPLES: usize = 1_000_000;
+
+/// Settings of one run that are not part of the physics. Build it with `..RunOptions::default()` so that a new setting
+/// does not break callers.
 #[derive(Clone, Copy, Debug)]
 pub struct RunOptions<'a> {
-    /// Number of uniform time samples in the series (0 for none: sweeps need only the events).
+    /// Number of uniform time samples in the series (0 for none: sweeps need only the events), at most
+    /// [`MAX_SAMPLES`].
     pub samples: usize,
+    /// Number of uniform instants at which all N modal coordinates are kept, for [`Run::beam_shape`] (0 for none, the
+    /// default: only the explorer's shape view draws the whole beam). They cost N × 8 bytes an instant; at most
+    /// [`MAX_SAMPLES`]. With as many as `samples` the instants are those of the series.
+    pub modal_samples: usize,
     /// Checked every step; when set the run ends with [`SimError::Cancelled`].
     pub cancel: Option<&'a AtomicBool>,
 }
@@ -35,6 +59,7 @@ impl Default for RunOptions<'_> {
     fn default() -> Self {
         RunOptions {
             samples: 1001,
+            modal_samples: 0,
             cancel: None,
         }
     }
@@ -49,10 +74,23 @@ pub enum SimError {
     Cancelled,
     #[error("the integrator failed at x/L = {xi:.4}: {source}")]
     Integrator { xi: f64, source: IntegratorError },
+    #[error("{what} = {requested}: at most {MAX_SAMPLES} samples a run")]
+    TooManySamples {
+        what: &'static str,
+        requested: usize,
+    },
 }
 
 /// Runs one traverse of the scenario.
 pub fn simulate(scenario: &Scenario, options: &RunOptions) -> Result<Run, SimError> {
+    for (what, requested) in [
+        ("samples", options.samples),
+        ("modal_samples", options.modal_samples),
+    ] {
+        if requested > MAX_SAMPLES {
+            return Err(SimError::TooManySamples { what, requested });
+        }
+    }
     let model = Model::new(scenario)?;
     Simulation::new(&model, scenario, options).run()
 }

@@ -52,12 +52,23 @@ pub struct Series {
     /// Beam deflection at midspan (m).
     pub w_midspan: Vec<f64>,
     pub in_contact: Vec<bool>,
-    /// Modal coordinates q (m), `modes` values per sample, for drawing the beam's shape.
-    #[serde(skip)]
-    pub modal: Vec<f64>,
 }
 
 impl Series {
+    /// An empty series with room for `samples` samples, so that a long one is allocated once and never twice over.
+    pub fn with_capacity(samples: usize) -> Series {
+        Series {
+            t: Vec::with_capacity(samples),
+            xi: Vec::with_capacity(samples),
+            w_load: Vec::with_capacity(samples),
+            u: Vec::with_capacity(samples),
+            z: Vec::with_capacity(samples),
+            contact_force: Vec::with_capacity(samples),
+            w_midspan: Vec::with_capacity(samples),
+            in_contact: Vec::with_capacity(samples),
+        }
+    }
+
     pub fn len(&self) -> usize {
         self.t.len()
     }
@@ -97,15 +108,48 @@ pub struct Run {
     pub warnings: Vec<String>,
     #[serde(skip)]
     pub modes: ModeShapes,
+    /// The modal coordinates at the instants [`RunOptions::modal_samples`](super::RunOptions) asked for.
+    #[serde(skip)]
+    pub modal: ModalSnapshots,
+}
+
+/// All N modal coordinates q (m) at uniform instants of the traverse, for drawing the whole beam.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ModalSnapshots {
+    /// The instants (s), increasing.
+    pub t: Vec<f64>,
+    /// N values an instant, instant after instant.
+    pub q: Vec<f64>,
 }
 
 impl Run {
-    /// The beam's deflection w(x) (m) at `points` evenly spaced x/L from 0 to 1, at sample `sample` of the series.
-    pub fn beam_shape(&self, sample: usize, points: usize) -> Vec<(f64, f64)> {
+    /// The beam's deflection w(x) (m) at `points` evenly spaced x/L from 0 to 1, at time `t` (s): the modal
+    /// coordinates are interpolated linearly between the two kept instants around t (exact at a kept instant; q is
+    /// continuous, also at an impact). Empty when the run kept no modal coordinates.
+    pub fn beam_shape(&self, t: f64, points: usize) -> Vec<(f64, f64)> {
         let n = self.modes.count();
-        let Some(q) = self.series.modal.get(sample * n..(sample + 1) * n) else {
+        let kept = &self.modal;
+        if kept.t.is_empty() || kept.q.len() != n * kept.t.len() {
             return Vec::new();
+        }
+        let after = kept.t.partition_point(|&tk| tk < t).min(kept.t.len() - 1);
+        let before = after.saturating_sub(1);
+        let span = kept.t[after] - kept.t[before];
+        let fraction = if span > 0.0 {
+            ((t - kept.t[before]) / span).clamp(0.0, 1.0)
+        } else {
+            1.0
         };
+        let (q0, q1) = (
+            &kept.q[before * n..(before + 1) * n],
+            &kept.q[after * n..(after + 1) * n],
+        );
+        // (1 − f) q0 + f q1 rather than q0 + f (q1 − q0): exactly q1 at f = 1 and q0 at f = 0.
+        let q: Vec<f64> = q0
+            .iter()
+            .zip(q1)
+            .map(|(a, b)| (1.0 - fraction) * a + fraction * b)
+            .collect();
         let mut psi = vec![0.0; n];
         (0..points)
             .map(|i| {
@@ -115,7 +159,7 @@ impl Run {
                     0.0
                 };
                 self.modes.values(xi * self.modes.length(), &mut psi);
-                (xi, dot(&psi, q))
+                (xi, dot(&psi, &q))
             })
             .collect()
     }
