@@ -8,6 +8,10 @@
 use std::process::{Command, Stdio};
 
 /// Runs the binary with `args`, its output thrown away, and returns its exit status and peak resident set (MB).
+#[expect(
+    clippy::zombie_processes,
+    reason = "the child is reaped by wait4, which also reports its peak memory"
+)]
 fn peak_memory_mb(args: &[&str]) -> (i32, f64) {
     let child = Command::new(env!("CARGO_BIN_EXE_beamsep"))
         .args(args)
