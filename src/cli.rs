@@ -283,15 +283,10 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
     for warning in &result.warnings {
         eprintln!("warning: {warning}");
     }
+    let provenance = provenance(&scenario);
     write_output(&args.output, |out, format| match format {
-        Format::Json => {
-            let mut doc = output::run_json(&result)?;
-            doc["name"] = scenario.name.clone().into();
-            serde_json::to_writer_pretty(&mut *out, &doc)?;
-            writeln!(out)?;
-            Ok(())
-        }
-        Format::Csv => Ok(output::write_run_csv(&result, out)?),
+        Format::Json => Ok(output::write_run_json(&result, &provenance, out)?),
+        Format::Csv => Ok(output::write_run_csv(&result, &provenance, out)?),
     })
 }
 
@@ -364,13 +359,15 @@ fn sweep(args: SweepArgs) -> anyhow::Result<()> {
             eprintln!("warning: {} = {}{label}: {w}", plan.param, run.value);
         }
     }
+    // The scenario as swept: its [sweep] section is the sweep that ran, so the output reruns as a preset.
+    let swept = Scenario {
+        sweep: spec,
+        ..scenario
+    };
+    let provenance = provenance(&swept);
     write_output(&args.output, |out, format| match format {
-        Format::Json => {
-            serde_json::to_writer_pretty(&mut *out, &output::sweep_json(&plan, &layers)?)?;
-            writeln!(out)?;
-            Ok(())
-        }
-        Format::Csv => Ok(output::write_sweep_csv(&plan, &layers, out)?),
+        Format::Json => Ok(output::write_sweep_json(&plan, &layers, &provenance, out)?),
+        Format::Csv => Ok(output::write_sweep_csv(&plan, &layers, &provenance, out)?),
     })
 }
 
@@ -403,8 +400,7 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
     let rows = mode_convergence(&scenario, &args.modes)?;
     let mut out = std::io::stdout().lock();
     if args.json {
-        serde_json::to_writer_pretty(&mut out, &rows)?;
-        writeln!(out)?;
+        output::write_convergence_json(&rows, &provenance(&scenario), &mut out)?;
         return Ok(());
     }
     writeln!(
@@ -463,6 +459,14 @@ fn list_presets(args: PresetsArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// What made an output: this program's version and the scenario as it ran.
+fn provenance(scenario: &Scenario) -> output::Provenance<'_> {
+    output::Provenance {
+        version: env!("CARGO_PKG_VERSION"),
+        scenario,
+    }
 }
 
 /// Writes a result to stdout, or atomically to a new file (a temporary file renamed into place, so a failure never

@@ -285,16 +285,45 @@ fn run_json_has_the_documented_keys_and_one_value_per_sample() {
     }
 }
 
+/// The lines of a CSV output split into its `#` comments, with the prefix removed, and its table.
+fn comments_and_table(text: &str) -> (String, Vec<&str>) {
+    let comments: Vec<&str> = text
+        .lines()
+        .take_while(|l| l.starts_with('#'))
+        .map(|l| l.strip_prefix("# ").unwrap_or(l.trim_start_matches('#')))
+        .collect();
+    let table = text.lines().skip(comments.len()).collect();
+    (comments.join("\n"), table)
+}
+
 #[test]
-fn run_csv_has_a_header_and_one_row_per_sample() {
+fn run_csv_has_provenance_comments_a_header_and_one_row_per_sample() {
     let scratch = Scratch::new("csv");
     let output = run(
         scratch.path(),
-        &["run", "--format", "csv", "--samples", "40"],
+        &[
+            "run",
+            "--format",
+            "csv",
+            "--samples",
+            "40",
+            "--set",
+            "oscillator.speed_kmh=260",
+        ],
     );
     assert!(output.status.success(), "{}", stderr(&output));
     let text = String::from_utf8(output.stdout).unwrap();
-    let lines: Vec<&str> = text.lines().collect();
+    assert!(
+        text.starts_with(&format!("# # beamsep {}\n", env!("CARGO_PKG_VERSION"))),
+        "{text}"
+    );
+    let (comments, lines) = comments_and_table(&text);
+    let mut expected = Scenario::default();
+    expected.set("oscillator.speed_kmh", "260").unwrap();
+    assert_eq!(
+        Scenario::from_toml(&comments, "the CSV comments").expect("the comments are a preset"),
+        expected
+    );
     assert_eq!(
         lines[0],
         "t,xi,w_load,u,z,contact_force,w_midspan,in_contact"
@@ -304,6 +333,73 @@ fn run_csv_has_a_header_and_one_row_per_sample() {
         lines[1..].iter().all(|l| l.split(',').count() == 8),
         "every row has 8 fields"
     );
+}
+
+/// The `scenario` of a run's JSON, saved as a preset file and run again, gives the same document.
+#[test]
+fn run_json_scenario_saved_as_a_preset_reruns_to_the_same_result() {
+    let scratch = Scratch::new("rerun");
+    let settings = [
+        "--set",
+        "oscillator.speed_kmh=300",
+        "--set",
+        "contact.law=restitution",
+        "--set",
+        "contact.restitution=0.6",
+        "--set",
+        "beam.supports=fixed-pinned",
+    ];
+    let first = run(
+        scratch.path(),
+        &[&["run", "--samples", "30"], &settings[..]].concat(),
+    );
+    assert!(first.status.success(), "{}", stderr(&first));
+    let doc: serde_json::Value = serde_json::from_slice(&first.stdout).unwrap();
+    assert_eq!(doc["version"], env!("CARGO_PKG_VERSION"));
+    assert_eq!(doc["scenario"]["contact"]["law"], "restitution");
+    let preset = scratch.write(
+        "saved.toml",
+        &toml::to_string(&doc["scenario"]).expect("the scenario is a TOML table"),
+    );
+    let again = run(
+        scratch.path(),
+        &["run", "--samples", "30", "--preset", &preset],
+    );
+    assert!(again.status.success(), "{}", stderr(&again));
+    let doc_again: serde_json::Value = serde_json::from_slice(&again.stdout).unwrap();
+    assert_eq!(doc_again, doc);
+    assert!(
+        !doc["events"].as_array().unwrap().is_empty(),
+        "the run has events to compare"
+    );
+}
+
+/// `convergence --json` is an object with the version, the scenario and one row per mode count.
+#[test]
+fn convergence_json_carries_the_scenario_and_the_rows() {
+    let scratch = Scratch::new("convergence");
+    let output = run(
+        scratch.path(),
+        &[
+            "convergence",
+            "--json",
+            "--modes",
+            "4,8",
+            "--set",
+            "oscillator.speed_kmh=200",
+        ],
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    let doc: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON on stdout");
+    assert_eq!(doc["version"], env!("CARGO_PKG_VERSION"));
+    assert_eq!(doc["scenario"]["oscillator"]["speed_kmh"], 200.0);
+    let modes: Vec<u64> = doc["rows"]
+        .as_array()
+        .expect("rows is an array")
+        .iter()
+        .map(|r| r["modes"].as_u64().unwrap())
+        .collect();
+    assert_eq!(modes, vec![4, 8]);
 }
 
 /// Where t_end·i/(n − 1) at i = n − 1 rounds above t_end, the last row (at the exit) was missing: 265 km/h with the
@@ -322,10 +418,8 @@ fn run_csv_has_every_sample_at_any_speed() {
         ],
     );
     assert!(output.status.success(), "{}", stderr(&output));
-    assert_eq!(
-        String::from_utf8(output.stdout).unwrap().lines().count(),
-        1 + 1001
-    );
+    let text = String::from_utf8(output.stdout).unwrap();
+    assert_eq!(comments_and_table(&text).1.len(), 1 + 1001);
 }
 
 /// More samples than the stated maximum are refused before anything runs, with the bound and the reason.
@@ -560,6 +654,29 @@ fn sweep_json_has_the_documented_shape() {
         !runs[2]["separations"].as_array().unwrap().is_empty(),
         "at 350 km/h the oscillator separates"
     );
+
+    // The scenario holds the sweep as it ran: saved as a preset, `sweep` with no flags reruns it.
+    assert_eq!(doc["version"], env!("CARGO_PKG_VERSION"));
+    let sweep = &doc["scenario"]["sweep"];
+    assert_eq!(
+        (
+            &sweep["param"],
+            &sweep["from"],
+            &sweep["to"],
+            &sweep["steps"]
+        ),
+        (
+            &"oscillator.speed_kmh".into(),
+            &150.0.into(),
+            &350.0.into(),
+            &3.into()
+        )
+    );
+    let preset = scratch.write("swept.toml", &toml::to_string(&doc["scenario"]).unwrap());
+    let again = run(scratch.path(), &["sweep", "--preset", &preset]);
+    assert!(again.status.success(), "{}", stderr(&again));
+    let doc_again: serde_json::Value = serde_json::from_slice(&again.stdout).unwrap();
+    assert_eq!(doc_again, doc);
 }
 
 #[test]

@@ -1,11 +1,42 @@
-//! Results for scripts: JSON documents and CSV tables of runs and sweeps.
+//! Results for scripts: JSON documents and CSV tables of runs, sweeps and mode-convergence studies.
+//!
+//! Every output says what made it ([`Provenance`]): the program's version and the full resolved scenario, as a table
+//! with the preset's own keys, so that it can be saved as a `.toml` and rerun to the same result. JSON documents carry
+//! them as `"version"` and `"scenario"`; CSV tables begin with `#` comment lines: a version line, then the scenario's
+//! TOML, each line prefixed `# ` (with the prefix removed they are a preset file).
 
 use std::io::Write;
 
 use serde::Serialize;
 
+use crate::convergence::ConvergenceRow;
+use crate::scenario::Scenario;
 use crate::simulation::Run;
 use crate::sweep::{SweepLayer, SweepPlan};
+
+/// What made an output: the program version and the scenario exactly as it ran.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Provenance<'a> {
+    /// The program version (the binary's `CARGO_PKG_VERSION`).
+    pub version: &'a str,
+    pub scenario: &'a Scenario,
+}
+
+impl Provenance<'_> {
+    /// The `#` comment lines that open a CSV table: `# # beamsep VERSION`, then the scenario's TOML, each line
+    /// prefixed `# ` (an empty line as a lone `#`), so that the lines with `# ` removed read back as a preset.
+    fn write_csv_comments(&self, out: &mut impl Write) -> std::io::Result<()> {
+        writeln!(out, "# # beamsep {}", self.version)?;
+        for line in self.scenario.to_toml().lines() {
+            if line.is_empty() {
+                writeln!(out, "#")?;
+            } else {
+                writeln!(out, "# {line}")?;
+            }
+        }
+        Ok(())
+    }
+}
 
 /// Why a result could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -35,15 +66,50 @@ impl OutputError {
     }
 }
 
-/// The JSON document of one run: separations, events, series, summary, warnings.
-pub fn run_json(run: &Run) -> Result<serde_json::Value, OutputError> {
-    check_finite(run)?;
-    Ok(serde_json::to_value(run)?)
+#[derive(Serialize)]
+struct RunDocument<'a> {
+    #[serde(flatten)]
+    provenance: &'a Provenance<'a>,
+    /// The scenario's name, also at the top for a quick look.
+    name: &'a str,
+    #[serde(flatten)]
+    run: &'a Run,
 }
 
-/// The series of one run as CSV, one row per sample, with a header.
-pub fn write_run_csv(run: &Run, out: impl Write) -> Result<(), OutputError> {
+/// Writes the JSON document of one run (version, scenario, name, separations, events, series, summary, warnings),
+/// pretty-printed and ended by a newline, straight to `out` (no document tree is built, so a long series costs no
+/// second copy).
+pub fn write_run_json(
+    run: &Run,
+    provenance: &Provenance,
+    mut out: impl Write,
+) -> Result<(), OutputError> {
     check_finite(run)?;
+    let doc = RunDocument {
+        provenance,
+        name: &provenance.scenario.name,
+        run,
+    };
+    serde_json::to_writer_pretty(&mut out, &doc)?;
+    writeln!(out)?;
+    Ok(())
+}
+
+/// Writes `value` pretty-printed and ended by a newline.
+fn write_json(value: &impl Serialize, mut out: impl Write) -> Result<(), OutputError> {
+    serde_json::to_writer_pretty(&mut out, value)?;
+    writeln!(out)?;
+    Ok(())
+}
+
+/// The series of one run as CSV, one row per sample, with a header, after the provenance comments.
+pub fn write_run_csv(
+    run: &Run,
+    provenance: &Provenance,
+    mut out: impl Write,
+) -> Result<(), OutputError> {
+    check_finite(run)?;
+    provenance.write_csv_comments(&mut out)?;
     let mut csv = csv::Writer::from_writer(out);
     csv.write_record([
         "t",
@@ -76,6 +142,8 @@ pub fn write_run_csv(run: &Run, out: impl Write) -> Result<(), OutputError> {
 
 #[derive(Serialize)]
 struct SweepDocument<'a> {
+    #[serde(flatten)]
+    provenance: &'a Provenance<'a>,
     param: &'a str,
     #[serde(skip_serializing_if = "Option::is_none")]
     overlay: Option<&'a str>,
@@ -85,27 +153,49 @@ struct SweepDocument<'a> {
     layers: Option<&'a [SweepLayer]>,
 }
 
-/// `{"param": KEY, "runs": [{"value", "separations"}]}`, plus `overlay` and `layers` when the sweep has an overlay.
-pub fn sweep_json(
+/// Writes `{"version", "scenario", "param": KEY, "runs": [{"value", "separations"}]}`, plus `overlay` and `layers` when
+/// the sweep has an overlay.
+pub fn write_sweep_json(
     plan: &SweepPlan,
     layers: &[SweepLayer],
-) -> Result<serde_json::Value, OutputError> {
+    provenance: &Provenance,
+    out: impl Write,
+) -> Result<(), OutputError> {
     let doc = SweepDocument {
+        provenance,
         param: &plan.param,
         overlay: plan.overlay.as_deref(),
         runs: layers.first().map_or(&[], |l| l.runs.as_slice()),
         layers: plan.overlay.is_some().then_some(layers),
     };
-    Ok(serde_json::to_value(doc)?)
+    write_json(&doc, out)
 }
 
-/// One row per separation interval (a run without separation has one row with empty interval fields); the overlay
-/// column is there only when the sweep has an overlay.
+#[derive(Serialize)]
+struct ConvergenceDocument<'a> {
+    #[serde(flatten)]
+    provenance: &'a Provenance<'a>,
+    rows: &'a [ConvergenceRow],
+}
+
+/// Writes `{"version", "scenario", "rows": [...]}`, one row per mode count.
+pub fn write_convergence_json(
+    rows: &[ConvergenceRow],
+    provenance: &Provenance,
+    out: impl Write,
+) -> Result<(), OutputError> {
+    write_json(&ConvergenceDocument { provenance, rows }, out)
+}
+
+/// One row per separation interval (a run without separation has one row with empty interval fields), after the
+/// provenance comments; the overlay column is there only when the sweep has an overlay.
 pub fn write_sweep_csv(
     plan: &SweepPlan,
     layers: &[SweepLayer],
-    out: impl Write,
+    provenance: &Provenance,
+    mut out: impl Write,
 ) -> Result<(), OutputError> {
+    provenance.write_csv_comments(&mut out)?;
     let mut csv = csv::Writer::from_writer(out);
     let mut header = vec![plan.param.clone()];
     header.extend(plan.overlay.clone());

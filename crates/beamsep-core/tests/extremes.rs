@@ -50,7 +50,12 @@ fn run_to_an_end(s: &Scenario) -> (Run, End) {
         "{} events",
         run.events.len()
     );
-    output::run_json(&run).expect("every number of the run is finite");
+    let provenance = output::Provenance {
+        version: "test",
+        scenario: s,
+    };
+    output::write_run_json(&run, &provenance, std::io::sink())
+        .expect("every number of the run is finite");
     let exit_time = Model::new(s).unwrap().exit_time();
     let bound = |name: &str| {
         run.warnings

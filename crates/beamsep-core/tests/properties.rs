@@ -264,11 +264,12 @@ fn check_run(scenario: &Scenario, run: &Run, samples: usize) -> Result<(), TestC
     }
 
     // Finite: the output writer refuses NaN and infinities, so this is what a script would get.
-    prop_assert!(
-        output::run_json(run).is_ok(),
-        "{:?}",
-        output::run_json(run).err()
-    );
+    let provenance = output::Provenance {
+        version: "test",
+        scenario,
+    };
+    let written = output::write_run_json(run, &provenance, std::io::sink());
+    prop_assert!(written.is_ok(), "{:?}", written.err());
     prop_assert!(run.t_end.is_finite());
     for e in &run.events {
         prop_assert!(
