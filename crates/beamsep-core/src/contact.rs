@@ -31,13 +31,12 @@ pub struct Impact {
 
 impl Impact {
     /// The landing for an unsprung-mass velocity `u_dot` and a beam velocity under it `w_dot` (total derivative,
-    /// Ψq̇ + ẋΨ′q), both m/s, upward positive, with u_dot < w_dot (the gap closing).
+    /// Ψq̇ + ẋΨ′q), both m/s, upward positive, with u_dot ≤ w_dot (the gap closing: the event loop lands only then).
     ///
     /// Plastic: p = (ẇ⁻ − u̇⁻)/(1/m_u + 1/M) (Eq. 18), so that u̇⁺ = ẇ⁺. Restitution: (1 + e) times that, so that
     /// u̇⁺ − ẇ⁺ = −e (u̇⁻ − ẇ⁻). Velocity matching: no impulse; the mass takes the beam's velocity.
     pub fn landing(&self, u_dot: f64, w_dot: f64) -> Landing {
-        // A gap closing at a negative speed is rounding (a landing located a hair late): never pull the beam up.
-        let closing = (w_dot - u_dot).max(0.0);
+        let closing = w_dot - u_dot;
         let plastic = closing / (1.0 / self.unsprung_mass + self.inverse_point_mass);
         match self.law {
             ContactLaw::Bilateral | ContactLaw::VelocityMatching => Landing {

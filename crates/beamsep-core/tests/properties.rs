@@ -352,6 +352,9 @@ fn check_run(scenario: &Scenario, run: &Run, samples: usize) -> Result<(), TestC
                     ContactLaw::VelocityMatching => {
                         prop_assert_eq!(p, 0.0, "velocity matching has no impact")
                     }
+                    // The impulse is not clamped: its sign is that of the closing velocity ẇ − u̇ at the landing,
+                    // so this checks that every landing closes, with no rounding allowance (the landing's event
+                    // function and the impulse use the same u̇ − ẇ).
                     _ => prop_assert!(p >= 0.0, "a landing pushes the beam down: impulse {}", p),
                 }
                 if e.kind == EventKind::Bounce {

@@ -258,6 +258,9 @@ pub(super) struct PointValues {
     pub(super) force: f64,
     /// u − w (m), 0 in contact.
     pub(super) gap: f64,
+    /// u̇ − ẇ (m/s), the gap's rate from the state's velocities (ẇ the total derivative under the moving point); 0 in
+    /// contact. A landing's impulse is computed from exactly this difference.
+    pub(super) gap_rate: f64,
 }
 
 impl<'m> Dynamics<'m> {
@@ -291,22 +294,19 @@ impl<'m> Dynamics<'m> {
     }
 
     pub(super) fn values_from(&self, t: f64, y: &DVector<f64>, s: &PointSums) -> PointValues {
-        let (force, gap) = match self.phase {
-            Phase::Contact => (self.model.contact_force_from(y, s), 0.0),
-            Phase::Flight => (
-                0.0,
-                y[Layout {
-                    n: self.model.modes.count(),
-                }
-                .u()]
-                    - s.w,
-            ),
+        let l = Layout {
+            n: self.model.modes.count(),
+        };
+        let (force, gap, gap_rate) = match self.phase {
+            Phase::Contact => (self.model.contact_force_from(y, s), 0.0, 0.0),
+            Phase::Flight => (0.0, y[l.u()] - s.w, y[l.ud()] - s.w_dot),
         };
         PointValues {
             t,
             w: s.w,
             force,
             gap,
+            gap_rate,
         }
     }
 

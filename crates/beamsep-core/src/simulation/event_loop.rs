@@ -23,6 +23,12 @@ use crate::scenario::{ContactLaw, Scenario};
 const EVENT_SAMPLES_NEAR: usize = 3;
 const EVENT_SAMPLES_FAR: usize = 1;
 
+/// The weight (s) of the gap's rate in the landing's event function ([`Simulation::locate_event`]). Any positive weight
+/// keeps the root. With 1 s the function equals gap + tolerance wherever the gap closes faster than |gap + tolerance|
+/// per second, which near an ordinary landing's root (a few atol) is any speed above about 1e-7 m/s, so ordinary
+/// landings are located exactly as by the gap alone; and a weight of at least 1 never rounds a positive rate to zero.
+const RATE_WEIGHT: f64 = 1.0;
+
 /// The fewest integrator steps a traverse takes (the step is capped at 1/MIN_STEPS of the traverse time).
 const MIN_STEPS: f64 = 64.0;
 
@@ -194,8 +200,18 @@ impl<'m, 'o> Simulation<'m, 'o> {
         ));
     }
 
-    /// The first event inside the step, if any: the contact force falling through zero in contact, the gap closing
-    /// (falling through −tolerance, so that a gap starting at zero after separation is not taken for a landing) in flight.
+    /// The first event inside the step, if any: the contact force falling through zero in contact; in flight the first
+    /// instant at which the gap is at or below −tolerance (so that a gap starting at zero after separation is not taken
+    /// for a landing) while closing, u̇ − ẇ ≤ 0.
+    ///
+    /// The landing's event function is max(gap + tolerance, RATE_WEIGHT · (u̇ − ẇ)), which is ≤ 0 exactly where both
+    /// are. The gap alone is not enough: just after a separation the true gap opens like (t − t_s)³ (the force, and so
+    /// the relative acceleration, is zero there), while the computed gap u − Ψq carries the integration error of u and
+    /// of every q, bounded per component by atol + rtol·|y|, not by atol. Where rtol·|u| ≫ atol the computed gap can
+    /// dip below −atol while the velocities say it opens; that was taken for a landing with a separating velocity, a
+    /// negative impulse that pulled the beam up. Requiring a closing rate, from the same u̇ − ẇ the impulse is computed
+    /// from, makes every landing's impulse ≥ 0 with no clamp. A mass that the error has put a hair inside the beam
+    /// lands when its rate turns closing (a touch, with no impulse to speak of).
     fn locate_event(
         &mut self,
         step: &DenseStep,
@@ -209,7 +225,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
         let gap_tolerance = self.gap_tolerance;
         let event_value = |v: &PointValues| match phase {
             Phase::Contact => v.force,
-            Phase::Flight => v.gap + gap_tolerance,
+            Phase::Flight => (v.gap + gap_tolerance).max(RATE_WEIGHT * v.gap_rate),
         };
         let near = phase == Phase::Flight || start.force.min(end.force) < 0.5 * self.model.weight();
         let interior_samples = if near {
@@ -553,6 +569,39 @@ mod tests {
                     MAX_SAMPLES + 1
                 )
             );
+        }
+    }
+
+    /// Found by the property tests: a 1 mg unsprung mass under 10⁷ kg on a soft cantilever, at a loose rtol. 3.7 ns
+    /// after the separation the computed gap was −2e-10 m, far below −atol = −1.6e-12 m, while u̇ − ẇ = +5e-3 m/s
+    /// (opening): the gap alone took that for a landing, with an impulse of −5.1e-9 N s. With the closing rate
+    /// required there is no such landing, and every impulse is ≥ 0 unclamped.
+    #[test]
+    fn a_gap_error_just_after_separation_is_not_a_landing() {
+        let mut s = Scenario::default();
+        s.beam.supports = crate::modes::Supports::FixedFree;
+        s.beam.length = 0.093_614_000_186_187_4;
+        s.beam.flexural_rigidity = 1.0;
+        s.beam.mass_per_length = 277_785.721_080_571_9;
+        s.beam.modes = 4;
+        s.oscillator.sprung_mass = 1e7;
+        s.oscillator.unsprung_mass = 1e-6;
+        s.oscillator.stiffness = 38_593.885_254_699_766;
+        s.oscillator.damping = 0.0;
+        s.oscillator.speed_kmh = 0.165_306_020_234_131_07;
+        s.contact.restitution = 0.0;
+        s.contact.stick_speed = 1e-9;
+        s.solver.rtol = 0.001_689_677_099_595_839_3;
+        s.solver.atol = 1.593_879_951_411_894e-12;
+        s.solver.event_tolerance = 7.302_495_429_225e-9;
+        s.solver.max_events = 2;
+        s.solver.max_steps = 65;
+        let run = simulate(&s, &RunOptions::default()).unwrap();
+        let separation = run.events[0];
+        assert_eq!(separation.kind, EventKind::Separation);
+        for landing in &run.events[1..] {
+            assert!(landing.impulse.unwrap() >= 0.0, "{:?}", run.events);
+            assert!(landing.t - separation.t > 1e-6, "{:?}", run.events);
         }
     }
 }
