@@ -18,9 +18,9 @@ pub(super) enum Phase {
 pub struct Model {
     pub(super) modes: ModeShapes,
     /// ωₙ² (1/s²).
-    pub(super) omega_sq: Vec<f64>,
+    omega_sq: Vec<f64>,
     /// 2ζωₙ (1/s).
-    pub(super) two_zeta_omega: Vec<f64>,
+    two_zeta_omega: Vec<f64>,
     /// ρAL (kg).
     pub(super) beam_mass: f64,
     pub(super) length: f64,
@@ -54,7 +54,7 @@ impl Layout {
     pub(super) fn z(self) -> usize {
         2 * self.n
     }
-    pub(super) fn zd(self) -> usize {
+    fn zd(self) -> usize {
         2 * self.n + 1
     }
     pub(super) fn u(self) -> usize {
@@ -71,8 +71,8 @@ impl Layout {
 /// Ψ, Ψ′, Ψ″ at one point, and the beam's kinematics under the oscillator for a state.
 pub(super) struct Kinematics {
     pub(super) psi: Vec<f64>,
-    pub(super) dpsi: Vec<f64>,
-    pub(super) ddpsi: Vec<f64>,
+    dpsi: Vec<f64>,
+    ddpsi: Vec<f64>,
 }
 
 /// Sums over modes that the equations need, at one point and state.
@@ -85,7 +85,7 @@ pub(super) struct PointSums {
     /// ΨΨᵀ.
     pub(super) psi_sq: f64,
     /// Ψ(Ω²q + 2ζΩq̇) − 2ẋΨ′q̇ − ẋ²Ψ″q − ẍΨ′q: minus the beam's acceleration under the point without the contact force.
-    pub(super) free_accel_deficit: f64,
+    free_accel_deficit: f64,
 }
 
 impl Model {
@@ -188,7 +188,7 @@ impl Model {
     }
 
     /// Spring + damper force on the unsprung mass (N), k(z − u) + c(ż − u̇), upward positive.
-    pub(super) fn suspension_force(&self, y: &DVector<f64>, u: f64, u_dot: f64) -> f64 {
+    fn suspension_force(&self, y: &DVector<f64>, u: f64, u_dot: f64) -> f64 {
         let layout = Layout {
             n: self.modes.count(),
         };
@@ -200,7 +200,7 @@ impl Model {
 
     /// The contact force in closed form, O(N) (PHYSICS.md "In contact"): f_c = [m_u(−Ψ(Ω²q + 2ζΩq̇) + 2ẋΨ′q̇ + ẋ²Ψ″q
     /// + ẍΨ′q) − k(z − u) − c(ż − u̇) + m_u g] / (1 + μΨΨᵀ), the paper's Eq. (5)–(6) with Sherman–Morrison by hand.
-    pub(super) fn contact_force_from(&self, y: &DVector<f64>, s: &PointSums) -> f64 {
+    fn contact_force_from(&self, y: &DVector<f64>, s: &PointSums) -> f64 {
         if let Some(force) = self.constant_force {
             return force;
         }
@@ -293,7 +293,7 @@ impl<'m> Dynamics<'m> {
         self.values_from(t, y, &s)
     }
 
-    pub(super) fn values_from(&self, t: f64, y: &DVector<f64>, s: &PointSums) -> PointValues {
+    fn values_from(&self, t: f64, y: &DVector<f64>, s: &PointSums) -> PointValues {
         let l = Layout {
             n: self.model.modes.count(),
         };
