@@ -10,7 +10,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use beamsep_core::convergence::mode_convergence;
 use beamsep_core::output;
 use beamsep_core::scenario::{Scenario, SetValue, ViewName};
-use beamsep_core::simulation::{RunOptions, simulate};
+use beamsep_core::simulation::{MAX_SAMPLES, RunOptions, simulate};
 use beamsep_core::sweep::{SweepPlan, SweepProgress};
 
 use crate::atomic_file::{Existing, WriteError, write_atomically};
@@ -126,9 +126,9 @@ struct OutputArgs {
 struct RunArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// Number of uniform time samples in the series.
-    #[arg(long, default_value_t = 1001, value_parser = clap::value_parser!(u32).range(2..=10_000_000))]
-    samples: u32,
+    /// Number of uniform time samples in the series, from 2 to 1000000 (the series is held in memory).
+    #[arg(long, default_value_t = 1001, value_parser = parse_samples)]
+    samples: usize,
     #[command(flatten)]
     output: OutputArgs,
 }
@@ -190,6 +190,19 @@ struct PresetsArgs {
     /// Also list the .toml files of this folder (the current directory's are always listed).
     #[arg(long, value_name = "DIR")]
     dir: Option<PathBuf>,
+}
+
+/// A sample count from 2 to [`MAX_SAMPLES`], refused with the reason (memory) rather than run out of it.
+fn parse_samples(text: &str) -> Result<usize, String> {
+    let samples: usize = text
+        .parse()
+        .map_err(|_| format!("expected a whole number from 2 to {MAX_SAMPLES}"))?;
+    if !(2..=MAX_SAMPLES).contains(&samples) {
+        return Err(format!(
+            "from 2 to {MAX_SAMPLES} samples: the series is held in memory, about 57 bytes a sample"
+        ));
+    }
+    Ok(samples)
 }
 
 fn parse_view(text: &str) -> Result<ViewName, String> {
@@ -265,22 +278,18 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
     let result = simulate(
         &scenario,
         &RunOptions {
-            samples: args.samples as usize,
+            samples: args.samples,
             cancel: None,
+            ..RunOptions::default()
         },
     )?;
     for warning in &result.warnings {
         eprintln!("warning: {warning}");
     }
+    let provenance = provenance(&scenario);
     write_output(&args.output, |out, format| match format {
-        Format::Json => {
-            let mut doc = output::run_json(&result)?;
-            doc["name"] = scenario.name.clone().into();
-            serde_json::to_writer_pretty(&mut *out, &doc)?;
-            writeln!(out)?;
-            Ok(())
-        }
-        Format::Csv => Ok(output::write_run_csv(&result, out)?),
+        Format::Json => Ok(output::write_run_json(&result, &provenance, out)?),
+        Format::Csv => Ok(output::write_run_csv(&result, &provenance, out)?),
     })
 }
 
@@ -353,13 +362,15 @@ fn sweep(args: SweepArgs) -> anyhow::Result<()> {
             eprintln!("warning: {} = {}{label}: {w}", plan.param, run.value);
         }
     }
+    // The scenario as swept: its [sweep] section is the sweep that ran, so the output reruns as a preset.
+    let swept = Scenario {
+        sweep: spec,
+        ..scenario
+    };
+    let provenance = provenance(&swept);
     write_output(&args.output, |out, format| match format {
-        Format::Json => {
-            serde_json::to_writer_pretty(&mut *out, &output::sweep_json(&plan, &layers)?)?;
-            writeln!(out)?;
-            Ok(())
-        }
-        Format::Csv => Ok(output::write_sweep_csv(&plan, &layers, out)?),
+        Format::Json => Ok(output::write_sweep_json(&plan, &layers, &provenance, out)?),
+        Format::Csv => Ok(output::write_sweep_csv(&plan, &layers, &provenance, out)?),
     })
 }
 
@@ -392,8 +403,7 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
     let rows = mode_convergence(&scenario, &args.modes)?;
     let mut out = std::io::stdout().lock();
     if args.json {
-        serde_json::to_writer_pretty(&mut out, &rows)?;
-        writeln!(out)?;
+        output::write_convergence_json(&rows, &provenance(&scenario), &mut out)?;
         return Ok(());
     }
     writeln!(
@@ -464,6 +474,14 @@ fn list_presets(args: PresetsArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// What made an output: this program's version and the scenario as it ran.
+fn provenance(scenario: &Scenario) -> output::Provenance<'_> {
+    output::Provenance {
+        version: env!("CARGO_PKG_VERSION"),
+        scenario,
+    }
 }
 
 /// Writes a result to stdout, or atomically to a new file (a temporary file renamed into place, so a failure never

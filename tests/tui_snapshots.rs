@@ -20,7 +20,7 @@ use beamsep::tui::update::{start, update};
 use beamsep::tui::view::render_text;
 use beamsep_core::modes::{ModeShapes, Supports};
 use beamsep_core::scenario::{Scenario, ViewName};
-use beamsep_core::simulation::{Event, EventKind, Interval, Run, Series, Summary};
+use beamsep_core::simulation::{Event, EventKind, Interval, ModalSnapshots, Run, Series, Summary};
 use beamsep_core::sweep::{SweepProgress, SweepRun};
 
 fn config(marker: MarkerSet) -> AppConfig {
@@ -37,6 +37,7 @@ fn synthetic_run(amplitude: f64, flight: (f64, f64), impulse: f64) -> Run {
     const LENGTH: f64 = 4.5;
     let pi = std::f64::consts::PI;
     let mut series = Series::default();
+    let mut modal = ModalSnapshots::default();
     let in_flight = |xi: f64| xi > flight.0 && xi < flight.1;
     for i in 0..SAMPLES {
         let xi = i as f64 / (SAMPLES - 1) as f64;
@@ -61,7 +62,8 @@ fn synthetic_run(amplitude: f64, flight: (f64, f64), impulse: f64) -> Run {
         series.w_midspan.push(w_midspan);
         series.in_contact.push(!in_flight(xi));
         // One mode ψ₁ = √2·sin(πx/L) (normalised to ∫ψ² dx = L): q = w_midspan/√2 draws w(x) = w_midspan·sin(πx/L).
-        series.modal.push(w_midspan / 2f64.sqrt());
+        modal.t.push(xi * T_END);
+        modal.q.push(w_midspan / 2f64.sqrt());
     }
     let extreme =
         |values: &[f64], pick: fn(f64, f64) -> f64| values.iter().copied().fold(values[0], pick);
@@ -102,6 +104,7 @@ fn synthetic_run(amplitude: f64, flight: (f64, f64), impulse: f64) -> Run {
         summary,
         warnings: Vec::new(),
         modes: ModeShapes::new(Supports::PinnedPinned, LENGTH, 1),
+        modal,
     }
 }
 

@@ -4,8 +4,8 @@
 //!
 //! `cargo bench -p beamsep-core --bench integrators`
 
-use beamsep_core::dop853::{Dop853, Stepper};
-use beamsep_core::integrator::{Dopri5, OdeSystem, Tolerances};
+use beamsep_core::integrate::{Dop853, Stepper};
+use beamsep_core::integrate::{Dopri5, OdeSystem, Tolerances};
 use nalgebra::DVector;
 
 fn main() {

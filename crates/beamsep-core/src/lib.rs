@@ -5,8 +5,7 @@
 
 pub mod contact;
 pub mod convergence;
-pub mod dop853;
-pub mod integrator;
+pub mod integrate;
 pub mod modes;
 pub mod output;
 pub mod scenario;

@@ -264,11 +264,12 @@ fn check_run(scenario: &Scenario, run: &Run, samples: usize) -> Result<(), TestC
     }
 
     // Finite: the output writer refuses NaN and infinities, so this is what a script would get.
-    prop_assert!(
-        output::run_json(run).is_ok(),
-        "{:?}",
-        output::run_json(run).err()
-    );
+    let provenance = output::Provenance {
+        version: "test",
+        scenario,
+    };
+    let written = output::write_run_json(run, &provenance, std::io::sink());
+    prop_assert!(written.is_ok(), "{:?}", written.err());
     prop_assert!(run.t_end.is_finite());
     for e in &run.events {
         prop_assert!(
@@ -299,7 +300,10 @@ fn check_run(scenario: &Scenario, run: &Run, samples: usize) -> Result<(), TestC
     ] {
         prop_assert_eq!(len, n, "series.{} has its own length", name);
     }
-    prop_assert_eq!(series.modal.len(), n * scenario.beam.modes);
+    prop_assert!(
+        run.modal.t.is_empty() && run.modal.q.is_empty(),
+        "no modal coordinates are kept unless asked for"
+    );
     for i in 1..n {
         prop_assert!(
             series.t[i] > series.t[i - 1],
@@ -348,6 +352,9 @@ fn check_run(scenario: &Scenario, run: &Run, samples: usize) -> Result<(), TestC
                     ContactLaw::VelocityMatching => {
                         prop_assert_eq!(p, 0.0, "velocity matching has no impact")
                     }
+                    // The impulse is not clamped: its sign is that of the closing velocity ẇ − u̇ at the landing,
+                    // so this checks that every landing closes, with no rounding allowance (the landing's event
+                    // function and the impulse use the same u̇ − ẇ).
                     _ => prop_assert!(p >= 0.0, "a landing pushes the beam down: impulse {}", p),
                 }
                 if e.kind == EventKind::Bounce {
@@ -548,7 +555,7 @@ proptest! {
     fn every_valid_scenario_runs_to_a_bound_or_the_exit(scenario in anywhere()) {
         prop_assert!(scenario.validate().is_ok(), "{:?}", scenario.validate());
         let samples = 200;
-        let run = simulate(&scenario, &RunOptions { samples, cancel: None });
+        let run = simulate(&scenario, &RunOptions { samples, cancel: None, ..RunOptions::default() });
         let run = match run {
             Ok(run) => run,
             // Where the explicit integrator cannot follow (a damper of 10⁹ N s/m on a 1 mg mass, say) the run ends with
@@ -567,7 +574,7 @@ proptest! {
     #[test]
     fn events_happen_where_the_force_or_the_gap_reaches_zero(scenario in near_the_paper()) {
         let samples = 3000;
-        let run = simulate(&scenario, &RunOptions { samples, cancel: None })
+        let run = simulate(&scenario, &RunOptions { samples, cancel: None, ..RunOptions::default() })
             .map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
         check_run(&scenario, &run, samples).map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
         check_event_values(&run, &scenario).map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
@@ -854,6 +861,7 @@ fn a_complete_run_has_every_requested_sample() {
         &RunOptions {
             samples: 1001,
             cancel: None,
+            ..RunOptions::default()
         },
     )
     .unwrap();
@@ -874,6 +882,7 @@ fn assert_no_pulling_contact(settings: &[(&str, &str)]) -> Run {
         &RunOptions {
             samples: 3000,
             cancel: None,
+            ..RunOptions::default()
         },
     )
     .unwrap();

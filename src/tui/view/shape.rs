@@ -79,7 +79,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     for (slot, shown) in runs.iter().enumerate() {
         let series = &shown.run.series;
         let k = nearest_sample(series, time);
-        let beam = shown.run.beam_shape(k, points);
+        let beam = shown.run.beam_shape(series.t[k], points);
         let (u, w) = (series.u[k], series.w_load[k]);
         let group = [
             Curve::line(beam, slot),

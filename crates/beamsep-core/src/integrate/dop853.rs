@@ -20,96 +20,7 @@
 
 use nalgebra::DVector;
 
-use crate::integrator::{DenseStep, Dopri5, IntegratorError, OdeSystem, Stats, Tolerances};
-
-/// The continuous extension of one accepted step on [t0, t1].
-pub trait DenseOutput {
-    /// Start of the step (s).
-    fn t0(&self) -> f64;
-    /// End of the step (s).
-    fn t1(&self) -> f64;
-    /// Evaluates whatever the interpolant still lacks (DOP853's three extra stages), at most once per step; nothing
-    /// for DOPRI5. Call it before [`DenseOutput::interpolate`]. It takes the system apart from `interpolate` so
-    /// that an event function may borrow the system while the step is interpolated.
-    fn prepare<S: OdeSystem>(&mut self, system: &mut S);
-    /// The interpolated state at t ∈ [t0, t1], written into `out` (of the state dimension); outside the step the
-    /// polynomial extrapolates with no accuracy promised.
-    ///
-    /// # Panics
-    /// If `out` has not the state dimension, or if [`DenseOutput::prepare`] was not called for this step.
-    fn interpolate(&self, t: f64, out: &mut DVector<f64>);
-}
-
-/// An adaptive one-step method with dense output, restartable after an event changes the state.
-///
-/// The view a step returns borrows the stepper; in code generic over `Stepper` that borrow lasts to the end of the
-/// view's scope (the compiler cannot see that the view has no destructor), so close that scope before calling the
-/// stepper again.
-pub trait Stepper {
-    /// What [`Stepper::step`] hands back: a view of the accepted step's dense output.
-    type Dense<'a>: DenseOutput
-    where
-        Self: 'a;
-    /// (Re)start at (t, y), evaluating f(t, y); keeps the last step size as the next guess if there was one.
-    fn reset<S: OdeSystem>(&mut self, system: &mut S, t: f64, y: &DVector<f64>);
-    /// One accepted step, never past `t_max`; rejected trials are retried inside.
-    fn step<S: OdeSystem>(
-        &mut self,
-        system: &mut S,
-        t_max: f64,
-    ) -> Result<Self::Dense<'_>, IntegratorError>;
-    /// Time of the current state (s).
-    fn t(&self) -> f64;
-    /// Current state, at [`Stepper::t`].
-    fn y(&self) -> &DVector<f64>;
-    /// Work done since the stepper was made.
-    fn stats(&self) -> Stats;
-}
-
-impl DenseOutput for &DenseStep {
-    fn t0(&self) -> f64 {
-        DenseStep::t0(self)
-    }
-
-    fn t1(&self) -> f64 {
-        DenseStep::t1(self)
-    }
-
-    /// DOPRI5's interpolant is complete when the step is accepted.
-    fn prepare<S: OdeSystem>(&mut self, _system: &mut S) {}
-
-    fn interpolate(&self, t: f64, out: &mut DVector<f64>) {
-        DenseStep::interpolate(self, t, out);
-    }
-}
-
-impl Stepper for Dopri5 {
-    type Dense<'a> = &'a DenseStep;
-
-    fn reset<S: OdeSystem>(&mut self, system: &mut S, t: f64, y: &DVector<f64>) {
-        Dopri5::reset(self, system, t, y);
-    }
-
-    fn step<S: OdeSystem>(
-        &mut self,
-        system: &mut S,
-        t_max: f64,
-    ) -> Result<&DenseStep, IntegratorError> {
-        Dopri5::step(self, system, t_max)
-    }
-
-    fn t(&self) -> f64 {
-        Dopri5::t(self)
-    }
-
-    fn y(&self) -> &DVector<f64> {
-        Dopri5::y(self)
-    }
-
-    fn stats(&self) -> Stats {
-        Dopri5::stats(self)
-    }
-}
+use super::{DenseOutput, IntegratorError, OdeSystem, Stats, Stepper, Tolerances};
 
 /// Stages of a step, with the three of the dense output: 12 for the step, the 13th is f at the new point (FSAL).
 const STAGES: usize = 16;
@@ -819,6 +730,7 @@ impl<D: DenseOutput> DenseOutput for &mut D {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::integrate::Dopri5;
     use differential_equations::prelude::{ExplicitRungeKutta, IVP, ODE};
 
     fn tolerances(tol: f64) -> Tolerances {
