@@ -46,6 +46,8 @@ enum Command {
     Convergence(ConvergenceArgs),
     /// List the presets built into the binary and those in a folder.
     Presets(PresetsArgs),
+    /// Draw a view (or several, as panels) as an SVG figure for a paper.
+    Plot(PlotArgs),
 }
 
 /// The scenario: a preset and edits of it.
@@ -233,6 +235,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Render(args) => render(args),
         Command::Convergence(args) => convergence(args),
         Command::Presets(args) => list_presets(args),
+        Command::Plot(args) => plot(args),
     }
 }
 
@@ -463,12 +466,75 @@ fn write_output(
         out.flush()?;
         return Ok(());
     };
-    if path.exists() && !args.force {
+    refuse_existing(path, args.force)?;
+    write_atomically(path, |out| write(out, args.format))
+        .with_context(|| format!("--output {}", path.display()))
+}
+
+/// An existing file is kept unless --force.
+fn refuse_existing(path: &std::path::Path, force: bool) -> anyhow::Result<()> {
+    if path.exists() && !force {
         bail!(
             "--output {}: the file exists; pass --force to replace it",
             path.display()
         );
     }
-    write_atomically(path, |out| write(out, args.format))
-        .with_context(|| format!("--output {}", path.display()))
+    Ok(())
+}
+
+#[derive(Args, Debug)]
+struct PlotArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// deflection, trajectory, contact, map or shape; several, comma separated, are stacked as panels (default: the
+    /// paper's layout for a figure preset, else the preset's view.open).
+    #[arg(long, value_parser = parse_view, value_delimiter = ',', value_name = "VIEW[,VIEW...]")]
+    view: Vec<ViewName>,
+    /// The SVG file to write (never over an existing file without --force).
+    #[arg(long, value_name = "FILE.svg")]
+    output: PathBuf,
+    /// Allow --output to replace an existing file.
+    #[arg(long)]
+    force: bool,
+    /// Width in pixels.
+    #[arg(long, default_value_t = crate::plot::WIDTH,
+          value_parser = clap::value_parser!(u32).range(i64::from(crate::plot::MIN_WIDTH)..=20_000))]
+    width: u32,
+    /// Height in pixels (default: 440 per panel).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(i64::from(crate::plot::MIN_PANEL_HEIGHT)..=20_000))]
+    height: Option<u32>,
+}
+
+fn plot(args: PlotArgs) -> anyhow::Result<()> {
+    use crate::plot;
+    let extension = args.output.extension().and_then(|e| e.to_str());
+    if !extension.is_some_and(|e| e.eq_ignore_ascii_case("svg")) {
+        bail!(
+            "--output {}: figures are written as SVG; name the file FILE.svg (convert to PNG or PDF with e.g. \
+             rsvg-convert or Inkscape)",
+            args.output.display()
+        );
+    }
+    refuse_existing(&args.output, args.force)?;
+    let scenario = args.scenario.scenario()?;
+    let views = if args.view.is_empty() {
+        plot::default_views(&scenario)
+    } else {
+        args.view.clone()
+    };
+    let panels = views.len() as u32;
+    let height = args.height.unwrap_or(plot::PANEL_HEIGHT * panels);
+    if height < plot::MIN_PANEL_HEIGHT * panels {
+        bail!(
+            "--height {height}: {panels} panels need at least {} px",
+            plot::MIN_PANEL_HEIGHT * panels
+        );
+    }
+    let data = plot::compute(&scenario, &views)?;
+    for warning in data.warnings() {
+        eprintln!("warning: {warning}");
+    }
+    let svg = plot::render(&scenario, &views, &data, args.width, height)?;
+    write_atomically(&args.output, |out| out.write_all(svg.as_bytes()))
+        .with_context(|| format!("--output {}", args.output.display()))
 }

@@ -2,5 +2,7 @@
 
 pub mod atomic_file;
 pub mod cli;
+pub mod labels;
+pub mod plot;
 pub mod presets;
 pub mod tui;

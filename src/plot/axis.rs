@@ -1,0 +1,195 @@
+//! Axes with ticks at round values: steps of 1, 2 or 5 times a power of ten, each label the value it stands at,
+//! and a linear map from values to pixels.
+
+/// A tick: its value and its label.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tick {
+    pub value: f64,
+    pub label: String,
+}
+
+/// An axis: the values at its two ends and its ticks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axis {
+    pub lo: f64,
+    pub hi: f64,
+    pub step: f64,
+    pub ticks: Vec<Tick>,
+}
+
+/// The 1–2–5 steps from below `raw` upward, ten of them (three decades).
+fn steps_from(raw: f64) -> impl Iterator<Item = f64> {
+    let power = 10f64.powf(raw.log10().floor() - 1.0);
+    (0..10).map(move |i| [1.0, 2.0, 5.0][i % 3] * power * 10f64.powi((i / 3) as i32))
+}
+
+/// A finite range of positive width: a point or a non-finite end becomes a range around it.
+fn widened(lo: f64, hi: f64) -> (f64, f64) {
+    if !lo.is_finite() || !hi.is_finite() {
+        return (0.0, 1.0);
+    }
+    let (lo, hi) = (lo.min(hi), lo.max(hi));
+    if hi - lo <= 1e-12 * hi.abs().max(lo.abs()).max(1e-300) {
+        let pad = if hi == 0.0 { 1.0 } else { hi.abs() * 0.1 };
+        (lo - pad, hi + pad)
+    } else {
+        (lo, hi)
+    }
+}
+
+impl Axis {
+    /// An axis whose ends are the round ticks just outside `lo..hi`, with at most `max_ticks` ticks (at least 3).
+    pub fn covering(lo: f64, hi: f64, max_ticks: usize) -> Axis {
+        let (lo, hi) = widened(lo, hi);
+        let max_ticks = max_ticks.max(3);
+        let step = steps_from((hi - lo) / max_ticks as f64)
+            .find(|step| (((hi / step).ceil() - (lo / step).floor()) as usize) < max_ticks)
+            .unwrap_or(hi - lo);
+        let (first, last) = ((lo / step).floor(), (hi / step).ceil());
+        Axis::with_ticks(first * step, last * step, step, first as i64..=last as i64)
+    }
+
+    /// An axis from `lo` to `hi` exactly, with round ticks inside it: at most `max_ticks` as a rule, but at least
+    /// two (a range that 1–2–5 steps cannot split into two to `max_ticks` ticks takes the fewest above).
+    pub fn within(lo: f64, hi: f64, max_ticks: usize) -> Axis {
+        let (lo, hi) = widened(lo, hi);
+        let inside = |step: f64| {
+            let first = (lo / step - 1e-9).ceil();
+            let last = (hi / step + 1e-9).floor();
+            (first, last, (last - first + 1.0).max(0.0) as usize)
+        };
+        let steps: Vec<f64> = steps_from((hi - lo) / max_ticks.max(2) as f64).collect();
+        let fits = steps
+            .iter()
+            .position(|&step| inside(step).2 <= max_ticks.max(2))
+            .unwrap_or(steps.len() - 1);
+        let step = if inside(steps[fits]).2 >= 2 || fits == 0 {
+            steps[fits]
+        } else {
+            steps[fits - 1]
+        };
+        let (first, last, _) = inside(step);
+        Axis::with_ticks(lo, hi, step, first as i64..=last as i64)
+    }
+
+    fn with_ticks(lo: f64, hi: f64, step: f64, multiples: std::ops::RangeInclusive<i64>) -> Axis {
+        let ticks = multiples
+            .map(|k| {
+                let value = k as f64 * step;
+                Tick {
+                    value,
+                    label: tick_label(value, step),
+                }
+            })
+            .collect();
+        Axis {
+            lo,
+            hi,
+            step,
+            ticks,
+        }
+    }
+
+    /// The pixel of `value` on an axis drawn from `px_lo` (at `lo`) to `px_hi` (at `hi`).
+    pub fn to_px(&self, value: f64, px_lo: f64, px_hi: f64) -> f64 {
+        px_lo + (value - self.lo) / (self.hi - self.lo) * (px_hi - px_lo)
+    }
+}
+
+/// A tick value with as many decimals as its step needs, a true minus sign, never "−0".
+pub fn tick_label(value: f64, step: f64) -> String {
+    let decimals = (-step.log10().floor()).max(0.0) as usize;
+    let text = format!("{value:.decimals$}");
+    match text.strip_prefix('-') {
+        Some(digits) if digits.chars().all(|c| c == '0' || c == '.') => digits.to_string(),
+        Some(digits) => format!("\u{2212}{digits}"),
+        None => text,
+    }
+}
+
+/// A unit in newtons scaled to be read easily: (unit, factor from the SI value), kN from 10⁴ and MN from 10⁷ of the
+/// largest magnitude shown. Other units are kept.
+pub fn scaled_unit(unit: &str, largest: f64) -> (String, f64) {
+    if !unit.starts_with('N') {
+        return (unit.to_string(), 1.0);
+    }
+    if largest >= 1e7 {
+        (format!("M{unit}"), 1e-6)
+    } else if largest >= 1e4 {
+        (format!("k{unit}"), 1e-3)
+    } else {
+        (unit.to_string(), 1.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn labels(axis: &Axis) -> Vec<&str> {
+        axis.ticks.iter().map(|t| t.label.as_str()).collect()
+    }
+
+    #[test]
+    fn covering_axes_end_at_round_ticks() {
+        let axis = Axis::covering(-3.94, 0.12, 6);
+        assert_eq!((axis.lo, axis.hi), (-4.0, 1.0));
+        assert_eq!(labels(&axis), ["−4", "−3", "−2", "−1", "0", "1"]);
+        let axis = Axis::covering(0.0, 19.5, 6);
+        assert_eq!((axis.lo, axis.hi), (0.0, 20.0));
+        assert_eq!(labels(&axis), ["0", "5", "10", "15", "20"]);
+        let axis = Axis::covering(0.0, 1.0, 6);
+        assert_eq!(labels(&axis), ["0.0", "0.2", "0.4", "0.6", "0.8", "1.0"]);
+    }
+
+    #[test]
+    fn inner_ticks_keep_the_ends() {
+        let axis = Axis::within(37.5, 402.5, 8);
+        assert_eq!((axis.lo, axis.hi), (37.5, 402.5));
+        assert_eq!(
+            labels(&axis),
+            ["50", "100", "150", "200", "250", "300", "350", "400"]
+        );
+        let axis = Axis::within(0.0, 1.0, 3);
+        assert_eq!(labels(&axis), ["0.0", "0.5", "1.0"]);
+    }
+
+    #[test]
+    fn every_step_is_one_two_or_five_times_a_power_of_ten() {
+        for (lo, hi) in [(0.0, 7.3), (-0.0123, 0.0456), (1e4, 9.9e5), (-250.0, 17.0)] {
+            for max in 3..10 {
+                for axis in [Axis::covering(lo, hi, max), Axis::within(lo, hi, max)] {
+                    let mantissa = axis.step / 10f64.powf(axis.step.log10().floor());
+                    assert!(
+                        [1.0, 2.0, 5.0].iter().any(|m| (mantissa - m).abs() < 1e-9),
+                        "{lo}..{hi}: step {}",
+                        axis.step
+                    );
+                    // Successive steps differ by at most 2.5 times: the fallback above `max` has at most 6 ticks.
+                    assert!(
+                        axis.ticks.len() <= max.max(6),
+                        "{lo}..{hi}: {:?}",
+                        axis.ticks
+                    );
+                    assert!(axis.ticks.len() >= 2, "{lo}..{hi}: {:?}", axis.ticks);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn degenerate_ranges_still_give_an_axis() {
+        let axis = Axis::covering(0.0, 0.0, 5);
+        assert!(axis.lo < 0.0 && axis.hi > 0.0);
+        let axis = Axis::covering(f64::NAN, 1.0, 5);
+        assert_eq!((axis.lo, axis.hi), (0.0, 1.0));
+    }
+
+    #[test]
+    fn forces_are_shown_in_kilonewtons_when_large() {
+        assert_eq!(scaled_unit("N", 25_000.0), ("kN".to_string(), 1e-3));
+        assert_eq!(scaled_unit("N", 700.0), ("N".to_string(), 1.0));
+        assert_eq!(scaled_unit("N/m", 1e6), ("kN/m".to_string(), 1e-3));
+        assert_eq!(scaled_unit("km/h", 1e6), ("km/h".to_string(), 1.0));
+    }
+}

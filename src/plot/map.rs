@@ -1,0 +1,89 @@
+//! The separation-region map of a sweep (the paper's Figs. 8–11): x/L of the oscillator across, the swept value up,
+//! each run's flight intervals as bars in its row, one colour per layer, the layers side by side within a row so
+//! that where several fly each still shows.
+
+use beamsep_core::sweep::SweepLayer;
+
+use super::axis::scaled_unit;
+use super::panel::{Bar, Bars, Key, LegendEntry, PALETTE, Panel, YAxis};
+use crate::labels::axis_title;
+use crate::tui::form::unit_of;
+
+/// A finished sweep: its key, its values, its layers and what to call them.
+pub struct SweepData {
+    pub param: String,
+    pub values: Vec<f64>,
+    pub layers: Vec<SweepLayer>,
+    pub labels: Vec<String>,
+}
+
+/// The height of a row: the spacing of the values (uniform in a sweep), or a tenth of the value for a single one.
+fn row_height(values: &[f64]) -> f64 {
+    match values {
+        [first, second, ..] => (second - first).abs(),
+        [only] if *only != 0.0 => only.abs() * 0.1,
+        _ => 1.0,
+    }
+}
+
+pub fn map(sweep: &SweepData, title: String) -> Panel {
+    let largest = sweep.values.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+    let (unit, scale) = scaled_unit(unit_of(&sweep.param), largest);
+    let height = row_height(&sweep.values) * scale;
+    let layer_count = sweep.layers.len().max(1);
+    let mut bars = Vec::new();
+    let mut legend = Vec::new();
+    let mut failed = 0;
+    for (l, layer) in sweep.layers.iter().enumerate() {
+        let color = PALETTE[l % PALETTE.len()];
+        let name = sweep
+            .labels
+            .get(l)
+            .cloned()
+            .unwrap_or_else(|| format!("layer {}", l + 1));
+        let mut layer_bars = Vec::new();
+        for run in &layer.runs {
+            failed += usize::from(run.error.is_some());
+            let low = run.value * scale - height / 2.0 + height * l as f64 / layer_count as f64;
+            let high = low + height / layer_count as f64;
+            layer_bars.extend(run.separations.iter().map(|s| Bar {
+                x: (s.xi_start, s.xi_end),
+                y: (low, high),
+            }));
+        }
+        legend.push(LegendEntry {
+            key: Key::Swatch(color, 0.85),
+            label: name.clone(),
+        });
+        bars.push(Bars {
+            name,
+            color,
+            bars: layer_bars,
+        });
+    }
+    if failed > 0 {
+        legend.push(LegendEntry {
+            key: Key::Swatch("#ffffff", 1.0),
+            label: format!("{failed} run(s) failed: their rows are empty"),
+        });
+    }
+    let (lo, hi) = sweep
+        .values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v * scale), hi.max(v * scale))
+        });
+    let (lo, hi) = if lo <= hi { (lo, hi) } else { (0.0, 1.0) };
+    Panel {
+        title,
+        x_title: "position of the oscillator x/L".to_string(),
+        y_title: axis_title(&sweep.param, &unit),
+        x_range: (0.0, 1.0),
+        y_axis: YAxis::Exact(lo - height / 2.0, hi + height / 2.0),
+        shaded: Vec::new(),
+        bars,
+        curves: Vec::new(),
+        dots: Vec::new(),
+        legend,
+    }
+}

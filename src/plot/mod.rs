@@ -1,0 +1,221 @@
+//! Figures for papers: the explorer's views drawn as SVG (`beamsep plot`), from the same runs and sweeps. Each view
+//! is a panel ([`panel`]) built from the runs by its own file ([`line`], [`map`], [`shape`]); axes take round ticks
+//! ([`axis`]); the document is written by [`svg`].
+
+pub mod axis;
+pub mod line;
+pub mod map;
+pub mod panel;
+pub mod shape;
+pub mod svg;
+
+use anyhow::Context;
+
+use beamsep_core::scenario::{ContactLaw, Scenario, ViewName};
+use beamsep_core::simulation::{Run, RunOptions, simulate};
+use beamsep_core::sweep::SweepPlan;
+
+use crate::labels::layer_labels;
+use crate::tui::form::label_of;
+use map::SweepData;
+use panel::Panel;
+use svg::Svg;
+
+/// Samples of a run's series, as `beamsep run` and the explorer take (decimated to the pixels when drawn).
+const SAMPLES: usize = 1001;
+/// The default width, and height of each panel (px).
+pub const WIDTH: u32 = 800;
+pub const PANEL_HEIGHT: u32 = 440;
+/// The smallest figure that still has room for its axes (px).
+pub const MIN_WIDTH: u32 = 320;
+pub const MIN_PANEL_HEIGHT: u32 = 220;
+const TITLE_HEIGHT: f64 = 30.0;
+
+/// The figure presets whose paper figure has two panels: (a) the deflection under the load, (b) the contact force.
+const TWO_PANEL_FIGURES: [&str; 3] = ["fig04", "fig05", "fig06"];
+
+/// The panels a scenario's figure has when none are asked for: the paper's layout for its figure presets, else the
+/// preset's open view.
+pub fn default_views(scenario: &Scenario) -> Vec<ViewName> {
+    if TWO_PANEL_FIGURES.contains(&scenario.name.as_str()) {
+        vec![ViewName::Deflection, ViewName::Contact]
+    } else {
+        vec![scenario.view.open]
+    }
+}
+
+/// The main run, its law, and the comparison run with its law (when `view.compare` names a law other than the
+/// scenario's, as the explorer draws it).
+pub struct Runs {
+    pub main: Run,
+    pub main_law: ContactLaw,
+    pub compare: Option<(ContactLaw, Run)>,
+}
+
+/// What the panels are drawn from: the runs if a line view or the shape is asked for, the sweep if the map is.
+pub struct FigureData {
+    pub runs: Option<Runs>,
+    pub sweep: Option<SweepData>,
+}
+
+/// Warnings of the runs (a bound reached, a tolerance), to be shown to the user.
+impl FigureData {
+    pub fn warnings(&self) -> Vec<String> {
+        let mut warnings = Vec::new();
+        if let Some(runs) = &self.runs {
+            warnings.extend(runs.main.warnings.iter().cloned());
+            if let Some((law, run)) = &runs.compare {
+                warnings.extend(
+                    run.warnings
+                        .iter()
+                        .map(|w| format!("comparison run ({law}): {w}")),
+                );
+            }
+        }
+        if let Some(sweep) = &self.sweep {
+            for (layer, label) in sweep.layers.iter().zip(&sweep.labels) {
+                for run in &layer.runs {
+                    if let Some(e) = &run.error {
+                        warnings.push(format!("{} = {} ({label}): {e}", sweep.param, run.value));
+                    }
+                }
+            }
+        }
+        warnings
+    }
+}
+
+/// Runs what the views need.
+pub fn compute(scenario: &Scenario, views: &[ViewName]) -> anyhow::Result<FigureData> {
+    let options = RunOptions {
+        samples: SAMPLES,
+        cancel: None,
+    };
+    let runs = if views.iter().any(|v| *v != ViewName::Map) {
+        let main = simulate(scenario, &options)?;
+        let law = scenario.view.compare_law;
+        let compare = if scenario.view.compare && law != scenario.contact.law {
+            let mut other = scenario.clone();
+            other.contact.law = law;
+            let run = simulate(&other, &options)
+                .with_context(|| format!("the comparison run ({law})"))?;
+            Some((law, run))
+        } else {
+            None
+        };
+        Some(Runs {
+            main,
+            main_law: scenario.contact.law,
+            compare,
+        })
+    } else {
+        None
+    };
+    let sweep = if views.contains(&ViewName::Map) {
+        let plan = SweepPlan::from_scenario(scenario)?;
+        let layers = plan.run(&|_| {}, None).context("the sweep of the map")?;
+        Some(SweepData {
+            param: plan.param.clone(),
+            values: plan.values.clone(),
+            layers,
+            labels: layer_labels(scenario),
+        })
+    } else {
+        None
+    };
+    Ok(FigureData { runs, sweep })
+}
+
+/// A view's panel title.
+fn view_title(view: ViewName, scenario: &Scenario) -> String {
+    match view {
+        ViewName::Deflection => "Beam deflection under the oscillator".to_string(),
+        ViewName::Trajectory => "Unsprung mass u and the beam w under it".to_string(),
+        ViewName::Contact => "Contact force".to_string(),
+        ViewName::Map => format!(
+            "Separation regions: {} against x/L",
+            label_of(&scenario.sweep.param)
+        ),
+        ViewName::Shape => "Beam shape at four instants of the traverse".to_string(),
+    }
+}
+
+/// The panels of the figure, from data computed for these views.
+fn panels(
+    scenario: &Scenario,
+    views: &[ViewName],
+    data: &FigureData,
+) -> anyhow::Result<Vec<Panel>> {
+    views
+        .iter()
+        .enumerate()
+        .map(|(i, &view)| {
+            let mut title = view_title(view, scenario);
+            if views.len() > 1 {
+                title = format!("({}) {title}", char::from(b'a' + i as u8));
+            }
+            let runs = || {
+                data.runs
+                    .as_ref()
+                    .context("the runs were not computed for this view")
+            };
+            Ok(match view {
+                ViewName::Deflection => line::deflection(runs()?, title),
+                ViewName::Trajectory => line::trajectory(runs()?, title),
+                ViewName::Contact => line::contact(runs()?, title),
+                ViewName::Shape => shape::shape(runs()?, title),
+                ViewName::Map => map::map(
+                    data.sweep
+                        .as_ref()
+                        .context("the sweep was not computed for the map")?,
+                    title,
+                ),
+            })
+        })
+        .collect()
+}
+
+/// The figure's title: what the preset says it shows, with its name; a note when a run stopped at a bound.
+fn figure_title(scenario: &Scenario, data: &FigureData) -> String {
+    let mut title = match (scenario.name.is_empty(), scenario.description.is_empty()) {
+        (_, false) => scenario.description.clone(),
+        (false, true) => scenario.name.clone(),
+        (true, true) => "beamsep".to_string(),
+    };
+    if data.runs.as_ref().is_some_and(|runs| !runs.main.complete) {
+        title.push_str(" (the run stopped at a bound before the exit)");
+    }
+    title
+}
+
+/// The figure as an SVG document of `width` × `height` px, the panels stacked.
+pub fn render(
+    scenario: &Scenario,
+    views: &[ViewName],
+    data: &FigureData,
+    width: u32,
+    height: u32,
+) -> anyhow::Result<String> {
+    let panels = panels(scenario, views, data)?;
+    let (width, height) = (f64::from(width), f64::from(height));
+    let mut svg = Svg::new(width, height);
+    svg.text(
+        (width / 2.0, 20.0),
+        svg::Anchor::Middle,
+        15.0,
+        "figure-title",
+        &figure_title(scenario, data),
+    );
+    let panel_height = (height - TITLE_HEIGHT) / panels.len().max(1) as f64;
+    for (i, panel) in panels.iter().enumerate() {
+        svg.open("panel");
+        panel.draw(
+            &mut svg,
+            (0.0, TITLE_HEIGHT + i as f64 * panel_height),
+            (width, panel_height),
+            &format!("plot-area-{}", i + 1),
+        );
+        svg.close();
+    }
+    Ok(svg.finish())
+}

@@ -1,0 +1,372 @@
+//! One panel of a figure, described in data coordinates (curves, shaded intervals, bars, markers, a legend), and
+//! its drawing: a framed plot area with round ticks on both axes, their titles with units, the legend above it.
+
+use super::axis::Axis;
+use super::svg::{Anchor, Stroke, Svg};
+
+/// Okabe & Ito's palette, told apart with colour-blindness too.
+pub const PALETTE: [&str; 8] = [
+    "#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#F0E442",
+];
+/// The comparison run's dash pattern (px).
+pub const DASH: &str = "7 4";
+/// The shading of the main run's flights.
+const FLIGHT_FILL: &str = "#000000";
+const FLIGHT_OPACITY: f64 = 0.09;
+
+const FONT: f64 = 12.0;
+const TITLE_FONT: f64 = 13.0;
+const LEGEND_ROW: f64 = 17.0;
+const LEFT: f64 = 66.0;
+const RIGHT: f64 = 18.0;
+const BOTTOM: f64 = 46.0;
+
+/// A curve: a name (its tooltip), points in data coordinates, its stroke.
+pub struct Curve {
+    pub name: String,
+    pub points: Vec<(f64, f64)>,
+    pub stroke: Stroke,
+}
+
+/// A filled rectangle in data coordinates.
+pub struct Bar {
+    pub x: (f64, f64),
+    pub y: (f64, f64),
+}
+
+/// A group of bars in one colour (a layer of a separation map).
+pub struct Bars {
+    pub name: String,
+    pub color: &'static str,
+    pub bars: Vec<Bar>,
+}
+
+/// A dot in data coordinates (the oscillator on the beam).
+pub struct Dot {
+    pub at: (f64, f64),
+    pub color: &'static str,
+}
+
+/// What a legend entry shows before its label.
+pub enum Key {
+    Line(Stroke),
+    Swatch(&'static str, f64),
+    Dot(&'static str),
+}
+
+pub struct LegendEntry {
+    pub key: Key,
+    pub label: String,
+}
+
+/// How the y axis is chosen.
+pub enum YAxis {
+    /// Round ticks just outside the data (curves, dots and this range, e.g. to include zero).
+    Covering(Option<(f64, f64)>),
+    /// Exactly this range, round ticks inside (a map's rows).
+    Exact(f64, f64),
+}
+
+pub struct Panel {
+    pub title: String,
+    pub x_title: String,
+    pub y_title: String,
+    pub x_range: (f64, f64),
+    pub y_axis: YAxis,
+    /// x intervals shaded over the whole height (the main run's flights).
+    pub shaded: Vec<(f64, f64)>,
+    pub bars: Vec<Bars>,
+    pub curves: Vec<Curve>,
+    pub dots: Vec<Dot>,
+    pub legend: Vec<LegendEntry>,
+}
+
+/// The shading's legend entry.
+pub fn flight_key(label: String) -> LegendEntry {
+    LegendEntry {
+        key: Key::Swatch(FLIGHT_FILL, FLIGHT_OPACITY * 2.0),
+        label,
+    }
+}
+
+/// An estimate of a text's width in px (the viewer's font is not known; Helvetica averages about 0.55 em).
+fn text_width(text: &str, size: f64) -> f64 {
+    text.chars().count() as f64 * size * 0.56
+}
+
+/// The legend's entries in rows that fit `width`: (row, x offset) of each.
+fn legend_layout(entries: &[LegendEntry], width: f64) -> Vec<(usize, f64)> {
+    let mut placed = Vec::new();
+    let (mut row, mut x) = (0, 0.0);
+    for entry in entries {
+        let entry_width = 30.0 + text_width(&entry.label, FONT) + 18.0;
+        if x > 0.0 && x + entry_width > width {
+            row += 1;
+            x = 0.0;
+        }
+        placed.push((row, x));
+        x += entry_width;
+    }
+    placed
+}
+
+/// Keeps, of each pixel column, the first, lowest, highest and last point (in order): the curve looks the same at
+/// this width and the file stays small.
+fn decimate(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    let mut kept: Vec<(f64, f64)> = Vec::with_capacity(points.len().min(4096));
+    let mut column: Vec<(f64, f64)> = Vec::new();
+    let flush = |column: &mut Vec<(f64, f64)>, kept: &mut Vec<(f64, f64)>| {
+        let (Some(&first), Some(&last)) = (column.first(), column.last()) else {
+            return;
+        };
+        let low = column
+            .iter()
+            .copied()
+            .fold(first, |a, b| if b.1 < a.1 { b } else { a });
+        let high = column
+            .iter()
+            .copied()
+            .fold(first, |a, b| if b.1 > a.1 { b } else { a });
+        let mut picks = [first, low, high, last];
+        picks[1..3].sort_by(|a, b| a.0.total_cmp(&b.0));
+        for p in picks {
+            if kept.last() != Some(&p) {
+                kept.push(p);
+            }
+        }
+        column.clear();
+    };
+    for p in points {
+        if column.first().is_some_and(|c| c.0.floor() != p.0.floor()) {
+            flush(&mut column, &mut kept);
+        }
+        column.push(p);
+    }
+    flush(&mut column, &mut kept);
+    kept
+}
+
+impl Panel {
+    /// The y axis for `max_ticks` ticks.
+    fn y_axis(&self, max_ticks: usize) -> Axis {
+        match self.y_axis {
+            YAxis::Exact(lo, hi) => Axis::within(lo, hi, max_ticks),
+            YAxis::Covering(extra) => {
+                let ys = self
+                    .curves
+                    .iter()
+                    .flat_map(|c| c.points.iter().map(|p| p.1))
+                    .chain(self.dots.iter().map(|d| d.at.1))
+                    .chain(extra.into_iter().flat_map(|(a, b)| [a, b]))
+                    .filter(|y| y.is_finite());
+                let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), y| {
+                    (lo.min(y), hi.max(y))
+                });
+                if lo > hi {
+                    Axis::covering(0.0, 1.0, max_ticks)
+                } else {
+                    Axis::covering(lo, hi, max_ticks)
+                }
+            }
+        }
+    }
+
+    /// Draws the panel into the box from `origin` of size `size` (px); `id` makes its clip path unique.
+    pub fn draw(&self, svg: &mut Svg, origin: (f64, f64), size: (f64, f64), id: &str) {
+        let (x0, y0) = origin;
+        let (width, height) = size;
+        svg.text(
+            (x0 + LEFT, y0 + TITLE_FONT + 2.0),
+            Anchor::Start,
+            TITLE_FONT,
+            "panel-title",
+            &self.title,
+        );
+        let plot_width = (width - LEFT - RIGHT).max(10.0);
+        let placed = legend_layout(&self.legend, plot_width);
+        let rows = placed.last().map_or(0, |p| p.0 + 1);
+        let legend_top = y0 + TITLE_FONT + 10.0;
+        svg.open("legend");
+        for (entry, &(row, dx)) in self.legend.iter().zip(&placed) {
+            let (kx, ky) = (x0 + LEFT + dx, legend_top + row as f64 * LEGEND_ROW + 8.0);
+            match &entry.key {
+                Key::Line(stroke) => svg.line((kx, ky), (kx + 24.0, ky), stroke),
+                Key::Swatch(fill, opacity) => {
+                    svg.rect((kx, ky - 5.0), (kx + 24.0, ky + 5.0), fill, *opacity)
+                }
+                Key::Dot(fill) => svg.circle((kx + 12.0, ky), 4.0, fill),
+            }
+            svg.text(
+                (kx + 30.0, ky + 4.0),
+                Anchor::Start,
+                FONT,
+                "legend-label",
+                &entry.label,
+            );
+        }
+        svg.close();
+
+        let top = legend_top + rows as f64 * LEGEND_ROW + 6.0;
+        let (left, right, bottom) = (
+            x0 + LEFT,
+            x0 + width - RIGHT,
+            (y0 + height - BOTTOM).max(top + 10.0),
+        );
+        let x_axis = Axis::within(
+            self.x_range.0,
+            self.x_range.1,
+            ((plot_width / 60.0) as usize).clamp(3, 11),
+        );
+        let y_axis = self.y_axis((((bottom - top) / 36.0) as usize).clamp(3, 10));
+        let x_px = |x: f64| x_axis.to_px(x, left, right);
+        let y_px = |y: f64| y_axis.to_px(y, bottom, top);
+        let grid = Stroke {
+            color: "#e4e4e4",
+            width: 0.8,
+            dash: None,
+        };
+        let ink = Stroke {
+            color: "#000000",
+            width: 1.0,
+            dash: None,
+        };
+
+        svg.open("grid");
+        for tick in &x_axis.ticks {
+            svg.line((x_px(tick.value), top), (x_px(tick.value), bottom), &grid);
+        }
+        for tick in &y_axis.ticks {
+            svg.line((left, y_px(tick.value)), (right, y_px(tick.value)), &grid);
+        }
+        svg.close();
+
+        svg.open_clipped("plot", id, (left, top), (right, bottom));
+        if !self.shaded.is_empty() {
+            svg.open("flights");
+            for &(a, b) in &self.shaded {
+                svg.rect(
+                    (x_px(a), top),
+                    (x_px(b), bottom),
+                    FLIGHT_FILL,
+                    FLIGHT_OPACITY,
+                );
+            }
+            svg.close();
+        }
+        for layer in &self.bars {
+            svg.open("layer");
+            svg.title(&layer.name);
+            for bar in &layer.bars {
+                svg.rect(
+                    (x_px(bar.x.0), y_px(bar.y.0)),
+                    (x_px(bar.x.1), y_px(bar.y.1)),
+                    layer.color,
+                    0.85,
+                );
+            }
+            svg.close();
+        }
+        for curve in &self.curves {
+            let points = decimate(
+                curve
+                    .points
+                    .iter()
+                    .filter(|p| p.0.is_finite() && p.1.is_finite())
+                    .map(|&(x, y)| (x_px(x), y_px(y)))
+                    .collect(),
+            );
+            svg.open("series");
+            svg.title(&curve.name);
+            svg.polyline(&points, &curve.stroke);
+            svg.close();
+        }
+        for dot in &self.dots {
+            svg.circle((x_px(dot.at.0), y_px(dot.at.1)), 4.0, dot.color);
+        }
+        svg.close();
+
+        svg.open("axes");
+        svg.frame((left, top), (right, bottom), &ink);
+        for tick in &x_axis.ticks {
+            let x = x_px(tick.value);
+            svg.line((x, bottom), (x, bottom + 5.0), &ink);
+            svg.text(
+                (x, bottom + 18.0),
+                Anchor::Middle,
+                FONT,
+                "tick-x",
+                &tick.label,
+            );
+        }
+        for tick in &y_axis.ticks {
+            let y = y_px(tick.value);
+            svg.line((left - 5.0, y), (left, y), &ink);
+            svg.text(
+                (left - 8.0, y + 4.0),
+                Anchor::End,
+                FONT,
+                "tick-y",
+                &tick.label,
+            );
+        }
+        svg.text(
+            ((left + right) / 2.0, bottom + 38.0),
+            Anchor::Middle,
+            FONT,
+            "axis-title",
+            &self.x_title,
+        );
+        let widest = y_axis
+            .ticks
+            .iter()
+            .map(|t| text_width(&t.label, FONT))
+            .fold(0.0, f64::max);
+        svg.text_turned(
+            ((left - 16.0 - widest).max(x0 + FONT), (top + bottom) / 2.0),
+            Anchor::Middle,
+            FONT,
+            "axis-title",
+            &self.y_title,
+            -90.0,
+        );
+        svg.close();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimation_keeps_each_columns_extremes_in_order() {
+        let points = vec![(0.1, 5.0), (0.5, 9.0), (0.7, 1.0), (0.9, 4.0), (1.2, 3.0)];
+        assert_eq!(
+            decimate(points),
+            [(0.1, 5.0), (0.5, 9.0), (0.7, 1.0), (0.9, 4.0), (1.2, 3.0)]
+        );
+        let many: Vec<(f64, f64)> = (0..1000)
+            .map(|i| (i as f64 / 100.0, (i % 7) as f64))
+            .collect();
+        let kept = decimate(many);
+        assert!(kept.len() <= 40, "{}", kept.len());
+        assert!(kept.iter().any(|p| p.1 == 6.0) && kept.iter().any(|p| p.1 == 0.0));
+        assert!(kept.windows(2).all(|w| w[0].0 <= w[1].0));
+    }
+
+    #[test]
+    fn legends_wrap_to_the_width() {
+        let entry = |label: &str| LegendEntry {
+            key: Key::Dot("#000000"),
+            label: label.to_string(),
+        };
+        let entries = [
+            entry("plastic"),
+            entry("velocity-matching"),
+            entry("in flight"),
+        ];
+        let placed = legend_layout(&entries, 200.0);
+        assert_eq!(placed.iter().map(|p| p.0).collect::<Vec<_>>(), [0, 1, 2]);
+        let placed = legend_layout(&entries, 2000.0);
+        assert!(placed.iter().all(|p| p.0 == 0));
+    }
+}
