@@ -301,13 +301,7 @@ impl Panel {
         for tick in &y_axis.ticks {
             let y = y_px(tick.value);
             svg.line((left - 5.0, y), (left, y), &ink);
-            svg.text(
-                (left - 8.0, y + 4.0),
-                Anchor::End,
-                FONT,
-                "tick-y",
-                &tick.label,
-            );
+            svg.text_centred((left - 8.0, y), Anchor::End, FONT, "tick-y", &tick.label);
         }
         svg.text(
             ((left + right) / 2.0, bottom + 38.0),

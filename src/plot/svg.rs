@@ -173,12 +173,24 @@ impl Svg {
         .expect("writing to a String");
     }
 
-    /// A text whose baseline sits at `at.1`, optionally turned by `rotate` degrees about `at`, with a class naming
-    /// its role (`tick-x`, `axis-title`, ...).
+    /// A text whose baseline sits at `at.1`, with a class naming its role (`tick-x`, `axis-title`, ...).
     pub fn text(&mut self, at: (f64, f64), anchor: Anchor, size: f64, class: &str, text: &str) {
-        self.text_turned(at, anchor, size, class, text, 0.0);
+        self.write_text(at, anchor, size, class, text, "");
     }
 
+    /// A text centred vertically on `at.1` (a y tick label level with its tick).
+    pub fn text_centred(
+        &mut self,
+        at: (f64, f64),
+        anchor: Anchor,
+        size: f64,
+        class: &str,
+        text: &str,
+    ) {
+        self.write_text(at, anchor, size, class, text, r#" dy="0.35em""#);
+    }
+
+    /// A text turned by `rotate` degrees about `at` (the y axis's title).
     pub fn text_turned(
         &mut self,
         at: (f64, f64),
@@ -188,19 +200,27 @@ impl Svg {
         text: &str,
         rotate: f64,
     ) {
+        let transform = format!(r#" transform="rotate({rotate} {} {})""#, px(at.0), px(at.1));
+        self.write_text(at, anchor, size, class, text, &transform);
+    }
+
+    fn write_text(
+        &mut self,
+        at: (f64, f64),
+        anchor: Anchor,
+        size: f64,
+        class: &str,
+        text: &str,
+        extra: &str,
+    ) {
         let anchor = match anchor {
             Anchor::Start => "start",
             Anchor::Middle => "middle",
             Anchor::End => "end",
         };
-        let transform = if rotate == 0.0 {
-            String::new()
-        } else {
-            format!(r#" transform="rotate({rotate} {} {})""#, px(at.0), px(at.1))
-        };
         writeln!(
             self.body,
-            r#"<text class="{class}" x="{}" y="{}" font-size="{}" text-anchor="{anchor}"{transform}>{}</text>"#,
+            r#"<text class="{class}" x="{}" y="{}" font-size="{}" text-anchor="{anchor}"{extra}>{}</text>"#,
             px(at.0),
             px(at.1),
             px(size),

@@ -1,0 +1,345 @@
+//! `beamsep plot`: the SVG is well-formed XML, has one series per curve of each run, axis titles with units, and tick
+//! labels at round values placed where their values lie; the command refuses to overwrite and names bad views.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use beamsep::plot::{self, default_views};
+use beamsep::presets;
+use beamsep_core::scenario::{Scenario, ViewName};
+
+/// The scenario of a built-in preset, edited by `sets`.
+fn scenario(preset: &str, sets: &[(&str, &str)]) -> Scenario {
+    let mut scenario = presets::load(preset).expect("the built-in preset loads");
+    for (key, value) in sets {
+        scenario.set(key, value).expect("a valid edit");
+    }
+    scenario
+}
+
+fn svg(scenario: &Scenario, views: &[ViewName]) -> String {
+    let data = plot::compute(scenario, views).expect("the runs succeed");
+    plot::render(scenario, views, &data, 800, 440 * views.len() as u32).expect("the figure renders")
+}
+
+fn with_class<'a>(
+    doc: &'a roxmltree::Document<'a>,
+    tag: &str,
+    class: &str,
+) -> Vec<roxmltree::Node<'a, 'a>> {
+    doc.descendants()
+        .filter(|n| n.has_tag_name(tag) && n.attribute("class") == Some(class))
+        .collect()
+}
+
+fn number(node: &roxmltree::Node, attribute: &str) -> f64 {
+    node.attribute(attribute)
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("{attribute} of {node:?} is a number"))
+}
+
+/// A tick label's value (the SVG writes a true minus sign).
+fn tick_value(node: &roxmltree::Node) -> f64 {
+    let text = node
+        .text()
+        .expect("a tick label has text")
+        .replace('\u{2212}', "-");
+    text.parse()
+        .unwrap_or_else(|_| panic!("tick label {text:?} is a number"))
+}
+
+/// Checks one axis's ticks: at least two, equally spaced by 1, 2 or 5 times a power of ten, each a multiple of the
+/// step, and placed on a straight line through the values (the pixel of each tick is a linear function of its value).
+/// Returns the (value, pixel) pairs.
+fn check_ticks(ticks: &[roxmltree::Node], coordinate: &str) -> Vec<(f64, f64)> {
+    let placed: Vec<(f64, f64)> = ticks
+        .iter()
+        .map(|t| (tick_value(t), number(t, coordinate)))
+        .collect();
+    assert!(placed.len() >= 2, "{placed:?}");
+    let step = placed[1].0 - placed[0].0;
+    let mantissa = step.abs() / 10f64.powf(step.abs().log10().floor());
+    assert!(
+        [1.0, 2.0, 5.0].iter().any(|m| (mantissa - m).abs() < 1e-6),
+        "step {step} of {placed:?} is not 1, 2 or 5 times a power of ten"
+    );
+    let (first, last) = (placed[0], placed[placed.len() - 1]);
+    let per_unit = (last.1 - first.1) / (last.0 - first.0);
+    for &(value, pixel) in &placed {
+        let multiple = value / step;
+        assert!(
+            (multiple - multiple.round()).abs() < 1e-6,
+            "{value} is not a multiple of {step}"
+        );
+        let expected = first.1 + (value - first.0) * per_unit;
+        // Coordinates are written to 0.1 px.
+        assert!(
+            (pixel - expected).abs() <= 0.15,
+            "tick {value} at {pixel} px, its value puts it at {expected:.2} px ({placed:?})"
+        );
+    }
+    placed
+}
+
+/// The plot frames of a figure: (left, top, right, bottom) of each panel's.
+fn frames(doc: &roxmltree::Document) -> Vec<(f64, f64, f64, f64)> {
+    with_class(doc, "g", "axes")
+        .iter()
+        .map(|axes| {
+            let frame = axes
+                .children()
+                .find(|n| n.has_tag_name("rect"))
+                .expect("the axes have a frame");
+            let (x, y) = (number(&frame, "x"), number(&frame, "y"));
+            (
+                x,
+                y,
+                x + number(&frame, "width"),
+                y + number(&frame, "height"),
+            )
+        })
+        .collect()
+}
+
+fn series_count(text: &str) -> usize {
+    let doc = roxmltree::Document::parse(text).expect("the SVG is well-formed XML");
+    with_class(&doc, "g", "series").len()
+}
+
+#[test]
+fn each_view_draws_one_series_per_curve_of_each_run() {
+    let with_comparison = scenario("fig05", &[]);
+    let alone = scenario("fig05", &[("view.compare", "false")]);
+    for (view, curves) in [
+        (ViewName::Deflection, 1),
+        (ViewName::Trajectory, 2),
+        (ViewName::Contact, 1),
+        (ViewName::Shape, 4),
+    ] {
+        assert_eq!(
+            series_count(&svg(&alone, &[view])),
+            curves,
+            "{view:?} alone"
+        );
+        assert_eq!(
+            series_count(&svg(&with_comparison, &[view])),
+            2 * curves,
+            "{view:?} with the comparison run"
+        );
+    }
+}
+
+#[test]
+fn the_comparison_run_is_dashed_and_the_flights_are_shaded() {
+    let fig05 = scenario("fig05", &[]);
+    let data = plot::compute(&fig05, &[ViewName::Deflection]).unwrap();
+    let text = plot::render(&fig05, &[ViewName::Deflection], &data, 800, 440).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let dashed: Vec<bool> = with_class(&doc, "g", "series")
+        .iter()
+        .map(|g| {
+            g.descendants()
+                .find(|n| n.has_tag_name("polyline"))
+                .and_then(|p| p.attribute("stroke-dasharray"))
+                .is_some()
+        })
+        .collect();
+    // The comparison is drawn first, under the main run.
+    assert_eq!(dashed, [true, false]);
+    let bands = with_class(&doc, "g", "flights");
+    assert_eq!(bands.len(), 1);
+    let runs = data.runs.as_ref().unwrap();
+    let rects: Vec<_> = bands[0]
+        .children()
+        .filter(|n| n.has_tag_name("rect"))
+        .collect();
+    assert_eq!(rects.len(), runs.main.separations.len());
+    assert!(!rects.is_empty(), "fig05 flies");
+    // Each band starts at its flight's x/L on the axis.
+    let (left, _, right, _) = frames(&doc)[0];
+    for (rect, flight) in rects.iter().zip(&runs.main.separations) {
+        let expected = left + flight.xi_start * (right - left);
+        assert!((number(rect, "x") - expected).abs() <= 0.15);
+    }
+}
+
+#[test]
+fn axes_have_units_and_round_ticks_at_their_values() {
+    let fig05 = scenario("fig05", &[]);
+    let views = default_views(&fig05);
+    assert_eq!(views, [ViewName::Deflection, ViewName::Contact]);
+    let text = svg(&fig05, &views);
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let panels = with_class(&doc, "g", "panel");
+    assert_eq!(panels.len(), 2);
+    let titles: Vec<&str> = with_class(&doc, "text", "axis-title")
+        .iter()
+        .filter_map(|n| n.text())
+        .collect();
+    assert_eq!(
+        titles,
+        [
+            "position of the oscillator x/L",
+            "deflection w (mm)",
+            "position of the oscillator x/L",
+            "contact force (kN)"
+        ]
+    );
+    for (panel, (left, top, right, bottom)) in panels.iter().zip(frames(&doc)) {
+        let ticks = |class| {
+            panel
+                .descendants()
+                .filter(|n| n.attribute("class") == Some(class))
+                .collect::<Vec<_>>()
+        };
+        let x = check_ticks(&ticks("tick-x"), "x");
+        // x/L runs from 0 at the frame's left edge to 1 at its right edge.
+        assert_eq!((x[0].0, x.last().unwrap().0), (0.0, 1.0));
+        assert!((x[0].1 - left).abs() <= 0.15 && (x.last().unwrap().1 - right).abs() <= 0.15);
+        // The y axis ends at round ticks: its first and last lie on the frame's bottom and top.
+        let y = check_ticks(&ticks("tick-y"), "y");
+        assert!((y[0].1 - bottom).abs() <= 0.15, "{y:?} {bottom}");
+        assert!((y.last().unwrap().1 - top).abs() <= 0.15, "{y:?} {top}");
+    }
+}
+
+#[test]
+fn the_map_draws_every_flight_of_every_layer() {
+    let fig08 = scenario("fig08", &[("sweep.steps", "4")]);
+    let data = plot::compute(&fig08, &[ViewName::Map]).unwrap();
+    let text = plot::render(&fig08, &[ViewName::Map], &data, 800, 440).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let legend: Vec<&str> = with_class(&doc, "text", "legend-label")
+        .iter()
+        .filter_map(|n| n.text())
+        .collect();
+    assert_eq!(legend, ["velocity-matching", "plastic"]);
+    let sweep = data.sweep.as_ref().unwrap();
+    let layers = with_class(&doc, "g", "layer");
+    assert_eq!(layers.len(), 2);
+    let (left, _, right, _) = frames(&doc)[0];
+    let mut colours = Vec::new();
+    for (group, layer) in layers.iter().zip(&sweep.layers) {
+        let bars: Vec<_> = group
+            .children()
+            .filter(|n| n.has_tag_name("rect"))
+            .collect();
+        let flights: Vec<_> = layer
+            .runs
+            .iter()
+            .flat_map(|r| r.separations.iter())
+            .collect();
+        assert_eq!(bars.len(), flights.len());
+        assert!(!bars.is_empty(), "fig08 flies at 400 km/h");
+        for (bar, flight) in bars.iter().zip(flights) {
+            let start = left + flight.xi_start * (right - left);
+            let width = (flight.xi_end - flight.xi_start) * (right - left);
+            assert!((number(bar, "x") - start).abs() <= 0.15);
+            assert!((number(bar, "width") - width).abs() <= 0.2);
+        }
+        colours.push(bars[0].attribute("fill").unwrap().to_string());
+    }
+    assert_ne!(colours[0], colours[1], "one colour per layer");
+    let titles: Vec<&str> = with_class(&doc, "text", "axis-title")
+        .iter()
+        .filter_map(|n| n.text())
+        .collect();
+    assert_eq!(titles, ["position of the oscillator x/L", "speed (km/h)"]);
+    let ticks = with_class(&doc, "text", "tick-y");
+    check_ticks(&ticks, "y");
+}
+
+/// A folder of its own under the system's temporary folder, removed when dropped.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(name: &str) -> Scratch {
+        let dir = std::env::temp_dir().join(format!("beamsep-plot-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Scratch(dir)
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn beamsep(dir: &Scratch, args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_beamsep"))
+        .current_dir(&dir.0)
+        .args(args)
+        .output()
+        .expect("the binary starts")
+}
+
+#[test]
+fn plot_writes_a_figure_and_never_over_a_file_without_force() {
+    let scratch = Scratch::new("overwrite");
+    let args = ["plot", "--preset", "fig07", "--output", "fig.svg"];
+    let first = beamsep(&scratch, &args);
+    assert!(first.status.success(), "{first:?}");
+    let written = std::fs::read_to_string(scratch.0.join("fig.svg")).unwrap();
+    assert!(roxmltree::Document::parse(&written).is_ok());
+    std::fs::write(scratch.0.join("fig.svg"), "mine").unwrap();
+    let again = beamsep(&scratch, &args);
+    assert!(!again.status.success());
+    let stderr = String::from_utf8_lossy(&again.stderr);
+    assert!(
+        stderr.contains("--output fig.svg: the file exists; pass --force to replace it"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(scratch.0.join("fig.svg")).unwrap(),
+        "mine"
+    );
+    let forced = beamsep(&scratch, &[&args[..], &["--force"]].concat());
+    assert!(forced.status.success(), "{forced:?}");
+    assert_eq!(
+        std::fs::read_to_string(scratch.0.join("fig.svg")).unwrap(),
+        written
+    );
+}
+
+#[test]
+fn plot_refuses_bad_views_sizes_and_formats_with_the_reason() {
+    let scratch = Scratch::new("refusals");
+    for (args, expected) in [
+        (
+            &["plot", "--view", "deflexion", "--output", "a.svg"][..],
+            "invalid value 'deflexion' for '--view",
+        ),
+        (
+            &["plot", "--view", "deflection,nope", "--output", "a.svg"][..],
+            "'nope' is not one of deflection, trajectory, contact, map, shape",
+        ),
+        (
+            &["plot", "--output", "a.png"][..],
+            "--output a.png: figures are written as SVG",
+        ),
+        (
+            &[
+                "plot",
+                "--view",
+                "deflection,contact",
+                "--height",
+                "300",
+                "--output",
+                "a.svg",
+            ][..],
+            "--height 300: 2 panels need at least 440 px",
+        ),
+        (
+            &["plot", "--width", "100", "--output", "a.svg"][..],
+            "invalid value '100' for '--width",
+        ),
+    ] {
+        let output = beamsep(&scratch, args);
+        assert!(!output.status.success(), "{args:?}");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(stderr.contains(expected), "{args:?}: {stderr}");
+        assert!(!scratch.0.join("a.svg").exists() && !scratch.0.join("a.png").exists());
+    }
+}
