@@ -146,6 +146,42 @@ fn decimate(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     kept
 }
 
+/// Drops the points that lie within `tolerance` px of the line through their neighbours kept (Ramer–Douglas–Peucker):
+/// a smooth curve needs a few dozen points, not one per sample.
+fn simplify(points: &[(f64, f64)], tolerance: f64) -> Vec<(f64, f64)> {
+    if points.len() < 3 {
+        return points.to_vec();
+    }
+    let mut keep = vec![false; points.len()];
+    keep[0] = true;
+    keep[points.len() - 1] = true;
+    let mut spans = vec![(0, points.len() - 1)];
+    while let Some((a, b)) = spans.pop() {
+        let (p, q) = (points[a], points[b]);
+        let (dx, dy) = (q.0 - p.0, q.1 - p.1);
+        let length = dx.hypot(dy);
+        let distance = |r: (f64, f64)| {
+            if length == 0.0 {
+                (r.0 - p.0).hypot(r.1 - p.1)
+            } else {
+                ((r.0 - p.0) * dy - (r.1 - p.1) * dx).abs() / length
+            }
+        };
+        let farthest =
+            (a + 1..b).max_by(|&i, &j| distance(points[i]).total_cmp(&distance(points[j])));
+        if let Some(i) = farthest.filter(|&i| distance(points[i]) > tolerance) {
+            keep[i] = true;
+            spans.push((a, i));
+            spans.push((i, b));
+        }
+    }
+    points
+        .iter()
+        .zip(keep)
+        .filter_map(|(&p, k)| k.then_some(p))
+        .collect()
+}
+
 impl Panel {
     /// The y axis for `max_ticks` ticks.
     fn y_axis(&self, max_ticks: usize) -> Axis {
@@ -267,13 +303,16 @@ impl Panel {
             svg.close();
         }
         for curve in &self.curves {
-            let points = decimate(
-                curve
-                    .points
-                    .iter()
-                    .filter(|p| p.0.is_finite() && p.1.is_finite())
-                    .map(|&(x, y)| (x_px(x), y_px(y)))
-                    .collect(),
+            let points = simplify(
+                &decimate(
+                    curve
+                        .points
+                        .iter()
+                        .filter(|p| p.0.is_finite() && p.1.is_finite())
+                        .map(|&(x, y)| (x_px(x), y_px(y)))
+                        .collect(),
+                ),
+                0.2,
             );
             svg.open("series");
             svg.title(&curve.name);
@@ -345,6 +384,33 @@ mod tests {
         assert!(kept.len() <= 40, "{}", kept.len());
         assert!(kept.iter().any(|p| p.1 == 6.0) && kept.iter().any(|p| p.1 == 0.0));
         assert!(kept.windows(2).all(|w| w[0].0 <= w[1].0));
+    }
+
+    #[test]
+    fn simplification_keeps_corners_and_drops_straight_runs() {
+        let line: Vec<(f64, f64)> = (0..100).map(|i| (i as f64, 2.0 * i as f64)).collect();
+        assert_eq!(simplify(&line, 0.2), [(0.0, 0.0), (99.0, 198.0)]);
+        let corner = [(0.0, 0.0), (1.0, 0.05), (2.0, 0.0), (3.0, 5.0), (4.0, 10.0)];
+        assert_eq!(
+            simplify(&corner, 0.2),
+            [(0.0, 0.0), (2.0, 0.0), (4.0, 10.0)]
+        );
+        // Every dropped point is within the tolerance of the kept polyline.
+        let wave: Vec<(f64, f64)> = (0..500)
+            .map(|i| (i as f64, 40.0 * (i as f64 / 30.0).sin()))
+            .collect();
+        let kept = simplify(&wave, 0.2);
+        assert!(kept.len() < 200, "{}", kept.len());
+        for &(x, y) in &wave {
+            let k = kept.partition_point(|p| p.0 < x).max(1);
+            let (a, b) = (kept[k - 1], kept[k.min(kept.len() - 1)]);
+            let on_line = if b.0 == a.0 {
+                a.1
+            } else {
+                a.1 + (b.1 - a.1) * (x - a.0) / (b.0 - a.0)
+            };
+            assert!((y - on_line).abs() < 0.5, "{x}: {y} vs {on_line}");
+        }
     }
 
     #[test]
