@@ -1,5 +1,6 @@
 //! The README's gallery: one explorer frame per figure preset of the paper, kept in sync with what the program draws.
-//! Each frame is also pinned as an insta snapshot.
+//! Each frame is also pinned as an insta snapshot; beside it the README shows the preset's SVG figure (written into
+//! `docs/figures` by `tests/figures.rs`).
 //!
 //! After an intended change: `BEAMSEP_UPDATE_README=1 cargo test --test gallery` rewrites the README section, and
 //! `cargo insta review` (or `INSTA_UPDATE=always`) the snapshots.
@@ -44,12 +45,11 @@ fn gallery() -> String {
         let frame = frame(preset);
         insta::assert_snapshot!(preset.name.clone(), frame);
         text.push_str(&format!(
-            "### {}: {}\n\n`beamsep tui --preset presets/{}.toml` (or `beamsep render --preset {} --width {WIDTH} --height {HEIGHT}`)\n\n```text\n{}\n```\n\n",
-            preset.name,
+            "### {name}: {}\n\n`beamsep tui --preset presets/{name}.toml` (or `beamsep render --preset {name} --width {WIDTH} --height {HEIGHT}`)\n\n```text\n{}\n```\n\n`beamsep plot --preset {name} --output {name}.svg` ([docs/figures/{name}.svg](docs/figures/{name}.svg), kept in sync by `tests/figures.rs`):\n\n![{name}: {}](docs/figures/{name}.svg)\n\n",
             preset.description,
-            preset.name,
-            preset.name,
-            frame.trim_end()
+            frame.trim_end(),
+            preset.description,
+            name = preset.name,
         ));
     }
     text
