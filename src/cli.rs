@@ -516,7 +516,15 @@ fn plot(args: PlotArgs) -> anyhow::Result<()> {
         );
     }
     refuse_existing(&args.output, args.force)?;
-    let scenario = args.scenario.scenario()?;
+    let mut scenario = args.scenario.scenario()?;
+    // The preset's description says what it shows; edits change that, and the title says which were made.
+    if !args.scenario.set.is_empty() {
+        let edits = args.scenario.set.join(", ");
+        scenario.description = match scenario.description.as_str() {
+            "" => format!("{}, with {edits}", scenario.name),
+            text => format!("{text}; with {edits}"),
+        };
+    }
     let views = if args.view.is_empty() {
         plot::default_views(&scenario)
     } else {

@@ -30,6 +30,8 @@ pub const PANEL_HEIGHT: u32 = 440;
 pub const MIN_WIDTH: u32 = 320;
 pub const MIN_PANEL_HEIGHT: u32 = 220;
 const TITLE_HEIGHT: f64 = 30.0;
+const TITLE_FONT: f64 = 15.0;
+const TITLE_LINE: f64 = 19.0;
 
 /// The figure presets whose paper figure has two panels: (a) the deflection under the load, (b) the contact force.
 const TWO_PANEL_FIGURES: [&str; 3] = ["fig04", "fig05", "fig06"];
@@ -98,7 +100,12 @@ pub fn compute(scenario: &Scenario, views: &[ViewName]) -> anyhow::Result<Figure
             let mut other = scenario.clone();
             other.contact.law = law;
             let run = simulate(&other, &options)
-                .with_context(|| format!("the comparison run ({law})"))?;
+                .with_context(|| {
+                format!(
+                    "the comparison run (view.compare_law = {law}; --set view.compare=false draws the figure \
+                     without it)"
+                )
+            })?;
             Some((law, run))
         } else {
             None
@@ -188,6 +195,21 @@ fn figure_title(scenario: &Scenario, data: &FigureData) -> String {
     title
 }
 
+/// Words in lines of at most `width` characters (a longer word has a line of its own).
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    for word in text.split_whitespace() {
+        match lines.last_mut() {
+            Some(line) if line.chars().count() + 1 + word.chars().count() <= width => {
+                line.push(' ');
+                line.push_str(word);
+            }
+            _ => lines.push(word.to_string()),
+        }
+    }
+    lines
+}
+
 /// The figure as an SVG document of `width` × `height` px, the panels stacked.
 pub fn render(
     scenario: &Scenario,
@@ -199,23 +221,46 @@ pub fn render(
     let panels = panels(scenario, views, data)?;
     let (width, height) = (f64::from(width), f64::from(height));
     let mut svg = Svg::new(width, height);
-    svg.text(
-        (width / 2.0, 20.0),
-        svg::Anchor::Middle,
-        15.0,
-        "figure-title",
+    // The title in as many lines as it needs at about 0.56 em a character.
+    let title_lines = wrap(
         &figure_title(scenario, data),
+        ((width - 24.0) / (TITLE_FONT * 0.56)) as usize,
     );
-    let panel_height = (height - TITLE_HEIGHT) / panels.len().max(1) as f64;
+    for (i, line) in title_lines.iter().enumerate() {
+        svg.text(
+            (width / 2.0, 20.0 + i as f64 * TITLE_LINE),
+            svg::Anchor::Middle,
+            TITLE_FONT,
+            "figure-title",
+            line,
+        );
+    }
+    let title_height = TITLE_HEIGHT + (title_lines.len().max(1) - 1) as f64 * TITLE_LINE;
+    let panel_height = (height - title_height) / panels.len().max(1) as f64;
     for (i, panel) in panels.iter().enumerate() {
         svg.open("panel");
         panel.draw(
             &mut svg,
-            (0.0, TITLE_HEIGHT + i as f64 * panel_height),
+            (0.0, title_height + i as f64 * panel_height),
             (width, panel_height),
             &format!("plot-area-{}", i + 1),
         );
         svg.close();
     }
     Ok(svg.finish())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn long_titles_wrap_at_words() {
+        assert_eq!(wrap("a bb ccc dddd", 6), ["a bb", "ccc", "dddd"]);
+        assert_eq!(wrap("short", 80), ["short"]);
+        assert_eq!(
+            wrap("averyveryverylongword x", 4),
+            ["averyveryverylongword", "x"]
+        );
+    }
 }
