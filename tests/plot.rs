@@ -19,7 +19,20 @@ fn scenario(preset: &str, sets: &[(&str, &str)]) -> Scenario {
 
 fn svg(scenario: &Scenario, views: &[ViewName]) -> String {
     let data = plot::compute(scenario, views).expect("the runs succeed");
-    plot::render(scenario, views, &data, 800, 440 * views.len() as u32).expect("the figure renders")
+    let text = plot::render(scenario, views, &data, 800, 440 * views.len() as u32)
+        .expect("the figure renders");
+    let doc = roxmltree::Document::parse(&text).expect("the SVG is well-formed XML");
+    for node in doc.descendants() {
+        for attribute in node.attributes() {
+            let value = attribute.value();
+            assert!(
+                !value.contains("NaN") && !value.contains("inf"),
+                "{} = {value}",
+                attribute.name()
+            );
+        }
+    }
+    text
 }
 
 fn with_class<'a>(
@@ -201,6 +214,43 @@ fn axes_have_units_and_round_ticks_at_their_values() {
         assert!((y[0].1 - bottom).abs() <= 0.15, "{y:?} {bottom}");
         assert!((y.last().unwrap().1 - top).abs() <= 0.15, "{y:?} {top}");
     }
+}
+
+#[test]
+fn the_figure_presets_choose_the_papers_layout() {
+    for (preset, views) in [
+        ("fig03a", &[ViewName::Trajectory][..]),
+        ("fig04", &[ViewName::Deflection, ViewName::Contact][..]),
+        ("fig06", &[ViewName::Deflection, ViewName::Contact][..]),
+        ("fig07", &[ViewName::Deflection][..]),
+        ("fig08", &[ViewName::Map][..]),
+    ] {
+        assert_eq!(default_views(&scenario(preset, &[])), views, "{preset}");
+    }
+}
+
+#[test]
+fn a_map_of_four_layers_names_each_and_colours_each_its_own() {
+    let fig10 = scenario("fig10", &[("sweep.steps", "3")]);
+    let text = svg(&fig10, &[ViewName::Map]);
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let legend: Vec<&str> = with_class(&doc, "text", "legend-label")
+        .iter()
+        .filter_map(|n| n.text())
+        .collect();
+    assert_eq!(
+        legend,
+        ["m_u/m_s 0.4", "m_u/m_s 0.75", "m_u/m_s 1.33", "m_u/m_s 2.5"]
+    );
+    let mut colours: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("g") && n.attribute("class") == Some("legend"))
+        .flat_map(|g| g.children().filter(|n| n.has_tag_name("rect")))
+        .filter_map(|r| r.attribute("fill"))
+        .collect();
+    colours.sort_unstable();
+    colours.dedup();
+    assert_eq!(colours.len(), 4, "{colours:?}");
 }
 
 #[test]
