@@ -60,8 +60,8 @@ pub struct FigureData {
     pub sweep: Option<SweepData>,
 }
 
-/// Warnings of the runs (a bound reached, a tolerance), to be shown to the user.
 impl FigureData {
+    /// The runs' warnings (a bound reached, a law not used) and the sweep's failed runs, to be shown to the user.
     pub fn warnings(&self) -> Vec<String> {
         let mut warnings = Vec::new();
         if let Some(runs) = &self.runs {
@@ -221,10 +221,10 @@ pub fn render(
     let panels = panels(scenario, views, data)?;
     let (width, height) = (f64::from(width), f64::from(height));
     let mut svg = Svg::new(width, height);
-    // The title in as many lines as it needs at about 0.56 em a character.
+    // The title in as many lines as it needs.
     let title_lines = wrap(
         &figure_title(scenario, data),
-        ((width - 24.0) / (TITLE_FONT * 0.56)) as usize,
+        ((width - 24.0) / panel::text_width("x", TITLE_FONT)) as usize,
     );
     for (i, line) in title_lines.iter().enumerate() {
         svg.text(

@@ -90,7 +90,7 @@ pub fn flight_key(label: String) -> LegendEntry {
 }
 
 /// An estimate of a text's width in px (the viewer's font is not known; Helvetica averages about 0.55 em).
-fn text_width(text: &str, size: f64) -> f64 {
+pub fn text_width(text: &str, size: f64) -> f64 {
     text.chars().count() as f64 * size * 0.56
 }
 
