@@ -46,6 +46,8 @@ enum Command {
     Convergence(ConvergenceArgs),
     /// List the presets built into the binary and those in a folder.
     Presets(PresetsArgs),
+    /// Draw a view (or several, as panels) as an SVG figure for a paper.
+    Plot(PlotArgs),
 }
 
 /// The scenario: a preset and edits of it.
@@ -255,6 +257,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Render(args) => render(args),
         Command::Convergence(args) => convergence(args),
         Command::Presets(args) => list_presets(args),
+        Command::Plot(args) => plot(args),
     }
 }
 
@@ -496,12 +499,22 @@ fn write_output(
         out.flush()?;
         return Ok(());
     };
-    let existing = if args.force {
+    write_new_file(path, args.force, |out| write(out, args.format))
+}
+
+/// Writes a file given on the command line (`--output`) atomically, never over an existing one without --force; the
+/// errors name the flag and the path.
+fn write_new_file(
+    path: &std::path::Path,
+    force: bool,
+    write: impl FnOnce(&mut dyn Write) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
+    let existing = if force {
         Existing::Replace
     } else {
         Existing::Keep
     };
-    write_atomically(path, existing, |out| write(out, args.format)).map_err(|e| {
+    write_atomically(path, existing, write).map_err(|e| {
         let shown = path.display();
         match e {
             WriteError::Exists => {
@@ -510,5 +523,76 @@ fn write_output(
             WriteError::Write(e) => e.context(format!("--output {shown}")),
             WriteError::Io(e) => anyhow::Error::new(e).context(format!("--output {shown}")),
         }
+    })
+}
+
+#[derive(Args, Debug)]
+struct PlotArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// deflection, trajectory, contact, map or shape; several, comma separated, are stacked as panels (default: the
+    /// paper's layout for a figure preset, else the preset's view.open).
+    #[arg(long, value_parser = parse_view, value_delimiter = ',', value_name = "VIEW[,VIEW...]")]
+    view: Vec<ViewName>,
+    /// The SVG file to write (never over an existing file without --force).
+    #[arg(long, value_name = "FILE.svg")]
+    output: PathBuf,
+    /// Allow --output to replace an existing file.
+    #[arg(long)]
+    force: bool,
+    /// Width in pixels.
+    #[arg(long, default_value_t = crate::plot::WIDTH,
+          value_parser = clap::value_parser!(u32).range(i64::from(crate::plot::MIN_WIDTH)..=20_000))]
+    width: u32,
+    /// Height in pixels (default: 440 per panel).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(i64::from(crate::plot::MIN_PANEL_HEIGHT)..=20_000))]
+    height: Option<u32>,
+}
+
+fn plot(args: PlotArgs) -> anyhow::Result<()> {
+    use crate::plot;
+    let extension = args.output.extension().and_then(|e| e.to_str());
+    if !extension.is_some_and(|e| e.eq_ignore_ascii_case("svg")) {
+        bail!(
+            "--output {}: figures are written as SVG; name the file FILE.svg (convert to PNG or PDF with e.g. \
+             rsvg-convert or Inkscape)",
+            args.output.display()
+        );
+    }
+    if args.output.exists() && !args.force {
+        bail!(
+            "--output {}: the file exists; pass --force to replace it",
+            args.output.display()
+        );
+    }
+    let mut scenario = args.scenario.scenario()?;
+    // The preset's description says what it shows; edits change that, and the title says which were made.
+    if !args.scenario.set.is_empty() {
+        let edits = args.scenario.set.join(", ");
+        scenario.description = match scenario.description.as_str() {
+            "" => format!("{}, with {edits}", scenario.name),
+            text => format!("{text}; with {edits}"),
+        };
+    }
+    let views = if args.view.is_empty() {
+        plot::default_views(&scenario)
+    } else {
+        args.view.clone()
+    };
+    let panels = views.len() as u32;
+    let height = args.height.unwrap_or(plot::PANEL_HEIGHT * panels);
+    if height < plot::MIN_PANEL_HEIGHT * panels {
+        bail!(
+            "--height {height}: {panels} panels need at least {} px",
+            plot::MIN_PANEL_HEIGHT * panels
+        );
+    }
+    let data = plot::compute(&scenario, &views)?;
+    for warning in data.warnings() {
+        eprintln!("warning: {warning}");
+    }
+    let svg = plot::render(&scenario, &views, &data, args.width, height)?;
+    write_new_file(&args.output, args.force, |out| {
+        Ok(out.write_all(svg.as_bytes())?)
     })
 }
