@@ -9,5 +9,6 @@ pub mod integrator;
 pub mod modes;
 pub mod output;
 pub mod scenario;
+pub mod schema;
 pub mod simulation;
 pub mod sweep;

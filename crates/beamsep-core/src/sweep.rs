@@ -9,6 +9,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::scenario::{Scenario, ScenarioError, SetValue};
+use crate::schema;
 use crate::simulation::{Interval, RunOptions, SimError, simulate};
 
 /// One run of a sweep.
@@ -59,17 +60,21 @@ impl SweepPlan {
         SweepPlan::new(scenario, &w.param, &w.values(), overlay)
     }
 
-    /// Builds and validates every scenario of the sweep, so that a bad value is reported before anything runs.
+    /// Builds and validates every scenario of the sweep (each value once), so that a bad value is reported before
+    /// anything runs.
     pub fn new(
         base: &Scenario,
         param: &str,
         values: &[f64],
         overlay: Option<(&str, &[SetValue])>,
     ) -> Result<SweepPlan, ScenarioError> {
-        if !Scenario::is_numeric_key(param) {
+        if !schema::find(param).is_some_and(|k| k.sweepable) {
             return Err(ScenarioError::UnknownKey {
                 key: param.into(),
-                known: numeric_keys().join(", "),
+                known: schema::sweepable()
+                    .map(|k| k.key)
+                    .collect::<Vec<_>>()
+                    .join(", "),
             });
         }
         let layers = match overlay {
@@ -90,7 +95,7 @@ impl SweepPlan {
         };
         for (_, layer) in &layers {
             for &value in values {
-                layer.clone().set(param, &value.to_string())?;
+                layer.clone().set_number(param, value)?;
             }
         }
         Ok(SweepPlan {
@@ -156,7 +161,8 @@ impl SweepPlan {
     ) -> Result<SweepRun, SimError> {
         let value = self.values[index];
         let mut scenario = self.layers[layer].1.clone();
-        scenario.set(&self.param, &value.to_string())?;
+        // Validated when the plan was made.
+        scenario.assign_number(&self.param, value)?;
         let options = RunOptions { samples: 0, cancel };
         Ok(match simulate(&scenario, &options) {
             Ok(run) => SweepRun {
@@ -174,19 +180,6 @@ impl SweepPlan {
             },
         })
     }
-}
-
-/// The keys a sweep can vary.
-pub fn numeric_keys() -> Vec<String> {
-    Scenario::keys()
-        .into_iter()
-        .filter(|k| {
-            Scenario::is_numeric_key(k)
-                && !k.starts_with("sweep.")
-                && !k.starts_with("view.")
-                && !k.starts_with("solver.max")
-        })
-        .collect()
 }
 
 #[cfg(test)]

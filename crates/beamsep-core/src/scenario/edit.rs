@@ -1,0 +1,353 @@
+//! Reading and writing a preset's text, and editing one dotted key at a time (`--set`, the explorer's form, sweeps).
+//! An edit parses the value by the key's kind in the schema and assigns the field directly: nothing is re-serialised.
+
+use crate::modes::Supports;
+use crate::schema::{self, DefaultValue, Kind, MASS_RATIO_KEY};
+
+use super::error::{ScenarioError, line_column, locate_key};
+use super::types::{ContactLaw, LoadModel, Scenario, SetValue, ViewName};
+
+/// A field that holds one of a few names.
+pub(crate) trait Named {
+    fn name(&self) -> &'static str;
+    fn set_name(&mut self, text: &str) -> Result<(), String>;
+}
+
+macro_rules! named {
+    ($($ty:ty),*) => {$(
+        impl Named for $ty {
+            fn name(&self) -> &'static str {
+                <$ty>::name(*self)
+            }
+
+            fn set_name(&mut self, text: &str) -> Result<(), String> {
+                *self = text.parse()?;
+                Ok(())
+            }
+        }
+    )*};
+}
+named!(Supports, LoadModel, ContactLaw, ViewName);
+
+/// A stored field, read.
+pub(crate) enum FieldRef<'a> {
+    Number(&'a f64),
+    Count(&'a usize),
+    Bool(&'a bool),
+    Choice(&'a dyn Named),
+    Text(&'a String),
+    List(&'a Vec<SetValue>),
+}
+
+/// A stored field, to be written.
+pub(crate) enum FieldMut<'a> {
+    Number(&'a mut f64),
+    Count(&'a mut usize),
+    Bool(&'a mut bool),
+    Choice(&'a mut dyn Named),
+    Text(&'a mut String),
+    List(&'a mut Vec<SetValue>),
+}
+
+/// The stored fields by dotted key: one line per key of the schema that a scenario holds.
+macro_rules! field_table {
+    ($($key:literal: $kind:ident => $($path:ident).+;)*) => {
+        impl Scenario {
+            pub(crate) fn field(&self, key: &str) -> Option<FieldRef<'_>> {
+                Some(match key {
+                    $($key => FieldRef::$kind(&self.$($path).+),)*
+                    _ => return None,
+                })
+            }
+
+            pub(crate) fn field_mut(&mut self, key: &str) -> Option<FieldMut<'_>> {
+                Some(match key {
+                    $($key => FieldMut::$kind(&mut self.$($path).+),)*
+                    _ => return None,
+                })
+            }
+        }
+    };
+}
+
+field_table! {
+    "name": Text => name;
+    "description": Text => description;
+    "beam.supports": Choice => beam.supports;
+    "beam.length": Number => beam.length;
+    "beam.flexural_rigidity": Number => beam.flexural_rigidity;
+    "beam.mass_per_length": Number => beam.mass_per_length;
+    "beam.modes": Count => beam.modes;
+    "beam.damping_ratio": Number => beam.damping_ratio;
+    "oscillator.model": Choice => oscillator.model;
+    "oscillator.sprung_mass": Number => oscillator.sprung_mass;
+    "oscillator.unsprung_mass": Number => oscillator.unsprung_mass;
+    "oscillator.stiffness": Number => oscillator.stiffness;
+    "oscillator.damping": Number => oscillator.damping;
+    "oscillator.speed_kmh": Number => oscillator.speed_kmh;
+    "oscillator.acceleration": Number => oscillator.acceleration;
+    "contact.law": Choice => contact.law;
+    "contact.restitution": Number => contact.restitution;
+    "contact.stick_speed": Number => contact.stick_speed;
+    "solver.rtol": Number => solver.rtol;
+    "solver.atol": Number => solver.atol;
+    "solver.event_tolerance": Number => solver.event_tolerance;
+    "solver.max_events": Count => solver.max_events;
+    "solver.max_steps": Count => solver.max_steps;
+    "sweep.param": Text => sweep.param;
+    "sweep.from": Number => sweep.from;
+    "sweep.to": Number => sweep.to;
+    "sweep.steps": Count => sweep.steps;
+    "sweep.overlay": Text => sweep.overlay;
+    "sweep.overlay_values": List => sweep.overlay_values;
+    "view.open": Choice => view.open;
+    "view.compare": Bool => view.compare;
+    "view.compare_law": Choice => view.compare_law;
+    "view.playback_time": Number => view.playback_time;
+}
+
+fn bad_value(key: &str, value: &str, reason: impl Into<String>) -> ScenarioError {
+    ScenarioError::BadValue {
+        key: key.into(),
+        value: value.into(),
+        reason: reason.into(),
+    }
+}
+
+fn unknown(key: &str) -> ScenarioError {
+    ScenarioError::UnknownKey {
+        key: key.into(),
+        known: Scenario::keys().join(", "),
+    }
+}
+
+fn parse_number(key: &str, value: &str) -> Result<f64, ScenarioError> {
+    match value.parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        _ => Err(bad_value(key, value, "expected a finite number")),
+    }
+}
+
+fn parse_bool(key: &str, value: &str) -> Result<bool, ScenarioError> {
+    match value {
+        "true" | "on" | "yes" => Ok(true),
+        "false" | "off" | "no" => Ok(false),
+        _ => Err(bad_value(key, value, "expected true or false")),
+    }
+}
+
+/// A comma-separated list (brackets and quotes allowed): numbers where they parse, names otherwise.
+fn parse_list(value: &str) -> Vec<SetValue> {
+    value
+        .trim_start_matches('[')
+        .trim_end_matches(']')
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(|s| {
+            let s = s.trim_matches('"');
+            s.parse::<f64>()
+                .map_or_else(|_| SetValue::Text(s.into()), SetValue::Number)
+        })
+        .collect()
+}
+
+/// A number as short as it reads back exactly: plain between 0.001 and 10⁷, with an exponent outside.
+pub fn format_number(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e7).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+impl Scenario {
+    /// Reads a preset. `origin` names it in messages (a path, or "built-in preset x"). Unknown keys are refused;
+    /// the result is validated.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
+        let scenario: Scenario = toml::from_str(text).map_err(|e| {
+            let (line, column) = e
+                .span()
+                .map_or((1, 1), |span| line_column(text, span.start));
+            ScenarioError::Syntax {
+                origin: origin.into(),
+                line,
+                column,
+                message: e.message().trim().to_string(),
+            }
+        })?;
+        scenario.validate().map_err(|e| {
+            // Point at the first key of the error that the file sets; a rule between keys left at their defaults
+            // points at line 1.
+            let (line, column) = e
+                .fields()
+                .into_iter()
+                .find_map(|key| locate_key(text, key))
+                .unwrap_or((1, 1));
+            ScenarioError::InFile {
+                origin: origin.into(),
+                line,
+                column,
+                inner: Box::new(e),
+            }
+        })?;
+        Ok(scenario)
+    }
+
+    /// The preset as TOML that [`Scenario::from_toml`] reads back to the same scenario.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self)
+            .expect("a scenario always serialises: it holds only numbers, strings and tables")
+    }
+
+    /// Every dotted key of a preset, in file order, with the derived [`MASS_RATIO_KEY`] (the schema's keys).
+    pub fn keys() -> Vec<String> {
+        schema::KEYS.iter().map(|k| k.key.to_string()).collect()
+    }
+
+    /// Sets one dotted key from text, as `--set KEY=VALUE` and the explorer's form do: parsed by the key's kind,
+    /// assigned, and the scenario validated; `self` is left unchanged on any error.
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), ScenarioError> {
+        let mut changed = self.clone();
+        changed.assign(key, value)?;
+        changed.validate()?;
+        *self = changed;
+        Ok(())
+    }
+
+    /// Sets one numeric key (a sweep's value) and validates; `self` is left unchanged on any error.
+    pub fn set_number(&mut self, key: &str, value: f64) -> Result<(), ScenarioError> {
+        let mut changed = self.clone();
+        changed.assign_number(key, value)?;
+        changed.validate()?;
+        *self = changed;
+        Ok(())
+    }
+
+    /// Parses `value` by the kind of `key` and assigns it, without validating the scenario (several assignments
+    /// are then validated once, so their order does not matter). A value that does not parse, or a derived key's
+    /// value out of its range, is refused and leaves `self` unchanged.
+    pub fn assign(&mut self, key: &str, value: &str) -> Result<(), ScenarioError> {
+        let value = value.trim();
+        if key == MASS_RATIO_KEY {
+            return self.assign_number(key, parse_number(key, value)?);
+        }
+        match self.field_mut(key).ok_or_else(|| unknown(key))? {
+            FieldMut::Number(x) => *x = parse_number(key, value)?,
+            FieldMut::Count(n) => {
+                *n = value
+                    .parse()
+                    .map_err(|_| bad_value(key, value, "expected a whole number"))?;
+            }
+            FieldMut::Bool(b) => *b = parse_bool(key, value)?,
+            FieldMut::Choice(named) => named
+                .set_name(value.trim_matches('"'))
+                .map_err(|reason| bad_value(key, value, reason))?,
+            FieldMut::Text(text) => *text = value.trim_matches('"').into(),
+            FieldMut::List(list) => *list = parse_list(value),
+        }
+        Ok(())
+    }
+
+    /// Assigns a number to a numeric key without validating the scenario; a count takes only whole numbers.
+    pub fn assign_number(&mut self, key: &str, value: f64) -> Result<(), ScenarioError> {
+        if key == MASS_RATIO_KEY {
+            return self.assign_mass_ratio(value);
+        }
+        let text = || value.to_string();
+        match self.field_mut(key).ok_or_else(|| unknown(key))? {
+            FieldMut::Number(x) => *x = value,
+            FieldMut::Count(n) => {
+                if !(value.is_finite() && value >= 0.0 && value.fract() == 0.0) {
+                    return Err(bad_value(key, &text(), "expected a whole number"));
+                }
+                *n = value as usize;
+            }
+            _ => return Err(bad_value(key, &text(), "not a numeric key")),
+        }
+        Ok(())
+    }
+
+    /// m_u/m_s = ratio with m_s + m_u unchanged (the paper's Fig. 10). Derived, so its range is checked here.
+    fn assign_mass_ratio(&mut self, ratio: f64) -> Result<(), ScenarioError> {
+        let spec = schema::find(MASS_RATIO_KEY).expect("the schema lists the mass ratio");
+        if !spec.range.is_some_and(|r| r.contains(ratio)) {
+            return Err(ScenarioError::range(
+                MASS_RATIO_KEY,
+                ratio,
+                "must be a finite number >= 0 (m_u/m_s)",
+            ));
+        }
+        let total = self.oscillator.sprung_mass + self.oscillator.unsprung_mass;
+        self.oscillator.sprung_mass = total / (1.0 + ratio);
+        self.oscillator.unsprung_mass = total - self.oscillator.sprung_mass;
+        Ok(())
+    }
+
+    /// The numeric value of a dotted key (for sweeps and readouts), or None for a key that is not a number.
+    pub fn get(&self, key: &str) -> Option<f64> {
+        if key == MASS_RATIO_KEY {
+            return Some(self.oscillator.unsprung_mass / self.oscillator.sprung_mass);
+        }
+        match self.field(key)? {
+            FieldRef::Number(x) => Some(*x),
+            FieldRef::Count(n) => Some(*n as f64),
+            _ => None,
+        }
+    }
+
+    /// The text of a key as [`Scenario::set`] reads it back (numbers short and exact, lists comma separated).
+    pub fn text(&self, key: &str) -> Option<String> {
+        if key == MASS_RATIO_KEY {
+            return self.get(key).map(format_number);
+        }
+        Some(match self.field(key)? {
+            FieldRef::Number(x) => format_number(*x),
+            FieldRef::Count(n) => n.to_string(),
+            FieldRef::Bool(b) => b.to_string(),
+            FieldRef::Choice(named) => named.name().to_string(),
+            FieldRef::Text(text) => text.clone(),
+            FieldRef::List(list) => list
+                .iter()
+                .map(|v| match v {
+                    SetValue::Number(x) => format_number(*x),
+                    SetValue::Text(s) => s.clone(),
+                })
+                .collect::<Vec<_>>()
+                .join(", "),
+        })
+    }
+
+    /// Gives a stored key its schema default (how [`Scenario::default`] is built).
+    pub(super) fn assign_default(&mut self, key: &schema::Key) {
+        let Some(field) = self.field_mut(key.key) else {
+            return;
+        };
+        match (field, key.default) {
+            (FieldMut::Number(x), DefaultValue::Number(d)) => *x = d,
+            (FieldMut::Count(n), DefaultValue::Count(d)) => *n = d,
+            (FieldMut::Bool(b), DefaultValue::Bool(d)) => *b = d,
+            (FieldMut::Choice(named), DefaultValue::Text(d)) => named
+                .set_name(d)
+                .unwrap_or_else(|e| panic!("the schema default of {}: {e}", key.key)),
+            (FieldMut::Text(text), DefaultValue::Text(d)) => *text = d.into(),
+            (FieldMut::List(list), DefaultValue::List(d)) => *list = parse_list(&d.join(",")),
+            _ => panic!("the schema default of {} is not of its kind", key.key),
+        }
+    }
+}
+
+/// Whether the kind of a schema key matches how the scenario stores it (checked by a test for every key).
+#[cfg(test)]
+pub(crate) fn stored_as(scenario: &Scenario, key: &schema::Key) -> bool {
+    match (scenario.field(key.key), key.kind) {
+        (None, _) => key.derived,
+        (Some(FieldRef::Number(_)), Kind::Number)
+        | (Some(FieldRef::Count(_)), Kind::Count)
+        | (Some(FieldRef::Bool(_)), Kind::Bool)
+        | (Some(FieldRef::List(_)), Kind::List)
+        | (Some(FieldRef::Text(_)), Kind::Text | Kind::Choice | Kind::Path)
+        | (Some(FieldRef::Choice(_)), Kind::Choice) => !key.derived,
+        _ => false,
+    }
+}

@@ -1,0 +1,137 @@
+//! What can be wrong with a scenario, and where in a preset's text it stands.
+
+use std::fmt;
+
+/// Everything that can be wrong with a scenario, said so that a person can fix it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ScenarioError {
+    #[error("{origin}:{line}:{column}: {message}")]
+    Syntax {
+        origin: String,
+        line: usize,
+        column: usize,
+        message: String,
+    },
+    #[error("{origin}: {message}")]
+    Read { origin: String, message: String },
+    /// A value of a preset file outside its range, with where the key stands in the file.
+    #[error("{origin}:{line}:{column}: {inner}")]
+    InFile {
+        origin: String,
+        line: usize,
+        column: usize,
+        inner: Box<ScenarioError>,
+    },
+    #[error("unknown key '{key}'; known keys: {known}")]
+    UnknownKey { key: String, known: String },
+    #[error("{key} = '{value}': {reason}")]
+    BadValue {
+        key: String,
+        value: String,
+        reason: String,
+    },
+    #[error("{field} = {value}: {allowed}")]
+    OutOfRange {
+        field: String,
+        value: String,
+        allowed: String,
+    },
+    /// A rule between keys is broken: every key involved, with its value (the first is the one the rule is about).
+    #[error("{}: {reason}", settings(.keys, .values))]
+    Conflict {
+        keys: Vec<String>,
+        values: Vec<String>,
+        reason: String,
+    },
+}
+
+/// `a = 1 with b = x and c = y`.
+fn settings(keys: &[String], values: &[String]) -> String {
+    let mut text = String::new();
+    for (i, (key, value)) in keys.iter().zip(values).enumerate() {
+        let joint = match i {
+            0 => "",
+            1 => " with ",
+            _ => " and ",
+        };
+        text.push_str(&format!("{joint}{key} = {value}"));
+    }
+    text
+}
+
+impl ScenarioError {
+    pub(crate) fn range(field: &str, value: impl fmt::Display, allowed: impl Into<String>) -> Self {
+        ScenarioError::OutOfRange {
+            field: field.into(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        }
+    }
+
+    /// A broken rule between the keys of `settings` (key, value), the first being the one the rule is about.
+    pub(crate) fn conflict(settings: &[(&str, String)], reason: impl Into<String>) -> Self {
+        ScenarioError::Conflict {
+            keys: settings.iter().map(|(k, _)| k.to_string()).collect(),
+            values: settings.iter().map(|(_, v)| v.clone()).collect(),
+            reason: reason.into(),
+        }
+    }
+
+    /// The dotted key the error is about, where there is one (the explorer marks that field); for a rule between
+    /// keys, the first of [`ScenarioError::fields`].
+    pub fn field(&self) -> Option<&str> {
+        self.fields().into_iter().next()
+    }
+
+    /// Every dotted key the error involves: one for a bad value, all of them for a rule between keys.
+    pub fn fields(&self) -> Vec<&str> {
+        match self {
+            ScenarioError::UnknownKey { key, .. } | ScenarioError::BadValue { key, .. } => {
+                vec![key]
+            }
+            ScenarioError::OutOfRange { field, .. } => vec![field],
+            ScenarioError::Conflict { keys, .. } => keys.iter().map(String::as_str).collect(),
+            ScenarioError::InFile { inner, .. } => inner.fields(),
+            ScenarioError::Syntax { .. } | ScenarioError::Read { .. } => Vec::new(),
+        }
+    }
+
+    /// What is allowed, without the key and value (the explorer shows it beside the field `key`); an error about
+    /// other keys is said whole.
+    pub fn reason_for(&self, key: &str) -> String {
+        match self {
+            ScenarioError::BadValue { key: k, reason, .. } if k == key => reason.clone(),
+            ScenarioError::OutOfRange { field, allowed, .. } if field == key => allowed.clone(),
+            other => other.to_string(),
+        }
+    }
+}
+
+/// Line and column of `section.key = …` in a preset's text: the first line assigning `key` after the `[section]`
+/// header (or before any header for a top-level key).
+pub(crate) fn locate_key(text: &str, dotted: &str) -> Option<(usize, usize)> {
+    let (section, key) = dotted.rsplit_once('.').unwrap_or(("", dotted));
+    let mut current = String::new();
+    for (number, line) in text.lines().enumerate() {
+        let trimmed = line.trim_start();
+        if let Some(header) = trimmed.strip_prefix('[') {
+            current = header.split(']').next().unwrap_or("").trim().to_string();
+            continue;
+        }
+        let assigns = trimmed
+            .strip_prefix(key)
+            .is_some_and(|rest| rest.trim_start().starts_with('='));
+        if current == section && assigns {
+            return Some((number + 1, line.len() - trimmed.len() + 1));
+        }
+    }
+    None
+}
+
+/// Line and column (both from 1) of a byte offset in a text.
+pub(crate) fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}

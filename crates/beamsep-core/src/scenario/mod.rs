@@ -1,0 +1,322 @@
+//! A scenario: the beam, the oscillator, the contact law and the solver settings, as read from a preset (TOML) and
+//! edited with dotted keys (`--set oscillator.speed_kmh=260`). Every key's facts are in [`crate::schema`]; a scenario
+//! is validated once against them, so the solver never sees a negative mass.
+//!
+//! - [`types`]: the serde types, section by section;
+//! - [`error`]: what can be wrong, and where in a file;
+//! - [`edit`]: reading and writing the text, typed edits of one key;
+//! - [`validate`]: the ranges of the schema and the rules between keys.
+
+mod edit;
+mod error;
+mod types;
+mod validate;
+
+pub use edit::format_number;
+pub use error::ScenarioError;
+pub use types::*;
+pub use validate::MAX_OVERLAY_VALUES;
+
+pub use crate::schema::{MASS_RATIO_KEY, MAX_MODES};
+
+use crate::schema;
+
+impl Scenario {
+    /// Speed at entry (m/s).
+    pub fn speed(&self) -> f64 {
+        self.oscillator.speed_kmh / 3.6
+    }
+
+    /// Makes `key` the swept key with its own default sweep range from the schema (never another key's range). A key
+    /// with no default range is refused: its range must be given (`sweep.from`, `sweep.to`; `--from`, `--to`).
+    pub fn set_sweep_param(&mut self, key: &str) -> Result<(), ScenarioError> {
+        let spec =
+            schema::find(key)
+                .filter(|k| k.sweepable)
+                .ok_or_else(|| ScenarioError::UnknownKey {
+                    key: key.into(),
+                    known: schema::sweepable()
+                        .map(|k| k.key)
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                })?;
+        let (from, to) = spec.sweep_range.ok_or_else(|| ScenarioError::BadValue {
+            key: "sweep.param".into(),
+            value: key.into(),
+            reason: format!(
+                "{key} has no default sweep range: give it one with sweep.from and sweep.to (--from and --to)"
+            ),
+        })?;
+        let mut changed = self.clone();
+        changed.sweep.param = key.into();
+        changed.sweep.from = from;
+        changed.sweep.to = to;
+        changed.validate()?;
+        *self = changed;
+        Ok(())
+    }
+}
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::modes::Supports;
+
+    #[test]
+    fn default_round_trips_through_toml() {
+        let s = Scenario::default();
+        let back = Scenario::from_toml(&s.to_toml(), "test").unwrap();
+        assert_eq!(s, back);
+    }
+
+    #[test]
+    fn empty_file_is_the_default_scenario() {
+        assert_eq!(
+            Scenario::from_toml("", "empty").unwrap(),
+            Scenario::default()
+        );
+    }
+
+    #[test]
+    fn unknown_key_is_refused_with_its_position() {
+        let err = Scenario::from_toml("[beam]\nlength = 4.5\nlenght = 3\n", "x.toml").unwrap_err();
+        match err {
+            ScenarioError::Syntax {
+                line,
+                column,
+                message,
+                ..
+            } => {
+                assert_eq!((line, column), (3, 1));
+                assert!(message.contains("lenght"), "{message}");
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn syntax_error_has_line_and_column() {
+        let err = Scenario::from_toml("[beam]\nlength = = 4\n", "bad.toml").unwrap_err();
+        let text = err.to_string();
+        assert!(text.starts_with("bad.toml:2:"), "{text}");
+    }
+
+    #[test]
+    fn wrong_type_in_file_is_an_error() {
+        let err =
+            Scenario::from_toml("[oscillator]\nspeed_kmh = \"fast\"\n", "f.toml").unwrap_err();
+        assert!(
+            matches!(err, ScenarioError::Syntax { line: 2, .. }),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn range_error_in_a_file_names_the_file_line_and_field() {
+        let text = "name = \"x\"\n[oscillator]\nspeed_kmh = 100\n  sprung_mass = -50\n";
+        let err = Scenario::from_toml(text, "bad.toml").unwrap_err();
+        assert_eq!(err.field(), Some("oscillator.sprung_mass"));
+        assert!(
+            err.to_string()
+                .starts_with("bad.toml:4:3: oscillator.sprung_mass = -50"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn simply_supported_alias() {
+        let s = Scenario::from_toml("[beam]\nsupports = \"simply-supported\"\n", "a").unwrap();
+        assert_eq!(s.beam.supports, Supports::PinnedPinned);
+    }
+
+    #[test]
+    fn set_parses_by_type_and_validates() {
+        let mut s = Scenario::default();
+        s.set("oscillator.speed_kmh", "260").unwrap();
+        assert_eq!(s.oscillator.speed_kmh, 260.0);
+        s.set("beam.supports", "fixed-free").unwrap();
+        assert_eq!(s.beam.supports, Supports::FixedFree);
+        s.set("beam.modes", "20").unwrap();
+        assert_eq!(s.beam.modes, 20);
+        s.set("view.compare", "false").unwrap();
+        assert!(!s.view.compare);
+        s.set("sweep.overlay_values", "10000, 200000").unwrap();
+        assert_eq!(
+            s.sweep.overlay_values,
+            vec![SetValue::Number(1e4), SetValue::Number(2e5)]
+        );
+
+        let before = s.clone();
+        for (key, value) in [
+            ("oscillator.speed_kmh", "fast"),
+            ("oscillator.speed_kmh", "0"),
+            ("oscillator.sprung_mass", "-1"),
+            ("beam.modes", "0"),
+            ("beam.modes", "2.5"),
+            ("beam.length", "nan"),
+            ("beam.supports", "glued"),
+            ("beam.lenght", "3"),
+            ("beam", "3"),
+            ("contact.restitution", "1.5"),
+        ] {
+            let err = s.set(key, value).unwrap_err();
+            assert_eq!(err.field(), Some(key), "{err}");
+            assert_eq!(
+                s, before,
+                "a refused --set {key}={value} must leave the scenario unchanged"
+            );
+        }
+    }
+
+    #[test]
+    fn mass_ratio_keeps_total_mass() {
+        let mut s = Scenario::default();
+        s.set(MASS_RATIO_KEY, "1").unwrap();
+        assert!((s.oscillator.sprung_mass - 35.0).abs() < 1e-12);
+        assert!((s.oscillator.unsprung_mass - 35.0).abs() < 1e-12);
+        assert!((s.get(MASS_RATIO_KEY).unwrap() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn one_mass_oscillator_needs_bilateral_contact() {
+        let mut s = Scenario::default();
+        let err = s.set("oscillator.unsprung_mass", "0").unwrap_err();
+        assert_eq!(
+            err.fields(),
+            [
+                "oscillator.unsprung_mass",
+                "contact.law",
+                "oscillator.model"
+            ]
+        );
+        assert!(
+            err.to_string().starts_with(
+                "oscillator.unsprung_mass = 0 with contact.law = plastic and oscillator.model = two-mass: "
+            ),
+            "{err}"
+        );
+        s.set("contact.law", "bilateral").unwrap();
+        s.set("oscillator.unsprung_mass", "0").unwrap();
+    }
+
+    #[test]
+    fn assignments_validated_once_do_not_depend_on_order() {
+        let settings = [
+            ("oscillator.unsprung_mass", "0"),
+            ("contact.law", "bilateral"),
+        ];
+        let mut forward = Scenario::default();
+        let mut backward = Scenario::default();
+        for (key, value) in settings {
+            forward.assign(key, value).unwrap();
+        }
+        for (key, value) in settings.iter().rev() {
+            backward.assign(key, value).unwrap();
+        }
+        forward.validate().unwrap();
+        assert_eq!(forward, backward);
+        assert_eq!(forward.oscillator.unsprung_mass, 0.0);
+    }
+
+    /// Every key a preset file holds (the leaves of the default scenario as TOML) is in the schema, stored as its
+    /// kind says; and every schema key is either stored or derived. A field the schema missed would also keep its
+    /// placeholder instead of a default.
+    #[test]
+    fn every_stored_key_is_in_the_schema() {
+        fn leaves(table: &toml::Table, prefix: &str, out: &mut Vec<String>) {
+            for (name, value) in table {
+                let key = if prefix.is_empty() {
+                    name.clone()
+                } else {
+                    format!("{prefix}.{name}")
+                };
+                match value {
+                    toml::Value::Table(inner) => leaves(inner, &key, out),
+                    _ => out.push(key),
+                }
+            }
+        }
+        let scenario = Scenario::default();
+        let mut stored = Vec::new();
+        leaves(
+            &toml::from_str(&scenario.to_toml()).unwrap(),
+            "",
+            &mut stored,
+        );
+        for key in &stored {
+            let spec = schema::find(key).unwrap_or_else(|| panic!("{key} is not in the schema"));
+            assert!(
+                edit::stored_as(&scenario, spec),
+                "{key} is not stored as a {:?}",
+                spec.kind
+            );
+        }
+        for spec in schema::KEYS {
+            assert!(edit::stored_as(&scenario, spec), "{}", spec.key);
+            assert_eq!(
+                stored.iter().any(|k| k == spec.key),
+                !spec.derived,
+                "{}",
+                spec.key
+            );
+        }
+    }
+
+    #[test]
+    fn typed_edits_read_back_as_text() {
+        let mut s = Scenario::default();
+        for spec in schema::KEYS {
+            let text = s.text(spec.key).unwrap();
+            s.set(spec.key, &text)
+                .unwrap_or_else(|e| panic!("{}={text}: {e}", spec.key));
+        }
+        assert_eq!(s, Scenario::default());
+        assert_eq!(s.text("solver.rtol").as_deref(), Some("1e-6"));
+        assert_eq!(
+            s.text("sweep.overlay_values").as_deref(),
+            Some("velocity-matching, plastic")
+        );
+        s.set_number("beam.modes", 12.0).unwrap();
+        assert_eq!(s.beam.modes, 12);
+        assert!(s.set_number("beam.modes", 12.5).is_err());
+        assert!(s.set_number("contact.law", 1.0).is_err());
+    }
+
+    #[test]
+    fn a_new_sweep_param_brings_its_own_range() {
+        let mut s = Scenario::default();
+        s.set_sweep_param("oscillator.stiffness").unwrap();
+        assert_eq!((s.sweep.from, s.sweep.to), (1e4, 1e6));
+        let err = s.set_sweep_param("beam.modes").unwrap_err();
+        assert!(err.to_string().contains("sweep.from and sweep.to"), "{err}");
+        assert_eq!(
+            s.sweep.param, "oscillator.stiffness",
+            "a refused change keeps the sweep"
+        );
+    }
+
+    #[test]
+    fn braking_that_stops_on_the_beam_is_refused() {
+        let mut s = Scenario::default();
+        s.set("oscillator.speed_kmh", "10").unwrap();
+        let err = s.set("oscillator.acceleration", "-100").unwrap_err();
+        assert_eq!(
+            err.fields(),
+            [
+                "oscillator.acceleration",
+                "oscillator.speed_kmh",
+                "beam.length"
+            ]
+        );
+    }
+
+    #[test]
+    fn sweep_values_span_the_range() {
+        let w = Sweep {
+            from: 100.0,
+            to: 400.0,
+            steps: 4,
+            ..Sweep::default()
+        };
+        assert_eq!(w.values(), vec![100.0, 200.0, 300.0, 400.0]);
+    }
+}

@@ -1,0 +1,338 @@
+//! The serde types of a preset: what the user wrote, section by section. Their defaults come from the schema.
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
+use crate::modes::Supports;
+
+/// Standard gravity (m/s²), PHYSICS.md "Conventions".
+pub const GRAVITY: f64 = 9.81;
+
+/// What crosses the beam.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LoadModel {
+    /// Sprung mass m_s on a spring k and damper c over an unsprung mass m_u that touches the beam.
+    TwoMass,
+    /// One rigid mass m_s + m_u in contact with the beam; it may separate.
+    MovingMass,
+    /// A constant force (m_s + m_u) g with no inertia; it never separates.
+    MovingForce,
+}
+
+impl LoadModel {
+    pub const ALL: [LoadModel; 3] = [
+        LoadModel::TwoMass,
+        LoadModel::MovingMass,
+        LoadModel::MovingForce,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            LoadModel::TwoMass => "two-mass",
+            LoadModel::MovingMass => "moving-mass",
+            LoadModel::MovingForce => "moving-force",
+        }
+    }
+}
+
+/// How the unsprung mass and the beam stay together, part and land again (PHYSICS.md "Reattachment").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ContactLaw {
+    /// Contact always held; the contact force may go negative (the classical papers).
+    Bilateral,
+    /// Separation allowed; on landing the mass takes the beam's displacement and velocity, no impact (Lee 1996).
+    VelocityMatching,
+    /// Separation allowed; landing is a perfectly plastic impact (the paper's Eq. 18).
+    Plastic,
+    /// Separation allowed; landing reverses the relative velocity times `contact.restitution`.
+    Restitution,
+}
+
+impl ContactLaw {
+    pub const ALL: [ContactLaw; 4] = [
+        ContactLaw::Bilateral,
+        ContactLaw::VelocityMatching,
+        ContactLaw::Plastic,
+        ContactLaw::Restitution,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ContactLaw::Bilateral => "bilateral",
+            ContactLaw::VelocityMatching => "velocity-matching",
+            ContactLaw::Plastic => "plastic",
+            ContactLaw::Restitution => "restitution",
+        }
+    }
+
+    /// Whether the law lets the oscillator leave the beam.
+    pub fn allows_separation(self) -> bool {
+        self != ContactLaw::Bilateral
+    }
+}
+
+/// The chart a preset opens on (the explorer's views, keys 1–5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ViewName {
+    Deflection,
+    Trajectory,
+    Contact,
+    Map,
+    Shape,
+}
+
+impl ViewName {
+    pub const ALL: [ViewName; 5] = [
+        ViewName::Deflection,
+        ViewName::Trajectory,
+        ViewName::Contact,
+        ViewName::Map,
+        ViewName::Shape,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ViewName::Deflection => "deflection",
+            ViewName::Trajectory => "trajectory",
+            ViewName::Contact => "contact",
+            ViewName::Map => "map",
+            ViewName::Shape => "shape",
+        }
+    }
+}
+
+macro_rules! named_enum_traits {
+    ($($ty:ty),*) => {$(
+        impl fmt::Display for $ty {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+
+        impl std::str::FromStr for $ty {
+            type Err = String;
+
+            fn from_str(text: &str) -> Result<Self, String> {
+                Self::ALL.into_iter().find(|v| v.name() == text).ok_or_else(|| {
+                    let names: Vec<&str> = Self::ALL.iter().map(|v| v.name()).collect();
+                    format!("'{text}' is not one of {}", names.join(", "))
+                })
+            }
+        }
+    )*};
+}
+named_enum_traits!(LoadModel, ContactLaw, ViewName);
+
+/// `[beam]`: a uniform Euler–Bernoulli beam.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Beam {
+    pub supports: Supports,
+    /// L (m).
+    pub length: f64,
+    /// EI (N m²).
+    pub flexural_rigidity: f64,
+    /// ρA (kg/m).
+    pub mass_per_length: f64,
+    /// Number of modes N in the expansion.
+    pub modes: usize,
+    /// Modal damping ratio ζ, the same for every mode (the paper: 0).
+    pub damping_ratio: f64,
+}
+
+/// `[oscillator]`: what crosses the beam and how fast.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Oscillator {
+    pub model: LoadModel,
+    /// m_s (kg).
+    pub sprung_mass: f64,
+    /// m_u (kg).
+    pub unsprung_mass: f64,
+    /// k (N/m).
+    pub stiffness: f64,
+    /// c (N s/m).
+    pub damping: f64,
+    /// Speed at the entry (km/h).
+    pub speed_kmh: f64,
+    /// Constant acceleration along the beam (m/s²), negative for braking.
+    pub acceleration: f64,
+}
+
+/// `[contact]`: the contact law.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Contact {
+    pub law: ContactLaw,
+    /// Coefficient of restitution e ∈ [0, 1] for `law = "restitution"`.
+    pub restitution: f64,
+    /// Stick rule (m/s): a landing slower than this sticks instead of bouncing.
+    pub stick_speed: f64,
+}
+
+/// `[solver]`: integrator tolerances and the bounds that stop a run that would not end.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Solver {
+    /// Relative tolerance of the Runge–Kutta error control.
+    pub rtol: f64,
+    /// Absolute tolerance (m for displacements, m/s for velocities).
+    pub atol: f64,
+    /// Width (s) to which separation and reattachment instants are located.
+    pub event_tolerance: f64,
+    /// The most separation + reattachment events one run may have before it stops with a warning.
+    pub max_events: usize,
+    /// The most integrator steps one run may take before it stops with a warning.
+    pub max_steps: usize,
+}
+
+/// A value of an overlay: a number or a name (`10000`, `"plastic"`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum SetValue {
+    Number(f64),
+    Text(String),
+}
+
+impl fmt::Display for SetValue {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SetValue::Number(x) => write!(f, "{x}"),
+            SetValue::Text(s) => f.write_str(s),
+        }
+    }
+}
+
+/// `[sweep]`: the separation-region map. One numeric key is varied from `from` to `to` in `steps` values; each value of
+/// `overlay` (another key) gives one layer of the map.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Sweep {
+    pub param: String,
+    pub from: f64,
+    pub to: f64,
+    pub steps: usize,
+    /// A key whose values are overlaid on the map; empty for none.
+    pub overlay: String,
+    pub overlay_values: Vec<SetValue>,
+}
+
+impl Sweep {
+    /// The swept values, evenly spaced from `from` to `to`.
+    pub fn values(&self) -> Vec<f64> {
+        match self.steps {
+            0 => Vec::new(),
+            1 => vec![self.from],
+            n => (0..n)
+                .map(|i| self.from + (self.to - self.from) * i as f64 / (n - 1) as f64)
+                .collect(),
+        }
+    }
+}
+
+/// `[view]`: what the explorer shows when the preset opens.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct View {
+    pub open: ViewName,
+    /// Draw a comparison run with `compare_law` on the same charts.
+    pub compare: bool,
+    pub compare_law: ContactLaw,
+    /// Playback instant of the shape view (s from entry).
+    pub playback_time: f64,
+}
+
+/// A whole preset. The defaults are the paper's case (Section 4.1) at 360 km/h.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scenario {
+    pub name: String,
+    /// One line saying what the preset shows.
+    pub description: String,
+    pub beam: Beam,
+    pub oscillator: Oscillator,
+    pub contact: Contact,
+    pub solver: Solver,
+    pub sweep: Sweep,
+    pub view: View,
+}
+
+macro_rules! defaults_from_the_schema {
+    ($($ty:ident: $section:ident),*) => {$(
+        impl Default for $ty {
+            fn default() -> Self {
+                Scenario::default().$section
+            }
+        }
+    )*};
+}
+defaults_from_the_schema!(Beam: beam, Oscillator: oscillator, Contact: contact, Solver: solver, Sweep: sweep, View: view);
+
+impl Default for Scenario {
+    /// Every key at its schema default: the paper's case (Section 4.1) at 360 km/h.
+    fn default() -> Self {
+        let mut scenario = Scenario::unset();
+        for key in crate::schema::KEYS {
+            scenario.assign_default(key);
+        }
+        scenario
+    }
+}
+
+impl Scenario {
+    /// A scenario whose every field is about to be overwritten by its schema default ([`Scenario::default`]); a field
+    /// the schema missed would keep these values, which the test `every_stored_key_is_in_the_schema` catches.
+    fn unset() -> Scenario {
+        Scenario {
+            name: String::new(),
+            description: String::new(),
+            beam: Beam {
+                supports: Supports::PinnedPinned,
+                length: 0.0,
+                flexural_rigidity: 0.0,
+                mass_per_length: 0.0,
+                modes: 0,
+                damping_ratio: 0.0,
+            },
+            oscillator: Oscillator {
+                model: LoadModel::TwoMass,
+                sprung_mass: 0.0,
+                unsprung_mass: 0.0,
+                stiffness: 0.0,
+                damping: 0.0,
+                speed_kmh: 0.0,
+                acceleration: 0.0,
+            },
+            contact: Contact {
+                law: ContactLaw::Plastic,
+                restitution: 0.0,
+                stick_speed: 0.0,
+            },
+            solver: Solver {
+                rtol: 0.0,
+                atol: 0.0,
+                event_tolerance: 0.0,
+                max_events: 0,
+                max_steps: 0,
+            },
+            sweep: Sweep {
+                param: String::new(),
+                from: 0.0,
+                to: 0.0,
+                steps: 0,
+                overlay: String::new(),
+                overlay_values: Vec::new(),
+            },
+            view: View {
+                open: ViewName::Trajectory,
+                compare: false,
+                compare_law: ContactLaw::Plastic,
+                playback_time: 0.0,
+            },
+        }
+    }
+}

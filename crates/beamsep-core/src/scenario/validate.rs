@@ -1,0 +1,140 @@
+//! Validation: every stored key against its schema range or choices, then the rules between keys, each naming all
+//! the keys it involves.
+
+use crate::schema::{self, Kind, Range};
+
+use super::edit::FieldRef;
+use super::error::ScenarioError;
+use super::types::{LoadModel, Scenario};
+
+/// The most values a sweep overlay may list.
+pub const MAX_OVERLAY_VALUES: usize = 8;
+
+impl Scenario {
+    /// Checks every key against its range (README's key table) and the rules between keys. The first problem found
+    /// is returned.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        for key in schema::KEYS.iter().filter(|k| !k.derived) {
+            self.check_key(key)?;
+        }
+        self.check_rules()
+    }
+
+    fn check_key(&self, key: &schema::Key) -> Result<(), ScenarioError> {
+        let value = match self.field(key.key) {
+            Some(FieldRef::Number(x)) => *x,
+            Some(FieldRef::Count(n)) => *n as f64,
+            Some(FieldRef::Text(text)) if key.kind == Kind::Choice => {
+                let names = key.choice_names();
+                if names.contains(&text.as_str()) {
+                    return Ok(());
+                }
+                let listed: Vec<&str> = names.iter().filter(|n| !n.is_empty()).copied().collect();
+                return Err(ScenarioError::range(
+                    key.key,
+                    format!("'{text}'"),
+                    format!(
+                        "must be {}one of {}",
+                        if names.contains(&"") { "empty or " } else { "" },
+                        listed.join(", ")
+                    ),
+                ));
+            }
+            _ => return Ok(()),
+        };
+        match key.range {
+            Some(range) if !range.contains(value) => {
+                Err(ScenarioError::range(key.key, value, key.allowed()))
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// The rules that tie keys together; the schema's description of each key involved says the rule.
+    fn check_rules(&self) -> Result<(), ScenarioError> {
+        let o = &self.oscillator;
+        let model = || ("oscillator.model", o.model.to_string());
+        match o.model {
+            LoadModel::TwoMass => {
+                for (key, value, min) in [
+                    ("oscillator.sprung_mass", o.sprung_mass, 1e-6),
+                    ("oscillator.stiffness", o.stiffness, 1e-3),
+                ] {
+                    let spec = schema::find(key).expect("a schema key");
+                    let widest = spec.range.expect("a number has a range");
+                    let range = Range::closed(min, widest.max);
+                    if !range.contains(value) {
+                        return Err(ScenarioError::conflict(
+                            &[(key, value.to_string()), model()],
+                            range.describe(Kind::Number, spec.fixed_unit()),
+                        ));
+                    }
+                }
+                if o.unsprung_mass == 0.0 && self.contact.law.allows_separation() {
+                    return Err(ScenarioError::conflict(
+                        &[
+                            ("oscillator.unsprung_mass", "0".into()),
+                            ("contact.law", self.contact.law.to_string()),
+                            model(),
+                        ],
+                        "a one-mass sprung oscillator allows only 'bilateral' contact: separation and impact need \
+                         an unsprung mass > 0",
+                    ));
+                }
+            }
+            LoadModel::MovingMass | LoadModel::MovingForce => {
+                if o.sprung_mass + o.unsprung_mass <= 0.0 {
+                    return Err(ScenarioError::conflict(
+                        &[
+                            ("oscillator.unsprung_mass", o.unsprung_mass.to_string()),
+                            ("oscillator.sprung_mass", o.sprung_mass.to_string()),
+                            model(),
+                        ],
+                        "the total mass oscillator.sprung_mass + oscillator.unsprung_mass must be > 0",
+                    ));
+                }
+            }
+        }
+        let v = self.speed();
+        let length = self.beam.length;
+        if v * v + 2.0 * o.acceleration * length <= 0.0 {
+            return Err(ScenarioError::conflict(
+                &[
+                    ("oscillator.acceleration", o.acceleration.to_string()),
+                    ("oscillator.speed_kmh", o.speed_kmh.to_string()),
+                    ("beam.length", length.to_string()),
+                ],
+                format!(
+                    "braking this hard stops the oscillator before the exit: it needs acceleration > {:.4} m/s²",
+                    -v * v / (2.0 * length),
+                ),
+            ));
+        }
+
+        let w = &self.sweep;
+        if !w.overlay.is_empty() {
+            if w.overlay == w.param {
+                return Err(ScenarioError::conflict(
+                    &[
+                        ("sweep.overlay", format!("'{}'", w.overlay)),
+                        ("sweep.param", format!("'{}'", w.param)),
+                    ],
+                    "the overlay must be another key than the swept one",
+                ));
+            }
+            if w.overlay_values.is_empty() || w.overlay_values.len() > MAX_OVERLAY_VALUES {
+                return Err(ScenarioError::conflict(
+                    &[
+                        (
+                            "sweep.overlay_values",
+                            format!("{} values", w.overlay_values.len()),
+                        ),
+                        ("sweep.overlay", format!("'{}'", w.overlay)),
+                    ],
+                    format!("must list from 1 to {MAX_OVERLAY_VALUES} values of sweep.overlay"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,777 @@
+//! The parameter schema: every key a preset file may hold, with its label, unit, kind, default, valid range or
+//! choices, a one-line description and its default sweep range. Validation, the explorer's form, sweeps, `beamsep
+//! keys`, the JSON Schema of the preset format, README's key table and the tests' range oracle all read this table.
+//!
+//! A new key is one entry here plus the code that uses it (its field in [`crate::scenario`] and one line in the
+//! scenario's field table).
+
+use std::fmt;
+
+use crate::modes::Supports;
+use crate::scenario::{ContactLaw, LoadModel, ViewName};
+
+/// What a key holds, which decides how its text is parsed and how it is edited.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// A real number.
+    Number,
+    /// A whole number.
+    Count,
+    /// One of a few names.
+    Choice,
+    /// true or false.
+    Bool,
+    /// A list of values (numbers or names).
+    List,
+    /// Free text.
+    Text,
+    /// A file path.
+    Path,
+}
+
+impl Kind {
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Number => "number",
+            Kind::Count => "count",
+            Kind::Choice => "choice",
+            Kind::Bool => "bool",
+            Kind::List => "list",
+            Kind::Text => "text",
+            Kind::Path => "path",
+        }
+    }
+}
+
+/// The values a number or count may take; an infinite end means no bound on that side.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    pub min: f64,
+    pub max: f64,
+    pub min_inclusive: bool,
+    pub max_inclusive: bool,
+}
+
+impl Range {
+    /// [min, max].
+    pub const fn closed(min: f64, max: f64) -> Range {
+        Range {
+            min,
+            max,
+            min_inclusive: true,
+            max_inclusive: true,
+        }
+    }
+
+    /// [min, ∞).
+    pub const fn at_least(min: f64) -> Range {
+        Range {
+            min,
+            max: f64::INFINITY,
+            min_inclusive: true,
+            max_inclusive: false,
+        }
+    }
+
+    /// Any finite number.
+    pub const FINITE: Range = Range {
+        min: f64::NEG_INFINITY,
+        max: f64::INFINITY,
+        min_inclusive: false,
+        max_inclusive: false,
+    };
+
+    /// Whether `x` is finite and inside.
+    pub fn contains(&self, x: f64) -> bool {
+        let above = if self.min_inclusive {
+            x >= self.min
+        } else {
+            x > self.min
+        };
+        let below = if self.max_inclusive {
+            x <= self.max
+        } else {
+            x < self.max
+        };
+        x.is_finite() && above && below
+    }
+
+    /// What an error says is allowed, e.g. "must be > 0, from 1e-3 to 1e4 m".
+    pub fn describe(&self, kind: Kind, unit: &str) -> String {
+        let unit_suffix = if unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {unit}")
+        };
+        let (low, high) = (self.min.is_finite(), self.max.is_finite());
+        match (low, high) {
+            (false, false) => "must be a finite number".into(),
+            (true, false) => format!(
+                "must be a finite number {} {}{}",
+                if self.min_inclusive { ">=" } else { ">" },
+                self.min,
+                if unit.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({unit})")
+                }
+            ),
+            (false, true) => format!(
+                "must be a finite number {} {}{unit_suffix}",
+                if self.max_inclusive { "<=" } else { "<" },
+                self.max
+            ),
+            (true, true) if kind == Kind::Count => {
+                format!("must be a whole number from {} to {}", self.min, self.max)
+            }
+            (true, true) if self.min > 0.0 => format!(
+                "must be > 0, from {:e} to {:e}{unit_suffix}",
+                self.min, self.max
+            ),
+            (true, true) => format!("must be from {} to {}{unit_suffix}", self.min, self.max),
+        }
+    }
+}
+
+impl fmt::Display for Range {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let open = if self.min_inclusive { '[' } else { '(' };
+        let close = if self.max_inclusive { ']' } else { ')' };
+        let end = |x: f64| {
+            if x.is_finite() {
+                format!("{x}")
+            } else if x > 0.0 {
+                "∞".into()
+            } else {
+                "−∞".into()
+            }
+        };
+        write!(f, "{open}{}, {}{close}", end(self.min), end(self.max))
+    }
+}
+
+/// The unit a key is given in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Unit {
+    Fixed(&'static str),
+    /// The unit of the key named by `sweep.param` (the sweep's from and to).
+    OfSweepParam,
+}
+
+/// Where the names of a choice come from.
+#[derive(Clone, Copy, Debug)]
+pub enum Choices {
+    /// Not a choice.
+    None,
+    /// A fixed list of names.
+    Names(fn() -> Vec<&'static str>),
+    /// The sweepable keys, in table order.
+    SweepableKeys,
+    /// Nothing (""), or a key that can be overlaid on a sweep: a choice of the physics or a sweepable key.
+    OverlayKeys,
+}
+
+/// A key's default value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum DefaultValue {
+    Number(f64),
+    Count(usize),
+    Bool(bool),
+    /// A name or a text.
+    Text(&'static str),
+    List(&'static [&'static str]),
+    /// A derived key: its value follows from other keys' defaults.
+    Derived,
+}
+
+/// Everything known about one preset key.
+#[derive(Clone, Copy, Debug)]
+pub struct Key {
+    /// The dotted key, as a preset file (`[beam] length`) and `--set beam.length=…` spell it.
+    pub key: &'static str,
+    /// A short label, as the explorer's form shows it.
+    pub label: &'static str,
+    pub unit: Unit,
+    pub kind: Kind,
+    pub default: DefaultValue,
+    /// The widest valid range of a number or count; where it depends on another key, the description says the rule.
+    pub range: Option<Range>,
+    pub choices: Choices,
+    pub description: &'static str,
+    /// Whether a sweep may vary it.
+    pub sweepable: bool,
+    /// The range a sweep of this key covers when none is given; None where no range suits every case.
+    pub sweep_range: Option<(f64, f64)>,
+    /// A row of the explorer's parameter form (the others are edited by other controls, or not at all).
+    pub in_form: bool,
+    /// Computed from other keys rather than stored (set through them).
+    pub derived: bool,
+}
+
+impl Key {
+    /// The section (`beam`, …), or "" for a top-level key.
+    pub fn section(&self) -> &'static str {
+        self.key.rsplit_once('.').map_or("", |(section, _)| section)
+    }
+
+    /// The name within its section.
+    pub fn name(&self) -> &'static str {
+        self.key.rsplit_once('.').map_or(self.key, |(_, name)| name)
+    }
+
+    /// The fixed unit, "" for none or for one that depends on `sweep.param`.
+    pub fn fixed_unit(&self) -> &'static str {
+        match self.unit {
+            Unit::Fixed(unit) => unit,
+            Unit::OfSweepParam => "",
+        }
+    }
+
+    /// The names this key can take, in order; empty for a key that is not a choice.
+    pub fn choice_names(&self) -> Vec<&'static str> {
+        match self.choices {
+            Choices::None => Vec::new(),
+            Choices::Names(names) => names(),
+            Choices::SweepableKeys => sweepable().map(|k| k.key).collect(),
+            Choices::OverlayKeys => std::iter::once("")
+                .chain(overlayable().map(|k| k.key))
+                .collect(),
+        }
+    }
+
+    /// What an out-of-range error says is allowed.
+    pub fn allowed(&self) -> String {
+        self.range
+            .map_or_else(String::new, |r| r.describe(self.kind, self.fixed_unit()))
+    }
+}
+
+/// The key named `key`, if a preset may hold it.
+pub fn find(key: &str) -> Option<&'static Key> {
+    KEYS.iter().find(|k| k.key == key)
+}
+
+/// The keys a sweep may vary, in table (form) order.
+pub fn sweepable() -> impl Iterator<Item = &'static Key> {
+    KEYS.iter().filter(|k| k.sweepable)
+}
+
+/// The keys whose values a sweep may overlay as layers: the physics' choices and the sweepable keys.
+pub fn overlayable() -> impl Iterator<Item = &'static Key> {
+    KEYS.iter().filter(|k| {
+        k.sweepable || (k.kind == Kind::Choice && !matches!(k.section(), "sweep" | "view"))
+    })
+}
+
+fn supports_names() -> Vec<&'static str> {
+    Supports::ALL.iter().map(|s| s.name()).collect()
+}
+
+fn model_names() -> Vec<&'static str> {
+    LoadModel::ALL.iter().map(|m| m.name()).collect()
+}
+
+fn law_names() -> Vec<&'static str> {
+    ContactLaw::ALL.iter().map(|l| l.name()).collect()
+}
+
+fn view_names() -> Vec<&'static str> {
+    ViewName::ALL.iter().map(|v| v.name()).collect()
+}
+
+/// The derived key `oscillator.mass_ratio`: m_u/m_s at constant total mass m_s + m_u.
+pub const MASS_RATIO_KEY: &str = "oscillator.mass_ratio";
+
+/// The most modes a scenario may ask for.
+pub const MAX_MODES: usize = 400;
+
+/// A key with the facts most keys share; the table below overrides what differs.
+const fn key(
+    key: &'static str,
+    label: &'static str,
+    unit: &'static str,
+    kind: Kind,
+    default: DefaultValue,
+    description: &'static str,
+) -> Key {
+    Key {
+        key,
+        label,
+        unit: Unit::Fixed(unit),
+        kind,
+        default,
+        range: None,
+        choices: Choices::None,
+        description,
+        sweepable: false,
+        sweep_range: None,
+        in_form: true,
+        derived: false,
+    }
+}
+
+const fn number(
+    name: &'static str,
+    label: &'static str,
+    unit: &'static str,
+    default: f64,
+    range: Range,
+    description: &'static str,
+) -> Key {
+    Key {
+        range: Some(range),
+        sweepable: true,
+        ..key(
+            name,
+            label,
+            unit,
+            Kind::Number,
+            DefaultValue::Number(default),
+            description,
+        )
+    }
+}
+
+const fn count(
+    name: &'static str,
+    label: &'static str,
+    default: usize,
+    max: usize,
+    description: &'static str,
+) -> Key {
+    Key {
+        range: Some(Range::closed(1.0, max as f64)),
+        ..key(
+            name,
+            label,
+            "",
+            Kind::Count,
+            DefaultValue::Count(default),
+            description,
+        )
+    }
+}
+
+const fn choice(
+    name: &'static str,
+    label: &'static str,
+    default: &'static str,
+    names: fn() -> Vec<&'static str>,
+    description: &'static str,
+) -> Key {
+    Key {
+        choices: Choices::Names(names),
+        ..key(
+            name,
+            label,
+            "",
+            Kind::Choice,
+            DefaultValue::Text(default),
+            description,
+        )
+    }
+}
+
+/// Sets the default sweep range of a key.
+const fn sweeps(key: Key, from: f64, to: f64) -> Key {
+    Key {
+        sweep_range: Some((from, to)),
+        ..key
+    }
+}
+
+/// Every key of a preset, in the order of a preset file and of the explorer's form.
+pub static KEYS: &[Key] = &[
+    Key {
+        in_form: false,
+        ..key(
+            "name",
+            "name",
+            "",
+            Kind::Text,
+            DefaultValue::Text("default"),
+            "Name of the preset, shown in the explorer and carried by outputs",
+        )
+    },
+    Key {
+        in_form: false,
+        ..key(
+            "description",
+            "description",
+            "",
+            Kind::Text,
+            DefaultValue::Text(
+                "Paper's oscillator on the simply supported beam at 360 km/h, plastic impact vs velocity matching",
+            ),
+            "One line saying what the preset shows",
+        )
+    },
+    choice(
+        "beam.supports",
+        "supports",
+        "pinned-pinned",
+        supports_names,
+        "Boundary conditions at the two ends (pinned-pinned is also accepted as simply-supported)",
+    ),
+    sweeps(
+        number(
+            "beam.length",
+            "length L",
+            "m",
+            4.5,
+            Range::closed(1e-3, 1e4),
+            "Span L of the beam",
+        ),
+        2.0,
+        10.0,
+    ),
+    sweeps(
+        number(
+            "beam.flexural_rigidity",
+            "EI",
+            "N m²",
+            63_000.0,
+            Range::closed(1e-6, 1e15),
+            "Flexural rigidity EI",
+        ),
+        2e4,
+        2e5,
+    ),
+    sweeps(
+        number(
+            "beam.mass_per_length",
+            "ρA",
+            "kg/m",
+            20.245,
+            Range::closed(1e-6, 1e9),
+            "Mass per unit length ρA",
+        ),
+        10.0,
+        50.0,
+    ),
+    Key {
+        sweepable: true,
+        ..count(
+            "beam.modes",
+            "modes N",
+            10,
+            MAX_MODES,
+            "Number of modes N in the expansion",
+        )
+    },
+    sweeps(
+        number(
+            "beam.damping_ratio",
+            "damping ζ",
+            "",
+            0.0,
+            Range::closed(0.0, 0.99),
+            "Modal damping ratio ζ, the same for every mode (the paper: 0)",
+        ),
+        0.0,
+        0.05,
+    ),
+    choice(
+        "oscillator.model",
+        "model",
+        "two-mass",
+        model_names,
+        "What crosses the beam: a two-mass oscillator, one rigid moving mass, or a constant moving force",
+    ),
+    sweeps(
+        number(
+            "oscillator.sprung_mass",
+            "sprung m_s",
+            "kg",
+            50.0,
+            Range::closed(0.0, 1e7),
+            "Sprung mass m_s; two-mass: from 1e-6 kg; moving-mass/force: 0 allowed, m_s + m_u > 0",
+        ),
+        10.0,
+        200.0,
+    ),
+    sweeps(
+        number(
+            "oscillator.unsprung_mass",
+            "unsprung m_u",
+            "kg",
+            20.0,
+            Range::closed(0.0, 1e7),
+            "Unsprung mass m_u, in contact with the beam; two-mass with 0 only with contact.law = bilateral",
+        ),
+        5.0,
+        50.0,
+    ),
+    Key {
+        derived: true,
+        default: DefaultValue::Derived,
+        ..sweeps(
+            number(
+                MASS_RATIO_KEY,
+                "m_u/m_s",
+                "",
+                0.0,
+                Range::at_least(0.0),
+                "Derived: m_u/m_s at the same total mass m_s + m_u (set through it, not stored; the paper's Fig. 10)",
+            ),
+            0.2,
+            2.5,
+        )
+    },
+    sweeps(
+        number(
+            "oscillator.stiffness",
+            "stiffness k",
+            "N/m",
+            10_000.0,
+            Range::closed(0.0, 1e12),
+            "Suspension stiffness k; two-mass: from 1e-3 N/m; moving-mass/force: not used, 0 allowed",
+        ),
+        1e4,
+        1e6,
+    ),
+    sweeps(
+        number(
+            "oscillator.damping",
+            "damping c",
+            "N s/m",
+            200.0,
+            Range::closed(0.0, 1e9),
+            "Suspension damping c",
+        ),
+        0.0,
+        1000.0,
+    ),
+    sweeps(
+        number(
+            "oscillator.speed_kmh",
+            "speed",
+            "km/h",
+            360.0,
+            Range::closed(1e-3, 1e5),
+            "Speed at the entry",
+        ),
+        100.0,
+        400.0,
+    ),
+    sweeps(
+        number(
+            "oscillator.acceleration",
+            "accel",
+            "m/s²",
+            0.0,
+            Range::closed(-1e4, 1e4),
+            "Constant acceleration along the beam, negative for braking; must exceed -v²/(2L) to reach the exit",
+        ),
+        -5.0,
+        5.0,
+    ),
+    choice(
+        "contact.law",
+        "law",
+        "plastic",
+        law_names,
+        "How the unsprung mass and the beam stay together, part and land again",
+    ),
+    sweeps(
+        number(
+            "contact.restitution",
+            "restitution",
+            "",
+            0.5,
+            Range::closed(0.0, 1.0),
+            "Coefficient of restitution e for contact.law = restitution",
+        ),
+        0.0,
+        1.0,
+    ),
+    number(
+        "contact.stick_speed",
+        "stick speed",
+        "m/s",
+        0.01,
+        Range::closed(1e-9, 1e3),
+        "A landing slower than this sticks instead of bouncing",
+    ),
+    number(
+        "solver.rtol",
+        "rtol",
+        "",
+        1e-6,
+        Range::closed(1e-13, 1e-2),
+        "Relative tolerance of the Runge–Kutta error control",
+    ),
+    number(
+        "solver.atol",
+        "atol",
+        "m",
+        1e-8,
+        Range::closed(1e-16, 1e-2),
+        "Absolute tolerance (m for displacements, m/s for velocities; also the gap tolerance of a landing)",
+    ),
+    number(
+        "solver.event_tolerance",
+        "event tol",
+        "s",
+        1e-10,
+        Range::closed(1e-15, 1e-3),
+        "Width to which separation and reattachment instants are located",
+    ),
+    count(
+        "solver.max_events",
+        "max events",
+        200,
+        100_000,
+        "The most separation + reattachment events of one run (then it stops with a warning)",
+    ),
+    count(
+        "solver.max_steps",
+        "max steps",
+        2_000_000,
+        100_000_000,
+        "The most integrator steps of one run (then it stops with a warning)",
+    ),
+    Key {
+        choices: Choices::SweepableKeys,
+        ..key(
+            "sweep.param",
+            "param",
+            "",
+            Kind::Choice,
+            DefaultValue::Text("oscillator.speed_kmh"),
+            "The key a separation map varies (a sweepable key)",
+        )
+    },
+    Key {
+        unit: Unit::OfSweepParam,
+        range: Some(Range::FINITE),
+        ..key(
+            "sweep.from",
+            "from",
+            "",
+            Kind::Number,
+            DefaultValue::Number(100.0),
+            "First swept value, in the unit of sweep.param; every swept value must be valid for its key",
+        )
+    },
+    Key {
+        unit: Unit::OfSweepParam,
+        range: Some(Range::FINITE),
+        ..key(
+            "sweep.to",
+            "to",
+            "",
+            Kind::Number,
+            DefaultValue::Number(400.0),
+            "Last swept value, in the unit of sweep.param",
+        )
+    },
+    count(
+        "sweep.steps",
+        "steps",
+        61,
+        10_000,
+        "Number of swept values from sweep.from to sweep.to",
+    ),
+    Key {
+        choices: Choices::OverlayKeys,
+        ..key(
+            "sweep.overlay",
+            "overlay",
+            "",
+            Kind::Choice,
+            DefaultValue::Text("contact.law"),
+            "A key whose values are overlaid on the map as layers, other than sweep.param; empty for none",
+        )
+    },
+    key(
+        "sweep.overlay_values",
+        "values",
+        "",
+        Kind::List,
+        DefaultValue::List(&["velocity-matching", "plastic"]),
+        "1 to 8 values of sweep.overlay, one layer each",
+    ),
+    Key {
+        in_form: false,
+        ..choice(
+            "view.open",
+            "view",
+            "trajectory",
+            view_names,
+            "The explorer's chart when the preset opens",
+        )
+    },
+    key(
+        "view.compare",
+        "compare",
+        "",
+        Kind::Bool,
+        DefaultValue::Bool(true),
+        "Draw a comparison run with view.compare_law on the same charts",
+    ),
+    choice(
+        "view.compare_law",
+        "against",
+        "velocity-matching",
+        law_names,
+        "The contact law of the comparison run",
+    ),
+    Key {
+        in_form: false,
+        range: Some(Range::at_least(0.0)),
+        ..key(
+            "view.playback_time",
+            "playback",
+            "s",
+            Kind::Number,
+            DefaultValue::Number(0.0),
+            "Playback instant of the shape view (from the entry)",
+        )
+    },
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keys_are_unique_and_labels_too() {
+        for (i, a) in KEYS.iter().enumerate() {
+            for b in &KEYS[i + 1..] {
+                assert_ne!(a.key, b.key);
+                assert_ne!(a.label, b.label, "{} and {}", a.key, b.key);
+            }
+        }
+    }
+
+    #[test]
+    fn a_default_sweep_range_lies_in_the_key_range() {
+        for key in KEYS {
+            if let Some((from, to)) = key.sweep_range {
+                assert!(key.sweepable, "{}", key.key);
+                let range = key.range.expect("a swept key has a range");
+                assert!(range.contains(from) && range.contains(to), "{}", key.key);
+                assert!(from < to, "{}", key.key);
+            }
+        }
+    }
+
+    #[test]
+    fn ranges_say_their_ends() {
+        let r = Range::closed(1e-3, 1e4);
+        assert!(r.contains(1e-3) && r.contains(1e4) && !r.contains(1e4 * 1.0001));
+        assert!(!Range::FINITE.contains(f64::NAN) && !Range::FINITE.contains(f64::INFINITY));
+        assert!(Range::FINITE.contains(-1e300));
+        assert_eq!(
+            r.describe(Kind::Number, "m"),
+            "must be > 0, from 1e-3 to 1e4 m"
+        );
+        assert_eq!(Range::at_least(0.0).to_string(), "[0, ∞)");
+        let open = Range {
+            min_inclusive: false,
+            ..Range::closed(0.0, 1.0)
+        };
+        assert!(!open.contains(0.0) && open.contains(1e-300));
+    }
+}
