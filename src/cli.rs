@@ -10,6 +10,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use beamsep_core::convergence::mode_convergence;
 use beamsep_core::output;
 use beamsep_core::scenario::{Scenario, SetValue, ViewName};
+use beamsep_core::schema;
 use beamsep_core::simulation::{RunOptions, simulate};
 use beamsep_core::sweep::{SweepPlan, SweepProgress};
 
@@ -60,6 +61,8 @@ struct ScenarioArgs {
 }
 
 impl ScenarioArgs {
+    /// The preset with every `--set` applied, then validated once: the order of the assignments never matters. A
+    /// value that does not even parse fails at once, naming its `--set`.
     fn scenario(&self) -> anyhow::Result<Scenario> {
         let mut scenario = match &self.preset {
             Some(spec) => presets::load(spec)?,
@@ -72,8 +75,23 @@ impl ScenarioArgs {
                 );
             };
             scenario
-                .set(key.trim(), value)
+                .assign(key.trim(), value)
                 .with_context(|| format!("--set {assignment}"))?;
+        }
+        if let Err(error) = scenario.validate() {
+            let named: Vec<String> = self
+                .set
+                .iter()
+                .filter(|a| {
+                    a.split_once('=')
+                        .is_some_and(|(key, _)| error.fields().contains(&key.trim()))
+                })
+                .map(|a| format!("--set {a}"))
+                .collect();
+            return Err(match named.is_empty() {
+                true => anyhow::Error::new(error),
+                false => anyhow::Error::new(error).context(named.join(", ")),
+            });
         }
         Ok(scenario)
     }
@@ -129,11 +147,13 @@ struct SweepArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
     /// The numeric key to vary (default: the preset's sweep.param), e.g. oscillator.speed_kmh, oscillator.stiffness,
-    /// oscillator.mass_ratio (m_u/m_s at the same total mass).
+    /// oscillator.mass_ratio (m_u/m_s at the same total mass); `beamsep keys` lists the sweepable keys.
     #[arg(long, value_name = "KEY")]
     param: Option<String>,
+    /// First value (default: the preset's sweep.from for its own sweep.param, else the key's default sweep range).
     #[arg(long, allow_negative_numbers = true)]
     from: Option<f64>,
+    /// Last value (default as for --from).
     #[arg(long, allow_negative_numbers = true)]
     to: Option<f64>,
     /// Number of values from --from to --to.
@@ -284,11 +304,25 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
 fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     let scenario = args.scenario.scenario()?;
     let mut spec = scenario.sweep.clone();
-    if let Some(param) = &args.param {
+    if let Some(param) = args.param.as_ref().filter(|p| **p != spec.param) {
+        // Another key than the preset's sweep: its own default range, never the preset's.
+        let default = schema::find(param).and_then(|k| k.sweep_range);
         spec.param.clone_from(param);
+        match (args.from, args.to, default) {
+            (Some(from), Some(to), _) => (spec.from, spec.to) = (from, to),
+            (from, to, Some((default_from, default_to))) => {
+                (spec.from, spec.to) = (from.unwrap_or(default_from), to.unwrap_or(default_to));
+            }
+            (_, _, None) if schema::find(param).is_some_and(|k| k.sweepable) => {
+                bail!("--param {param} has no default sweep range: give one with --from and --to")
+            }
+            // An unknown or unsweepable key is refused by the plan, with the list of the sweepable ones.
+            (from, to, None) => (spec.from, spec.to) = (from.unwrap_or(0.0), to.unwrap_or(0.0)),
+        }
+    } else {
+        spec.from = args.from.unwrap_or(spec.from);
+        spec.to = args.to.unwrap_or(spec.to);
     }
-    spec.from = args.from.unwrap_or(spec.from);
-    spec.to = args.to.unwrap_or(spec.to);
     spec.steps = args.steps.unwrap_or(spec.steps);
     if spec.steps == 0 {
         bail!("--steps must be at least 1");

@@ -220,7 +220,9 @@ fn a_negative_mass_by_set_names_the_field_and_the_range() {
     );
     assert_refused(
         &output,
-        &["oscillator.sprung_mass = -50: must be > 0, from 1e-6 to 1e7 kg"],
+        &[
+            "oscillator.sprung_mass = -50 with oscillator.model = two-mass: must be > 0, from 1e-6 to 1e7 kg",
+        ],
     );
 }
 
@@ -567,6 +569,118 @@ fn sweep_refuses_a_bad_parameter_with_the_field() {
         &["sweep", "--param", "beam.supports", "--steps", "2"],
     );
     assert_refused(&output, &["unknown key 'beam.supports'"]);
+}
+
+/// The swept values of a `sweep --format json` on stdout.
+fn swept_values(output: &Output) -> Vec<f64> {
+    assert!(output.status.success(), "{}", stderr(output));
+    let doc: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON on stdout");
+    doc["runs"]
+        .as_array()
+        .expect("runs is an array")
+        .iter()
+        .map(|r| r["value"].as_f64().expect("each run has a value"))
+        .collect()
+}
+
+#[test]
+fn a_sweep_of_another_key_uses_its_own_default_range() {
+    let scratch = Scratch::new("sweep-range");
+    let args = [
+        "sweep",
+        "--set",
+        "beam.modes=4",
+        "--param",
+        "oscillator.stiffness",
+        "--steps",
+        "3",
+        "--format",
+        "json",
+    ];
+    // The paper's Fig. 11 sweeps k from 10 to 1000 kN/m; the preset's from/to (km/h) belong to its speed sweep.
+    assert_eq!(
+        swept_values(&run(scratch.path(), &args)),
+        vec![1e4, 505_000.0, 1e6]
+    );
+    // One end given: the other from the key's range.
+    let mut with_from = args.to_vec();
+    with_from.extend(["--from", "2e4"]);
+    assert_eq!(
+        swept_values(&run(scratch.path(), &with_from)),
+        vec![2e4, 510_000.0, 1e6]
+    );
+    // The preset's own sweep.param keeps the preset's from/to.
+    let output = run(
+        scratch.path(),
+        &[
+            "sweep",
+            "--preset",
+            "fig03a",
+            "--set",
+            "beam.modes=4",
+            "--param",
+            "oscillator.speed_kmh",
+            "--steps",
+            "2",
+            "--overlay",
+            "",
+        ],
+    );
+    assert_eq!(swept_values(&output), vec![40.0, 400.0]);
+}
+
+#[test]
+fn a_sweep_of_a_key_without_a_default_range_asks_for_one() {
+    let scratch = Scratch::new("sweep-norange");
+    let output = run(
+        scratch.path(),
+        &["sweep", "--param", "beam.modes", "--steps", "3"],
+    );
+    assert_refused(&output, &["beam.modes", "--from", "--to"]);
+}
+
+#[test]
+fn the_order_of_set_does_not_matter() {
+    let scratch = Scratch::new("set-order");
+    let one = ["--set", "oscillator.unsprung_mass=0"];
+    let two = ["--set", "contact.law=bilateral"];
+    let common = ["run", "--samples", "5", "--set", "beam.modes=3"];
+    let forward: Vec<&str> = common.iter().chain(&one).chain(&two).copied().collect();
+    let backward: Vec<&str> = common.iter().chain(&two).chain(&one).copied().collect();
+    let a = run(scratch.path(), &forward);
+    let b = run(scratch.path(), &backward);
+    assert!(a.status.success(), "{}", stderr(&a));
+    assert!(b.status.success(), "{}", stderr(&b));
+    assert_eq!(a.stdout, b.stdout, "the same scenario either way");
+
+    // A rule between keys names every key and the --set that gave them.
+    let output = run(
+        scratch.path(),
+        &["run", "--set", "oscillator.unsprung_mass=0"],
+    );
+    assert_refused(
+        &output,
+        &[
+            "--set oscillator.unsprung_mass=0",
+            "oscillator.unsprung_mass = 0 with contact.law = plastic",
+            "only 'bilateral'",
+        ],
+    );
+    // A value that does not parse fails at once, naming its --set.
+    let output = run(
+        scratch.path(),
+        &[
+            "run",
+            "--set",
+            "beam.modes=ten",
+            "--set",
+            "contact.law=bilateral",
+        ],
+    );
+    assert_refused(
+        &output,
+        &["--set beam.modes=ten", "expected a whole number"],
+    );
 }
 
 #[test]

@@ -13,7 +13,7 @@ use crate::presets::{PresetSource, SaveError};
 use super::app::{
     Activity, App, Level, Notice, Overlay, Picker, RunSlot, SavePrompt, ShownRun, SweepMap,
 };
-use super::form::{self, FIELDS, FieldError, Form};
+use super::form::{self, FieldError, Form};
 use super::keys::{self, Action};
 use super::line_edit::LineEdit;
 use super::message::{Command, JobError, JobKind, Message, SolverJob, Task};
@@ -48,7 +48,7 @@ pub fn update(app: &mut App, message: Message) -> Vec<Command> {
                         let law = slot
                             .inputs
                             .as_ref()
-                            .map_or(ContactLaw::default(), |s| s.contact.law);
+                            .map_or(Scenario::default().contact.law, |s| s.contact.law);
                         slot.shown = Some(ShownRun { run, law, elapsed });
                         slot.activity = Activity::Idle;
                         if kind == JobKind::Main {
@@ -219,8 +219,7 @@ fn start_sweep(app: &mut App, inputs: Scenario) -> Command {
         vec![inputs.contact.law.name().to_string()]
     } else {
         // A number alone says little on the legend: name the field and its unit ("stiffness k 200000 N/m").
-        let field =
-            form::field_of(&sweep.overlay).filter(|f| matches!(f.kind, form::FieldKind::Number));
+        let field = form::field_of(&sweep.overlay).filter(|f| f.kind == form::FieldKind::Number);
         sweep
             .overlay_values
             .iter()
@@ -345,7 +344,7 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
         Action::Up => move_by(app, -1),
         Action::Down => move_by(app, 1),
         Action::First => app.form.select(0),
-        Action::Last => app.form.select(FIELDS.len() - 1),
+        Action::Last => app.form.select(form::fields().len() - 1),
         Action::PreviousGroup => app.form.select_group(false),
         Action::NextGroup => app.form.select_group(true),
         Action::Edit => {
@@ -486,8 +485,9 @@ fn commit(app: &mut App) {
     let Some(edit) = app.form.editing.clone() else {
         return;
     };
-    let key = app.form.field().key;
-    match app.scenario.set(key, edit.text()) {
+    let field = app.form.field();
+    let key = field.key;
+    match field.set(&mut app.scenario, edit.text()) {
         Ok(()) => {
             app.form.editing = None;
             scenario_edited(app);

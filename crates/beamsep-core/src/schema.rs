@@ -128,7 +128,11 @@ impl Range {
                 "must be > 0, from {:e} to {:e}{unit_suffix}",
                 self.min, self.max
             ),
-            (true, true) => format!("must be from {} to {}{unit_suffix}", self.min, self.max),
+            (true, true) => format!(
+                "must be from {} to {}{unit_suffix}",
+                short(self.min),
+                short(self.max)
+            ),
         }
     }
 }
@@ -147,6 +151,15 @@ impl fmt::Display for Range {
             }
         };
         write!(f, "{open}{}, {}{close}", end(self.min), end(self.max))
+    }
+}
+
+/// A number as it reads best in a message: plain from 0.001 to 10⁷, with an exponent outside.
+fn short(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e7).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
     }
 }
 

@@ -1,4 +1,4 @@
-//! Property tests over the valid parameter space (README "Valid parameter ranges").
+//! Property tests over the valid parameter space (README "Preset keys", generated from the schema).
 //!
 //! Inside the space every run ends within its bounds (`solver.max_steps`, `solver.max_events`), complete or with a
 //! warning saying which bound acted, with finite numbers and events consistent with the sampled state: separation
@@ -11,7 +11,8 @@
 
 use beamsep_core::modes::Supports;
 use beamsep_core::output;
-use beamsep_core::scenario::{ContactLaw, GRAVITY, LoadModel, Scenario};
+use beamsep_core::scenario::{ContactLaw, GRAVITY, LoadModel, Scenario, ScenarioError};
+use beamsep_core::schema::{self, Kind, Range};
 use beamsep_core::simulation::{EventKind, Model, Run, RunOptions, SimError, simulate};
 use proptest::prelude::*;
 use proptest::test_runner::{RngSeed, TestCaseError};
@@ -574,217 +575,160 @@ proptest! {
     }
 }
 
-/// A numeric key, its allowed range as validate() states it, and values just outside.
-struct Range {
-    key: &'static str,
-    /// The text of the range in the error message.
-    allowed: &'static str,
-    outside: &'static [&'static str],
+/// The range oracle: every number and count of the schema with a range, with a scenario where that range applies
+/// as it stands (a two-mass oscillator narrows m_s and k, so those two are checked on a moving mass; the narrower
+/// two-mass ranges are checked in `ranges_that_depend_on_other_fields_name_the_field_that_decides`).
+fn ranged_keys() -> Vec<(&'static schema::Key, Range, Scenario)> {
+    schema::KEYS
+        .iter()
+        .filter(|k| matches!(k.kind, Kind::Number | Kind::Count))
+        .filter_map(|k| Some((k, k.range?)))
+        .map(|(k, range)| {
+            let mut base = Scenario::default();
+            if matches!(k.key, "oscillator.sprung_mass" | "oscillator.stiffness") {
+                base.oscillator.model = LoadModel::MovingMass;
+            }
+            (k, range, base)
+        })
+        .collect()
 }
 
-/// Every range validate() checks on its own (README "Valid parameter ranges"); the default scenario is two-mass.
-const RANGES: &[Range] = &[
-    Range {
-        key: "beam.length",
-        allowed: "must be > 0, from 1e-3 to 1e4 m",
-        outside: &["0", "-1", "0.0009", "10001"],
-    },
-    Range {
-        key: "beam.flexural_rigidity",
-        allowed: "from 1e-6 to 1e15 N m²",
-        outside: &["0", "-63000", "2e15"],
-    },
-    Range {
-        key: "beam.mass_per_length",
-        allowed: "from 1e-6 to 1e9 kg/m",
-        outside: &["0", "-1", "1e10"],
-    },
-    Range {
-        key: "beam.modes",
-        allowed: "must be a whole number from 1 to 400",
-        outside: &["0", "401", "100000"],
-    },
-    Range {
-        key: "beam.damping_ratio",
-        allowed: "must be from 0 to 0.99",
-        outside: &["-0.01", "1", "5"],
-    },
-    Range {
-        key: "oscillator.sprung_mass",
-        allowed: "from 1e-6 to 1e7 kg",
-        outside: &["0", "-50", "2e7"],
-    },
-    Range {
-        key: "oscillator.unsprung_mass",
-        allowed: "must be from 0 to 10000000 kg",
-        outside: &["-20", "2e7"],
-    },
-    Range {
-        key: "oscillator.stiffness",
-        allowed: "from 1e-3 to 1e12 N/m",
-        outside: &["0", "-1", "2e12"],
-    },
-    Range {
-        key: "oscillator.damping",
-        allowed: "must be from 0 to 1000000000 N s/m",
-        outside: &["-1", "2e9"],
-    },
-    Range {
-        key: "oscillator.speed_kmh",
-        allowed: "from 1e-3 to 1e5 km/h",
-        outside: &["0", "-360", "0.0001", "100001"],
-    },
-    Range {
-        key: "oscillator.acceleration",
-        allowed: "must be from -10000 to 10000 m/s²",
-        outside: &["-10001", "20000"],
-    },
-    Range {
-        key: "contact.restitution",
-        allowed: "must be from 0 to 1",
-        outside: &["-0.1", "1.01"],
-    },
-    Range {
-        key: "contact.stick_speed",
-        allowed: "from 1e-9 to 1e3 m/s",
-        outside: &["0", "-1", "1001"],
-    },
-    Range {
-        key: "solver.rtol",
-        allowed: "from 1e-13 to 1e-2",
-        outside: &["0", "1e-14", "0.1"],
-    },
-    Range {
-        key: "solver.atol",
-        allowed: "from 1e-16 to 1e-2",
-        outside: &["0", "1e-17", "1"],
-    },
-    Range {
-        key: "solver.event_tolerance",
-        allowed: "from 1e-15 to 1e-3 s",
-        outside: &["0", "1e-16", "0.01"],
-    },
-    Range {
-        key: "solver.max_events",
-        allowed: "from 1 to 100000",
-        outside: &["0", "100001"],
-    },
-    Range {
-        key: "solver.max_steps",
-        allowed: "from 1 to 100000000",
-        outside: &["0", "100000001"],
-    },
-    Range {
-        key: "sweep.steps",
-        allowed: "from 1 to 10000",
-        outside: &["0", "10001"],
-    },
-    Range {
-        key: "view.playback_time",
-        allowed: "must be a finite number >= 0 (s)",
-        outside: &["-1"],
-    },
-];
+/// Values just outside a range: below a finite minimum (or at it when open), above a finite maximum (or at it).
+fn outside(range: Range, kind: Kind) -> Vec<String> {
+    let step = |x: f64| match kind {
+        Kind::Count => 1.0,
+        _ if x == 0.0 => 1e-3,
+        _ => x.abs() * 1e-3,
+    };
+    let mut values = Vec::new();
+    if range.min.is_finite() {
+        let below = if range.min_inclusive {
+            range.min - step(range.min)
+        } else {
+            range.min
+        };
+        values.push(below);
+    }
+    if range.max.is_finite() {
+        let above = if range.max_inclusive {
+            range.max + step(range.max)
+        } else {
+            range.max
+        };
+        values.push(above);
+    }
+    values
+        .into_iter()
+        .filter(|x| !(kind == Kind::Count && *x < 0.0))
+        .map(|x| x.to_string())
+        .collect()
+}
 
-/// The TOML text setting one dotted key.
-fn toml_setting(key: &str, value: &str) -> String {
+/// The base scenario with one more setting, as a preset file.
+fn file_with(base: &Scenario, key: &str, value: &str) -> String {
+    let mut text = base.to_toml();
     let (section, name) = key.split_once('.').expect("a dotted key");
-    format!("[{section}]\n{name} = {value}\n")
+    let header = format!("[{section}]\n");
+    let at = text.find(&header).expect("the section is written") + header.len();
+    let line_start = text[at..]
+        .find(&format!("\n{name} = "))
+        .map(|i| at + i + 1)
+        .or_else(|| text[at..].starts_with(&format!("{name} = ")).then_some(at))
+        .expect("the key is written");
+    let line_end = line_start
+        + text[line_start..]
+            .find('\n')
+            .unwrap_or(text.len() - line_start);
+    text.replace_range(line_start..line_end, &format!("{name} = {value}"));
+    text
 }
 
 #[test]
 fn every_range_is_refused_outside_with_the_field_and_the_range() {
-    for range in RANGES {
-        for value in range.outside {
-            let mut s = Scenario::default();
-            let before = s.clone();
-            let err = s.set(range.key, value).unwrap_err();
+    let mut checked = 0;
+    for (key, range, base) in ranged_keys() {
+        for value in outside(range, key.kind) {
+            let mut s = base.clone();
+            let err = s.set(key.key, &value).unwrap_err();
             assert_eq!(
                 err.field(),
-                Some(range.key),
+                Some(key.key),
                 "--set {}={value}: {err}",
-                range.key
+                key.key
             );
             let text = err.to_string();
             assert!(
-                text.contains(range.key) && text.contains(range.allowed),
-                "--set {}={value}: {text}",
-                range.key
+                text.contains(key.key) && text.contains(&key.allowed()),
+                "--set {}={value}: {text} (allowed: {})",
+                key.key,
+                key.allowed()
             );
-            assert_eq!(s, before, "a refused --set leaves the scenario as it was");
+            assert_eq!(s, base, "a refused --set leaves the scenario as it was");
+            checked += 1;
 
             // The same value in a preset file: the same field and range.
-            let err = Scenario::from_toml(&toml_setting(range.key, value), "p.toml").unwrap_err();
-            assert_eq!(
-                err.field(),
-                Some(range.key),
-                "{} = {value} in a file: {err}",
-                range.key
-            );
-            assert!(err.to_string().contains(range.allowed), "{err}");
+            if !key.derived {
+                let err =
+                    Scenario::from_toml(&file_with(&base, key.key, &value), "p.toml").unwrap_err();
+                assert_eq!(
+                    err.field(),
+                    Some(key.key),
+                    "{} = {value} in a file: {err}",
+                    key.key
+                );
+                assert!(err.to_string().contains(&key.allowed()), "{err}");
+            }
         }
     }
+    assert!(
+        checked >= 40,
+        "the oracle checks both ends of most ranges: {checked}"
+    );
 }
 
 #[test]
 fn non_finite_numbers_are_refused_in_files_and_by_set() {
-    for range in RANGES.iter().filter(|r| {
-        !matches!(
-            r.key,
-            "beam.modes" | "solver.max_events" | "solver.max_steps" | "sweep.steps"
-        )
-    }) {
+    for (key, _, base) in ranged_keys()
+        .into_iter()
+        .filter(|(k, _, _)| k.kind == Kind::Number)
+    {
         for value in ["nan", "inf", "-inf"] {
-            let err = Scenario::from_toml(&toml_setting(range.key, value), "p.toml").unwrap_err();
+            if !key.derived {
+                let err =
+                    Scenario::from_toml(&file_with(&base, key.key, value), "p.toml").unwrap_err();
+                assert_eq!(err.field(), Some(key.key), "{} = {value}: {err}", key.key);
+            }
+            let mut s = base.clone();
+            let err = s.set(key.key, value).unwrap_err();
             assert_eq!(
                 err.field(),
-                Some(range.key),
-                "{} = {value}: {err}",
-                range.key
-            );
-            let mut s = Scenario::default();
-            let err = s.set(range.key, value).unwrap_err();
-            assert_eq!(
-                err.field(),
-                Some(range.key),
+                Some(key.key),
                 "--set {}={value}: {err}",
-                range.key
+                key.key
             );
             assert!(err.to_string().contains("finite"), "{err}");
         }
     }
 }
 
+/// The closed ends of every range pass the range check: a value there is accepted, or refused only by a rule
+/// between keys (braking at −1e4 m/s² stops the default oscillator on the beam).
 #[test]
 fn range_ends_are_accepted() {
-    let ends = [
-        ("beam.length", ["1e-3", "1e4"]),
-        ("beam.flexural_rigidity", ["1e-6", "1e15"]),
-        ("beam.mass_per_length", ["1e-6", "1e9"]),
-        ("beam.modes", ["1", "400"]),
-        ("beam.damping_ratio", ["0", "0.99"]),
-        ("oscillator.sprung_mass", ["1e-6", "1e7"]),
-        ("oscillator.unsprung_mass", ["1e-6", "1e7"]),
-        ("oscillator.stiffness", ["1e-3", "1e12"]),
-        ("oscillator.damping", ["0", "1e9"]),
-        ("oscillator.speed_kmh", ["1e-3", "1e5"]),
-        ("oscillator.acceleration", ["-1000", "1e4"]),
-        ("contact.restitution", ["0", "1"]),
-        ("contact.stick_speed", ["1e-9", "1e3"]),
-        ("solver.rtol", ["1e-13", "1e-2"]),
-        ("solver.atol", ["1e-16", "1e-2"]),
-        ("solver.event_tolerance", ["1e-15", "1e-3"]),
-        ("solver.max_events", ["1", "100000"]),
-        ("solver.max_steps", ["1", "100000000"]),
-        ("sweep.steps", ["1", "10000"]),
-        ("view.playback_time", ["0", "1e9"]),
-    ];
-    assert_eq!(ends.len(), RANGES.len(), "every range has its ends checked");
-    for (key, values) in ends {
-        for value in values {
-            let mut s = Scenario::default();
-            s.set(key, value)
-                .unwrap_or_else(|e| panic!("--set {key}={value} is in range: {e}"));
+    for (key, range, base) in ranged_keys() {
+        let ends = [
+            (range.min_inclusive && range.min.is_finite()).then_some(range.min),
+            (range.max_inclusive && range.max.is_finite()).then_some(range.max),
+        ];
+        for value in ends.into_iter().flatten() {
+            let mut s = base.clone();
+            match s.set(key.key, &value.to_string()) {
+                Ok(()) => {}
+                Err(err @ ScenarioError::Conflict { .. }) => {
+                    assert!(err.fields().len() > 1, "{err}");
+                }
+                Err(err) => panic!("--set {}={value} is in range: {err}", key.key),
+            }
         }
     }
 }
@@ -794,8 +738,25 @@ fn ranges_that_depend_on_other_fields_name_the_field_that_decides() {
     // Two-mass oscillator without unsprung mass: only bilateral contact.
     let mut s = Scenario::default();
     let err = s.set("oscillator.unsprung_mass", "0").unwrap_err();
-    assert_eq!(err.field(), Some("contact.law"));
+    assert_eq!(
+        err.fields(),
+        [
+            "oscillator.unsprung_mass",
+            "contact.law",
+            "oscillator.model"
+        ]
+    );
     assert!(err.to_string().contains("only 'bilateral'"), "{err}");
+
+    // A two-mass oscillator narrows m_s and k to > 0; the error names the model too.
+    for (key, value, allowed) in [
+        ("oscillator.sprung_mass", "0", "from 1e-6 to 1e7 kg"),
+        ("oscillator.stiffness", "0.0009", "from 1e-3 to 1e12 N/m"),
+    ] {
+        let err = Scenario::default().set(key, value).unwrap_err();
+        assert_eq!(err.fields(), [key, "oscillator.model"], "{err}");
+        assert!(err.to_string().contains(allowed), "{err}");
+    }
 
     // A moving mass needs some mass.
     let text = "[oscillator]\nmodel = \"moving-mass\"\nsprung_mass = 0\nunsprung_mass = 0\n";
@@ -826,7 +787,7 @@ fn ranges_that_depend_on_other_fields_name_the_field_that_decides() {
         ("[sweep]\nparam = \"beam.supports\"\n", "sweep.param"),
         ("[sweep]\nparam = \"beam.lenght\"\n", "sweep.param"),
         ("[sweep]\nfrom = nan\n", "sweep.from"),
-        ("[sweep]\nto = inf\n", "sweep.from"),
+        ("[sweep]\nto = inf\n", "sweep.to"),
         (
             "[sweep]\noverlay = \"oscillator.speed_kmh\"\n",
             "sweep.overlay",

@@ -8,7 +8,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph};
 
 use super::super::app::App;
-use super::super::form::{FIELDS, Field, FieldKind};
+use super::super::form::{Field, FieldKind, fields};
 use super::super::line_edit::LineEdit;
 use super::{Theme, truncate, wrap};
 
@@ -41,7 +41,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let mut selected = (0, 1);
     let mut cursor = None;
     let mut group = None;
-    for (i, field) in FIELDS.iter().enumerate() {
+    for (i, field) in fields().iter().enumerate() {
         if group != Some(field.group) {
             lines.push(Line::styled(field.group.title(), theme.heading()));
             group = Some(field.group);
@@ -142,18 +142,16 @@ fn field_line(
             let value = truncate(raw, room);
             format!("{head} {value:>room$} {unit:<UNIT_WIDTH$}")
         }
-        FieldKind::Choice(_) | FieldKind::Text => {
+        FieldKind::Choice | FieldKind::Text => {
             let room = width.saturating_sub(2 + label_width + 1);
             let shown = field.display(raw);
             let arrows = format!("‹{shown}›");
-            let value = if selected
-                && matches!(field.kind, FieldKind::Choice(_))
-                && arrows.chars().count() <= room
-            {
-                arrows
-            } else {
-                truncate(&shown, room)
-            };
+            let value =
+                if selected && field.kind == FieldKind::Choice && arrows.chars().count() <= room {
+                    arrows
+                } else {
+                    truncate(&shown, room)
+                };
             format!("{head} {value:>room$}")
         }
     };

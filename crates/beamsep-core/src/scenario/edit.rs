@@ -2,7 +2,7 @@
 //! An edit parses the value by the key's kind in the schema and assigns the field directly: nothing is re-serialised.
 
 use crate::modes::Supports;
-use crate::schema::{self, DefaultValue, Kind, MASS_RATIO_KEY};
+use crate::schema::{self, DefaultValue, MASS_RATIO_KEY};
 
 use super::error::{ScenarioError, line_column, locate_key};
 use super::types::{ContactLaw, LoadModel, Scenario, SetValue, ViewName};
@@ -340,6 +340,7 @@ impl Scenario {
 /// Whether the kind of a schema key matches how the scenario stores it (checked by a test for every key).
 #[cfg(test)]
 pub(crate) fn stored_as(scenario: &Scenario, key: &schema::Key) -> bool {
+    use crate::schema::Kind;
     match (scenario.field(key.key), key.kind) {
         (None, _) => key.derived,
         (Some(FieldRef::Number(_)), Kind::Number)

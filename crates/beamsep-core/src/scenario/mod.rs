@@ -319,4 +319,13 @@ mod tests {
         };
         assert_eq!(w.values(), vec![100.0, 200.0, 300.0, 400.0]);
     }
+
+    #[test]
+    fn numbers_are_short_and_exact() {
+        assert_eq!(format_number(63000.0), "63000");
+        assert_eq!(format_number(1e-10), "1e-10");
+        assert_eq!(format_number(2e7), "2e7");
+        assert_eq!(format_number(0.0), "0");
+        assert_eq!(format_number(-0.5), "-0.5");
+    }
 }

@@ -14,10 +14,39 @@ impl Scenario {
     /// Checks every key against its range (README's key table) and the rules between keys. The first problem found
     /// is returned.
     pub fn validate(&self) -> Result<(), ScenarioError> {
+        // The ranges the model narrows come first, so that a value outside them names the model.
+        self.check_model_ranges()?;
         for key in schema::KEYS.iter().filter(|k| !k.derived) {
             self.check_key(key)?;
         }
         self.check_rules()
+    }
+
+    /// A two-mass oscillator needs m_s > 0 and k > 0 (from 1e-6 kg and 1e-3 N/m); the schema's ranges are the widest,
+    /// those of a moving mass or force.
+    fn check_model_ranges(&self) -> Result<(), ScenarioError> {
+        let o = &self.oscillator;
+        if o.model != LoadModel::TwoMass {
+            return Ok(());
+        }
+        for (key, value, min) in [
+            ("oscillator.sprung_mass", o.sprung_mass, 1e-6),
+            ("oscillator.stiffness", o.stiffness, 1e-3),
+        ] {
+            let spec = schema::find(key).expect("a schema key");
+            let widest = spec.range.expect("a number has a range");
+            let range = Range::closed(min, widest.max);
+            if !range.contains(value) {
+                return Err(ScenarioError::conflict(
+                    &[
+                        (key, value.to_string()),
+                        ("oscillator.model", o.model.to_string()),
+                    ],
+                    range.describe(Kind::Number, spec.fixed_unit()),
+                ));
+            }
+        }
+        Ok(())
     }
 
     fn check_key(&self, key: &schema::Key) -> Result<(), ScenarioError> {
@@ -56,20 +85,6 @@ impl Scenario {
         let model = || ("oscillator.model", o.model.to_string());
         match o.model {
             LoadModel::TwoMass => {
-                for (key, value, min) in [
-                    ("oscillator.sprung_mass", o.sprung_mass, 1e-6),
-                    ("oscillator.stiffness", o.stiffness, 1e-3),
-                ] {
-                    let spec = schema::find(key).expect("a schema key");
-                    let widest = spec.range.expect("a number has a range");
-                    let range = Range::closed(min, widest.max);
-                    if !range.contains(value) {
-                        return Err(ScenarioError::conflict(
-                            &[(key, value.to_string()), model()],
-                            range.describe(Kind::Number, spec.fixed_unit()),
-                        ));
-                    }
-                }
                 if o.unsprung_mass == 0.0 && self.contact.law.allows_separation() {
                     return Err(ScenarioError::conflict(
                         &[
