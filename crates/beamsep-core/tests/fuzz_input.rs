@@ -62,18 +62,28 @@ fn check_error_says_where(error: &ScenarioError, text: &str) -> Result<(), TestC
             column,
             inner,
         } => {
-            let ScenarioError::OutOfRange { field, .. } = inner.as_ref() else {
-                return Err(TestCaseError::fail(format!(
-                    "a range error inside: {message}"
-                )));
+            let fields = match inner.as_ref() {
+                ScenarioError::OutOfRange { field, .. } => vec![field.as_str()],
+                ScenarioError::Conflict { keys, .. } => keys.iter().map(String::as_str).collect(),
+                _ => {
+                    return Err(TestCaseError::fail(format!(
+                        "a range error inside: {message}"
+                    )));
+                }
             };
+            for field in &fields {
+                prop_assert!(
+                    Scenario::keys().iter().any(|k| k == field),
+                    "the field {} is a key of the preset: {}",
+                    field,
+                    message
+                );
+            }
             prop_assert!(
-                Scenario::keys().contains(field),
-                "the field {} is a key of the preset: {}",
-                field,
+                message.contains(&format!(": {} = ", fields[0])),
+                "{}",
                 message
             );
-            prop_assert!(message.contains(&format!(": {field} = ")), "{}", message);
             (origin, *line, *column)
         }
         other => {
