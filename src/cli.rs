@@ -8,6 +8,7 @@ use anyhow::{Context, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use beamsep_core::convergence::mode_convergence;
+use beamsep_core::keys;
 use beamsep_core::output;
 use beamsep_core::scenario::{Scenario, SetValue, ViewName};
 use beamsep_core::schema;
@@ -47,6 +48,22 @@ enum Command {
     Convergence(ConvergenceArgs),
     /// List the presets built into the binary and those in a folder.
     Presets(PresetsArgs),
+    /// List every key a preset may hold: unit, kind, default, range or choices, default sweep range.
+    Keys(KeysArgs),
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum KeysFormat {
+    Text,
+    Json,
+    /// A JSON Schema of the preset format, for TOML editors (Taplo, Even Better TOML).
+    JsonSchema,
+}
+
+#[derive(Args, Debug)]
+struct KeysArgs {
+    #[arg(long, value_enum, default_value = "text")]
+    format: KeysFormat,
 }
 
 /// The scenario: a preset and edits of it.
@@ -253,7 +270,24 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Render(args) => render(args),
         Command::Convergence(args) => convergence(args),
         Command::Presets(args) => list_presets(args),
+        Command::Keys(args) => list_keys(args),
     }
+}
+
+fn list_keys(args: KeysArgs) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    match args.format {
+        KeysFormat::Text => out.write_all(keys::keys_text().as_bytes())?,
+        KeysFormat::Json => {
+            serde_json::to_writer_pretty(&mut out, &keys::keys_json())?;
+            writeln!(out)?;
+        }
+        KeysFormat::JsonSchema => {
+            serde_json::to_writer_pretty(&mut out, &keys::json_schema())?;
+            writeln!(out)?;
+        }
+    }
+    Ok(())
 }
 
 fn explore(args: TuiArgs) -> anyhow::Result<()> {

@@ -277,6 +277,7 @@ impl Form {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use beamsep_core::scenario::ContactLaw;
 
     #[test]
     fn the_form_shows_the_schema_keys_of_the_sections() {

@@ -6,6 +6,7 @@
 pub mod contact;
 pub mod convergence;
 pub mod integrator;
+pub mod keys;
 pub mod modes;
 pub mod output;
 pub mod scenario;

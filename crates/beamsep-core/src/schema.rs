@@ -143,7 +143,7 @@ impl fmt::Display for Range {
         let close = if self.max_inclusive { ']' } else { ')' };
         let end = |x: f64| {
             if x.is_finite() {
-                format!("{x}")
+                short(x)
             } else if x > 0.0 {
                 "∞".into()
             } else {
@@ -219,6 +219,8 @@ pub struct Key {
     pub in_form: bool,
     /// Computed from other keys rather than stored (set through them).
     pub derived: bool,
+    /// Other names a choice accepts in files and `--set` (not cycled, not listed as choices).
+    pub aliases: &'static [&'static str],
 }
 
 impl Key {
@@ -320,6 +322,7 @@ const fn key(
         sweep_range: None,
         in_form: true,
         derived: false,
+        aliases: &[],
     }
 }
 
@@ -419,13 +422,16 @@ pub static KEYS: &[Key] = &[
             "One line saying what the preset shows",
         )
     },
-    choice(
-        "beam.supports",
-        "supports",
-        "pinned-pinned",
-        supports_names,
-        "Boundary conditions at the two ends (pinned-pinned is also accepted as simply-supported)",
-    ),
+    Key {
+        aliases: &["simply-supported"],
+        ..choice(
+            "beam.supports",
+            "supports",
+            "pinned-pinned",
+            supports_names,
+            "Supports at the two ends, entry end first (pinned-pinned is also accepted as simply-supported)",
+        )
+    },
     sweeps(
         number(
             "beam.length",
@@ -489,7 +495,7 @@ pub static KEYS: &[Key] = &[
         "model",
         "two-mass",
         model_names,
-        "What crosses the beam: a two-mass oscillator, one rigid moving mass, or a constant moving force",
+        "two-mass: m_s on a spring and damper over m_u; moving-mass: one rigid mass m_s + m_u, may separate; moving-force: (m_s + m_u) g, no inertia, never separates",
     ),
     sweeps(
         number(
@@ -584,7 +590,7 @@ pub static KEYS: &[Key] = &[
         "law",
         "plastic",
         law_names,
-        "How the unsprung mass and the beam stay together, part and land again",
+        "bilateral: never separates, the force may go negative; velocity-matching: lands without impact (Lee 1996); plastic: the paper's Eq. 18; restitution: bounces with contact.restitution",
     ),
     sweeps(
         number(

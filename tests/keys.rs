@@ -1,0 +1,153 @@
+//! The schema as users and tools see it: `beamsep keys` lists every preset key, README's key table is the one the
+//! schema generates, and the JSON Schema of the preset format accepts every built-in preset and refuses bad values,
+//! checked by an independent validator (`boon`).
+//!
+//! After an intended change of the schema: `BEAMSEP_UPDATE_README=1 cargo test --test keys` rewrites README's table.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use beamsep::presets;
+use beamsep_core::keys;
+use beamsep_core::scenario::Scenario;
+
+const START: &str = "<!-- KEYS START: written by tests/keys.rs -->";
+const END: &str = "<!-- KEYS END -->";
+
+#[test]
+fn readme_key_table_matches_the_schema() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("README.md");
+    let readme = std::fs::read_to_string(&path).expect("README.md is readable");
+    let (Some(start), Some(end)) = (readme.find(START), readme.find(END)) else {
+        panic!("README.md has no key table markers ({START} … {END})");
+    };
+    let current = &readme[start + START.len()..end];
+    let expected = format!("\n\n{}\n", keys::markdown_table());
+    if current != expected {
+        if std::env::var_os("BEAMSEP_UPDATE_README").is_some() {
+            let updated = format!("{}{START}{expected}{}", &readme[..start], &readme[end..]);
+            std::fs::write(&path, updated).expect("README.md is writable");
+        } else {
+            panic!(
+                "README's key table differs from the schema; \
+                 run `BEAMSEP_UPDATE_README=1 cargo test --test keys` and review the diff"
+            );
+        }
+    }
+}
+
+#[test]
+fn keys_json_lists_every_preset_key_with_the_documented_fields() {
+    let output = Command::new(env!("CARGO_BIN_EXE_beamsep"))
+        .args(["keys", "--format", "json"])
+        .output()
+        .expect("the binary starts");
+    assert!(output.status.success());
+    let rows: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON");
+    let rows = rows.as_array().expect("an array");
+    let listed: Vec<&str> = rows.iter().map(|r| r["key"].as_str().unwrap()).collect();
+    assert_eq!(listed, Scenario::keys());
+    for key in [
+        "name",
+        "description",
+        "view.open",
+        "view.playback_time",
+        "oscillator.mass_ratio",
+    ] {
+        assert!(listed.contains(&key), "{key}");
+    }
+    let mut fields = [
+        "key",
+        "label",
+        "unit",
+        "kind",
+        "default",
+        "min",
+        "max",
+        "min_inclusive",
+        "max_inclusive",
+        "choices",
+        "description",
+        "sweepable",
+        "sweep_from",
+        "sweep_to",
+    ];
+    fields.sort_unstable();
+    for row in rows {
+        let mut have: Vec<&str> = row
+            .as_object()
+            .unwrap()
+            .keys()
+            .map(String::as_str)
+            .collect();
+        have.sort_unstable();
+        assert_eq!(have, fields, "{row}");
+    }
+    let ratio = rows
+        .iter()
+        .find(|r| r["key"] == "oscillator.mass_ratio")
+        .unwrap();
+    assert!(
+        ratio["description"]
+            .as_str()
+            .unwrap()
+            .starts_with("Derived")
+    );
+}
+
+/// The JSON Schema, compiled by boon.
+fn compiled() -> (boon::Schemas, boon::SchemaIndex) {
+    let mut schemas = boon::Schemas::new();
+    let mut compiler = boon::Compiler::new();
+    compiler
+        .add_resource("beamsep-preset.json", keys::json_schema())
+        .expect("the schema is JSON");
+    let index = compiler
+        .compile("beamsep-preset.json", &mut schemas)
+        .unwrap_or_else(|e| panic!("the schema compiles: {e}"));
+    (schemas, index)
+}
+
+fn preset_json(text: &str) -> serde_json::Value {
+    toml::from_str(text).expect("a preset is TOML")
+}
+
+#[test]
+fn every_built_in_preset_satisfies_the_json_schema() {
+    let (schemas, index) = compiled();
+    let built_in = presets::built_in();
+    assert!(built_in.len() >= 11);
+    for preset in built_in {
+        let text = presets::built_in_text(&preset.name).unwrap();
+        if let Err(e) = schemas.validate(&preset_json(text), index) {
+            panic!("{}: {e}", preset.name);
+        }
+    }
+}
+
+#[test]
+fn the_json_schema_refuses_what_the_reader_refuses() {
+    let (schemas, index) = compiled();
+    for text in [
+        "[oscillator]\nspeed_kmh = -1.0\n",
+        "[oscillator]\nspeed_kmh = \"fast\"\n",
+        "[beam]\nlenght = 3.0\n",
+        "[beam]\nmodes = 2.5\n",
+        "[beam]\nmodes = 401\n",
+        "[contact]\nlaw = \"glued\"\n",
+        "[sweep]\nparam = \"beam.supports\"\n",
+        "[view]\nplayback_time = -1.0\n",
+        "colour = \"red\"\n",
+    ] {
+        assert!(
+            schemas.validate(&preset_json(text), index).is_err(),
+            "the schema accepts {text:?}"
+        );
+        assert!(
+            Scenario::from_toml(text, "p.toml").is_err(),
+            "the reader accepts {text:?}"
+        );
+    }
+    let alias = preset_json("[beam]\nsupports = \"simply-supported\"\n");
+    assert!(schemas.validate(&alias, index).is_ok());
+}
