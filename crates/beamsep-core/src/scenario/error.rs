@@ -102,6 +102,18 @@ impl ScenarioError {
         match self {
             ScenarioError::BadValue { key: k, reason, .. } if k == key => reason.clone(),
             ScenarioError::OutOfRange { field, allowed, .. } if field == key => allowed.clone(),
+            ScenarioError::Conflict {
+                keys,
+                values,
+                reason,
+            } if keys.first().is_some_and(|k| k == key) => {
+                let others: Vec<String> = keys[1..]
+                    .iter()
+                    .zip(&values[1..])
+                    .map(|(k, v)| format!("{k} = {v}"))
+                    .collect();
+                format!("{reason} (with {})", others.join(" and "))
+            }
             other => other.to_string(),
         }
     }

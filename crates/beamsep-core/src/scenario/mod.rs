@@ -194,6 +194,12 @@ mod tests {
             ),
             "{err}"
         );
+        assert_eq!(
+            err.reason_for("oscillator.unsprung_mass"),
+            "a one-mass sprung oscillator allows only 'bilateral' contact: separation and impact need an unsprung \
+             mass > 0 (with contact.law = plastic and oscillator.model = two-mass)"
+        );
+        assert_eq!(err.reason_for("contact.law"), err.to_string());
         s.set("contact.law", "bilateral").unwrap();
         s.set("oscillator.unsprung_mass", "0").unwrap();
     }
