@@ -134,7 +134,8 @@ fn a_bad_value_is_refused_with_its_reason_and_nothing_is_lost() {
 }
 
 #[test]
-fn an_error_about_another_field_is_shown_whole() {
+fn a_rule_between_fields_names_the_others() {
+    // Led by the edited field: the rule, with the other settings it involves.
     let mut app = app_with(Scenario::default());
     select(&mut app, "oscillator.unsprung_mass");
     press(&mut app, KeyCode::Enter);
@@ -142,7 +143,24 @@ fn an_error_about_another_field_is_shown_whole() {
     type_text(&mut app, "0");
     press(&mut app, KeyCode::Enter);
     let message = app.form.error.clone().unwrap().message;
-    assert!(message.starts_with("contact.law"), "{message}");
+    assert!(message.contains("only 'bilateral'"), "{message}");
+    assert!(message.contains("(with contact.law = plastic"), "{message}");
+
+    // Led by another field: shown whole.
+    let mut scenario = Scenario::default();
+    scenario.contact.law = ContactLaw::Bilateral;
+    scenario.oscillator.unsprung_mass = 0.0;
+    let mut app = app_with(scenario);
+    select(&mut app, "contact.law");
+    press(&mut app, KeyCode::Enter);
+    clear_edit(&mut app);
+    type_text(&mut app, "plastic");
+    press(&mut app, KeyCode::Enter);
+    let message = app.form.error.clone().unwrap().message;
+    assert!(
+        message.starts_with("oscillator.unsprung_mass = 0 with contact.law = plastic"),
+        "{message}"
+    );
 }
 
 #[test]
