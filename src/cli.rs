@@ -340,18 +340,18 @@ fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     let mut spec = scenario.sweep.clone();
     if let Some(param) = args.param.as_ref().filter(|p| **p != spec.param) {
         // Another key than the preset's sweep: its own default range, never the preset's.
-        let default = schema::find(param).and_then(|k| k.sweep_range);
         spec.param.clone_from(param);
-        match (args.from, args.to, default) {
+        let sweepable = schema::find(param).filter(|k| k.sweepable);
+        match (args.from, args.to, sweepable.map(|k| k.sweep_range)) {
             (Some(from), Some(to), _) => (spec.from, spec.to) = (from, to),
-            (from, to, Some((default_from, default_to))) => {
+            (from, to, Some(Some((default_from, default_to)))) => {
                 (spec.from, spec.to) = (from.unwrap_or(default_from), to.unwrap_or(default_to));
             }
-            (_, _, None) if schema::find(param).is_some_and(|k| k.sweepable) => {
+            (_, _, Some(None)) => {
                 bail!("--param {param} has no default sweep range: give one with --from and --to")
             }
-            // An unknown or unsweepable key is refused by the plan, with the list of the sweepable ones.
-            (from, to, None) => (spec.from, spec.to) = (from.unwrap_or(0.0), to.unwrap_or(0.0)),
+            // Not a sweepable key: the plan below refuses it, listing the sweepable keys.
+            (_, _, None) => {}
         }
     } else {
         spec.from = args.from.unwrap_or(spec.from);
