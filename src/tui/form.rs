@@ -161,7 +161,8 @@ impl Field {
         }
     }
 
-    /// Sets the next (or previous) choice; the scenario is unchanged on an error.
+    /// Sets the next (or previous) choice, passing over choices the scenario refuses (a swept key that is the
+    /// overlay); the scenario is unchanged when every choice is refused, and the first refusal is returned.
     pub fn cycle(
         &self,
         scenario: &mut Scenario,
@@ -172,12 +173,22 @@ impl Field {
             return Ok(());
         };
         let n = choices.len();
-        let next = match choices.iter().position(|c| c == raw) {
-            Some(i) if forward => (i + 1) % n,
-            Some(i) => (i + n - 1) % n,
-            None => 0,
-        };
-        self.set(scenario, &choices[next])
+        let start = choices.iter().position(|c| c == raw);
+        let mut first_error = None;
+        for step in 1..=n {
+            let next = match start {
+                Some(i) if forward => (i + step) % n,
+                Some(i) => (i + n * step - step) % n,
+                None => step - 1,
+            };
+            match self.set(scenario, &choices[next]) {
+                Ok(()) => return Ok(()),
+                Err(error) => {
+                    first_error.get_or_insert(error);
+                }
+            }
+        }
+        Err(first_error.expect("at least one choice was tried"))
     }
 }
 
@@ -277,7 +288,7 @@ impl Form {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use beamsep_core::scenario::ContactLaw;
+    use beamsep_core::scenario::{ContactLaw, SetValue};
 
     #[test]
     fn the_form_shows_the_schema_keys_of_the_sections() {
@@ -313,6 +324,14 @@ mod tests {
         assert_eq!((scenario.sweep.from, scenario.sweep.to), (0.0, 1000.0));
         let err = param.set(&mut scenario, "beam.modes").unwrap_err();
         assert!(err.to_string().contains("--from"), "{err}");
+
+        // The overlay's key is passed over (fig09 overlays the stiffness).
+        scenario.sweep.overlay = "oscillator.stiffness".into();
+        scenario.sweep.overlay_values = vec![SetValue::Number(1e4)];
+        param
+            .cycle(&mut scenario, "oscillator.mass_ratio", true)
+            .unwrap();
+        assert_eq!(scenario.sweep.param, "oscillator.damping");
     }
 
     #[test]
