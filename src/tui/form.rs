@@ -162,7 +162,7 @@ impl Field {
     }
 
     /// Sets the next (or previous) choice, passing over choices the scenario refuses (a swept key that is the
-    /// overlay); the scenario is unchanged when every choice is refused, and the first refusal is returned.
+    /// overlay); the scenario is unchanged when every other choice is refused, and the first refusal is returned.
     pub fn cycle(
         &self,
         scenario: &mut Scenario,
@@ -174,8 +174,9 @@ impl Field {
         };
         let n = choices.len();
         let start = choices.iter().position(|c| c == raw);
+        let others = if start.is_some() { n - 1 } else { n };
         let mut first_error = None;
-        for step in 1..=n {
+        for step in 1..=others {
             let next = match start {
                 Some(i) if forward => (i + step) % n,
                 Some(i) => (i + n * step - step) % n,
@@ -188,7 +189,7 @@ impl Field {
                 }
             }
         }
-        Err(first_error.expect("at least one choice was tried"))
+        first_error.map_or(Ok(()), Err)
     }
 }
 
