@@ -8,8 +8,10 @@ use anyhow::{Context, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use beamsep_core::convergence::mode_convergence;
+use beamsep_core::keys;
 use beamsep_core::output;
 use beamsep_core::scenario::{Scenario, SetValue, ViewName};
+use beamsep_core::schema;
 use beamsep_core::simulation::{MAX_SAMPLES, RunOptions, simulate};
 use beamsep_core::sweep::{SweepPlan, SweepProgress};
 
@@ -48,6 +50,22 @@ enum Command {
     Presets(PresetsArgs),
     /// Draw a view (or several, as panels) as an SVG figure for a paper.
     Plot(PlotArgs),
+    /// List every key a preset may hold: unit, kind, default, range or choices, default sweep range.
+    Keys(KeysArgs),
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum KeysFormat {
+    Text,
+    Json,
+    /// A JSON Schema of the preset format, for TOML editors (Taplo, Even Better TOML).
+    JsonSchema,
+}
+
+#[derive(Args, Debug)]
+struct KeysArgs {
+    #[arg(long, value_enum, default_value = "text")]
+    format: KeysFormat,
 }
 
 /// The scenario: a preset and edits of it.
@@ -62,6 +80,8 @@ struct ScenarioArgs {
 }
 
 impl ScenarioArgs {
+    /// The preset with every `--set` applied, then validated once: the order of the assignments never matters. A
+    /// value that does not even parse fails at once, naming its `--set`.
     fn scenario(&self) -> anyhow::Result<Scenario> {
         self.scenario_and_text().map(|(scenario, _)| scenario)
     }
@@ -82,8 +102,23 @@ impl ScenarioArgs {
                 );
             };
             scenario
-                .set(key.trim(), value)
+                .assign(key.trim(), value)
                 .with_context(|| format!("--set {assignment}"))?;
+        }
+        if let Err(error) = scenario.validate() {
+            let named: Vec<String> = self
+                .set
+                .iter()
+                .filter(|a| {
+                    a.split_once('=')
+                        .is_some_and(|(key, _)| error.fields().contains(&key.trim()))
+                })
+                .map(|a| format!("--set {a}"))
+                .collect();
+            return Err(match named.is_empty() {
+                true => anyhow::Error::new(error),
+                false => anyhow::Error::new(error).context(named.join(", ")),
+            });
         }
         Ok((scenario, text))
     }
@@ -140,11 +175,13 @@ struct SweepArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
     /// The numeric key to vary (default: the preset's sweep.param), e.g. oscillator.speed_kmh, oscillator.stiffness,
-    /// oscillator.mass_ratio (m_u/m_s at the same total mass).
+    /// oscillator.mass_ratio (m_u/m_s at the same total mass); `beamsep keys` lists the sweepable keys.
     #[arg(long, value_name = "KEY")]
     param: Option<String>,
+    /// First value (default: the preset's sweep.from for its own sweep.param, else the key's default sweep range).
     #[arg(long, allow_negative_numbers = true)]
     from: Option<f64>,
+    /// Last value (default as for --from).
     #[arg(long, allow_negative_numbers = true)]
     to: Option<f64>,
     /// Number of values from --from to --to.
@@ -258,7 +295,24 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Convergence(args) => convergence(args),
         Command::Presets(args) => list_presets(args),
         Command::Plot(args) => plot(args),
+        Command::Keys(args) => list_keys(args),
     }
+}
+
+fn list_keys(args: KeysArgs) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    match args.format {
+        KeysFormat::Text => out.write_all(keys::keys_text().as_bytes())?,
+        KeysFormat::Json => {
+            serde_json::to_writer_pretty(&mut out, &keys::keys_json())?;
+            writeln!(out)?;
+        }
+        KeysFormat::JsonSchema => {
+            serde_json::to_writer_pretty(&mut out, &keys::json_schema())?;
+            writeln!(out)?;
+        }
+    }
+    Ok(())
 }
 
 fn explore(args: TuiArgs) -> anyhow::Result<()> {
@@ -299,11 +353,25 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
 fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     let scenario = args.scenario.scenario()?;
     let mut spec = scenario.sweep.clone();
-    if let Some(param) = &args.param {
+    if let Some(param) = args.param.as_ref().filter(|p| **p != spec.param) {
+        // Another key than the preset's sweep: its own default range, never the preset's.
         spec.param.clone_from(param);
+        let sweepable = schema::find(param).filter(|k| k.sweepable);
+        match (args.from, args.to, sweepable.map(|k| k.sweep_range)) {
+            (Some(from), Some(to), _) => (spec.from, spec.to) = (from, to),
+            (from, to, Some(Some((default_from, default_to)))) => {
+                (spec.from, spec.to) = (from.unwrap_or(default_from), to.unwrap_or(default_to));
+            }
+            (_, _, Some(None)) => {
+                bail!("--param {param} has no default sweep range: give one with --from and --to")
+            }
+            // Not a sweepable key: the plan below refuses it, listing the sweepable keys.
+            (_, _, None) => {}
+        }
+    } else {
+        spec.from = args.from.unwrap_or(spec.from);
+        spec.to = args.to.unwrap_or(spec.to);
     }
-    spec.from = args.from.unwrap_or(spec.from);
-    spec.to = args.to.unwrap_or(spec.to);
     spec.steps = args.steps.unwrap_or(spec.steps);
     if spec.steps == 0 {
         bail!("--steps must be at least 1");

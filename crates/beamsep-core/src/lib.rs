@@ -6,8 +6,10 @@
 pub mod contact;
 pub mod convergence;
 pub mod integrate;
+pub mod keys;
 pub mod modes;
 pub mod output;
 pub mod scenario;
+pub mod schema;
 pub mod simulation;
 pub mod sweep;
