@@ -9,7 +9,8 @@
 //! After an intended change: `BEAMSEP_UPDATE_README=1 cargo test --test gallery` rewrites the README section, and
 //! `cargo insta review` (or `INSTA_UPDATE=always`) the snapshots.
 
-use std::path::PathBuf;
+mod common;
+
 use std::time::Duration;
 
 use beamsep::presets;
@@ -61,22 +62,6 @@ fn gallery() -> String {
 
 #[test]
 fn readme_gallery_matches_the_rendered_frames() {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("README.md");
-    let readme = std::fs::read_to_string(&path).expect("README.md is readable");
-    let (Some(start), Some(end)) = (readme.find(START), readme.find(END)) else {
-        panic!("README.md has no gallery markers ({START} … {END})");
-    };
-    let current = &readme[start + START.len()..end];
     let expected = format!("\n\n{}", gallery());
-    if current != expected {
-        if std::env::var_os("BEAMSEP_UPDATE_README").is_some() {
-            let updated = format!("{}{START}{expected}{}", &readme[..start], &readme[end..]);
-            std::fs::write(&path, updated).expect("README.md is writable");
-        } else {
-            panic!(
-                "the README gallery differs from the frames the program draws; \
-                 run `BEAMSEP_UPDATE_README=1 cargo test --test gallery` and review the diff"
-            );
-        }
-    }
+    common::readme_section_matches(START, END, &expected, "gallery", "gallery");
 }

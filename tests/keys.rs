@@ -4,7 +4,8 @@
 //!
 //! After an intended change of the schema: `BEAMSEP_UPDATE_README=1 cargo test --test keys` rewrites README's table.
 
-use std::path::PathBuf;
+mod common;
+
 use std::process::Command;
 
 use beamsep::presets;
@@ -16,24 +17,8 @@ const END: &str = "<!-- KEYS END -->";
 
 #[test]
 fn readme_key_table_matches_the_schema() {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("README.md");
-    let readme = std::fs::read_to_string(&path).expect("README.md is readable");
-    let (Some(start), Some(end)) = (readme.find(START), readme.find(END)) else {
-        panic!("README.md has no key table markers ({START} … {END})");
-    };
-    let current = &readme[start + START.len()..end];
     let expected = format!("\n\n{}\n", keys::markdown_table());
-    if current != expected {
-        if std::env::var_os("BEAMSEP_UPDATE_README").is_some() {
-            let updated = format!("{}{START}{expected}{}", &readme[..start], &readme[end..]);
-            std::fs::write(&path, updated).expect("README.md is writable");
-        } else {
-            panic!(
-                "README's key table differs from the schema; \
-                 run `BEAMSEP_UPDATE_README=1 cargo test --test keys` and review the diff"
-            );
-        }
-    }
+    common::readme_section_matches(START, END, &expected, "key table", "keys");
 }
 
 #[test]
