@@ -731,6 +731,7 @@ impl<D: DenseOutput> DenseOutput for &mut D {
 mod tests {
     use super::*;
     use crate::integrate::Dopri5;
+    use crate::integrate::testing::{Arenstorf, VanDerPol};
     use differential_equations::prelude::{ExplicitRungeKutta, IVP, ODE};
 
     fn tolerances(tol: f64) -> Tolerances {
@@ -1016,59 +1017,6 @@ mod tests {
             2 + 12 * stats.accepted + 11 * stats.rejected + 3 * prepared
         );
         assert_eq!(stats.rhs_evaluations, system.calls);
-    }
-
-    /// The restricted three-body problem with Arenstorf's periodic initial values (HNW I, Sect. II.0, eq. 0.1).
-    struct Arenstorf;
-
-    impl Arenstorf {
-        const MU: f64 = 0.012277471;
-        const PERIOD: f64 = 17.065_216_560_157_964;
-        const Y0: [f64; 4] = [0.994, 0.0, 0.0, -2.001_585_106_379_082_4];
-
-        fn rhs(y: &[f64], dydt: &mut [f64]) {
-            let (mu, mu1) = (Self::MU, 1.0 - Self::MU);
-            let d1 = ((y[0] + mu).powi(2) + y[1].powi(2)).powf(1.5);
-            let d2 = ((y[0] - mu1).powi(2) + y[1].powi(2)).powf(1.5);
-            dydt[0] = y[2];
-            dydt[1] = y[3];
-            dydt[2] = y[0] + 2.0 * y[3] - mu1 * (y[0] + mu) / d1 - mu * (y[0] - mu1) / d2;
-            dydt[3] = y[1] - 2.0 * y[2] - mu1 * y[1] / d1 - mu * y[1] / d2;
-        }
-    }
-
-    impl OdeSystem for Arenstorf {
-        fn rhs(&mut self, _t: f64, y: &DVector<f64>, dydt: &mut DVector<f64>) {
-            Self::rhs(y.as_slice(), dydt.as_mut_slice());
-        }
-    }
-
-    impl ODE<f64, [f64; 4]> for Arenstorf {
-        fn diff(&self, _t: f64, y: &[f64; 4], dydt: &mut [f64; 4]) {
-            Self::rhs(y, dydt);
-        }
-    }
-
-    /// Van der Pol's oscillator, μ = 1: y0'' = μ (1 − y0²) y0' − y0.
-    struct VanDerPol;
-
-    impl VanDerPol {
-        fn rhs(y: &[f64], dydt: &mut [f64]) {
-            dydt[0] = y[1];
-            dydt[1] = (1.0 - y[0] * y[0]) * y[1] - y[0];
-        }
-    }
-
-    impl OdeSystem for VanDerPol {
-        fn rhs(&mut self, _t: f64, y: &DVector<f64>, dydt: &mut DVector<f64>) {
-            Self::rhs(y.as_slice(), dydt.as_mut_slice());
-        }
-    }
-
-    impl ODE<f64, [f64; 2]> for VanDerPol {
-        fn diff(&self, _t: f64, y: &[f64; 2], dydt: &mut [f64; 2]) {
-            Self::rhs(y, dydt);
-        }
     }
 
     /// Largest ‖ours − reference‖∞ / ‖reference‖∞ over `times`, the reference being the DOP853 of the
