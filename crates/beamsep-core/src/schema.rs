@@ -297,6 +297,11 @@ fn view_names() -> Vec<&'static str> {
 /// The derived key `oscillator.mass_ratio`: m_u/m_s at constant total mass m_s + m_u.
 pub const MASS_RATIO_KEY: &str = "oscillator.mass_ratio";
 
+/// The default Hertz constant k_H (N/m^1.5) of `contact.stiffness`: a steel wheel of radius R = 0.46 m on a rail, from
+/// the Hertz constant G = 3.86·R^−0.115·10⁻⁸ m/N^(2/3) (δ = G f^(2/3); Jenkins et al. 1974, as quoted by Esveld, *Modern
+/// Railway Track*, 2nd ed. 2001), k_H = G^−3/2 = 1.15·10¹¹ N/m^1.5.
+pub const HERTZ_STIFFNESS: f64 = 1.15e11;
+
 /// The most modes a scenario may ask for.
 pub const MAX_MODES: usize = 400;
 
@@ -611,6 +616,42 @@ pub static KEYS: &[Key] = &[
         0.01,
         Range::closed(1e-9, 1e3),
         "A landing slower than this sticks instead of bouncing",
+    ),
+    sweeps(
+        number(
+            "contact.stiffness",
+            "contact k_H",
+            "N/m^n",
+            HERTZ_STIFFNESS,
+            Range::closed(1e5, 1e13),
+            "Contact stiffness k_H for contact.law = hertz, f = k_H δ^n: N/m^1.5 for n = 1.5, N/m for a linear spring (n = 1); the default is a steel wheel of radius 0.46 m on a rail",
+        ),
+        1e10,
+        2e11,
+    ),
+    sweeps(
+        number(
+            "contact.exponent",
+            "exponent n",
+            "",
+            1.5,
+            Range::closed(1.0, 2.0),
+            "Exponent n of the contact law for contact.law = hertz: 1.5 is Hertz's point contact, 1 a linear spring",
+        ),
+        1.0,
+        2.0,
+    ),
+    sweeps(
+        number(
+            "contact.damping",
+            "contact α",
+            "s/m",
+            0.0,
+            Range::closed(0.0, 1e3),
+            "Hunt–Crossley damping α for contact.law = hertz, f = k_H δ^n (1 + α δ̇), never negative; 0 lands elastically, α v ≈ 3(1 − e)/2 for a landing at v with restitution e",
+        ),
+        0.0,
+        10.0,
     ),
     number(
         "solver.rtol",

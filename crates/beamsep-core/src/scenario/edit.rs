@@ -89,6 +89,9 @@ field_table! {
     "contact.law": Choice => contact.law;
     "contact.restitution": Number => contact.restitution;
     "contact.stick_speed": Number => contact.stick_speed;
+    "contact.stiffness": Number => contact.stiffness;
+    "contact.exponent": Number => contact.exponent;
+    "contact.damping": Number => contact.damping;
     "solver.rtol": Number => solver.rtol;
     "solver.atol": Number => solver.atol;
     "solver.event_tolerance": Number => solver.event_tolerance;

@@ -49,14 +49,17 @@ pub enum ContactLaw {
     Plastic,
     /// Separation allowed; landing reverses the relative velocity times `contact.restitution`.
     Restitution,
+    /// A compliant contact: a Hertz spring k_H δⁿ (with Hunt–Crossley damping) between the unsprung mass and the beam.
+    Hertz,
 }
 
 impl ContactLaw {
-    pub const ALL: [ContactLaw; 4] = [
+    pub const ALL: [ContactLaw; 5] = [
         ContactLaw::Bilateral,
         ContactLaw::VelocityMatching,
         ContactLaw::Plastic,
         ContactLaw::Restitution,
+        ContactLaw::Hertz,
     ];
 
     pub fn name(self) -> &'static str {
@@ -65,6 +68,7 @@ impl ContactLaw {
             ContactLaw::VelocityMatching => "velocity-matching",
             ContactLaw::Plastic => "plastic",
             ContactLaw::Restitution => "restitution",
+            ContactLaw::Hertz => "hertz",
         }
     }
 
@@ -172,6 +176,12 @@ pub struct Contact {
     pub restitution: f64,
     /// Stick rule (m/s): a landing slower than this sticks instead of bouncing.
     pub stick_speed: f64,
+    /// k_H (N/m^n) for `law = "hertz"`.
+    pub stiffness: f64,
+    /// n for `law = "hertz"` (1: a linear spring, 1.5: Hertz).
+    pub exponent: f64,
+    /// Hunt–Crossley α (s/m) for `law = "hertz"`.
+    pub damping: f64,
 }
 
 /// `[solver]`: integrator tolerances and the bounds that stop a run that would not end.
@@ -311,6 +321,9 @@ impl Scenario {
                 law: ContactLaw::Plastic,
                 restitution: 0.0,
                 stick_speed: 0.0,
+                stiffness: 0.0,
+                exponent: 0.0,
+                damping: 0.0,
             },
             solver: Solver {
                 rtol: 0.0,

@@ -3,6 +3,7 @@
 
 use nalgebra::DVector;
 
+use crate::contact::Hertz;
 use crate::integrate::{DenseStep, OdeSystem};
 use crate::modes::ModeShapes;
 use crate::scenario::{ContactLaw, GRAVITY, LoadModel, Scenario, ScenarioError};
@@ -36,6 +37,9 @@ pub struct Model {
     pub(super) law: ContactLaw,
     pub(super) restitution: f64,
     pub(super) stick_speed: f64,
+    /// Some for `contact.law = "hertz"`: then the unsprung mass is its own degree of freedom at all times and the
+    /// contact force follows from the compression (docs/model.md "Hertz contact").
+    pub(super) hertz: Option<Hertz>,
 }
 
 /// State slots.
@@ -121,6 +125,12 @@ impl Model {
             },
             restitution: scenario.contact.restitution,
             stick_speed: scenario.contact.stick_speed,
+            hertz: (constant_force.is_none() && scenario.contact.law == ContactLaw::Hertz)
+                .then_some(Hertz {
+                    stiffness: scenario.contact.stiffness,
+                    exponent: scenario.contact.exponent,
+                    damping: scenario.contact.damping,
+                }),
         })
     }
 
@@ -149,14 +159,19 @@ impl Model {
         self.sprung_mass > 0.0
     }
 
-    /// Initial state: beam at rest, oscillator in static equilibrium at the entry (u = 0, z = −m_s g/k).
+    /// Initial state: beam at rest, oscillator in static equilibrium at the entry: u = 0, z = −m_s g/k; with a Hertz
+    /// contact the spring carries the weight, u = −δ₀ with δ₀ = ((m_s + m_u) g / k_H)^(1/n), z = u − m_s g/k.
     pub(super) fn initial_state(&self) -> DVector<f64> {
         let layout = Layout {
             n: self.modes.count(),
         };
         let mut y = DVector::zeros(layout.dimension());
+        let u = self
+            .hertz
+            .map_or(0.0, |h| -h.static_compression(self.weight()));
+        y[layout.u()] = u;
         if self.has_sprung_mass() {
-            y[layout.z()] = -self.sprung_mass * GRAVITY / self.stiffness;
+            y[layout.z()] = u - self.sprung_mass * GRAVITY / self.stiffness;
         }
         y
     }
@@ -200,9 +215,17 @@ impl Model {
 
     /// The contact force in closed form, O(N) (docs/model.md "The contact force"): f_c = [m_u(−Ψ(Ω²q + 2ζΩq̇) + 2ẋΨ′q̇ + ẋ²Ψ″q
     /// + ẍΨ′q) − k(z − u) − c(ż − u̇) + m_u g] / (1 + μΨΨᵀ), the paper's Eq. (5)–(6) with Sherman–Morrison by hand.
+    ///
+    /// With a Hertz contact the force follows from the compression δ = w − u and its rate δ̇ = ẇ − u̇ instead.
     fn contact_force_from(&self, y: &DVector<f64>, s: &PointSums) -> f64 {
         if let Some(force) = self.constant_force {
             return force;
+        }
+        if let Some(hertz) = self.hertz {
+            let l = Layout {
+                n: self.modes.count(),
+            };
+            return hertz.force(s.w - y[l.u()], s.w_dot - y[l.ud()]);
         }
         let mu = self.unsprung_mass / self.beam_mass;
         let numerator = -self.unsprung_mass * s.free_accel_deficit
@@ -220,6 +243,19 @@ impl Model {
             * (0..layout.n)
                 .map(|i| y[layout.qd(i)].powi(2) + self.omega_sq[i] * y[layout.q(i)].powi(2))
                 .sum::<f64>()
+    }
+
+    /// The potential energy (J) stored in a Hertz contact, k_H δⁿ⁺¹/(n + 1) for δ = w − u > 0 (0 for the rigid laws).
+    pub fn contact_energy(&self, w: f64, y: &DVector<f64>) -> f64 {
+        let l = Layout {
+            n: self.modes.count(),
+        };
+        match self.hertz {
+            Some(h) if w > y[l.u()] => {
+                h.stiffness * (w - y[l.u()]).powf(h.exponent + 1.0) / (h.exponent + 1.0)
+            }
+            _ => 0.0,
+        }
     }
 
     /// Oscillator energy in flight (J): kinetic + spring + gravity, with u, u̇ from the state.
@@ -297,9 +333,15 @@ impl<'m> Dynamics<'m> {
         let l = Layout {
             n: self.model.modes.count(),
         };
-        let (force, gap, gap_rate) = match self.phase {
-            Phase::Contact => (self.model.contact_force_from(y, s), 0.0, 0.0),
-            Phase::Flight => (0.0, y[l.u()] - s.w, y[l.ud()] - s.w_dot),
+        let (force, gap, gap_rate) = match (self.phase, self.model.hertz.is_some()) {
+            // The Hertz law's force is the spring's in both phases (0 in flight, where δ < 0), and the gap is free.
+            (_, true) => (
+                self.model.contact_force_from(y, s),
+                y[l.u()] - s.w,
+                y[l.ud()] - s.w_dot,
+            ),
+            (Phase::Contact, false) => (self.model.contact_force_from(y, s), 0.0, 0.0),
+            (Phase::Flight, false) => (0.0, y[l.u()] - s.w, y[l.ud()] - s.w_dot),
         };
         PointValues {
             t,
@@ -329,9 +371,12 @@ impl OdeSystem for Dynamics<'_> {
         let s = self.sums(t, y);
         self.last = self.values_from(t, y, &s);
         let force = self.last.force;
-        let (u, u_dot) = match self.phase {
-            Phase::Contact => (s.w, s.w_dot),
-            Phase::Flight => (y[l.u()], y[l.ud()]),
+        // A Hertz contact keeps u free in both phases: one right-hand side, continuous at δ = 0.
+        let free_mass = self.phase == Phase::Flight || m.hertz.is_some();
+        let (u, u_dot) = if free_mass {
+            (y[l.u()], y[l.ud()])
+        } else {
+            (s.w, s.w_dot)
         };
         // q̈ = −Ω²q − 2ζΩq̇ − Ψᵀ f_c/(ρAL) (docs/model.md "The oscillator and the load models").
         let load = force / m.beam_mass;
@@ -349,16 +394,14 @@ impl OdeSystem for Dynamics<'_> {
         } else {
             0.0
         };
-        match self.phase {
-            Phase::Contact => {
-                dydt[l.u()] = 0.0;
-                dydt[l.ud()] = 0.0;
-            }
-            // m_u ü = k(z − u) + c(ż − u̇) − m_u g in flight (Eq. 10).
-            Phase::Flight => {
-                dydt[l.u()] = y[l.ud()];
-                dydt[l.ud()] = suspension / m.unsprung_mass - GRAVITY;
-            }
+        if free_mass {
+            // m_u ü = f + k(z − u) + c(ż − u̇) − m_u g: in flight f = 0 (Eq. 10), with a Hertz contact f = k_H δⁿ(1 + αδ̇).
+            let contact = if m.hertz.is_some() { force } else { 0.0 };
+            dydt[l.u()] = y[l.ud()];
+            dydt[l.ud()] = (contact + suspension) / m.unsprung_mass - GRAVITY;
+        } else {
+            dydt[l.u()] = 0.0;
+            dydt[l.ud()] = 0.0;
         }
     }
 }

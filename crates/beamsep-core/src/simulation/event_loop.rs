@@ -223,9 +223,14 @@ impl<'m, 'o> Simulation<'m, 'o> {
             return None;
         }
         let gap_tolerance = self.gap_tolerance;
-        let event_value = |v: &PointValues| match phase {
-            Phase::Contact => v.force,
-            Phase::Flight => (v.gap + gap_tolerance).max(RATE_WEIGHT * v.gap_rate),
+        let compliant = self.model.hertz.is_some();
+        // A Hertz contact's gap u − w is one smooth function of a state that no event resets: separation is the
+        // compression δ = −gap falling through 0, a landing the gap falling through 0.
+        let event_value = |v: &PointValues| match (phase, compliant) {
+            (Phase::Contact, true) => -v.gap,
+            (Phase::Flight, true) => v.gap,
+            (Phase::Contact, false) => v.force,
+            (Phase::Flight, false) => (v.gap + gap_tolerance).max(RATE_WEIGHT * v.gap_rate),
         };
         let near = phase == Phase::Flight || start.force.min(end.force) < 0.5 * self.model.weight();
         let interior_samples = if near {
@@ -250,25 +255,17 @@ impl<'m, 'o> Simulation<'m, 'o> {
     fn switch_phase(&mut self, t: f64, y: &mut DVector<f64>) {
         let l = self.layout;
         let xi = self.xi(t);
+        if self.model.hertz.is_some() {
+            self.switch_compliant_phase(t);
+            return;
+        }
         match self.dynamics.phase {
             Phase::Contact => {
                 // Position and velocity are continuous at separation (paper Section 3).
                 let s = self.dynamics.sums(t, y);
                 y[l.u()] = s.w;
                 y[l.ud()] = s.w_dot;
-                self.dynamics.phase = Phase::Flight;
-                self.run.events.push(Event {
-                    kind: EventKind::Separation,
-                    t,
-                    xi,
-                    impulse: None,
-                });
-                self.run.separations.push(Interval {
-                    xi_start: xi,
-                    xi_end: 1.0,
-                    t_start: t,
-                    t_end: self.t_end,
-                });
+                self.start_flight(t, xi);
             }
             Phase::Flight => {
                 let s = self.dynamics.sums(t, y);
@@ -291,11 +288,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
                     y[l.u()] = s.w;
                     EventKind::Bounce
                 } else {
-                    self.dynamics.phase = Phase::Contact;
-                    if let Some(open) = self.run.separations.last_mut() {
-                        open.xi_end = xi;
-                        open.t_end = t;
-                    }
+                    self.end_flight(t, xi);
                     EventKind::Reattachment
                 };
                 self.run.events.push(Event {
@@ -312,6 +305,52 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 {
                     self.switch_phase(t, y);
                 }
+            }
+        }
+    }
+
+    /// A separation at t: the flight phase starts, with its event and an interval open to the exit.
+    fn start_flight(&mut self, t: f64, xi: f64) {
+        self.dynamics.phase = Phase::Flight;
+        self.run.events.push(Event {
+            kind: EventKind::Separation,
+            t,
+            xi,
+            impulse: None,
+        });
+        self.run.separations.push(Interval {
+            xi_start: xi,
+            xi_end: 1.0,
+            t_start: t,
+            t_end: self.t_end,
+        });
+    }
+
+    /// A landing that stays at t: contact again, and the open flight interval ends there.
+    fn end_flight(&mut self, t: f64, xi: f64) {
+        self.dynamics.phase = Phase::Contact;
+        if let Some(open) = self.run.separations.last_mut() {
+            open.xi_end = xi;
+            open.t_end = t;
+        }
+    }
+
+    /// A Hertz contact's event at t: the state is continuous (u is free in both phases), so only the phase, the event
+    /// list and the flight intervals change; a landing has no impulse (docs/model.md "Hertz contact").
+    fn switch_compliant_phase(&mut self, t: f64) {
+        let xi = self.xi(t);
+        match self.dynamics.phase {
+            Phase::Contact => {
+                self.start_flight(t, xi);
+            }
+            Phase::Flight => {
+                self.end_flight(t, xi);
+                self.run.events.push(Event {
+                    kind: EventKind::Reattachment,
+                    t,
+                    xi,
+                    impulse: Some(0.0),
+                });
             }
         }
     }

@@ -1,8 +1,13 @@
-//! What happens when the unsprung mass lands on the beam (docs/model.md "Landing laws").
+//! What happens when the unsprung mass lands on the beam (docs/model.md "Landing laws"): the rigid laws' impact here,
+//! the compliant Hertz (Hunt–Crossley) law in [`hertz`].
 //!
 //! The beam's point under the oscillator behaves, for an impulse, like a mass M = ρAL / ΣΨₙ² (the paper's Eq. 19).
 //! With N modes M is finite; it shrinks as N grows (a point of an Euler–Bernoulli beam has no finite effective mass),
 //! so the impulse of a plastic landing depends on the mode count. That is physics of the model, not a bug.
+
+pub mod hertz;
+
+pub use hertz::Hertz;
 
 use crate::scenario::ContactLaw;
 
@@ -39,7 +44,8 @@ impl Impact {
         let closing = w_dot - u_dot;
         let plastic = closing / (1.0 / self.unsprung_mass + self.inverse_point_mass);
         match self.law {
-            ContactLaw::Bilateral | ContactLaw::VelocityMatching => Landing {
+            // A Hertz contact lands without impulse: the spring takes the approach speed up over time.
+            ContactLaw::Bilateral | ContactLaw::VelocityMatching | ContactLaw::Hertz => Landing {
                 impulse: 0.0,
                 bounces: false,
             },
