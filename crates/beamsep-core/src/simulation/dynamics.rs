@@ -409,6 +409,7 @@ impl OdeSystem for Dynamics<'_> {
 mod tests {
     use super::*;
     use crate::integrate::{Dopri5, Tolerances};
+    use crate::scenario::ContactLaw;
 
     fn undamped_paper_case() -> Scenario {
         let mut s = Scenario::default();
@@ -499,6 +500,168 @@ mod tests {
         assert!(m10 > m40 && m40 > m160, "{m10} {m40} {m160}");
         // ΣΨₙ² ≈ N for √2 sin shapes at a generic point, so M ≈ ρAL/N.
         assert!((m160 * 160.0 / (20.245 * 4.5) - 1.0).abs() < 0.05);
+    }
+
+    fn hertz_case(model: LoadModel) -> Scenario {
+        let mut s = undamped_paper_case();
+        s.oscillator.model = model;
+        s.contact.law = ContactLaw::Hertz;
+        s
+    }
+
+    /// The Hertz law's initial state is the static equilibrium on the undeformed beam (docs/model.md "Hertz contact"):
+    /// δ₀ = ((m_s + m_u) g / k_H)^(1/n) carries the weight, and every degree of freedom starts with zero acceleration.
+    #[test]
+    fn hertz_starts_in_static_equilibrium() {
+        for (model, exponent) in [(LoadModel::TwoMass, 1.5), (LoadModel::MovingMass, 1.0)] {
+            let mut scenario = hertz_case(model);
+            scenario.contact.exponent = exponent;
+            let m = Model::new(&scenario).unwrap();
+            let l = Layout { n: m.modes.count() };
+            let y = m.initial_state();
+            let weight = 70.0 * GRAVITY;
+            let delta = (weight / scenario.contact.stiffness).powf(1.0 / exponent);
+            assert!(
+                (-y[l.u()] / delta - 1.0).abs() < 1e-12,
+                "{} vs {delta}",
+                y[l.u()]
+            );
+            let mut dynamics = Dynamics::new(&m);
+            assert!((dynamics.values(0.0, &y).force / weight - 1.0).abs() < 1e-12);
+            let mut dydt = DVector::zeros(l.dimension());
+            dynamics.rhs(0.0, &y, &mut dydt);
+            // Accelerations in m/s², against g: the force balance on each mass cancels to rounding.
+            let worst = dydt.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+            assert!(worst < 1e-9 * GRAVITY, "{model:?}: {dydt:?}");
+        }
+    }
+
+    /// An undamped Hertz run conserves beam + oscillator + contact energy k_H δⁿ⁺¹/(n + 1) up to the work ∫ f ẋ w′ dt
+    /// of the drive that keeps the speed along the sloped beam (docs/model.md "Energy balance"): d/dt of the three
+    /// energies is −fΨq̇ + f u̇ + f(Ψq̇ + ẋΨ′q − u̇) = f ẋ w′. The run at 360 km/h is in contact and in flight
+    /// (one right-hand side covers both), so this checks both phases and the switches between them.
+    #[test]
+    fn undamped_hertz_energy_balances_the_drive_work() {
+        let mut scenario = hertz_case(LoadModel::TwoMass);
+        scenario.contact.stiffness = 1e10;
+        let m = Model::new(&scenario).unwrap();
+        let l = Layout { n: m.modes.count() };
+        let mut dynamics = Dynamics::new(&m);
+        let mut dpsi_scratch = (vec![0.0; l.n], vec![0.0; l.n], vec![0.0; l.n]);
+        let mut slope_power = |t: f64, y: &DVector<f64>, dynamics: &mut Dynamics| {
+            let force = dynamics.values(t, y).force;
+            let (psi, dpsi, ddpsi) = &mut dpsi_scratch;
+            m.modes.evaluate(m.position(t), psi, dpsi, ddpsi);
+            let slope: f64 = (0..l.n).map(|i| dpsi[i] * y[l.q(i)]).sum();
+            force * m.velocity(t) * slope
+        };
+        let energy = |t: f64, y: &DVector<f64>, dynamics: &mut Dynamics| {
+            let w = dynamics.values(t, y).w;
+            m.beam_energy(y) + m.oscillator_energy(y) + m.contact_energy(w, y)
+        };
+        let y0 = m.initial_state();
+        let e0 = energy(0.0, &y0, &mut dynamics);
+        let mut integrator = Dopri5::new(
+            y0.len(),
+            Tolerances {
+                rtol: 1e-11,
+                atol: 1e-14,
+            },
+        )
+        .with_max_step(m.exit_time() / 2000.0);
+        integrator.reset(&mut dynamics, 0.0, &y0);
+        let (mut work, mut worst, mut largest, mut flew) = (0.0, 0.0_f64, 0.0_f64, false);
+        let mut y = y0.clone();
+        // Three-point Gauss–Legendre on each step's dense output (5th order, as the interpolant's error allows).
+        let nodes = [
+            (0.5 - 0.5 * (0.6f64).sqrt(), 5.0 / 18.0),
+            (0.5, 8.0 / 18.0),
+            (0.5 + 0.5 * (0.6f64).sqrt(), 5.0 / 18.0),
+        ];
+        while integrator.t() < m.exit_time() {
+            let step = integrator.step(&mut dynamics, m.exit_time()).unwrap();
+            let (t0, t1) = (step.t0(), step.t1());
+            for (node, weight) in nodes {
+                let t = t0 + node * (t1 - t0);
+                step.interpolate(t, &mut y);
+                work += weight * (t1 - t0) * slope_power(t, &y, &mut dynamics);
+            }
+            let y1 = integrator.y().clone();
+            let values = dynamics.values(t1, &y1);
+            flew |= values.gap > 0.0;
+            largest = largest.max(m.beam_energy(&y1));
+            worst = worst.max((energy(t1, &y1, &mut dynamics) - e0 - work).abs());
+        }
+        assert!(flew, "the run should separate");
+        // Against the largest beam energy of the run (27 J): the drive's work reaches 65 J, and the balance is kept
+        // to 2.6e-9 J (measured), 1e-10 of it.
+        assert!(
+            work.abs() > 1.0 * largest,
+            "work {work}, beam energy {largest}"
+        );
+        assert!(
+            worst < 1e-8 * largest,
+            "energy balance off by {worst:e} J (beam energy {largest:e} J)"
+        );
+    }
+
+    /// A Hunt–Crossley landing on a beam so heavy and stiff that it is a rigid floor rebounds with the closed-form
+    /// restitution e(αv) of [`crate::contact::hertz::effective_restitution`] (an independent derivation; its own tests
+    /// check it against integrated impacts). The mass is dropped at 10 m/s onto the contact, integrated through the
+    /// model's own right-hand side, and its rebound speed read where the gap opens again. Gravity changes the speed by
+    /// g·τ ≈ 7e-4 m/s over the 70 μs impact, 7e-5 relative.
+    #[test]
+    fn hertz_landing_on_a_rigid_floor_has_the_closed_form_restitution() {
+        use crate::contact::hertz::effective_restitution;
+        use crate::integrate::{Crossing, find_crossing};
+        let mut scenario = hertz_case(LoadModel::MovingMass);
+        scenario.beam.mass_per_length = 1e9;
+        scenario.beam.flexural_rigidity = 1e15;
+        scenario.beam.modes = 4;
+        scenario.contact.stiffness = 1e13;
+        let speed = 10.0;
+        for a in [0.0, 0.1, 0.5, 2.0] {
+            scenario.contact.damping = a / speed;
+            let m = Model::new(&scenario).unwrap();
+            let l = Layout { n: m.modes.count() };
+            let mut dynamics = Dynamics::new(&m);
+            let mut y = DVector::zeros(l.dimension());
+            y[l.ud()] = -speed;
+            let t0 = 0.5 * m.exit_time();
+            let mut integrator = Dopri5::new(
+                y.len(),
+                Tolerances {
+                    rtol: 1e-11,
+                    atol: 1e-15,
+                },
+            )
+            .with_max_step(1e-6);
+            integrator.reset(&mut dynamics, t0, &y);
+            let (mut scratch, mut y_event) = (y.clone(), y.clone());
+            let rebound = loop {
+                let step = integrator.step(&mut dynamics, 1.0).unwrap();
+                let opened = find_crossing(
+                    step,
+                    |t, y| dynamics.values(t, y).gap,
+                    Crossing::Rising,
+                    3,
+                    1e-12,
+                    &mut scratch,
+                    &mut y_event,
+                );
+                if let Some(t) = opened {
+                    break dynamics.values(t, &y_event).gap_rate;
+                }
+                assert!(integrator.t() < t0 + 1e-2, "no rebound");
+            };
+            let e = rebound / speed;
+            let closed = effective_restitution(a);
+            // Measured: within 3e-5 for αv = 0, 0.1, 0.5, 2.
+            assert!(
+                (e - closed).abs() < 1e-4,
+                "αv = {a}: e {e} vs closed form {closed}"
+            );
+        }
     }
 
     /// A braking oscillator takes longer than L/v to cross.
