@@ -504,42 +504,42 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
             r.steps
         )?;
     }
-    if let (Some(last), Some(before)) = (rows.last(), rows.len().checked_sub(2).map(|i| &rows[i])) {
-        if let Some(c) = &last.change {
-            // The relative change of each column from the mode count before, flagged (*) above 1 %.
-            let cell = |change: f64| {
-                let flag = if change > CONVERGED_CHANGE { "*" } else { " " };
-                format!("{:.2} %{flag}", 100.0 * change)
-            };
-            let flight = format!(
-                "{} {}",
-                cell(c.first_separation_start),
-                cell(c.first_separation_end)
-            );
+    if let (Some(last), Some(before)) = (rows.last(), rows.len().checked_sub(2).map(|i| &rows[i]))
+        && let Some(c) = &last.change
+    {
+        // The relative change of each column from the mode count before, flagged (*) above 1 %.
+        let cell = |change: f64| {
+            let flag = if change > CONVERGED_CHANGE { "*" } else { " " };
+            format!("{:.2} %{flag}", 100.0 * change)
+        };
+        let flight = format!(
+            "{} {}",
+            cell(c.first_separation_start),
+            cell(c.first_separation_end)
+        );
+        writeln!(
+            out,
+            "{:>5}  {flight:>21}  {:>5}  {:>12}  {:>15}  {:>13}",
+            format!("{}→{}", before.modes, last.modes),
+            cell(c.separation_count),
+            cell(c.min_w_load),
+            cell(c.max_contact_force),
+            cell(c.first_impulse),
+        )?;
+        if c.unconverged.is_empty() {
             writeln!(
                 out,
-                "{:>5}  {flight:>21}  {:>5}  {:>12}  {:>15}  {:>13}",
-                format!("{}→{}", before.modes, last.modes),
-                cell(c.separation_count),
-                cell(c.min_w_load),
-                cell(c.max_contact_force),
-                cell(c.first_impulse),
+                "Converged: every quantity changed by at most 1 % from {} to {} modes.",
+                before.modes, last.modes
             )?;
-            if c.unconverged.is_empty() {
-                writeln!(
-                    out,
-                    "Converged: every quantity changed by at most 1 % from {} to {} modes.",
-                    before.modes, last.modes
-                )?;
-            } else {
-                writeln!(
-                    out,
-                    "Not converged (*: changed by more than 1 % from {} to {} modes): {}.",
-                    before.modes,
-                    last.modes,
-                    c.unconverged.join(", ")
-                )?;
-            }
+        } else {
+            writeln!(
+                out,
+                "Not converged (*: changed by more than 1 % from {} to {} modes): {}.",
+                before.modes,
+                last.modes,
+                c.unconverged.join(", ")
+            )?;
         }
     }
     writeln!(

@@ -402,6 +402,39 @@ fn convergence_json_carries_the_scenario_and_the_rows() {
         .map(|r| r["modes"].as_u64().unwrap())
         .collect();
     assert_eq!(modes, vec![4, 8]);
+    // The second row says how much each quantity moved from 4 to 8 modes, and which moved by more than 1 %.
+    let rows = doc["rows"].as_array().unwrap();
+    assert!(rows[0]["change"].is_null());
+    let change = &rows[1]["change"];
+    let (a, b) = (
+        rows[0]["min_w_load"].as_f64().unwrap(),
+        rows[1]["min_w_load"].as_f64().unwrap(),
+    );
+    let expected = ((b - a) / b).abs();
+    assert!((change["min_w_load"].as_f64().unwrap() - expected).abs() < 1e-15);
+    let flagged: Vec<&str> = change["unconverged"]
+        .as_array()
+        .expect("unconverged is an array")
+        .iter()
+        .map(|n| n.as_str().unwrap())
+        .collect();
+    assert_eq!(flagged.contains(&"min_w_load"), expected > 0.01, "{change}");
+}
+
+/// The text table ends with the last change and a verdict naming what moved by more than 1 %.
+#[test]
+fn convergence_text_ends_with_a_verdict() {
+    let scratch = Scratch::new("convergence-text");
+    let output = run(scratch.path(), &["convergence", "--modes", "10,40"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = String::from_utf8(output.stdout).unwrap();
+    assert!(text.contains("10→40"), "{text}");
+    // The plastic impulse at 360 km/h falls from 3.4 to 1.1 N s between 10 and 40 modes.
+    assert!(
+        text.contains("Not converged (*: changed by more than 1 % from 10 to 40 modes)"),
+        "{text}"
+    );
+    assert!(text.contains("first_impulse"), "{text}");
 }
 
 /// Where t_end·i/(n − 1) at i = n − 1 rounds above t_end, the last row (at the exit) was missing: 265 km/h with the
