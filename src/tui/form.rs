@@ -347,11 +347,11 @@ mod tests {
         assert_eq!(copy, scenario);
         assert_eq!(texts[2], "63000");
         assert!(
-            texts[17].contains('e'),
+            texts[20].contains('e'),
             "a tolerance is shown with an exponent: {}",
-            texts[17]
+            texts[20]
         );
-        assert_eq!(texts[27], "velocity-matching, plastic");
+        assert_eq!(texts[30], "velocity-matching, plastic");
     }
 
     #[test]
@@ -361,7 +361,7 @@ mod tests {
         law.cycle(&mut scenario, "plastic", true).unwrap();
         assert_eq!(scenario.contact.law, ContactLaw::Restitution);
         law.cycle(&mut scenario, "bilateral", false).unwrap();
-        assert_eq!(scenario.contact.law, ContactLaw::Restitution);
+        assert_eq!(scenario.contact.law, ContactLaw::Hertz);
         let compare = field_of("view.compare").unwrap();
         compare.cycle(&mut scenario, "true", true).unwrap();
         assert!(!scenario.view.compare);

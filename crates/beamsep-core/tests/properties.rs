@@ -443,12 +443,23 @@ fn check_run(scenario: &Scenario, run: &Run, samples: usize) -> Result<(), TestC
             run.events
         );
         if series.in_contact[i] {
-            prop_assert_eq!(
-                series.u[i],
-                series.w_load[i],
-                "in contact the mass is on the beam (sample {})",
-                i
-            );
+            if law == ContactLaw::Hertz {
+                // A compliant contact is compressed: the mass is at or below the beam's surface.
+                prop_assert!(
+                    gap(i) <= gap_tolerance,
+                    "gap {} m in a Hertz contact at sample {} (t = {})",
+                    gap(i),
+                    i,
+                    t
+                );
+            } else {
+                prop_assert_eq!(
+                    series.u[i],
+                    series.w_load[i],
+                    "in contact the mass is on the beam (sample {})",
+                    i
+                );
+            }
             if law.allows_separation() {
                 prop_assert!(
                     series.contact_force[i] >= -force_tolerance,

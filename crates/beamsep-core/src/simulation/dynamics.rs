@@ -539,7 +539,8 @@ mod tests {
     /// An undamped Hertz run conserves beam + oscillator + contact energy k_H δⁿ⁺¹/(n + 1) up to the work ∫ f ẋ w′ dt
     /// of the drive that keeps the speed along the sloped beam (docs/model.md "Energy balance"): d/dt of the three
     /// energies is −fΨq̇ + f u̇ + f(Ψq̇ + ẋΨ′q − u̇) = f ẋ w′. The run at 360 km/h is in contact and in flight
-    /// (one right-hand side covers both), so this checks both phases and the switches between them.
+    /// (one right-hand side covers both), so this checks both phases and the passages through δ = 0 where the force
+    /// sets in or stops.
     #[test]
     fn undamped_hertz_energy_balances_the_drive_work() {
         let mut scenario = hertz_case(LoadModel::TwoMass);
