@@ -121,7 +121,7 @@ fn hertz_events_alternate_and_land_without_impulse() {
     }
 }
 
-/// Damping makes landings lose energy: with α giving e ≈ 0.2 at 1 m/s there are fewer or equal flights, and the
+/// Damping makes landings lose energy: with α = 3 s/m (e ≈ 0.31 at 1 m/s) there are fewer or equal flights, and the
 /// impact peak is lower than undamped.
 #[test]
 fn hunt_crossley_damping_softens_the_landing() {
