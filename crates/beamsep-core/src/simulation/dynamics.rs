@@ -3,6 +3,7 @@
 
 use nalgebra::DVector;
 
+use crate::contact::Hertz;
 use crate::integrate::{DenseStep, OdeSystem};
 use crate::modes::ModeShapes;
 use crate::scenario::{ContactLaw, GRAVITY, LoadModel, Scenario, ScenarioError};
@@ -36,6 +37,9 @@ pub struct Model {
     pub(super) law: ContactLaw,
     pub(super) restitution: f64,
     pub(super) stick_speed: f64,
+    /// Some for `contact.law = "hertz"`: then the unsprung mass is its own degree of freedom at all times and the
+    /// contact force follows from the compression (docs/model.md "Hertz contact").
+    pub(super) hertz: Option<Hertz>,
 }
 
 /// State slots.
@@ -121,6 +125,12 @@ impl Model {
             },
             restitution: scenario.contact.restitution,
             stick_speed: scenario.contact.stick_speed,
+            hertz: (constant_force.is_none() && scenario.contact.law == ContactLaw::Hertz)
+                .then_some(Hertz {
+                    stiffness: scenario.contact.stiffness,
+                    exponent: scenario.contact.exponent,
+                    damping: scenario.contact.damping,
+                }),
         })
     }
 
@@ -149,14 +159,19 @@ impl Model {
         self.sprung_mass > 0.0
     }
 
-    /// Initial state: beam at rest, oscillator in static equilibrium at the entry (u = 0, z = −m_s g/k).
+    /// Initial state: beam at rest, oscillator in static equilibrium at the entry: u = 0, z = −m_s g/k; with a Hertz
+    /// contact the spring carries the weight, u = −δ₀ with δ₀ = ((m_s + m_u) g / k_H)^(1/n), z = u − m_s g/k.
     pub(super) fn initial_state(&self) -> DVector<f64> {
         let layout = Layout {
             n: self.modes.count(),
         };
         let mut y = DVector::zeros(layout.dimension());
+        let u = self
+            .hertz
+            .map_or(0.0, |h| -h.static_compression(self.weight()));
+        y[layout.u()] = u;
         if self.has_sprung_mass() {
-            y[layout.z()] = -self.sprung_mass * GRAVITY / self.stiffness;
+            y[layout.z()] = u - self.sprung_mass * GRAVITY / self.stiffness;
         }
         y
     }
@@ -200,9 +215,17 @@ impl Model {
 
     /// The contact force in closed form, O(N) (docs/model.md "The contact force"): f_c = [m_u(−Ψ(Ω²q + 2ζΩq̇) + 2ẋΨ′q̇ + ẋ²Ψ″q
     /// + ẍΨ′q) − k(z − u) − c(ż − u̇) + m_u g] / (1 + μΨΨᵀ), the paper's Eq. (5)–(6) with Sherman–Morrison by hand.
+    ///
+    /// With a Hertz contact the force follows from the compression δ = w − u and its rate δ̇ = ẇ − u̇ instead.
     fn contact_force_from(&self, y: &DVector<f64>, s: &PointSums) -> f64 {
         if let Some(force) = self.constant_force {
             return force;
+        }
+        if let Some(hertz) = self.hertz {
+            let l = Layout {
+                n: self.modes.count(),
+            };
+            return hertz.force(s.w - y[l.u()], s.w_dot - y[l.ud()]);
         }
         let mu = self.unsprung_mass / self.beam_mass;
         let numerator = -self.unsprung_mass * s.free_accel_deficit
@@ -220,6 +243,19 @@ impl Model {
             * (0..layout.n)
                 .map(|i| y[layout.qd(i)].powi(2) + self.omega_sq[i] * y[layout.q(i)].powi(2))
                 .sum::<f64>()
+    }
+
+    /// The potential energy (J) stored in a Hertz contact, k_H δⁿ⁺¹/(n + 1) for δ = w − u > 0 (0 for the rigid laws).
+    pub fn contact_energy(&self, w: f64, y: &DVector<f64>) -> f64 {
+        let l = Layout {
+            n: self.modes.count(),
+        };
+        match self.hertz {
+            Some(h) if w > y[l.u()] => {
+                h.stiffness * (w - y[l.u()]).powf(h.exponent + 1.0) / (h.exponent + 1.0)
+            }
+            _ => 0.0,
+        }
     }
 
     /// Oscillator energy in flight (J): kinetic + spring + gravity, with u, u̇ from the state.
@@ -297,9 +333,15 @@ impl<'m> Dynamics<'m> {
         let l = Layout {
             n: self.model.modes.count(),
         };
-        let (force, gap, gap_rate) = match self.phase {
-            Phase::Contact => (self.model.contact_force_from(y, s), 0.0, 0.0),
-            Phase::Flight => (0.0, y[l.u()] - s.w, y[l.ud()] - s.w_dot),
+        let (force, gap, gap_rate) = match (self.phase, self.model.hertz.is_some()) {
+            // The Hertz law's force is the spring's in both phases (0 in flight, where δ < 0), and the gap is free.
+            (_, true) => (
+                self.model.contact_force_from(y, s),
+                y[l.u()] - s.w,
+                y[l.ud()] - s.w_dot,
+            ),
+            (Phase::Contact, false) => (self.model.contact_force_from(y, s), 0.0, 0.0),
+            (Phase::Flight, false) => (0.0, y[l.u()] - s.w, y[l.ud()] - s.w_dot),
         };
         PointValues {
             t,
@@ -329,9 +371,12 @@ impl OdeSystem for Dynamics<'_> {
         let s = self.sums(t, y);
         self.last = self.values_from(t, y, &s);
         let force = self.last.force;
-        let (u, u_dot) = match self.phase {
-            Phase::Contact => (s.w, s.w_dot),
-            Phase::Flight => (y[l.u()], y[l.ud()]),
+        // A Hertz contact keeps u free in both phases: one right-hand side, continuous at δ = 0.
+        let free_mass = self.phase == Phase::Flight || m.hertz.is_some();
+        let (u, u_dot) = if free_mass {
+            (y[l.u()], y[l.ud()])
+        } else {
+            (s.w, s.w_dot)
         };
         // q̈ = −Ω²q − 2ζΩq̇ − Ψᵀ f_c/(ρAL) (docs/model.md "The oscillator and the load models").
         let load = force / m.beam_mass;
@@ -349,16 +394,14 @@ impl OdeSystem for Dynamics<'_> {
         } else {
             0.0
         };
-        match self.phase {
-            Phase::Contact => {
-                dydt[l.u()] = 0.0;
-                dydt[l.ud()] = 0.0;
-            }
-            // m_u ü = k(z − u) + c(ż − u̇) − m_u g in flight (Eq. 10).
-            Phase::Flight => {
-                dydt[l.u()] = y[l.ud()];
-                dydt[l.ud()] = suspension / m.unsprung_mass - GRAVITY;
-            }
+        if free_mass {
+            // m_u ü = f + k(z − u) + c(ż − u̇) − m_u g: in flight f = 0 (Eq. 10), with a Hertz contact f = k_H δⁿ(1 + αδ̇).
+            let contact = if m.hertz.is_some() { force } else { 0.0 };
+            dydt[l.u()] = y[l.ud()];
+            dydt[l.ud()] = (contact + suspension) / m.unsprung_mass - GRAVITY;
+        } else {
+            dydt[l.u()] = 0.0;
+            dydt[l.ud()] = 0.0;
         }
     }
 }
@@ -366,6 +409,7 @@ impl OdeSystem for Dynamics<'_> {
 mod tests {
     use super::*;
     use crate::integrate::{Dopri5, Tolerances};
+    use crate::scenario::ContactLaw;
 
     fn undamped_paper_case() -> Scenario {
         let mut s = Scenario::default();
@@ -456,6 +500,169 @@ mod tests {
         assert!(m10 > m40 && m40 > m160, "{m10} {m40} {m160}");
         // ΣΨₙ² ≈ N for √2 sin shapes at a generic point, so M ≈ ρAL/N.
         assert!((m160 * 160.0 / (20.245 * 4.5) - 1.0).abs() < 0.05);
+    }
+
+    fn hertz_case(model: LoadModel) -> Scenario {
+        let mut s = undamped_paper_case();
+        s.oscillator.model = model;
+        s.contact.law = ContactLaw::Hertz;
+        s
+    }
+
+    /// The Hertz law's initial state is the static equilibrium on the undeformed beam (docs/model.md "Hertz contact"):
+    /// δ₀ = ((m_s + m_u) g / k_H)^(1/n) carries the weight, and every degree of freedom starts with zero acceleration.
+    #[test]
+    fn hertz_starts_in_static_equilibrium() {
+        for (model, exponent) in [(LoadModel::TwoMass, 1.5), (LoadModel::MovingMass, 1.0)] {
+            let mut scenario = hertz_case(model);
+            scenario.contact.exponent = exponent;
+            let m = Model::new(&scenario).unwrap();
+            let l = Layout { n: m.modes.count() };
+            let y = m.initial_state();
+            let weight = 70.0 * GRAVITY;
+            let delta = (weight / scenario.contact.stiffness).powf(1.0 / exponent);
+            assert!(
+                (-y[l.u()] / delta - 1.0).abs() < 1e-12,
+                "{} vs {delta}",
+                y[l.u()]
+            );
+            let mut dynamics = Dynamics::new(&m);
+            assert!((dynamics.values(0.0, &y).force / weight - 1.0).abs() < 1e-12);
+            let mut dydt = DVector::zeros(l.dimension());
+            dynamics.rhs(0.0, &y, &mut dydt);
+            // Accelerations in m/s², against g: the force balance on each mass cancels to rounding.
+            let worst = dydt.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
+            assert!(worst < 1e-9 * GRAVITY, "{model:?}: {dydt:?}");
+        }
+    }
+
+    /// An undamped Hertz run conserves beam + oscillator + contact energy k_H δⁿ⁺¹/(n + 1) up to the work ∫ f ẋ w′ dt
+    /// of the drive that keeps the speed along the sloped beam (docs/model.md "Energy balance"): d/dt of the three
+    /// energies is −fΨq̇ + f u̇ + f(Ψq̇ + ẋΨ′q − u̇) = f ẋ w′. The run at 360 km/h is in contact and in flight
+    /// (one right-hand side covers both), so this checks both phases and the passages through δ = 0 where the force
+    /// sets in or stops.
+    #[test]
+    fn undamped_hertz_energy_balances_the_drive_work() {
+        let mut scenario = hertz_case(LoadModel::TwoMass);
+        scenario.contact.stiffness = 1e10;
+        let m = Model::new(&scenario).unwrap();
+        let l = Layout { n: m.modes.count() };
+        let mut dynamics = Dynamics::new(&m);
+        let mut dpsi_scratch = (vec![0.0; l.n], vec![0.0; l.n], vec![0.0; l.n]);
+        let mut slope_power = |t: f64, y: &DVector<f64>, dynamics: &mut Dynamics| {
+            let force = dynamics.values(t, y).force;
+            let (psi, dpsi, ddpsi) = &mut dpsi_scratch;
+            m.modes.evaluate(m.position(t), psi, dpsi, ddpsi);
+            let slope: f64 = (0..l.n).map(|i| dpsi[i] * y[l.q(i)]).sum();
+            force * m.velocity(t) * slope
+        };
+        let energy = |t: f64, y: &DVector<f64>, dynamics: &mut Dynamics| {
+            let w = dynamics.values(t, y).w;
+            m.beam_energy(y) + m.oscillator_energy(y) + m.contact_energy(w, y)
+        };
+        let y0 = m.initial_state();
+        let e0 = energy(0.0, &y0, &mut dynamics);
+        let mut integrator = Dopri5::new(
+            y0.len(),
+            Tolerances {
+                rtol: 1e-11,
+                atol: 1e-14,
+            },
+        )
+        .with_max_step(m.exit_time() / 2000.0);
+        integrator.reset(&mut dynamics, 0.0, &y0);
+        let (mut work, mut worst, mut largest, mut flew) = (0.0, 0.0_f64, 0.0_f64, false);
+        let mut y = y0.clone();
+        // Three-point Gauss–Legendre on each step's dense output (5th order, as the interpolant's error allows).
+        let nodes = [
+            (0.5 - 0.5 * (0.6f64).sqrt(), 5.0 / 18.0),
+            (0.5, 8.0 / 18.0),
+            (0.5 + 0.5 * (0.6f64).sqrt(), 5.0 / 18.0),
+        ];
+        while integrator.t() < m.exit_time() {
+            let step = integrator.step(&mut dynamics, m.exit_time()).unwrap();
+            let (t0, t1) = (step.t0(), step.t1());
+            for (node, weight) in nodes {
+                let t = t0 + node * (t1 - t0);
+                step.interpolate(t, &mut y);
+                work += weight * (t1 - t0) * slope_power(t, &y, &mut dynamics);
+            }
+            let y1 = integrator.y().clone();
+            let values = dynamics.values(t1, &y1);
+            flew |= values.gap > 0.0;
+            largest = largest.max(m.beam_energy(&y1));
+            worst = worst.max((energy(t1, &y1, &mut dynamics) - e0 - work).abs());
+        }
+        assert!(flew, "the run should separate");
+        // Against the largest beam energy of the run (27 J): the drive's work reaches 65 J, and the balance is kept
+        // to 2.6e-9 J (measured), 1e-10 of it.
+        assert!(
+            work.abs() > 1.0 * largest,
+            "work {work}, beam energy {largest}"
+        );
+        assert!(
+            worst < 1e-8 * largest,
+            "energy balance off by {worst:e} J (beam energy {largest:e} J)"
+        );
+    }
+
+    /// A Hunt–Crossley landing on a beam so heavy and stiff that it is a rigid floor rebounds with the closed-form
+    /// restitution e(αv) of [`crate::contact::hertz::effective_restitution`] (an independent derivation; its own tests
+    /// check it against integrated impacts). The mass is dropped at 10 m/s onto the contact, integrated through the
+    /// model's own right-hand side, and its rebound speed read where the gap opens again. Gravity changes the speed by
+    /// g·τ ≈ 7e-4 m/s over the 70 μs impact, 7e-5 relative.
+    #[test]
+    fn hertz_landing_on_a_rigid_floor_has_the_closed_form_restitution() {
+        use crate::contact::hertz::effective_restitution;
+        use crate::integrate::{Crossing, find_crossing};
+        let mut scenario = hertz_case(LoadModel::MovingMass);
+        scenario.beam.mass_per_length = 1e9;
+        scenario.beam.flexural_rigidity = 1e15;
+        scenario.beam.modes = 4;
+        scenario.contact.stiffness = 1e13;
+        let speed = 10.0;
+        for a in [0.0, 0.1, 0.5, 2.0] {
+            scenario.contact.damping = a / speed;
+            let m = Model::new(&scenario).unwrap();
+            let l = Layout { n: m.modes.count() };
+            let mut dynamics = Dynamics::new(&m);
+            let mut y = DVector::zeros(l.dimension());
+            y[l.ud()] = -speed;
+            let t0 = 0.5 * m.exit_time();
+            let mut integrator = Dopri5::new(
+                y.len(),
+                Tolerances {
+                    rtol: 1e-11,
+                    atol: 1e-15,
+                },
+            )
+            .with_max_step(1e-6);
+            integrator.reset(&mut dynamics, t0, &y);
+            let (mut scratch, mut y_event) = (y.clone(), y.clone());
+            let rebound = loop {
+                let step = integrator.step(&mut dynamics, 1.0).unwrap();
+                let opened = find_crossing(
+                    step,
+                    |t, y| dynamics.values(t, y).gap,
+                    Crossing::Rising,
+                    3,
+                    1e-12,
+                    &mut scratch,
+                    &mut y_event,
+                );
+                if let Some(t) = opened {
+                    break dynamics.values(t, &y_event).gap_rate;
+                }
+                assert!(integrator.t() < t0 + 1e-2, "no rebound");
+            };
+            let e = rebound / speed;
+            let closed = effective_restitution(a);
+            // Measured: within 3e-5 for αv = 0, 0.1, 0.5, 2.
+            assert!(
+                (e - closed).abs() < 1e-4,
+                "αv = {a}: e {e} vs closed form {closed}"
+            );
+        }
     }
 
     /// A braking oscillator takes longer than L/v to cross.
