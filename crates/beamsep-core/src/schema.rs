@@ -8,7 +8,7 @@
 use std::fmt;
 
 use crate::modes::Supports;
-use crate::scenario::{ContactLaw, LoadModel, ViewName};
+use crate::scenario::{ContactLaw, LoadModel, SolverMethod, ViewName};
 
 /// What a key holds, which decides how its text is parsed and how it is edited.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -288,6 +288,10 @@ fn model_names() -> Vec<&'static str> {
 
 fn law_names() -> Vec<&'static str> {
     ContactLaw::ALL.iter().map(|l| l.name()).collect()
+}
+
+fn method_names() -> Vec<&'static str> {
+    SolverMethod::ALL.iter().map(|m| m.name()).collect()
 }
 
 fn view_names() -> Vec<&'static str> {
@@ -611,6 +615,13 @@ pub static KEYS: &[Key] = &[
         0.01,
         Range::closed(1e-9, 1e3),
         "A landing slower than this sticks instead of bouncing",
+    ),
+    choice(
+        "solver.method",
+        "method",
+        "auto",
+        method_names,
+        "Runge–Kutta pair: dop853 (8th order, wider stability), dopri5 (5th order, the cross-check); auto picks dop853",
     ),
     number(
         "solver.rtol",

@@ -115,11 +115,14 @@ fn fig03_events() {
 #[test]
 fn fig04_to_fig07_impact_measures() {
     // (preset, excess, peak with impact (N), at x/L, deflection difference, flight with impact (s), largest impulse (N s))
+    // fig06's deflection difference and impulse are mostly integration error at the default tolerances (its landing
+    // is a touch): 0.000516 and 1.4218e-3 N s with DOPRI5, 0.000502 and 1.3834e-3 with DOP853, 0.000220 and 6.21e-4
+    // with either at rtol 1e-11..1e-12 (measured when DOP853 became the default: it is the closer of the two).
     let pinned = [
         ("fig04", 0.3297, 23659.0, 0.9805, 0.19723, 0.009223, 1.4292),
         ("fig05", 0.4870, 25245.0, 0.9850, 0.23010, 0.010374, 1.8888),
         (
-            "fig06", 0.00022, 4237.8, 0.8625, 0.00052, 0.004385, 1.4218e-3,
+            "fig06", 0.00022, 4237.8, 0.8625, 0.000502, 0.004382, 1.3834e-3,
         ),
         (
             "fig07", 0.05146, 10252.0, 0.9635, 0.06275, 0.005935, 0.49227,

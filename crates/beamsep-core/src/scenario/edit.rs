@@ -5,7 +5,7 @@ use crate::modes::Supports;
 use crate::schema::{self, DefaultValue, MASS_RATIO_KEY};
 
 use super::error::{ScenarioError, line_column, locate_key};
-use super::types::{ContactLaw, LoadModel, Scenario, SetValue, ViewName};
+use super::types::{ContactLaw, LoadModel, Scenario, SetValue, SolverMethod, ViewName};
 
 /// A field that holds one of a few names.
 pub(crate) trait Named {
@@ -27,7 +27,7 @@ macro_rules! named {
         }
     )*};
 }
-named!(Supports, LoadModel, ContactLaw, ViewName);
+named!(Supports, LoadModel, ContactLaw, ViewName, SolverMethod);
 
 /// A stored field, read.
 pub(crate) enum FieldRef<'a> {
@@ -89,6 +89,7 @@ field_table! {
     "contact.law": Choice => contact.law;
     "contact.restitution": Number => contact.restitution;
     "contact.stick_speed": Number => contact.stick_speed;
+    "solver.method": Choice => solver.method;
     "solver.rtol": Number => solver.rtol;
     "solver.atol": Number => solver.atol;
     "solver.event_tolerance": Number => solver.event_tolerance;

@@ -105,6 +105,34 @@ impl ViewName {
     }
 }
 
+/// Which Runge–Kutta pair integrates the smooth phases (docs/model.md "Time integration").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SolverMethod {
+    /// The cheaper of the two at equal accuracy, as measured: DOP853.
+    Auto,
+    /// Dormand & Prince's 8(5,3) pair (Hairer's DOP853), stable to |hω| ≈ 6 on an undamped mode.
+    Dop853,
+    /// Dormand & Prince's 5(4) pair (Hairer's DOPRI5), kept as the cross-check.
+    Dopri5,
+}
+
+impl SolverMethod {
+    pub const ALL: [SolverMethod; 3] = [
+        SolverMethod::Auto,
+        SolverMethod::Dop853,
+        SolverMethod::Dopri5,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            SolverMethod::Auto => "auto",
+            SolverMethod::Dop853 => "dop853",
+            SolverMethod::Dopri5 => "dopri5",
+        }
+    }
+}
+
 macro_rules! named_enum_traits {
     ($($ty:ty),*) => {$(
         impl fmt::Display for $ty {
@@ -125,7 +153,7 @@ macro_rules! named_enum_traits {
         }
     )*};
 }
-named_enum_traits!(LoadModel, ContactLaw, ViewName);
+named_enum_traits!(LoadModel, ContactLaw, ViewName, SolverMethod);
 
 /// `[beam]`: a uniform Euler–Bernoulli beam.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -178,6 +206,8 @@ pub struct Contact {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Solver {
+    /// The Runge–Kutta pair.
+    pub method: SolverMethod,
     /// Relative tolerance of the Runge–Kutta error control.
     pub rtol: f64,
     /// Absolute tolerance (m for displacements, m/s for velocities).
@@ -313,6 +343,7 @@ impl Scenario {
                 stick_speed: 0.0,
             },
             solver: Solver {
+                method: SolverMethod::Auto,
                 rtol: 0.0,
                 atol: 0.0,
                 event_tolerance: 0.0,

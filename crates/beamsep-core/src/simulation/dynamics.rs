@@ -3,7 +3,7 @@
 
 use nalgebra::DVector;
 
-use crate::integrate::{DenseStep, OdeSystem};
+use crate::integrate::{DenseOutput, OdeSystem};
 use crate::modes::ModeShapes;
 use crate::scenario::{ContactLaw, GRAVITY, LoadModel, Scenario, ScenarioError};
 
@@ -310,12 +310,18 @@ impl<'m> Dynamics<'m> {
         }
     }
 
-    /// The values at the end of the step just taken, from its last stage when that was evaluated there.
-    pub(super) fn step_end(&mut self, step: &DenseStep, scratch: &mut DVector<f64>) -> PointValues {
+    /// The values at the end of the step just taken, from its last stage when that was evaluated there (both steppers
+    /// evaluate f at (t1, y1) last: FSAL), so the dense output need not be completed for it.
+    pub(super) fn step_end<D: DenseOutput>(
+        &mut self,
+        step: &mut D,
+        scratch: &mut DVector<f64>,
+    ) -> PointValues {
         let t1 = step.t1();
         if (self.last.t - t1).abs() <= 4.0 * f64::EPSILON * t1.abs() {
             PointValues { t: t1, ..self.last }
         } else {
+            step.prepare(self);
             step.interpolate(t1, scratch);
             self.values(t1, scratch)
         }

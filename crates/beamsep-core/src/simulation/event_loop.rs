@@ -12,8 +12,10 @@ use super::{
     uniform_time,
 };
 use crate::contact::Impact;
-use crate::integrate::{Crossing, DenseStep, Dopri5, Stats, Tolerances, find_crossing_with_ends};
-use crate::scenario::{ContactLaw, Scenario};
+use crate::integrate::{
+    Crossing, DenseOutput, Dop853, Dopri5, Stats, Stepper, Tolerances, find_crossing_with_ends,
+};
+use crate::scenario::{ContactLaw, Scenario, SolverMethod};
 
 /// Interior points per step at which the event functions are sampled besides the ends, so that a contact force or a
 /// gap that dips through zero and back inside one step is still seen: where an event is near (in flight, or a
@@ -29,6 +31,14 @@ const EVENT_SAMPLES_FAR: usize = 1;
 /// landings are located exactly as by the gap alone; and a weight of at least 1 never rounds a positive rate to zero.
 const RATE_WEIGHT: f64 = 1.0;
 
+/// Interior points per step (or part of a step up to an event) at which the summary's extremes are sampled on the
+/// dense output besides its ends; an interior sampled extreme that may beat the run's so far is then refined by a
+/// golden-section search, so that the extremes depend neither on the series' samples nor on where the steps end.
+const EXTREME_SAMPLES: usize = 8;
+/// Golden-section steps of that refinement: they shrink the bracket (two sampling intervals) by 0.618²⁴ ≈ 1e-5, so a
+/// smooth extreme is off by about 1e-10 of the function's curvature across the bracket.
+const EXTREME_ITERATIONS: usize = 24;
+
 /// The fewest integrator steps a traverse takes (the step is capped at 1/MIN_STEPS of the traverse time).
 const MIN_STEPS: f64 = 64.0;
 
@@ -43,6 +53,7 @@ pub(super) struct Simulation<'m, 'o> {
     gap_tolerance: f64,
     max_events: usize,
     max_steps: usize,
+    method: SolverMethod,
     tolerances: Tolerances,
     psi_midspan: Vec<f64>,
     /// Index of the next series sample and of the next modal snapshot to take.
@@ -78,6 +89,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
             gap_tolerance: scenario.solver.atol,
             max_events: scenario.solver.max_events,
             max_steps: scenario.solver.max_steps,
+            method: scenario.solver.method,
             tolerances: Tolerances {
                 rtol: scenario.solver.rtol,
                 atol: scenario.solver.atol,
@@ -113,13 +125,25 @@ impl<'m, 'o> Simulation<'m, 'o> {
         self.model.position(t) / self.model.length
     }
 
-    pub(super) fn run(mut self) -> Result<Run, SimError> {
-        let mut y = self.model.initial_state();
-        let mut t = 0.0;
+    /// Runs the traverse with the stepper `solver.method` names.
+    pub(super) fn run(self) -> Result<Run, SimError> {
+        let dimension = self.layout.dimension();
         // At least MIN_STEPS steps per traverse, so that event sampling never spans a large part of it (a first
         // step guessed from a quiet start can be long).
-        let mut integrator = Dopri5::new(self.layout.dimension(), self.tolerances)
-            .with_max_step(self.t_end / MIN_STEPS);
+        let (max_step, tolerances) = (self.t_end / MIN_STEPS, self.tolerances);
+        match self.method {
+            SolverMethod::Auto | SolverMethod::Dop853 => {
+                self.run_with(Dop853::new(dimension, tolerances).with_max_step(max_step))
+            }
+            SolverMethod::Dopri5 => {
+                self.run_with(Dopri5::new(dimension, tolerances).with_max_step(max_step))
+            }
+        }
+    }
+
+    fn run_with<M: Stepper>(mut self, mut integrator: M) -> Result<Run, SimError> {
+        let mut y = self.model.initial_state();
+        let mut t = 0.0;
         integrator.reset(&mut self.dynamics, t, &y);
         let mut start = self.dynamics.values(t, &y);
         self.observe(&y, &start);
@@ -139,23 +163,30 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 self.stop(t, why);
                 break;
             }
-            let step = integrator
-                .step(&mut self.dynamics, self.t_end)
-                .map_err(|source| SimError::Integrator {
-                    xi: self.xi(t),
-                    source,
-                })?;
-            let end = self.dynamics.step_end(step, &mut self.scratch);
-            let Some(t_event) = self.locate_event(step, &start, &end) else {
-                let t1 = step.t1();
-                self.sample_until(step, t1);
-                t = t1;
+            // The step's view borrows the integrator: everything that reads the dense output happens in this scope.
+            let (end, event) = {
+                let mut step =
+                    integrator
+                        .step(&mut self.dynamics, self.t_end)
+                        .map_err(|source| SimError::Integrator {
+                            xi: self.xi(t),
+                            source,
+                        })?;
+                let end = self.dynamics.step_end(&mut step, &mut self.scratch);
+                let event = self.locate_event(&mut step, &start, &end);
+                let until = event.unwrap_or(end.t);
+                step.prepare(&mut self.dynamics);
+                self.refine_extremes(&step, until);
+                self.sample_until(&mut step, until);
+                (end, event)
+            };
+            let Some(t_event) = event else {
+                t = end.t;
                 y.copy_from(integrator.y());
                 self.observe(&y, &end);
                 start = end;
                 continue;
             };
-            self.sample_until(step, t_event);
             t = t_event;
             y.copy_from(&self.y_event);
             let before = self.dynamics.values(t, &y);
@@ -212,9 +243,11 @@ impl<'m, 'o> Simulation<'m, 'o> {
     /// negative impulse that pulled the beam up. Requiring a closing rate, from the same u̇ − ẇ the impulse is computed
     /// from, makes every landing's impulse ≥ 0 with no clamp. A mass that the error has put a hair inside the beam
     /// lands when its rate turns closing (a touch, with no impulse to speak of).
-    fn locate_event(
+    ///
+    /// The step's dense output is completed ([`DenseOutput::prepare`]) only here, where an event is possible.
+    fn locate_event<D: DenseOutput>(
         &mut self,
-        step: &DenseStep,
+        step: &mut D,
         start: &PointValues,
         end: &PointValues,
     ) -> Option<f64> {
@@ -222,6 +255,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
         if phase == Phase::Contact && !self.model.law.allows_separation() {
             return None;
         }
+        step.prepare(&mut self.dynamics);
         let gap_tolerance = self.gap_tolerance;
         let event_value = |v: &PointValues| match phase {
             Phase::Contact => v.force,
@@ -235,7 +269,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
         };
         let dynamics = &mut self.dynamics;
         find_crossing_with_ends(
-            step,
+            &*step,
             |t, y| event_value(&dynamics.values(t, y)),
             (event_value(start), event_value(end)),
             Crossing::Falling,
@@ -316,9 +350,17 @@ impl<'m, 'o> Simulation<'m, 'o> {
         }
     }
 
-    /// Records the uniform samples and modal snapshots that fall in the step up to `until`.
-    fn sample_until(&mut self, step: &DenseStep, until: f64) {
+    /// Records the uniform samples and modal snapshots that fall in the step up to `until`, completing the step's
+    /// dense output only if one does.
+    fn sample_until<D: DenseOutput>(&mut self, step: &mut D, until: f64) {
         let (samples, snapshots) = (self.options.samples, self.options.modal_samples);
+        let due = |next: usize, count: usize| {
+            next < count && uniform_time(next, count, self.t_end) <= until
+        };
+        if !due(self.next_sample, samples) && !due(self.next_snapshot, snapshots) {
+            return;
+        }
+        step.prepare(&mut self.dynamics);
         let mut y = std::mem::replace(&mut self.scratch, DVector::zeros(0));
         while self.next_sample < samples {
             let ts = uniform_time(self.next_sample, samples, self.t_end);
@@ -366,6 +408,74 @@ impl<'m, 'o> Simulation<'m, 'o> {
         self.next_sample += 1;
     }
 
+    /// Looks for the summary's extremes inside [t0, until] of a prepared step ([`EXTREME_SAMPLES`]): an interior
+    /// sampled extreme v with neighbours v₋, v₊ is refined when v + max(v − v₋, v − v₊) could beat the extreme so far.
+    /// That margin is safe for a function close to a parabola over the two intervals: its peak exceeds the largest of
+    /// three equally spaced samples by at most a quarter of the larger difference.
+    fn refine_extremes<D: DenseOutput>(&mut self, step: &D, until: f64) {
+        let t0 = step.t0();
+        if until <= t0 {
+            return;
+        }
+        let mut y = std::mem::replace(&mut self.scratch, DVector::zeros(0));
+        let points = EXTREME_SAMPLES + 2;
+        let time = |k: usize| t0 + (until - t0) * (k as f64 / (points - 1) as f64);
+        let mut samples = [[0.0; EXTREMES]; EXTREME_SAMPLES + 2];
+        for (k, sample) in samples.iter_mut().enumerate() {
+            *sample = self.extreme_values(step, time(k), &mut y);
+        }
+        for which in 0..EXTREMES {
+            let (k, v) = samples
+                .iter()
+                .map(|s| s[which])
+                .enumerate()
+                .max_by(|a, b| a.1.total_cmp(&b.1))
+                .expect("at least two samples");
+            if k == 0 || k == points - 1 {
+                continue;
+            }
+            let margin = (v - samples[k - 1][which]).max(v - samples[k + 1][which]);
+            if v + margin <= extremes_of(&self.run.summary)[which] {
+                continue;
+            }
+            const RATIO: f64 = 0.618_033_988_749_895;
+            let (mut a, mut b) = (time(k - 1), time(k + 1));
+            let (mut c, mut d) = (b - RATIO * (b - a), a + RATIO * (b - a));
+            let (mut gc, mut gd) = (
+                self.extreme_values(step, c, &mut y)[which],
+                self.extreme_values(step, d, &mut y)[which],
+            );
+            for _ in 0..EXTREME_ITERATIONS {
+                if gc > gd {
+                    (b, d, gd) = (d, c, gc);
+                    c = b - RATIO * (b - a);
+                    gc = self.extreme_values(step, c, &mut y)[which];
+                } else {
+                    (a, c, gc) = (c, d, gd);
+                    d = a + RATIO * (b - a);
+                    gd = self.extreme_values(step, d, &mut y)[which];
+                }
+            }
+            raise_extreme(&mut self.run.summary, which, v.max(gc).max(gd));
+        }
+        self.scratch = y;
+    }
+
+    /// The summary's extremes at t on the step's dense output, each signed so that larger is more extreme:
+    /// (F, −F, −w_load, |w_midspan|).
+    fn extreme_values<D: DenseOutput>(
+        &mut self,
+        step: &D,
+        t: f64,
+        y: &mut DVector<f64>,
+    ) -> [f64; EXTREMES] {
+        step.interpolate(t, y);
+        let values = self.dynamics.values(t, y);
+        let l = self.layout;
+        let midspan: f64 = (0..l.n).map(|i| self.psi_midspan[i] * y[l.q(i)]).sum();
+        [values.force, -values.force, -values.w, midspan.abs()]
+    }
+
     /// Updates the extremes with a state and its values; returns the deflection at midspan (m).
     fn observe(&mut self, y: &DVector<f64>, values: &PointValues) -> f64 {
         let l = self.layout;
@@ -396,6 +506,29 @@ impl<'m, 'o> Simulation<'m, 'o> {
         self.run
     }
 }
+/// How many extremes the summary keeps: peak and least contact force, least w_load, largest |w_midspan|.
+const EXTREMES: usize = 4;
+
+/// The summary's extremes, signed as in [`Simulation::extreme_values`].
+fn extremes_of(summary: &Summary) -> [f64; EXTREMES] {
+    [
+        summary.max_contact_force,
+        -summary.min_contact_force,
+        -summary.min_w_load,
+        summary.max_abs_w_midspan,
+    ]
+}
+
+/// Raises extreme `which` (signed as in [`Simulation::extreme_values`]) to at least `value`.
+fn raise_extreme(summary: &mut Summary, which: usize, value: f64) {
+    match which {
+        0 => summary.max_contact_force = summary.max_contact_force.max(value),
+        1 => summary.min_contact_force = summary.min_contact_force.min(-value),
+        2 => summary.min_w_load = summary.min_w_load.min(-value),
+        _ => summary.max_abs_w_midspan = summary.max_abs_w_midspan.max(value),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use std::sync::atomic::AtomicBool;
