@@ -11,7 +11,9 @@
 
 use beamsep_core::modes::Supports;
 use beamsep_core::output;
-use beamsep_core::scenario::{ContactLaw, GRAVITY, LoadModel, Scenario, ScenarioError};
+use beamsep_core::scenario::{
+    ContactLaw, GRAVITY, LoadModel, Scenario, ScenarioError, SolverMethod,
+};
 use beamsep_core::schema::{self, Kind, Range};
 use beamsep_core::simulation::{EventKind, Model, Run, RunOptions, SimError, simulate};
 use proptest::prelude::*;
@@ -579,6 +581,60 @@ proptest! {
             .map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
         check_run(&scenario, &run, samples).map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
         check_event_values(&run, &scenario).map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
+    }
+}
+
+/// The tolerances at which DOP853 and DOPRI5 are compared, and how far apart their answers may be. Each method's
+/// global error is of order (steps × local tolerance) ≲ 10⁴ × rtol relative to a quantity's scale (steps stay below
+/// 10⁴ here), so two correct runs agree to 2 × 10⁴ × rtol = 2e-5 in the extremes, and event positions x/L (a time
+/// error over the traverse time) likewise.
+const COMPARED_RTOL: f64 = 1e-9;
+const COMPARED_ATOL: f64 = 1e-12;
+const AGREEMENT: f64 = 2e4 * COMPARED_RTOL;
+
+/// Runs the scenario with the given method at the compared tolerances.
+fn run_with_method(scenario: &Scenario, method: SolverMethod) -> Result<Run, TestCaseError> {
+    let mut s = scenario.clone();
+    s.solver.method = method;
+    (s.solver.rtol, s.solver.atol) = (COMPARED_RTOL, COMPARED_ATOL);
+    s.solver.max_steps = 200_000;
+    simulate(
+        &s,
+        &RunOptions {
+            samples: 0,
+            ..RunOptions::default()
+        },
+    )
+    .map_err(|e| TestCaseError::fail(format!("{method}: {e}\n{}", s.to_toml())))
+}
+
+proptest! {
+    #![proptest_config(config(24))]
+
+    /// Near the paper's case, DOP853 (the default) and DOPRI5 (the cross-check) find the same events at the same places
+    /// and the same extremes, to [`AGREEMENT`].
+    #[test]
+    fn dop853_agrees_with_dopri5(scenario in near_the_paper()) {
+        let dop853 = run_with_method(&scenario, SolverMethod::Dop853)?;
+        let dopri5 = run_with_method(&scenario, SolverMethod::Dopri5)?;
+        let context = || format!("DOP853 {:?}\nDOPRI5 {:?}\n{}", dop853.events, dopri5.events, scenario.to_toml());
+        prop_assert_eq!(dop853.complete, dopri5.complete, "{}", context());
+        prop_assert_eq!(dop853.events.len(), dopri5.events.len(), "{}", context());
+        prop_assert_eq!(dop853.separations.len(), dopri5.separations.len(), "{}", context());
+        for (a, b) in dop853.events.iter().zip(&dopri5.events) {
+            prop_assert_eq!(a.kind, b.kind, "{}", context());
+            prop_assert!((a.xi - b.xi).abs() <= AGREEMENT, "x/L {} vs {}: {}", a.xi, b.xi, context());
+        }
+        let (a, b) = (&dop853.summary, &dopri5.summary);
+        let force_scale = b.max_contact_force.abs().max(b.min_contact_force.abs());
+        for (what, x, y, scale) in [
+            ("peak contact force", a.max_contact_force, b.max_contact_force, force_scale),
+            ("least contact force", a.min_contact_force, b.min_contact_force, force_scale),
+            ("least w_load", a.min_w_load, b.min_w_load, b.min_w_load.abs()),
+            ("largest |w_midspan|", a.max_abs_w_midspan, b.max_abs_w_midspan, b.max_abs_w_midspan),
+        ] {
+            prop_assert!((x - y).abs() <= AGREEMENT * scale, "{}: {} vs {}: {}", what, x, y, context());
+        }
     }
 }
 

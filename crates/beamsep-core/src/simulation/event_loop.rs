@@ -35,6 +35,9 @@ const RATE_WEIGHT: f64 = 1.0;
 /// dense output besides its ends; an interior sampled extreme that may beat the run's so far is then refined by a
 /// golden-section search, so that the extremes depend neither on the series' samples nor on where the steps end.
 const EXTREME_SAMPLES: usize = 8;
+/// Where an extreme sampled at an end of the interval is probed, as a fraction of the sampling interval from that end:
+/// a larger value there means the function peaks just inside.
+const END_PROBE: f64 = 1e-3;
 /// Golden-section steps of that refinement: they shrink the bracket (two sampling intervals) by 0.618²⁴ ≈ 1e-5, so a
 /// smooth extreme is off by about 1e-10 of the function's curvature across the bracket.
 const EXTREME_ITERATIONS: usize = 24;
@@ -431,15 +434,24 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 .enumerate()
                 .max_by(|a, b| a.1.total_cmp(&b.1))
                 .expect("at least two samples");
-            if k == 0 || k == points - 1 {
-                continue;
-            }
-            let margin = (v - samples[k - 1][which]).max(v - samples[k + 1][which]);
+            // The bracket around the sampled extreme; at an end of the interval only if the function still rises
+            // into it there (the extreme then lies between that end and its neighbour, inside this step).
+            let (left, right) = if k == 0 || k == points - 1 {
+                let (end, inner) = if k == 0 { (0, 1) } else { (k, k - 1) };
+                let probe = time(end) + END_PROBE * (time(inner) - time(end));
+                if self.extreme_values(step, probe, &mut y)[which] <= v {
+                    continue;
+                }
+                (end.min(inner), end.max(inner))
+            } else {
+                (k - 1, k + 1)
+            };
+            let margin = (v - samples[left][which]).max(v - samples[right][which]);
             if v + margin <= extremes_of(&self.run.summary)[which] {
                 continue;
             }
             const RATIO: f64 = 0.618_033_988_749_895;
-            let (mut a, mut b) = (time(k - 1), time(k + 1));
+            let (mut a, mut b) = (time(left), time(right));
             let (mut c, mut d) = (b - RATIO * (b - a), a + RATIO * (b - a));
             let (mut gc, mut gd) = (
                 self.extreme_values(step, c, &mut y)[which],
@@ -681,6 +693,39 @@ mod tests {
         let (a, b) = (run.series.w_midspan[40], run.series.w_midspan[41]);
         let w = run.beam_shape(mid, 3)[1].1;
         assert!((w - 0.5 * (a + b)).abs() <= 1e-12 * run.summary.max_abs_w_midspan);
+    }
+
+    /// The summary's extremes are found on the dense output, so 2 samples give the same extremes as 100001 (which
+    /// sample the same steps' interpolants every 45 ns at 360 km/h), to the golden-section search's 1e-10 or so, with
+    /// and without impacts, and with DOPRI5 too.
+    #[test]
+    fn extremes_do_not_depend_on_the_samples() {
+        for (law, method) in [
+            (ContactLaw::Plastic, SolverMethod::Dop853),
+            (ContactLaw::Bilateral, SolverMethod::Dop853),
+            (ContactLaw::Plastic, SolverMethod::Dopri5),
+        ] {
+            let mut s = Scenario::default();
+            s.contact.law = law;
+            s.solver.method = method;
+            let summary = |samples| {
+                let options = RunOptions {
+                    samples,
+                    ..RunOptions::default()
+                };
+                simulate(&s, &options).unwrap().summary
+            };
+            let (few, many) = (summary(2), summary(100_001));
+            assert_eq!(few.steps, many.steps);
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-8 * b.abs();
+            assert!(
+                close(few.max_contact_force, many.max_contact_force)
+                    && close(few.min_contact_force, many.min_contact_force)
+                    && close(few.min_w_load, many.min_w_load)
+                    && close(few.max_abs_w_midspan, many.max_abs_w_midspan),
+                "{law} {method}: {few:?} vs {many:?}"
+            );
+        }
     }
 
     #[test]
