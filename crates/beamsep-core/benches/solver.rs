@@ -1,15 +1,27 @@
 //! Solver speed (issue targets, on one core of a developer machine): the default scenario in under 200 µs per run,
 //! a 400-speed sweep from 100 to 400 km/h in under 0.2 s on two cores, cost per step linear in the mode count.
+//! Each bench runs with `solver.method = auto` (DOP853) and `dopri5` side by side, so that their ratio is measured in
+//! one run on one machine (issue 9's targets: 2.5× with the series, 1.7× for a sweep).
 //!
 //! `cargo bench -p beamsep-core --bench solver`
 
 use beamsep_core::modes::Supports;
-use beamsep_core::scenario::Scenario;
+use beamsep_core::scenario::{Scenario, SolverMethod};
 use beamsep_core::simulation::{RunOptions, simulate};
 use beamsep_core::sweep::SweepPlan;
 
 fn main() {
     divan::main();
+}
+
+/// The default and the cross-check.
+const METHODS: [SolverMethod; 2] = [SolverMethod::Auto, SolverMethod::Dopri5];
+
+/// The default scenario with the given method.
+fn with_method(method: SolverMethod) -> Scenario {
+    let mut scenario = Scenario::default();
+    scenario.solver.method = method;
+    scenario
 }
 
 fn no_samples() -> RunOptions<'static> {
@@ -21,9 +33,9 @@ fn no_samples() -> RunOptions<'static> {
 }
 
 /// The paper's case: 10 modes, 360 km/h, plastic law, events only.
-#[divan::bench]
-fn default_scenario() -> usize {
-    let scenario = Scenario::default();
+#[divan::bench(args = METHODS)]
+fn default_scenario(method: SolverMethod) -> usize {
+    let scenario = with_method(method);
     simulate(divan::black_box(&scenario), &no_samples())
         .unwrap()
         .summary
@@ -31,9 +43,9 @@ fn default_scenario() -> usize {
 }
 
 /// The same with the 1001-sample series that `beamsep run` writes.
-#[divan::bench]
-fn default_scenario_with_series() -> usize {
-    let scenario = Scenario::default();
+#[divan::bench(args = METHODS)]
+fn default_scenario_with_series(method: SolverMethod) -> usize {
+    let scenario = with_method(method);
     simulate(divan::black_box(&scenario), &RunOptions::default())
         .unwrap()
         .series
@@ -41,9 +53,9 @@ fn default_scenario_with_series() -> usize {
 }
 
 /// 400 speeds from 100 to 400 km/h, in parallel on all cores (rayon).
-#[divan::bench(sample_count = 10)]
-fn sweep_400_speeds() -> usize {
-    let mut scenario = Scenario::default();
+#[divan::bench(args = METHODS, sample_count = 10)]
+fn sweep_400_speeds(method: SolverMethod) -> usize {
+    let mut scenario = with_method(method);
     scenario.sweep.from = 100.0;
     scenario.sweep.to = 400.0;
     scenario.sweep.steps = 400;
@@ -52,11 +64,10 @@ fn sweep_400_speeds() -> usize {
     plan.run(&|_| {}, None).unwrap().len()
 }
 
-/// Cost against the mode count. The step count grows like N² (the highest mode's frequency), so the run grows
-/// like N³; divan's "steps/s" throughput shows the cost per integrator step, which should grow like N.
-#[divan::bench(args = [5, 10, 20, 40, 80])]
-fn per_mode_count(bencher: divan::Bencher, modes: usize) {
-    let mut scenario = Scenario::default();
+/// Cost against the mode count at 360 km/h. The step count grows like N² (the highest mode's frequency), so the run
+/// grows like N³; divan's "steps/s" throughput shows the cost per integrator step, which should grow like N.
+fn per_mode_count(bencher: divan::Bencher, method: SolverMethod, modes: usize) {
+    let mut scenario = with_method(method);
     scenario.beam.modes = modes;
     let steps = simulate(&scenario, &no_samples()).unwrap().summary.steps;
     bencher
@@ -67,6 +78,16 @@ fn per_mode_count(bencher: divan::Bencher, modes: usize) {
                 .summary
                 .steps
         });
+}
+
+#[divan::bench(args = [10, 20, 40, 80, 160], sample_count = 10)]
+fn per_mode_count_auto(bencher: divan::Bencher, modes: usize) {
+    per_mode_count(bencher, SolverMethod::Auto, modes);
+}
+
+#[divan::bench(args = [10, 20, 40, 80, 160], sample_count = 10)]
+fn per_mode_count_dopri5(bencher: divan::Bencher, modes: usize) {
+    per_mode_count(bencher, SolverMethod::Dopri5, modes);
 }
 
 /// Clamped supports evaluate hyperbolic mode shapes: the fixed-pinned beam of the paper's Fig. 4.

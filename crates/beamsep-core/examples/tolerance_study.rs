@@ -1,6 +1,6 @@
 //! Accuracy against cost of the two Runge–Kutta pairs on the default scenario: for each method and tolerance, the
 //! steps, the f evaluations and the error of the summary and of the exit state against a tight-tolerance run
-//! (DOP853 at rtol 1e-12, atol 1e-15). Run with `cargo run --release -p beamsep-core --example tolerance_study`.
+//! (DOP853 at rtol 1e-12, atol 1e-15); then steps and time per method against the mode count at 360 km/h. Run with `cargo run --release -p beamsep-core --example tolerance_study`.
 
 use std::time::Instant;
 
@@ -8,7 +8,18 @@ use beamsep_core::scenario::{Scenario, SolverMethod};
 use beamsep_core::simulation::{Run, RunOptions, simulate};
 
 fn run(speed_kmh: f64, method: SolverMethod, rtol: f64, atol: f64) -> (Run, f64) {
+    run_modes(speed_kmh, 10, method, rtol, atol)
+}
+
+fn run_modes(
+    speed_kmh: f64,
+    modes: usize,
+    method: SolverMethod,
+    rtol: f64,
+    atol: f64,
+) -> (Run, f64) {
     let mut s = Scenario::default();
+    s.beam.modes = modes;
     s.oscillator.speed_kmh = speed_kmh;
     s.solver.method = method;
     s.solver.rtol = rtol;
@@ -89,5 +100,18 @@ fn main() {
                 );
             }
         }
+    }
+    println!("360 km/h, default tolerances: modes, then steps and time (ms) per method");
+    for modes in [10, 20, 40, 80, 160] {
+        let (a, ta) = run_modes(360.0, modes, SolverMethod::Dop853, 1e-6, 1e-8);
+        let (b, tb) = run_modes(360.0, modes, SolverMethod::Dopri5, 1e-6, 1e-8);
+        println!(
+            "{modes:4}  dop853 {:6} {:8.3}  dopri5 {:6} {:8.3}  time ratio {:.2}",
+            a.summary.steps,
+            ta * 1e3,
+            b.summary.steps,
+            tb * 1e3,
+            tb / ta
+        );
     }
 }

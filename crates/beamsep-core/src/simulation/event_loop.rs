@@ -34,7 +34,7 @@ const RATE_WEIGHT: f64 = 1.0;
 /// Interior points per step (or part of a step up to an event) at which the summary's extremes are sampled on the
 /// dense output besides its ends; an interior sampled extreme that may beat the run's so far is then refined by a
 /// golden-section search, so that the extremes depend neither on the series' samples nor on where the steps end.
-const EXTREME_SAMPLES: usize = 8;
+const EXTREME_SAMPLES: usize = 4;
 /// Where an extreme sampled at an end of the interval is probed, as a fraction of the sampling interval from that end:
 /// a larger value there means the function peaks just inside.
 const END_PROBE: f64 = 1e-3;
@@ -434,21 +434,24 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 .enumerate()
                 .max_by(|a, b| a.1.total_cmp(&b.1))
                 .expect("at least two samples");
-            // The bracket around the sampled extreme; at an end of the interval only if the function still rises
-            // into it there (the extreme then lies between that end and its neighbour, inside this step).
-            let (left, right) = if k == 0 || k == points - 1 {
-                let (end, inner) = if k == 0 { (0, 1) } else { (k, k - 1) };
-                let probe = time(end) + END_PROBE * (time(inner) - time(end));
-                if self.extreme_values(step, probe, &mut y)[which] <= v {
-                    continue;
-                }
-                (end.min(inner), end.max(inner))
-            } else {
-                (k - 1, k + 1)
+            // The bracket around the sampled extreme; at an end of the interval, that end and its neighbour, searched
+            // only if the function still rises into the interval there (else the extreme is the end itself).
+            let at_end = k == 0 || k == points - 1;
+            let (left, right) = match k {
+                0 => (0, 1),
+                _ if at_end => (k - 1, k),
+                _ => (k - 1, k + 1),
             };
             let margin = (v - samples[left][which]).max(v - samples[right][which]);
             if v + margin <= extremes_of(&self.run.summary)[which] {
                 continue;
+            }
+            if at_end {
+                let inner = if k == 0 { right } else { left };
+                let probe = time(k) + END_PROBE * (time(inner) - time(k));
+                if self.extreme_values(step, probe, &mut y)[which] <= v {
+                    continue;
+                }
             }
             const RATIO: f64 = 0.618_033_988_749_895;
             let (mut a, mut b) = (time(left), time(right));
