@@ -12,7 +12,7 @@ use beamsep_core::keys;
 use beamsep_core::output;
 use beamsep_core::scenario::{Scenario, SetValue, ViewName};
 use beamsep_core::schema;
-use beamsep_core::simulation::{MAX_SAMPLES, RunOptions, simulate};
+use beamsep_core::simulation::{MAX_SAMPLES, Progress, RunOptions, simulate};
 use beamsep_core::sweep::{SweepPlan, SweepProgress};
 
 use crate::atomic_file::{Existing, WriteError, write_atomically};
@@ -332,14 +332,36 @@ fn explore(args: TuiArgs) -> anyhow::Result<()> {
 
 fn run(args: RunArgs) -> anyhow::Result<()> {
     let scenario = args.scenario.scenario()?;
+    // On a terminal, a bar of x/L reached with the time left; in thousandths, so that a 1 % report moves it.
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let bar = indicatif::ProgressBar::new(1000);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} x/L {msg}, {elapsed} elapsed, ~{eta} left",
+            )
+            .expect("the progress template is valid"),
+        );
+        bar
+    });
+    let report = |xi: f64| {
+        if let Some(bar) = &bar {
+            bar.set_position((xi * 1000.0).round() as u64);
+            bar.set_message(format!("{xi:.2}"));
+        }
+    };
     let result = simulate(
         &scenario,
         &RunOptions {
             samples: args.samples,
             cancel: None,
+            progress: bar.is_some().then_some(Progress(&report)),
             ..RunOptions::default()
         },
-    )?;
+    );
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    let result = result?;
     for warning in &result.warnings {
         eprintln!("warning: {warning}");
     }

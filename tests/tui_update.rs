@@ -320,6 +320,29 @@ fn stale_results_are_ignored_and_fresh_ones_shown() {
     assert_eq!(app.main.shown.as_ref().unwrap().run.modes.count(), 4);
 }
 
+/// A run's progress reaches the status line with the time left from its pace (x/L 0.42 after 3 s: about 4.1 s
+/// left), and a stale job's progress is ignored.
+#[test]
+fn run_progress_shows_x_over_l_and_the_time_left() {
+    let mut app = app_with(Scenario::default());
+    app.scenario.view.compare = false;
+    let job = solver_jobs(&start(&mut app))[0].clone();
+    let progress = |generation, xi| Message::RunProgress {
+        kind: job.kind,
+        generation,
+        xi,
+        elapsed: Duration::from_secs(3),
+    };
+    update(&mut app, progress(job.generation + 100, 0.9));
+    assert!(app.main.progress.is_none(), "a stale report is dropped");
+    update(&mut app, progress(job.generation, 0.42));
+    let text = render_text(&app, 120, 24);
+    assert!(
+        text.contains("running x/L 0.42, 3 s, ~4.1 s left"),
+        "{text}"
+    );
+}
+
 #[test]
 fn a_worker_panic_is_shown_as_an_error() {
     let mut app = app_with(Scenario::default());

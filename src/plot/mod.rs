@@ -98,7 +98,7 @@ pub fn compute(scenario: &Scenario, views: &[ViewName]) -> anyhow::Result<Figure
     let options = RunOptions {
         samples: SAMPLES,
         modal_samples,
-        cancel: None,
+        ..RunOptions::default()
     };
     let runs = if views.iter().any(|v| *v != ViewName::Map) {
         let main = simulate(scenario, &options)?;

@@ -51,6 +51,18 @@ pub struct RunSlot {
     pub activity: Activity,
     /// The latest finished run, shown until a newer one finishes.
     pub shown: Option<ShownRun>,
+    /// The running job's latest report: x/L reached and the time since it started.
+    pub progress: Option<(f64, Duration)>,
+}
+
+impl RunSlot {
+    /// The time left of the running job, from its pace so far (x/L grows about linearly with time at a constant
+    /// speed).
+    pub fn time_left(&self) -> Option<Duration> {
+        let (xi, elapsed) = self.progress?;
+        (xi > 0.0 && self.activity == Activity::Running)
+            .then(|| elapsed.mul_f64((1.0 - xi).max(0.0) / xi))
+    }
 }
 
 /// The separation map of the scenario's `[sweep]`, filled as its runs finish.

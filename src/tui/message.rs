@@ -93,6 +93,14 @@ pub enum Message {
         /// How long the solver took.
         elapsed: Duration,
     },
+    /// A run's progress: the fraction x/L it has reached.
+    RunProgress {
+        kind: JobKind,
+        generation: u64,
+        xi: f64,
+        /// Since the run started.
+        elapsed: Duration,
+    },
     SweepProgress {
         generation: u64,
         progress: SweepProgress,

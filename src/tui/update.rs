@@ -60,6 +60,18 @@ pub fn update(app: &mut App, message: Message) -> Vec<Command> {
             }
             Vec::new()
         }
+        Message::RunProgress {
+            kind,
+            generation,
+            xi,
+            elapsed,
+        } => {
+            let slot = slot_mut(app, kind);
+            if slot.generation == generation {
+                slot.progress = Some((xi, elapsed));
+            }
+            Vec::new()
+        }
         Message::SweepProgress {
             generation,
             progress,
@@ -205,6 +217,7 @@ fn start_run(app: &mut App, kind: JobKind, inputs: Scenario) -> Command {
     slot.generation = generation;
     slot.inputs = Some(inputs.clone());
     slot.activity = Activity::Running;
+    slot.progress = None;
     Command::Solve(SolverJob {
         kind,
         generation,

@@ -10,7 +10,7 @@ use std::sync::mpsc::Sender;
 use std::thread;
 use std::time::Instant;
 
-use beamsep_core::simulation::{RunOptions, SimError, simulate};
+use beamsep_core::simulation::{Progress, RunOptions, SimError, simulate};
 use beamsep_core::sweep::SweepPlan;
 
 use crate::presets::{self, PresetSource};
@@ -35,10 +35,19 @@ pub fn solve(job: SolverJob, cancel: &AtomicBool, send: &(dyn Fn(Message) + Sync
     } = job;
     match kind {
         JobKind::Main | JobKind::Compare => {
+            let report = |xi| {
+                send(Message::RunProgress {
+                    kind,
+                    generation,
+                    xi,
+                    elapsed: started.elapsed(),
+                })
+            };
             let options = RunOptions {
                 samples: SAMPLES,
                 modal_samples: SHAPE_INSTANTS,
                 cancel: Some(cancel),
+                progress: Some(Progress(&report)),
             };
             let result = simulate(&scenario, &options)
                 .map(Box::new)

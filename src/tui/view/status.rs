@@ -79,7 +79,14 @@ pub fn lines(app: &App, theme: &Theme, width: u16) -> Vec<Line<'static>> {
 /// What a run is doing, or how long the last one took (and its steps and events, in `detail`).
 fn run_segment(name: &str, slot: &RunSlot, detail: bool) -> String {
     match (&slot.activity, &slot.shown) {
-        (Activity::Running, _) => format!("{name}: running…"),
+        (Activity::Running, _) => match (slot.progress, slot.time_left()) {
+            (Some((xi, elapsed)), Some(left)) => format!(
+                "{name}: running x/L {xi:.2}, {}, ~{} left",
+                duration(elapsed),
+                duration(left)
+            ),
+            _ => format!("{name}: running…"),
+        },
         (Activity::Cancelling, _) => format!("{name}: cancelling…"),
         (Activity::Cancelled, _) => format!("{name}: cancelled"),
         (Activity::Failed(_), _) => format!("{name}: failed"),

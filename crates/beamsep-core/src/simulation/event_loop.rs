@@ -3,13 +3,14 @@
 //! step bounds.
 
 use std::sync::atomic::Ordering;
+use std::time::Instant;
 
 use nalgebra::DVector;
 
 use super::dynamics::{Dynamics, Layout, Model, Phase, PointValues};
 use super::{
-    Event, EventKind, Interval, ModalSnapshots, Run, RunOptions, Series, SimError, Summary,
-    uniform_time,
+    Event, EventKind, Interval, ModalSnapshots, PROGRESS_INTERVAL, PROGRESS_STEP, Progress, Run,
+    RunOptions, Series, SimError, Summary, uniform_time,
 };
 use crate::contact::Impact;
 use crate::integrate::{
@@ -150,7 +151,17 @@ impl<'m, 'o> Simulation<'m, 'o> {
         integrator.reset(&mut self.dynamics, t, &y);
         let mut start = self.dynamics.values(t, &y);
         self.observe(&y, &start);
+        let mut reported = (0.0, Instant::now());
         while t < self.t_end {
+            if let Some(Progress(report)) = self.options.progress {
+                let xi = self.xi(t);
+                if xi - reported.0 >= PROGRESS_STEP
+                    || (xi > reported.0 && reported.1.elapsed() >= PROGRESS_INTERVAL)
+                {
+                    report(xi);
+                    reported = (xi, Instant::now());
+                }
+            }
             if self
                 .options
                 .cancel
@@ -212,6 +223,9 @@ impl<'m, 'o> Simulation<'m, 'o> {
             integrator.reset(&mut self.dynamics, t, &y);
             start = self.dynamics.values(t, &y);
             self.observe(&y, &start);
+        }
+        if let Some(Progress(report)) = self.options.progress {
+            report(self.xi(t));
         }
         Ok(self.finish(t, integrator.stats()))
     }
@@ -647,6 +661,28 @@ mod tests {
             "{:?}",
             r.warnings
         );
+    }
+
+    /// Progress rises from near 0 to the exit in steps of at least PROGRESS_STEP (or after PROGRESS_INTERVAL), and
+    /// its last report is the exit.
+    #[test]
+    fn progress_reaches_the_exit() {
+        let reports = std::sync::Mutex::new(Vec::new());
+        let record = |xi: f64| reports.lock().unwrap().push(xi);
+        let options = RunOptions {
+            samples: 0,
+            progress: Some(Progress(&record)),
+            ..RunOptions::default()
+        };
+        simulate(&Scenario::default(), &options).unwrap();
+        let reports = reports.into_inner().unwrap();
+        assert!(reports.len() >= 2, "{reports:?}");
+        assert!(reports.windows(2).all(|w| w[1] >= w[0]), "{reports:?}");
+        assert!(
+            reports[0] < 0.1 && *reports.last().unwrap() == 1.0,
+            "{reports:?}"
+        );
+        assert!(reports.len() <= 101 + 1, "{} reports", reports.len());
     }
 
     #[test]

@@ -53,7 +53,25 @@ pub struct RunOptions<'a> {
     pub modal_samples: usize,
     /// Checked every step; when set the run ends with [`SimError::Cancelled`].
     pub cancel: Option<&'a AtomicBool>,
+    /// Told the fraction x/L reached, at most every [`PROGRESS_STEP`] of the span or [`PROGRESS_INTERVAL`], whichever
+    /// comes first, and once at the end; for a progress bar of one long run.
+    pub progress: Option<Progress<'a>>,
 }
+
+/// A callback told the fraction x/L a run has reached ([`RunOptions::progress`]).
+#[derive(Clone, Copy)]
+pub struct Progress<'a>(pub &'a (dyn Fn(f64) + Sync));
+
+impl std::fmt::Debug for Progress<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Progress(..)")
+    }
+}
+
+/// The least advance of x/L between two progress reports.
+pub const PROGRESS_STEP: f64 = 0.01;
+/// The longest time between two progress reports, if the run advanced at all.
+pub const PROGRESS_INTERVAL: std::time::Duration = std::time::Duration::from_millis(50);
 
 impl Default for RunOptions<'_> {
     fn default() -> Self {
@@ -61,6 +79,7 @@ impl Default for RunOptions<'_> {
             samples: 1001,
             modal_samples: 0,
             cancel: None,
+            progress: None,
         }
     }
 }
