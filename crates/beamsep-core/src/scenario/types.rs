@@ -105,7 +105,7 @@ impl ViewName {
     }
 }
 
-/// Which Runge–Kutta pair integrates the smooth phases (docs/model.md "Time integration").
+/// Which Runge–Kutta pair integrates the smooth phases (README "The model": the integrator, and the accuracy table).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SolverMethod {
