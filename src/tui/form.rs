@@ -345,13 +345,20 @@ mod tests {
                 .unwrap_or_else(|e| panic!("{}={text}: {e}", field.key));
         }
         assert_eq!(copy, scenario);
-        assert_eq!(texts[2], "63000");
+        let text_of = |key: &str| {
+            let index = fields().iter().position(|f| f.key == key).unwrap();
+            texts[index].as_str()
+        };
+        assert_eq!(text_of("beam.flexural_rigidity"), "63000");
         assert!(
-            texts[17].contains('e'),
+            text_of("solver.rtol").contains('e'),
             "a tolerance is shown with an exponent: {}",
-            texts[17]
+            text_of("solver.rtol")
         );
-        assert_eq!(texts[27], "velocity-matching, plastic");
+        assert_eq!(
+            text_of("sweep.overlay_values"),
+            "velocity-matching, plastic"
+        );
     }
 
     #[test]
