@@ -83,12 +83,31 @@ pub fn load(spec: &str) -> Result<Scenario, PresetError> {
 /// [`load`], keeping the text.
 pub fn load_with_text(spec: &str) -> Result<LoadedPreset, PresetError> {
     let path = Path::new(spec);
-    if !path.exists()
-        && let Some(loaded) = load_built_in(spec.trim_end_matches(".toml"))
-    {
-        return Ok(loaded);
+    if !path.exists() {
+        let name = spec.trim_end_matches(".toml");
+        if let Some(loaded) = load_built_in(name) {
+            return Ok(loaded);
+        }
+        if path.components().count() == 1 {
+            return Err(no_such_preset(spec, name));
+        }
     }
     load_file_with_text(path)
+}
+
+/// A bare name that is neither a file nor a built-in preset: the nearest built-in names, and all of them.
+fn no_such_preset(spec: &str, name: &str) -> PresetError {
+    let names: Vec<&str> = BUILT_IN.iter().map(|(n, _)| *n).collect();
+    let hint = beamsep_core::suggest::did_you_mean(name, names.iter().copied())
+        .map(|h| format!("{h} "))
+        .unwrap_or_default();
+    ScenarioError::Read {
+        origin: spec.into(),
+        message: format!(
+            "no such file, nor a built-in preset of that name; {hint}built-in presets: {}",
+            names.join(", ")
+        ),
+    }
 }
 
 /// A built-in preset by name, with its text.

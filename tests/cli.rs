@@ -96,7 +96,10 @@ fn a_missing_preset_names_the_path() {
     let output = run(scratch.path(), &["run", "--preset", "no-such-preset.toml"]);
     assert_refused(
         &output,
-        &["error: no-such-preset.toml: ", "No such file or directory"],
+        &[
+            "error: no-such-preset.toml: no such file, nor a built-in preset of that name; ",
+            "built-in presets: default, fig03a,",
+        ],
     );
 }
 
@@ -237,15 +240,44 @@ fn a_set_without_equals_shows_the_form() {
 }
 
 #[test]
-fn an_unknown_set_key_lists_the_known_ones() {
+fn an_unknown_set_key_gets_the_nearest_known_one() {
     let scratch = Scratch::new("set-key");
     let output = run(scratch.path(), &["run", "--set", "beam.lenght=3"]);
     assert_refused(
         &output,
+        &["--set beam.lenght=3: unknown key 'beam.lenght'; did you mean 'beam.length'?"],
+    );
+    // Far from every key: all of them are listed instead.
+    let output = run(scratch.path(), &["run", "--set", "zzz=3"]);
+    assert_refused(
+        &output,
+        &["--set zzz=3: unknown key 'zzz'; known keys: name, description, beam.supports, "],
+    );
+}
+
+#[test]
+fn a_misspelt_preset_or_choice_gets_the_nearest_valid_ones() {
+    let scratch = Scratch::new("suggest");
+    let output = run(scratch.path(), &["run", "--preset", "fig5"]);
+    assert_refused(
+        &output,
         &[
-            "--set beam.lenght=3: unknown key 'beam.lenght'; known keys: ",
-            "beam.length,",
+            "error: fig5: ",
+            "did you mean 'fig05'? built-in presets: default, fig03a, ",
         ],
+    );
+    let output = run(scratch.path(), &["run", "--set", "contact.law=plastik"]);
+    assert_refused(
+        &output,
+        &[
+            "contact.law = 'plastik': 'plastik' is not one of bilateral, velocity-matching, plastic, restitution; \
+             did you mean 'plastic'?",
+        ],
+    );
+    let output = run(scratch.path(), &["sweep", "--param", "oscillator.sped_kmh"]);
+    assert_refused(
+        &output,
+        &["unknown key 'oscillator.sped_kmh'; did you mean 'oscillator.speed_kmh'?"],
     );
 }
 

@@ -12,4 +12,5 @@ pub mod output;
 pub mod scenario;
 pub mod schema;
 pub mod simulation;
+pub mod suggest;
 pub mod sweep;

@@ -22,7 +22,8 @@ pub enum ScenarioError {
         column: usize,
         inner: Box<ScenarioError>,
     },
-    #[error("unknown key '{key}'; known keys: {known}")]
+    /// `known` is the comma-separated list of the keys allowed there.
+    #[error("unknown key '{key}'{}", unknown_key_hint(.key, .known))]
     UnknownKey { key: String, known: String },
     #[error("{key} = '{value}': {reason}")]
     BadValue {
@@ -43,6 +44,20 @@ pub enum ScenarioError {
         values: Vec<String>,
         reason: String,
     },
+}
+
+/// The keys a list holds beyond which only the nearest are named, not all.
+const LIST_AT_MOST: usize = 12;
+
+/// `; did you mean 'beam.length'?` when a known key is near; the known keys as well when they are few, or when none
+/// is near (so the message always says what is allowed).
+fn unknown_key_hint(key: &str, known: &str) -> String {
+    let names: Vec<&str> = known.split(", ").filter(|n| !n.is_empty()).collect();
+    match crate::suggest::did_you_mean(key, names.iter().copied()) {
+        Some(hint) if names.len() > LIST_AT_MOST => format!("; {hint}"),
+        Some(hint) => format!("; {hint} known keys: {known}"),
+        None => format!("; known keys: {known}"),
+    }
 }
 
 /// `a = 1 with b = x and c = y`.

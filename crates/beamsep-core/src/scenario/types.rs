@@ -119,7 +119,10 @@ macro_rules! named_enum_traits {
             fn from_str(text: &str) -> Result<Self, String> {
                 Self::ALL.into_iter().find(|v| v.name() == text).ok_or_else(|| {
                     let names: Vec<&str> = Self::ALL.iter().map(|v| v.name()).collect();
-                    format!("'{text}' is not one of {}", names.join(", "))
+                    let hint = crate::suggest::did_you_mean(text, names.iter().copied())
+                        .map(|h| format!("; {h}"))
+                        .unwrap_or_default();
+                    format!("'{text}' is not one of {}{hint}", names.join(", "))
                 })
             }
         }

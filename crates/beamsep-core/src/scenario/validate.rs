@@ -59,11 +59,14 @@ impl Scenario {
                     return Ok(());
                 }
                 let listed: Vec<&str> = names.iter().filter(|n| !n.is_empty()).copied().collect();
+                let hint = crate::suggest::did_you_mean(text, listed.iter().copied())
+                    .map(|h| format!("; {h}"))
+                    .unwrap_or_default();
                 return Err(ScenarioError::range(
                     key.key,
                     format!("'{text}'"),
                     format!(
-                        "must be {}one of {}",
+                        "must be {}one of {}{hint}",
                         if names.contains(&"") { "empty or " } else { "" },
                         listed.join(", ")
                     ),
