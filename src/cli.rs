@@ -1,13 +1,13 @@
 //! The headless command line: run, sweep, render and list the same scenarios as the explorer, for scripts.
 
 use std::io::{IsTerminal, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
-use beamsep_core::convergence::mode_convergence;
+use beamsep_core::convergence::{ConvergenceRow, mode_convergence};
 use beamsep_core::keys;
 use beamsep_core::output;
 use beamsep_core::scenario::{Scenario, SetValue, ViewName};
@@ -27,11 +27,16 @@ use crate::tui::{self, ExplorerOptions, MarkerSet};
 )]
 #[command(
     long_about = "A beam under a moving oscillator that may lose contact and land again.\n\n\
-    With no command, opens the terminal explorer on the built-in default scenario."
+    With no command, opens the terminal explorer: on the built-in default scenario, or on the one the explorer's \
+    options name (`beamsep --preset fig05` is `beamsep tui --preset fig05`)."
 )]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// The explorer's options, for `beamsep` with no command.
+    #[command(flatten)]
+    explore: TuiArgs,
 }
 
 #[derive(Subcommand, Debug)]
@@ -52,6 +57,17 @@ enum Command {
     Plot(PlotArgs),
     /// List every key a preset may hold: unit, kind, default, range or choices, default sweep range.
     Keys(KeysArgs),
+    /// Print a shell completion script (see README for where each shell reads it).
+    Completions(CompletionsArgs),
+    /// Print the manual page (roff), e.g. `beamsep man > ~/.local/share/man/man1/beamsep.1`.
+    Man,
+}
+
+#[derive(Args, Debug)]
+struct CompletionsArgs {
+    /// The shell to complete for.
+    #[arg(value_enum)]
+    shell: clap_complete::Shell,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -64,6 +80,7 @@ enum KeysFormat {
 
 #[derive(Args, Debug)]
 struct KeysArgs {
+    /// A table for people, the keys as JSON, or a JSON Schema of the preset format.
     #[arg(long, value_enum, default_value = "text")]
     format: KeysFormat,
 }
@@ -129,10 +146,10 @@ struct TuiArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
     /// Open on this view instead of the preset's.
-    #[arg(long, value_parser = parse_view)]
+    #[arg(long, value_parser = view_parser())]
     view: Option<ViewName>,
-    /// Plot glyphs; ASCII is chosen when the locale is not UTF-8.
-    #[arg(long, value_parser = parse_marker)]
+    /// Plot glyphs (default: braille, or ascii when the locale is not UTF-8).
+    #[arg(long, value_parser = marker_parser())]
     marker: Option<MarkerSet>,
     /// A folder whose .toml files the preset picker lists (besides the current directory's), and where presets are
     /// saved instead of the current directory.
@@ -140,8 +157,16 @@ struct TuiArgs {
     presets_dir: Option<PathBuf>,
 }
 
-#[derive(Clone, Copy, Debug, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, ValueEnum)]
 enum Format {
+    Json,
+    Csv,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, ValueEnum)]
+enum ConvergenceFormat {
+    /// A table for people, with a note on what converges.
+    Text,
     Json,
     Csv,
 }
@@ -149,8 +174,9 @@ enum Format {
 /// Where a result goes.
 #[derive(Args, Debug)]
 struct OutputArgs {
-    #[arg(long, value_enum, default_value = "json")]
-    format: Format,
+    /// The output format (default: the --output file's extension, .json or .csv, else json).
+    #[arg(long, value_enum)]
+    format: Option<Format>,
     /// Write to this file instead of standard output (never over an existing file without --force).
     #[arg(long, value_name = "FILE")]
     output: Option<PathBuf>,
@@ -184,14 +210,14 @@ struct SweepArgs {
     /// Last value (default as for --from).
     #[arg(long, allow_negative_numbers = true)]
     to: Option<f64>,
-    /// Number of values from --from to --to.
+    /// Number of values from --from to --to, evenly spaced (default: the preset's sweep.steps).
     #[arg(long)]
     steps: Option<usize>,
     /// A second key whose values are overlaid as layers (default: none unless the preset has one; "" for none).
     #[arg(long, value_name = "KEY")]
     overlay: Option<String>,
-    /// The overlay's values, comma separated, e.g. velocity-matching,plastic.
-    #[arg(long, value_name = "A,B,...", value_delimiter = ',')]
+    /// The overlay's values, comma or space separated: velocity-matching,plastic or velocity-matching plastic.
+    #[arg(long, value_name = "A,B,...", value_delimiter = ',', num_args = 1..)]
     overlay_values: Vec<String>,
     #[command(flatten)]
     output: OutputArgs,
@@ -201,14 +227,17 @@ struct SweepArgs {
 struct RenderArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// deflection, trajectory, contact, map or shape (default: the preset's view.open).
-    #[arg(long, value_parser = parse_view)]
+    /// The view to draw (default: the preset's view.open).
+    #[arg(long, value_parser = view_parser())]
     view: Option<ViewName>,
+    /// Frame width in columns (at least the explorer's minimum, 60).
     #[arg(long, default_value_t = 80, value_parser = clap::value_parser!(u16).range(1..=1000))]
     width: u16,
+    /// Frame height in rows (at least the explorer's minimum, 16).
     #[arg(long, default_value_t = 24, value_parser = clap::value_parser!(u16).range(1..=1000))]
     height: u16,
-    #[arg(long, value_parser = parse_marker)]
+    /// Plot glyphs (default: braille, or ascii when the locale is not UTF-8).
+    #[arg(long, value_parser = marker_parser())]
     marker: Option<MarkerSet>,
 }
 
@@ -216,17 +245,26 @@ struct RenderArgs {
 struct ConvergenceArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// The mode counts to compare.
-    #[arg(long, value_delimiter = ',', default_values_t = [5, 10, 20, 40, 80])]
+    /// The mode counts to compare, comma or space separated: 5,10,20 or 5 10 20.
+    #[arg(long, value_delimiter = ',', num_args = 1.., default_values_t = [5, 10, 20, 40, 80])]
     modes: Vec<usize>,
-    /// Write JSON instead of a table.
-    #[arg(long)]
+    /// The output format (default: the --output file's extension, .json or .csv, else text).
+    #[arg(long, value_enum)]
+    format: Option<ConvergenceFormat>,
+    /// The same as --format json (kept for older scripts).
+    #[arg(long, hide = true, conflicts_with = "format")]
     json: bool,
+    /// Write to this file instead of standard output (never over an existing file without --force).
+    #[arg(long, value_name = "FILE")]
+    output: Option<PathBuf>,
+    /// Allow --output to replace an existing file.
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Args, Debug)]
 struct PresetsArgs {
-    /// Also list the .toml files of this folder (the current directory's are always listed).
+    /// Also list the .toml files of this folder, which must exist (the current directory's are always listed).
     #[arg(long, value_name = "DIR")]
     dir: Option<PathBuf>,
 }
@@ -244,12 +282,55 @@ fn parse_samples(text: &str) -> Result<usize, String> {
     Ok(samples)
 }
 
-fn parse_view(text: &str) -> Result<ViewName, String> {
-    text.parse()
+/// The views by name; clap lists them in the help and suggests the nearest for a misspelt one.
+fn view_parser() -> impl clap::builder::TypedValueParser<Value = ViewName> {
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(ViewName::ALL.map(ViewName::name)).map(|name| {
+        name.parse::<ViewName>()
+            .expect("a possible value is a view's name")
+    })
 }
 
-fn parse_marker(text: &str) -> Result<MarkerSet, String> {
-    text.parse()
+/// The glyph sets by name, listed in the help like [`view_parser`]'s views.
+fn marker_parser() -> impl clap::builder::TypedValueParser<Value = MarkerSet> {
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(MarkerSet::ALL.map(MarkerSet::name)).map(|name| {
+        name.parse::<MarkerSet>()
+            .expect("a possible value is a glyph set's name")
+    })
+}
+
+/// The format the name of an `--output` file gives (`.json`, `.csv`), if any.
+fn format_of_extension<F: ValueEnum>(output: Option<&Path>) -> Option<F> {
+    let extension = output?.extension()?.to_str()?;
+    F::from_str(extension, true).ok()
+}
+
+/// `--format` when given, else the one the `--output` file's extension names, else `default`; a `--format` that
+/// contradicts the extension is refused rather than writing JSON into `x.csv`.
+fn chosen_format<F: ValueEnum + PartialEq + Copy>(
+    given: Option<F>,
+    output: Option<&Path>,
+    default: F,
+) -> anyhow::Result<F> {
+    let by_extension = format_of_extension::<F>(output);
+    match (given, by_extension) {
+        (Some(given), Some(named)) if given != named => bail!(
+            "--format {} contradicts --output {}: give a matching extension or leave --format out",
+            format_name(given),
+            output
+                .map(Path::display)
+                .expect("an extension comes from --output")
+        ),
+        (Some(format), _) | (None, Some(format)) => Ok(format),
+        (None, None) => Ok(default),
+    }
+}
+
+fn format_name(format: impl ValueEnum) -> String {
+    format
+        .to_possible_value()
+        .map_or_else(String::new, |v| v.get_name().to_string())
 }
 
 /// Parses the arguments, runs the command and turns any error into a message on stderr and a non-zero exit.
@@ -282,12 +363,7 @@ fn is_broken_pipe(e: &anyhow::Error) -> bool {
 }
 
 fn execute(cli: Cli) -> anyhow::Result<()> {
-    match cli.command.unwrap_or(Command::Tui(TuiArgs {
-        scenario: ScenarioArgs::default(),
-        view: None,
-        marker: None,
-        presets_dir: None,
-    })) {
+    match cli.command.unwrap_or(Command::Tui(cli.explore)) {
         Command::Tui(args) => explore(args),
         Command::Run(args) => run(args),
         Command::Sweep(args) => sweep(args),
@@ -296,7 +372,25 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Presets(args) => list_presets(args),
         Command::Plot(args) => plot(args),
         Command::Keys(args) => list_keys(args),
+        Command::Completions(args) => completions(args),
+        Command::Man => man_page(),
     }
+}
+
+fn completions(args: CompletionsArgs) -> anyhow::Result<()> {
+    let mut command = <Cli as clap::CommandFactory>::command();
+    let mut out = std::io::stdout().lock();
+    clap_complete::generate(args.shell, &mut command, "beamsep", &mut out);
+    out.flush()?;
+    Ok(())
+}
+
+fn man_page() -> anyhow::Result<()> {
+    let command = <Cli as clap::CommandFactory>::command();
+    let mut out = std::io::stdout().lock();
+    clap_mangen::Man::new(command).render(&mut out)?;
+    out.flush()?;
+    Ok(())
 }
 
 fn list_keys(args: KeysArgs) -> anyhow::Result<()> {
@@ -446,6 +540,14 @@ fn sweep(args: SweepArgs) -> anyhow::Result<()> {
 }
 
 fn render(args: RenderArgs) -> anyhow::Result<()> {
+    use tui::view::{MIN_HEIGHT, MIN_WIDTH};
+    if args.width < MIN_WIDTH || args.height < MIN_HEIGHT {
+        bail!(
+            "--width {} --height {}: a frame needs at least {MIN_WIDTH} columns and {MIN_HEIGHT} rows",
+            args.width,
+            args.height
+        );
+    }
     let scenario = args.scenario.scenario()?;
     let view = args.view.unwrap_or(scenario.view.open);
     let frame = tui::render_frame(
@@ -472,17 +574,32 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
             .with_context(|| format!("--modes {modes}"))?;
     }
     let rows = mode_convergence(&scenario, &args.modes)?;
-    let mut out = std::io::stdout().lock();
-    if args.json {
-        output::write_convergence_json(&rows, &provenance(&scenario), &mut out)?;
-        return Ok(());
+    let given = args.format.or(args.json.then_some(ConvergenceFormat::Json));
+    let format = chosen_format(given, args.output.as_deref(), ConvergenceFormat::Text)?;
+    let provenance = provenance(&scenario);
+    let write = |out: &mut dyn Write| match format {
+        ConvergenceFormat::Json => Ok(output::write_convergence_json(&rows, &provenance, out)?),
+        ConvergenceFormat::Csv => Ok(output::write_convergence_csv(&rows, &provenance, out)?),
+        ConvergenceFormat::Text => write_convergence_table(&rows, out),
+    };
+    match &args.output {
+        Some(path) => write_new_file(path, args.force, write),
+        None => {
+            let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+            write(&mut out)?;
+            Ok(out.flush()?)
+        }
     }
+}
+
+/// The convergence rows as a table for people, and what they mean.
+fn write_convergence_table(rows: &[ConvergenceRow], out: &mut dyn Write) -> anyhow::Result<()> {
     writeln!(
         out,
         "{:>5}  {:>21}  {:>5}  {:>12}  {:>15}  {:>13}  {:>6}",
         "modes", "first flight x/L", "count", "min w (mm)", "max f_c (N)", "1st impulse", "steps"
     )?;
-    for r in &rows {
+    for r in rows {
         let flight = r.first_separation.map_or("none".to_string(), |i| {
             format!("{:.4} - {:.4}", i.xi_start, i.xi_end)
         });
@@ -513,6 +630,18 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
 }
 
 fn list_presets(args: PresetsArgs) -> anyhow::Result<()> {
+    if let Some(dir) = &args.dir
+        && !dir.is_dir()
+    {
+        bail!(
+            "--dir {}: {}",
+            dir.display(),
+            match dir.exists() {
+                true => "not a folder",
+                false => "no such folder",
+            }
+        );
+    }
     let mut out = std::io::stdout().lock();
     for group in presets::catalog(args.dir.as_deref()) {
         let Some(dir) = &group.dir else {
@@ -561,13 +690,14 @@ fn write_output(
     args: &OutputArgs,
     write: impl FnOnce(&mut dyn Write, Format) -> anyhow::Result<()>,
 ) -> anyhow::Result<()> {
+    let format = chosen_format(args.format, args.output.as_deref(), Format::Json)?;
     let Some(path) = &args.output else {
         let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-        write(&mut out, args.format)?;
+        write(&mut out, format)?;
         out.flush()?;
         return Ok(());
     };
-    write_new_file(path, args.force, |out| write(out, args.format))
+    write_new_file(path, args.force, |out| write(out, format))
 }
 
 /// Writes a file given on the command line (`--output`) atomically, never over an existing one without --force; the
@@ -600,7 +730,7 @@ struct PlotArgs {
     scenario: ScenarioArgs,
     /// deflection, trajectory, contact, map or shape; several, comma separated, are stacked as panels (default: the
     /// paper's layout for a figure preset, else the preset's view.open).
-    #[arg(long, value_parser = parse_view, value_delimiter = ',', value_name = "VIEW[,VIEW...]")]
+    #[arg(long, value_parser = view_parser(), value_delimiter = ',', num_args = 1.., value_name = "VIEW[,VIEW...]")]
     view: Vec<ViewName>,
     /// The SVG file to write (never over an existing file without --force).
     #[arg(long, value_name = "FILE.svg")]
@@ -663,4 +793,19 @@ fn plot(args: PlotArgs) -> anyhow::Result<()> {
     write_new_file(&args.output, args.force, |out| {
         Ok(out.write_all(svg.as_bytes())?)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn explorer_options_without_a_command_open_the_explorer() {
+        let cli = Cli::try_parse_from(["beamsep", "--preset", "fig05", "--view", "map"]).unwrap();
+        assert!(cli.command.is_none());
+        assert_eq!(cli.explore.scenario.preset.as_deref(), Some("fig05"));
+        assert_eq!(cli.explore.view, Some(ViewName::Map));
+        // The explorer's options belong before no command, not before another one.
+        assert!(Cli::try_parse_from(["beamsep", "--preset", "fig05", "run"]).is_err());
+    }
 }

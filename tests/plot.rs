@@ -363,7 +363,7 @@ fn plot_refuses_bad_views_sizes_and_formats_with_the_reason() {
         ),
         (
             &["plot", "--view", "deflection,nope", "--output", "a.svg"][..],
-            "'nope' is not one of deflection, trajectory, contact, map, shape",
+            "invalid value 'nope' for '--view <VIEW[,VIEW...]>...'\n  [possible values: deflection, trajectory, contact, map, shape",
         ),
         (
             &["plot", "--output", "a.png"][..],

@@ -10,7 +10,7 @@ use std::io::Write;
 use serde::Serialize;
 
 use crate::convergence::ConvergenceRow;
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, format_number};
 use crate::simulation::Run;
 use crate::sweep::{SweepLayer, SweepPlan};
 
@@ -132,7 +132,7 @@ pub fn write_run_csv(
             s.contact_force[i],
             s.w_midspan[i],
         ];
-        let mut row: Vec<String> = numbers.iter().map(|x| x.to_string()).collect();
+        let mut row: Vec<String> = numbers.into_iter().map(csv_number).collect();
         row.push(u8::from(s.in_contact[i]).to_string());
         csv.write_record(&row)?;
     }
@@ -203,7 +203,7 @@ pub fn write_sweep_csv(
     csv.write_record(&header)?;
     for layer in layers {
         for run in &layer.runs {
-            let mut lead = vec![run.value.to_string()];
+            let mut lead = vec![csv_number(run.value)];
             if plan.overlay.is_some() {
                 lead.push(layer.overlay_value.clone().unwrap_or_default());
             }
@@ -215,13 +215,57 @@ pub fn write_sweep_csv(
                 )?;
             }
             for s in &run.separations {
-                let interval = [s.xi_start, s.xi_end, s.t_start, s.t_end].map(|x| x.to_string());
+                let interval = [s.xi_start, s.xi_end, s.t_start, s.t_end].map(csv_number);
                 csv.write_record(lead.iter().cloned().chain(interval))?;
             }
         }
     }
     csv.flush()?;
     Ok(())
+}
+
+/// One row per mode count, after the provenance comments; the interval and impulse fields are empty where there is
+/// none.
+pub fn write_convergence_csv(
+    rows: &[ConvergenceRow],
+    provenance: &Provenance,
+    mut out: impl Write,
+) -> Result<(), OutputError> {
+    provenance.write_csv_comments(&mut out)?;
+    let mut csv = csv::Writer::from_writer(out);
+    csv.write_record([
+        "modes",
+        "first_xi_start",
+        "first_xi_end",
+        "separation_count",
+        "min_w_load",
+        "max_contact_force",
+        "first_impulse",
+        "steps",
+        "complete",
+    ])?;
+    for r in rows {
+        let optional = |x: Option<f64>| x.map(csv_number).unwrap_or_default();
+        csv.write_record([
+            r.modes.to_string(),
+            optional(r.first_separation.map(|i| i.xi_start)),
+            optional(r.first_separation.map(|i| i.xi_end)),
+            r.separation_count.to_string(),
+            csv_number(r.min_w_load),
+            csv_number(r.max_contact_force),
+            optional(r.first_impulse),
+            r.steps.to_string(),
+            u8::from(r.complete).to_string(),
+        ])?;
+    }
+    csv.flush()?;
+    Ok(())
+}
+
+/// A number in a CSV cell: the shortest text that reads back to the same `f64`, plain between 0.001 and 10⁷ and
+/// in scientific notation outside (`1.5e-9`, not `0.0000000015`), which every CSV reader parses.
+fn csv_number(x: f64) -> String {
+    format_number(x)
 }
 
 fn check_finite(run: &Run) -> Result<(), OutputError> {
@@ -256,4 +300,24 @@ fn check_finite(run: &Run) -> Result<(), OutputError> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_numbers_read_back_exactly_and_tiny_ones_in_scientific_notation() {
+        for (x, text) in [
+            (1.5e-9, "1.5e-9"),
+            (-3.25e-6, "-3.25e-6"),
+            (0.1 + 0.2, "0.30000000000000004"),
+            (12026.463335195935, "12026.463335195935"),
+            (0.0, "0"),
+            (2.5e9, "2.5e9"),
+        ] {
+            assert_eq!(csv_number(x), text);
+            assert_eq!(text.parse::<f64>(), Ok(x));
+        }
+    }
 }

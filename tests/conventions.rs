@@ -1,0 +1,216 @@
+//! The command line's conventions (issue 13 item 4): completions and a manual page from clap, one `--format` with
+//! the `--output` extension deciding, list flags in both spellings, help text on every flag, clear refusals.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use beamsep::cli::Cli;
+use clap::CommandFactory;
+
+fn beamsep(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_beamsep"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("the binary starts")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("beamsep-conv-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn stdout(output: &Output) -> String {
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8(output.stdout.clone()).expect("UTF-8")
+}
+
+/// The one line on stderr of a refused command.
+fn refusal(output: &Output) -> String {
+    assert_eq!(output.status.code(), Some(1), "refused");
+    assert!(output.stdout.is_empty());
+    String::from_utf8_lossy(&output.stderr)
+        .trim_end()
+        .to_string()
+}
+
+#[test]
+fn completions_are_generated_for_each_shell() {
+    let dir = std::env::temp_dir();
+    // What each shell's script must hold to complete the subcommands: its own syntax, and the command names.
+    for (shell, marker) in [
+        ("bash", "complete -F _beamsep"),
+        ("zsh", "#compdef beamsep"),
+        ("fish", "complete -c beamsep"),
+        ("powershell", "Register-ArgumentCompleter"),
+    ] {
+        let script = stdout(&beamsep(&dir, &["completions", shell]));
+        assert!(script.contains(marker), "{shell}: no {marker:?}");
+        for command in ["run", "sweep", "convergence", "completions"] {
+            assert!(script.contains(command), "{shell}: no {command}");
+        }
+    }
+    let refused = beamsep(&dir, &["completions", "tcsh"]);
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("[possible values: bash,"));
+}
+
+#[test]
+fn the_manual_page_is_roff_with_every_command() {
+    let page = stdout(&beamsep(&std::env::temp_dir(), &["man"]));
+    assert!(page.starts_with(".ie \\n(.g .ds Aq"), "{}", &page[..80]);
+    assert!(page.contains(".TH beamsep 1"));
+    for command in ["run", "sweep", "plot", "man"] {
+        assert!(
+            page.contains(&format!("beamsep\\-{command}(1)")),
+            "{command}"
+        );
+    }
+}
+
+/// Every flag of every command says what it does; a `--help` with a bare flag name fails this test.
+#[test]
+fn every_flag_has_help_text() {
+    fn walk(command: &clap::Command, path: &str, missing: &mut Vec<String>) {
+        for arg in command.get_arguments() {
+            let own = arg.get_id() != "help" && arg.get_id() != "version";
+            if own && !arg.is_hide_set() && arg.get_help().is_none() {
+                missing.push(format!("{path} --{}", arg.get_id()));
+            }
+        }
+        for sub in command.get_subcommands() {
+            walk(sub, &format!("{path} {}", sub.get_name()), missing);
+        }
+    }
+    let mut missing = Vec::new();
+    walk(&Cli::command(), "beamsep", &mut missing);
+    assert!(missing.is_empty(), "no help text: {missing:?}");
+    Cli::command().debug_assert();
+}
+
+#[test]
+fn a_list_flag_takes_commas_or_spaces_alike() {
+    let dir = std::env::temp_dir();
+    let fast = ["--set", "oscillator.speed_kmh=200", "--format", "csv"];
+    let commas = stdout(&beamsep(
+        &dir,
+        &[&["convergence", "--modes", "4,6"][..], &fast[..]].concat(),
+    ));
+    let spaces = stdout(&beamsep(
+        &dir,
+        &[&["convergence", "--modes", "4", "6"][..], &fast[..]].concat(),
+    ));
+    assert_eq!(commas, spaces);
+    let rows: Vec<&str> = commas.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(rows.len(), 3, "a header and two mode counts: {rows:?}");
+    assert!(rows[1].starts_with("4,") && rows[2].starts_with("6,"));
+}
+
+#[test]
+fn the_output_extension_decides_the_format_and_a_contradiction_is_refused() {
+    let dir = scratch("extension");
+    let quick = ["--set", "beam.modes=4", "--samples", "3"];
+    let ran = beamsep(
+        &dir,
+        &[&["run", "--output", "r.csv"][..], &quick[..]].concat(),
+    );
+    stdout(&ran);
+    let csv = std::fs::read_to_string(dir.join("r.csv")).unwrap();
+    assert!(csv.starts_with("# # beamsep "));
+    assert!(csv.contains("\nt,xi,w_load,u,z,contact_force,w_midspan,in_contact\n"));
+
+    let message = refusal(&beamsep(
+        &dir,
+        &[
+            &["run", "--output", "s.csv", "--format", "json"][..],
+            &quick[..],
+        ]
+        .concat(),
+    ));
+    assert_eq!(
+        message,
+        "error: --format json contradicts --output s.csv: give a matching extension or leave --format out"
+    );
+    assert!(!dir.join("s.csv").exists());
+
+    // Convergence has the same flag, text by default, and the old --json still works.
+    let modes = ["--modes", "4", "--set", "oscillator.speed_kmh=200"];
+    let text = stdout(&beamsep(&dir, &[&["convergence"][..], &modes[..]].concat()));
+    assert!(text.starts_with("modes  "), "{text}");
+    let json = stdout(&beamsep(
+        &dir,
+        &[&["convergence", "--json"][..], &modes[..]].concat(),
+    ));
+    let formatted = stdout(&beamsep(
+        &dir,
+        &[&["convergence", "--format", "json"][..], &modes[..]].concat(),
+    ));
+    assert_eq!(json, formatted);
+    let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(doc["rows"][0]["modes"], 4);
+    stdout(&beamsep(
+        &dir,
+        &[&["convergence", "--output", "c.csv"][..], &modes[..]].concat(),
+    ));
+    let csv = std::fs::read_to_string(dir.join("c.csv")).unwrap();
+    assert!(
+        csv.contains("\nmodes,first_xi_start,first_xi_end,"),
+        "{csv}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_missing_presets_folder_and_a_frame_below_the_minimum_are_refused() {
+    let dir = std::env::temp_dir();
+    assert_eq!(
+        refusal(&beamsep(&dir, &["presets", "--dir", "no/such/folder"])),
+        "error: --dir no/such/folder: no such folder"
+    );
+    assert_eq!(
+        refusal(&beamsep(&dir, &["render", "--width", "59"])),
+        "error: --width 59 --height 24: a frame needs at least 60 columns and 16 rows"
+    );
+    // At the minimum the frame is drawn, with as many lines as rows.
+    let frame = stdout(&beamsep(
+        &dir,
+        &[
+            "render",
+            "--width",
+            "60",
+            "--height",
+            "16",
+            "--set",
+            "beam.modes=4",
+        ],
+    ));
+    assert_eq!(frame.lines().count(), 16);
+}
+
+#[test]
+fn a_misspelt_view_or_marker_gets_the_valid_ones() {
+    let dir = std::env::temp_dir();
+    let output = beamsep(&dir, &["render", "--view", "shap"]);
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        message.contains("invalid value 'shap' for '--view <VIEW>'"),
+        "{message}"
+    );
+    assert!(
+        message.contains("a similar value exists: 'shape'"),
+        "{message}"
+    );
+    let output = beamsep(&dir, &["render", "--marker", "brail"]);
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        message.contains("a similar value exists: 'braille'"),
+        "{message}"
+    );
+    assert!(message.contains("[possible values: braille, halfblock, ascii]"));
+}
