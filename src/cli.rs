@@ -13,7 +13,7 @@ use beamsep_core::output;
 use beamsep_core::scenario::{Scenario, SetValue, ViewName};
 use beamsep_core::schema;
 use beamsep_core::simulation::{MAX_SAMPLES, RunOptions, simulate};
-use beamsep_core::sweep::{SweepPlan, SweepProgress};
+use beamsep_core::sweep::{Shard, SweepPlan, SweepProgress};
 
 use crate::atomic_file::{Existing, WriteError, write_atomically};
 use crate::presets::{self, PresetSource};
@@ -45,8 +45,10 @@ enum Command {
     Tui(TuiArgs),
     /// Run one scenario and write its events, series and summary.
     Run(RunArgs),
-    /// Vary one numeric key and report the separation regions of each run.
+    /// Vary one numeric key (or two) and report each run's separation regions and summary.
     Sweep(SweepArgs),
+    /// Join the parts of a sharded sweep (`sweep --shard I/N`) into the document of the whole sweep.
+    Merge(MergeArgs),
     /// Print one frame of the explorer as plain text.
     Render(RenderArgs),
     /// Run the scenario at several mode counts and compare (the plastic impulse and force peaks depend on N).
@@ -200,6 +202,18 @@ struct RunArgs {
 struct SweepArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
+    #[command(flatten)]
+    range: SweepRangeArgs,
+    /// Run only the I-th of N interleaved parts of the sweep (I from 1 to N), as JSON for `beamsep merge`.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<Shard>,
+    #[command(flatten)]
+    output: OutputArgs,
+}
+
+/// What a sweep varies: the key and its values, and the layers (an overlay key, or a second swept key).
+#[derive(Args, Debug, Default)]
+struct SweepRangeArgs {
     /// The numeric key to vary (default: the preset's sweep.param), e.g. oscillator.speed_kmh, oscillator.stiffness,
     /// oscillator.mass_ratio (m_u/m_s at the same total mass); `beamsep keys` lists the sweepable keys.
     #[arg(long, value_name = "KEY")]
@@ -219,8 +233,32 @@ struct SweepArgs {
     /// The overlay's values, comma or space separated: velocity-matching,plastic or velocity-matching plastic.
     #[arg(long, value_name = "A,B,...", value_delimiter = ',', num_args = 1..)]
     overlay_values: Vec<String>,
-    #[command(flatten)]
-    output: OutputArgs,
+    /// A second numeric key to sweep, for a 2-D sweep: every value of --param at every value of --param2 (not with
+    /// --overlay).
+    #[arg(long, value_name = "KEY", conflicts_with = "overlay")]
+    param2: Option<String>,
+    /// First value of --param2 (default: the key's default sweep range).
+    #[arg(long, allow_negative_numbers = true, requires = "param2")]
+    from2: Option<f64>,
+    /// Last value of --param2 (default: the key's default sweep range).
+    #[arg(long, allow_negative_numbers = true, requires = "param2")]
+    to2: Option<f64>,
+    /// Number of values of --param2 (default: 5).
+    #[arg(long, requires = "param2", default_value_t = 5)]
+    steps2: usize,
+}
+
+#[derive(Args, Debug)]
+struct MergeArgs {
+    /// The JSON parts `sweep --shard I/N` wrote, in any order.
+    #[arg(value_name = "PART.json", required = true)]
+    parts: Vec<PathBuf>,
+    /// Write to this file instead of standard output (never over an existing file without --force).
+    #[arg(long, value_name = "FILE")]
+    output: Option<PathBuf>,
+    /// Allow --output to replace an existing file.
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Args, Debug)]
@@ -367,6 +405,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Tui(args) => explore(args),
         Command::Run(args) => run(args),
         Command::Sweep(args) => sweep(args),
+        Command::Merge(args) => merge(args),
         Command::Render(args) => render(args),
         Command::Convergence(args) => convergence(args),
         Command::Presets(args) => list_presets(args),
@@ -446,22 +485,98 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
 
 fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     let scenario = args.scenario.scenario()?;
+    let (swept, plan) = sweep_plan(scenario, &args.range)?;
+    let format = chosen_format(
+        args.output.format,
+        args.output.output.as_deref(),
+        Format::Json,
+    )?;
+    if args.shard.is_some() && format != Format::Json {
+        bail!("--shard writes JSON parts for `beamsep merge`: leave out --format csv");
+    }
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let bar = indicatif::ProgressBar::new(plan.part_run_count(args.shard) as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left",
+            )
+            .expect("the progress template is valid"),
+        );
+        bar
+    });
+    let progress = |_: SweepProgress| {
+        if let Some(bar) = &bar {
+            bar.inc(1);
+        }
+    };
+    let layers = plan.run_part(args.shard, &progress, None)?;
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    warn_of_failed_runs(&plan, &layers);
+    let provenance = provenance(&swept);
+    let shard = args.shard;
+    write_output(&args.output, |out, format| match format {
+        Format::Json => Ok(output::write_sweep_json(
+            &plan,
+            &layers,
+            shard,
+            &provenance,
+            out,
+        )?),
+        Format::Csv => Ok(output::write_sweep_csv(&plan, &layers, &provenance, out)?),
+    })
+}
+
+/// A warning on stderr for each run that failed or warned, naming its value and layer.
+fn warn_of_failed_runs(plan: &SweepPlan, layers: &[beamsep_core::sweep::SweepLayer]) {
+    for (layer, run) in layers
+        .iter()
+        .flat_map(|l| l.runs.iter().map(move |r| (l, r)))
+    {
+        let label = match (&layer.overlay_value, layer.value2, &plan.param2) {
+            (Some(value), _, _) => format!(" ({value})"),
+            (None, Some(value2), Some(param2)) => format!(" ({param2} = {value2})"),
+            _ => String::new(),
+        };
+        if let Some(e) = &run.error {
+            eprintln!("warning: {} = {}{label}: {e}", plan.param, run.value);
+        }
+        for w in &run.warnings {
+            eprintln!("warning: {} = {}{label}: {w}", plan.param, run.value);
+        }
+    }
+}
+
+/// The range of a swept key: the flags where given; for another key than the preset's own sweep its default sweep
+/// range, never the preset's.
+fn key_range(
+    key: &str,
+    (from, to): (Option<f64>, Option<f64>),
+    flags: &str,
+) -> anyhow::Result<(f64, f64)> {
+    let sweepable = schema::find(key).filter(|k| k.sweepable);
+    match (from, to, sweepable.map(|k| k.sweep_range)) {
+        (Some(from), Some(to), _) => Ok((from, to)),
+        (from, to, Some(Some((default_from, default_to)))) => {
+            Ok((from.unwrap_or(default_from), to.unwrap_or(default_to)))
+        }
+        (_, _, Some(None)) => {
+            bail!("{key} has no default sweep range: give one with {flags}")
+        }
+        // Not a sweepable key: the plan refuses it, listing the sweepable keys.
+        (_, _, None) => Ok((0.0, 0.0)),
+    }
+}
+
+/// The sweep the flags describe over the scenario's own `[sweep]`, checked: the scenario as swept (its `[sweep]`
+/// section is the sweep that ran, so an output reruns as a preset) and the plan.
+fn sweep_plan(scenario: Scenario, args: &SweepRangeArgs) -> anyhow::Result<(Scenario, SweepPlan)> {
     let mut spec = scenario.sweep.clone();
     if let Some(param) = args.param.as_ref().filter(|p| **p != spec.param) {
-        // Another key than the preset's sweep: its own default range, never the preset's.
         spec.param.clone_from(param);
-        let sweepable = schema::find(param).filter(|k| k.sweepable);
-        match (args.from, args.to, sweepable.map(|k| k.sweep_range)) {
-            (Some(from), Some(to), _) => (spec.from, spec.to) = (from, to),
-            (from, to, Some(Some((default_from, default_to)))) => {
-                (spec.from, spec.to) = (from.unwrap_or(default_from), to.unwrap_or(default_to));
-            }
-            (_, _, Some(None)) => {
-                bail!("--param {param} has no default sweep range: give one with --from and --to")
-            }
-            // Not a sweepable key: the plan below refuses it, listing the sweepable keys.
-            (_, _, None) => {}
-        }
+        (spec.from, spec.to) = key_range(param, (args.from, args.to), "--from and --to")
+            .with_context(|| format!("--param {param}"))?;
     } else {
         spec.from = args.from.unwrap_or(spec.from);
         spec.to = args.to.unwrap_or(spec.to);
@@ -486,57 +601,66 @@ fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         }
         None if !args.overlay_values.is_empty() => bail!("--overlay-values needs --overlay KEY"),
         // A sweep named on the command line has no overlay unless it asks for one.
-        None if args.param.is_some() => spec.overlay.clear(),
+        None if args.param.is_some() || args.param2.is_some() => spec.overlay.clear(),
         None => {}
     }
-    let overlay = (!spec.overlay.is_empty())
-        .then_some((spec.overlay.as_str(), spec.overlay_values.as_slice()));
-    let plan = SweepPlan::new(&scenario, &spec.param, &spec.values(), overlay)?;
-    let bar = std::io::stderr().is_terminal().then(|| {
-        let bar = indicatif::ProgressBar::new(plan.run_count() as u64);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left",
+    let plan = match &args.param2 {
+        Some(param2) => {
+            if args.steps2 == 0 {
+                bail!("--steps2 must be at least 1");
+            }
+            let (from2, to2) = key_range(param2, (args.from2, args.to2), "--from2 and --to2")
+                .with_context(|| format!("--param2 {param2}"))?;
+            let second = beamsep_core::scenario::Sweep {
+                param: param2.clone(),
+                from: from2,
+                to: to2,
+                steps: args.steps2,
+                ..spec.clone()
+            };
+            SweepPlan::grid(
+                &scenario,
+                (&spec.param, &spec.values()),
+                (param2, &second.values()),
             )
-            .expect("the progress template is valid"),
-        );
-        bar
-    });
-    let progress = |_: SweepProgress| {
-        if let Some(bar) = &bar {
-            bar.inc(1);
+            .with_context(|| format!("--param2 {param2}"))?
+        }
+        None => {
+            let overlay = (!spec.overlay.is_empty())
+                .then_some((spec.overlay.as_str(), spec.overlay_values.as_slice()));
+            SweepPlan::new(&scenario, &spec.param, &spec.values(), overlay)?
         }
     };
-    let layers = plan.run(&progress, None)?;
-    if let Some(bar) = bar {
-        bar.finish_and_clear();
-    }
-    for (layer, run) in layers
-        .iter()
-        .flat_map(|l| l.runs.iter().map(move |r| (l, r)))
-    {
-        let label = layer
-            .overlay_value
-            .as_deref()
-            .map(|v| format!(" ({v})"))
-            .unwrap_or_default();
-        if let Some(e) = &run.error {
-            eprintln!("warning: {} = {}{label}: {e}", plan.param, run.value);
-        }
-        for w in &run.warnings {
-            eprintln!("warning: {} = {}{label}: {w}", plan.param, run.value);
-        }
-    }
-    // The scenario as swept: its [sweep] section is the sweep that ran, so the output reruns as a preset.
     let swept = Scenario {
         sweep: spec,
         ..scenario
     };
-    let provenance = provenance(&swept);
-    write_output(&args.output, |out, format| match format {
-        Format::Json => Ok(output::write_sweep_json(&plan, &layers, &provenance, out)?),
-        Format::Csv => Ok(output::write_sweep_csv(&plan, &layers, &provenance, out)?),
-    })
+    Ok((swept, plan))
+}
+
+fn merge(args: MergeArgs) -> anyhow::Result<()> {
+    let parts = args
+        .parts
+        .iter()
+        .map(|path| {
+            let text =
+                std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
+            Ok((path.display().to_string(), text))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let merged = output::merge_sweep_parts(&parts)?;
+    match &args.output {
+        Some(path) => write_new_file(
+            path,
+            args.force,
+            |out| Ok(out.write_all(merged.as_bytes())?),
+        ),
+        None => {
+            let mut out = std::io::stdout().lock();
+            out.write_all(merged.as_bytes())?;
+            Ok(out.flush()?)
+        }
+    }
 }
 
 fn render(args: RenderArgs) -> anyhow::Result<()> {

@@ -58,7 +58,9 @@ fn fig10_map() -> App {
                 .map(|&speed| {
                     Some(SweepRun {
                         value: speed,
+                        complete: true,
                         separations: flights(layer, speed),
+                        summary: None,
                         warnings: Vec::new(),
                         error: None,
                     })

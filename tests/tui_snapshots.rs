@@ -124,7 +124,9 @@ fn synthetic_sweep_run(speed: f64, onset: f64, xi_end: f64) -> SweepRun {
     };
     SweepRun {
         value: speed,
+        complete: true,
         separations,
+        summary: None,
         warnings: Vec::new(),
         error: None,
     }

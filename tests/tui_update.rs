@@ -230,7 +230,9 @@ fn a_sweep_is_cancelled_and_keeps_what_it_found() {
     let generation = solver_jobs(&commands)[0].generation;
     let run = beamsep_core::sweep::SweepRun {
         value: 100.0,
+        complete: true,
         separations: Vec::new(),
+        summary: None,
         warnings: Vec::new(),
         error: None,
     };

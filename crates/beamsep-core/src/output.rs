@@ -11,8 +11,8 @@ use serde::Serialize;
 
 use crate::convergence::ConvergenceRow;
 use crate::scenario::{Scenario, format_number};
-use crate::simulation::Run;
-use crate::sweep::{SweepLayer, SweepPlan};
+use crate::simulation::{Run, Summary};
+use crate::sweep::{Shard, SweepLayer, SweepPlan};
 
 /// What made an output: the program version and the scenario exactly as it ran.
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -147,26 +147,35 @@ struct SweepDocument<'a> {
     param: &'a str,
     #[serde(skip_serializing_if = "Option::is_none")]
     overlay: Option<&'a str>,
-    /// The runs of the first layer (the only one without an overlay).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    param2: Option<&'a str>,
+    /// The runs of the first layer (the only one without an overlay or a second key).
     runs: &'a [crate::sweep::SweepRun],
     #[serde(skip_serializing_if = "Option::is_none")]
     layers: Option<&'a [SweepLayer]>,
+    /// Last, so that `beamsep merge` removes it and leaves the document of the whole sweep.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    shard: Option<Shard>,
 }
 
-/// Writes `{"version", "scenario", "param": KEY, "runs": [{"value", "separations"}]}`, plus `overlay` and `layers` when
-/// the sweep has an overlay.
+/// Writes `{"version", "scenario", "param": KEY, "runs": [{"value", "complete", "separations", "summary"}]}`, plus
+/// `overlay` or `param2` and `layers` when the sweep has layers, and `shard` for one part of a sharded sweep.
 pub fn write_sweep_json(
     plan: &SweepPlan,
     layers: &[SweepLayer],
+    shard: Option<Shard>,
     provenance: &Provenance,
     out: impl Write,
 ) -> Result<(), OutputError> {
+    let layered = plan.overlay.is_some() || plan.param2.is_some();
     let doc = SweepDocument {
         provenance,
         param: &plan.param,
         overlay: plan.overlay.as_deref(),
+        param2: plan.param2.as_deref(),
         runs: layers.first().map_or(&[], |l| l.runs.as_slice()),
-        layers: plan.overlay.is_some().then_some(layers),
+        layers: layered.then_some(layers),
+        shard,
     };
     write_json(&doc, out)
 }
@@ -188,7 +197,9 @@ pub fn write_convergence_json(
 }
 
 /// One row per separation interval (a run without separation has one row with empty interval fields), after the
-/// provenance comments; the overlay column is there only when the sweep has an overlay.
+/// provenance comments. The overlay (or second key's) column is there only when the sweep has one; `complete` is 1
+/// or 0 (0: the run stopped at a bound or failed, so an empty interval does not mean no separation); the summary's
+/// fields follow, on every row of the run (empty for a failed run).
 pub fn write_sweep_csv(
     plan: &SweepPlan,
     layers: &[SweepLayer],
@@ -197,9 +208,16 @@ pub fn write_sweep_csv(
 ) -> Result<(), OutputError> {
     provenance.write_csv_comments(&mut out)?;
     let mut csv = csv::Writer::from_writer(out);
+    let summary_keys: Vec<String> = summary_cells(&Summary::default())
+        .into_iter()
+        .map(|(key, _)| key)
+        .collect();
     let mut header = vec![plan.param.clone()];
     header.extend(plan.overlay.clone());
+    header.extend(plan.param2.clone());
+    header.push("complete".into());
     header.extend(["xi_start", "xi_end", "t_start", "t_end"].map(String::from));
+    header.extend(summary_keys.iter().cloned());
     csv.write_record(&header)?;
     for layer in layers {
         for run in &layer.runs {
@@ -207,21 +225,53 @@ pub fn write_sweep_csv(
             if plan.overlay.is_some() {
                 lead.push(layer.overlay_value.clone().unwrap_or_default());
             }
-            if run.separations.is_empty() {
+            if plan.param2.is_some() {
+                lead.push(layer.value2.map(csv_number).unwrap_or_default());
+            }
+            lead.push(u8::from(run.complete).to_string());
+            let summary: Vec<String> = match &run.summary {
+                Some(summary) => summary_cells(summary).into_iter().map(|(_, v)| v).collect(),
+                None => vec![String::new(); summary_keys.len()],
+            };
+            let empty = [const { String::new() }; 4];
+            let intervals: Vec<[String; 4]> = match run.separations.as_slice() {
+                [] => vec![empty],
+                separations => separations
+                    .iter()
+                    .map(|s| [s.xi_start, s.xi_end, s.t_start, s.t_end].map(csv_number))
+                    .collect(),
+            };
+            for interval in intervals {
                 csv.write_record(
                     lead.iter()
                         .cloned()
-                        .chain(std::iter::repeat_n(String::new(), 4)),
+                        .chain(interval)
+                        .chain(summary.iter().cloned()),
                 )?;
-            }
-            for s in &run.separations {
-                let interval = [s.xi_start, s.xi_end, s.t_start, s.t_end].map(csv_number);
-                csv.write_record(lead.iter().cloned().chain(interval))?;
             }
         }
     }
     csv.flush()?;
     Ok(())
+}
+
+/// The summary's fields as (name, CSV cell), in the order of the JSON document, whatever fields it gains.
+fn summary_cells(summary: &Summary) -> Vec<(String, String)> {
+    let serde_json::Value::Object(fields) =
+        serde_json::to_value(summary).expect("a summary serialises: it holds only numbers")
+    else {
+        unreachable!("a struct serialises as an object")
+    };
+    fields
+        .into_iter()
+        .map(|(key, value)| {
+            let cell = match value.as_f64() {
+                Some(x) if value.is_f64() => csv_number(x),
+                _ => value.to_string(),
+            };
+            (key, cell)
+        })
+        .collect()
 }
 
 /// One row per mode count, after the provenance comments; the interval and impulse fields are empty where there is
@@ -300,6 +350,154 @@ fn check_finite(run: &Run) -> Result<(), OutputError> {
         }
     }
     Ok(())
+}
+
+/// Why the parts of a sharded sweep cannot be joined: names the part and what is wrong with it.
+#[derive(Debug, thiserror::Error)]
+pub enum MergeError {
+    #[error("{origin}: {reason}")]
+    Part { origin: String, reason: String },
+    #[error("{0}")]
+    Parts(String),
+}
+
+/// The keys of a sweep document that hold runs; everything else must be the same in every part.
+const RUN_KEYS: [&str; 2] = ["runs", "layers"];
+
+/// Joins the JSON documents `sweep --shard I/N` wrote, given as (origin, text), into the document of the whole
+/// sweep, byte for byte what the sweep run unsharded writes: each part must come from the same scenario, version and
+/// sweep, and the N parts must all be there, once each.
+pub fn merge_sweep_parts(parts: &[(String, String)]) -> Result<String, MergeError> {
+    let part_error = |origin: &str, reason: String| MergeError::Part {
+        origin: origin.into(),
+        reason,
+    };
+    let mut docs = Vec::with_capacity(parts.len());
+    for (origin, text) in parts {
+        let value: serde_json::Value = serde_json::from_str(text)
+            .map_err(|e| part_error(origin, format!("not a JSON document: {e}")))?;
+        let serde_json::Value::Object(mut doc) = value else {
+            return Err(part_error(
+                origin,
+                "not a sweep document (an object)".into(),
+            ));
+        };
+        let shard = doc
+            .shift_remove("shard")
+            .and_then(|s| serde_json::from_value::<ShardField>(s).ok())
+            .ok_or_else(|| {
+                part_error(
+                    origin,
+                    "no \"shard\": not written by sweep --shard I/N".into(),
+                )
+            })?;
+        if !doc.contains_key("runs") || !doc.contains_key("param") {
+            return Err(part_error(
+                origin,
+                "not a sweep document (no param or runs)".into(),
+            ));
+        }
+        docs.push((origin.as_str(), shard, doc));
+    }
+    let (first_origin, count) = docs
+        .first()
+        .map(|(origin, shard, _)| (origin.to_string(), shard.count))
+        .ok_or_else(|| MergeError::Parts("no parts to merge".into()))?;
+    docs.sort_by_key(|(_, shard, _)| shard.index);
+    for (origin, shard, doc) in &docs {
+        if shard.count != count {
+            return Err(part_error(
+                origin,
+                format!("part of {} shards, {first_origin} of {count}", shard.count),
+            ));
+        }
+        let same = doc
+            .iter()
+            .filter(|(key, _)| !RUN_KEYS.contains(&key.as_str()))
+            .eq(docs[0]
+                .2
+                .iter()
+                .filter(|(key, _)| !RUN_KEYS.contains(&key.as_str())));
+        if !same {
+            return Err(part_error(
+                origin,
+                format!(
+                    "another sweep than {}: the version, scenario or swept keys differ",
+                    docs[0].0
+                ),
+            ));
+        }
+    }
+    let indices: Vec<usize> = docs.iter().map(|(_, shard, _)| shard.index).collect();
+    if indices != (1..=count).collect::<Vec<_>>() {
+        let missing: Vec<String> = (1..=count)
+            .filter(|i| !indices.contains(i))
+            .map(|i| format!("{i}/{count}"))
+            .collect();
+        return Err(MergeError::Parts(match missing.is_empty() {
+            true => format!("a part is given twice (parts {indices:?} of {count})"),
+            false => format!("parts missing: {}", missing.join(", ")),
+        }));
+    }
+    let layered = docs[0].2.contains_key("layers");
+    // The runs of each part, layer by layer, in the order the part holds them.
+    let mut queues: Vec<Vec<std::collections::VecDeque<serde_json::Value>>> = Vec::new();
+    for (origin, _, doc) in &docs {
+        let layers: Vec<serde_json::Value> = match layered {
+            true => doc["layers"].as_array().cloned().unwrap_or_default(),
+            false => vec![serde_json::json!({ "runs": doc["runs"].clone() })],
+        };
+        let runs = layers
+            .into_iter()
+            .map(|layer| match layer["runs"].as_array() {
+                Some(runs) => Ok(runs.iter().cloned().collect()),
+                None => Err(part_error(origin, "a layer without runs".into())),
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        queues.push(runs);
+    }
+    let layer_count = queues[0].len();
+    if queues.iter().any(|q| q.len() != layer_count) {
+        return Err(MergeError::Parts(
+            "the parts have different numbers of layers".into(),
+        ));
+    }
+    let mut merged_layers = Vec::with_capacity(layer_count);
+    for layer in 0..layer_count {
+        let per_layer: usize = queues.iter().map(|q| q[layer].len()).sum();
+        let mut runs = Vec::with_capacity(per_layer);
+        for index in 0..per_layer {
+            let job = layer * per_layer + index;
+            let part = job % count;
+            let run = queues[part][layer].pop_front().ok_or_else(|| {
+                part_error(
+                    docs[part].0,
+                    format!("too few runs for run {} of layer {}", index + 1, layer + 1),
+                )
+            })?;
+            runs.push(run);
+        }
+        merged_layers.push(runs);
+    }
+    let mut doc = docs.swap_remove(0).2;
+    if let Some(first) = merged_layers.first() {
+        doc["runs"] = serde_json::Value::Array(first.clone());
+    }
+    if layered && let Some(layers) = doc["layers"].as_array_mut() {
+        for (layer, runs) in layers.iter_mut().zip(merged_layers) {
+            layer["runs"] = serde_json::Value::Array(runs);
+        }
+    }
+    let mut text =
+        serde_json::to_string_pretty(&doc).map_err(|e| MergeError::Parts(e.to_string()))?;
+    text.push('\n');
+    Ok(text)
+}
+
+#[derive(serde::Deserialize)]
+struct ShardField {
+    index: usize,
+    count: usize,
 }
 
 #[cfg(test)]

@@ -8,15 +8,20 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::scenario::{Scenario, ScenarioError, SetValue};
+use crate::scenario::{Scenario, ScenarioError, SetValue, format_number};
 use crate::schema;
-use crate::simulation::{Interval, RunOptions, SimError, simulate};
+use crate::simulation::{Interval, RunOptions, SimError, Summary, simulate};
 
 /// One run of a sweep.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SweepRun {
     pub value: f64,
+    /// False when the run stopped at a bound or failed: its separations and summary cover only part of the span
+    /// (or nothing), which is not the same as no separation.
+    pub complete: bool,
     pub separations: Vec<Interval>,
+    /// The same extremes as `run`'s summary; None when the run failed.
+    pub summary: Option<Summary>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
     /// Set when the integrator failed for this value; the other runs stand.
@@ -30,6 +35,9 @@ pub struct SweepLayer {
     /// The overlay value, e.g. "plastic" or "200000"; None without an overlay.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub overlay_value: Option<String>,
+    /// The second swept key's value, in a 2-D sweep.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub value2: Option<f64>,
     pub runs: Vec<SweepRun>,
 }
 
@@ -38,9 +46,49 @@ pub struct SweepLayer {
 pub struct SweepPlan {
     pub param: String,
     pub overlay: Option<String>,
+    /// The second swept key of a 2-D sweep (whose layers are its values).
+    pub param2: Option<String>,
     pub values: Vec<f64>,
-    /// One scenario per layer (the overlay applied), with the label of its overlay value.
-    layers: Vec<(Option<String>, Scenario)>,
+    layers: Vec<Layer>,
+}
+
+/// One layer's scenario (the overlay value or the second key's value applied), with what names it.
+#[derive(Clone, Debug)]
+struct Layer {
+    label: Option<String>,
+    value2: Option<f64>,
+    scenario: Scenario,
+}
+
+/// Which of N interleaved parts of a sweep to run: run `j` (layer-major) belongs to part `j % count + 1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Shard {
+    /// From 1 to `count`.
+    pub index: usize,
+    pub count: usize,
+}
+
+impl Shard {
+    pub fn holds(self, job: usize) -> bool {
+        job % self.count == self.index - 1
+    }
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    /// `I/N` with 1 ≤ I ≤ N.
+    fn from_str(text: &str) -> Result<Shard, String> {
+        let parsed = text
+            .split_once('/')
+            .and_then(|(i, n)| Some((i.trim().parse().ok()?, n.trim().parse().ok()?)));
+        match parsed {
+            Some((index, count)) if (1..=count).contains(&index) => Ok(Shard { index, count }),
+            _ => Err(format!(
+                "'{text}': expected I/N with I from 1 to N, e.g. 3/8"
+            )),
+        }
+    }
 }
 
 /// A finished run, as reported while the sweep goes on.
@@ -69,16 +117,14 @@ impl SweepPlan {
         overlay: Option<(&str, &[SetValue])>,
     ) -> Result<SweepPlan, ScenarioError> {
         if !schema::find(param).is_some_and(|k| k.sweepable) {
-            return Err(ScenarioError::UnknownKey {
-                key: param.into(),
-                known: schema::sweepable()
-                    .map(|k| k.key)
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            });
+            return Err(not_sweepable(param));
         }
         let layers = match overlay {
-            None => vec![(None, base.clone())],
+            None => vec![Layer {
+                label: None,
+                value2: None,
+                scenario: base.clone(),
+            }],
             Some((key, overlay_values)) => overlay_values
                 .iter()
                 .map(|value| {
@@ -89,21 +135,73 @@ impl SweepPlan {
                         value: text.clone(),
                         reason: format!("not a value of sweep.overlay = {key}: {e}"),
                     })?;
-                    Ok((Some(text), layer))
+                    Ok(Layer {
+                        label: Some(text),
+                        value2: None,
+                        scenario: layer,
+                    })
                 })
                 .collect::<Result<_, ScenarioError>>()?,
         };
-        for (_, layer) in &layers {
-            for &value in values {
-                layer.clone().set_number(param, value)?;
-            }
-        }
-        Ok(SweepPlan {
+        SweepPlan {
             param: param.into(),
             overlay: overlay.map(|(key, _)| key.to_string()),
+            param2: None,
             values: values.to_vec(),
             layers,
-        })
+        }
+        .checked()
+    }
+
+    /// A 2-D sweep: `param` over `values` in every layer, one layer for each of `param2`'s `values2`.
+    pub fn grid(
+        base: &Scenario,
+        (param, values): (&str, &[f64]),
+        (param2, values2): (&str, &[f64]),
+    ) -> Result<SweepPlan, ScenarioError> {
+        if !schema::find(param2).is_some_and(|k| k.sweepable) {
+            return Err(not_sweepable(param2));
+        }
+        if param2 == param {
+            return Err(ScenarioError::BadValue {
+                key: "param2".into(),
+                value: param2.into(),
+                reason: "the second swept key must be another key than the first".into(),
+            });
+        }
+        let layers = values2
+            .iter()
+            .map(|&value2| {
+                let mut scenario = base.clone();
+                scenario.set_number(param2, value2)?;
+                Ok(Layer {
+                    label: Some(format_number(value2)),
+                    value2: Some(value2),
+                    scenario,
+                })
+            })
+            .collect::<Result<_, ScenarioError>>()?;
+        SweepPlan {
+            param: param.into(),
+            overlay: None,
+            param2: Some(param2.into()),
+            values: values.to_vec(),
+            layers,
+        }
+        .checked()
+    }
+
+    /// The plan if every value of the swept key is valid in every layer.
+    fn checked(self) -> Result<SweepPlan, ScenarioError> {
+        if !schema::find(&self.param).is_some_and(|k| k.sweepable) {
+            return Err(not_sweepable(&self.param));
+        }
+        for layer in &self.layers {
+            for &value in &self.values {
+                layer.scenario.clone().set_number(&self.param, value)?;
+            }
+        }
+        Ok(self)
     }
 
     pub fn layer_count(&self) -> usize {
@@ -111,7 +209,7 @@ impl SweepPlan {
     }
 
     pub fn layer_labels(&self) -> Vec<Option<String>> {
-        self.layers.iter().map(|(label, _)| label.clone()).collect()
+        self.layers.iter().map(|l| l.label.clone()).collect()
     }
 
     pub fn run_count(&self) -> usize {
@@ -124,8 +222,28 @@ impl SweepPlan {
         progress: &(dyn Fn(SweepProgress) + Sync),
         cancel: Option<&AtomicBool>,
     ) -> Result<Vec<SweepLayer>, SimError> {
-        let jobs: Vec<(usize, usize)> = (0..self.layers.len())
-            .flat_map(|layer| (0..self.values.len()).map(move |index| (layer, index)))
+        self.run_part(None, progress, cancel)
+    }
+
+    /// How many runs a part of the sweep holds (all of them without a shard).
+    pub fn part_run_count(&self, shard: Option<Shard>) -> usize {
+        (0..self.run_count())
+            .filter(|&j| shard.is_none_or(|s| s.holds(j)))
+            .count()
+    }
+
+    /// [`SweepPlan::run`] for one interleaved part of the runs (all of them for None): every layer is there, holding
+    /// the part's runs in order.
+    pub fn run_part(
+        &self,
+        shard: Option<Shard>,
+        progress: &(dyn Fn(SweepProgress) + Sync),
+        cancel: Option<&AtomicBool>,
+    ) -> Result<Vec<SweepLayer>, SimError> {
+        let per_layer = self.values.len();
+        let jobs: Vec<(usize, usize)> = (0..self.run_count())
+            .filter(|&j| shard.is_none_or(|s| s.holds(j)))
+            .map(|j| (j / per_layer, j % per_layer))
             .collect();
         let finished: Vec<SweepProgress> = jobs
             .par_iter()
@@ -142,8 +260,9 @@ impl SweepPlan {
         let mut layers: Vec<SweepLayer> = self
             .layers
             .iter()
-            .map(|(label, _)| SweepLayer {
-                overlay_value: label.clone(),
+            .map(|l| SweepLayer {
+                overlay_value: l.label.clone().filter(|_| l.value2.is_none()),
+                value2: l.value2,
                 runs: Vec::with_capacity(self.values.len()),
             })
             .collect();
@@ -160,7 +279,7 @@ impl SweepPlan {
         cancel: Option<&AtomicBool>,
     ) -> Result<SweepRun, SimError> {
         let value = self.values[index];
-        let mut scenario = self.layers[layer].1.clone();
+        let mut scenario = self.layers[layer].scenario.clone();
         // Validated when the plan was made.
         scenario.assign_number(&self.param, value)?;
         let options = RunOptions {
@@ -171,18 +290,33 @@ impl SweepPlan {
         Ok(match simulate(&scenario, &options) {
             Ok(run) => SweepRun {
                 value,
+                complete: run.complete,
                 separations: run.separations,
+                summary: Some(run.summary),
                 warnings: run.warnings,
                 error: None,
             },
             Err(SimError::Cancelled) => return Err(SimError::Cancelled),
             Err(e) => SweepRun {
                 value,
+                complete: false,
                 separations: Vec::new(),
+                summary: None,
                 warnings: Vec::new(),
                 error: Some(e.to_string()),
             },
         })
+    }
+}
+
+/// The error for a key that cannot be swept, listing those that can.
+fn not_sweepable(key: &str) -> ScenarioError {
+    ScenarioError::UnknownKey {
+        key: key.into(),
+        known: schema::sweepable()
+            .map(|k| k.key)
+            .collect::<Vec<_>>()
+            .join(", "),
     }
 }
 
@@ -241,5 +375,23 @@ mod tests {
         let plan = SweepPlan::from_scenario(&Scenario::default()).unwrap();
         let cancel = AtomicBool::new(true);
         assert_eq!(plan.run(&|_| {}, Some(&cancel)), Err(SimError::Cancelled));
+    }
+
+    #[test]
+    fn the_shards_of_a_sweep_hold_every_run_once() {
+        let plan = SweepPlan::from_scenario(&Scenario::default()).unwrap();
+        let total = plan.run_count();
+        for count in [1, 2, 3, 7, total + 2] {
+            let shards: Vec<Shard> = (1..=count).map(|index| Shard { index, count }).collect();
+            for job in 0..total {
+                assert_eq!(shards.iter().filter(|s| s.holds(job)).count(), 1);
+            }
+            let held: usize = shards.iter().map(|&s| plan.part_run_count(Some(s))).sum();
+            assert_eq!(held, total);
+        }
+        assert_eq!("2/5".parse(), Ok(Shard { index: 2, count: 5 }));
+        for bad in ["0/5", "6/5", "5", "a/b", "1/0"] {
+            assert!(bad.parse::<Shard>().is_err(), "{bad}");
+        }
     }
 }

@@ -1,0 +1,245 @@
+//! Sweeps for papers (issue 13 items 2 and 3): every run carries its summary and `complete` flag, CSV marks
+//! incomplete runs, a sweep can be 2-D, and `sweep --shard I/N` parts merge into the unsharded document byte for byte.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn beamsep(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_beamsep"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("the binary starts")
+}
+
+fn ok(output: Output) -> Vec<u8> {
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    output.stdout
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("beamsep-sweep-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A small sweep: few modes, both a separating law and one that never separates.
+const SWEEP: [&str; 8] = [
+    "sweep",
+    "--set",
+    "beam.modes=4",
+    "--steps",
+    "5",
+    "--overlay",
+    "contact.law",
+    "--overlay-values=plastic,bilateral",
+];
+
+#[test]
+fn shards_merge_into_the_unsharded_document_byte_for_byte() {
+    let dir = scratch("shards");
+    let whole = ok(beamsep(&dir, &SWEEP));
+    // 10 runs in 3 interleaved parts of 4, 3 and 3 runs: each part holds every third run.
+    let mut parts = Vec::new();
+    for i in 1..=3 {
+        let name = format!("part{i}.json");
+        let shard = format!("{i}/3");
+        ok(beamsep(
+            &dir,
+            &[&SWEEP[..], &["--shard", &shard, "--output", &name]].concat(),
+        ));
+        let part: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join(&name)).unwrap()).unwrap();
+        assert_eq!(part["shard"]["index"], i);
+        let held: usize = part["layers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|l| l["runs"].as_array().unwrap().len())
+            .sum();
+        assert_eq!(held, if i == 1 { 4 } else { 3 });
+        parts.push(name);
+    }
+    // In any order.
+    let merged = ok(beamsep(&dir, &["merge", &parts[2], &parts[0], &parts[1]]));
+    assert_eq!(
+        String::from_utf8(merged).unwrap(),
+        String::from_utf8(whole).unwrap()
+    );
+
+    let missing = beamsep(&dir, &["merge", &parts[0], &parts[2]]);
+    assert_eq!(
+        String::from_utf8_lossy(&missing.stderr).trim_end(),
+        "error: parts missing: 2/3"
+    );
+    ok(beamsep(
+        &dir,
+        &[
+            "sweep",
+            "--set",
+            "beam.modes=5",
+            "--steps",
+            "5",
+            "--shard",
+            "2/3",
+            "--output",
+            "other.json",
+        ],
+    ));
+    let other = beamsep(&dir, &["merge", &parts[0], "other.json", &parts[2]]);
+    assert!(
+        String::from_utf8_lossy(&other.stderr).contains(
+            "other.json: another sweep than part1.json: the version, scenario or swept keys differ"
+        ),
+        "{}",
+        String::from_utf8_lossy(&other.stderr)
+    );
+    let whole_as_part = beamsep(&dir, &["merge", "other.json", &parts[0]]);
+    assert!(!whole_as_part.status.success());
+    let refused = beamsep(&dir, &["sweep", "--shard", "4/3"]);
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("expected I/N with I from 1 to N"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn every_sweep_run_carries_the_summary_of_run_and_its_complete_flag() {
+    let dir = std::env::temp_dir();
+    let doc: serde_json::Value = serde_json::from_slice(&ok(beamsep(&dir, &SWEEP))).unwrap();
+    let run: serde_json::Value = serde_json::from_slice(&ok(beamsep(
+        &dir,
+        &["run", "--set", "beam.modes=4", "--samples", "2"],
+    )))
+    .unwrap();
+    let keys: Vec<&String> = run["summary"].as_object().unwrap().keys().collect();
+    for layer in doc["layers"].as_array().unwrap() {
+        for r in layer["runs"].as_array().unwrap() {
+            assert_eq!(r["complete"], true);
+            let summary: Vec<&String> = r["summary"].as_object().unwrap().keys().collect();
+            assert_eq!(summary, keys);
+            // The count agrees with the intervals listed.
+            assert_eq!(
+                r["summary"]["separation_count"].as_u64().unwrap() as usize,
+                r["separations"].as_array().unwrap().len()
+            );
+        }
+    }
+    // The sweep's run at the default scenario's speed is the run itself: the same peak force.
+    let same = ok(beamsep(
+        &dir,
+        &[
+            "sweep",
+            "--set",
+            "beam.modes=4",
+            "--param",
+            "oscillator.speed_kmh",
+            "--from",
+            "200",
+            "--to",
+            "200",
+            "--steps",
+            "1",
+        ],
+    ));
+    let same: serde_json::Value = serde_json::from_slice(&same).unwrap();
+    let at_200: serde_json::Value = serde_json::from_slice(&ok(beamsep(
+        &dir,
+        &[
+            "run",
+            "--set",
+            "beam.modes=4",
+            "--set",
+            "oscillator.speed_kmh=200",
+            "--samples",
+            "2",
+        ],
+    )))
+    .unwrap();
+    assert_eq!(
+        same["runs"][0]["summary"]["max_contact_force"],
+        at_200["summary"]["max_contact_force"]
+    );
+}
+
+#[test]
+fn sweep_csv_has_a_row_per_run_with_complete_and_the_summary() {
+    let dir = std::env::temp_dir();
+    let csv = String::from_utf8(ok(beamsep(
+        &dir,
+        &[&SWEEP[..], &["--format", "csv"]].concat(),
+    )))
+    .unwrap();
+    let mut rows = csv.lines().filter(|l| !l.starts_with('#'));
+    let header: Vec<&str> = rows.next().unwrap().split(',').collect();
+    assert_eq!(
+        header[..7],
+        [
+            "oscillator.speed_kmh",
+            "contact.law",
+            "complete",
+            "xi_start",
+            "xi_end",
+            "t_start",
+            "t_end"
+        ]
+    );
+    assert!(header.contains(&"max_contact_force") && header.contains(&"min_w_load"));
+    let rows: Vec<Vec<&str>> = rows.map(|r| r.split(',').collect()).collect();
+    // The bilateral layer never separates: one row per run, empty intervals, complete = 1.
+    let bilateral: Vec<&Vec<&str>> = rows.iter().filter(|r| r[1] == "bilateral").collect();
+    assert_eq!(bilateral.len(), 5);
+    assert!(bilateral.iter().all(|r| r[2] == "1" && r[3].is_empty()));
+    assert!(rows.iter().all(|r| r.len() == header.len()));
+}
+
+#[test]
+fn a_two_dimensional_sweep_has_a_layer_per_value_of_the_second_key() {
+    let dir = std::env::temp_dir();
+    let doc = ok(beamsep(
+        &dir,
+        &[
+            "sweep",
+            "--set",
+            "beam.modes=4",
+            "--param",
+            "oscillator.speed_kmh",
+            "--from",
+            "100",
+            "--to",
+            "300",
+            "--steps",
+            "3",
+            "--param2",
+            "oscillator.stiffness",
+            "--from2",
+            "1e5",
+            "--to2",
+            "3e5",
+            "--steps2",
+            "3",
+        ],
+    ));
+    let doc: serde_json::Value = serde_json::from_slice(&doc).unwrap();
+    assert_eq!(doc["param2"], "oscillator.stiffness");
+    let layers = doc["layers"].as_array().unwrap();
+    let values2: Vec<f64> = layers
+        .iter()
+        .map(|l| l["value2"].as_f64().unwrap())
+        .collect();
+    assert_eq!(values2, [1e5, 2e5, 3e5]);
+    assert!(
+        layers
+            .iter()
+            .all(|l| l["runs"].as_array().unwrap().len() == 3)
+    );
+    let refused = beamsep(&dir, &["sweep", "--param2", "oscillator.speed_kmh"]);
+    assert!(
+        String::from_utf8_lossy(&refused.stderr).contains("must be another key than the first"),
+        "{}",
+        String::from_utf8_lossy(&refused.stderr)
+    );
+}
