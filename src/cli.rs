@@ -329,6 +329,28 @@ fn view_parser() -> impl clap::builder::TypedValueParser<Value = ViewName> {
     })
 }
 
+/// What `plot` draws: a view of the explorer, or a sweep's summaries.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum PlotView {
+    Scenario(ViewName),
+    SweepSummary,
+    SweepMap,
+}
+
+/// The explorer's views and the sweep-summary views by name, listed in the help.
+fn plot_view_parser() -> impl clap::builder::TypedValueParser<Value = PlotView> {
+    use clap::builder::TypedValueParser;
+    let names = ViewName::ALL
+        .map(ViewName::name)
+        .into_iter()
+        .chain(["sweep-summary", "sweep-map"]);
+    clap::builder::PossibleValuesParser::new(names).map(|name| match name.as_str() {
+        "sweep-summary" => PlotView::SweepSummary,
+        "sweep-map" => PlotView::SweepMap,
+        view => PlotView::Scenario(view.parse().expect("a possible value is a view's name")),
+    })
+}
+
 /// The glyph sets by name, listed in the help like [`view_parser`]'s views.
 fn marker_parser() -> impl clap::builder::TypedValueParser<Value = MarkerSet> {
     use clap::builder::TypedValueParser;
@@ -852,10 +874,21 @@ fn write_new_file(
 struct PlotArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// deflection, trajectory, contact, map or shape; several, comma separated, are stacked as panels (default: the
-    /// paper's layout for a figure preset, else the preset's view.open).
-    #[arg(long, value_parser = view_parser(), value_delimiter = ',', num_args = 1.., value_name = "VIEW[,VIEW...]")]
-    view: Vec<ViewName>,
+    /// The views to draw; several, comma or space separated, are stacked as panels (default: the paper's layout for
+    /// a figure preset, else the preset's view.open). sweep-summary draws --field against the swept value, a line
+    /// per layer; sweep-map draws a 2-D sweep (--param2) as a map of --field; each is drawn alone.
+    #[arg(long, value_parser = plot_view_parser(), value_delimiter = ',', num_args = 1.., value_name = "VIEW[,VIEW...]")]
+    view: Vec<PlotView>,
+    /// The summary field sweep-summary and sweep-map draw, e.g. summary.min_w_load.
+    #[arg(
+        long,
+        value_name = "summary.FIELD",
+        default_value = "summary.max_contact_force"
+    )]
+    field: String,
+    /// The sweep of sweep-summary and sweep-map (the other views draw the preset's [sweep]).
+    #[command(flatten)]
+    range: SweepRangeArgs,
     /// The SVG file to write (never over an existing file without --force).
     #[arg(long, value_name = "FILE.svg")]
     output: PathBuf,
@@ -896,10 +929,32 @@ fn plot(args: PlotArgs) -> anyhow::Result<()> {
             text => format!("{text}; with {edits}"),
         };
     }
-    let views = if args.view.is_empty() {
-        plot::default_views(&scenario)
-    } else {
-        args.view.clone()
+    let sweep_view = args
+        .view
+        .iter()
+        .copied()
+        .find(|v| !matches!(v, PlotView::Scenario(_)));
+    if let Some(view) = sweep_view {
+        if args.view.len() > 1 {
+            bail!(
+                "--view: sweep-summary and sweep-map are drawn alone, not as a panel of other views"
+            );
+        }
+        let svg = sweep_figure(scenario, &args, view)?;
+        return write_new_file(&args.output, args.force, |out| {
+            Ok(out.write_all(svg.as_bytes())?)
+        });
+    }
+    let views: Vec<ViewName> = match args.view.is_empty() {
+        true => plot::default_views(&scenario),
+        false => args
+            .view
+            .iter()
+            .filter_map(|v| match v {
+                PlotView::Scenario(view) => Some(*view),
+                _ => None,
+            })
+            .collect(),
     };
     let panels = views.len() as u32;
     let height = args.height.unwrap_or(plot::PANEL_HEIGHT * panels);
@@ -917,6 +972,53 @@ fn plot(args: PlotArgs) -> anyhow::Result<()> {
     write_new_file(&args.output, args.force, |out| {
         Ok(out.write_all(svg.as_bytes())?)
     })
+}
+
+/// The SVG of `plot --view sweep-summary` or `sweep-map`: the sweep the flags describe, run, and its summary field
+/// drawn.
+fn sweep_figure(scenario: Scenario, args: &PlotArgs, view: PlotView) -> anyhow::Result<String> {
+    use crate::plot::{self, map::SweepData, summary};
+    let field = summary::field_name(&args.field)?;
+    if view == PlotView::SweepMap && args.range.param2.is_none() {
+        bail!("--view sweep-map draws a 2-D sweep: give its second key with --param2");
+    }
+    let (swept, plan) = sweep_plan(scenario, &args.range)?;
+    let layers = plan.run(&|_| {}, None)?;
+    warn_of_failed_runs(&plan, &layers);
+    let labels = match (&plan.param2, plan.overlay.is_some()) {
+        (Some(param2), _) => plan
+            .layer_labels()
+            .into_iter()
+            .map(|l| {
+                format!(
+                    "{} {}",
+                    crate::labels::axis_title(param2, ""),
+                    l.unwrap_or_default()
+                )
+            })
+            .collect(),
+        (None, true) => crate::labels::layer_labels(&swept),
+        (None, false) => vec![String::new()],
+    };
+    let values2: Vec<f64> = layers.iter().filter_map(|l| l.value2).collect();
+    let data = SweepData {
+        param: plan.param.clone(),
+        values: plan.values.clone(),
+        layers,
+        labels,
+    };
+    let title = match swept.description.as_str() {
+        "" => format!("{} against {}", args.field, plan.param),
+        text => format!("{text}: {} against {}", args.field, plan.param),
+    };
+    let panel = match (&plan.param2, view) {
+        (Some(param2), PlotView::SweepMap) => {
+            summary::map(&data, param2, &values2, &field, args.field.clone())
+        }
+        _ => summary::lines(&data, &field, args.field.clone()),
+    };
+    let height = args.height.unwrap_or(plot::PANEL_HEIGHT);
+    Ok(plot::render_panels(&title, &[panel], args.width, height))
 }
 
 #[cfg(test)]

@@ -243,3 +243,89 @@ fn a_two_dimensional_sweep_has_a_layer_per_value_of_the_second_key() {
         String::from_utf8_lossy(&refused.stderr)
     );
 }
+
+/// The texts of the elements of `class` in an SVG document, which must be well-formed XML.
+fn texts_of(svg: &str, class: &str) -> Vec<String> {
+    let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
+    doc.descendants()
+        .filter(|n| n.attribute("class") == Some(class))
+        .map(|n| n.text().unwrap_or_default().to_string())
+        .collect()
+}
+
+#[test]
+fn sweep_summary_and_sweep_map_figures_have_a_series_per_layer_and_axes_with_units() {
+    let dir = scratch("plots");
+    ok(beamsep(
+        &dir,
+        &[
+            "plot",
+            "--view",
+            "sweep-summary",
+            "--set",
+            "beam.modes=4",
+            "--steps",
+            "6",
+            "--overlay",
+            "contact.law",
+            "--overlay-values",
+            "plastic",
+            "velocity-matching",
+            "--output",
+            "s.svg",
+        ],
+    ));
+    let svg = std::fs::read_to_string(dir.join("s.svg")).unwrap();
+    assert_eq!(texts_of(&svg, "series").len(), 2, "a series per layer");
+    let titles = texts_of(&svg, "axis-title");
+    assert_eq!(titles[0], "speed (km/h)");
+    assert!(
+        titles[1] == "max contact force (N)" || titles[1] == "max contact force (kN)",
+        "{titles:?}"
+    );
+    assert_eq!(
+        texts_of(&svg, "legend-label"),
+        ["plastic", "velocity-matching"]
+    );
+
+    ok(beamsep(
+        &dir,
+        &[
+            "plot",
+            "--view",
+            "sweep-map",
+            "--set",
+            "beam.modes=4",
+            "--steps",
+            "4",
+            "--param2",
+            "oscillator.stiffness",
+            "--from2",
+            "1e5",
+            "--to2",
+            "3e5",
+            "--steps2",
+            "3",
+            "--field",
+            "summary.min_w_load",
+            "--output",
+            "m.svg",
+        ],
+    ));
+    let svg = std::fs::read_to_string(dir.join("m.svg")).unwrap();
+    assert_eq!(
+        texts_of(&svg, "axis-title"),
+        ["speed (km/h)", "stiffness k (kN/m)"]
+    );
+    // 4 × 3 cells, each a rectangle in one of the colour bins.
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let cells = doc
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("layer"))
+        .flat_map(|g| g.descendants().filter(|n| n.has_tag_name("rect")))
+        .count();
+    assert_eq!(cells, 12);
+    let refused = beamsep(&dir, &["plot", "--view", "sweep-map", "--output", "x.svg"]);
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("give its second key with --param2"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -7,6 +7,7 @@ pub mod line;
 pub mod map;
 pub mod panel;
 pub mod shape;
+pub mod summary;
 pub mod svg;
 
 use anyhow::Context;
@@ -226,11 +227,21 @@ pub fn render(
     height: u32,
 ) -> anyhow::Result<String> {
     let panels = panels(scenario, views, data)?;
+    Ok(render_panels(
+        &figure_title(scenario, data),
+        &panels,
+        width,
+        height,
+    ))
+}
+
+/// Panels stacked under a title, as an SVG document of `width` × `height` px.
+pub fn render_panels(title: &str, panels: &[Panel], width: u32, height: u32) -> String {
     let (width, height) = (f64::from(width), f64::from(height));
     let mut svg = Svg::new(width, height);
     // The title in as many lines as it needs.
     let title_lines = wrap(
-        &figure_title(scenario, data),
+        title,
         ((width - 24.0) / panel::text_width("x", TITLE_FONT)) as usize,
     );
     for (i, line) in title_lines.iter().enumerate() {
@@ -254,7 +265,7 @@ pub fn render(
         );
         svg.close();
     }
-    Ok(svg.finish())
+    svg.finish()
 }
 
 #[cfg(test)]

@@ -1,0 +1,258 @@
+//! A sweep's summaries drawn against the swept value (`beamsep plot --view sweep-summary`): one summary field, e.g.
+//! the peak contact force, as a line per layer; and a 2-D sweep as a map of the field over both swept keys
+//! (`--view sweep-map`), each cell coloured by its value.
+
+use anyhow::bail;
+
+use beamsep_core::simulation::Summary;
+use beamsep_core::sweep::SweepRun;
+
+use super::axis::scaled_unit;
+use super::map::SweepData;
+use super::panel::{Bar, Bars, Curve, Key, LegendEntry, PALETTE, Panel, YAxis};
+use super::svg::Stroke;
+use crate::labels::axis_title;
+use crate::tui::form::unit_of;
+
+/// The units of the summary's fields (SI); a field not listed is drawn without a unit.
+const FIELD_UNITS: [(&str, &str); 4] = [
+    ("max_contact_force", "N"),
+    ("min_contact_force", "N"),
+    ("min_w_load", "m"),
+    ("max_abs_w_midspan", "m"),
+];
+
+/// Colours of the map's value bins, low to high (viridis, readable in grey and by the colour-blind).
+const RAMP: [&str; 6] = [
+    "#440154", "#414487", "#2a788e", "#22a884", "#7ad151", "#fde725",
+];
+
+/// The summary's fields by name, as the JSON documents have them.
+fn summary_fields(summary: &Summary) -> serde_json::Map<String, serde_json::Value> {
+    match serde_json::to_value(summary) {
+        Ok(serde_json::Value::Object(fields)) => fields,
+        _ => serde_json::Map::new(),
+    }
+}
+
+/// `summary.max_contact_force` (or the bare name) checked against the summary's fields: the field's name.
+pub fn field_name(text: &str) -> anyhow::Result<String> {
+    let name = text.strip_prefix("summary.").unwrap_or(text);
+    let fields = summary_fields(&Summary::default());
+    if fields.contains_key(name) {
+        return Ok(name.to_string());
+    }
+    let names: Vec<String> = fields.keys().map(|k| format!("summary.{k}")).collect();
+    let hint = beamsep_core::suggest::did_you_mean(text, names.iter().map(String::as_str))
+        .map(|h| format!("{h} "))
+        .unwrap_or_default();
+    bail!(
+        "--field {text}: not a summary field; {hint}the fields: {}",
+        names.join(", ")
+    )
+}
+
+/// The field of a run, None for a run without a summary (it failed) or one that stopped at a bound.
+fn value_of(run: &SweepRun, field: &str) -> Option<f64> {
+    let summary = run.summary.as_ref().filter(|_| run.complete)?;
+    summary_fields(summary).get(field)?.as_f64()
+}
+
+fn unit_of_field(field: &str) -> &'static str {
+    FIELD_UNITS
+        .iter()
+        .find(|(name, _)| *name == field)
+        .map_or("", |(_, unit)| unit)
+}
+
+/// The field's axis: its title and the scale to the shown unit (kN for forces in the thousands).
+fn field_axis(field: &str, values: impl Iterator<Item = f64>) -> (String, f64) {
+    let largest = values.fold(0.0, |m: f64, v| m.max(v.abs()));
+    let (unit, scale) = scaled_unit(unit_of_field(field), largest);
+    let name = field.replace('_', " ");
+    let title = match unit.as_str() {
+        "" => name,
+        unit => format!("{name} ({unit})"),
+    };
+    (title, scale)
+}
+
+/// The legend entry for runs left out, when there are any.
+fn left_out_entry(count: usize) -> Option<LegendEntry> {
+    (count > 0).then(|| LegendEntry {
+        key: Key::Swatch("#ffffff", 1.0),
+        label: format!("{count} run(s) incomplete or failed: left out"),
+    })
+}
+
+/// The field against the swept value, a line per layer.
+pub fn lines(sweep: &SweepData, field: &str, title: String) -> Panel {
+    let all = sweep.layers.iter().flat_map(|l| &l.runs);
+    let (y_title, y_scale) = field_axis(field, all.clone().filter_map(|r| value_of(r, field)));
+    let largest = sweep.values.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+    let (x_unit, x_scale) = scaled_unit(unit_of(&sweep.param), largest);
+    let mut curves = Vec::new();
+    let mut legend = Vec::new();
+    for (l, layer) in sweep.layers.iter().enumerate() {
+        let stroke = Stroke {
+            color: PALETTE[l % PALETTE.len()],
+            width: 1.6,
+            dash: None,
+        };
+        let name = sweep.labels.get(l).cloned().unwrap_or_default();
+        let points = layer
+            .runs
+            .iter()
+            .filter_map(|r| Some((r.value * x_scale, value_of(r, field)? * y_scale)))
+            .collect();
+        if !name.is_empty() {
+            legend.push(LegendEntry {
+                key: Key::Line(stroke.clone()),
+                label: name.clone(),
+            });
+        }
+        curves.push(Curve {
+            name,
+            points,
+            stroke,
+        });
+    }
+    legend.extend(left_out_entry(
+        all.filter(|r| value_of(r, field).is_none()).count(),
+    ));
+    let (lo, hi) = range(sweep.values.iter().map(|v| v * x_scale));
+    Panel {
+        title,
+        x_title: axis_title(&sweep.param, &x_unit),
+        y_title,
+        x_range: if lo < hi {
+            (lo, hi)
+        } else {
+            (lo - 0.5, hi + 0.5)
+        },
+        y_axis: YAxis::Covering(None),
+        shaded: Vec::new(),
+        bars: Vec::new(),
+        curves,
+        dots: Vec::new(),
+        legend,
+    }
+}
+
+/// A 2-D sweep as a map: the first key across, the second up, each cell coloured by the field's value (in six
+/// equal bins from the least to the greatest).
+pub fn map(sweep: &SweepData, param2: &str, values2: &[f64], field: &str, title: String) -> Panel {
+    let all = sweep.layers.iter().flat_map(|l| &l.runs);
+    let (field_title, scale) = field_axis(field, all.clone().filter_map(|r| value_of(r, field)));
+    let (least, greatest) = range(all.clone().filter_map(|r| value_of(r, field)));
+    let bin = |v: f64| match greatest > least {
+        true => {
+            (((v - least) / (greatest - least) * RAMP.len() as f64) as usize).min(RAMP.len() - 1)
+        }
+        false => 0,
+    };
+    let largest = sweep.values.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+    let (x_unit, x_scale) = scaled_unit(unit_of(&sweep.param), largest);
+    let largest2 = values2.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+    let (y_unit, y_scale) = scaled_unit(unit_of(param2), largest2);
+    let width = spacing(&sweep.values) * x_scale;
+    let height = spacing(values2) * y_scale;
+    let mut bins: Vec<Vec<Bar>> = RAMP.iter().map(|_| Vec::new()).collect();
+    for (layer, &value2) in sweep.layers.iter().zip(values2) {
+        for run in &layer.runs {
+            if let Some(v) = value_of(run, field) {
+                let (x, y) = (run.value * x_scale, value2 * y_scale);
+                bins[bin(v)].push(Bar {
+                    x: (x - width / 2.0, x + width / 2.0),
+                    y: (y - height / 2.0, y + height / 2.0),
+                });
+            }
+        }
+    }
+    let step = (greatest - least) / RAMP.len() as f64;
+    let bin_label = |i: usize| {
+        let (from, to) = (least + step * i as f64, least + step * (i + 1) as f64);
+        format!("{:.4} – {:.4}", from * scale, to * scale)
+    };
+    let mut legend: Vec<LegendEntry> = RAMP
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !bins[*i].is_empty())
+        .map(|(i, &color)| LegendEntry {
+            key: Key::Swatch(color, 1.0),
+            label: bin_label(i),
+        })
+        .collect();
+    legend.insert(
+        0,
+        LegendEntry {
+            key: Key::Swatch("#ffffff", 1.0),
+            label: format!("{field_title}:"),
+        },
+    );
+    legend.extend(left_out_entry(
+        all.filter(|r| value_of(r, field).is_none()).count(),
+    ));
+    let bars = RAMP
+        .iter()
+        .zip(bins)
+        .enumerate()
+        .map(|(i, (&color, bars))| Bars {
+            name: bin_label(i),
+            color,
+            bars,
+        })
+        .collect();
+    let (x_lo, x_hi) = range(sweep.values.iter().map(|v| v * x_scale));
+    let (y_lo, y_hi) = range(values2.iter().map(|v| v * y_scale));
+    Panel {
+        title,
+        x_title: axis_title(&sweep.param, &x_unit),
+        y_title: axis_title(param2, &y_unit),
+        x_range: (x_lo - width / 2.0, x_hi + width / 2.0),
+        y_axis: YAxis::Exact(y_lo - height / 2.0, y_hi + height / 2.0),
+        shaded: Vec::new(),
+        bars,
+        curves: Vec::new(),
+        dots: Vec::new(),
+        legend,
+    }
+}
+
+/// The least and greatest of some numbers ((0, 1) for none).
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
+    if lo <= hi { (lo, hi) } else { (0.0, 1.0) }
+}
+
+/// The spacing of evenly spaced values, or a tenth of a single one (1 for a lone zero).
+fn spacing(values: &[f64]) -> f64 {
+    match values {
+        [first, second, ..] => (second - first).abs(),
+        [only] if *only != 0.0 => only.abs() * 0.1,
+        _ => 1.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_field_is_named_with_or_without_its_prefix_and_a_misspelt_one_gets_the_nearest() {
+        assert_eq!(
+            field_name("summary.max_contact_force").unwrap(),
+            "max_contact_force"
+        );
+        assert_eq!(field_name("min_w_load").unwrap(), "min_w_load");
+        let message = field_name("summary.max_contact_forse")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            message.contains("did you mean 'summary.max_contact_force'?"),
+            "{message}"
+        );
+    }
+}
