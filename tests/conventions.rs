@@ -66,7 +66,7 @@ fn the_manual_page_is_roff_with_every_command() {
     let page = stdout(&beamsep(&std::env::temp_dir(), &["man"]));
     assert!(page.starts_with(".ie \\n(.g .ds Aq"), "{}", &page[..80]);
     assert!(page.contains(".TH beamsep 1"));
-    for command in ["run", "sweep", "plot", "man"] {
+    for command in ["run", "sweep", "merge", "plot", "man"] {
         assert!(
             page.contains(&format!("beamsep\\-{command}(1)")),
             "{command}"

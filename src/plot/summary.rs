@@ -107,7 +107,7 @@ pub fn lines(sweep: &SweepData, field: &str, title: String) -> Panel {
             .collect();
         if !name.is_empty() {
             legend.push(LegendEntry {
-                key: Key::Line(stroke.clone()),
+                key: Key::Line(stroke),
                 label: name.clone(),
             });
         }
