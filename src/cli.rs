@@ -55,7 +55,7 @@ enum Command {
     Convergence(ConvergenceArgs),
     /// List the presets built into the binary and those in a folder.
     Presets(PresetsArgs),
-    /// Draw a view (or several, as panels) as an SVG figure for a paper.
+    /// Draw a view (or several, as panels), or a sweep's summaries, as an SVG figure for a paper.
     Plot(PlotArgs),
     /// List every key a preset may hold: unit, kind, default, range or choices, default sweep range.
     Keys(KeysArgs),

@@ -161,6 +161,23 @@ pub fn format_number(x: f64) -> String {
     }
 }
 
+/// TOML's ``unknown field `lenght`, expected one of `supports`, `length`, …`` with `; did you mean 'length'?` added
+/// when one of the expected fields is near; any other message as it is.
+fn with_field_suggestion(message: &str) -> String {
+    let Some(rest) = message.strip_prefix("unknown field `") else {
+        return message.to_string();
+    };
+    let Some((field, expected)) = rest.split_once('`') else {
+        return message.to_string();
+    };
+    // The expected names are the odd pieces between backticks.
+    let names = expected.split('`').skip(1).step_by(2);
+    match crate::suggest::did_you_mean(field, names) {
+        Some(hint) => format!("{message}; {hint}"),
+        None => message.to_string(),
+    }
+}
+
 impl Scenario {
     /// Reads a preset. `origin` names it in messages (a path, or "built-in preset x"). Unknown keys are refused;
     /// the result is validated.
@@ -173,7 +190,7 @@ impl Scenario {
                 origin: origin.into(),
                 line,
                 column,
-                message: e.message().trim().to_string(),
+                message: with_field_suggestion(e.message().trim()),
             }
         })?;
         scenario.validate().map_err(|e| {

@@ -62,6 +62,18 @@ mod tests {
     use crate::modes::Supports;
 
     #[test]
+    fn a_misspelt_key_in_a_preset_gets_the_nearest_field() {
+        let err = Scenario::from_toml("[beam]\nlenght = 4\n", "typo.toml").unwrap_err();
+        let message = err.to_string();
+        assert!(message.starts_with(
+            "typo.toml:2:1: unknown field `lenght`, expected one of `supports`, `length`"
+        ));
+        assert!(message.ends_with("; did you mean 'length'?"), "{message}");
+        let err = Scenario::from_toml("[beam]\nzzz = 4\n", "typo.toml").unwrap_err();
+        assert!(!err.to_string().contains("did you mean"), "{err}");
+    }
+
+    #[test]
     fn default_round_trips_through_toml() {
         let s = Scenario::default();
         let back = Scenario::from_toml(&s.to_toml(), "test").unwrap();
