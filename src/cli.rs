@@ -248,6 +248,19 @@ struct SweepRangeArgs {
     steps2: usize,
 }
 
+impl SweepRangeArgs {
+    /// Whether any flag of the sweep was given (else the preset's `[sweep]` is the sweep).
+    fn is_given(&self) -> bool {
+        self.param.is_some()
+            || self.from.is_some()
+            || self.to.is_some()
+            || self.steps.is_some()
+            || self.overlay.is_some()
+            || !self.overlay_values.is_empty()
+            || self.param2.is_some()
+    }
+}
+
 #[derive(Args, Debug)]
 struct MergeArgs {
     /// The JSON parts `sweep --shard I/N` wrote, in any order.
@@ -886,7 +899,7 @@ struct PlotArgs {
         default_value = "summary.max_contact_force"
     )]
     field: String,
-    /// The sweep of sweep-summary and sweep-map (the other views draw the preset's [sweep]).
+    /// The sweep of the map, sweep-summary and sweep-map views (default: the preset's [sweep]).
     #[command(flatten)]
     range: SweepRangeArgs,
     /// The SVG file to write (never over an existing file without --force).
@@ -944,6 +957,13 @@ fn plot(args: PlotArgs) -> anyhow::Result<()> {
         return write_new_file(&args.output, args.force, |out| {
             Ok(out.write_all(svg.as_bytes())?)
         });
+    }
+    // The map view draws the sweep the flags describe, as `sweep` runs it.
+    if args.range.is_given() {
+        if args.range.param2.is_some() {
+            bail!("--param2: a 2-D sweep is drawn by --view sweep-map");
+        }
+        scenario = sweep_plan(scenario, &args.range)?.0;
     }
     let views: Vec<ViewName> = match args.view.is_empty() {
         true => plot::default_views(&scenario),

@@ -325,6 +325,28 @@ fn sweep_summary_and_sweep_map_figures_have_a_series_per_layer_and_axes_with_uni
         .flat_map(|g| g.descendants().filter(|n| n.has_tag_name("rect")))
         .count();
     assert_eq!(cells, 12);
+    // The map view draws the sweep the same flags describe, not the preset's.
+    ok(beamsep(
+        &dir,
+        &[
+            "plot",
+            "--view",
+            "map",
+            "--set",
+            "beam.modes=4",
+            "--param",
+            "oscillator.stiffness",
+            "--steps",
+            "4",
+            "--output",
+            "map.svg",
+        ],
+    ));
+    let svg = std::fs::read_to_string(dir.join("map.svg")).unwrap();
+    assert_eq!(
+        texts_of(&svg, "axis-title"),
+        ["position of the oscillator x/L", "stiffness k (kN/m)"]
+    );
     let refused = beamsep(&dir, &["plot", "--view", "sweep-map", "--output", "x.svg"]);
     assert!(String::from_utf8_lossy(&refused.stderr).contains("give its second key with --param2"));
     let _ = std::fs::remove_dir_all(&dir);
