@@ -257,10 +257,10 @@ pub fn write_sweep_csv(
 
 /// The summary's fields as (name, CSV cell), in the order of the JSON document, whatever fields it gains.
 fn summary_cells(summary: &Summary) -> Vec<(String, String)> {
-    let serde_json::Value::Object(fields) =
-        serde_json::to_value(summary).expect("a summary serialises: it holds only numbers")
-    else {
-        unreachable!("a struct serialises as an object")
+    // A struct of numbers always serialises as an object.
+    let fields = match serde_json::to_value(summary) {
+        Ok(serde_json::Value::Object(fields)) => fields,
+        _ => serde_json::Map::new(),
     };
     fields
         .into_iter()
