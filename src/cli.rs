@@ -1,19 +1,19 @@
 //! The headless command line: run, sweep, render and list the same scenarios as the explorer, for scripts.
 
 use std::io::{IsTerminal, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
-use beamsep_core::convergence::{CONVERGED_CHANGE, mode_convergence};
+use beamsep_core::convergence::{CONVERGED_CHANGE, ConvergenceRow, mode_convergence};
 use beamsep_core::keys;
 use beamsep_core::output;
 use beamsep_core::scenario::{Scenario, SetValue, ViewName};
 use beamsep_core::schema;
 use beamsep_core::simulation::{MAX_SAMPLES, Progress, RunOptions, simulate};
-use beamsep_core::sweep::{SweepPlan, SweepProgress};
+use beamsep_core::sweep::{Shard, SweepPlan, SweepProgress};
 
 use crate::atomic_file::{Existing, WriteError, write_atomically};
 use crate::presets::{self, PresetSource};
@@ -27,11 +27,16 @@ use crate::tui::{self, ExplorerOptions, MarkerSet};
 )]
 #[command(
     long_about = "A beam under a moving oscillator that may lose contact and land again.\n\n\
-    With no command, opens the terminal explorer on the built-in default scenario."
+    With no command, opens the terminal explorer: on the built-in default scenario, or on the one the explorer's \
+    options name (`beamsep --preset fig05` is `beamsep tui --preset fig05`)."
 )]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// The explorer's options, for `beamsep` with no command.
+    #[command(flatten)]
+    explore: TuiArgs,
 }
 
 #[derive(Subcommand, Debug)]
@@ -40,18 +45,31 @@ enum Command {
     Tui(TuiArgs),
     /// Run one scenario and write its events, series and summary.
     Run(RunArgs),
-    /// Vary one numeric key and report the separation regions of each run.
+    /// Vary one numeric key (or two) and report each run's separation regions and summary.
     Sweep(SweepArgs),
+    /// Join the parts of a sharded sweep (`sweep --shard I/N`) into the document of the whole sweep.
+    Merge(MergeArgs),
     /// Print one frame of the explorer as plain text.
     Render(RenderArgs),
     /// Run the scenario at several mode counts and compare (the plastic impulse and force peaks depend on N).
     Convergence(ConvergenceArgs),
     /// List the presets built into the binary and those in a folder.
     Presets(PresetsArgs),
-    /// Draw a view (or several, as panels) as an SVG figure for a paper.
+    /// Draw a view (or several, as panels), or a sweep's summaries, as an SVG figure for a paper.
     Plot(PlotArgs),
     /// List every key a preset may hold: unit, kind, default, range or choices, default sweep range.
     Keys(KeysArgs),
+    /// Print a shell completion script (see README for where each shell reads it).
+    Completions(CompletionsArgs),
+    /// Print the manual page (roff), e.g. `beamsep man > ~/.local/share/man/man1/beamsep.1`.
+    Man,
+}
+
+#[derive(Args, Debug)]
+struct CompletionsArgs {
+    /// The shell to complete for.
+    #[arg(value_enum)]
+    shell: clap_complete::Shell,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -64,6 +82,7 @@ enum KeysFormat {
 
 #[derive(Args, Debug)]
 struct KeysArgs {
+    /// A table for people, the keys as JSON, or a JSON Schema of the preset format.
     #[arg(long, value_enum, default_value = "text")]
     format: KeysFormat,
 }
@@ -129,10 +148,10 @@ struct TuiArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
     /// Open on this view instead of the preset's.
-    #[arg(long, value_parser = parse_view)]
+    #[arg(long, value_parser = view_parser())]
     view: Option<ViewName>,
-    /// Plot glyphs; ASCII is chosen when the locale is not UTF-8.
-    #[arg(long, value_parser = parse_marker)]
+    /// Plot glyphs (default: braille, or ascii when the locale is not UTF-8).
+    #[arg(long, value_parser = marker_parser())]
     marker: Option<MarkerSet>,
     /// A folder whose .toml files the preset picker lists (besides the current directory's), and where presets are
     /// saved instead of the current directory.
@@ -140,8 +159,16 @@ struct TuiArgs {
     presets_dir: Option<PathBuf>,
 }
 
-#[derive(Clone, Copy, Debug, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, ValueEnum)]
 enum Format {
+    Json,
+    Csv,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, ValueEnum)]
+enum ConvergenceFormat {
+    /// A table for people, with a note on what converges.
+    Text,
     Json,
     Csv,
 }
@@ -149,8 +176,9 @@ enum Format {
 /// Where a result goes.
 #[derive(Args, Debug)]
 struct OutputArgs {
-    #[arg(long, value_enum, default_value = "json")]
-    format: Format,
+    /// The output format (default: the --output file's extension, .json or .csv, else json).
+    #[arg(long, value_enum)]
+    format: Option<Format>,
     /// Write to this file instead of standard output (never over an existing file without --force).
     #[arg(long, value_name = "FILE")]
     output: Option<PathBuf>,
@@ -174,6 +202,18 @@ struct RunArgs {
 struct SweepArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
+    #[command(flatten)]
+    range: SweepRangeArgs,
+    /// Run only the I-th of N interleaved parts of the sweep (I from 1 to N), as JSON for `beamsep merge`.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<Shard>,
+    #[command(flatten)]
+    output: OutputArgs,
+}
+
+/// What a sweep varies: the key and its values, and the layers (an overlay key, or a second swept key).
+#[derive(Args, Debug, Default)]
+struct SweepRangeArgs {
     /// The numeric key to vary (default: the preset's sweep.param), e.g. oscillator.speed_kmh, oscillator.stiffness,
     /// oscillator.mass_ratio (m_u/m_s at the same total mass); `beamsep keys` lists the sweepable keys.
     #[arg(long, value_name = "KEY")]
@@ -184,31 +224,71 @@ struct SweepArgs {
     /// Last value (default as for --from).
     #[arg(long, allow_negative_numbers = true)]
     to: Option<f64>,
-    /// Number of values from --from to --to.
+    /// Number of values from --from to --to, evenly spaced (default: the preset's sweep.steps).
     #[arg(long)]
     steps: Option<usize>,
     /// A second key whose values are overlaid as layers (default: none unless the preset has one; "" for none).
     #[arg(long, value_name = "KEY")]
     overlay: Option<String>,
-    /// The overlay's values, comma separated, e.g. velocity-matching,plastic.
-    #[arg(long, value_name = "A,B,...", value_delimiter = ',')]
+    /// The overlay's values, comma or space separated: velocity-matching,plastic or velocity-matching plastic.
+    #[arg(long, value_name = "A,B,...", value_delimiter = ',', num_args = 1..)]
     overlay_values: Vec<String>,
-    #[command(flatten)]
-    output: OutputArgs,
+    /// A second numeric key to sweep, for a 2-D sweep: every value of --param at every value of --param2 (not with
+    /// --overlay).
+    #[arg(long, value_name = "KEY", conflicts_with = "overlay")]
+    param2: Option<String>,
+    /// First value of --param2 (default: the key's default sweep range).
+    #[arg(long, allow_negative_numbers = true, requires = "param2")]
+    from2: Option<f64>,
+    /// Last value of --param2 (default: the key's default sweep range).
+    #[arg(long, allow_negative_numbers = true, requires = "param2")]
+    to2: Option<f64>,
+    /// Number of values of --param2 (default: 5).
+    #[arg(long, requires = "param2", default_value_t = 5)]
+    steps2: usize,
+}
+
+impl SweepRangeArgs {
+    /// Whether any flag of the sweep was given (else the preset's `[sweep]` is the sweep).
+    fn is_given(&self) -> bool {
+        self.param.is_some()
+            || self.from.is_some()
+            || self.to.is_some()
+            || self.steps.is_some()
+            || self.overlay.is_some()
+            || !self.overlay_values.is_empty()
+            || self.param2.is_some()
+    }
+}
+
+#[derive(Args, Debug)]
+struct MergeArgs {
+    /// The JSON parts `sweep --shard I/N` wrote, in any order.
+    #[arg(value_name = "PART.json", required = true)]
+    parts: Vec<PathBuf>,
+    /// Write to this file instead of standard output (never over an existing file without --force).
+    #[arg(long, value_name = "FILE")]
+    output: Option<PathBuf>,
+    /// Allow --output to replace an existing file.
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Args, Debug)]
 struct RenderArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// deflection, trajectory, contact, map or shape (default: the preset's view.open).
-    #[arg(long, value_parser = parse_view)]
+    /// The view to draw (default: the preset's view.open).
+    #[arg(long, value_parser = view_parser())]
     view: Option<ViewName>,
+    /// Frame width in columns (at least the explorer's minimum, 60).
     #[arg(long, default_value_t = 80, value_parser = clap::value_parser!(u16).range(1..=1000))]
     width: u16,
+    /// Frame height in rows (at least the explorer's minimum, 16).
     #[arg(long, default_value_t = 24, value_parser = clap::value_parser!(u16).range(1..=1000))]
     height: u16,
-    #[arg(long, value_parser = parse_marker)]
+    /// Plot glyphs (default: braille, or ascii when the locale is not UTF-8).
+    #[arg(long, value_parser = marker_parser())]
     marker: Option<MarkerSet>,
 }
 
@@ -216,17 +296,26 @@ struct RenderArgs {
 struct ConvergenceArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// The mode counts to compare.
-    #[arg(long, value_delimiter = ',', default_values_t = [5, 10, 20, 40, 80])]
+    /// The mode counts to compare, comma or space separated: 5,10,20 or 5 10 20.
+    #[arg(long, value_delimiter = ',', num_args = 1.., default_values_t = [5, 10, 20, 40, 80])]
     modes: Vec<usize>,
-    /// Write JSON instead of a table.
-    #[arg(long)]
+    /// The output format (default: the --output file's extension, .json or .csv, else text).
+    #[arg(long, value_enum)]
+    format: Option<ConvergenceFormat>,
+    /// The same as --format json (kept for older scripts).
+    #[arg(long, hide = true, conflicts_with = "format")]
     json: bool,
+    /// Write to this file instead of standard output (never over an existing file without --force).
+    #[arg(long, value_name = "FILE")]
+    output: Option<PathBuf>,
+    /// Allow --output to replace an existing file.
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Args, Debug)]
 struct PresetsArgs {
-    /// Also list the .toml files of this folder (the current directory's are always listed).
+    /// Also list the .toml files of this folder, which must exist (the current directory's are always listed).
     #[arg(long, value_name = "DIR")]
     dir: Option<PathBuf>,
 }
@@ -244,12 +333,77 @@ fn parse_samples(text: &str) -> Result<usize, String> {
     Ok(samples)
 }
 
-fn parse_view(text: &str) -> Result<ViewName, String> {
-    text.parse()
+/// The views by name; clap lists them in the help and suggests the nearest for a misspelt one.
+fn view_parser() -> impl clap::builder::TypedValueParser<Value = ViewName> {
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(ViewName::ALL.map(ViewName::name)).map(|name| {
+        name.parse::<ViewName>()
+            .expect("a possible value is a view's name")
+    })
 }
 
-fn parse_marker(text: &str) -> Result<MarkerSet, String> {
-    text.parse()
+/// What `plot` draws: a view of the explorer, or a sweep's summaries.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum PlotView {
+    Scenario(ViewName),
+    SweepSummary,
+    SweepMap,
+}
+
+/// The explorer's views and the sweep-summary views by name, listed in the help.
+fn plot_view_parser() -> impl clap::builder::TypedValueParser<Value = PlotView> {
+    use clap::builder::TypedValueParser;
+    let names = ViewName::ALL
+        .map(ViewName::name)
+        .into_iter()
+        .chain(["sweep-summary", "sweep-map"]);
+    clap::builder::PossibleValuesParser::new(names).map(|name| match name.as_str() {
+        "sweep-summary" => PlotView::SweepSummary,
+        "sweep-map" => PlotView::SweepMap,
+        view => PlotView::Scenario(view.parse().expect("a possible value is a view's name")),
+    })
+}
+
+/// The glyph sets by name, listed in the help like [`view_parser`]'s views.
+fn marker_parser() -> impl clap::builder::TypedValueParser<Value = MarkerSet> {
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(MarkerSet::ALL.map(MarkerSet::name)).map(|name| {
+        name.parse::<MarkerSet>()
+            .expect("a possible value is a glyph set's name")
+    })
+}
+
+/// The format the name of an `--output` file gives (`.json`, `.csv`), if any.
+fn format_of_extension<F: ValueEnum>(output: Option<&Path>) -> Option<F> {
+    let extension = output?.extension()?.to_str()?;
+    F::from_str(extension, true).ok()
+}
+
+/// `--format` when given, else the one the `--output` file's extension names, else `default`; a `--format` that
+/// contradicts the extension is refused rather than writing JSON into `x.csv`.
+fn chosen_format<F: ValueEnum + PartialEq + Copy>(
+    given: Option<F>,
+    output: Option<&Path>,
+    default: F,
+) -> anyhow::Result<F> {
+    let by_extension = format_of_extension::<F>(output);
+    match (given, by_extension) {
+        (Some(given), Some(named)) if given != named => bail!(
+            "--format {} contradicts --output {}: give a matching extension or leave --format out",
+            format_name(given),
+            output
+                .map(Path::display)
+                .expect("an extension comes from --output")
+        ),
+        (Some(format), _) | (None, Some(format)) => Ok(format),
+        (None, None) => Ok(default),
+    }
+}
+
+fn format_name(format: impl ValueEnum) -> String {
+    format
+        .to_possible_value()
+        .map_or_else(String::new, |v| v.get_name().to_string())
 }
 
 /// Parses the arguments, runs the command and turns any error into a message on stderr and a non-zero exit.
@@ -282,21 +436,35 @@ fn is_broken_pipe(e: &anyhow::Error) -> bool {
 }
 
 fn execute(cli: Cli) -> anyhow::Result<()> {
-    match cli.command.unwrap_or(Command::Tui(TuiArgs {
-        scenario: ScenarioArgs::default(),
-        view: None,
-        marker: None,
-        presets_dir: None,
-    })) {
+    match cli.command.unwrap_or(Command::Tui(cli.explore)) {
         Command::Tui(args) => explore(args),
         Command::Run(args) => run(args),
         Command::Sweep(args) => sweep(args),
+        Command::Merge(args) => merge(args),
         Command::Render(args) => render(args),
         Command::Convergence(args) => convergence(args),
         Command::Presets(args) => list_presets(args),
         Command::Plot(args) => plot(args),
         Command::Keys(args) => list_keys(args),
+        Command::Completions(args) => completions(args),
+        Command::Man => man_page(),
     }
+}
+
+fn completions(args: CompletionsArgs) -> anyhow::Result<()> {
+    let mut command = <Cli as clap::CommandFactory>::command();
+    let mut out = std::io::stdout().lock();
+    clap_complete::generate(args.shell, &mut command, "beamsep", &mut out);
+    out.flush()?;
+    Ok(())
+}
+
+fn man_page() -> anyhow::Result<()> {
+    let command = <Cli as clap::CommandFactory>::command();
+    let mut out = std::io::stdout().lock();
+    clap_mangen::Man::new(command).render(&mut out)?;
+    out.flush()?;
+    Ok(())
 }
 
 fn list_keys(args: KeysArgs) -> anyhow::Result<()> {
@@ -374,22 +542,98 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
 
 fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     let scenario = args.scenario.scenario()?;
+    let (swept, plan) = sweep_plan(scenario, &args.range)?;
+    let format = chosen_format(
+        args.output.format,
+        args.output.output.as_deref(),
+        Format::Json,
+    )?;
+    if args.shard.is_some() && format != Format::Json {
+        bail!("--shard writes JSON parts for `beamsep merge`: leave out --format csv");
+    }
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let bar = indicatif::ProgressBar::new(plan.part_run_count(args.shard) as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left",
+            )
+            .expect("the progress template is valid"),
+        );
+        bar
+    });
+    let progress = |_: SweepProgress| {
+        if let Some(bar) = &bar {
+            bar.inc(1);
+        }
+    };
+    let layers = plan.run_part(args.shard, &progress, None)?;
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    warn_of_failed_runs(&plan, &layers);
+    let provenance = provenance(&swept);
+    let shard = args.shard;
+    write_output(&args.output, |out, format| match format {
+        Format::Json => Ok(output::write_sweep_json(
+            &plan,
+            &layers,
+            shard,
+            &provenance,
+            out,
+        )?),
+        Format::Csv => Ok(output::write_sweep_csv(&plan, &layers, &provenance, out)?),
+    })
+}
+
+/// A warning on stderr for each run that failed or warned, naming its value and layer.
+fn warn_of_failed_runs(plan: &SweepPlan, layers: &[beamsep_core::sweep::SweepLayer]) {
+    for (layer, run) in layers
+        .iter()
+        .flat_map(|l| l.runs.iter().map(move |r| (l, r)))
+    {
+        let label = match (&layer.overlay_value, layer.value2, &plan.param2) {
+            (Some(value), _, _) => format!(" ({value})"),
+            (None, Some(value2), Some(param2)) => format!(" ({param2} = {value2})"),
+            _ => String::new(),
+        };
+        if let Some(e) = &run.error {
+            eprintln!("warning: {} = {}{label}: {e}", plan.param, run.value);
+        }
+        for w in &run.warnings {
+            eprintln!("warning: {} = {}{label}: {w}", plan.param, run.value);
+        }
+    }
+}
+
+/// The range of a swept key: the flags where given; for another key than the preset's own sweep its default sweep
+/// range, never the preset's.
+fn key_range(
+    key: &str,
+    (from, to): (Option<f64>, Option<f64>),
+    flags: &str,
+) -> anyhow::Result<(f64, f64)> {
+    let sweepable = schema::find(key).filter(|k| k.sweepable);
+    match (from, to, sweepable.map(|k| k.sweep_range)) {
+        (Some(from), Some(to), _) => Ok((from, to)),
+        (from, to, Some(Some((default_from, default_to)))) => {
+            Ok((from.unwrap_or(default_from), to.unwrap_or(default_to)))
+        }
+        (_, _, Some(None)) => {
+            bail!("{key} has no default sweep range: give one with {flags}")
+        }
+        // Not a sweepable key: the plan refuses it, listing the sweepable keys.
+        (_, _, None) => Ok((0.0, 0.0)),
+    }
+}
+
+/// The sweep the flags describe over the scenario's own `[sweep]`, checked: the scenario as swept (its `[sweep]`
+/// section is the sweep that ran, so an output reruns as a preset) and the plan.
+fn sweep_plan(scenario: Scenario, args: &SweepRangeArgs) -> anyhow::Result<(Scenario, SweepPlan)> {
     let mut spec = scenario.sweep.clone();
     if let Some(param) = args.param.as_ref().filter(|p| **p != spec.param) {
-        // Another key than the preset's sweep: its own default range, never the preset's.
         spec.param.clone_from(param);
-        let sweepable = schema::find(param).filter(|k| k.sweepable);
-        match (args.from, args.to, sweepable.map(|k| k.sweep_range)) {
-            (Some(from), Some(to), _) => (spec.from, spec.to) = (from, to),
-            (from, to, Some(Some((default_from, default_to)))) => {
-                (spec.from, spec.to) = (from.unwrap_or(default_from), to.unwrap_or(default_to));
-            }
-            (_, _, Some(None)) => {
-                bail!("--param {param} has no default sweep range: give one with --from and --to")
-            }
-            // Not a sweepable key: the plan below refuses it, listing the sweepable keys.
-            (_, _, None) => {}
-        }
+        (spec.from, spec.to) = key_range(param, (args.from, args.to), "--from and --to")
+            .with_context(|| format!("--param {param}"))?;
     } else {
         spec.from = args.from.unwrap_or(spec.from);
         spec.to = args.to.unwrap_or(spec.to);
@@ -414,60 +658,77 @@ fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         }
         None if !args.overlay_values.is_empty() => bail!("--overlay-values needs --overlay KEY"),
         // A sweep named on the command line has no overlay unless it asks for one.
-        None if args.param.is_some() => spec.overlay.clear(),
+        None if args.param.is_some() || args.param2.is_some() => spec.overlay.clear(),
         None => {}
     }
-    let overlay = (!spec.overlay.is_empty())
-        .then_some((spec.overlay.as_str(), spec.overlay_values.as_slice()));
-    let plan = SweepPlan::new(&scenario, &spec.param, &spec.values(), overlay)?;
-    let bar = std::io::stderr().is_terminal().then(|| {
-        let bar = indicatif::ProgressBar::new(plan.run_count() as u64);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left",
+    let plan = match &args.param2 {
+        Some(param2) => {
+            if args.steps2 == 0 {
+                bail!("--steps2 must be at least 1");
+            }
+            let (from2, to2) = key_range(param2, (args.from2, args.to2), "--from2 and --to2")
+                .with_context(|| format!("--param2 {param2}"))?;
+            let second = beamsep_core::scenario::Sweep {
+                param: param2.clone(),
+                from: from2,
+                to: to2,
+                steps: args.steps2,
+                ..spec.clone()
+            };
+            SweepPlan::grid(
+                &scenario,
+                (&spec.param, &spec.values()),
+                (param2, &second.values()),
             )
-            .expect("the progress template is valid"),
-        );
-        bar
-    });
-    let progress = |_: SweepProgress| {
-        if let Some(bar) = &bar {
-            bar.inc(1);
+            .with_context(|| format!("--param2 {param2}"))?
+        }
+        None => {
+            let overlay = (!spec.overlay.is_empty())
+                .then_some((spec.overlay.as_str(), spec.overlay_values.as_slice()));
+            SweepPlan::new(&scenario, &spec.param, &spec.values(), overlay)?
         }
     };
-    let layers = plan.run(&progress, None)?;
-    if let Some(bar) = bar {
-        bar.finish_and_clear();
-    }
-    for (layer, run) in layers
-        .iter()
-        .flat_map(|l| l.runs.iter().map(move |r| (l, r)))
-    {
-        let label = layer
-            .overlay_value
-            .as_deref()
-            .map(|v| format!(" ({v})"))
-            .unwrap_or_default();
-        if let Some(e) = &run.error {
-            eprintln!("warning: {} = {}{label}: {e}", plan.param, run.value);
-        }
-        for w in &run.warnings {
-            eprintln!("warning: {} = {}{label}: {w}", plan.param, run.value);
-        }
-    }
-    // The scenario as swept: its [sweep] section is the sweep that ran, so the output reruns as a preset.
     let swept = Scenario {
         sweep: spec,
         ..scenario
     };
-    let provenance = provenance(&swept);
-    write_output(&args.output, |out, format| match format {
-        Format::Json => Ok(output::write_sweep_json(&plan, &layers, &provenance, out)?),
-        Format::Csv => Ok(output::write_sweep_csv(&plan, &layers, &provenance, out)?),
-    })
+    Ok((swept, plan))
+}
+
+fn merge(args: MergeArgs) -> anyhow::Result<()> {
+    let parts = args
+        .parts
+        .iter()
+        .map(|path| {
+            let text =
+                std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
+            Ok((path.display().to_string(), text))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let merged = output::merge_sweep_parts(&parts)?;
+    match &args.output {
+        Some(path) => write_new_file(
+            path,
+            args.force,
+            |out| Ok(out.write_all(merged.as_bytes())?),
+        ),
+        None => {
+            let mut out = std::io::stdout().lock();
+            out.write_all(merged.as_bytes())?;
+            Ok(out.flush()?)
+        }
+    }
 }
 
 fn render(args: RenderArgs) -> anyhow::Result<()> {
+    use tui::view::{MIN_HEIGHT, MIN_WIDTH};
+    if args.width < MIN_WIDTH || args.height < MIN_HEIGHT {
+        bail!(
+            "--width {} --height {}: a frame needs at least {MIN_WIDTH} columns and {MIN_HEIGHT} rows",
+            args.width,
+            args.height
+        );
+    }
     let scenario = args.scenario.scenario()?;
     let view = args.view.unwrap_or(scenario.view.open);
     let frame = tui::render_frame(
@@ -494,17 +755,32 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
             .with_context(|| format!("--modes {modes}"))?;
     }
     let rows = mode_convergence(&scenario, &args.modes)?;
-    let mut out = std::io::stdout().lock();
-    if args.json {
-        output::write_convergence_json(&rows, &provenance(&scenario), &mut out)?;
-        return Ok(());
+    let given = args.format.or(args.json.then_some(ConvergenceFormat::Json));
+    let format = chosen_format(given, args.output.as_deref(), ConvergenceFormat::Text)?;
+    let provenance = provenance(&scenario);
+    let write = |out: &mut dyn Write| match format {
+        ConvergenceFormat::Json => Ok(output::write_convergence_json(&rows, &provenance, out)?),
+        ConvergenceFormat::Csv => Ok(output::write_convergence_csv(&rows, &provenance, out)?),
+        ConvergenceFormat::Text => write_convergence_table(&rows, out),
+    };
+    match &args.output {
+        Some(path) => write_new_file(path, args.force, write),
+        None => {
+            let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+            write(&mut out)?;
+            Ok(out.flush()?)
+        }
     }
+}
+
+/// The convergence rows as a table for people, and what they mean.
+fn write_convergence_table(rows: &[ConvergenceRow], out: &mut dyn Write) -> anyhow::Result<()> {
     writeln!(
         out,
         "{:>5}  {:>21}  {:>5}  {:>12}  {:>15}  {:>13}  {:>6}",
         "modes", "first flight x/L", "count", "min w (mm)", "max f_c (N)", "1st impulse", "steps"
     )?;
-    for r in &rows {
+    for r in rows {
         let flight = r.first_separation.map_or("none".to_string(), |i| {
             format!("{:.4} - {:.4}", i.xi_start, i.xi_end)
         });
@@ -573,6 +849,18 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
 }
 
 fn list_presets(args: PresetsArgs) -> anyhow::Result<()> {
+    if let Some(dir) = &args.dir
+        && !dir.is_dir()
+    {
+        bail!(
+            "--dir {}: {}",
+            dir.display(),
+            match dir.exists() {
+                true => "not a folder",
+                false => "no such folder",
+            }
+        );
+    }
     let mut out = std::io::stdout().lock();
     for group in presets::catalog(args.dir.as_deref()) {
         let Some(dir) = &group.dir else {
@@ -621,13 +909,14 @@ fn write_output(
     args: &OutputArgs,
     write: impl FnOnce(&mut dyn Write, Format) -> anyhow::Result<()>,
 ) -> anyhow::Result<()> {
+    let format = chosen_format(args.format, args.output.as_deref(), Format::Json)?;
     let Some(path) = &args.output else {
         let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-        write(&mut out, args.format)?;
+        write(&mut out, format)?;
         out.flush()?;
         return Ok(());
     };
-    write_new_file(path, args.force, |out| write(out, args.format))
+    write_new_file(path, args.force, |out| write(out, format))
 }
 
 /// Writes a file given on the command line (`--output`) atomically, never over an existing one without --force; the
@@ -658,10 +947,21 @@ fn write_new_file(
 struct PlotArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// deflection, trajectory, contact, map or shape; several, comma separated, are stacked as panels (default: the
-    /// paper's layout for a figure preset, else the preset's view.open).
-    #[arg(long, value_parser = parse_view, value_delimiter = ',', value_name = "VIEW[,VIEW...]")]
-    view: Vec<ViewName>,
+    /// The views to draw; several, comma or space separated, are stacked as panels (default: the paper's layout for
+    /// a figure preset, else the preset's view.open). sweep-summary draws --field against the swept value, a line
+    /// per layer; sweep-map draws a 2-D sweep (--param2) as a map of --field; each is drawn alone.
+    #[arg(long, value_parser = plot_view_parser(), value_delimiter = ',', num_args = 1.., value_name = "VIEW[,VIEW...]")]
+    view: Vec<PlotView>,
+    /// The summary field sweep-summary and sweep-map draw, e.g. summary.min_w_load.
+    #[arg(
+        long,
+        value_name = "summary.FIELD",
+        default_value = "summary.max_contact_force"
+    )]
+    field: String,
+    /// The sweep of the map, sweep-summary and sweep-map views (default: the preset's [sweep]).
+    #[command(flatten)]
+    range: SweepRangeArgs,
     /// The SVG file to write (never over an existing file without --force).
     #[arg(long, value_name = "FILE.svg")]
     output: PathBuf,
@@ -702,10 +1002,39 @@ fn plot(args: PlotArgs) -> anyhow::Result<()> {
             text => format!("{text}; with {edits}"),
         };
     }
-    let views = if args.view.is_empty() {
-        plot::default_views(&scenario)
-    } else {
-        args.view.clone()
+    let sweep_view = args
+        .view
+        .iter()
+        .copied()
+        .find(|v| !matches!(v, PlotView::Scenario(_)));
+    if let Some(view) = sweep_view {
+        if args.view.len() > 1 {
+            bail!(
+                "--view: sweep-summary and sweep-map are drawn alone, not as a panel of other views"
+            );
+        }
+        let svg = sweep_figure(scenario, &args, view)?;
+        return write_new_file(&args.output, args.force, |out| {
+            Ok(out.write_all(svg.as_bytes())?)
+        });
+    }
+    // The map view draws the sweep the flags describe, as `sweep` runs it.
+    if args.range.is_given() {
+        if args.range.param2.is_some() {
+            bail!("--param2: a 2-D sweep is drawn by --view sweep-map");
+        }
+        scenario = sweep_plan(scenario, &args.range)?.0;
+    }
+    let views: Vec<ViewName> = match args.view.is_empty() {
+        true => plot::default_views(&scenario),
+        false => args
+            .view
+            .iter()
+            .filter_map(|v| match v {
+                PlotView::Scenario(view) => Some(*view),
+                _ => None,
+            })
+            .collect(),
     };
     let panels = views.len() as u32;
     let height = args.height.unwrap_or(plot::PANEL_HEIGHT * panels);
@@ -723,4 +1052,66 @@ fn plot(args: PlotArgs) -> anyhow::Result<()> {
     write_new_file(&args.output, args.force, |out| {
         Ok(out.write_all(svg.as_bytes())?)
     })
+}
+
+/// The SVG of `plot --view sweep-summary` or `sweep-map`: the sweep the flags describe, run, and its summary field
+/// drawn.
+fn sweep_figure(scenario: Scenario, args: &PlotArgs, view: PlotView) -> anyhow::Result<String> {
+    use crate::plot::{self, map::SweepData, summary};
+    let field = summary::field_name(&args.field)?;
+    if view == PlotView::SweepMap && args.range.param2.is_none() {
+        bail!("--view sweep-map draws a 2-D sweep: give its second key with --param2");
+    }
+    let (swept, plan) = sweep_plan(scenario, &args.range)?;
+    let layers = plan.run(&|_| {}, None)?;
+    warn_of_failed_runs(&plan, &layers);
+    let labels = match (&plan.param2, plan.overlay.is_some()) {
+        (Some(param2), _) => plan
+            .layer_labels()
+            .into_iter()
+            .map(|l| {
+                format!(
+                    "{} {}",
+                    crate::labels::axis_title(param2, ""),
+                    l.unwrap_or_default()
+                )
+            })
+            .collect(),
+        (None, true) => crate::labels::layer_labels(&swept),
+        (None, false) => vec![String::new()],
+    };
+    let values2: Vec<f64> = layers.iter().filter_map(|l| l.value2).collect();
+    let data = SweepData {
+        param: plan.param.clone(),
+        values: plan.values.clone(),
+        layers,
+        labels,
+    };
+    let title = match swept.description.as_str() {
+        "" => format!("{} against {}", args.field, plan.param),
+        text => format!("{text}: {} against {}", args.field, plan.param),
+    };
+    let panel = match (&plan.param2, view) {
+        (Some(param2), PlotView::SweepMap) => {
+            summary::map(&data, param2, &values2, &field, args.field.clone())
+        }
+        _ => summary::lines(&data, &field, args.field.clone()),
+    };
+    let height = args.height.unwrap_or(plot::PANEL_HEIGHT);
+    Ok(plot::render_panels(&title, &[panel], args.width, height))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn explorer_options_without_a_command_open_the_explorer() {
+        let cli = Cli::try_parse_from(["beamsep", "--preset", "fig05", "--view", "map"]).unwrap();
+        assert!(cli.command.is_none());
+        assert_eq!(cli.explore.scenario.preset.as_deref(), Some("fig05"));
+        assert_eq!(cli.explore.view, Some(ViewName::Map));
+        // The explorer's options belong before no command, not before another one.
+        assert!(Cli::try_parse_from(["beamsep", "--preset", "fig05", "run"]).is_err());
+    }
 }
