@@ -270,7 +270,7 @@ fn a_misspelt_preset_or_choice_gets_the_nearest_valid_ones() {
     assert_refused(
         &output,
         &[
-            "contact.law = 'plastik': 'plastik' is not one of bilateral, velocity-matching, plastic, restitution; \
+            "contact.law = 'plastik': 'plastik' is not one of bilateral, velocity-matching, plastic, restitution, hertz; \
              did you mean 'plastic'?",
         ],
     );
