@@ -13,17 +13,21 @@ use beamsep::tui::MarkerSet;
 use beamsep::tui::app::{App, AppConfig};
 use beamsep::tui::runtime::settle;
 use beamsep::tui::view;
-use beamsep_core::scenario::{Scenario, ViewName};
+use beamsep::view_section::{View, ViewName};
+use beamsep_core::scenario::Scenario;
 
 fn main() {
     divan::main();
 }
 
 static SETTLED: LazyLock<App> = LazyLock::new(|| {
-    let mut scenario = Scenario::default();
-    scenario.view.open = ViewName::Map;
+    let view = View {
+        open: ViewName::Map,
+        ..View::default()
+    };
     let mut app = App::new(
-        scenario,
+        Scenario::default(),
+        view,
         AppConfig {
             marker: MarkerSet::Braille,
             color: true,
@@ -40,9 +44,9 @@ static FOUR_LAYERS: LazyLock<App> = LazyLock::new(|| {
         .into_iter()
         .find(|p| p.name == "fig10")
         .expect("fig10 is built in");
-    let mut scenario = preset.scenario;
-    scenario.view.open = ViewName::Map;
-    let mut app = App::new(scenario, AppConfig::plain(MarkerSet::Braille));
+    let mut view = preset.view;
+    view.open = ViewName::Map;
+    let mut app = App::new(preset.scenario, view, AppConfig::plain(MarkerSet::Braille));
     app.config.color = true;
     settle(&mut app);
     app
@@ -52,10 +56,9 @@ static FOUR_LAYERS: LazyLock<App> = LazyLock::new(|| {
 #[divan::bench(args = ViewName::ALL)]
 fn frame_200x60(bencher: Bencher, view: ViewName) {
     let mut app = SETTLED.clone();
-    app.scenario.view.open = view;
+    app.view.open = view;
     if view == ViewName::Shape {
-        app.scenario.view.playback_time =
-            0.5 * app.main.shown.as_ref().map_or(0.0, |s| s.run.t_end);
+        app.view.playback_time = 0.5 * app.main.shown.as_ref().map_or(0.0, |s| s.run.t_end);
     }
     bencher.bench_local(|| {
         let Ok(mut terminal) = Terminal::new(TestBackend::new(200, 60));
@@ -68,7 +71,7 @@ fn frame_200x60(bencher: Bencher, view: ViewName) {
 #[divan::bench]
 fn ascii_trajectory_200x60(bencher: Bencher) {
     let mut app = SETTLED.clone();
-    app.scenario.view.open = ViewName::Trajectory;
+    app.view.open = ViewName::Trajectory;
     app.config.marker = MarkerSet::Ascii;
     bencher.bench_local(|| {
         let Ok(mut terminal) = Terminal::new(TestBackend::new(200, 60));

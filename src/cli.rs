@@ -7,10 +7,11 @@ use std::process::ExitCode;
 use anyhow::{Context, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+use crate::view_section::{View, ViewName};
 use beamsep_core::convergence::mode_convergence;
 use beamsep_core::keys;
 use beamsep_core::output;
-use beamsep_core::scenario::{Scenario, SetValue, ViewName};
+use beamsep_core::scenario::{Scenario, SetValue};
 use beamsep_core::schema;
 use beamsep_core::simulation::{MAX_SAMPLES, RunOptions, simulate};
 use beamsep_core::sweep::{SweepPlan, SweepProgress};
@@ -83,17 +84,18 @@ impl ScenarioArgs {
     /// The preset with every `--set` applied, then validated once: the order of the assignments never matters. A
     /// value that does not even parse fails at once, naming its `--set`.
     fn scenario(&self) -> anyhow::Result<Scenario> {
-        self.scenario_and_text().map(|(scenario, _)| scenario)
+        self.scenario_and_text().map(|(scenario, _, _)| scenario)
     }
 
-    /// The scenario, and the text of the preset it came from (None for the default scenario).
-    fn scenario_and_text(&self) -> anyhow::Result<(Scenario, Option<String>)> {
-        let (mut scenario, text) = match &self.preset {
+    /// The scenario, the explorer's `[view]` settings (a `--set view.…` edits those), and the text of the preset it
+    /// came from (None for the default scenario).
+    fn scenario_and_text(&self) -> anyhow::Result<(Scenario, View, Option<String>)> {
+        let (mut scenario, mut view, text) = match &self.preset {
             Some(spec) => {
                 let loaded = presets::load_with_text(spec)?;
-                (loaded.scenario, Some(loaded.text))
+                (loaded.scenario, loaded.view, Some(loaded.text))
             }
-            None => (Scenario::default(), None),
+            None => (Scenario::default(), View::default(), None),
         };
         for assignment in &self.set {
             let Some((key, value)) = assignment.split_once('=') else {
@@ -101,9 +103,13 @@ impl ScenarioArgs {
                     "--set {assignment}: expected KEY=VALUE, e.g. --set oscillator.speed_kmh=260"
                 );
             };
-            scenario
-                .assign(key.trim(), value)
-                .with_context(|| format!("--set {assignment}"))?;
+            let key = key.trim();
+            if key.starts_with("view.") {
+                view.set(key, value)
+            } else {
+                scenario.assign(key, value)
+            }
+            .with_context(|| format!("--set {assignment}"))?;
         }
         if let Err(error) = scenario.validate() {
             let named: Vec<String> = self
@@ -120,7 +126,7 @@ impl ScenarioArgs {
                 false => anyhow::Error::new(error).context(named.join(", ")),
             });
         }
-        Ok((scenario, text))
+        Ok((scenario, view, text))
     }
 }
 
@@ -316,12 +322,13 @@ fn list_keys(args: KeysArgs) -> anyhow::Result<()> {
 }
 
 fn explore(args: TuiArgs) -> anyhow::Result<()> {
-    let (mut scenario, original) = args.scenario.scenario_and_text()?;
-    if let Some(view) = args.view {
-        scenario.view.open = view;
+    let (scenario, mut view, original) = args.scenario.scenario_and_text()?;
+    if let Some(open) = args.view {
+        view.open = open;
     }
     tui::run_explorer(
         scenario,
+        view,
         ExplorerOptions {
             marker: MarkerSet::resolve(args.marker),
             presets_dir: args.presets_dir,
@@ -446,11 +453,13 @@ fn sweep(args: SweepArgs) -> anyhow::Result<()> {
 }
 
 fn render(args: RenderArgs) -> anyhow::Result<()> {
-    let scenario = args.scenario.scenario()?;
-    let view = args.view.unwrap_or(scenario.view.open);
+    let (scenario, mut view, _) = args.scenario.scenario_and_text()?;
+    if let Some(open) = args.view {
+        view.open = open;
+    }
     let frame = tui::render_frame(
         &scenario,
-        view,
+        &view,
         args.width,
         args.height,
         MarkerSet::resolve(args.marker),
@@ -633,7 +642,7 @@ fn plot(args: PlotArgs) -> anyhow::Result<()> {
             args.output.display()
         );
     }
-    let mut scenario = args.scenario.scenario()?;
+    let (mut scenario, view, _) = args.scenario.scenario_and_text()?;
     // The preset's description says what it shows; edits change that, and the title says which were made.
     if !args.scenario.set.is_empty() {
         let edits = args.scenario.set.join(", ");
@@ -643,7 +652,7 @@ fn plot(args: PlotArgs) -> anyhow::Result<()> {
         };
     }
     let views = if args.view.is_empty() {
-        plot::default_views(&scenario)
+        plot::default_views(&scenario, &view)
     } else {
         args.view.clone()
     };
@@ -655,7 +664,7 @@ fn plot(args: PlotArgs) -> anyhow::Result<()> {
             plot::MIN_PANEL_HEIGHT * panels
         );
     }
-    let data = plot::compute(&scenario, &views)?;
+    let data = plot::compute(&scenario, &view, &views)?;
     for warning in data.warnings() {
         eprintln!("warning: {warning}");
     }

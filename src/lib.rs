@@ -6,3 +6,4 @@ pub mod labels;
 pub mod plot;
 pub mod presets;
 pub mod tui;
+pub mod view_section;

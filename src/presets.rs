@@ -5,7 +5,9 @@ use std::path::{Path, PathBuf};
 
 use toml_edit::{Array, DocumentMut, Item, Table, TableLike, Value};
 
-use beamsep_core::scenario::{Scenario, ScenarioError, View};
+use beamsep_core::scenario::{Scenario, ScenarioError};
+
+use crate::view_section::{self, View};
 
 use crate::atomic_file::{Existing, WriteError, write_atomically};
 
@@ -24,6 +26,8 @@ pub struct Preset {
     pub description: String,
     pub source: PresetSource,
     pub scenario: Scenario,
+    /// Its `[view]` section.
+    pub view: View,
 }
 
 /// (file stem, text) of every file in `presets/`, compiled in.
@@ -46,12 +50,13 @@ pub fn built_in() -> Vec<Preset> {
     BUILT_IN
         .iter()
         .filter_map(|(name, text)| {
-            let scenario = Scenario::from_toml(text, &format!("built-in preset {name}")).ok()?;
+            let (scenario, view) = parse(text, &format!("built-in preset {name}")).ok()?;
             Some(Preset {
                 name: name.to_string(),
                 description: scenario.description.clone(),
                 source: PresetSource::BuiltIn,
                 scenario,
+                view,
             })
         })
         .collect()
@@ -68,11 +73,21 @@ pub fn built_in_text(name: &str) -> Option<&'static str> {
 /// Why a preset could not be loaded: always names the file, and the line and column of a syntax error.
 pub type PresetError = ScenarioError;
 
-/// A preset as read: the scenario, and the text it was read from (a save keeps that text's comments and order).
+/// A preset as read: the scenario, the explorer's view settings, and the text it was read from (a save keeps that
+/// text's comments and order).
 #[derive(Clone, Debug, PartialEq)]
 pub struct LoadedPreset {
     pub scenario: Scenario,
+    pub view: View,
     pub text: String,
+}
+
+/// Reads a preset's text: the `[view]` section here, the rest by the core (with the view's lines blanked, so that an
+/// error anywhere says the line and column of the file). `origin` names it in messages.
+pub fn parse(text: &str, origin: &str) -> Result<(Scenario, View), ScenarioError> {
+    let view = View::from_toml(text, origin)?;
+    let scenario = Scenario::from_toml(&view_section::without_view(text), origin)?;
+    Ok((scenario, view))
 }
 
 /// Reads a preset file; `spec` may also name a built-in preset (`fig03a`) when no such file exists.
@@ -94,9 +109,10 @@ pub fn load_with_text(spec: &str) -> Result<LoadedPreset, PresetError> {
 /// A built-in preset by name, with its text.
 pub fn load_built_in(name: &str) -> Option<LoadedPreset> {
     let text = built_in_text(name)?;
-    let scenario = Scenario::from_toml(text, &format!("built-in preset {name}")).ok()?;
+    let (scenario, view) = parse(text, &format!("built-in preset {name}")).ok()?;
     Some(LoadedPreset {
         scenario,
+        view,
         text: text.to_string(),
     })
 }
@@ -119,8 +135,10 @@ pub fn load_file_with_text(path: &Path) -> Result<LoadedPreset, PresetError> {
             message: "the file is empty (a preset needs at least a name or one section)".into(),
         });
     }
+    let (scenario, view) = parse(&text, &origin)?;
     Ok(LoadedPreset {
-        scenario: Scenario::from_toml(&text, &origin)?,
+        scenario,
+        view,
         text,
     })
 }
@@ -228,10 +246,11 @@ fn looks_like_a_preset(path: &Path) -> bool {
     let Ok(text) = std::fs::read_to_string(path) else {
         return false;
     };
-    let sections: Vec<String> = Scenario::keys()
+    let sections: Vec<String> = beamsep_core::schema::KEYS
         .iter()
-        .filter_map(|key| {
-            key.split_once('.')
+        .filter_map(|spec| {
+            spec.key
+                .split_once('.')
                 .map(|(section, _)| format!("[{section}]"))
         })
         .collect();
@@ -268,8 +287,8 @@ pub fn preset_document(scenario: &Scenario, view: &View, original: Option<&str>)
     let fresh = document_of(scenario, view);
     let base = original.and_then(|text| {
         let document = text.parse::<DocumentMut>().ok()?;
-        let loaded = Scenario::from_toml(text, "the original preset").ok()?;
-        Some((document, document_of(&loaded, &loaded.view)))
+        let (loaded, loaded_view) = parse(text, "the original preset").ok()?;
+        Some((document, document_of(&loaded, &loaded_view)))
     });
     match base {
         Some((mut document, loaded)) => {
@@ -288,16 +307,11 @@ pub fn preset_document(scenario: &Scenario, view: &View, original: Option<&str>)
     }
 }
 
-/// The scenario with `view` in place of its own, as a TOML document in the scenario's key order.
+/// The scenario and then `view`, as a TOML document in the scenario's key order.
 fn document_of(scenario: &Scenario, view: &View) -> DocumentMut {
-    let scenario = Scenario {
-        view: view.clone(),
-        ..scenario.clone()
-    };
-    scenario
-        .to_toml()
+    format!("{}\n{}", scenario.to_toml(), view.to_toml())
         .parse()
-        .expect("the serialised scenario is valid TOML")
+        .expect("the serialised scenario and view are valid TOML")
 }
 
 /// Writes into `target` every value of `fresh` that differs from `base` (the values `target` stood for), keeping the

@@ -911,7 +911,7 @@ fn saving_replaces_the_file_by_a_rename_and_reads_back() {
     let scratch = Scratch::new("save");
     let target = scratch.path().join("mine.toml");
     let mut scenario = Scenario::default();
-    let text = |s: &Scenario| presets::preset_document(s, &s.view, None);
+    let text = |s: &Scenario| presets::preset_document(s, &Default::default(), None);
     presets::save(&text(&scenario), &target, false).unwrap();
     let first = std::fs::read_to_string(&target).unwrap();
     scenario.set("oscillator.speed_kmh", "200").unwrap();

@@ -17,8 +17,8 @@ fn readme_figures_match_what_plot_draws() {
         .iter()
         .filter(|p| p.name.starts_with("fig"))
     {
-        let views = default_views(&preset.scenario);
-        let data = plot::compute(&preset.scenario, &views).expect("the preset runs");
+        let views = default_views(&preset.scenario, &preset.view);
+        let data = plot::compute(&preset.scenario, &preset.view, &views).expect("the preset runs");
         let svg = plot::render(
             &preset.scenario,
             &views,

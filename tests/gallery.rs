@@ -28,6 +28,7 @@ const HEIGHT: u16 = 30;
 fn frame(preset: &presets::Preset) -> String {
     let mut app = App::new(
         preset.scenario.clone(),
+        preset.view.clone(),
         AppConfig::plain(MarkerSet::Braille),
     );
     settle(&mut app);

@@ -9,7 +9,6 @@ use std::process::Command;
 
 use beamsep::presets;
 use beamsep_core::keys;
-use beamsep_core::scenario::Scenario;
 
 const START: &str = "<!-- KEYS START: written by tests/keys.rs -->";
 const END: &str = "<!-- KEYS END -->";
@@ -46,7 +45,8 @@ fn keys_json_lists_every_preset_key_with_the_documented_fields() {
     let rows: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON");
     let rows = rows.as_array().expect("an array");
     let listed: Vec<&str> = rows.iter().map(|r| r["key"].as_str().unwrap()).collect();
-    assert_eq!(listed, Scenario::keys());
+    let every: Vec<&str> = beamsep_core::schema::KEYS.iter().map(|k| k.key).collect();
+    assert_eq!(listed, every);
     for key in [
         "name",
         "description",
@@ -144,7 +144,7 @@ fn the_json_schema_refuses_what_the_reader_refuses() {
             "the schema accepts {text:?}"
         );
         assert!(
-            Scenario::from_toml(text, "p.toml").is_err(),
+            beamsep::presets::parse(text, "p.toml").is_err(),
             "the reader accepts {text:?}"
         );
     }

@@ -6,19 +6,26 @@ use std::process::Command;
 
 use beamsep::plot::{self, default_views};
 use beamsep::presets;
-use beamsep_core::scenario::{Scenario, ViewName};
+use beamsep::view_section::{View, ViewName};
+use beamsep_core::scenario::Scenario;
 
-/// The scenario of a built-in preset, edited by `sets`.
-fn scenario(preset: &str, sets: &[(&str, &str)]) -> Scenario {
-    let mut scenario = presets::load(preset).expect("the built-in preset loads");
+/// A built-in preset (its scenario and view settings), edited by `sets`.
+fn scenario(preset: &str, sets: &[(&str, &str)]) -> (Scenario, View) {
+    let loaded = presets::load_with_text(preset).expect("the built-in preset loads");
+    let (mut scenario, mut view) = (loaded.scenario, loaded.view);
     for (key, value) in sets {
-        scenario.set(key, value).expect("a valid edit");
+        if key.starts_with("view.") {
+            view.set(key, value)
+        } else {
+            scenario.set(key, value)
+        }
+        .expect("a valid edit");
     }
-    scenario
+    (scenario, view)
 }
 
-fn svg(scenario: &Scenario, views: &[ViewName]) -> String {
-    let data = plot::compute(scenario, views).expect("the runs succeed");
+fn svg((scenario, view): &(Scenario, View), views: &[ViewName]) -> String {
+    let data = plot::compute(scenario, view, views).expect("the runs succeed");
     let text = plot::render(scenario, views, &data, 800, 440 * views.len() as u32)
         .expect("the figure renders");
     let doc = roxmltree::Document::parse(&text).expect("the SVG is well-formed XML");
@@ -145,8 +152,8 @@ fn each_view_draws_one_series_per_curve_of_each_run() {
 #[test]
 fn the_comparison_run_is_dashed_and_the_flights_are_shaded() {
     let fig05 = scenario("fig05", &[]);
-    let data = plot::compute(&fig05, &[ViewName::Deflection]).unwrap();
-    let text = plot::render(&fig05, &[ViewName::Deflection], &data, 800, 440).unwrap();
+    let data = plot::compute(&fig05.0, &fig05.1, &[ViewName::Deflection]).unwrap();
+    let text = plot::render(&fig05.0, &[ViewName::Deflection], &data, 800, 440).unwrap();
     let doc = roxmltree::Document::parse(&text).unwrap();
     let dashed: Vec<bool> = with_class(&doc, "g", "series")
         .iter()
@@ -179,7 +186,7 @@ fn the_comparison_run_is_dashed_and_the_flights_are_shaded() {
 #[test]
 fn axes_have_units_and_round_ticks_at_their_values() {
     let fig05 = scenario("fig05", &[]);
-    let views = default_views(&fig05);
+    let views = default_views(&fig05.0, &fig05.1);
     assert_eq!(views, [ViewName::Deflection, ViewName::Contact]);
     let text = svg(&fig05, &views);
     let doc = roxmltree::Document::parse(&text).unwrap();
@@ -225,7 +232,8 @@ fn the_figure_presets_choose_the_papers_layout() {
         ("fig07", &[ViewName::Deflection][..]),
         ("fig08", &[ViewName::Map][..]),
     ] {
-        assert_eq!(default_views(&scenario(preset, &[])), views, "{preset}");
+        let (scenario, view) = scenario(preset, &[]);
+        assert_eq!(default_views(&scenario, &view), views, "{preset}");
     }
 }
 
@@ -256,8 +264,8 @@ fn a_map_of_four_layers_names_each_and_colours_each_its_own() {
 #[test]
 fn the_map_draws_every_flight_of_every_layer() {
     let fig08 = scenario("fig08", &[("sweep.steps", "4")]);
-    let data = plot::compute(&fig08, &[ViewName::Map]).unwrap();
-    let text = plot::render(&fig08, &[ViewName::Map], &data, 800, 440).unwrap();
+    let data = plot::compute(&fig08.0, &fig08.1, &[ViewName::Map]).unwrap();
+    let text = plot::render(&fig08.0, &[ViewName::Map], &data, 800, 440).unwrap();
     let doc = roxmltree::Document::parse(&text).unwrap();
     let legend: Vec<&str> = with_class(&doc, "text", "legend-label")
         .iter()

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use beamsep_core::scenario::Scenario;
 
 use beamsep::presets::{self, PresetSource};
+use beamsep::view_section::View;
 use beamsep_core::simulation::{RunOptions, simulate};
 
 /// The repository's `presets/` folder.
@@ -127,6 +128,32 @@ fn load_finds_a_built_in_preset_by_name() {
     );
 }
 
+/// The binary reads `[view]`, the core the rest: an error on either side says the file, line and column.
+#[test]
+fn errors_in_and_after_the_view_section_say_where() {
+    for (text, at) in [
+        (
+            "[view]\nopen = \"chart\"\n[beam]\nmodes = 2\n",
+            "p.toml:2:8:",
+        ),
+        (
+            "[view]\nplayback_time = -2\n",
+            "p.toml:2:1: view.playback_time = -2",
+        ),
+        (
+            "[view]\nopen = \"map\"\n[beam]\nmodes = 0\n",
+            "p.toml:4:1: beam.modes = 0",
+        ),
+        (
+            "[view]\nopen = \"map\"\n[beam]\nlenght = 3\n",
+            "p.toml:4:1:",
+        ),
+    ] {
+        let err = presets::parse(text, "p.toml").unwrap_err().to_string();
+        assert!(err.starts_with(at), "{text:?}: {err}");
+    }
+}
+
 // --- Writing a preset ---------------------------------------------------------------------------------------------
 
 /// The lines of `a` and `b` that differ, as (line of a, line of b); the texts must have as many lines.
@@ -139,9 +166,8 @@ fn changed_lines<'t>(a: &'t str, b: &'t str) -> Vec<(&'t str, &'t str)> {
 fn an_unchanged_preset_is_written_back_as_it_was() {
     for preset in presets::built_in() {
         let text = presets::built_in_text(&preset.name).unwrap();
-        let s = &preset.scenario;
         assert_eq!(
-            presets::preset_document(s, &s.view, Some(text)),
+            presets::preset_document(&preset.scenario, &preset.view, Some(text)),
             text,
             "{}",
             preset.name
@@ -152,12 +178,14 @@ fn an_unchanged_preset_is_written_back_as_it_was() {
 #[test]
 fn a_changed_preset_keeps_the_comments_order_and_layout_of_its_file() {
     let text = presets::built_in_text("fig05").unwrap();
-    let mut scenario = presets::load("fig05").unwrap();
+    let loaded = presets::load_with_text("fig05").unwrap();
+    let (mut scenario, mut view) = (loaded.scenario, loaded.view);
     scenario.set("oscillator.speed_kmh", "300").unwrap();
     scenario.set("beam.modes", "30").unwrap();
     scenario.set("contact.law", "velocity-matching").unwrap();
     scenario.name = "fig05-slower".into();
-    let written = presets::preset_document(&scenario, &scenario.view, Some(text));
+    view.set("view.open", "contact").unwrap();
+    let written = presets::preset_document(&scenario, &view, Some(text));
     assert_eq!(
         changed_lines(text, &written),
         [
@@ -168,9 +196,13 @@ fn a_changed_preset_keeps_the_comments_order_and_layout_of_its_file() {
                 "speed_kmh = 300.0            # km/h"
             ),
             ("law = \"plastic\"", "law = \"velocity-matching\""),
+            ("open = \"deflection\"", "open = \"contact\""),
         ]
     );
-    assert_eq!(Scenario::from_toml(&written, "written").unwrap(), scenario);
+    assert_eq!(
+        presets::parse(&written, "written").unwrap(),
+        (scenario, view)
+    );
 }
 
 /// fig05 leaves the solver section out (its defaults apply); a changed solver key is added, the rest stays out.
@@ -181,12 +213,16 @@ fn a_key_the_file_left_out_is_added_only_when_it_changes() {
         !text.contains("[solver]"),
         "the test needs a preset without [solver]"
     );
-    let mut scenario = presets::load("fig05").unwrap();
+    let loaded = presets::load_with_text("fig05").unwrap();
+    let mut scenario = loaded.scenario;
     scenario.set("solver.rtol", "1e-9").unwrap();
-    let written = presets::preset_document(&scenario, &scenario.view, Some(text));
+    let written = presets::preset_document(&scenario, &loaded.view, Some(text));
     assert!(written.starts_with(text), "{written}");
     assert_eq!(&written[text.len()..], "\n[solver]\nrtol = 1e-9\n");
-    assert_eq!(Scenario::from_toml(&written, "written").unwrap(), scenario);
+    assert_eq!(
+        presets::parse(&written, "written").unwrap(),
+        (scenario, loaded.view)
+    );
 }
 
 #[test]
@@ -198,7 +234,7 @@ fn a_new_preset_is_written_in_key_order_with_readable_numbers() {
     };
     scenario.beam.flexural_rigidity = 2.1e11;
     scenario.contact.stick_speed = 0.0108 + 4e-18;
-    let written = presets::preset_document(&scenario, &scenario.view, None);
+    let written = presets::preset_document(&scenario, &View::default(), None);
     for line in [
         "name = \"mine\"",
         "description = \"my own\"",
@@ -231,7 +267,8 @@ fn a_new_preset_is_written_in_key_order_with_readable_numbers() {
     .map(|section| written.find(section).expect(section))
     .collect();
     assert!(order.is_sorted(), "{written}");
-    let reloaded = Scenario::from_toml(&written, "written").unwrap();
+    let (reloaded, view) = presets::parse(&written, "written").unwrap();
+    assert_eq!(view, View::default());
     let noisy = scenario.contact.stick_speed;
     scenario.contact.stick_speed = 0.0108;
     assert_eq!(reloaded, scenario);
@@ -241,11 +278,10 @@ fn a_new_preset_is_written_in_key_order_with_readable_numbers() {
 #[test]
 fn every_built_in_preset_written_anew_reloads_to_the_same_scenario() {
     for preset in presets::built_in() {
-        let s = &preset.scenario;
-        let written = presets::preset_document(s, &s.view, None);
+        let written = presets::preset_document(&preset.scenario, &preset.view, None);
         assert_eq!(
-            &Scenario::from_toml(&written, &preset.name).unwrap(),
-            s,
+            presets::parse(&written, &preset.name).unwrap(),
+            (preset.scenario.clone(), preset.view.clone()),
             "{written}"
         );
     }

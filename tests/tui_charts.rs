@@ -10,7 +10,7 @@ use beamsep::presets;
 use beamsep::tui::MarkerSet;
 use beamsep::tui::app::{Activity, App, AppConfig, SweepMap};
 use beamsep::tui::view::render_text;
-use beamsep_core::scenario::ViewName;
+use beamsep::view_section::ViewName;
 use beamsep_core::simulation::Interval;
 use beamsep_core::sweep::SweepRun;
 
@@ -46,8 +46,9 @@ fn fig10_map() -> App {
         .into_iter()
         .find(|p| p.name == "fig10")
         .expect("fig10 is built in");
-    let mut scenario = preset.scenario;
-    scenario.view.open = ViewName::Map;
+    let scenario = preset.scenario;
+    let mut view = preset.view;
+    view.open = ViewName::Map;
     let values = scenario.sweep.values();
     let layers = scenario.sweep.overlay_values.len();
     assert_eq!(layers, 4, "fig10 overlays four mass ratios");
@@ -66,7 +67,7 @@ fn fig10_map() -> App {
                 .collect()
         })
         .collect();
-    let mut app = App::new(scenario.clone(), AppConfig::plain(MarkerSet::Braille));
+    let mut app = App::new(scenario.clone(), view, AppConfig::plain(MarkerSet::Braille));
     app.sweep = SweepMap {
         generation: 1,
         inputs: Some(scenario.clone()),

@@ -18,8 +18,9 @@ use beamsep::tui::app::{App, AppConfig};
 use beamsep::tui::message::{Command, JobKind, Message};
 use beamsep::tui::update::{start, update};
 use beamsep::tui::view::render_text;
+use beamsep::view_section::{View, ViewName};
 use beamsep_core::modes::{ModeShapes, Supports};
-use beamsep_core::scenario::{Scenario, ViewName};
+use beamsep_core::scenario::Scenario;
 use beamsep_core::simulation::{Event, EventKind, Interval, ModalSnapshots, Run, Series, Summary};
 use beamsep_core::sweep::{SweepProgress, SweepRun};
 
@@ -136,9 +137,11 @@ fn synthetic_sweep_run(speed: f64, onset: f64, xi_end: f64) -> SweepRun {
 fn synthetic_app() -> &'static App {
     static APP: OnceLock<App> = OnceLock::new();
     APP.get_or_init(|| {
-        let mut scenario = Scenario::default();
-        scenario.view.open = ViewName::Map;
-        let mut app = App::new(scenario, config(MarkerSet::Braille));
+        let view = View {
+            open: ViewName::Map,
+            ..View::default()
+        };
+        let mut app = App::new(Scenario::default(), view, config(MarkerSet::Braille));
         for command in start(&mut app) {
             let Command::Solve(job) = command else {
                 continue;
@@ -200,7 +203,7 @@ fn synthetic_app() -> &'static App {
 
 fn in_view(view: ViewName) -> App {
     let mut app = synthetic_app().clone();
-    app.scenario.view.open = view;
+    app.view.open = view;
     app
 }
 
@@ -266,7 +269,7 @@ fn ascii_marker_set() {
     let text = render_text(&app, 80, 24);
     assert!(text.is_ascii(), "{text}");
     assert_snapshot!("ascii_trajectory_80x24", text);
-    app.scenario.view.open = ViewName::Map;
+    app.view.open = ViewName::Map;
     let text = render_text(&app, 80, 24);
     assert!(text.is_ascii(), "{text}");
     assert_snapshot!("ascii_map_80x24", text);
@@ -275,7 +278,11 @@ fn ascii_marker_set() {
 #[test]
 fn the_map_fills_as_runs_finish() {
     let finished = synthetic_app();
-    let mut app = App::new(finished.scenario.clone(), config(MarkerSet::Braille));
+    let mut app = App::new(
+        finished.scenario.clone(),
+        finished.view.clone(),
+        config(MarkerSet::Braille),
+    );
     let generation = start(&mut app)
         .into_iter()
         .find_map(|c| match c {
@@ -319,7 +326,7 @@ fn the_map_fills_as_runs_finish() {
 fn the_shape_mid_traverse() {
     let mut app = in_view(ViewName::Shape);
     let t_end = app.main.shown.as_ref().unwrap().run.t_end;
-    app.scenario.view.playback_time = 0.72 * t_end;
+    app.view.playback_time = 0.72 * t_end;
     assert_snapshot!("shape_mid_traverse_80x24", render_text(&app, 80, 24));
 }
 

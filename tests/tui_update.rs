@@ -13,11 +13,16 @@ use beamsep::tui::message::{Command, JobError, JobKind, Message, SolverJob, Task
 use beamsep::tui::update::{DEBOUNCE_TICKS, start, update};
 use beamsep::tui::view::render_text;
 use beamsep::tui::worker::perform;
-use beamsep_core::scenario::{ContactLaw, Scenario, ViewName};
+use beamsep::view_section::{View, ViewName};
+use beamsep_core::scenario::{ContactLaw, Scenario};
 use beamsep_core::simulation::{RunOptions, simulate};
 
 fn app_with(scenario: Scenario) -> App {
-    App::new(scenario, AppConfig::plain(MarkerSet::Braille))
+    App::new(
+        scenario,
+        View::default(),
+        AppConfig::plain(MarkerSet::Braille),
+    )
 }
 
 fn press(app: &mut App, code: KeyCode) -> Vec<Command> {
@@ -282,7 +287,7 @@ fn a_sweep_is_cancelled_and_keeps_what_it_found() {
 #[test]
 fn stale_results_are_ignored_and_fresh_ones_shown() {
     let mut app = app_with(Scenario::default());
-    app.scenario.view.compare = false;
+    app.view.compare = false;
     let old = solver_jobs(&start(&mut app))[0].clone();
     select(&mut app, "beam.modes");
     press(&mut app, KeyCode::Enter);
@@ -391,7 +396,7 @@ fn the_help_lists_every_binding_of_the_key_table() {
 #[test]
 fn playback_plays_steps_and_stops_at_the_exit() {
     let mut app = app_with(Scenario::default());
-    app.scenario.view.compare = false;
+    app.view.compare = false;
     let job = solver_jobs(&start(&mut app))[0].clone();
     let run = simulate(
         &job.scenario,
@@ -414,18 +419,18 @@ fn playback_plays_steps_and_stops_at_the_exit() {
     );
     press(&mut app, KeyCode::Char('5'));
     press(&mut app, KeyCode::Char('.'));
-    assert!((app.scenario.view.playback_time - 0.01 * t_end).abs() < 1e-12);
+    assert!((app.view.playback_time - 0.01 * t_end).abs() < 1e-12);
     press(&mut app, KeyCode::Char('>'));
     press(&mut app, KeyCode::Char(','));
-    assert!((app.scenario.view.playback_time - 0.1 * t_end).abs() < 1e-12);
+    assert!((app.view.playback_time - 0.1 * t_end).abs() < 1e-12);
     press(&mut app, KeyCode::Char(' '));
     assert!(app.playing);
     ticks(&mut app, 200);
     assert!(!app.playing, "the playback stops at the exit");
-    assert_eq!(app.scenario.view.playback_time, t_end);
+    assert_eq!(app.view.playback_time, t_end);
     press(&mut app, KeyCode::Char(' '));
     assert!(
-        app.playing && app.scenario.view.playback_time == 0.0,
+        app.playing && app.view.playback_time == 0.0,
         "and plays again from the entry"
     );
 }
@@ -576,7 +581,10 @@ fn saving_asks_for_the_name_and_before_overwriting_and_a_failed_save_says_why() 
         "the scenario takes the name"
     );
     let saved = std::fs::read_to_string(&target).unwrap();
-    assert_eq!(Scenario::from_toml(&saved, "saved").unwrap(), app.scenario);
+    assert_eq!(
+        beamsep::presets::parse(&saved, "saved").unwrap(),
+        (app.scenario.clone(), app.view.clone())
+    );
     assert_eq!(app.original.as_deref(), Some(saved.as_str()));
 
     app.scenario.oscillator.speed_kmh = 200.0;

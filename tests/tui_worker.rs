@@ -9,10 +9,15 @@ use beamsep::tui::MarkerSet;
 use beamsep::tui::app::{Activity, App, AppConfig};
 use beamsep::tui::message::Message;
 use beamsep::tui::runtime::Runtime;
-use beamsep_core::scenario::{Scenario, ViewName};
+use beamsep::view_section::{View, ViewName};
+use beamsep_core::scenario::Scenario;
 
-fn runtime(scenario: Scenario) -> Runtime {
-    Runtime::new(App::new(scenario, AppConfig::plain(MarkerSet::Braille)))
+fn runtime(scenario: Scenario, view: View) -> Runtime {
+    Runtime::new(App::new(
+        scenario,
+        view,
+        AppConfig::plain(MarkerSet::Braille),
+    ))
 }
 
 fn key(c: char) -> Message {
@@ -33,10 +38,13 @@ fn pump_until(runtime: &mut Runtime, what: &str, done: impl Fn(&App) -> bool) {
 #[test]
 fn input_is_handled_while_a_400_speed_sweep_runs() {
     let mut scenario = Scenario::default();
-    scenario.view.open = ViewName::Map;
-    scenario.view.compare = false;
+    let view = View {
+        open: ViewName::Map,
+        compare: false,
+        ..View::default()
+    };
     scenario.sweep.steps = 400;
-    let mut runtime = runtime(scenario);
+    let mut runtime = runtime(scenario, view);
     assert_eq!(runtime.app.sweep.activity, Activity::Running);
     assert_eq!(runtime.app.sweep.total(), 800);
 
@@ -49,7 +57,7 @@ fn input_is_handled_while_a_400_speed_sweep_runs() {
             (|app: &App| app.form.cursor == 1) as fn(&App) -> bool,
         ),
         (key('1'), |app| app.view() == ViewName::Deflection),
-        (key('c'), |app| app.scenario.view.compare),
+        (key('c'), |app| app.view.compare),
         (key('4'), |app| app.view() == ViewName::Map),
     ] {
         runtime.dispatch(message);
@@ -71,10 +79,13 @@ fn input_is_handled_while_a_400_speed_sweep_runs() {
 #[test]
 fn a_slow_run_stays_responsive_and_can_be_cancelled() {
     let mut scenario = Scenario::default();
-    scenario.view.compare = false;
+    let view = View {
+        compare: false,
+        ..View::default()
+    };
     scenario.beam.modes = 200;
     scenario.oscillator.speed_kmh = 1.0;
-    let mut runtime = runtime(scenario);
+    let mut runtime = runtime(scenario, view);
     assert_eq!(runtime.app.main.activity, Activity::Running);
     for c in "jjj2]".chars() {
         runtime.dispatch(key(c));

@@ -11,7 +11,9 @@ pub mod svg;
 
 use anyhow::Context;
 
-use beamsep_core::scenario::{ContactLaw, Scenario, ViewName};
+use beamsep_core::scenario::{ContactLaw, Scenario};
+
+use crate::view_section::{View, ViewName};
 use beamsep_core::simulation::{Run, RunOptions, simulate};
 use beamsep_core::sweep::SweepPlan;
 
@@ -38,11 +40,11 @@ const TWO_PANEL_FIGURES: [&str; 3] = ["fig04", "fig05", "fig06"];
 
 /// The panels a scenario's figure has when none are asked for: the paper's layout for its figure presets, else the
 /// preset's open view.
-pub fn default_views(scenario: &Scenario) -> Vec<ViewName> {
+pub fn default_views(scenario: &Scenario, view: &View) -> Vec<ViewName> {
     if TWO_PANEL_FIGURES.contains(&scenario.name.as_str()) {
         vec![ViewName::Deflection, ViewName::Contact]
     } else {
-        vec![scenario.view.open]
+        vec![view.open]
     }
 }
 
@@ -87,8 +89,8 @@ impl FigureData {
     }
 }
 
-/// Runs what the views need.
-pub fn compute(scenario: &Scenario, views: &[ViewName]) -> anyhow::Result<FigureData> {
+/// Runs what the views need; `view` says whether a comparison run is drawn, and with which law.
+pub fn compute(scenario: &Scenario, view: &View, views: &[ViewName]) -> anyhow::Result<FigureData> {
     // The shape view draws the whole beam at a few of the series' instants: keep the modal coordinates then.
     let modal_samples = if views.contains(&ViewName::Shape) {
         SAMPLES
@@ -102,8 +104,8 @@ pub fn compute(scenario: &Scenario, views: &[ViewName]) -> anyhow::Result<Figure
     };
     let runs = if views.iter().any(|v| *v != ViewName::Map) {
         let main = simulate(scenario, &options)?;
-        let law = scenario.view.compare_law;
-        let compare = if scenario.view.compare && law != scenario.contact.law {
+        let law = view.compare_law;
+        let compare = if view.compare && law != scenario.contact.law {
             let mut other = scenario.clone();
             other.contact.law = law;
             let run = simulate(&other, &options)

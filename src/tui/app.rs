@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use beamsep_core::scenario::{ContactLaw, Scenario, ViewName};
+use beamsep_core::scenario::{ContactLaw, Scenario};
 use beamsep_core::simulation::Run;
 use beamsep_core::sweep::SweepRun;
 
@@ -13,6 +13,7 @@ use super::glyphs::MarkerSet;
 use super::keys::Context;
 use super::line_edit::LineEdit;
 use super::message::PresetEntry;
+use crate::view_section::{View, ViewName};
 
 /// What a solver job is doing.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -169,8 +170,10 @@ impl AppConfig {
 /// The whole state.
 #[derive(Clone, Debug)]
 pub struct App {
-    /// The scenario as edited; its `[view]` holds the open view, the comparison switch and the playback instant.
+    /// The scenario as edited: the physics, the solver and the sweep.
     pub scenario: Scenario,
+    /// The explorer's `[view]` settings: the open view, the comparison switch and the playback instant.
+    pub view: View,
     pub config: AppConfig,
     /// The text of the preset the scenario was loaded from (or last saved to): a save keeps its comments and order.
     pub original: Option<String>,
@@ -190,10 +193,11 @@ pub struct App {
 }
 
 impl App {
-    pub fn new(scenario: Scenario, config: AppConfig) -> App {
+    pub fn new(scenario: Scenario, view: View, config: AppConfig) -> App {
         App {
-            form: Form::new(&scenario),
+            form: Form::new(&scenario, &view),
             scenario,
+            view,
             config,
             original: None,
             main: RunSlot::default(),
@@ -210,7 +214,7 @@ impl App {
     }
 
     pub fn view(&self) -> ViewName {
-        self.scenario.view.open
+        self.view.open
     }
 
     pub fn marker(&self) -> MarkerSet {
@@ -225,7 +229,7 @@ impl App {
 
     /// Whether the charts draw a comparison run: switched on, with a law other than the scenario's.
     pub fn compare_active(&self) -> bool {
-        self.scenario.view.compare && self.scenario.view.compare_law != self.scenario.contact.law
+        self.view.compare && self.view.compare_law != self.scenario.contact.law
     }
 
     /// The comparison run to draw, if any.

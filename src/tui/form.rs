@@ -9,6 +9,7 @@ use beamsep_core::schema::{self, Key, Kind};
 pub use beamsep_core::schema::Unit;
 
 use super::line_edit::LineEdit;
+use crate::view_section::View;
 
 /// A section of the form, one per section of a preset.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -151,10 +152,17 @@ impl Field {
         }
     }
 
-    /// Sets the field from text; a new swept key brings its own default range (or is refused without one). The
-    /// scenario is unchanged on an error.
-    pub fn set(&self, scenario: &mut Scenario, text: &str) -> Result<(), ScenarioError> {
-        if self.key == "sweep.param" {
+    /// Sets the field from text, in the scenario or (a `view.*` key) the explorer's view settings; a new swept key
+    /// brings its own default range (or is refused without one). Nothing changes on an error.
+    pub fn set(
+        &self,
+        scenario: &mut Scenario,
+        view: &mut View,
+        text: &str,
+    ) -> Result<(), ScenarioError> {
+        if self.spec.held_by_explorer() {
+            view.set(self.key, text)
+        } else if self.key == "sweep.param" {
             scenario.set_sweep_param(text.trim())
         } else {
             scenario.set(self.key, text)
@@ -166,6 +174,7 @@ impl Field {
     pub fn cycle(
         &self,
         scenario: &mut Scenario,
+        view: &mut View,
         raw: &str,
         forward: bool,
     ) -> Result<(), ScenarioError> {
@@ -182,7 +191,7 @@ impl Field {
                 Some(i) => (i + n * step - step) % n,
                 None => step - 1,
             };
-            match self.set(scenario, &choices[next]) {
+            match self.set(scenario, view, &choices[next]) {
                 Ok(()) => return Ok(()),
                 Err(error) => {
                     first_error.get_or_insert(error);
@@ -193,11 +202,18 @@ impl Field {
     }
 }
 
-/// The text of every field of the form, in [`fields`] order, as `Scenario::set` reads it back.
-pub fn field_texts(scenario: &Scenario) -> Vec<String> {
+/// The text of every field of the form, in [`fields`] order, as [`Field::set`] reads it back.
+pub fn field_texts(scenario: &Scenario, view: &View) -> Vec<String> {
     fields()
         .iter()
-        .map(|field| scenario.text(field.key).unwrap_or_default())
+        .map(|field| {
+            if field.spec.held_by_explorer() {
+                view.text(field.key)
+            } else {
+                scenario.text(field.key)
+            }
+            .unwrap_or_default()
+        })
         .collect()
 }
 
@@ -227,12 +243,12 @@ pub struct Form {
 }
 
 impl Form {
-    pub fn new(scenario: &Scenario) -> Form {
+    pub fn new(scenario: &Scenario, view: &View) -> Form {
         Form {
             cursor: 0,
             editing: None,
             error: None,
-            values: field_texts(scenario),
+            values: field_texts(scenario, view),
         }
     }
 
@@ -245,8 +261,8 @@ impl Form {
         &self.values[self.cursor]
     }
 
-    pub fn refresh(&mut self, scenario: &Scenario) {
-        self.values = field_texts(scenario);
+    pub fn refresh(&mut self, scenario: &Scenario, view: &View) {
+        self.values = field_texts(scenario, view);
     }
 
     /// Moves the cursor to field `index` (clamped); leaving a field drops its error.
@@ -314,23 +330,40 @@ mod tests {
             "no default range"
         );
         param
-            .cycle(&mut scenario, "oscillator.damping", true)
+            .cycle(
+                &mut scenario,
+                &mut View::default(),
+                "oscillator.damping",
+                true,
+            )
             .unwrap();
         assert_eq!(scenario.sweep.param, "oscillator.speed_kmh");
         assert_eq!((scenario.sweep.from, scenario.sweep.to), (100.0, 400.0));
         param
-            .cycle(&mut scenario, "oscillator.speed_kmh", false)
+            .cycle(
+                &mut scenario,
+                &mut View::default(),
+                "oscillator.speed_kmh",
+                false,
+            )
             .unwrap();
         assert_eq!(scenario.sweep.param, "oscillator.damping");
         assert_eq!((scenario.sweep.from, scenario.sweep.to), (0.0, 1000.0));
-        let err = param.set(&mut scenario, "beam.modes").unwrap_err();
+        let err = param
+            .set(&mut scenario, &mut View::default(), "beam.modes")
+            .unwrap_err();
         assert!(err.to_string().contains("--from"), "{err}");
 
         // The overlay's key is passed over (fig09 overlays the stiffness).
         scenario.sweep.overlay = "oscillator.stiffness".into();
         scenario.sweep.overlay_values = vec![SetValue::Number(1e4)];
         param
-            .cycle(&mut scenario, "oscillator.mass_ratio", true)
+            .cycle(
+                &mut scenario,
+                &mut View::default(),
+                "oscillator.mass_ratio",
+                true,
+            )
             .unwrap();
         assert_eq!(scenario.sweep.param, "oscillator.damping");
     }
@@ -338,13 +371,18 @@ mod tests {
     #[test]
     fn texts_read_back_to_the_same_scenario() {
         let scenario = Scenario::default();
-        let texts = field_texts(&scenario);
-        let mut copy = scenario.clone();
+        let view = View {
+            compare: false,
+            ..View::default()
+        };
+        let texts = field_texts(&scenario, &view);
+        let (mut copy, mut view_copy) = (scenario.clone(), View::default());
         for (field, text) in fields().iter().zip(&texts) {
-            copy.set(field.key, text)
+            field
+                .set(&mut copy, &mut view_copy, text)
                 .unwrap_or_else(|e| panic!("{}={text}: {e}", field.key));
         }
-        assert_eq!(copy, scenario);
+        assert_eq!((copy, view_copy), (scenario, view));
         assert_eq!(texts[2], "63000");
         assert!(
             texts[17].contains('e'),
@@ -357,19 +395,26 @@ mod tests {
     #[test]
     fn choices_cycle_both_ways() {
         let mut scenario = Scenario::default();
+        let mut view = View::default();
         let law = field_of("contact.law").unwrap();
-        law.cycle(&mut scenario, "plastic", true).unwrap();
+        law.cycle(&mut scenario, &mut view, "plastic", true)
+            .unwrap();
         assert_eq!(scenario.contact.law, ContactLaw::Restitution);
-        law.cycle(&mut scenario, "bilateral", false).unwrap();
+        law.cycle(&mut scenario, &mut view, "bilateral", false)
+            .unwrap();
         assert_eq!(scenario.contact.law, ContactLaw::Restitution);
+        let before = scenario.clone();
         let compare = field_of("view.compare").unwrap();
-        compare.cycle(&mut scenario, "true", true).unwrap();
-        assert!(!scenario.view.compare);
+        compare
+            .cycle(&mut scenario, &mut view, "true", true)
+            .unwrap();
+        assert!(!view.compare);
+        assert_eq!(scenario, before, "the view is not the scenario's");
     }
 
     #[test]
     fn groups_are_reached_forward_and_back() {
-        let mut form = Form::new(&Scenario::default());
+        let mut form = Form::new(&Scenario::default(), &View::default());
         form.select_group(true);
         assert_eq!(form.field().group, Group::Oscillator);
         form.select_by(2);

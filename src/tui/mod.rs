@@ -21,7 +21,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use anyhow::Context;
 
-use beamsep_core::scenario::{Scenario, ViewName};
+use beamsep_core::scenario::Scenario;
+
+use crate::view_section::View;
 
 pub use glyphs::MarkerSet;
 
@@ -63,9 +65,14 @@ pub fn fault_injected(fault: Fault) -> bool {
 }
 
 /// Opens the explorer on a scenario and runs it until the user quits. The terminal is restored however it ends.
-pub fn run_explorer(scenario: Scenario, options: ExplorerOptions) -> anyhow::Result<()> {
+pub fn run_explorer(
+    scenario: Scenario,
+    view: View,
+    options: ExplorerOptions,
+) -> anyhow::Result<()> {
     let mut app = App::new(
         scenario,
+        view,
         AppConfig {
             marker: options.marker,
             color: color_enabled(),
@@ -96,14 +103,12 @@ pub fn run_explorer(scenario: Scenario, options: ExplorerOptions) -> anyhow::Res
 /// (synchronously): the main run, the comparison run if view.compare, the sweep if the view is the map.
 pub fn render_frame(
     scenario: &Scenario,
-    view: ViewName,
+    view: &View,
     width: u16,
     height: u16,
     marker: MarkerSet,
 ) -> anyhow::Result<String> {
-    let mut scenario = scenario.clone();
-    scenario.view.open = view;
-    let mut app = App::new(scenario, AppConfig::plain(marker));
+    let mut app = App::new(scenario.clone(), view.clone(), AppConfig::plain(marker));
     runtime::settle(&mut app);
     Ok(view::render_text(&app, width, height))
 }

@@ -6,9 +6,10 @@ use std::path::PathBuf;
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent};
 
-use beamsep_core::scenario::{ContactLaw, Scenario, SetValue, ViewName};
+use beamsep_core::scenario::{ContactLaw, Scenario, SetValue};
 
 use crate::presets::{LoadedPreset, PresetSource, SaveError, preset_document};
+use crate::view_section::ViewName;
 
 use super::app::{
     Activity, App, Level, Notice, Overlay, Picker, RunSlot, SavePrompt, ShownRun, SweepMap,
@@ -158,7 +159,8 @@ fn slot_mut(app: &mut App, kind: JobKind) -> &mut RunSlot {
     }
 }
 
-/// The scenario one run needs: the sweep and view sections do not change a run, so editing them starts none.
+/// The scenario one run needs: the sweep section, the name and the description do not change a run, so editing them
+/// starts none.
 fn run_inputs(scenario: &Scenario, law: ContactLaw) -> Scenario {
     let mut inputs = sweep_inputs(scenario);
     inputs.contact.law = law;
@@ -166,12 +168,11 @@ fn run_inputs(scenario: &Scenario, law: ContactLaw) -> Scenario {
     inputs
 }
 
-/// The scenario a sweep needs: all but the view.
+/// The scenario a sweep needs: all but the name and the description.
 fn sweep_inputs(scenario: &Scenario) -> Scenario {
     Scenario {
         name: String::new(),
         description: String::new(),
-        view: Default::default(),
         ..scenario.clone()
     }
 }
@@ -185,7 +186,7 @@ fn refresh(app: &mut App) -> Vec<Command> {
         commands.push(start_run(app, JobKind::Main, main));
     }
     if app.compare_active() {
-        let compare = run_inputs(&app.scenario, app.scenario.view.compare_law);
+        let compare = run_inputs(&app.scenario, app.view.compare_law);
         if app.compare.inputs.as_ref() != Some(&compare) {
             commands.push(start_run(app, JobKind::Compare, compare));
         }
@@ -279,11 +280,11 @@ fn on_tick(app: &mut App) -> Vec<Command> {
     }
     if app.playing && app.view() == ViewName::Shape {
         let t_end = traverse_time(app);
-        let time = app.scenario.view.playback_time + t_end / PLAYBACK_TICKS;
+        let time = app.view.playback_time + t_end / PLAYBACK_TICKS;
         if time >= t_end {
             app.playing = false;
         }
-        app.scenario.view.playback_time = time.min(t_end);
+        app.view.playback_time = time.min(t_end);
     }
     commands
 }
@@ -295,7 +296,7 @@ fn traverse_time(app: &App) -> f64 {
 
 fn clamp_playback(app: &mut App) {
     let t_end = traverse_time(app);
-    let time = &mut app.scenario.view.playback_time;
+    let time = &mut app.view.playback_time;
     *time = time.clamp(0.0, t_end);
 }
 
@@ -303,7 +304,7 @@ fn clamp_playback(app: &mut App) {
 fn seek(app: &mut App, fraction: f64) {
     app.playing = false;
     let t_end = traverse_time(app);
-    let time = &mut app.scenario.view.playback_time;
+    let time = &mut app.view.playback_time;
     *time = (*time + fraction * t_end).clamp(0.0, t_end);
 }
 
@@ -383,8 +384,8 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
             return show_view(app, ViewName::ALL[(index + step) % n]);
         }
         Action::ToggleCompare => {
-            app.scenario.view.compare = !app.scenario.view.compare;
-            app.form.refresh(&app.scenario);
+            app.view.compare = !app.view.compare;
+            app.form.refresh(&app.scenario, &app.view);
             return refresh(app);
         }
         Action::Rerun => {
@@ -398,8 +399,8 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
         Action::Cancel => return cancel_all(app),
         Action::PlayPause => {
             let t_end = traverse_time(app);
-            if !app.playing && app.scenario.view.playback_time >= t_end {
-                app.scenario.view.playback_time = 0.0;
+            if !app.playing && app.view.playback_time >= t_end {
+                app.view.playback_time = 0.0;
             }
             app.playing = !app.playing && t_end > 0.0;
         }
@@ -463,7 +464,7 @@ fn edit_with(app: &mut App, edit: fn(&mut LineEdit)) {
 }
 
 fn show_view(app: &mut App, view: ViewName) -> Vec<Command> {
-    app.scenario.view.open = view;
+    app.view.open = view;
     if view == ViewName::Map {
         refresh(app)
     } else {
@@ -479,7 +480,7 @@ fn commit(app: &mut App) {
     };
     let field = app.form.field();
     let key = field.key;
-    match field.set(&mut app.scenario, edit.text()) {
+    match field.set(&mut app.scenario, &mut app.view, edit.text()) {
         Ok(()) => {
             app.form.editing = None;
             scenario_edited(app);
@@ -496,7 +497,7 @@ fn commit(app: &mut App) {
 fn cycle(app: &mut App, forward: bool) {
     let field = app.form.field();
     let raw = app.form.value().to_string();
-    match field.cycle(&mut app.scenario, &raw, forward) {
+    match field.cycle(&mut app.scenario, &mut app.view, &raw, forward) {
         Ok(()) => scenario_edited(app),
         Err(error) => {
             app.form.error = Some(FieldError {
@@ -509,13 +510,17 @@ fn cycle(app: &mut App, forward: bool) {
 
 fn scenario_edited(app: &mut App) {
     app.form.error = None;
-    app.form.refresh(&app.scenario);
+    app.form.refresh(&app.scenario, &app.view);
     app.debounce = Some(DEBOUNCE_TICKS);
 }
 
 /// Replaces the scenario by a loaded preset and runs it.
 fn load_scenario(app: &mut App, loaded: LoadedPreset, source: PresetSource) -> Vec<Command> {
-    let LoadedPreset { scenario, text } = loaded;
+    let LoadedPreset {
+        scenario,
+        view,
+        text,
+    } = loaded;
     let cursor = app.form.cursor;
     let from = match source {
         PresetSource::File(path) => format!(" from {}", path.display()),
@@ -526,9 +531,10 @@ fn load_scenario(app: &mut App, loaded: LoadedPreset, source: PresetSource) -> V
         text: format!("loaded {}{from}", scenario.name),
     });
     app.original = Some(text);
-    app.form = Form::new(&scenario);
+    app.form = Form::new(&scenario, &view);
     app.form.cursor = cursor;
     app.scenario = scenario;
+    app.view = view;
     app.main = RunSlot::default();
     app.compare = RunSlot::default();
     app.sweep = SweepMap::default();
@@ -556,7 +562,7 @@ fn save(app: &mut App, overwrite: bool) -> Vec<Command> {
         name,
         ..app.scenario.clone()
     };
-    let text = preset_document(&scenario, &scenario.view, app.original.as_deref());
+    let text = preset_document(&scenario, &app.view, app.original.as_deref());
     vec![Command::Io(Task::SavePreset {
         text,
         path,

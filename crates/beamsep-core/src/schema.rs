@@ -8,7 +8,7 @@
 use std::fmt;
 
 use crate::modes::Supports;
-use crate::scenario::{ContactLaw, LoadModel, ViewName};
+use crate::scenario::{ContactLaw, LoadModel};
 
 /// What a key holds, which decides how its text is parsed and how it is edited.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -254,6 +254,12 @@ impl Key {
         }
     }
 
+    /// Whether the explorer, not [`crate::scenario::Scenario`], holds this key: the `[view]` section, which a preset
+    /// file may hold but the core neither reads nor writes.
+    pub fn held_by_explorer(&self) -> bool {
+        self.section() == "view"
+    }
+
     /// What an out-of-range error says is allowed.
     pub fn allowed(&self) -> String {
         self.range
@@ -290,8 +296,12 @@ fn law_names() -> Vec<&'static str> {
     ContactLaw::ALL.iter().map(|l| l.name()).collect()
 }
 
+/// The explorer's views, in the order of its keys 1–5: the choices of `view.open`. The explorer's own view type is
+/// checked against this list by a test of the binary.
+pub const VIEW_NAMES: [&str; 5] = ["deflection", "trajectory", "contact", "map", "shape"];
+
 fn view_names() -> Vec<&'static str> {
-    ViewName::ALL.iter().map(|v| v.name()).collect()
+    VIEW_NAMES.to_vec()
 }
 
 /// The derived key `oscillator.mass_ratio`: m_u/m_s at constant total mass m_s + m_u.
@@ -718,7 +728,7 @@ pub static KEYS: &[Key] = &[
             "view",
             "trajectory",
             view_names,
-            "The explorer's chart when the preset opens",
+            "The chart the explorer opens on; [view] is the explorer's section, which run and sweep ignore",
         )
     },
     key(
@@ -727,14 +737,14 @@ pub static KEYS: &[Key] = &[
         "",
         Kind::Bool,
         DefaultValue::Bool(true),
-        "Draw a comparison run with view.compare_law on the same charts",
+        "The explorer (and plot) draw a comparison run with view.compare_law on the same charts",
     ),
     choice(
         "view.compare_law",
         "against",
         "velocity-matching",
         law_names,
-        "The contact law of the comparison run",
+        "The contact law of the explorer's comparison run",
     ),
     Key {
         in_form: false,
@@ -745,7 +755,7 @@ pub static KEYS: &[Key] = &[
             "s",
             Kind::Number,
             DefaultValue::Number(0.0),
-            "Playback instant of the shape view (from the entry)",
+            "Playback instant of the explorer's shape view (from the entry)",
         )
     },
 ];

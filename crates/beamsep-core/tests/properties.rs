@@ -586,9 +586,10 @@ proptest! {
 /// as it stands (a two-mass oscillator narrows m_s and k, so those two are checked on a moving mass; the narrower
 /// two-mass ranges are checked in `ranges_that_depend_on_other_fields_name_the_field_that_decides`).
 fn ranged_keys() -> Vec<(&'static schema::Key, Range, Scenario)> {
+    // The explorer's `[view]` keys are the binary's to check (tests/presets.rs).
     schema::KEYS
         .iter()
-        .filter(|k| matches!(k.kind, Kind::Number | Kind::Count))
+        .filter(|k| matches!(k.kind, Kind::Number | Kind::Count) && !k.held_by_explorer())
         .filter_map(|k| Some((k, k.range?)))
         .map(|(k, range)| {
             let mut base = Scenario::default();
@@ -687,8 +688,9 @@ fn every_range_is_refused_outside_with_the_field_and_the_range() {
             }
         }
     }
+    // 39 values over the scenario's keys (view.playback_time, the explorer's, is checked by tests/presets.rs).
     assert!(
-        checked >= 40,
+        checked >= 39,
         "the oracle checks both ends of most ranges: {checked}"
     );
 }

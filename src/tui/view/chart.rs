@@ -429,7 +429,11 @@ mod tests {
 
     /// `plot` drawn over a whole `width` × 40 terminal.
     fn drawn(width: u16, plot: Plot) -> Buffer {
-        let app = App::new(Scenario::default(), AppConfig::plain(MarkerSet::Braille));
+        let app = App::new(
+            Scenario::default(),
+            crate::view_section::View::default(),
+            AppConfig::plain(MarkerSet::Braille),
+        );
         let Ok(mut terminal) = Terminal::new(TestBackend::new(width, 40));
         let drawn =
             terminal.draw(|frame| draw(frame, frame.area(), plot, &app, &Theme::new(false)));

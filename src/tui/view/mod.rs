@@ -23,7 +23,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Clear, Paragraph, Wrap};
 use ratatui::{Frame, Terminal};
 
-use beamsep_core::scenario::ViewName;
+use crate::view_section::ViewName;
 
 use super::app::{App, Overlay};
 use super::glyphs::fold_to_ascii;

@@ -36,7 +36,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         return chart::placeholder(frame, inner, app, theme);
     };
     let marker = app.marker();
-    let time = app.scenario.view.playback_time;
+    let time = app.view.playback_time;
     let sample = nearest_sample(&main.run.series, time);
     let xi = main.run.series.xi[sample];
     let playing = match (app.playing, marker.is_ascii()) {

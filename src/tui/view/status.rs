@@ -6,7 +6,7 @@ use ratatui::layout::Rect;
 use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 
-use beamsep_core::scenario::ViewName;
+use crate::view_section::ViewName;
 
 use super::super::app::{Activity, App, Level, RunSlot};
 use super::super::keys;

@@ -4,7 +4,7 @@ use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 
-use beamsep_core::scenario::ViewName;
+use crate::view_section::ViewName;
 
 use super::super::app::App;
 use super::Theme;
@@ -25,7 +25,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let used: usize = tabs.iter().map(Span::width).sum();
     frame.render_widget(Line::from(tabs), area);
     let compare = if app.compare_active() {
-        format!("vs {}", app.scenario.view.compare_law)
+        format!("vs {}", app.view.compare_law)
     } else {
         "no comparison".to_string()
     };

@@ -5,7 +5,7 @@ use crate::modes::Supports;
 use crate::schema::{self, DefaultValue, MASS_RATIO_KEY};
 
 use super::error::{ScenarioError, line_column, locate_key};
-use super::types::{ContactLaw, LoadModel, Scenario, SetValue, ViewName};
+use super::types::{ContactLaw, LoadModel, Scenario, SetValue};
 
 /// A field that holds one of a few names.
 pub(crate) trait Named {
@@ -27,13 +27,12 @@ macro_rules! named {
         }
     )*};
 }
-named!(Supports, LoadModel, ContactLaw, ViewName);
+named!(Supports, LoadModel, ContactLaw);
 
 /// A stored field, read.
 pub(crate) enum FieldRef<'a> {
     Number(&'a f64),
     Count(&'a usize),
-    Bool(&'a bool),
     Choice(&'a dyn Named),
     Text(&'a String),
     List(&'a Vec<SetValue>),
@@ -43,7 +42,6 @@ pub(crate) enum FieldRef<'a> {
 pub(crate) enum FieldMut<'a> {
     Number(&'a mut f64),
     Count(&'a mut usize),
-    Bool(&'a mut bool),
     Choice(&'a mut dyn Named),
     Text(&'a mut String),
     List(&'a mut Vec<SetValue>),
@@ -100,10 +98,6 @@ field_table! {
     "sweep.steps": Count => sweep.steps;
     "sweep.overlay": Text => sweep.overlay;
     "sweep.overlay_values": List => sweep.overlay_values;
-    "view.open": Choice => view.open;
-    "view.compare": Bool => view.compare;
-    "view.compare_law": Choice => view.compare_law;
-    "view.playback_time": Number => view.playback_time;
 }
 
 fn bad_value(key: &str, value: &str, reason: impl Into<String>) -> ScenarioError {
@@ -125,14 +119,6 @@ fn parse_number(key: &str, value: &str) -> Result<f64, ScenarioError> {
     match value.parse::<f64>() {
         Ok(x) if x.is_finite() => Ok(x),
         _ => Err(bad_value(key, value, "expected a finite number")),
-    }
-}
-
-fn parse_bool(key: &str, value: &str) -> Result<bool, ScenarioError> {
-    match value {
-        "true" | "on" | "yes" => Ok(true),
-        "false" | "off" | "no" => Ok(false),
-        _ => Err(bad_value(key, value, "expected true or false")),
     }
 }
 
@@ -162,8 +148,9 @@ pub fn format_number(x: f64) -> String {
 }
 
 impl Scenario {
-    /// Reads a preset. `origin` names it in messages (a path, or "built-in preset x"). Unknown keys are refused;
-    /// the result is validated.
+    /// Reads a preset. `origin` names it in messages (a path, or "built-in preset x"). Unknown keys are refused, and
+    /// so is a `[view]` section: the explorer reads that itself and hands the rest here, its view lines blanked so
+    /// that positions still point into the file. The result is validated.
     pub fn from_toml(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
         let scenario: Scenario = toml::from_str(text).map_err(|e| {
             let (line, column) = e
@@ -200,9 +187,14 @@ impl Scenario {
             .expect("a scenario always serialises: it holds only numbers, strings and tables")
     }
 
-    /// Every dotted key of a preset, in file order, with the derived [`MASS_RATIO_KEY`] (the schema's keys).
+    /// Every dotted key a scenario holds, in file order, with the derived [`MASS_RATIO_KEY`]: the schema's keys but
+    /// the explorer's `[view]`.
     pub fn keys() -> Vec<String> {
-        schema::KEYS.iter().map(|k| k.key.to_string()).collect()
+        schema::KEYS
+            .iter()
+            .filter(|k| !k.held_by_explorer())
+            .map(|k| k.key.to_string())
+            .collect()
     }
 
     /// Sets one dotted key from text, as `--set KEY=VALUE` and the explorer's form do: parsed by the key's kind,
@@ -239,7 +231,6 @@ impl Scenario {
                     .parse()
                     .map_err(|_| bad_value(key, value, "expected a whole number"))?;
             }
-            FieldMut::Bool(b) => *b = parse_bool(key, value)?,
             FieldMut::Choice(named) => named
                 .set_name(value.trim_matches('"'))
                 .map_err(|reason| bad_value(key, value, reason))?,
@@ -304,7 +295,6 @@ impl Scenario {
         Some(match self.field(key)? {
             FieldRef::Number(x) => format_number(*x),
             FieldRef::Count(n) => n.to_string(),
-            FieldRef::Bool(b) => b.to_string(),
             FieldRef::Choice(named) => named.name().to_string(),
             FieldRef::Text(text) => text.clone(),
             FieldRef::List(list) => list
@@ -326,7 +316,6 @@ impl Scenario {
         match (field, key.default) {
             (FieldMut::Number(x), DefaultValue::Number(d)) => *x = d,
             (FieldMut::Count(n), DefaultValue::Count(d)) => *n = d,
-            (FieldMut::Bool(b), DefaultValue::Bool(d)) => *b = d,
             (FieldMut::Choice(named), DefaultValue::Text(d)) => named
                 .set_name(d)
                 .unwrap_or_else(|e| panic!("the schema default of {}: {e}", key.key)),
@@ -342,10 +331,9 @@ impl Scenario {
 pub(crate) fn stored_as(scenario: &Scenario, key: &schema::Key) -> bool {
     use crate::schema::Kind;
     match (scenario.field(key.key), key.kind) {
-        (None, _) => key.derived,
+        (None, _) => key.derived || key.held_by_explorer(),
         (Some(FieldRef::Number(_)), Kind::Number)
         | (Some(FieldRef::Count(_)), Kind::Count)
-        | (Some(FieldRef::Bool(_)), Kind::Bool)
         | (Some(FieldRef::List(_)), Kind::List)
         | (Some(FieldRef::Text(_)), Kind::Text | Kind::Choice | Kind::Path)
         | (Some(FieldRef::Choice(_)), Kind::Choice) => !key.derived,

@@ -121,7 +121,7 @@ impl ScenarioError {
 
 /// Line and column of `section.key = …` in a preset's text: the first line assigning `key` after the `[section]`
 /// header (or before any header for a top-level key).
-pub(crate) fn locate_key(text: &str, dotted: &str) -> Option<(usize, usize)> {
+pub fn locate_key(text: &str, dotted: &str) -> Option<(usize, usize)> {
     let (section, key) = dotted.rsplit_once('.').unwrap_or(("", dotted));
     let mut current = String::new();
     for (number, line) in text.lines().enumerate() {
@@ -141,7 +141,7 @@ pub(crate) fn locate_key(text: &str, dotted: &str) -> Option<(usize, usize)> {
 }
 
 /// Line and column (both from 1) of a byte offset in a text.
-pub(crate) fn line_column(text: &str, offset: usize) -> (usize, usize) {
+pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let before = &text[..offset.min(text.len())];
     let line = before.matches('\n').count() + 1;
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;

@@ -13,7 +13,7 @@ mod types;
 mod validate;
 
 pub use edit::format_number;
-pub use error::ScenarioError;
+pub use error::{ScenarioError, line_column, locate_key};
 pub use types::*;
 pub use validate::MAX_OVERLAY_VALUES;
 
@@ -94,6 +94,18 @@ mod tests {
     }
 
     #[test]
+    fn the_view_section_is_the_explorers() {
+        let err = Scenario::from_toml("[beam]\nmodes = 4\n[view]\nopen = \"map\"\n", "v.toml")
+            .unwrap_err();
+        assert!(
+            matches!(err, ScenarioError::Syntax { line: 3, .. }),
+            "{err}"
+        );
+        assert!(err.to_string().contains("view"), "{err}");
+        assert!(!Scenario::keys().iter().any(|k| k.starts_with("view.")));
+    }
+
+    #[test]
     fn syntax_error_has_line_and_column() {
         let err = Scenario::from_toml("[beam]\nlength = = 4\n", "bad.toml").unwrap_err();
         let text = err.to_string();
@@ -137,8 +149,6 @@ mod tests {
         assert_eq!(s.beam.supports, Supports::FixedFree);
         s.set("beam.modes", "20").unwrap();
         assert_eq!(s.beam.modes, 20);
-        s.set("view.compare", "false").unwrap();
-        assert!(!s.view.compare);
         s.set("sweep.overlay_values", "10000, 200000").unwrap();
         assert_eq!(
             s.sweep.overlay_values,
@@ -260,7 +270,7 @@ mod tests {
             assert!(edit::stored_as(&scenario, spec), "{}", spec.key);
             assert_eq!(
                 stored.iter().any(|k| k == spec.key),
-                !spec.derived,
+                !spec.derived && !spec.held_by_explorer(),
                 "{}",
                 spec.key
             );
@@ -270,7 +280,7 @@ mod tests {
     #[test]
     fn typed_edits_read_back_as_text() {
         let mut s = Scenario::default();
-        for spec in schema::KEYS {
+        for spec in schema::KEYS.iter().filter(|k| !k.held_by_explorer()) {
             let text = s.text(spec.key).unwrap();
             s.set(spec.key, &text)
                 .unwrap_or_else(|e| panic!("{}={text}: {e}", spec.key));

@@ -74,37 +74,6 @@ impl ContactLaw {
     }
 }
 
-/// The chart a preset opens on (the explorer's views, keys 1–5).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ViewName {
-    Deflection,
-    Trajectory,
-    Contact,
-    Map,
-    Shape,
-}
-
-impl ViewName {
-    pub const ALL: [ViewName; 5] = [
-        ViewName::Deflection,
-        ViewName::Trajectory,
-        ViewName::Contact,
-        ViewName::Map,
-        ViewName::Shape,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            ViewName::Deflection => "deflection",
-            ViewName::Trajectory => "trajectory",
-            ViewName::Contact => "contact",
-            ViewName::Map => "map",
-            ViewName::Shape => "shape",
-        }
-    }
-}
-
 macro_rules! named_enum_traits {
     ($($ty:ty),*) => {$(
         impl fmt::Display for $ty {
@@ -125,7 +94,7 @@ macro_rules! named_enum_traits {
         }
     )*};
 }
-named_enum_traits!(LoadModel, ContactLaw, ViewName);
+named_enum_traits!(LoadModel, ContactLaw);
 
 /// `[beam]`: a uniform Euler–Bernoulli beam.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -234,19 +203,8 @@ impl Sweep {
     }
 }
 
-/// `[view]`: what the explorer shows when the preset opens.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct View {
-    pub open: ViewName,
-    /// Draw a comparison run with `compare_law` on the same charts.
-    pub compare: bool,
-    pub compare_law: ContactLaw,
-    /// Playback instant of the shape view (s from entry).
-    pub playback_time: f64,
-}
-
-/// A whole preset. The defaults are the paper's case (Section 4.1) at 360 km/h.
+/// A whole preset but its `[view]` section, which the explorer reads and writes itself. The defaults are the paper's
+/// case (Section 4.1) at 360 km/h.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Scenario {
@@ -258,7 +216,6 @@ pub struct Scenario {
     pub contact: Contact,
     pub solver: Solver,
     pub sweep: Sweep,
-    pub view: View,
 }
 
 macro_rules! defaults_from_the_schema {
@@ -270,7 +227,7 @@ macro_rules! defaults_from_the_schema {
         }
     )*};
 }
-defaults_from_the_schema!(Beam: beam, Oscillator: oscillator, Contact: contact, Solver: solver, Sweep: sweep, View: view);
+defaults_from_the_schema!(Beam: beam, Oscillator: oscillator, Contact: contact, Solver: solver, Sweep: sweep);
 
 impl Default for Scenario {
     /// Every key at its schema default: the paper's case (Section 4.1) at 360 km/h.
@@ -326,12 +283,6 @@ impl Scenario {
                 steps: 0,
                 overlay: String::new(),
                 overlay_values: Vec::new(),
-            },
-            view: View {
-                open: ViewName::Trajectory,
-                compare: false,
-                compare_law: ContactLaw::Plastic,
-                playback_time: 0.0,
             },
         }
     }

@@ -16,7 +16,10 @@ impl Scenario {
     pub fn validate(&self) -> Result<(), ScenarioError> {
         // The ranges the model narrows come first, so that a value outside them names the model.
         self.check_model_ranges()?;
-        for key in schema::KEYS.iter().filter(|k| !k.derived) {
+        for key in schema::KEYS
+            .iter()
+            .filter(|k| !k.derived && !k.held_by_explorer())
+        {
             self.check_key(key)?;
         }
         self.check_rules()

@@ -6,15 +6,30 @@ use beamsep_core::scenario::{ContactLaw, Scenario};
 use beamsep_core::simulation::{Event, EventKind, Interval, Run, RunOptions, simulate};
 use beamsep_core::sweep::{SweepLayer, SweepPlan, SweepRun};
 
-/// A figure preset, compiled in from `presets/`.
+/// A figure preset, compiled in from `presets/`, without its `[view]` section (the explorer's, which the core
+/// refuses).
 macro_rules! figure {
     ($name:literal) => {
         beamsep_core::scenario::Scenario::from_toml(
-            include_str!(concat!("../../../presets/", $name, ".toml")),
+            &crate::figures::without_view(include_str!(concat!(
+                "../../../presets/",
+                $name,
+                ".toml"
+            ))),
             $name,
         )
         .expect("the figure preset loads")
     };
+}
+
+/// A preset's text up to its `[view]` header: every figure preset writes that section last.
+pub fn without_view(text: &str) -> String {
+    let end = text.find("\n[view]").map_or(text.len(), |i| i + 1);
+    assert!(
+        !text[end..].lines().skip(1).any(|l| l.starts_with('[')),
+        "[view] is the last section"
+    );
+    text[..end].to_string()
 }
 
 /// One traverse, sampled 2001 times; it must reach the exit.
