@@ -272,6 +272,20 @@ fn the_explorer_in_a_real_terminal_at_80x24() {
     tmux.keys(&["Escape"]);
     tmux.wait_for("the help closed", |s| !s.contains("previous field"));
 
+    // Esc on the main screen does not quit; q with the unsaved length asks, and n stays.
+    tmux.keys(&["Escape"]);
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(
+        tmux.screen().contains("[1 deflection]"),
+        "Esc quit the explorer"
+    );
+    tmux.keys(&["q"]);
+    tmux.wait_for("the quit question", |s| {
+        s.contains("unsaved changes") && s.contains("quit anyway? y/n")
+    });
+    tmux.keys(&["n"]);
+    tmux.wait_for("the question gone", |s| !s.contains("quit anyway"));
+
     // A save goes into the current directory (the session's folder), under the preset's name.
     tmux.keys(&["w"]);
     tmux.wait_for("the save prompt", |s| {

@@ -352,7 +352,6 @@ fn a_worker_panic_is_shown_as_an_error() {
 fn quitting_keys() {
     for (code, modifiers) in [
         (KeyCode::Char('q'), KeyModifiers::NONE),
-        (KeyCode::Esc, KeyModifiers::NONE),
         (KeyCode::Char('c'), KeyModifiers::CONTROL),
     ] {
         let mut app = app_with(Scenario::default());
@@ -373,6 +372,58 @@ fn quitting_keys() {
         Message::Key(KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL)),
     );
     assert!(app.quit, "Ctrl-C quits even while editing");
+}
+
+#[test]
+fn esc_on_the_main_screen_does_not_quit() {
+    let mut app = app_with(Scenario::default());
+    start(&mut app);
+    let commands = press(&mut app, KeyCode::Esc);
+    assert!(!app.quit);
+    assert!(commands.is_empty(), "{commands:?}");
+    assert_eq!(app.overlay, Overlay::None);
+}
+
+#[test]
+fn q_asks_first_when_a_preset_value_changed() {
+    let mut app = app_with(Scenario::default());
+    start(&mut app);
+    // View switches, the comparison switch and the playback are not preset changes that need saving.
+    press(&mut app, KeyCode::Char('3'));
+    press(&mut app, KeyCode::Char('c'));
+    app.view.playback_time = 0.01;
+    assert!(!app.unsaved_changes());
+
+    select(&mut app, "beam.modes");
+    press(&mut app, KeyCode::Enter);
+    clear_edit(&mut app);
+    type_text(&mut app, "4");
+    press(&mut app, KeyCode::Enter);
+    assert!(app.unsaved_changes());
+    press(&mut app, KeyCode::Char('q'));
+    assert!(!app.quit, "q asks first");
+    assert_eq!(app.overlay, Overlay::ConfirmQuit);
+    let frame = render_text(&app, 80, 24);
+    assert!(
+        frame.contains("unsaved changes — quit anyway? y/n"),
+        "{frame}"
+    );
+    for stay in [KeyCode::Char('n'), KeyCode::Esc] {
+        press(&mut app, stay);
+        assert!(!app.quit, "{stay:?} stays");
+        assert_eq!(app.overlay, Overlay::None);
+        press(&mut app, KeyCode::Char('q'));
+    }
+    let commands = press(&mut app, KeyCode::Char('y'));
+    assert!(app.quit, "y quits anyway");
+    assert!(commands.contains(&Command::Cancel(JobKind::Main)));
+
+    // The same edit made and then undone by hand is no change.
+    let mut app = app_with(Scenario::default());
+    app.scenario.beam.modes = 4;
+    app.scenario.beam.modes = Scenario::default().beam.modes;
+    press(&mut app, KeyCode::Char('q'));
+    assert!(app.quit);
 }
 
 #[test]

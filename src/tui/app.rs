@@ -138,6 +138,8 @@ pub enum Overlay {
     },
     Picker(Picker),
     Save(SavePrompt),
+    /// `q` with unsaved changes: quit anyway?
+    ConfirmQuit,
 }
 
 /// The explorer's settings from the command line.
@@ -177,6 +179,9 @@ pub struct App {
     pub config: AppConfig,
     /// The text of the preset the scenario was loaded from (or last saved to): a save keeps its comments and order.
     pub original: Option<String>,
+    /// The scenario as last loaded or saved; `q` asks before quitting when [`App::scenario`] differs (the `[view]`
+    /// settings, the playback and the cursor never count).
+    pub saved: Scenario,
     pub form: Form,
     pub main: RunSlot,
     pub compare: RunSlot,
@@ -196,6 +201,7 @@ impl App {
     pub fn new(scenario: Scenario, view: View, config: AppConfig) -> App {
         App {
             form: Form::new(&scenario, &view),
+            saved: scenario.clone(),
             scenario,
             view,
             config,
@@ -215,6 +221,11 @@ impl App {
 
     pub fn view(&self) -> ViewName {
         self.view.open
+    }
+
+    /// Whether a preset value other than `[view]` changed since the last load or save.
+    pub fn unsaved_changes(&self) -> bool {
+        self.scenario != self.saved
     }
 
     pub fn marker(&self) -> MarkerSet {
@@ -248,6 +259,7 @@ impl App {
                 vec![Context::Always, Context::SaveConfirm]
             }
             Overlay::Save(_) => vec![Context::Always, Context::SavePath, Context::Typing],
+            Overlay::ConfirmQuit => vec![Context::Always, Context::QuitConfirm],
             Overlay::None if self.form.editing.is_some() => {
                 vec![Context::Always, Context::Edit, Context::Typing]
             }

@@ -28,6 +28,8 @@ pub enum Context {
     SavePath,
     /// Asked whether to overwrite a preset.
     SaveConfirm,
+    /// Asked whether to quit with unsaved changes.
+    QuitConfirm,
 }
 
 impl Context {
@@ -45,6 +47,7 @@ impl Context {
             Context::Picker => "Preset picker",
             Context::SavePath => "Saving a preset",
             Context::SaveConfirm => "Overwrite?",
+            Context::QuitConfirm => "Quit with unsaved changes?",
         }
     }
 }
@@ -52,7 +55,10 @@ impl Context {
 /// What a key does. The context decides what the generic moves act on (fields, help lines, presets).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Action {
+    /// Quits, asking first when the scenario has unsaved changes.
     Quit,
+    /// Quits without asking.
+    QuitNow,
     OpenHelp,
     CloseOverlay,
     Up,
@@ -317,10 +323,15 @@ pub const BINDINGS: &[Binding] = &[
         "help",
     ),
     hinted(
-        bind(C::General, &[ch('q'), key(K::Esc)], A::Quit, "quit"),
+        bind(
+            C::General,
+            &[ch('q')],
+            A::Quit,
+            "quit (asks first if unsaved)",
+        ),
         "quit",
     ),
-    bind(C::Always, &[ctrl('c')], A::Quit, "quit"),
+    bind(C::Always, &[ctrl('c')], A::QuitNow, "quit without asking"),
     hinted(
         bind(
             C::Edit,
@@ -423,6 +434,24 @@ pub const BINDINGS: &[Binding] = &[
         ),
         "keep",
     ),
+    hinted(
+        bind(
+            C::QuitConfirm,
+            &[ch('y')],
+            A::QuitNow,
+            "quit, dropping the changes",
+        ),
+        "quit",
+    ),
+    hinted(
+        bind(
+            C::QuitConfirm,
+            &[ch('n'), key(K::Esc)],
+            A::CloseOverlay,
+            "stay",
+        ),
+        "stay",
+    ),
 ];
 
 /// The binding of a key in the first of `contexts` that binds it.
@@ -519,7 +548,7 @@ mod tests {
         let end = lookup(&contexts, &press(KeyCode::Char('G'), KeyModifiers::SHIFT)).unwrap();
         assert_eq!(end.action, Action::Last);
         let quit = lookup(&contexts, &press(KeyCode::Char('c'), KeyModifiers::CONTROL)).unwrap();
-        assert_eq!(quit.action, Action::Quit);
+        assert_eq!(quit.action, Action::QuitNow);
         assert!(
             lookup(
                 &[Context::Form],
@@ -527,6 +556,23 @@ mod tests {
             )
             .is_none()
         );
+    }
+
+    /// Esc only closes or cancels: it is bound nowhere to quitting.
+    #[test]
+    fn esc_never_quits() {
+        for binding in BINDINGS
+            .iter()
+            .filter(|b| b.keys.contains(&key(KeyCode::Esc)))
+        {
+            assert!(
+                matches!(
+                    binding.action,
+                    Action::CloseOverlay | Action::CancelEdit | Action::KeepFile
+                ),
+                "{binding:?}"
+            );
+        }
     }
 
     #[test]

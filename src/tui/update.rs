@@ -336,7 +336,8 @@ fn line_edit(app: &mut App) -> Option<&mut LineEdit> {
 
 fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
     match action {
-        Action::Quit => {
+        Action::Quit if app.unsaved_changes() => app.overlay = Overlay::ConfirmQuit,
+        Action::Quit | Action::QuitNow => {
             app.quit = true;
             return cancel_all(app);
         }
@@ -531,6 +532,7 @@ fn load_scenario(app: &mut App, loaded: LoadedPreset, source: PresetSource) -> V
         text: format!("loaded {}{from}", scenario.name),
     });
     app.original = Some(text);
+    app.saved = scenario.clone();
     app.form = Form::new(&scenario, &view);
     app.form.cursor = cursor;
     app.scenario = scenario;
@@ -576,6 +578,7 @@ fn on_saved(app: &mut App, path: PathBuf, text: String, result: Result<(), SaveE
             if let Overlay::Save(prompt) = &app.overlay {
                 app.scenario.name = prompt.name.text().trim().to_string();
             }
+            app.saved = app.scenario.clone();
             app.overlay = Overlay::None;
             app.notice = Some(Notice {
                 level: Level::Info,

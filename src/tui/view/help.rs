@@ -10,7 +10,7 @@ use super::super::keys::{BINDINGS, Context, hint_line};
 use super::{Theme, popup, truncate};
 
 /// The order of the help's sections.
-const SECTIONS: [Context; 11] = [
+const SECTIONS: [Context; 12] = [
     Context::Form,
     Context::Edit,
     Context::Typing,
@@ -22,6 +22,7 @@ const SECTIONS: [Context; 11] = [
     Context::Picker,
     Context::SavePath,
     Context::SaveConfirm,
+    Context::QuitConfirm,
 ];
 
 /// The help's sections: a heading per context, then its keys and what they do.

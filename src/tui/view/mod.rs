@@ -76,6 +76,7 @@ fn main_screen(frame: &mut Frame, app: &App, area: Rect) {
         Overlay::Help { scroll } => help::draw(frame, area, app, *scroll, &theme),
         Overlay::Picker(picker) => picker::draw(frame, area, picker, app.marker(), &theme),
         Overlay::Save(prompt) => prompt::draw(frame, area, prompt, app.marker(), &theme),
+        Overlay::ConfirmQuit => prompt::draw_quit(frame, area, app.marker()),
     }
 }
 

@@ -1,5 +1,6 @@
 //! The save prompt: the preset's name (prefilled with the current one) and the file it gives, then, for a file that
-//! exists, the y/n question; a failed save says why (the old file is kept).
+//! exists, the y/n question; a failed save says why (the old file is kept). And the question `q` asks when the
+//! scenario has unsaved changes.
 
 use ratatui::Frame;
 use ratatui::layout::{Position, Rect};
@@ -55,4 +56,22 @@ pub fn draw(frame: &mut Frame, area: Rect, prompt: &SavePrompt, marker: MarkerSe
     if !prompt.confirm_overwrite && inner.height > 1 {
         frame.set_cursor_position(Position::new(inner.x + 1 + column as u16, inner.y + 1));
     }
+}
+
+/// "unsaved changes — quit anyway? y/n".
+pub fn draw_quit(frame: &mut Frame, area: Rect, marker: MarkerSet) {
+    let footer = hint_line(&[Context::QuitConfirm], marker);
+    let inner = popup(
+        frame,
+        area,
+        area.width.saturating_sub(4).min(48),
+        5,
+        Line::from(" Quit "),
+        Line::from(format!(" {footer} ")),
+    );
+    let lines = vec![
+        Line::from("unsaved changes — quit anyway? y/n"),
+        Line::from("(w saves them as a preset)"),
+    ];
+    frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
 }
