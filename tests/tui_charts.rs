@@ -70,7 +70,7 @@ fn fig10_map() -> App {
     let mut app = App::new(scenario.clone(), view, AppConfig::plain(MarkerSet::Braille));
     app.sweep = SweepMap {
         generation: 1,
-        inputs: Some(scenario.clone()),
+        inputs: Some(beamsep::tui::app::sweep_inputs(&scenario)),
         activity: Activity::Idle,
         param: scenario.sweep.param.clone(),
         done: layers * values.len(),

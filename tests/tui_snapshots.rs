@@ -262,6 +262,19 @@ fn too_small_a_terminal_is_told_so() {
     }
 }
 
+/// After an edit whose run was cancelled: the runs and the map drawn are of the previous scenario, dimmed and said so.
+#[test]
+fn results_of_the_previous_scenario() {
+    let mut app = in_view(ViewName::Trajectory);
+    app.scenario.beam.modes = 4;
+    app.form.refresh(&app.scenario, &app.view);
+    assert!(app.chart_stale());
+    assert_snapshot!("stale_trajectory_80x24", render_text(&app, 80, 24));
+    app.view.open = ViewName::Map;
+    assert!(app.chart_stale());
+    assert_snapshot!("stale_map_80x24", render_text(&app, 80, 24));
+}
+
 #[test]
 fn ascii_marker_set() {
     let mut app = in_view(ViewName::Trajectory);

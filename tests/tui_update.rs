@@ -325,6 +325,160 @@ fn stale_results_are_ignored_and_fresh_ones_shown() {
     assert_eq!(app.main.shown.as_ref().unwrap().run.modes.count(), 4);
 }
 
+/// The run of a job, as the worker would answer it (few samples: the tests look at state, not at curves).
+fn finished(job: &SolverJob) -> Message {
+    let run = simulate(
+        &job.scenario,
+        &RunOptions {
+            samples: 11,
+            cancel: None,
+            ..RunOptions::default()
+        },
+    )
+    .unwrap();
+    Message::RunFinished {
+        kind: job.kind,
+        generation: job.generation,
+        result: Ok(Box::new(run)),
+        elapsed: Duration::from_millis(3),
+    }
+}
+
+fn failed(job: &SolverJob, error: JobError) -> Message {
+    Message::RunFinished {
+        kind: job.kind,
+        generation: job.generation,
+        result: Err(error),
+        elapsed: Duration::from_millis(3),
+    }
+}
+
+/// Sets a field by typing into it and runs the debounce out; returns the jobs it starts.
+fn edit_field(app: &mut App, key: &str, value: &str) -> Vec<SolverJob> {
+    select(app, key);
+    press(app, KeyCode::Enter);
+    clear_edit(app);
+    type_text(app, value);
+    press(app, KeyCode::Enter);
+    solver_jobs(&ticks(app, DEBOUNCE_TICKS))
+        .into_iter()
+        .cloned()
+        .collect()
+}
+
+#[test]
+fn a_failed_comparison_run_takes_its_old_curves_and_legend_with_it() {
+    let mut app = app_with(Scenario::default());
+    for job in solver_jobs(&start(&mut app))
+        .into_iter()
+        .cloned()
+        .collect::<Vec<_>>()
+    {
+        update(&mut app, finished(&job));
+    }
+    assert!(app.compare_run().is_some());
+    assert!(render_text(&app, 100, 30).contains("velocity-matching"));
+    let jobs = edit_field(&mut app, "oscillator.speed_kmh", "300");
+    let compare = jobs.iter().find(|j| j.kind == JobKind::Compare).unwrap();
+    update(
+        &mut app,
+        failed(compare, JobError::Failed("no step".into())),
+    );
+    assert!(
+        app.compare.shown.is_none(),
+        "the old comparison run is gone"
+    );
+    assert!(app.compare_run().is_none());
+    let frame = render_text(&app, 100, 30);
+    assert!(
+        !frame.contains("o velocity-matching"),
+        "no legend entry of the old comparison run:\n{frame}"
+    );
+    assert!(
+        frame.contains("the comparison run failed: no step"),
+        "{frame}"
+    );
+}
+
+#[test]
+fn after_a_cancelled_run_what_is_drawn_is_marked_as_the_previous_scenarios() {
+    let mut app = app_with(Scenario::default());
+    app.view.compare = false;
+    let first = solver_jobs(&start(&mut app))[0].clone();
+    update(&mut app, finished(&first));
+    assert!(!app.chart_stale());
+    assert!(!render_text(&app, 100, 30).contains("from the previous scenario"));
+
+    let jobs = edit_field(&mut app, "beam.modes", "4");
+    assert!(
+        !app.chart_stale(),
+        "while the new run runs the old one is not marked"
+    );
+    press(&mut app, KeyCode::Char('x'));
+    update(&mut app, failed(&jobs[0], JobError::Cancelled));
+    assert_eq!(app.main.activity, Activity::Cancelled);
+    assert!(app.main_stale() && app.chart_stale());
+    let frame = render_text(&app, 100, 30);
+    assert!(frame.contains("from the previous scenario"), "{frame}");
+    assert!(
+        frame.contains("run: cancelled (previous scenario)"),
+        "{frame}"
+    );
+
+    // Putting the form back as the shown run was clears the mark, even if that run is cancelled too.
+    let jobs = edit_field(&mut app, "beam.modes", "10");
+    press(&mut app, KeyCode::Char('x'));
+    update(&mut app, failed(&jobs[0], JobError::Cancelled));
+    assert!(!app.chart_stale());
+    assert!(!render_text(&app, 100, 30).contains("previous scenario"));
+
+    // After a failed run too; a run of the new form clears it.
+    let jobs = edit_field(&mut app, "beam.modes", "4");
+    update(&mut app, failed(&jobs[0], JobError::Failed("bad".into())));
+    assert!(app.chart_stale(), "after a failed run too");
+    let rerun: Vec<SolverJob> = solver_jobs(&press(&mut app, KeyCode::Char('r')))
+        .into_iter()
+        .cloned()
+        .collect();
+    assert!(!app.chart_stale(), "a running job is not marked");
+    update(&mut app, finished(&rerun[0]));
+    assert!(!app.chart_stale());
+    assert!(!render_text(&app, 100, 30).contains("previous scenario"));
+}
+
+#[test]
+fn a_cancelled_sweep_leaves_a_map_marked_as_the_previous_scenarios() {
+    let mut app = app_with(Scenario::default());
+    app.view.compare = false;
+    let sweep = solver_jobs(&press(&mut app, KeyCode::Char('4')))
+        .into_iter()
+        .find(|j| j.kind == JobKind::Sweep)
+        .cloned()
+        .unwrap();
+    update(
+        &mut app,
+        Message::SweepFinished {
+            generation: sweep.generation,
+            result: Ok(()),
+            elapsed: Duration::from_millis(5),
+        },
+    );
+    assert!(!app.sweep_stale());
+    // An edit cancelled before its debounce ran out: nothing runs, and the map is of the previous form. (A sweep
+    // that starts clears the map, so a cancelled sweep shows its own partial map, not a stale one.)
+    select(&mut app, "sweep.steps");
+    press(&mut app, KeyCode::Enter);
+    clear_edit(&mut app);
+    type_text(&mut app, "5");
+    press(&mut app, KeyCode::Enter);
+    assert!(!app.sweep_stale(), "not while the edit waits to run");
+    press(&mut app, KeyCode::Char('x'));
+    assert!(app.sweep_stale() && app.chart_stale());
+    let frame = render_text(&app, 100, 30);
+    assert!(frame.contains("from the previous scenario"), "{frame}");
+    assert!(frame.contains("(previous scenario)"), "{frame}");
+}
+
 #[test]
 fn a_worker_panic_is_shown_as_an_error() {
     let mut app = app_with(Scenario::default());

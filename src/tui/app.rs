@@ -40,6 +40,26 @@ pub struct ShownRun {
     /// The contact law it ran with (the legend names runs by law).
     pub law: ContactLaw,
     pub elapsed: Duration,
+    /// The scenario it ran ([`run_inputs`]), to tell whether it still matches the form.
+    pub inputs: Scenario,
+}
+
+/// The scenario one run needs: the sweep section, the name and the description do not change a run, so editing them
+/// starts none.
+pub fn run_inputs(scenario: &Scenario, law: ContactLaw) -> Scenario {
+    let mut inputs = sweep_inputs(scenario);
+    inputs.contact.law = law;
+    inputs.sweep = Default::default();
+    inputs
+}
+
+/// The scenario a sweep needs: all but the name and the description.
+pub fn sweep_inputs(scenario: &Scenario) -> Scenario {
+    Scenario {
+        name: String::new(),
+        description: String::new(),
+        ..scenario.clone()
+    }
 }
 
 /// The main run or the comparison run.
@@ -241,6 +261,46 @@ impl App {
     /// Whether the charts draw a comparison run: switched on, with a law other than the scenario's.
     pub fn compare_active(&self) -> bool {
         self.view.compare && self.view.compare_law != self.scenario.contact.law
+    }
+
+    /// Whether a result no longer matches the form and no job is bringing it up to date: after a cancelled or
+    /// failed run (or sweep), what is drawn belongs to the previous scenario.
+    fn settled_but_stale(&self, activity: &Activity, stale: bool) -> bool {
+        stale && !activity.is_busy() && self.debounce.is_none()
+    }
+
+    /// Whether the main run drawn is of a previous scenario.
+    pub fn main_stale(&self) -> bool {
+        let stale = self.main.shown.as_ref().is_some_and(|shown| {
+            shown.inputs != run_inputs(&self.scenario, self.scenario.contact.law)
+        });
+        self.settled_but_stale(&self.main.activity, stale)
+    }
+
+    /// Whether the comparison run drawn is of a previous scenario.
+    pub fn compare_stale(&self) -> bool {
+        let stale = self
+            .compare_run()
+            .is_some_and(|shown| shown.inputs != run_inputs(&self.scenario, self.view.compare_law));
+        self.settled_but_stale(&self.compare.activity, stale)
+    }
+
+    /// Whether the map drawn is the sweep of a previous scenario.
+    pub fn sweep_stale(&self) -> bool {
+        let stale = self
+            .sweep
+            .inputs
+            .as_ref()
+            .is_some_and(|inputs| *inputs != sweep_inputs(&self.scenario));
+        self.settled_but_stale(&self.sweep.activity, stale)
+    }
+
+    /// Whether the open chart draws anything of a previous scenario (it is then dimmed, and says so).
+    pub fn chart_stale(&self) -> bool {
+        match self.view() {
+            ViewName::Map => self.sweep_stale(),
+            _ => self.main_stale() || self.compare_stale(),
+        }
     }
 
     /// The comparison run to draw, if any.

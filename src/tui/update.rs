@@ -6,13 +6,14 @@ use std::path::PathBuf;
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent};
 
-use beamsep_core::scenario::{ContactLaw, Scenario, SetValue};
+use beamsep_core::scenario::{Scenario, SetValue};
 
 use crate::presets::{LoadedPreset, PresetSource, SaveError, preset_document};
 use crate::view_section::ViewName;
 
 use super::app::{
     Activity, App, Level, Notice, Overlay, Picker, RunSlot, SavePrompt, ShownRun, SweepMap,
+    run_inputs, sweep_inputs,
 };
 use super::form::{self, FieldError, Form};
 use super::keys::{self, Action};
@@ -46,17 +47,27 @@ pub fn update(app: &mut App, message: Message) -> Vec<Command> {
             if slot.generation == generation {
                 match result {
                     Ok(run) => {
-                        let law = slot
-                            .inputs
-                            .as_ref()
-                            .map_or(Scenario::default().contact.law, |s| s.contact.law);
-                        slot.shown = Some(ShownRun { run, law, elapsed });
+                        let inputs = slot.inputs.clone().unwrap_or_default();
+                        let law = inputs.contact.law;
+                        slot.shown = Some(ShownRun {
+                            run,
+                            law,
+                            elapsed,
+                            inputs,
+                        });
                         slot.activity = Activity::Idle;
                         if kind == JobKind::Main {
                             clamp_playback(app);
                         }
                     }
-                    Err(error) => slot.activity = failed(error),
+                    Err(error) => {
+                        slot.activity = failed(error);
+                        // A failed comparison run takes its old curves and legend with it.
+                        if kind == JobKind::Compare && matches!(slot.activity, Activity::Failed(_))
+                        {
+                            slot.shown = None;
+                        }
+                    }
                 }
             }
             Vec::new()
@@ -156,24 +167,6 @@ fn slot_mut(app: &mut App, kind: JobKind) -> &mut RunSlot {
     match kind {
         JobKind::Compare => &mut app.compare,
         _ => &mut app.main,
-    }
-}
-
-/// The scenario one run needs: the sweep section, the name and the description do not change a run, so editing them
-/// starts none.
-fn run_inputs(scenario: &Scenario, law: ContactLaw) -> Scenario {
-    let mut inputs = sweep_inputs(scenario);
-    inputs.contact.law = law;
-    inputs.sweep = Default::default();
-    inputs
-}
-
-/// The scenario a sweep needs: all but the name and the description.
-fn sweep_inputs(scenario: &Scenario) -> Scenario {
-    Scenario {
-        name: String::new(),
-        description: String::new(),
-        ..scenario.clone()
     }
 }
 

@@ -13,8 +13,8 @@ use beamsep_core::simulation::Series;
 
 use super::super::app::{Activity, App, ShownRun};
 use super::super::glyphs::MarkerSet;
-use super::Theme;
 use super::number::{Scale, significant, write};
+use super::{STALE_NOTE, Theme, dim_area};
 
 /// One curve: its points (x/L, y in the chart's unit) and its slot, which picks its style and, unless `marker` says
 /// otherwise, its glyph.
@@ -135,16 +135,47 @@ pub struct Plot {
 /// Draws the header lines at the top of `area`, then the chart in the rest.
 pub fn draw(frame: &mut Frame, area: Rect, plot: Plot, app: &App, theme: &Theme) {
     let Plot {
-        header,
+        mut header,
         curves,
         y_quantity,
         y_unit,
         y_range,
     } = plot;
+    let stale = app.chart_stale();
+    if stale {
+        header.insert(0, Line::styled(STALE_NOTE, theme.warning()));
+    }
     let [header_area, chart_area] =
         Layout::vertical([Constraint::Length(header.len() as u16), Constraint::Fill(1)])
             .areas(area);
     frame.render_widget(Paragraph::new(header), header_area);
+    draw_plot(
+        frame,
+        chart_area,
+        curves,
+        (y_quantity, y_unit, y_range),
+        app,
+        theme,
+    );
+    if stale {
+        let below_note = Rect {
+            y: area.y + 1,
+            height: area.height.saturating_sub(1),
+            ..area
+        };
+        dim_area(frame.buffer_mut(), below_note, theme);
+    }
+}
+
+/// The axes and the curves of a plot in `chart_area`.
+fn draw_plot(
+    frame: &mut Frame,
+    chart_area: Rect,
+    curves: Vec<Curve>,
+    (y_quantity, y_unit, y_range): (String, &'static str, (f64, f64)),
+    app: &App,
+    theme: &Theme,
+) {
     let Some(rows) = plot_rows(chart_area) else {
         return;
     };

@@ -18,7 +18,7 @@ use super::super::form::{FieldKind, Unit, field_of, label_of, unit_of};
 use super::super::glyphs::LAYER_GLYPHS;
 use super::chart::{Axes, Y_TICK_ROWS, cell, decimals, duration, plot_rows, steps, x_ticks};
 use super::number::{Scale, plain, quantity, write};
-use super::{Theme, panel};
+use super::{STALE_NOTE, Theme, dim_area, panel};
 
 pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let sweep = &app.sweep;
@@ -51,11 +51,19 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         }
         packing = fitted;
     }
-    let [legend_area, progress_area, _] = areas;
+    let [legend_area, progress_area, grid_area] = areas;
     frame.render_widget(Paragraph::new(legend), legend_area);
     draw_progress(frame, progress_area, app, theme);
     if let Some(grid) = grid {
         grid.draw(frame.buffer_mut(), app, packing, theme);
+    }
+    if app.sweep_stale() {
+        let below_note = Rect {
+            y: inner.y + 1,
+            height: legend_area.height.saturating_sub(1) + progress_area.height + grid_area.height,
+            ..inner
+        };
+        dim_area(frame.buffer_mut(), below_note, theme);
     }
 }
 
@@ -112,6 +120,15 @@ impl Packing {
 
 /// The layers' glyphs and labels, then how overlaps are drawn, packed into as few lines as the width allows.
 fn legend_lines(app: &App, packing: Packing, theme: &Theme, width: u16) -> Vec<Line<'static>> {
+    let mut lines = Vec::new();
+    if app.sweep_stale() {
+        lines.push(Line::styled(STALE_NOTE, theme.warning()));
+    }
+    lines.extend(layer_legend(app, packing, theme, width));
+    lines
+}
+
+fn layer_legend(app: &App, packing: Packing, theme: &Theme, width: u16) -> Vec<Line<'static>> {
     let sweep = &app.sweep;
     let labels = layer_labels(sweep);
     let layers = labels.len();

@@ -28,6 +28,19 @@ use crate::view_section::ViewName;
 use super::app::{App, Overlay};
 use super::glyphs::fold_to_ascii;
 
+/// The legend's note over a chart or map drawn from results of an earlier form (after a cancelled or failed run).
+pub const STALE_NOTE: &str = "from the previous scenario (r runs it again)";
+
+/// Dims every cell of `area`: what is drawn there belongs to the previous scenario.
+pub fn dim_area(buffer: &mut Buffer, area: Rect, theme: &Theme) {
+    let area = area.intersection(buffer.area);
+    for y in area.top()..area.bottom() {
+        for x in area.left()..area.right() {
+            buffer[(x, y)].set_style(theme.stale());
+        }
+    }
+}
+
 /// Below this size the explorer says so instead of drawing.
 pub const MIN_WIDTH: u16 = 60;
 pub const MIN_HEIGHT: u16 = 16;
@@ -172,6 +185,11 @@ impl Theme {
 
     pub fn warning(&self) -> Style {
         self.fg(Color::Yellow)
+    }
+
+    /// What belongs to the previous scenario: grey where there is colour, and dim.
+    pub fn stale(&self) -> Style {
+        self.fg(Color::DarkGray).add_modifier(Modifier::DIM)
     }
 
     pub fn dim(&self) -> Style {

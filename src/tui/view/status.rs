@@ -22,13 +22,13 @@ pub fn lines(app: &App, theme: &Theme, width: u16) -> Vec<Line<'static>> {
     let mut segments = vec![if app.debounce.is_some() {
         "run: starting…".to_string()
     } else {
-        run_segment("run", &app.main, true)
+        run_segment("run", &app.main, true) + previous(app.main_stale())
     }];
     if app.compare_active() {
-        segments.push(run_segment("compare", &app.compare, false));
+        segments.push(run_segment("compare", &app.compare, false) + previous(app.compare_stale()));
     }
     if app.view() == ViewName::Map || app.sweep.activity.is_busy() {
-        segments.push(sweep_segment(app));
+        segments.push(sweep_segment(app) + previous(app.sweep_stale()));
     }
     let mut lines = vec![Line::from(truncate(&segments.join(" | "), width))];
 
@@ -50,12 +50,19 @@ pub fn lines(app: &App, theme: &Theme, width: u16) -> Vec<Line<'static>> {
         }
     }
     let runs = [
-        ("", app.main.shown.as_ref()),
-        ("comparison run: ", app.compare_run()),
+        ("", app.main.shown.as_ref(), app.main_stale()),
+        ("comparison run: ", app.compare_run(), app.compare_stale()),
     ];
-    for (prefix, shown) in runs {
+    for (prefix, shown, stale) in runs {
         for warning in shown.iter().flat_map(|s| &s.run.warnings) {
-            problems.push((format!("warning: {prefix}{warning}"), theme.warning()));
+            problems.push(if stale {
+                (
+                    format!("warning (from the previous scenario): {prefix}{warning}"),
+                    theme.stale(),
+                )
+            } else {
+                (format!("warning: {prefix}{warning}"), theme.warning())
+            });
         }
     }
     if let Some(notice) = &app.notice {
@@ -74,6 +81,11 @@ pub fn lines(app: &App, theme: &Theme, width: u16) -> Vec<Line<'static>> {
         }
     }
     lines
+}
+
+/// The mark of a segment about a result of the previous scenario.
+fn previous(stale: bool) -> &'static str {
+    if stale { " (previous scenario)" } else { "" }
 }
 
 /// What a run is doing, or how long the last one took (and its steps and events, in `detail`).
