@@ -286,6 +286,16 @@ fn the_explorer_in_a_real_terminal_at_80x24() {
     tmux.keys(&["n"]);
     tmux.wait_for("the question gone", |s| !s.contains("quit anyway"));
 
+    // e writes the run, the frame and the chart into the current directory, and says so.
+    tmux.keys(&["e"]);
+    tmux.wait_for("the export", |s| s.contains("exported ./default-deflection.csv"));
+    for suffix in [".csv", ".json", ".txt", ".svg"] {
+        let path = tmux.cwd.join(format!("default-deflection{suffix}"));
+        assert!(path.is_file(), "{} is written", path.display());
+    }
+    let frame = std::fs::read_to_string(tmux.cwd.join("default-deflection.txt")).unwrap();
+    assert!(frame.contains("[1 deflection]"), "{frame}");
+
     // A save goes into the current directory (the session's folder), under the preset's name.
     tmux.keys(&["w"]);
     tmux.wait_for("the save prompt", |s| {

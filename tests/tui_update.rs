@@ -916,3 +916,138 @@ fn task_commands_name_the_presets_folder() {
         })]
     );
 }
+
+#[test]
+fn e_exports_the_run_the_frame_and_the_chart_without_overwriting() {
+    let mut app = app_with(Scenario::default());
+    app.view.compare = false;
+    let job = solver_jobs(&start(&mut app))[0].clone();
+    update(&mut app, finished(&job));
+    update(&mut app, Message::Resize(100, 30));
+    let commands = press(&mut app, KeyCode::Char('e'));
+    let [Command::Io(Task::Export { dir, export })] = commands.as_slice() else {
+        panic!("{commands:?}");
+    };
+    assert_eq!(dir, Path::new("."), "into the current directory");
+    assert_eq!(export.stem, "default-trajectory");
+    let suffixes: Vec<&str> = export.files.iter().map(|f| f.suffix).collect();
+    assert_eq!(suffixes, [".csv", ".json", ".txt", ".svg"]);
+    assert!(export.left_out.is_empty(), "{:?}", export.left_out);
+
+    let text = |suffix: &str| {
+        let file = export.files.iter().find(|f| f.suffix == suffix).unwrap();
+        String::from_utf8(file.contents.clone()).unwrap()
+    };
+    // The CSV: the provenance comments, a header, one row per sample of the run (11 here).
+    let csv = text(".csv");
+    let rows: Vec<&str> = csv.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(rows.len(), 1 + 11, "{csv}");
+    assert!(rows[0].contains("xi"), "{}", rows[0]);
+    // The JSON names the scenario it ran, which reads back as the preset shown.
+    let json: serde_json::Value = serde_json::from_str(&text(".json")).unwrap();
+    assert_eq!(json["scenario"]["name"], "default");
+    assert_eq!(json["scenario"]["beam"]["modes"], 10);
+    assert_eq!(text(".txt").trim_end(), render_text(&app, 100, 30));
+    assert!(text(".svg").starts_with("<svg"), "{}", &text(".svg")[..40]);
+
+    let scratch = Scratch::new("export");
+    let task = |dir: &Path| Task::Export {
+        dir: dir.to_path_buf(),
+        export: export.clone(),
+    };
+    let written = |message: Message| match message {
+        Message::Exported { result, .. } => result.unwrap(),
+        other => panic!("{other:?}"),
+    };
+    let first = written(perform(task(scratch.path())));
+    assert_eq!(first[0], scratch.path().join("default-trajectory.csv"));
+    std::fs::write(&first[2], "mine").unwrap();
+    let second = written(perform(task(scratch.path())));
+    assert_eq!(second[0], scratch.path().join("default-trajectory-2.csv"));
+    assert_eq!(
+        std::fs::read_to_string(&first[2]).unwrap(),
+        "mine",
+        "never overwritten"
+    );
+    assert_eq!(std::fs::read(&second[0]).unwrap(), export.files[0].contents);
+
+    let message = Message::Exported {
+        result: Ok(second.clone()),
+        left_out: vec!["the sweep (3 of 61 runs done)".into()],
+    };
+    update(&mut app, message);
+    let notice = &app.notice.as_ref().unwrap().text;
+    assert!(notice.starts_with("exported "), "{notice}");
+    assert!(notice.contains("default-trajectory-2.svg"), "{notice}");
+    assert!(
+        notice.contains("not written: the sweep (3 of 61 runs done)"),
+        "{notice}"
+    );
+}
+
+#[test]
+fn the_map_exports_its_sweep_as_beamsep_sweep_writes_it_once_finished() {
+    let mut app = app_with(Scenario::default());
+    app.view.compare = false;
+    app.scenario.sweep.steps = 2;
+    let sweep = solver_jobs(&press(&mut app, KeyCode::Char('4')))
+        .into_iter()
+        .find(|j| j.kind == JobKind::Sweep)
+        .cloned()
+        .unwrap();
+    let Some(Command::Io(Task::Export { export, .. })) =
+        press(&mut app, KeyCode::Char('e')).into_iter().next()
+    else {
+        panic!("no export");
+    };
+    assert!(
+        export
+            .left_out
+            .iter()
+            .any(|w| w == "the sweep (0 of 4 runs done)"),
+        "{:?}",
+        export.left_out
+    );
+    for message in perform_sweep(&sweep) {
+        update(&mut app, message);
+    }
+    let Some(Command::Io(Task::Export { export, .. })) =
+        press(&mut app, KeyCode::Char('e')).into_iter().next()
+    else {
+        panic!("no export");
+    };
+    let sweep_json = export
+        .files
+        .iter()
+        .find(|f| f.suffix == "-sweep.json")
+        .expect("the sweep is exported");
+    let json: serde_json::Value = serde_json::from_slice(&sweep_json.contents).unwrap();
+    assert_eq!(json["param"], "oscillator.speed_kmh");
+    assert_eq!(json["layers"].as_array().unwrap().len(), 2);
+    assert_eq!(json["scenario"]["sweep"]["steps"], 2);
+    assert!(export.files.iter().any(|f| f.suffix == "-sweep.csv"));
+}
+
+/// The messages a sweep job's worker would send: each run's progress, then the end.
+fn perform_sweep(job: &SolverJob) -> Vec<Message> {
+    let plan = beamsep_core::sweep::SweepPlan::from_scenario(&job.scenario).unwrap();
+    let reports = std::sync::Mutex::new(Vec::new());
+    plan.run(&|progress| reports.lock().unwrap().push(progress), None)
+        .unwrap();
+    let mut messages: Vec<Message> = reports
+        .into_inner()
+        .unwrap()
+        .into_iter()
+        .map(|progress| Message::SweepProgress {
+            generation: job.generation,
+            progress,
+            elapsed: Duration::from_millis(5),
+        })
+        .collect();
+    messages.push(Message::SweepFinished {
+        generation: job.generation,
+        result: Ok(()),
+        elapsed: Duration::from_millis(5),
+    });
+    messages
+}

@@ -209,6 +209,8 @@ pub struct App {
     pub playing: bool,
     pub overlay: Overlay,
     pub notice: Option<Notice>,
+    /// The terminal's size (columns, rows) as last drawn: an export writes the frame at this size.
+    pub frame_size: (u16, u16),
     /// Ticks left before an edit starts its runs.
     pub debounce: Option<u8>,
     /// Set when the explorer should end; with a message when it ends on an error.
@@ -232,6 +234,7 @@ impl App {
             playing: false,
             overlay: Overlay::None,
             notice: None,
+            frame_size: (80, 24),
             debounce: None,
             quit: false,
             fatal: None,

@@ -93,6 +93,8 @@ pub enum Action {
     OpenPicker,
     LoadPreset,
     OpenSave,
+    /// Writes the run, the sweep, the frame and the chart into files.
+    Export,
     Save,
     Overwrite,
     KeepFile,
@@ -317,6 +319,12 @@ pub const BINDINGS: &[Binding] = &[
             "save the state as a preset",
         ),
         "save",
+    ),
+    bind(
+        C::General,
+        &[ch('e')],
+        A::Export,
+        "export run CSV/JSON, sweep, frame, SVG",
     ),
     hinted(
         bind(C::General, &[ch('?')], A::OpenHelp, "this help"),

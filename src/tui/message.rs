@@ -68,6 +68,11 @@ pub enum Task {
         path: PathBuf,
         overwrite: bool,
     },
+    /// Write the files of an export (made by `update`) into `dir`, never over an existing file.
+    Export {
+        dir: PathBuf,
+        export: super::export::Export,
+    },
 }
 
 /// What `update` asks the runtime to do.
@@ -120,6 +125,11 @@ pub enum Message {
         /// What was written (or was to be).
         text: String,
         result: Result<(), SaveError>,
+    },
+    /// The files of an export were written (their paths), or why not; `left_out` says what the export could not hold.
+    Exported {
+        result: Result<Vec<PathBuf>, String>,
+        left_out: Vec<String>,
     },
     /// The input thread stopped (a terminal error, or a panic): the explorer cannot go on.
     InputFailed(String),

@@ -68,6 +68,8 @@ impl Runtime {
         let mut last_draw: Option<Instant> = None;
         while !self.app.quit {
             if dirty && last_draw.is_none_or(|t| t.elapsed() >= FRAME_INTERVAL) {
+                let size = terminal.size()?;
+                self.app.frame_size = (size.width, size.height);
                 terminal.draw(|frame| view::draw(frame, &self.app))?;
                 last_draw = Some(Instant::now());
                 dirty = false;

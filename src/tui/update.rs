@@ -35,7 +35,10 @@ pub fn start(app: &mut App) -> Vec<Command> {
 pub fn update(app: &mut App, message: Message) -> Vec<Command> {
     match message {
         Message::Key(event) => on_key(app, &event),
-        Message::Resize(..) => Vec::new(),
+        Message::Resize(width, height) => {
+            app.frame_size = (width, height);
+            Vec::new()
+        }
         Message::Tick => on_tick(app),
         Message::RunFinished {
             kind,
@@ -146,6 +149,28 @@ pub fn update(app: &mut App, message: Message) -> Vec<Command> {
         },
         Message::Saved { path, text, result } => {
             on_saved(app, path, text, result);
+            Vec::new()
+        }
+        Message::Exported { result, left_out } => {
+            app.notice = Some(match result {
+                Ok(paths) => {
+                    let names: Vec<String> =
+                        paths.iter().map(|p| p.display().to_string()).collect();
+                    let missing = if left_out.is_empty() {
+                        String::new()
+                    } else {
+                        format!("; not written: {}", left_out.join(", "))
+                    };
+                    Notice {
+                        level: Level::Info,
+                        text: format!("exported {}{missing}", names.join(", ")),
+                    }
+                }
+                Err(message) => Notice {
+                    level: Level::Error,
+                    text: format!("export failed: {message}"),
+                },
+            });
             Vec::new()
         }
         Message::InputFailed(message) => {
@@ -424,6 +449,13 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
                 confirm_overwrite: false,
                 error: None,
             });
+        }
+        Action::Export => {
+            let (width, height) = app.frame_size;
+            return vec![Command::Io(Task::Export {
+                dir: PathBuf::from("."),
+                export: super::export::export(app, width, height),
+            })];
         }
         Action::Save | Action::Overwrite => return save(app, action == Action::Overwrite),
         Action::KeepFile => {

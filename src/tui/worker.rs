@@ -141,6 +141,10 @@ pub fn perform(task: Task) -> Message {
             let result = presets::save(&text, &path, overwrite);
             Message::Saved { path, text, result }
         }
+        Task::Export { dir, export } => Message::Exported {
+            result: super::export::write(&dir, &export),
+            left_out: export.left_out,
+        },
     }
 }
 

@@ -1,0 +1,235 @@
+//! `e`: the numbers behind what is shown, written into the current directory under a name made of the preset and the
+//! view. The main run as CSV and JSON (the writers of `beamsep run`), the sweep as `beamsep sweep` writes it when the
+//! view is the map, the frame as text and the chart as SVG (the renderer of `beamsep plot`). The contents are made by
+//! `update` from the state; the runtime writes them, never over an existing file.
+
+use std::path::{Path, PathBuf};
+
+use beamsep_core::output::{self, Provenance};
+use beamsep_core::scenario::Scenario;
+use beamsep_core::sweep::{SweepLayer, SweepPlan};
+
+use crate::plot;
+use crate::presets::file_for_name;
+use crate::view_section::ViewName;
+
+use super::app::{App, sweep_inputs};
+use super::view::render_text;
+
+/// One file of an export: what its name ends with (after the stem) and what it holds.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ExportFile {
+    /// `.csv`, `.json`, `-sweep.csv`, `-sweep.json`, `.txt` or `.svg`.
+    pub suffix: &'static str,
+    pub contents: Vec<u8>,
+}
+
+/// What an export writes: the files under one stem, and what was left out and why.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Export {
+    /// `PRESET-VIEW`, made safe for a file name.
+    pub stem: String,
+    pub files: Vec<ExportFile>,
+    pub left_out: Vec<String>,
+}
+
+/// The stem of the files for a preset's name and the open view (`fig05-deflection`); `export` for a name that leaves
+/// nothing of use in a file name.
+fn stem(name: &str, view: ViewName) -> String {
+    file_for_name(Path::new(""), &format!("{name}-{view}"))
+        .and_then(|p| {
+            p.file_name()
+                .map(|f| f.to_string_lossy().trim_end_matches(".toml").to_string())
+        })
+        .unwrap_or_else(|| format!("export-{view}"))
+}
+
+fn provenance(scenario: &Scenario) -> Provenance<'_> {
+    Provenance {
+        version: env!("CARGO_PKG_VERSION"),
+        scenario,
+    }
+}
+
+/// The files of an export of the state as shown; `width` × `height` is the frame's size.
+pub fn export(app: &App, width: u16, height: u16) -> Export {
+    let mut files = Vec::new();
+    let mut left_out = Vec::new();
+    let named = |inputs: &Scenario| Scenario {
+        name: app.scenario.name.clone(),
+        description: app.scenario.description.clone(),
+        ..inputs.clone()
+    };
+    match &app.main.shown {
+        Some(shown) => {
+            let scenario = named(&shown.inputs);
+            let mut csv = Vec::new();
+            let mut json = Vec::new();
+            let written = output::write_run_csv(&shown.run, &provenance(&scenario), &mut csv)
+                .and_then(|()| {
+                    output::write_run_json(&shown.run, &provenance(&scenario), &mut json)
+                });
+            match written {
+                Ok(()) => {
+                    files.push(ExportFile {
+                        suffix: ".csv",
+                        contents: csv,
+                    });
+                    files.push(ExportFile {
+                        suffix: ".json",
+                        contents: json,
+                    });
+                }
+                Err(e) => left_out.push(format!("the run: {e}")),
+            }
+        }
+        None => left_out.push("the run (none has finished)".to_string()),
+    }
+    let sweep = (app.view() == ViewName::Map).then(|| sweep_layers(app));
+    match &sweep {
+        Some(Ok((plan, layers, scenario))) => {
+            let mut csv = Vec::new();
+            let mut json = Vec::new();
+            let written = output::write_sweep_csv(plan, layers, &provenance(scenario), &mut csv)
+                .and_then(|()| {
+                    output::write_sweep_json(plan, layers, &provenance(scenario), &mut json)
+                });
+            match written {
+                Ok(()) => {
+                    files.push(ExportFile {
+                        suffix: "-sweep.csv",
+                        contents: csv,
+                    });
+                    files.push(ExportFile {
+                        suffix: "-sweep.json",
+                        contents: json,
+                    });
+                }
+                Err(e) => left_out.push(format!("the sweep: {e}")),
+            }
+        }
+        Some(Err(why)) => left_out.push(format!("the sweep ({why})")),
+        None => {}
+    }
+    let mut frame = render_text(app, width, height);
+    frame.push('\n');
+    files.push(ExportFile {
+        suffix: ".txt",
+        contents: frame.into_bytes(),
+    });
+    match svg(app, sweep.as_ref().and_then(|s| s.as_ref().ok())) {
+        Ok(svg) => files.push(ExportFile {
+            suffix: ".svg",
+            contents: svg.into_bytes(),
+        }),
+        Err(why) => left_out.push(format!("the SVG ({why})")),
+    }
+    Export {
+        stem: stem(&app.scenario.name, app.view()),
+        files,
+        left_out,
+    }
+}
+
+/// The finished map as `beamsep sweep` has it: its plan, its layers and the scenario swept.
+fn sweep_layers(app: &App) -> Result<(SweepPlan, Vec<SweepLayer>, Scenario), String> {
+    let sweep = &app.sweep;
+    let Some(inputs) = &sweep.inputs else {
+        return Err("none has run".to_string());
+    };
+    if sweep.total() == 0 || sweep.done < sweep.total() {
+        return Err(format!("{} of {} runs done", sweep.done, sweep.total()));
+    }
+    if *inputs != sweep_inputs(&app.scenario) {
+        return Err("it is of the previous scenario".to_string());
+    }
+    let scenario = Scenario {
+        name: app.scenario.name.clone(),
+        description: app.scenario.description.clone(),
+        ..inputs.clone()
+    };
+    let plan = SweepPlan::from_scenario(&scenario).map_err(|e| e.to_string())?;
+    let overlay_values: Vec<Option<String>> = if inputs.sweep.overlay.is_empty() {
+        vec![None]
+    } else {
+        inputs
+            .sweep
+            .overlay_values
+            .iter()
+            .map(|v| Some(v.to_string()))
+            .collect()
+    };
+    let layers = sweep
+        .runs
+        .iter()
+        .zip(overlay_values)
+        .map(|(runs, overlay_value)| SweepLayer {
+            overlay_value,
+            runs: runs.iter().flatten().cloned().collect(),
+        })
+        .collect();
+    Ok((plan, layers, scenario))
+}
+
+/// The open view as `beamsep plot` draws it, from the runs and the map the explorer holds (nothing is run again).
+fn svg(
+    app: &App,
+    sweep: Option<&(SweepPlan, Vec<SweepLayer>, Scenario)>,
+) -> Result<String, String> {
+    let view = app.view();
+    let data = if view == ViewName::Map {
+        let (plan, layers, _) = sweep.ok_or("the map is not finished")?;
+        plot::FigureData {
+            runs: None,
+            sweep: Some(plot::map::SweepData {
+                param: plan.param.clone(),
+                values: plan.values.clone(),
+                layers: layers.clone(),
+                labels: app.sweep.labels.clone(),
+            }),
+        }
+    } else {
+        let main = app.main.shown.as_ref().ok_or("no run has finished")?;
+        plot::FigureData {
+            runs: Some(plot::Runs {
+                main: (*main.run).clone(),
+                main_law: main.law,
+                compare: app.compare_run().map(|c| (c.law, (*c.run).clone())),
+            }),
+            sweep: None,
+        }
+    };
+    let height = plot::PANEL_HEIGHT;
+    plot::render(&app.scenario, &[view], &data, plot::WIDTH, height).map_err(|e| e.to_string())
+}
+
+/// Writes the files of an export into `dir` as `STEM.csv`, … or, when any of those exists, `STEM-2.csv`, … (the first
+/// number free for every file); a file is never replaced. Returns the paths written.
+pub fn write(dir: &Path, export: &Export) -> Result<Vec<PathBuf>, String> {
+    let paths = |n: usize| -> Vec<PathBuf> {
+        let stem = if n == 1 {
+            export.stem.clone()
+        } else {
+            format!("{}-{n}", export.stem)
+        };
+        export
+            .files
+            .iter()
+            .map(|f| dir.join(format!("{stem}{}", f.suffix)))
+            .collect()
+    };
+    let free = (1..10_000)
+        .map(paths)
+        .find(|paths| paths.iter().all(|p| !p.exists()))
+        .ok_or_else(|| format!("no free name for {} in {}", export.stem, dir.display()))?;
+    for (path, file) in free.iter().zip(&export.files) {
+        use std::io::Write;
+        std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(path)
+            .and_then(|mut out| out.write_all(&file.contents))
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    Ok(free)
+}
