@@ -275,6 +275,19 @@ fn results_of_the_previous_scenario() {
     assert_snapshot!("stale_map_80x24", render_text(&app, 80, 24));
 }
 
+/// A run pinned as the reference, beside the run of a changed scenario (the same synthetic run here: the layout is
+/// what is pinned down), with the difference listed.
+#[test]
+fn a_pinned_reference_run() {
+    let mut app = in_view(ViewName::Deflection);
+    app.pinned = app.main.shown.clone().map(|mut shown| {
+        shown.pinned = true;
+        shown.inputs.oscillator.speed_kmh = 300.0;
+        shown
+    });
+    assert_snapshot!("pinned_deflection_100x30", render_text(&app, 100, 30));
+}
+
 #[test]
 fn ascii_marker_set() {
     let mut app = in_view(ViewName::Trajectory);

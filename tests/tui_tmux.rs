@@ -288,7 +288,9 @@ fn the_explorer_in_a_real_terminal_at_80x24() {
 
     // e writes the run, the frame and the chart into the current directory, and says so.
     tmux.keys(&["e"]);
-    tmux.wait_for("the export", |s| s.contains("exported ./default-deflection.csv"));
+    tmux.wait_for("the export", |s| {
+        s.contains("exported ./default-deflection.csv")
+    });
     for suffix in [".csv", ".json", ".txt", ".svg"] {
         let path = tmux.cwd.join(format!("default-deflection{suffix}"));
         assert!(path.is_file(), "{} is written", path.display());

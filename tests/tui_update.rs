@@ -1051,3 +1051,44 @@ fn perform_sweep(job: &SolverJob) -> Vec<Message> {
     });
     messages
 }
+
+#[test]
+fn p_pins_the_run_as_a_reference_drawn_beside_the_next_with_the_differences() {
+    let mut app = app_with(Scenario::default());
+    app.view.compare = false;
+    press(&mut app, KeyCode::Char('1'));
+    press(&mut app, KeyCode::Char('p'));
+    assert!(app.pinned.is_none(), "nothing to pin before a run");
+    let job = solver_jobs(&start(&mut app))[0].clone();
+    update(&mut app, finished(&job));
+    press(&mut app, KeyCode::Char('p'));
+    assert!(app.pinned.as_ref().is_some_and(|p| p.pinned));
+    assert!(app.pin_differences().is_empty());
+    assert!(render_text(&app, 100, 30).contains("pinned: the same scenario"));
+
+    let jobs = edit_field(&mut app, "oscillator.speed_kmh", "300");
+    update(&mut app, finished(&jobs[0]));
+    let jobs = edit_field(&mut app, "beam.modes", "4");
+    update(&mut app, finished(&jobs[0]));
+    assert_eq!(
+        app.pin_differences(),
+        ["beam.modes 10 → 4", "oscillator.speed_kmh 360 → 300"]
+    );
+    assert_eq!(
+        app.pinned.as_ref().unwrap().inputs.oscillator.speed_kmh,
+        360.0
+    );
+    let frame = render_text(&app, 120, 30);
+    assert!(frame.contains("pinned plastic"), "{frame}");
+    assert!(
+        frame.contains("pinned, then → now: beam.modes 10 → 4, oscillator.speed_kmh 360 → 300"),
+        "{frame}"
+    );
+    press(&mut app, KeyCode::Char('p'));
+    assert!(app.pinned.is_none(), "p again unpins");
+    let frame = render_text(&app, 120, 30);
+    assert!(
+        !frame.contains("pinned plastic") && !frame.contains("then → now"),
+        "{frame}"
+    );
+}

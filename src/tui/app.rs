@@ -42,6 +42,19 @@ pub struct ShownRun {
     pub elapsed: Duration,
     /// The scenario it ran ([`run_inputs`]), to tell whether it still matches the form.
     pub inputs: Scenario,
+    /// The reference run pinned with `p`, drawn dimmed beside the others.
+    pub pinned: bool,
+}
+
+impl ShownRun {
+    /// Its name in a legend: its law, and "pinned" for the reference.
+    pub fn label(&self) -> String {
+        if self.pinned {
+            format!("pinned {}", self.law)
+        } else {
+            self.law.to_string()
+        }
+    }
 }
 
 /// The scenario one run needs: the sweep section, the name and the description do not change a run, so editing them
@@ -205,6 +218,8 @@ pub struct App {
     pub form: Form,
     pub main: RunSlot,
     pub compare: RunSlot,
+    /// The run pinned as a reference (`p`), kept whatever changes until unpinned.
+    pub pinned: Option<ShownRun>,
     pub sweep: SweepMap,
     pub playing: bool,
     pub overlay: Overlay,
@@ -230,6 +245,7 @@ impl App {
             original: None,
             main: RunSlot::default(),
             compare: RunSlot::default(),
+            pinned: None,
             sweep: SweepMap::default(),
             playing: false,
             overlay: Overlay::None,
@@ -304,6 +320,24 @@ impl App {
             ViewName::Map => self.sweep_stale(),
             _ => self.main_stale() || self.compare_stale(),
         }
+    }
+
+    /// What differs between the pinned run's scenario and the form's run: `key pinned → now`, in key order.
+    pub fn pin_differences(&self) -> Vec<String> {
+        let Some(pinned) = &self.pinned else {
+            return Vec::new();
+        };
+        let now = run_inputs(&self.scenario, self.scenario.contact.law);
+        Scenario::keys()
+            .iter()
+            .filter(|key| {
+                !matches!(key.as_str(), "name" | "description") && !key.starts_with("sweep.")
+            })
+            .filter_map(|key| {
+                let (then, current) = (pinned.inputs.text(key)?, now.text(key)?);
+                (then != current).then(|| format!("{key} {then} → {current}"))
+            })
+            .collect()
     }
 
     /// The comparison run to draw, if any.

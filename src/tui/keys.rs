@@ -83,6 +83,8 @@ pub enum Action {
     NextView,
     PreviousView,
     ToggleCompare,
+    /// Pins the run shown as a reference, or unpins it.
+    Pin,
     Rerun,
     Cancel,
     PlayPause,
@@ -273,6 +275,12 @@ pub const BINDINGS: &[Binding] = &[
             "comparison run on/off",
         ),
         "compare",
+    ),
+    bind(
+        C::Views,
+        &[ch('p')],
+        A::Pin,
+        "pin the run as a reference / unpin",
     ),
     bind(
         C::Views,

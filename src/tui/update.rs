@@ -57,6 +57,7 @@ pub fn update(app: &mut App, message: Message) -> Vec<Command> {
                             law,
                             elapsed,
                             inputs,
+                            pinned: false,
                         });
                         slot.activity = Activity::Idle;
                         if kind == JobKind::Main {
@@ -450,6 +451,24 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
                 error: None,
             });
         }
+        Action::Pin => match (&app.pinned, &app.main.shown) {
+            (Some(_), _) => {
+                app.pinned = None;
+                app.notice = None;
+            }
+            (None, Some(shown)) => {
+                app.pinned = Some(ShownRun {
+                    pinned: true,
+                    ..shown.clone()
+                });
+            }
+            (None, None) => {
+                app.notice = Some(Notice {
+                    level: Level::Info,
+                    text: "no run to pin yet".to_string(),
+                })
+            }
+        },
         Action::Export => {
             let (width, height) = app.frame_size;
             return vec![Command::Io(Task::Export {

@@ -23,6 +23,8 @@ pub struct Curve {
     pub slot: usize,
     pub graph: GraphType,
     pub marker: Option<Marker>,
+    /// Drawn dimmed: a curve of the pinned reference run.
+    pub dimmed: bool,
 }
 
 impl Curve {
@@ -32,6 +34,15 @@ impl Curve {
             slot,
             graph: GraphType::Line,
             marker: None,
+            dimmed: false,
+        }
+    }
+
+    /// The curve, dimmed when it belongs to the pinned run.
+    pub fn of(self, shown: &ShownRun) -> Curve {
+        Curve {
+            dimmed: shown.pinned,
+            ..self
         }
     }
 
@@ -42,6 +53,7 @@ impl Curve {
             slot,
             graph,
             marker: Some(Marker::Custom(marker)),
+            dimmed: false,
         }
     }
 }
@@ -65,7 +77,12 @@ pub fn legend(entries: Vec<(Vec<Span<'static>>, String)>, width: u16) -> Vec<Lin
 
 /// The runs a chart draws: the main run, then the comparison run when it is on.
 pub fn shown_runs(app: &App) -> Vec<&ShownRun> {
-    app.main.shown.iter().chain(app.compare_run()).collect()
+    app.main
+        .shown
+        .iter()
+        .chain(app.compare_run())
+        .chain(app.pinned.as_ref())
+        .collect()
 }
 
 /// A series against x/L.
@@ -141,6 +158,15 @@ pub fn draw(frame: &mut Frame, area: Rect, plot: Plot, app: &App, theme: &Theme)
         y_unit,
         y_range,
     } = plot;
+    if app.pinned.is_some() {
+        let differences = app.pin_differences();
+        let text = if differences.is_empty() {
+            "pinned: the same scenario".to_string()
+        } else {
+            format!("pinned, then → now: {}", differences.join(", "))
+        };
+        header.push(Line::styled(text, theme.stale()));
+    }
     let stale = app.chart_stale();
     if stale {
         header.insert(0, Line::styled(STALE_NOTE, theme.warning()));
@@ -211,7 +237,11 @@ fn draw_plot(
                 .data(&curve.points)
                 .marker(curve.marker.unwrap_or(marker.curve(curve.slot).marker))
                 .graph_type(curve.graph)
-                .style(theme.curve(curve.slot))
+                .style(if curve.dimmed {
+                    theme.stale()
+                } else {
+                    theme.curve(curve.slot)
+                })
         })
         .collect();
     // Axes with bounds and no labels: ratatui draws only the curves, over the whole plot area.

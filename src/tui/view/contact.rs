@@ -13,7 +13,7 @@ use super::number::{position, quantity};
 use super::{Theme, panel};
 
 /// The characters that mark the flight intervals of the run and of the comparison run.
-const FLIGHT_MARKS: [char; 2] = ['=', '~'];
+const FLIGHT_MARKS: [char; 3] = ['=', '~', '-'];
 
 pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let inner = panel(frame, area, Line::from(" 3 Contact force "), theme);
@@ -47,10 +47,10 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
                 FLIGHT_MARKS[slot]
             ));
         }
-        entries.push((law_label(app.marker(), slot, shown.law, theme), readout));
+        entries.push((law_label(app.marker(), slot, shown.label(), theme), readout));
         curves.insert(
             0,
-            Curve::line(against_xi(series, &series.contact_force), slot),
+            Curve::line(against_xi(series, &series.contact_force), slot).of(shown),
         );
     }
     let (low, high) = y_extent(&curves).unwrap_or((0.0, 1.0));
@@ -61,12 +61,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         let y = low - span * 0.06 * (slot + 1) as f64;
         for flight in &shown.run.separations {
             let points = vec![(flight.xi_start, y), (flight.xi_end, y)];
-            curves.push(Curve::marked(
-                points,
-                slot,
-                GraphType::Line,
-                FLIGHT_MARKS[slot],
-            ));
+            curves.push(Curve::marked(points, slot, GraphType::Line, FLIGHT_MARKS[slot]).of(shown));
         }
     }
     let plot = Plot {

@@ -38,8 +38,11 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             ),
             _ => "no samples".to_string(),
         };
-        entries.push((law_label(app.marker(), slot, shown.law, theme), readout));
-        curves.insert(0, Curve::line(against_xi(series, &series.w_load), slot));
+        entries.push((law_label(app.marker(), slot, shown.label(), theme), readout));
+        curves.insert(
+            0,
+            Curve::line(against_xi(series, &series.w_load), slot).of(shown),
+        );
     }
     let plot = Plot {
         header: legend(entries, inner.width),

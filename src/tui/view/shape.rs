@@ -82,8 +82,8 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         let beam = shown.run.beam_shape(series.t[k], points);
         let (u, w) = (series.u[k], series.w_load[k]);
         let group = [
-            Curve::line(beam, slot),
-            Curve::marked(vec![(series.xi[k], u)], slot, GraphType::Scatter, mass),
+            Curve::line(beam, slot).of(shown),
+            Curve::marked(vec![(series.xi[k], u)], slot, GraphType::Scatter, mass).of(shown),
         ];
         if slot == 0 {
             on_top.extend(group);
@@ -96,7 +96,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             "in flight"
         };
         entries.push((
-            law_label(marker, slot, shown.law, theme),
+            law_label(marker, slot, shown.label(), theme),
             format!("w {}, u {}, {contact}", quantity(w, "m"), quantity(u, "m")),
         ));
     }

@@ -40,7 +40,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             glyph(marker, u_slot, theme),
             Span::raw(" u  "),
             glyph(marker, w_slot, theme),
-            Span::raw(format!(" w  {}", shown.law)),
+            Span::raw(format!(" w  {}", shown.label())),
         ];
         let readout = format!(
             "max gap {}, in flight over {} of x/L",
@@ -52,8 +52,8 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         curves.splice(
             0..0,
             [
-                Curve::line(against_xi(series, &series.w_load), w_slot),
-                Curve::line(against_xi(series, &series.u), u_slot),
+                Curve::line(against_xi(series, &series.w_load), w_slot).of(shown),
+                Curve::line(against_xi(series, &series.u), u_slot).of(shown),
             ],
         );
     }
