@@ -10,7 +10,7 @@ use ratatui::backend::TestBackend;
 
 use beamsep::presets;
 use beamsep::tui::MarkerSet;
-use beamsep::tui::app::{App, AppConfig};
+use beamsep::tui::app::{App, AppConfig, Focus};
 use beamsep::tui::runtime::settle;
 use beamsep::tui::view;
 use beamsep::view_section::{View, ViewName};
@@ -84,6 +84,26 @@ fn ascii_trajectory_200x60(bencher: Bencher) {
 #[divan::bench]
 fn map_4_layers_200x60(bencher: Bencher) {
     let app = FOUR_LAYERS.clone();
+    bencher.bench_local(|| {
+        let Ok(mut terminal) = Terminal::new(TestBackend::new(200, 60));
+        let Ok(_) = terminal.draw(|frame| view::draw(frame, &app));
+        terminal
+    });
+}
+
+/// The state of issue 12's target: fig10's map of four layers, a run pinned as the reference and the chart cursor
+/// (focus on the chart, zoomed in), drawn in the map view and in a line view.
+#[divan::bench(args = [ViewName::Map, ViewName::Trajectory])]
+fn pinned_cursor_4_layers_200x60(bencher: Bencher, view: ViewName) {
+    let mut app = FOUR_LAYERS.clone();
+    app.pinned = app.main.shown.clone().map(|mut shown| {
+        shown.pinned = true;
+        shown
+    });
+    app.focus = Focus::Chart;
+    app.cursor = 0.6;
+    app.x_range = [0.25, 0.75];
+    app.view.open = view;
     bencher.bench_local(|| {
         let Ok(mut terminal) = Terminal::new(TestBackend::new(200, 60));
         let Ok(_) = terminal.draw(|frame| view::draw(frame, &app));

@@ -288,6 +288,17 @@ fn a_pinned_reference_run() {
     assert_snapshot!("pinned_deflection_100x30", render_text(&app, 100, 30));
 }
 
+/// The chart has the focus (its border is highlighted in colour), zoomed on x/L 0.25–0.75, with the cursor at 0.6
+/// reading off both runs.
+#[test]
+fn the_chart_cursor_zoomed() {
+    let mut app = in_view(ViewName::Deflection);
+    app.focus = beamsep::tui::app::Focus::Chart;
+    app.cursor = 0.6;
+    app.x_range = [0.25, 0.75];
+    assert_snapshot!("cursor_deflection_100x30", render_text(&app, 100, 30));
+}
+
 #[test]
 fn ascii_marker_set() {
     let mut app = in_view(ViewName::Trajectory);

@@ -286,6 +286,12 @@ fn the_explorer_in_a_real_terminal_at_80x24() {
     tmux.keys(&["n"]);
     tmux.wait_for("the question gone", |s| !s.contains("quit anyway"));
 
+    // Tab gives the chart the focus; the arrows move its cursor, which reads off the curves.
+    tmux.keys(&["Tab", "Right", "Right"]);
+    tmux.wait_for("the cursor read-off", |s| s.contains("cursor x/L 0.52:"));
+    tmux.keys(&["Tab"]);
+    tmux.wait_for("the focus back on the form", |s| !s.contains("cursor x/L"));
+
     // e writes the run, the frame and the chart into the current directory, and says so.
     tmux.keys(&["e"]);
     tmux.wait_for("the export", |s| {

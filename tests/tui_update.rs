@@ -7,7 +7,7 @@ use std::time::Duration;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
 use beamsep::tui::MarkerSet;
-use beamsep::tui::app::{Activity, App, AppConfig, Level, Overlay};
+use beamsep::tui::app::{Activity, App, AppConfig, Focus, Level, Overlay};
 use beamsep::tui::keys::BINDINGS;
 use beamsep::tui::message::{Command, JobError, JobKind, Message, SolverJob, Task};
 use beamsep::tui::update::{DEBOUNCE_TICKS, start, update};
@@ -1090,5 +1090,78 @@ fn p_pins_the_run_as_a_reference_drawn_beside_the_next_with_the_differences() {
     assert!(
         !frame.contains("pinned plastic") && !frame.contains("then → now"),
         "{frame}"
+    );
+}
+
+#[test]
+fn tab_moves_the_focus_and_the_arrows_then_move_the_chart_cursor_that_reads_off_the_curves() {
+    let mut app = app_with(Scenario::default());
+    app.view.compare = false;
+    press(&mut app, KeyCode::Char('1'));
+    let job = solver_jobs(&start(&mut app))[0].clone();
+    update(&mut app, finished(&job));
+    select(&mut app, "beam.supports");
+    press(&mut app, KeyCode::Right);
+    assert_eq!(
+        app.scenario.beam.supports.to_string(),
+        "fixed-pinned",
+        "→ cycles a choice while the form has the focus"
+    );
+    press(&mut app, KeyCode::Left);
+    assert!(!render_text(&app, 100, 30).contains("cursor x/L"));
+
+    press(&mut app, KeyCode::Tab);
+    assert_eq!(app.focus, Focus::Chart);
+    let before = app.scenario.clone();
+    press(&mut app, KeyCode::Right);
+    press(&mut app, KeyCode::Char('l'));
+    press(&mut app, KeyCode::Char('h'));
+    assert_eq!(app.scenario, before, "the arrows no longer edit the form");
+    assert!((app.cursor - 0.51).abs() < 1e-12, "{}", app.cursor);
+    for _ in 0..300 {
+        press(&mut app, KeyCode::Left);
+    }
+    assert_eq!(app.cursor, 0.0, "the cursor stops at the entry");
+    for _ in 0..50 {
+        press(&mut app, KeyCode::Right);
+    }
+    assert!((app.cursor - 0.5).abs() < 1e-9);
+
+    // At x/L 0.5, a sample of the 11-sample run: the read-off is that sample's deflection.
+    let run = &app.main.shown.as_ref().unwrap().run;
+    let k = run
+        .series
+        .xi
+        .iter()
+        .position(|x| (x - 0.5).abs() < 1e-9)
+        .unwrap();
+    let w_mm = run.series.w_load[k] * 1e3;
+    let frame = render_text(&app, 100, 30);
+    let line = frame
+        .lines()
+        .find(|l| l.contains("cursor x/L 0.5:"))
+        .unwrap_or_else(|| panic!("no read-off:\n{frame}"));
+    assert!(
+        line.contains(&format!("{:.2} mm", w_mm)),
+        "{line} (w = {w_mm} mm)"
+    );
+
+    press(&mut app, KeyCode::Char('+'));
+    assert_range(app.x_range, [0.25, 0.75]);
+    press(&mut app, KeyCode::Char('+'));
+    assert_range(app.x_range, [0.375, 0.625]);
+    press(&mut app, KeyCode::Char('-'));
+    assert_range(app.x_range, [0.25, 0.75]);
+    press(&mut app, KeyCode::Char('0'));
+    assert_eq!(app.x_range, [0.0, 1.0]);
+    press(&mut app, KeyCode::Tab);
+    assert_eq!(app.focus, Focus::Form);
+}
+
+/// Zoom ranges around a cursor moved in steps of 1/100: equal to rounding.
+fn assert_range(range: [f64; 2], expected: [f64; 2]) {
+    assert!(
+        (range[0] - expected[0]).abs() < 1e-9 && (range[1] - expected[1]).abs() < 1e-9,
+        "{range:?}, zoomed around the cursor, is not {expected:?}"
     );
 }

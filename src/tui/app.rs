@@ -75,6 +75,17 @@ pub fn sweep_inputs(scenario: &Scenario) -> Scenario {
     }
 }
 
+/// The pane that arrow keys act on: the form (cycling choices) or the chart (moving the cursor).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Focus {
+    #[default]
+    Form,
+    Chart,
+}
+
+/// The x/L range the line charts show when not zoomed.
+pub const FULL_RANGE: [f64; 2] = [0.0, 1.0];
+
 /// The main run or the comparison run.
 #[derive(Clone, Debug, Default)]
 pub struct RunSlot {
@@ -218,6 +229,11 @@ pub struct App {
     pub form: Form,
     pub main: RunSlot,
     pub compare: RunSlot,
+    pub focus: Focus,
+    /// The chart cursor's x/L, read off on the line charts while the chart has the focus.
+    pub cursor: f64,
+    /// The x/L range the line charts show (`+`/`-` zoom around the cursor, `0` resets).
+    pub x_range: [f64; 2],
     /// The run pinned as a reference (`p`), kept whatever changes until unpinned.
     pub pinned: Option<ShownRun>,
     pub sweep: SweepMap,
@@ -245,6 +261,9 @@ impl App {
             original: None,
             main: RunSlot::default(),
             compare: RunSlot::default(),
+            focus: Focus::Form,
+            cursor: 0.5,
+            x_range: FULL_RANGE,
             pinned: None,
             sweep: SweepMap::default(),
             playing: false,
@@ -361,7 +380,11 @@ impl App {
                 vec![Context::Always, Context::Edit, Context::Typing]
             }
             Overlay::None => {
-                let mut contexts = vec![Context::Always, Context::Form, Context::Views];
+                let pane = match self.focus {
+                    Focus::Form => Context::Form,
+                    Focus::Chart => Context::Chart,
+                };
+                let mut contexts = vec![Context::Always, pane, Context::Views];
                 if self.view() == ViewName::Shape {
                     contexts.push(Context::Shape);
                 }

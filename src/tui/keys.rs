@@ -16,6 +16,8 @@ pub enum Context {
     Form,
     /// The charts.
     Views,
+    /// The chart pane, when it has the focus: the cursor and the zoom.
+    Chart,
     /// The shape view's playback.
     Shape,
     /// Typing into a field or a preset's name.
@@ -40,6 +42,7 @@ impl Context {
             Context::General => "Explorer",
             Context::Form => "Form",
             Context::Views => "Views",
+            Context::Chart => "Chart (focused)",
             Context::Shape => "Shape view",
             Context::Typing => "Typing",
             Context::Edit => "Editing a field",
@@ -85,6 +88,13 @@ pub enum Action {
     ToggleCompare,
     /// Pins the run shown as a reference, or unpins it.
     Pin,
+    /// Moves the focus between the form and the chart.
+    ToggleFocus,
+    CursorBack,
+    CursorForward,
+    ZoomIn,
+    ZoomOut,
+    ZoomReset,
     Rerun,
     Cancel,
     PlayPause,
@@ -211,20 +221,10 @@ use KeyCode as K;
 /// Every binding of the explorer, in the order the help shows them.
 pub const BINDINGS: &[Binding] = &[
     hinted(
-        bind(
-            C::Form,
-            &[key(K::Up), ch('k'), key(K::BackTab)],
-            A::Up,
-            "previous field",
-        ),
+        bind(C::Form, &[key(K::Up), ch('k')], A::Up, "previous field"),
         "field",
     ),
-    bind(
-        C::Form,
-        &[key(K::Down), ch('j'), key(K::Tab)],
-        A::Down,
-        "next field",
-    ),
+    bind(C::Form, &[key(K::Down), ch('j')], A::Down, "next field"),
     bind(
         C::Form,
         &[key(K::PageUp)],
@@ -266,6 +266,32 @@ pub const BINDINGS: &[Binding] = &[
         )
     },
     bind(C::Views, &[ch(']')], A::NextView, "next view"),
+    bind(
+        C::Views,
+        &[key(K::Tab), key(K::BackTab)],
+        A::ToggleFocus,
+        "focus the form / the chart",
+    ),
+    bind(
+        C::Chart,
+        &[key(K::Left), ch('h')],
+        A::CursorBack,
+        "cursor left along x/L",
+    ),
+    bind(
+        C::Chart,
+        &[key(K::Right), ch('l')],
+        A::CursorForward,
+        "cursor right along x/L",
+    ),
+    bind(
+        C::Chart,
+        &[ch('+'), ch('=')],
+        A::ZoomIn,
+        "zoom in on x/L around the cursor",
+    ),
+    bind(C::Chart, &[ch('-')], A::ZoomOut, "zoom out"),
+    bind(C::Chart, &[ch('0')], A::ZoomReset, "whole beam again"),
     bind(C::Views, &[ch('[')], A::PreviousView, "previous view"),
     hinted(
         bind(
@@ -605,7 +631,7 @@ mod tests {
     #[test]
     fn labels_follow_the_marker_set() {
         let binding = lookup(&[Context::Form], &press(KeyCode::Up, KeyModifiers::NONE)).unwrap();
-        assert_eq!(binding.keys_text(MarkerSet::Braille), "↑/k/S-Tab");
-        assert_eq!(binding.keys_text(MarkerSet::Ascii), "Up/k/S-Tab");
+        assert_eq!(binding.keys_text(MarkerSet::Braille), "↑/k");
+        assert_eq!(binding.keys_text(MarkerSet::Ascii), "Up/k");
     }
 }

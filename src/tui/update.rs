@@ -12,13 +12,18 @@ use crate::presets::{LoadedPreset, PresetSource, SaveError, preset_document};
 use crate::view_section::ViewName;
 
 use super::app::{
-    Activity, App, Level, Notice, Overlay, Picker, RunSlot, SavePrompt, ShownRun, SweepMap,
-    run_inputs, sweep_inputs,
+    Activity, App, FULL_RANGE, Focus, Level, Notice, Overlay, Picker, RunSlot, SavePrompt,
+    ShownRun, SweepMap, run_inputs, sweep_inputs,
 };
 use super::form::{self, FieldError, Form};
 use super::keys::{self, Action};
 use super::line_edit::LineEdit;
 use super::message::{Command, JobError, JobKind, Message, SolverJob, Task};
+
+/// A cursor step is this fraction of the x/L range shown.
+const CURSOR_STEPS: f64 = 100.0;
+/// The narrowest x/L range a zoom shows.
+const MIN_SPAN: f64 = 1.0 / 64.0;
 
 /// Ticks (50 ms each) between the last edit and the runs it starts.
 pub const DEBOUNCE_TICKS: u8 = 3;
@@ -451,6 +456,32 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
                 error: None,
             });
         }
+        Action::ToggleFocus => {
+            app.focus = match app.focus {
+                Focus::Form => Focus::Chart,
+                Focus::Chart => Focus::Form,
+            };
+        }
+        Action::CursorBack | Action::CursorForward => {
+            let [low, high] = app.x_range;
+            let step = (high - low) / CURSOR_STEPS;
+            let step = if action == Action::CursorBack {
+                -step
+            } else {
+                step
+            };
+            app.cursor = (app.cursor + step).clamp(low, high);
+        }
+        Action::ZoomIn | Action::ZoomOut => {
+            let [low, high] = app.x_range;
+            let factor = if action == Action::ZoomIn { 0.5 } else { 2.0 };
+            let span = ((high - low) * factor).clamp(MIN_SPAN, 1.0);
+            // Around the cursor, keeping its place in the window, inside the beam.
+            let share = (app.cursor - low) / (high - low);
+            let low = (app.cursor - share * span).clamp(0.0, 1.0 - span);
+            app.x_range = [low, low + span];
+        }
+        Action::ZoomReset => app.x_range = FULL_RANGE,
         Action::Pin => match (&app.pinned, &app.main.shown) {
             (Some(_), _) => {
                 app.pinned = None;

@@ -11,9 +11,9 @@ use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Wrap};
 
 use beamsep_core::simulation::Series;
 
-use super::super::app::{Activity, App, ShownRun};
+use super::super::app::{Activity, App, Focus, ShownRun};
 use super::super::glyphs::MarkerSet;
-use super::number::{Scale, significant, write};
+use super::number::{Scale, plain, quantity, significant, write};
 use super::{STALE_NOTE, Theme, dim_area};
 
 /// One curve: its points (x/L, y in the chart's unit) and its slot, which picks its style and, unless `marker` says
@@ -167,6 +167,10 @@ pub fn draw(frame: &mut Frame, area: Rect, plot: Plot, app: &App, theme: &Theme)
         };
         header.push(Line::styled(text, theme.stale()));
     }
+    let cursor = (app.focus == Focus::Chart).then_some(app.cursor);
+    if let Some(x) = cursor {
+        header.push(read_off(x, &curves, y_unit, app, theme));
+    }
     let stale = app.chart_stale();
     if stale {
         header.insert(0, Line::styled(STALE_NOTE, theme.warning()));
@@ -180,6 +184,7 @@ pub fn draw(frame: &mut Frame, area: Rect, plot: Plot, app: &App, theme: &Theme)
         chart_area,
         curves,
         (y_quantity, y_unit, y_range),
+        cursor,
         app,
         theme,
     );
@@ -199,6 +204,7 @@ fn draw_plot(
     chart_area: Rect,
     curves: Vec<Curve>,
     (y_quantity, y_unit, y_range): (String, &'static str, (f64, f64)),
+    cursor: Option<f64>,
     app: &App,
     theme: &Theme,
 ) {
@@ -217,7 +223,7 @@ fn draw_plot(
         return;
     };
     let plot_area = axes.plot;
-    let x_range = [0.0, 1.0];
+    let x_range = app.x_range;
     let column = |xi: f64| plot_area.x + cell(fraction(xi, x_range), plot_area.width);
     let row = |v: f64| plot_area.y + cell(1.0 - fraction(v, y.bounds), plot_area.height);
     let x_labels = x_ticks(x_range, plot_area.width, &column);
@@ -250,6 +256,47 @@ fn draw_plot(
         .y_axis(Axis::default().bounds(y.bounds))
         .legend_position(None);
     frame.render_widget(chart, plot_area);
+    if let Some(x) = cursor.filter(|x| (x_range[0]..=x_range[1]).contains(x)) {
+        let buffer = frame.buffer_mut();
+        let column = column(x);
+        for y in plot_area.top()..plot_area.bottom() {
+            let cell = &mut buffer[(column, y)];
+            if cell.symbol() == " " {
+                cell.set_symbol("│").set_style(theme.heading());
+            }
+        }
+    }
+}
+
+/// The value of a curve at `x`, interpolated between its points (x increasing); None outside them.
+fn value_at(points: &[(f64, f64)], x: f64) -> Option<f64> {
+    let after = points.iter().position(|p| p.0 >= x)?;
+    let (x1, y1) = points[after];
+    if after == 0 {
+        return (x1 == x).then_some(y1);
+    }
+    let (x0, y0) = points[after - 1];
+    Some(if x1 == x0 {
+        y1
+    } else {
+        y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+    })
+}
+
+/// The cursor's line: its x/L and every run curve's value there, each after its glyph.
+fn read_off(x: f64, curves: &[Curve], unit: &str, app: &App, theme: &Theme) -> Line<'static> {
+    let mut spans = vec![Span::styled(
+        format!("cursor x/L {}:", plain(x)),
+        theme.heading(),
+    )];
+    for curve in curves.iter().rev().filter(|c| c.marker.is_none()) {
+        let value =
+            value_at(&curve.points, x).map_or_else(|| "—".to_string(), |y| quantity(y, unit));
+        spans.push(Span::raw(" "));
+        spans.push(glyph(app.marker(), curve.slot, theme));
+        spans.push(Span::raw(format!(" {value}")));
+    }
+    Line::from(spans)
 }
 
 /// The one of `cells` equal cells that holds a point `fraction` of the way along them (the last holds the end), as

@@ -10,11 +10,12 @@ use super::super::keys::{BINDINGS, Context, hint_line};
 use super::{Theme, popup, truncate};
 
 /// The order of the help's sections.
-const SECTIONS: [Context; 12] = [
+const SECTIONS: [Context; 13] = [
     Context::Form,
     Context::Edit,
     Context::Typing,
     Context::Views,
+    Context::Chart,
     Context::Shape,
     Context::General,
     Context::Always,

@@ -25,7 +25,7 @@ use ratatui::{Frame, Terminal};
 
 use crate::view_section::ViewName;
 
-use super::app::{App, Overlay};
+use super::app::{App, Focus, Overlay};
 use super::glyphs::fold_to_ascii;
 
 /// The legend's note over a chart or map drawn from results of an earlier form (after a cancelled or failed run).
@@ -37,6 +37,27 @@ pub fn dim_area(buffer: &mut Buffer, area: Rect, theme: &Theme) {
     for y in area.top()..area.bottom() {
         for x in area.left()..area.right() {
             buffer[(x, y)].set_style(theme.stale());
+        }
+    }
+}
+
+/// Restyles the border of the pane that has the focus (its title and key stay as they are written).
+fn highlight_border(buffer: &mut Buffer, area: Rect, theme: &Theme) {
+    let area = area.intersection(buffer.area);
+    if area.is_empty() {
+        return;
+    }
+    let border = ["─", "│", "┌", "┐", "└", "┘", "-", "|", "+"];
+    for y in area.top()..area.bottom() {
+        for x in area.left()..area.right() {
+            let edge = y == area.top()
+                || y + 1 == area.bottom()
+                || x == area.left()
+                || x + 1 == area.right();
+            let cell = &mut buffer[(x, y)];
+            if edge && border.contains(&cell.symbol()) {
+                cell.set_style(theme.focused());
+            }
         }
     }
 }
@@ -82,6 +103,11 @@ fn main_screen(frame: &mut Frame, app: &App, area: Rect) {
         ViewName::Map => map::draw(frame, chart_area, app, &theme),
         ViewName::Shape => shape::draw(frame, chart_area, app, &theme),
     }
+    let focused = match app.focus {
+        Focus::Form => form_area,
+        Focus::Chart => chart_area,
+    };
+    highlight_border(frame.buffer_mut(), focused, &theme);
     frame.render_widget(Paragraph::new(status), status_area);
     status::draw_hints(frame, hints_area, app, &theme);
     match &app.overlay {
@@ -185,6 +211,11 @@ impl Theme {
 
     pub fn warning(&self) -> Style {
         self.fg(Color::Yellow)
+    }
+
+    /// The border of the pane with the focus: bold, and coloured where there is colour.
+    pub fn focused(&self) -> Style {
+        self.fg(Color::LightCyan).add_modifier(Modifier::BOLD)
     }
 
     /// What belongs to the previous scenario: grey where there is colour, and dim.
