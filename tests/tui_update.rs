@@ -1165,3 +1165,13 @@ fn assert_range(range: [f64; 2], expected: [f64; 2]) {
         "{range:?}, zoomed around the cursor, is not {expected:?}"
     );
 }
+
+#[test]
+fn the_hint_line_keeps_open_and_save_at_80_columns() {
+    let app = app_with(Scenario::default());
+    let frame = render_text(&app, 80, 24);
+    let hints = frame.lines().last().unwrap();
+    for hint in ["o open", "w save", "? help", "q quit", "c vs", "x stop"] {
+        assert!(hints.contains(hint), "{hint} in {hints:?}");
+    }
+}

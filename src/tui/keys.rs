@@ -222,7 +222,7 @@ use KeyCode as K;
 pub const BINDINGS: &[Binding] = &[
     hinted(
         bind(C::Form, &[key(K::Up), ch('k')], A::Up, "previous field"),
-        "field",
+        "go",
     ),
     bind(C::Form, &[key(K::Down), ch('j')], A::Down, "next field"),
     bind(
@@ -245,7 +245,7 @@ pub const BINDINGS: &[Binding] = &[
             A::CycleNext,
             "next choice (supports, model, law, on/off)",
         ),
-        "cycle",
+        "pick",
     ),
     bind(
         C::Form,
@@ -300,7 +300,7 @@ pub const BINDINGS: &[Binding] = &[
             A::ToggleCompare,
             "comparison run on/off",
         ),
-        "compare",
+        "vs",
     ),
     bind(
         C::Views,
@@ -321,7 +321,7 @@ pub const BINDINGS: &[Binding] = &[
             A::Cancel,
             "cancel the running run or sweep",
         ),
-        "cancel",
+        "stop",
     ),
     hinted(
         bind(

@@ -138,7 +138,12 @@ pub fn draw_hints(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let width = usize::from(area.width);
     let kept = hints.len().saturating_sub(2);
     let tail: Vec<&String> = hints[kept..].iter().collect();
-    let tail_width: usize = tail.iter().map(|h| h.chars().count() + 2).sum();
+    // The tail's hints, two blanks between them (none after the last).
+    let tail_width: usize = tail
+        .iter()
+        .map(|h| h.chars().count() + 2)
+        .sum::<usize>()
+        .saturating_sub(2);
     let mut shown: Vec<&String> = Vec::new();
     let mut used = tail_width;
     for hint in &hints[..kept] {
