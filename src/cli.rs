@@ -8,12 +8,12 @@ use anyhow::{Context, bail};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use crate::view_section::{View, ViewName};
-use beamsep_core::convergence::mode_convergence;
+use beamsep_core::convergence::{CONVERGED_CHANGE, mode_convergence};
 use beamsep_core::keys;
 use beamsep_core::output;
 use beamsep_core::scenario::{Scenario, SetValue};
 use beamsep_core::schema;
-use beamsep_core::simulation::{MAX_SAMPLES, RunOptions, simulate};
+use beamsep_core::simulation::{MAX_SAMPLES, Progress, RunOptions, simulate};
 use beamsep_core::sweep::{SweepPlan, SweepProgress};
 
 use crate::atomic_file::{Existing, WriteError, write_atomically};
@@ -339,14 +339,36 @@ fn explore(args: TuiArgs) -> anyhow::Result<()> {
 
 fn run(args: RunArgs) -> anyhow::Result<()> {
     let scenario = args.scenario.scenario()?;
+    // On a terminal, a bar of x/L reached with the time left; in thousandths, so that a 1 % report moves it.
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let bar = indicatif::ProgressBar::new(1000);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} x/L {msg}, {elapsed} elapsed, ~{eta} left",
+            )
+            .expect("the progress template is valid"),
+        );
+        bar
+    });
+    let report = |xi: f64| {
+        if let Some(bar) = &bar {
+            bar.set_position((xi * 1000.0).round() as u64);
+            bar.set_message(format!("{xi:.2}"));
+        }
+    };
     let result = simulate(
         &scenario,
         &RunOptions {
             samples: args.samples,
             cancel: None,
+            progress: bar.is_some().then_some(Progress(&report)),
             ..RunOptions::default()
         },
-    )?;
+    );
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    let result = result?;
     for warning in &result.warnings {
         eprintln!("warning: {warning}");
     }
@@ -512,6 +534,44 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
             r.max_contact_force,
             r.steps
         )?;
+    }
+    if let (Some(last), Some(before)) = (rows.last(), rows.len().checked_sub(2).map(|i| &rows[i]))
+        && let Some(c) = &last.change
+    {
+        // The relative change of each column from the mode count before, flagged (*) above 1 %.
+        let cell = |change: f64| {
+            let flag = if change > CONVERGED_CHANGE { "*" } else { " " };
+            format!("{:.2} %{flag}", 100.0 * change)
+        };
+        let flight = format!(
+            "{} {}",
+            cell(c.first_separation_start),
+            cell(c.first_separation_end)
+        );
+        writeln!(
+            out,
+            "{:>5}  {flight:>21}  {:>5}  {:>12}  {:>15}  {:>13}",
+            format!("{}→{}", before.modes, last.modes),
+            cell(c.separation_count),
+            cell(c.min_w_load),
+            cell(c.max_contact_force),
+            cell(c.first_impulse),
+        )?;
+        if c.unconverged.is_empty() {
+            writeln!(
+                out,
+                "Converged: every quantity changed by at most 1 % from {} to {} modes.",
+                before.modes, last.modes
+            )?;
+        } else {
+            writeln!(
+                out,
+                "Not converged (*: changed by more than 1 % from {} to {} modes): {}.",
+                before.modes,
+                last.modes,
+                c.unconverged.join(", ")
+            )?;
+        }
     }
     writeln!(
         out,

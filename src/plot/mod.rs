@@ -100,7 +100,7 @@ pub fn compute(scenario: &Scenario, view: &View, views: &[ViewName]) -> anyhow::
     let options = RunOptions {
         samples: SAMPLES,
         modal_samples,
-        cancel: None,
+        ..RunOptions::default()
     };
     let runs = if views.iter().any(|v| *v != ViewName::Map) {
         let main = simulate(scenario, &options)?;

@@ -49,14 +49,17 @@ pub enum ContactLaw {
     Plastic,
     /// Separation allowed; landing reverses the relative velocity times `contact.restitution`.
     Restitution,
+    /// A compliant contact: a Hertz spring k_H δⁿ (with Hunt–Crossley damping) between the unsprung mass and the beam.
+    Hertz,
 }
 
 impl ContactLaw {
-    pub const ALL: [ContactLaw; 4] = [
+    pub const ALL: [ContactLaw; 5] = [
         ContactLaw::Bilateral,
         ContactLaw::VelocityMatching,
         ContactLaw::Plastic,
         ContactLaw::Restitution,
+        ContactLaw::Hertz,
     ];
 
     pub fn name(self) -> &'static str {
@@ -65,12 +68,41 @@ impl ContactLaw {
             ContactLaw::VelocityMatching => "velocity-matching",
             ContactLaw::Plastic => "plastic",
             ContactLaw::Restitution => "restitution",
+            ContactLaw::Hertz => "hertz",
         }
     }
 
     /// Whether the law lets the oscillator leave the beam.
     pub fn allows_separation(self) -> bool {
         self != ContactLaw::Bilateral
+    }
+}
+
+/// Which Runge–Kutta pair integrates the smooth phases (README "The model": the integrator, and the accuracy table).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SolverMethod {
+    /// The cheaper of the two at equal accuracy, as measured: DOP853.
+    Auto,
+    /// Dormand & Prince's 8(5,3) pair (Hairer's DOP853), stable to |hω| ≈ 6 on an undamped mode.
+    Dop853,
+    /// Dormand & Prince's 5(4) pair (Hairer's DOPRI5), kept as the cross-check.
+    Dopri5,
+}
+
+impl SolverMethod {
+    pub const ALL: [SolverMethod; 3] = [
+        SolverMethod::Auto,
+        SolverMethod::Dop853,
+        SolverMethod::Dopri5,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            SolverMethod::Auto => "auto",
+            SolverMethod::Dop853 => "dop853",
+            SolverMethod::Dopri5 => "dopri5",
+        }
     }
 }
 
@@ -94,7 +126,7 @@ macro_rules! named_enum_traits {
         }
     )*};
 }
-named_enum_traits!(LoadModel, ContactLaw);
+named_enum_traits!(LoadModel, ContactLaw, SolverMethod);
 
 /// `[beam]`: a uniform Euler–Bernoulli beam.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -141,12 +173,20 @@ pub struct Contact {
     pub restitution: f64,
     /// Stick rule (m/s): a landing slower than this sticks instead of bouncing.
     pub stick_speed: f64,
+    /// k_H (N/m^n) for `law = "hertz"`.
+    pub stiffness: f64,
+    /// n for `law = "hertz"` (1: a linear spring, 1.5: Hertz).
+    pub exponent: f64,
+    /// Hunt–Crossley α (s/m) for `law = "hertz"`.
+    pub damping: f64,
 }
 
 /// `[solver]`: integrator tolerances and the bounds that stop a run that would not end.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Solver {
+    /// The Runge–Kutta pair.
+    pub method: SolverMethod,
     /// Relative tolerance of the Runge–Kutta error control.
     pub rtol: f64,
     /// Absolute tolerance (m for displacements, m/s for velocities).
@@ -268,8 +308,12 @@ impl Scenario {
                 law: ContactLaw::Plastic,
                 restitution: 0.0,
                 stick_speed: 0.0,
+                stiffness: 0.0,
+                exponent: 0.0,
+                damping: 0.0,
             },
             solver: Solver {
+                method: SolverMethod::Auto,
                 rtol: 0.0,
                 atol: 0.0,
                 event_tolerance: 0.0,
