@@ -18,8 +18,9 @@ use beamsep::tui::app::{App, AppConfig};
 use beamsep::tui::message::{Command, JobKind, Message};
 use beamsep::tui::update::{start, update};
 use beamsep::tui::view::render_text;
+use beamsep::view_section::{View, ViewName};
 use beamsep_core::modes::{ModeShapes, Supports};
-use beamsep_core::scenario::{Scenario, ViewName};
+use beamsep_core::scenario::Scenario;
 use beamsep_core::simulation::{Event, EventKind, Interval, ModalSnapshots, Run, Series, Summary};
 use beamsep_core::sweep::{SweepProgress, SweepRun};
 
@@ -138,9 +139,11 @@ fn synthetic_sweep_run(speed: f64, onset: f64, xi_end: f64) -> SweepRun {
 fn synthetic_app() -> &'static App {
     static APP: OnceLock<App> = OnceLock::new();
     APP.get_or_init(|| {
-        let mut scenario = Scenario::default();
-        scenario.view.open = ViewName::Map;
-        let mut app = App::new(scenario, config(MarkerSet::Braille));
+        let view = View {
+            open: ViewName::Map,
+            ..View::default()
+        };
+        let mut app = App::new(Scenario::default(), view, config(MarkerSet::Braille));
         for command in start(&mut app) {
             let Command::Solve(job) = command else {
                 continue;
@@ -202,7 +205,7 @@ fn synthetic_app() -> &'static App {
 
 fn in_view(view: ViewName) -> App {
     let mut app = synthetic_app().clone();
-    app.scenario.view.open = view;
+    app.view.open = view;
     app
 }
 
@@ -261,6 +264,43 @@ fn too_small_a_terminal_is_told_so() {
     }
 }
 
+/// After an edit whose run was cancelled: the runs and the map drawn are of the previous scenario, dimmed and said so.
+#[test]
+fn results_of_the_previous_scenario() {
+    let mut app = in_view(ViewName::Trajectory);
+    app.scenario.beam.modes = 4;
+    app.form.refresh(&app.scenario, &app.view);
+    assert!(app.chart_stale());
+    assert_snapshot!("stale_trajectory_80x24", render_text(&app, 80, 24));
+    app.view.open = ViewName::Map;
+    assert!(app.chart_stale());
+    assert_snapshot!("stale_map_80x24", render_text(&app, 80, 24));
+}
+
+/// A run pinned as the reference, beside the run of a changed scenario (the same synthetic run here: the layout is
+/// what is pinned down), with the difference listed.
+#[test]
+fn a_pinned_reference_run() {
+    let mut app = in_view(ViewName::Deflection);
+    app.pinned = app.main.shown.clone().map(|mut shown| {
+        shown.pinned = true;
+        shown.inputs.oscillator.speed_kmh = 300.0;
+        shown
+    });
+    assert_snapshot!("pinned_deflection_100x30", render_text(&app, 100, 30));
+}
+
+/// The chart has the focus (its border is highlighted in colour), zoomed on x/L 0.25–0.75, with the cursor at 0.6
+/// reading off both runs.
+#[test]
+fn the_chart_cursor_zoomed() {
+    let mut app = in_view(ViewName::Deflection);
+    app.focus = beamsep::tui::app::Focus::Chart;
+    app.cursor = 0.6;
+    app.x_range = [0.25, 0.75];
+    assert_snapshot!("cursor_deflection_100x30", render_text(&app, 100, 30));
+}
+
 #[test]
 fn ascii_marker_set() {
     let mut app = in_view(ViewName::Trajectory);
@@ -268,7 +308,7 @@ fn ascii_marker_set() {
     let text = render_text(&app, 80, 24);
     assert!(text.is_ascii(), "{text}");
     assert_snapshot!("ascii_trajectory_80x24", text);
-    app.scenario.view.open = ViewName::Map;
+    app.view.open = ViewName::Map;
     let text = render_text(&app, 80, 24);
     assert!(text.is_ascii(), "{text}");
     assert_snapshot!("ascii_map_80x24", text);
@@ -277,7 +317,11 @@ fn ascii_marker_set() {
 #[test]
 fn the_map_fills_as_runs_finish() {
     let finished = synthetic_app();
-    let mut app = App::new(finished.scenario.clone(), config(MarkerSet::Braille));
+    let mut app = App::new(
+        finished.scenario.clone(),
+        finished.view.clone(),
+        config(MarkerSet::Braille),
+    );
     let generation = start(&mut app)
         .into_iter()
         .find_map(|c| match c {
@@ -321,7 +365,7 @@ fn the_map_fills_as_runs_finish() {
 fn the_shape_mid_traverse() {
     let mut app = in_view(ViewName::Shape);
     let t_end = app.main.shown.as_ref().unwrap().run.t_end;
-    app.scenario.view.playback_time = 0.72 * t_end;
+    app.view.playback_time = 0.72 * t_end;
     assert_snapshot!("shape_mid_traverse_80x24", render_text(&app, 80, 24));
 }
 

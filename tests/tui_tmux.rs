@@ -272,6 +272,38 @@ fn the_explorer_in_a_real_terminal_at_80x24() {
     tmux.keys(&["Escape"]);
     tmux.wait_for("the help closed", |s| !s.contains("previous field"));
 
+    // Esc on the main screen does not quit; q with the unsaved length asks, and n stays.
+    tmux.keys(&["Escape"]);
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(
+        tmux.screen().contains("[1 deflection]"),
+        "Esc quit the explorer"
+    );
+    tmux.keys(&["q"]);
+    tmux.wait_for("the quit question", |s| {
+        s.contains("unsaved changes") && s.contains("quit anyway? y/n")
+    });
+    tmux.keys(&["n"]);
+    tmux.wait_for("the question gone", |s| !s.contains("quit anyway"));
+
+    // Tab gives the chart the focus; the arrows move its cursor, which reads off the curves.
+    tmux.keys(&["Tab", "Right", "Right"]);
+    tmux.wait_for("the cursor read-off", |s| s.contains("cursor x/L 0.52:"));
+    tmux.keys(&["Tab"]);
+    tmux.wait_for("the focus back on the form", |s| !s.contains("cursor x/L"));
+
+    // e writes the run, the frame and the chart into the current directory, and says so.
+    tmux.keys(&["e"]);
+    tmux.wait_for("the export", |s| {
+        s.contains("exported ./default-deflection.csv")
+    });
+    for suffix in [".csv", ".json", ".txt", ".svg"] {
+        let path = tmux.cwd.join(format!("default-deflection{suffix}"));
+        assert!(path.is_file(), "{} is written", path.display());
+    }
+    let frame = std::fs::read_to_string(tmux.cwd.join("default-deflection.txt")).unwrap();
+    assert!(frame.contains("[1 deflection]"), "{frame}");
+
     // A save goes into the current directory (the session's folder), under the preset's name.
     tmux.keys(&["w"]);
     tmux.wait_for("the save prompt", |s| {

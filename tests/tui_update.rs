@@ -7,17 +7,22 @@ use std::time::Duration;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
 use beamsep::tui::MarkerSet;
-use beamsep::tui::app::{Activity, App, AppConfig, Level, Overlay};
+use beamsep::tui::app::{Activity, App, AppConfig, Focus, Level, Overlay};
 use beamsep::tui::keys::BINDINGS;
 use beamsep::tui::message::{Command, JobError, JobKind, Message, SolverJob, Task};
 use beamsep::tui::update::{DEBOUNCE_TICKS, start, update};
 use beamsep::tui::view::render_text;
 use beamsep::tui::worker::perform;
-use beamsep_core::scenario::{ContactLaw, Scenario, ViewName};
+use beamsep::view_section::{View, ViewName};
+use beamsep_core::scenario::{ContactLaw, Scenario};
 use beamsep_core::simulation::{RunOptions, simulate};
 
 fn app_with(scenario: Scenario) -> App {
-    App::new(scenario, AppConfig::plain(MarkerSet::Braille))
+    App::new(
+        scenario,
+        View::default(),
+        AppConfig::plain(MarkerSet::Braille),
+    )
 }
 
 fn press(app: &mut App, code: KeyCode) -> Vec<Command> {
@@ -284,7 +289,7 @@ fn a_sweep_is_cancelled_and_keeps_what_it_found() {
 #[test]
 fn stale_results_are_ignored_and_fresh_ones_shown() {
     let mut app = app_with(Scenario::default());
-    app.scenario.view.compare = false;
+    app.view.compare = false;
     let old = solver_jobs(&start(&mut app))[0].clone();
     select(&mut app, "beam.modes");
     press(&mut app, KeyCode::Enter);
@@ -322,12 +327,166 @@ fn stale_results_are_ignored_and_fresh_ones_shown() {
     assert_eq!(app.main.shown.as_ref().unwrap().run.modes.count(), 4);
 }
 
+/// The run of a job, as the worker would answer it (few samples: the tests look at state, not at curves).
+fn finished(job: &SolverJob) -> Message {
+    let run = simulate(
+        &job.scenario,
+        &RunOptions {
+            samples: 11,
+            cancel: None,
+            ..RunOptions::default()
+        },
+    )
+    .unwrap();
+    Message::RunFinished {
+        kind: job.kind,
+        generation: job.generation,
+        result: Ok(Box::new(run)),
+        elapsed: Duration::from_millis(3),
+    }
+}
+
+fn failed(job: &SolverJob, error: JobError) -> Message {
+    Message::RunFinished {
+        kind: job.kind,
+        generation: job.generation,
+        result: Err(error),
+        elapsed: Duration::from_millis(3),
+    }
+}
+
+/// Sets a field by typing into it and runs the debounce out; returns the jobs it starts.
+fn edit_field(app: &mut App, key: &str, value: &str) -> Vec<SolverJob> {
+    select(app, key);
+    press(app, KeyCode::Enter);
+    clear_edit(app);
+    type_text(app, value);
+    press(app, KeyCode::Enter);
+    solver_jobs(&ticks(app, DEBOUNCE_TICKS))
+        .into_iter()
+        .cloned()
+        .collect()
+}
+
+#[test]
+fn a_failed_comparison_run_takes_its_old_curves_and_legend_with_it() {
+    let mut app = app_with(Scenario::default());
+    for job in solver_jobs(&start(&mut app))
+        .into_iter()
+        .cloned()
+        .collect::<Vec<_>>()
+    {
+        update(&mut app, finished(&job));
+    }
+    assert!(app.compare_run().is_some());
+    assert!(render_text(&app, 100, 30).contains("velocity-matching"));
+    let jobs = edit_field(&mut app, "oscillator.speed_kmh", "300");
+    let compare = jobs.iter().find(|j| j.kind == JobKind::Compare).unwrap();
+    update(
+        &mut app,
+        failed(compare, JobError::Failed("no step".into())),
+    );
+    assert!(
+        app.compare.shown.is_none(),
+        "the old comparison run is gone"
+    );
+    assert!(app.compare_run().is_none());
+    let frame = render_text(&app, 100, 30);
+    assert!(
+        !frame.contains("o velocity-matching"),
+        "no legend entry of the old comparison run:\n{frame}"
+    );
+    assert!(
+        frame.contains("the comparison run failed: no step"),
+        "{frame}"
+    );
+}
+
+#[test]
+fn after_a_cancelled_run_what_is_drawn_is_marked_as_the_previous_scenarios() {
+    let mut app = app_with(Scenario::default());
+    app.view.compare = false;
+    let first = solver_jobs(&start(&mut app))[0].clone();
+    update(&mut app, finished(&first));
+    assert!(!app.chart_stale());
+    assert!(!render_text(&app, 100, 30).contains("from the previous scenario"));
+
+    let jobs = edit_field(&mut app, "beam.modes", "4");
+    assert!(
+        !app.chart_stale(),
+        "while the new run runs the old one is not marked"
+    );
+    press(&mut app, KeyCode::Char('x'));
+    update(&mut app, failed(&jobs[0], JobError::Cancelled));
+    assert_eq!(app.main.activity, Activity::Cancelled);
+    assert!(app.main_stale() && app.chart_stale());
+    let frame = render_text(&app, 100, 30);
+    assert!(frame.contains("from the previous scenario"), "{frame}");
+    assert!(
+        frame.contains("run: cancelled (previous scenario)"),
+        "{frame}"
+    );
+
+    // Putting the form back as the shown run was clears the mark, even if that run is cancelled too.
+    let jobs = edit_field(&mut app, "beam.modes", "10");
+    press(&mut app, KeyCode::Char('x'));
+    update(&mut app, failed(&jobs[0], JobError::Cancelled));
+    assert!(!app.chart_stale());
+    assert!(!render_text(&app, 100, 30).contains("previous scenario"));
+
+    // After a failed run too; a run of the new form clears it.
+    let jobs = edit_field(&mut app, "beam.modes", "4");
+    update(&mut app, failed(&jobs[0], JobError::Failed("bad".into())));
+    assert!(app.chart_stale(), "after a failed run too");
+    let rerun: Vec<SolverJob> = solver_jobs(&press(&mut app, KeyCode::Char('r')))
+        .into_iter()
+        .cloned()
+        .collect();
+    assert!(!app.chart_stale(), "a running job is not marked");
+    update(&mut app, finished(&rerun[0]));
+    assert!(!app.chart_stale());
+    assert!(!render_text(&app, 100, 30).contains("previous scenario"));
+}
+
+#[test]
+fn a_cancelled_sweep_leaves_a_map_marked_as_the_previous_scenarios() {
+    let mut app = app_with(Scenario::default());
+    app.view.compare = false;
+    let sweep = solver_jobs(&press(&mut app, KeyCode::Char('4')))
+        .into_iter()
+        .find(|j| j.kind == JobKind::Sweep)
+        .cloned()
+        .unwrap();
+    update(
+        &mut app,
+        Message::SweepFinished {
+            generation: sweep.generation,
+            result: Ok(()),
+            elapsed: Duration::from_millis(5),
+        },
+    );
+    assert!(!app.sweep_stale());
+    // An edit cancelled before its debounce ran out: nothing runs, and the map is of the previous form. (A sweep
+    // that starts clears the map, so a cancelled sweep shows its own partial map, not a stale one.)
+    select(&mut app, "sweep.steps");
+    press(&mut app, KeyCode::Enter);
+    clear_edit(&mut app);
+    type_text(&mut app, "5");
+    press(&mut app, KeyCode::Enter);
+    assert!(!app.sweep_stale(), "not while the edit waits to run");
+    press(&mut app, KeyCode::Char('x'));
+    assert!(app.sweep_stale() && app.chart_stale());
+    let frame = render_text(&app, 100, 30);
+    assert!(frame.contains("from the previous scenario"), "{frame}");
+    assert!(frame.contains("(previous scenario)"), "{frame}");
+}
+
 /// A run's progress reaches the status line with the time left from its pace (x/L 0.42 after 3 s: about 4.1 s
 /// left), and a stale job's progress is ignored.
 #[test]
 fn run_progress_shows_x_over_l_and_the_time_left() {
     let mut app = app_with(Scenario::default());
-    app.scenario.view.compare = false;
+    app.view.compare = false;
     let job = solver_jobs(&start(&mut app))[0].clone();
     let progress = |generation, xi| Message::RunProgress {
         kind: job.kind,
@@ -372,7 +531,6 @@ fn a_worker_panic_is_shown_as_an_error() {
 fn quitting_keys() {
     for (code, modifiers) in [
         (KeyCode::Char('q'), KeyModifiers::NONE),
-        (KeyCode::Esc, KeyModifiers::NONE),
         (KeyCode::Char('c'), KeyModifiers::CONTROL),
     ] {
         let mut app = app_with(Scenario::default());
@@ -396,6 +554,58 @@ fn quitting_keys() {
 }
 
 #[test]
+fn esc_on_the_main_screen_does_not_quit() {
+    let mut app = app_with(Scenario::default());
+    start(&mut app);
+    let commands = press(&mut app, KeyCode::Esc);
+    assert!(!app.quit);
+    assert!(commands.is_empty(), "{commands:?}");
+    assert_eq!(app.overlay, Overlay::None);
+}
+
+#[test]
+fn q_asks_first_when_a_preset_value_changed() {
+    let mut app = app_with(Scenario::default());
+    start(&mut app);
+    // View switches, the comparison switch and the playback are not preset changes that need saving.
+    press(&mut app, KeyCode::Char('3'));
+    press(&mut app, KeyCode::Char('c'));
+    app.view.playback_time = 0.01;
+    assert!(!app.unsaved_changes());
+
+    select(&mut app, "beam.modes");
+    press(&mut app, KeyCode::Enter);
+    clear_edit(&mut app);
+    type_text(&mut app, "4");
+    press(&mut app, KeyCode::Enter);
+    assert!(app.unsaved_changes());
+    press(&mut app, KeyCode::Char('q'));
+    assert!(!app.quit, "q asks first");
+    assert_eq!(app.overlay, Overlay::ConfirmQuit);
+    let frame = render_text(&app, 80, 24);
+    assert!(
+        frame.contains("unsaved changes — quit anyway? y/n"),
+        "{frame}"
+    );
+    for stay in [KeyCode::Char('n'), KeyCode::Esc] {
+        press(&mut app, stay);
+        assert!(!app.quit, "{stay:?} stays");
+        assert_eq!(app.overlay, Overlay::None);
+        press(&mut app, KeyCode::Char('q'));
+    }
+    let commands = press(&mut app, KeyCode::Char('y'));
+    assert!(app.quit, "y quits anyway");
+    assert!(commands.contains(&Command::Cancel(JobKind::Main)));
+
+    // The same edit made and then undone by hand is no change.
+    let mut app = app_with(Scenario::default());
+    app.scenario.beam.modes = 4;
+    app.scenario.beam.modes = Scenario::default().beam.modes;
+    press(&mut app, KeyCode::Char('q'));
+    assert!(app.quit);
+}
+
+#[test]
 fn the_help_lists_every_binding_of_the_key_table() {
     let mut app = app_with(Scenario::default());
     press(&mut app, KeyCode::Char('?'));
@@ -416,7 +626,7 @@ fn the_help_lists_every_binding_of_the_key_table() {
 #[test]
 fn playback_plays_steps_and_stops_at_the_exit() {
     let mut app = app_with(Scenario::default());
-    app.scenario.view.compare = false;
+    app.view.compare = false;
     let job = solver_jobs(&start(&mut app))[0].clone();
     let run = simulate(
         &job.scenario,
@@ -439,18 +649,18 @@ fn playback_plays_steps_and_stops_at_the_exit() {
     );
     press(&mut app, KeyCode::Char('5'));
     press(&mut app, KeyCode::Char('.'));
-    assert!((app.scenario.view.playback_time - 0.01 * t_end).abs() < 1e-12);
+    assert!((app.view.playback_time - 0.01 * t_end).abs() < 1e-12);
     press(&mut app, KeyCode::Char('>'));
     press(&mut app, KeyCode::Char(','));
-    assert!((app.scenario.view.playback_time - 0.1 * t_end).abs() < 1e-12);
+    assert!((app.view.playback_time - 0.1 * t_end).abs() < 1e-12);
     press(&mut app, KeyCode::Char(' '));
     assert!(app.playing);
     ticks(&mut app, 200);
     assert!(!app.playing, "the playback stops at the exit");
-    assert_eq!(app.scenario.view.playback_time, t_end);
+    assert_eq!(app.view.playback_time, t_end);
     press(&mut app, KeyCode::Char(' '));
     assert!(
-        app.playing && app.scenario.view.playback_time == 0.0,
+        app.playing && app.view.playback_time == 0.0,
         "and plays again from the entry"
     );
 }
@@ -601,7 +811,10 @@ fn saving_asks_for_the_name_and_before_overwriting_and_a_failed_save_says_why() 
         "the scenario takes the name"
     );
     let saved = std::fs::read_to_string(&target).unwrap();
-    assert_eq!(Scenario::from_toml(&saved, "saved").unwrap(), app.scenario);
+    assert_eq!(
+        beamsep::presets::parse(&saved, "saved").unwrap(),
+        (app.scenario.clone(), app.view.clone())
+    );
     assert_eq!(app.original.as_deref(), Some(saved.as_str()));
 
     app.scenario.oscillator.speed_kmh = 200.0;
@@ -727,4 +940,263 @@ fn task_commands_name_the_presets_folder() {
             dir: Some(PathBuf::from("elsewhere"))
         })]
     );
+}
+
+#[test]
+fn e_exports_the_run_the_frame_and_the_chart_without_overwriting() {
+    let mut app = app_with(Scenario::default());
+    app.view.compare = false;
+    let job = solver_jobs(&start(&mut app))[0].clone();
+    update(&mut app, finished(&job));
+    update(&mut app, Message::Resize(100, 30));
+    let commands = press(&mut app, KeyCode::Char('e'));
+    let [Command::Io(Task::Export { dir, export })] = commands.as_slice() else {
+        panic!("{commands:?}");
+    };
+    assert_eq!(dir, Path::new("."), "into the current directory");
+    assert_eq!(export.stem, "default-trajectory");
+    let suffixes: Vec<&str> = export.files.iter().map(|f| f.suffix).collect();
+    assert_eq!(suffixes, [".csv", ".json", ".txt", ".svg"]);
+    assert!(export.left_out.is_empty(), "{:?}", export.left_out);
+
+    let text = |suffix: &str| {
+        let file = export.files.iter().find(|f| f.suffix == suffix).unwrap();
+        String::from_utf8(file.contents.clone()).unwrap()
+    };
+    // The CSV: the provenance comments, a header, one row per sample of the run (11 here).
+    let csv = text(".csv");
+    let rows: Vec<&str> = csv.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(rows.len(), 1 + 11, "{csv}");
+    assert!(rows[0].contains("xi"), "{}", rows[0]);
+    // The JSON names the scenario it ran, which reads back as the preset shown.
+    let json: serde_json::Value = serde_json::from_str(&text(".json")).unwrap();
+    assert_eq!(json["scenario"]["name"], "default");
+    assert_eq!(json["scenario"]["beam"]["modes"], 10);
+    assert_eq!(text(".txt").trim_end(), render_text(&app, 100, 30));
+    assert!(text(".svg").starts_with("<svg"), "{}", &text(".svg")[..40]);
+
+    let scratch = Scratch::new("export");
+    let task = |dir: &Path| Task::Export {
+        dir: dir.to_path_buf(),
+        export: export.clone(),
+    };
+    let written = |message: Message| match message {
+        Message::Exported { result, .. } => result.unwrap(),
+        other => panic!("{other:?}"),
+    };
+    let first = written(perform(task(scratch.path())));
+    assert_eq!(first[0], scratch.path().join("default-trajectory.csv"));
+    std::fs::write(&first[2], "mine").unwrap();
+    let second = written(perform(task(scratch.path())));
+    assert_eq!(second[0], scratch.path().join("default-trajectory-2.csv"));
+    assert_eq!(
+        std::fs::read_to_string(&first[2]).unwrap(),
+        "mine",
+        "never overwritten"
+    );
+    assert_eq!(std::fs::read(&second[0]).unwrap(), export.files[0].contents);
+
+    let message = Message::Exported {
+        result: Ok(second.clone()),
+        left_out: vec!["the sweep (3 of 61 runs done)".into()],
+    };
+    update(&mut app, message);
+    let notice = &app.notice.as_ref().unwrap().text;
+    assert!(notice.starts_with("exported "), "{notice}");
+    assert!(notice.contains("default-trajectory-2.svg"), "{notice}");
+    assert!(
+        notice.contains("not written: the sweep (3 of 61 runs done)"),
+        "{notice}"
+    );
+}
+
+#[test]
+fn the_map_exports_its_sweep_as_beamsep_sweep_writes_it_once_finished() {
+    let mut app = app_with(Scenario::default());
+    app.view.compare = false;
+    app.scenario.sweep.steps = 2;
+    let sweep = solver_jobs(&press(&mut app, KeyCode::Char('4')))
+        .into_iter()
+        .find(|j| j.kind == JobKind::Sweep)
+        .cloned()
+        .unwrap();
+    let Some(Command::Io(Task::Export { export, .. })) =
+        press(&mut app, KeyCode::Char('e')).into_iter().next()
+    else {
+        panic!("no export");
+    };
+    assert!(
+        export
+            .left_out
+            .iter()
+            .any(|w| w == "the sweep (0 of 4 runs done)"),
+        "{:?}",
+        export.left_out
+    );
+    for message in perform_sweep(&sweep) {
+        update(&mut app, message);
+    }
+    let Some(Command::Io(Task::Export { export, .. })) =
+        press(&mut app, KeyCode::Char('e')).into_iter().next()
+    else {
+        panic!("no export");
+    };
+    let sweep_json = export
+        .files
+        .iter()
+        .find(|f| f.suffix == "-sweep.json")
+        .expect("the sweep is exported");
+    let json: serde_json::Value = serde_json::from_slice(&sweep_json.contents).unwrap();
+    assert_eq!(json["param"], "oscillator.speed_kmh");
+    assert_eq!(json["layers"].as_array().unwrap().len(), 2);
+    assert_eq!(json["scenario"]["sweep"]["steps"], 2);
+    assert!(export.files.iter().any(|f| f.suffix == "-sweep.csv"));
+}
+
+/// The messages a sweep job's worker would send: each run's progress, then the end.
+fn perform_sweep(job: &SolverJob) -> Vec<Message> {
+    let plan = beamsep_core::sweep::SweepPlan::from_scenario(&job.scenario).unwrap();
+    let reports = std::sync::Mutex::new(Vec::new());
+    plan.run(&|progress| reports.lock().unwrap().push(progress), None)
+        .unwrap();
+    let mut messages: Vec<Message> = reports
+        .into_inner()
+        .unwrap()
+        .into_iter()
+        .map(|progress| Message::SweepProgress {
+            generation: job.generation,
+            progress,
+            elapsed: Duration::from_millis(5),
+        })
+        .collect();
+    messages.push(Message::SweepFinished {
+        generation: job.generation,
+        result: Ok(()),
+        elapsed: Duration::from_millis(5),
+    });
+    messages
+}
+
+#[test]
+fn p_pins_the_run_as_a_reference_drawn_beside_the_next_with_the_differences() {
+    let mut app = app_with(Scenario::default());
+    app.view.compare = false;
+    press(&mut app, KeyCode::Char('1'));
+    press(&mut app, KeyCode::Char('p'));
+    assert!(app.pinned.is_none(), "nothing to pin before a run");
+    let job = solver_jobs(&start(&mut app))[0].clone();
+    update(&mut app, finished(&job));
+    press(&mut app, KeyCode::Char('p'));
+    assert!(app.pinned.as_ref().is_some_and(|p| p.pinned));
+    assert!(app.pin_differences().is_empty());
+    assert!(render_text(&app, 100, 30).contains("pinned: the same scenario"));
+
+    let jobs = edit_field(&mut app, "oscillator.speed_kmh", "300");
+    update(&mut app, finished(&jobs[0]));
+    let jobs = edit_field(&mut app, "beam.modes", "4");
+    update(&mut app, finished(&jobs[0]));
+    assert_eq!(
+        app.pin_differences(),
+        ["beam.modes 10 → 4", "oscillator.speed_kmh 360 → 300"]
+    );
+    assert_eq!(
+        app.pinned.as_ref().unwrap().inputs.oscillator.speed_kmh,
+        360.0
+    );
+    let frame = render_text(&app, 120, 30);
+    assert!(frame.contains("pinned plastic"), "{frame}");
+    assert!(
+        frame.contains("pinned, then → now: beam.modes 10 → 4, oscillator.speed_kmh 360 → 300"),
+        "{frame}"
+    );
+    press(&mut app, KeyCode::Char('p'));
+    assert!(app.pinned.is_none(), "p again unpins");
+    let frame = render_text(&app, 120, 30);
+    assert!(
+        !frame.contains("pinned plastic") && !frame.contains("then → now"),
+        "{frame}"
+    );
+}
+
+#[test]
+fn tab_moves_the_focus_and_the_arrows_then_move_the_chart_cursor_that_reads_off_the_curves() {
+    let mut app = app_with(Scenario::default());
+    app.view.compare = false;
+    press(&mut app, KeyCode::Char('1'));
+    let job = solver_jobs(&start(&mut app))[0].clone();
+    update(&mut app, finished(&job));
+    select(&mut app, "beam.supports");
+    press(&mut app, KeyCode::Right);
+    assert_eq!(
+        app.scenario.beam.supports.to_string(),
+        "fixed-pinned",
+        "→ cycles a choice while the form has the focus"
+    );
+    press(&mut app, KeyCode::Left);
+    assert!(!render_text(&app, 100, 30).contains("cursor x/L"));
+
+    press(&mut app, KeyCode::Tab);
+    assert_eq!(app.focus, Focus::Chart);
+    let before = app.scenario.clone();
+    press(&mut app, KeyCode::Right);
+    press(&mut app, KeyCode::Char('l'));
+    press(&mut app, KeyCode::Char('h'));
+    assert_eq!(app.scenario, before, "the arrows no longer edit the form");
+    assert!((app.cursor - 0.51).abs() < 1e-12, "{}", app.cursor);
+    for _ in 0..300 {
+        press(&mut app, KeyCode::Left);
+    }
+    assert_eq!(app.cursor, 0.0, "the cursor stops at the entry");
+    for _ in 0..50 {
+        press(&mut app, KeyCode::Right);
+    }
+    assert!((app.cursor - 0.5).abs() < 1e-9);
+
+    // At x/L 0.5, a sample of the 11-sample run: the read-off is that sample's deflection.
+    let run = &app.main.shown.as_ref().unwrap().run;
+    let k = run
+        .series
+        .xi
+        .iter()
+        .position(|x| (x - 0.5).abs() < 1e-9)
+        .unwrap();
+    let w_mm = run.series.w_load[k] * 1e3;
+    let frame = render_text(&app, 100, 30);
+    let line = frame
+        .lines()
+        .find(|l| l.contains("cursor x/L 0.5:"))
+        .unwrap_or_else(|| panic!("no read-off:\n{frame}"));
+    assert!(
+        line.contains(&format!("{:.2} mm", w_mm)),
+        "{line} (w = {w_mm} mm)"
+    );
+
+    press(&mut app, KeyCode::Char('+'));
+    assert_range(app.x_range, [0.25, 0.75]);
+    press(&mut app, KeyCode::Char('+'));
+    assert_range(app.x_range, [0.375, 0.625]);
+    press(&mut app, KeyCode::Char('-'));
+    assert_range(app.x_range, [0.25, 0.75]);
+    press(&mut app, KeyCode::Char('0'));
+    assert_eq!(app.x_range, [0.0, 1.0]);
+    press(&mut app, KeyCode::Tab);
+    assert_eq!(app.focus, Focus::Form);
+}
+
+/// Zoom ranges around a cursor moved in steps of 1/100: equal to rounding.
+fn assert_range(range: [f64; 2], expected: [f64; 2]) {
+    assert!(
+        (range[0] - expected[0]).abs() < 1e-9 && (range[1] - expected[1]).abs() < 1e-9,
+        "{range:?}, zoomed around the cursor, is not {expected:?}"
+    );
+}
+
+#[test]
+fn the_hint_line_keeps_open_and_save_at_80_columns() {
+    let app = app_with(Scenario::default());
+    let frame = render_text(&app, 80, 24);
+    let hints = frame.lines().last().unwrap();
+    for hint in ["o open", "w save", "? help", "q quit", "c vs", "x stop"] {
+        assert!(hints.contains(hint), "{hint} in {hints:?}");
+    }
 }

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use beamsep_core::scenario::{ContactLaw, Scenario, ViewName};
+use beamsep_core::scenario::{ContactLaw, Scenario};
 use beamsep_core::simulation::Run;
 use beamsep_core::sweep::SweepRun;
 
@@ -13,6 +13,7 @@ use super::glyphs::MarkerSet;
 use super::keys::Context;
 use super::line_edit::LineEdit;
 use super::message::PresetEntry;
+use crate::view_section::{View, ViewName};
 
 /// What a solver job is doing.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -39,7 +40,51 @@ pub struct ShownRun {
     /// The contact law it ran with (the legend names runs by law).
     pub law: ContactLaw,
     pub elapsed: Duration,
+    /// The scenario it ran ([`run_inputs`]), to tell whether it still matches the form.
+    pub inputs: Scenario,
+    /// The reference run pinned with `p`, drawn dimmed beside the others.
+    pub pinned: bool,
 }
+
+impl ShownRun {
+    /// Its name in a legend: its law, and "pinned" for the reference.
+    pub fn label(&self) -> String {
+        if self.pinned {
+            format!("pinned {}", self.law)
+        } else {
+            self.law.to_string()
+        }
+    }
+}
+
+/// The scenario one run needs: the sweep section, the name and the description do not change a run, so editing them
+/// starts none.
+pub fn run_inputs(scenario: &Scenario, law: ContactLaw) -> Scenario {
+    let mut inputs = sweep_inputs(scenario);
+    inputs.contact.law = law;
+    inputs.sweep = Default::default();
+    inputs
+}
+
+/// The scenario a sweep needs: all but the name and the description.
+pub fn sweep_inputs(scenario: &Scenario) -> Scenario {
+    Scenario {
+        name: String::new(),
+        description: String::new(),
+        ..scenario.clone()
+    }
+}
+
+/// The pane that arrow keys act on: the form (cycling choices) or the chart (moving the cursor).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Focus {
+    #[default]
+    Form,
+    Chart,
+}
+
+/// The x/L range the line charts show when not zoomed.
+pub const FULL_RANGE: [f64; 2] = [0.0, 1.0];
 
 /// The main run or the comparison run.
 #[derive(Clone, Debug, Default)]
@@ -149,6 +194,8 @@ pub enum Overlay {
     },
     Picker(Picker),
     Save(SavePrompt),
+    /// `q` with unsaved changes: quit anyway?
+    ConfirmQuit,
 }
 
 /// The explorer's settings from the command line.
@@ -181,18 +228,32 @@ impl AppConfig {
 /// The whole state.
 #[derive(Clone, Debug)]
 pub struct App {
-    /// The scenario as edited; its `[view]` holds the open view, the comparison switch and the playback instant.
+    /// The scenario as edited: the physics, the solver and the sweep.
     pub scenario: Scenario,
+    /// The explorer's `[view]` settings: the open view, the comparison switch and the playback instant.
+    pub view: View,
     pub config: AppConfig,
     /// The text of the preset the scenario was loaded from (or last saved to): a save keeps its comments and order.
     pub original: Option<String>,
+    /// The scenario as last loaded or saved; `q` asks before quitting when [`App::scenario`] differs (the `[view]`
+    /// settings, the playback and the cursor never count).
+    pub saved: Scenario,
     pub form: Form,
     pub main: RunSlot,
     pub compare: RunSlot,
+    pub focus: Focus,
+    /// The chart cursor's x/L, read off on the line charts while the chart has the focus.
+    pub cursor: f64,
+    /// The x/L range the line charts show (`+`/`-` zoom around the cursor, `0` resets).
+    pub x_range: [f64; 2],
+    /// The run pinned as a reference (`p`), kept whatever changes until unpinned.
+    pub pinned: Option<ShownRun>,
     pub sweep: SweepMap,
     pub playing: bool,
     pub overlay: Overlay,
     pub notice: Option<Notice>,
+    /// The terminal's size (columns, rows) as last drawn: an export writes the frame at this size.
+    pub frame_size: (u16, u16),
     /// Ticks left before an edit starts its runs.
     pub debounce: Option<u8>,
     /// Set when the explorer should end; with a message when it ends on an error.
@@ -202,18 +263,25 @@ pub struct App {
 }
 
 impl App {
-    pub fn new(scenario: Scenario, config: AppConfig) -> App {
+    pub fn new(scenario: Scenario, view: View, config: AppConfig) -> App {
         App {
-            form: Form::new(&scenario),
+            form: Form::new(&scenario, &view),
+            saved: scenario.clone(),
             scenario,
+            view,
             config,
             original: None,
             main: RunSlot::default(),
             compare: RunSlot::default(),
+            focus: Focus::Form,
+            cursor: 0.5,
+            x_range: FULL_RANGE,
+            pinned: None,
             sweep: SweepMap::default(),
             playing: false,
             overlay: Overlay::None,
             notice: None,
+            frame_size: (80, 24),
             debounce: None,
             quit: false,
             fatal: None,
@@ -222,7 +290,12 @@ impl App {
     }
 
     pub fn view(&self) -> ViewName {
-        self.scenario.view.open
+        self.view.open
+    }
+
+    /// Whether a preset value other than `[view]` changed since the last load or save.
+    pub fn unsaved_changes(&self) -> bool {
+        self.scenario != self.saved
     }
 
     pub fn marker(&self) -> MarkerSet {
@@ -237,7 +310,65 @@ impl App {
 
     /// Whether the charts draw a comparison run: switched on, with a law other than the scenario's.
     pub fn compare_active(&self) -> bool {
-        self.scenario.view.compare && self.scenario.view.compare_law != self.scenario.contact.law
+        self.view.compare && self.view.compare_law != self.scenario.contact.law
+    }
+
+    /// Whether a result no longer matches the form and no job is bringing it up to date: after a cancelled or
+    /// failed run (or sweep), what is drawn belongs to the previous scenario.
+    fn settled_but_stale(&self, activity: &Activity, stale: bool) -> bool {
+        stale && !activity.is_busy() && self.debounce.is_none()
+    }
+
+    /// Whether the main run drawn is of a previous scenario.
+    pub fn main_stale(&self) -> bool {
+        let stale = self.main.shown.as_ref().is_some_and(|shown| {
+            shown.inputs != run_inputs(&self.scenario, self.scenario.contact.law)
+        });
+        self.settled_but_stale(&self.main.activity, stale)
+    }
+
+    /// Whether the comparison run drawn is of a previous scenario.
+    pub fn compare_stale(&self) -> bool {
+        let stale = self
+            .compare_run()
+            .is_some_and(|shown| shown.inputs != run_inputs(&self.scenario, self.view.compare_law));
+        self.settled_but_stale(&self.compare.activity, stale)
+    }
+
+    /// Whether the map drawn is the sweep of a previous scenario.
+    pub fn sweep_stale(&self) -> bool {
+        let stale = self
+            .sweep
+            .inputs
+            .as_ref()
+            .is_some_and(|inputs| *inputs != sweep_inputs(&self.scenario));
+        self.settled_but_stale(&self.sweep.activity, stale)
+    }
+
+    /// Whether the open chart draws anything of a previous scenario (it is then dimmed, and says so).
+    pub fn chart_stale(&self) -> bool {
+        match self.view() {
+            ViewName::Map => self.sweep_stale(),
+            _ => self.main_stale() || self.compare_stale(),
+        }
+    }
+
+    /// What differs between the pinned run's scenario and the form's run: `key pinned → now`, in key order.
+    pub fn pin_differences(&self) -> Vec<String> {
+        let Some(pinned) = &self.pinned else {
+            return Vec::new();
+        };
+        let now = run_inputs(&self.scenario, self.scenario.contact.law);
+        Scenario::keys()
+            .iter()
+            .filter(|key| {
+                !matches!(key.as_str(), "name" | "description") && !key.starts_with("sweep.")
+            })
+            .filter_map(|key| {
+                let (then, current) = (pinned.inputs.text(key)?, now.text(key)?);
+                (then != current).then(|| format!("{key} {then} → {current}"))
+            })
+            .collect()
     }
 
     /// The comparison run to draw, if any.
@@ -256,11 +387,16 @@ impl App {
                 vec![Context::Always, Context::SaveConfirm]
             }
             Overlay::Save(_) => vec![Context::Always, Context::SavePath, Context::Typing],
+            Overlay::ConfirmQuit => vec![Context::Always, Context::QuitConfirm],
             Overlay::None if self.form.editing.is_some() => {
                 vec![Context::Always, Context::Edit, Context::Typing]
             }
             Overlay::None => {
-                let mut contexts = vec![Context::Always, Context::Form, Context::Views];
+                let pane = match self.focus {
+                    Focus::Form => Context::Form,
+                    Focus::Chart => Context::Chart,
+                };
+                let mut contexts = vec![Context::Always, pane, Context::Views];
                 if self.view() == ViewName::Shape {
                     contexts.push(Context::Shape);
                 }

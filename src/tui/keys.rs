@@ -16,6 +16,8 @@ pub enum Context {
     Form,
     /// The charts.
     Views,
+    /// The chart pane, when it has the focus: the cursor and the zoom.
+    Chart,
     /// The shape view's playback.
     Shape,
     /// Typing into a field or a preset's name.
@@ -28,6 +30,8 @@ pub enum Context {
     SavePath,
     /// Asked whether to overwrite a preset.
     SaveConfirm,
+    /// Asked whether to quit with unsaved changes.
+    QuitConfirm,
 }
 
 impl Context {
@@ -38,6 +42,7 @@ impl Context {
             Context::General => "Explorer",
             Context::Form => "Form",
             Context::Views => "Views",
+            Context::Chart => "Chart (focused)",
             Context::Shape => "Shape view",
             Context::Typing => "Typing",
             Context::Edit => "Editing a field",
@@ -45,6 +50,7 @@ impl Context {
             Context::Picker => "Preset picker",
             Context::SavePath => "Saving a preset",
             Context::SaveConfirm => "Overwrite?",
+            Context::QuitConfirm => "Quit with unsaved changes?",
         }
     }
 }
@@ -52,7 +58,10 @@ impl Context {
 /// What a key does. The context decides what the generic moves act on (fields, help lines, presets).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Action {
+    /// Quits, asking first when the scenario has unsaved changes.
     Quit,
+    /// Quits without asking.
+    QuitNow,
     OpenHelp,
     CloseOverlay,
     Up,
@@ -77,6 +86,15 @@ pub enum Action {
     NextView,
     PreviousView,
     ToggleCompare,
+    /// Pins the run shown as a reference, or unpins it.
+    Pin,
+    /// Moves the focus between the form and the chart.
+    ToggleFocus,
+    CursorBack,
+    CursorForward,
+    ZoomIn,
+    ZoomOut,
+    ZoomReset,
     Rerun,
     Cancel,
     PlayPause,
@@ -87,6 +105,8 @@ pub enum Action {
     OpenPicker,
     LoadPreset,
     OpenSave,
+    /// Writes the run, the sweep, the frame and the chart into files.
+    Export,
     Save,
     Overwrite,
     KeepFile,
@@ -201,20 +221,10 @@ use KeyCode as K;
 /// Every binding of the explorer, in the order the help shows them.
 pub const BINDINGS: &[Binding] = &[
     hinted(
-        bind(
-            C::Form,
-            &[key(K::Up), ch('k'), key(K::BackTab)],
-            A::Up,
-            "previous field",
-        ),
-        "field",
+        bind(C::Form, &[key(K::Up), ch('k')], A::Up, "previous field"),
+        "go",
     ),
-    bind(
-        C::Form,
-        &[key(K::Down), ch('j'), key(K::Tab)],
-        A::Down,
-        "next field",
-    ),
+    bind(C::Form, &[key(K::Down), ch('j')], A::Down, "next field"),
     bind(
         C::Form,
         &[key(K::PageUp)],
@@ -235,7 +245,7 @@ pub const BINDINGS: &[Binding] = &[
             A::CycleNext,
             "next choice (supports, model, law, on/off)",
         ),
-        "cycle",
+        "pick",
     ),
     bind(
         C::Form,
@@ -256,6 +266,32 @@ pub const BINDINGS: &[Binding] = &[
         )
     },
     bind(C::Views, &[ch(']')], A::NextView, "next view"),
+    bind(
+        C::Views,
+        &[key(K::Tab), key(K::BackTab)],
+        A::ToggleFocus,
+        "focus the form / the chart",
+    ),
+    bind(
+        C::Chart,
+        &[key(K::Left), ch('h')],
+        A::CursorBack,
+        "cursor left along x/L",
+    ),
+    bind(
+        C::Chart,
+        &[key(K::Right), ch('l')],
+        A::CursorForward,
+        "cursor right along x/L",
+    ),
+    bind(
+        C::Chart,
+        &[ch('+'), ch('=')],
+        A::ZoomIn,
+        "zoom in on x/L around the cursor",
+    ),
+    bind(C::Chart, &[ch('-')], A::ZoomOut, "zoom out"),
+    bind(C::Chart, &[ch('0')], A::ZoomReset, "whole beam again"),
     bind(C::Views, &[ch('[')], A::PreviousView, "previous view"),
     hinted(
         bind(
@@ -264,7 +300,13 @@ pub const BINDINGS: &[Binding] = &[
             A::ToggleCompare,
             "comparison run on/off",
         ),
-        "compare",
+        "vs",
+    ),
+    bind(
+        C::Views,
+        &[ch('p')],
+        A::Pin,
+        "pin the run as a reference / unpin",
     ),
     bind(
         C::Views,
@@ -279,7 +321,7 @@ pub const BINDINGS: &[Binding] = &[
             A::Cancel,
             "cancel the running run or sweep",
         ),
-        "cancel",
+        "stop",
     ),
     hinted(
         bind(
@@ -312,15 +354,26 @@ pub const BINDINGS: &[Binding] = &[
         ),
         "save",
     ),
+    bind(
+        C::General,
+        &[ch('e')],
+        A::Export,
+        "export run CSV/JSON, sweep, frame, SVG",
+    ),
     hinted(
         bind(C::General, &[ch('?')], A::OpenHelp, "this help"),
         "help",
     ),
     hinted(
-        bind(C::General, &[ch('q'), key(K::Esc)], A::Quit, "quit"),
+        bind(
+            C::General,
+            &[ch('q')],
+            A::Quit,
+            "quit (asks first if unsaved)",
+        ),
         "quit",
     ),
-    bind(C::Always, &[ctrl('c')], A::Quit, "quit"),
+    bind(C::Always, &[ctrl('c')], A::QuitNow, "quit without asking"),
     hinted(
         bind(
             C::Edit,
@@ -423,6 +476,24 @@ pub const BINDINGS: &[Binding] = &[
         ),
         "keep",
     ),
+    hinted(
+        bind(
+            C::QuitConfirm,
+            &[ch('y')],
+            A::QuitNow,
+            "quit, dropping the changes",
+        ),
+        "quit",
+    ),
+    hinted(
+        bind(
+            C::QuitConfirm,
+            &[ch('n'), key(K::Esc)],
+            A::CloseOverlay,
+            "stay",
+        ),
+        "stay",
+    ),
 ];
 
 /// The binding of a key in the first of `contexts` that binds it.
@@ -519,7 +590,7 @@ mod tests {
         let end = lookup(&contexts, &press(KeyCode::Char('G'), KeyModifiers::SHIFT)).unwrap();
         assert_eq!(end.action, Action::Last);
         let quit = lookup(&contexts, &press(KeyCode::Char('c'), KeyModifiers::CONTROL)).unwrap();
-        assert_eq!(quit.action, Action::Quit);
+        assert_eq!(quit.action, Action::QuitNow);
         assert!(
             lookup(
                 &[Context::Form],
@@ -527,6 +598,23 @@ mod tests {
             )
             .is_none()
         );
+    }
+
+    /// Esc only closes or cancels: it is bound nowhere to quitting.
+    #[test]
+    fn esc_never_quits() {
+        for binding in BINDINGS
+            .iter()
+            .filter(|b| b.keys.contains(&key(KeyCode::Esc)))
+        {
+            assert!(
+                matches!(
+                    binding.action,
+                    Action::CloseOverlay | Action::CancelEdit | Action::KeepFile
+                ),
+                "{binding:?}"
+            );
+        }
     }
 
     #[test]
@@ -543,7 +631,7 @@ mod tests {
     #[test]
     fn labels_follow_the_marker_set() {
         let binding = lookup(&[Context::Form], &press(KeyCode::Up, KeyModifiers::NONE)).unwrap();
-        assert_eq!(binding.keys_text(MarkerSet::Braille), "↑/k/S-Tab");
-        assert_eq!(binding.keys_text(MarkerSet::Ascii), "Up/k/S-Tab");
+        assert_eq!(binding.keys_text(MarkerSet::Braille), "↑/k");
+        assert_eq!(binding.keys_text(MarkerSet::Ascii), "Up/k");
     }
 }

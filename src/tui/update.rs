@@ -6,17 +6,24 @@ use std::path::PathBuf;
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent};
 
-use beamsep_core::scenario::{ContactLaw, Scenario, SetValue, ViewName};
+use beamsep_core::scenario::{Scenario, SetValue};
 
 use crate::presets::{LoadedPreset, PresetSource, SaveError, preset_document};
+use crate::view_section::ViewName;
 
 use super::app::{
-    Activity, App, Level, Notice, Overlay, Picker, RunSlot, SavePrompt, ShownRun, SweepMap,
+    Activity, App, FULL_RANGE, Focus, Level, Notice, Overlay, Picker, RunSlot, SavePrompt,
+    ShownRun, SweepMap, run_inputs, sweep_inputs,
 };
 use super::form::{self, FieldError, Form};
 use super::keys::{self, Action};
 use super::line_edit::LineEdit;
 use super::message::{Command, JobError, JobKind, Message, SolverJob, Task};
+
+/// A cursor step is this fraction of the x/L range shown.
+const CURSOR_STEPS: f64 = 100.0;
+/// The narrowest x/L range a zoom shows.
+const MIN_SPAN: f64 = 1.0 / 64.0;
 
 /// Ticks (50 ms each) between the last edit and the runs it starts.
 pub const DEBOUNCE_TICKS: u8 = 3;
@@ -33,7 +40,10 @@ pub fn start(app: &mut App) -> Vec<Command> {
 pub fn update(app: &mut App, message: Message) -> Vec<Command> {
     match message {
         Message::Key(event) => on_key(app, &event),
-        Message::Resize(..) => Vec::new(),
+        Message::Resize(width, height) => {
+            app.frame_size = (width, height);
+            Vec::new()
+        }
         Message::Tick => on_tick(app),
         Message::RunFinished {
             kind,
@@ -45,17 +55,28 @@ pub fn update(app: &mut App, message: Message) -> Vec<Command> {
             if slot.generation == generation {
                 match result {
                     Ok(run) => {
-                        let law = slot
-                            .inputs
-                            .as_ref()
-                            .map_or(Scenario::default().contact.law, |s| s.contact.law);
-                        slot.shown = Some(ShownRun { run, law, elapsed });
+                        let inputs = slot.inputs.clone().unwrap_or_default();
+                        let law = inputs.contact.law;
+                        slot.shown = Some(ShownRun {
+                            run,
+                            law,
+                            elapsed,
+                            inputs,
+                            pinned: false,
+                        });
                         slot.activity = Activity::Idle;
                         if kind == JobKind::Main {
                             clamp_playback(app);
                         }
                     }
-                    Err(error) => slot.activity = failed(error),
+                    Err(error) => {
+                        slot.activity = failed(error);
+                        // A failed comparison run takes its old curves and legend with it.
+                        if kind == JobKind::Compare && matches!(slot.activity, Activity::Failed(_))
+                        {
+                            slot.shown = None;
+                        }
+                    }
                 }
             }
             Vec::new()
@@ -148,6 +169,28 @@ pub fn update(app: &mut App, message: Message) -> Vec<Command> {
             on_saved(app, path, text, result);
             Vec::new()
         }
+        Message::Exported { result, left_out } => {
+            app.notice = Some(match result {
+                Ok(paths) => {
+                    let names: Vec<String> =
+                        paths.iter().map(|p| p.display().to_string()).collect();
+                    let missing = if left_out.is_empty() {
+                        String::new()
+                    } else {
+                        format!("; not written: {}", left_out.join(", "))
+                    };
+                    Notice {
+                        level: Level::Info,
+                        text: format!("exported {}{missing}", names.join(", ")),
+                    }
+                }
+                Err(message) => Notice {
+                    level: Level::Error,
+                    text: format!("export failed: {message}"),
+                },
+            });
+            Vec::new()
+        }
         Message::InputFailed(message) => {
             app.fatal = Some(message);
             app.quit = true;
@@ -170,24 +213,6 @@ fn slot_mut(app: &mut App, kind: JobKind) -> &mut RunSlot {
     }
 }
 
-/// The scenario one run needs: the sweep and view sections do not change a run, so editing them starts none.
-fn run_inputs(scenario: &Scenario, law: ContactLaw) -> Scenario {
-    let mut inputs = sweep_inputs(scenario);
-    inputs.contact.law = law;
-    inputs.sweep = Default::default();
-    inputs
-}
-
-/// The scenario a sweep needs: all but the view.
-fn sweep_inputs(scenario: &Scenario) -> Scenario {
-    Scenario {
-        name: String::new(),
-        description: String::new(),
-        view: Default::default(),
-        ..scenario.clone()
-    }
-}
-
 /// Starts every job whose inputs differ from those of its last start.
 fn refresh(app: &mut App) -> Vec<Command> {
     app.debounce = None;
@@ -197,7 +222,7 @@ fn refresh(app: &mut App) -> Vec<Command> {
         commands.push(start_run(app, JobKind::Main, main));
     }
     if app.compare_active() {
-        let compare = run_inputs(&app.scenario, app.scenario.view.compare_law);
+        let compare = run_inputs(&app.scenario, app.view.compare_law);
         if app.compare.inputs.as_ref() != Some(&compare) {
             commands.push(start_run(app, JobKind::Compare, compare));
         }
@@ -292,11 +317,11 @@ fn on_tick(app: &mut App) -> Vec<Command> {
     }
     if app.playing && app.view() == ViewName::Shape {
         let t_end = traverse_time(app);
-        let time = app.scenario.view.playback_time + t_end / PLAYBACK_TICKS;
+        let time = app.view.playback_time + t_end / PLAYBACK_TICKS;
         if time >= t_end {
             app.playing = false;
         }
-        app.scenario.view.playback_time = time.min(t_end);
+        app.view.playback_time = time.min(t_end);
     }
     commands
 }
@@ -308,7 +333,7 @@ fn traverse_time(app: &App) -> f64 {
 
 fn clamp_playback(app: &mut App) {
     let t_end = traverse_time(app);
-    let time = &mut app.scenario.view.playback_time;
+    let time = &mut app.view.playback_time;
     *time = time.clamp(0.0, t_end);
 }
 
@@ -316,7 +341,7 @@ fn clamp_playback(app: &mut App) {
 fn seek(app: &mut App, fraction: f64) {
     app.playing = false;
     let t_end = traverse_time(app);
-    let time = &mut app.scenario.view.playback_time;
+    let time = &mut app.view.playback_time;
     *time = (*time + fraction * t_end).clamp(0.0, t_end);
 }
 
@@ -348,7 +373,8 @@ fn line_edit(app: &mut App) -> Option<&mut LineEdit> {
 
 fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
     match action {
-        Action::Quit => {
+        Action::Quit if app.unsaved_changes() => app.overlay = Overlay::ConfirmQuit,
+        Action::Quit | Action::QuitNow => {
             app.quit = true;
             return cancel_all(app);
         }
@@ -396,8 +422,8 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
             return show_view(app, ViewName::ALL[(index + step) % n]);
         }
         Action::ToggleCompare => {
-            app.scenario.view.compare = !app.scenario.view.compare;
-            app.form.refresh(&app.scenario);
+            app.view.compare = !app.view.compare;
+            app.form.refresh(&app.scenario, &app.view);
             return refresh(app);
         }
         Action::Rerun => {
@@ -411,8 +437,8 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
         Action::Cancel => return cancel_all(app),
         Action::PlayPause => {
             let t_end = traverse_time(app);
-            if !app.playing && app.scenario.view.playback_time >= t_end {
-                app.scenario.view.playback_time = 0.0;
+            if !app.playing && app.view.playback_time >= t_end {
+                app.view.playback_time = 0.0;
             }
             app.playing = !app.playing && t_end > 0.0;
         }
@@ -442,6 +468,57 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
                 confirm_overwrite: false,
                 error: None,
             });
+        }
+        Action::ToggleFocus => {
+            app.focus = match app.focus {
+                Focus::Form => Focus::Chart,
+                Focus::Chart => Focus::Form,
+            };
+        }
+        Action::CursorBack | Action::CursorForward => {
+            let [low, high] = app.x_range;
+            let step = (high - low) / CURSOR_STEPS;
+            let step = if action == Action::CursorBack {
+                -step
+            } else {
+                step
+            };
+            app.cursor = (app.cursor + step).clamp(low, high);
+        }
+        Action::ZoomIn | Action::ZoomOut => {
+            let [low, high] = app.x_range;
+            let factor = if action == Action::ZoomIn { 0.5 } else { 2.0 };
+            let span = ((high - low) * factor).clamp(MIN_SPAN, 1.0);
+            // Around the cursor, keeping its place in the window, inside the beam.
+            let share = (app.cursor - low) / (high - low);
+            let low = (app.cursor - share * span).clamp(0.0, 1.0 - span);
+            app.x_range = [low, low + span];
+        }
+        Action::ZoomReset => app.x_range = FULL_RANGE,
+        Action::Pin => match (&app.pinned, &app.main.shown) {
+            (Some(_), _) => {
+                app.pinned = None;
+                app.notice = None;
+            }
+            (None, Some(shown)) => {
+                app.pinned = Some(ShownRun {
+                    pinned: true,
+                    ..shown.clone()
+                });
+            }
+            (None, None) => {
+                app.notice = Some(Notice {
+                    level: Level::Info,
+                    text: "no run to pin yet".to_string(),
+                })
+            }
+        },
+        Action::Export => {
+            let (width, height) = app.frame_size;
+            return vec![Command::Io(Task::Export {
+                dir: PathBuf::from("."),
+                export: super::export::export(app, width, height),
+            })];
         }
         Action::Save | Action::Overwrite => return save(app, action == Action::Overwrite),
         Action::KeepFile => {
@@ -476,7 +553,7 @@ fn edit_with(app: &mut App, edit: fn(&mut LineEdit)) {
 }
 
 fn show_view(app: &mut App, view: ViewName) -> Vec<Command> {
-    app.scenario.view.open = view;
+    app.view.open = view;
     if view == ViewName::Map {
         refresh(app)
     } else {
@@ -492,7 +569,7 @@ fn commit(app: &mut App) {
     };
     let field = app.form.field();
     let key = field.key;
-    match field.set(&mut app.scenario, edit.text()) {
+    match field.set(&mut app.scenario, &mut app.view, edit.text()) {
         Ok(()) => {
             app.form.editing = None;
             scenario_edited(app);
@@ -509,7 +586,7 @@ fn commit(app: &mut App) {
 fn cycle(app: &mut App, forward: bool) {
     let field = app.form.field();
     let raw = app.form.value().to_string();
-    match field.cycle(&mut app.scenario, &raw, forward) {
+    match field.cycle(&mut app.scenario, &mut app.view, &raw, forward) {
         Ok(()) => scenario_edited(app),
         Err(error) => {
             app.form.error = Some(FieldError {
@@ -522,13 +599,17 @@ fn cycle(app: &mut App, forward: bool) {
 
 fn scenario_edited(app: &mut App) {
     app.form.error = None;
-    app.form.refresh(&app.scenario);
+    app.form.refresh(&app.scenario, &app.view);
     app.debounce = Some(DEBOUNCE_TICKS);
 }
 
 /// Replaces the scenario by a loaded preset and runs it.
 fn load_scenario(app: &mut App, loaded: LoadedPreset, source: PresetSource) -> Vec<Command> {
-    let LoadedPreset { scenario, text } = loaded;
+    let LoadedPreset {
+        scenario,
+        view,
+        text,
+    } = loaded;
     let cursor = app.form.cursor;
     let from = match source {
         PresetSource::File(path) => format!(" from {}", path.display()),
@@ -539,9 +620,11 @@ fn load_scenario(app: &mut App, loaded: LoadedPreset, source: PresetSource) -> V
         text: format!("loaded {}{from}", scenario.name),
     });
     app.original = Some(text);
-    app.form = Form::new(&scenario);
+    app.saved = scenario.clone();
+    app.form = Form::new(&scenario, &view);
     app.form.cursor = cursor;
     app.scenario = scenario;
+    app.view = view;
     app.main = RunSlot::default();
     app.compare = RunSlot::default();
     app.sweep = SweepMap::default();
@@ -569,7 +652,7 @@ fn save(app: &mut App, overwrite: bool) -> Vec<Command> {
         name,
         ..app.scenario.clone()
     };
-    let text = preset_document(&scenario, &scenario.view, app.original.as_deref());
+    let text = preset_document(&scenario, &app.view, app.original.as_deref());
     vec![Command::Io(Task::SavePreset {
         text,
         path,
@@ -583,6 +666,7 @@ fn on_saved(app: &mut App, path: PathBuf, text: String, result: Result<(), SaveE
             if let Overlay::Save(prompt) = &app.overlay {
                 app.scenario.name = prompt.name.text().trim().to_string();
             }
+            app.saved = app.scenario.clone();
             app.overlay = Overlay::None;
             app.notice = Some(Notice {
                 level: Level::Info,

@@ -11,10 +11,10 @@ use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Wrap};
 
 use beamsep_core::simulation::Series;
 
-use super::super::app::{Activity, App, ShownRun};
+use super::super::app::{Activity, App, Focus, ShownRun};
 use super::super::glyphs::MarkerSet;
-use super::Theme;
-use super::number::{Scale, significant, write};
+use super::number::{Scale, plain, quantity, significant, write};
+use super::{STALE_NOTE, Theme, dim_area};
 
 /// One curve: its points (x/L, y in the chart's unit) and its slot, which picks its style and, unless `marker` says
 /// otherwise, its glyph.
@@ -23,6 +23,8 @@ pub struct Curve {
     pub slot: usize,
     pub graph: GraphType,
     pub marker: Option<Marker>,
+    /// Drawn dimmed: a curve of the pinned reference run.
+    pub dimmed: bool,
 }
 
 impl Curve {
@@ -32,6 +34,15 @@ impl Curve {
             slot,
             graph: GraphType::Line,
             marker: None,
+            dimmed: false,
+        }
+    }
+
+    /// The curve, dimmed when it belongs to the pinned run.
+    pub fn of(self, shown: &ShownRun) -> Curve {
+        Curve {
+            dimmed: shown.pinned,
+            ..self
         }
     }
 
@@ -42,6 +53,7 @@ impl Curve {
             slot,
             graph,
             marker: Some(Marker::Custom(marker)),
+            dimmed: false,
         }
     }
 }
@@ -65,7 +77,12 @@ pub fn legend(entries: Vec<(Vec<Span<'static>>, String)>, width: u16) -> Vec<Lin
 
 /// The runs a chart draws: the main run, then the comparison run when it is on.
 pub fn shown_runs(app: &App) -> Vec<&ShownRun> {
-    app.main.shown.iter().chain(app.compare_run()).collect()
+    app.main
+        .shown
+        .iter()
+        .chain(app.compare_run())
+        .chain(app.pinned.as_ref())
+        .collect()
 }
 
 /// A series against x/L.
@@ -135,16 +152,62 @@ pub struct Plot {
 /// Draws the header lines at the top of `area`, then the chart in the rest.
 pub fn draw(frame: &mut Frame, area: Rect, plot: Plot, app: &App, theme: &Theme) {
     let Plot {
-        header,
+        mut header,
         curves,
         y_quantity,
         y_unit,
         y_range,
     } = plot;
+    if app.pinned.is_some() {
+        let differences = app.pin_differences();
+        let text = if differences.is_empty() {
+            "pinned: the same scenario".to_string()
+        } else {
+            format!("pinned, then → now: {}", differences.join(", "))
+        };
+        header.push(Line::styled(text, theme.stale()));
+    }
+    let cursor = (app.focus == Focus::Chart).then_some(app.cursor);
+    if let Some(x) = cursor {
+        header.push(read_off(x, &curves, y_unit, app, theme));
+    }
+    let stale = app.chart_stale();
+    if stale {
+        header.insert(0, Line::styled(STALE_NOTE, theme.warning()));
+    }
     let [header_area, chart_area] =
         Layout::vertical([Constraint::Length(header.len() as u16), Constraint::Fill(1)])
             .areas(area);
     frame.render_widget(Paragraph::new(header), header_area);
+    draw_plot(
+        frame,
+        chart_area,
+        curves,
+        (y_quantity, y_unit, y_range),
+        cursor,
+        app,
+        theme,
+    );
+    if stale {
+        let below_note = Rect {
+            y: area.y + 1,
+            height: area.height.saturating_sub(1),
+            ..area
+        };
+        dim_area(frame.buffer_mut(), below_note, theme);
+    }
+}
+
+/// The axes and the curves of a plot in `chart_area`.
+fn draw_plot(
+    frame: &mut Frame,
+    chart_area: Rect,
+    curves: Vec<Curve>,
+    (y_quantity, y_unit, y_range): (String, &'static str, (f64, f64)),
+    cursor: Option<f64>,
+    app: &App,
+    theme: &Theme,
+) {
     let Some(rows) = plot_rows(chart_area) else {
         return;
     };
@@ -160,7 +223,7 @@ pub fn draw(frame: &mut Frame, area: Rect, plot: Plot, app: &App, theme: &Theme)
         return;
     };
     let plot_area = axes.plot;
-    let x_range = [0.0, 1.0];
+    let x_range = app.x_range;
     let column = |xi: f64| plot_area.x + cell(fraction(xi, x_range), plot_area.width);
     let row = |v: f64| plot_area.y + cell(1.0 - fraction(v, y.bounds), plot_area.height);
     let x_labels = x_ticks(x_range, plot_area.width, &column);
@@ -180,7 +243,11 @@ pub fn draw(frame: &mut Frame, area: Rect, plot: Plot, app: &App, theme: &Theme)
                 .data(&curve.points)
                 .marker(curve.marker.unwrap_or(marker.curve(curve.slot).marker))
                 .graph_type(curve.graph)
-                .style(theme.curve(curve.slot))
+                .style(if curve.dimmed {
+                    theme.stale()
+                } else {
+                    theme.curve(curve.slot)
+                })
         })
         .collect();
     // Axes with bounds and no labels: ratatui draws only the curves, over the whole plot area.
@@ -189,6 +256,47 @@ pub fn draw(frame: &mut Frame, area: Rect, plot: Plot, app: &App, theme: &Theme)
         .y_axis(Axis::default().bounds(y.bounds))
         .legend_position(None);
     frame.render_widget(chart, plot_area);
+    if let Some(x) = cursor.filter(|x| (x_range[0]..=x_range[1]).contains(x)) {
+        let buffer = frame.buffer_mut();
+        let column = column(x);
+        for y in plot_area.top()..plot_area.bottom() {
+            let cell = &mut buffer[(column, y)];
+            if cell.symbol() == " " {
+                cell.set_symbol("│").set_style(theme.heading());
+            }
+        }
+    }
+}
+
+/// The value of a curve at `x`, interpolated between its points (x increasing); None outside them.
+fn value_at(points: &[(f64, f64)], x: f64) -> Option<f64> {
+    let after = points.iter().position(|p| p.0 >= x)?;
+    let (x1, y1) = points[after];
+    if after == 0 {
+        return (x1 == x).then_some(y1);
+    }
+    let (x0, y0) = points[after - 1];
+    Some(if x1 == x0 {
+        y1
+    } else {
+        y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+    })
+}
+
+/// The cursor's line: its x/L and every run curve's value there, each after its glyph.
+fn read_off(x: f64, curves: &[Curve], unit: &str, app: &App, theme: &Theme) -> Line<'static> {
+    let mut spans = vec![Span::styled(
+        format!("cursor x/L {}:", plain(x)),
+        theme.heading(),
+    )];
+    for curve in curves.iter().rev().filter(|c| c.marker.is_none()) {
+        let value =
+            value_at(&curve.points, x).map_or_else(|| "—".to_string(), |y| quantity(y, unit));
+        spans.push(Span::raw(" "));
+        spans.push(glyph(app.marker(), curve.slot, theme));
+        spans.push(Span::raw(format!(" {value}")));
+    }
+    Line::from(spans)
 }
 
 /// The one of `cells` equal cells that holds a point `fraction` of the way along them (the last holds the end), as
@@ -429,7 +537,11 @@ mod tests {
 
     /// `plot` drawn over a whole `width` × 40 terminal.
     fn drawn(width: u16, plot: Plot) -> Buffer {
-        let app = App::new(Scenario::default(), AppConfig::plain(MarkerSet::Braille));
+        let app = App::new(
+            Scenario::default(),
+            crate::view_section::View::default(),
+            AppConfig::plain(MarkerSet::Braille),
+        );
         let Ok(mut terminal) = Terminal::new(TestBackend::new(width, 40));
         let drawn =
             terminal.draw(|frame| draw(frame, frame.area(), plot, &app, &Theme::new(false)));

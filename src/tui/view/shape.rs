@@ -36,7 +36,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         return chart::placeholder(frame, inner, app, theme);
     };
     let marker = app.marker();
-    let time = app.scenario.view.playback_time;
+    let time = app.view.playback_time;
     let sample = nearest_sample(&main.run.series, time);
     let xi = main.run.series.xi[sample];
     let playing = match (app.playing, marker.is_ascii()) {
@@ -82,8 +82,8 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         let beam = shown.run.beam_shape(series.t[k], points);
         let (u, w) = (series.u[k], series.w_load[k]);
         let group = [
-            Curve::line(beam, slot),
-            Curve::marked(vec![(series.xi[k], u)], slot, GraphType::Scatter, mass),
+            Curve::line(beam, slot).of(shown),
+            Curve::marked(vec![(series.xi[k], u)], slot, GraphType::Scatter, mass).of(shown),
         ];
         if slot == 0 {
             on_top.extend(group);
@@ -96,7 +96,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             "in flight"
         };
         entries.push((
-            law_label(marker, slot, shown.law, theme),
+            law_label(marker, slot, shown.label(), theme),
             format!("w {}, u {}, {contact}", quantity(w, "m"), quantity(u, "m")),
         ));
     }

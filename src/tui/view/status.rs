@@ -6,7 +6,7 @@ use ratatui::layout::Rect;
 use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 
-use beamsep_core::scenario::ViewName;
+use crate::view_section::ViewName;
 
 use super::super::app::{Activity, App, Level, RunSlot};
 use super::super::keys;
@@ -22,13 +22,13 @@ pub fn lines(app: &App, theme: &Theme, width: u16) -> Vec<Line<'static>> {
     let mut segments = vec![if app.debounce.is_some() {
         "run: starting…".to_string()
     } else {
-        run_segment("run", &app.main, true)
+        run_segment("run", &app.main, true) + previous(app.main_stale())
     }];
     if app.compare_active() {
-        segments.push(run_segment("compare", &app.compare, false));
+        segments.push(run_segment("compare", &app.compare, false) + previous(app.compare_stale()));
     }
     if app.view() == ViewName::Map || app.sweep.activity.is_busy() {
-        segments.push(sweep_segment(app));
+        segments.push(sweep_segment(app) + previous(app.sweep_stale()));
     }
     let mut lines = vec![Line::from(truncate(&segments.join(" | "), width))];
 
@@ -50,12 +50,19 @@ pub fn lines(app: &App, theme: &Theme, width: u16) -> Vec<Line<'static>> {
         }
     }
     let runs = [
-        ("", app.main.shown.as_ref()),
-        ("comparison run: ", app.compare_run()),
+        ("", app.main.shown.as_ref(), app.main_stale()),
+        ("comparison run: ", app.compare_run(), app.compare_stale()),
     ];
-    for (prefix, shown) in runs {
+    for (prefix, shown, stale) in runs {
         for warning in shown.iter().flat_map(|s| &s.run.warnings) {
-            problems.push((format!("warning: {prefix}{warning}"), theme.warning()));
+            problems.push(if stale {
+                (
+                    format!("warning (from the previous scenario): {prefix}{warning}"),
+                    theme.stale(),
+                )
+            } else {
+                (format!("warning: {prefix}{warning}"), theme.warning())
+            });
         }
     }
     if let Some(notice) = &app.notice {
@@ -74,6 +81,11 @@ pub fn lines(app: &App, theme: &Theme, width: u16) -> Vec<Line<'static>> {
         }
     }
     lines
+}
+
+/// The mark of a segment about a result of the previous scenario.
+fn previous(stale: bool) -> &'static str {
+    if stale { " (previous scenario)" } else { "" }
 }
 
 /// What a run is doing, or how long the last one took (and its steps and events, in `detail`).
@@ -133,7 +145,12 @@ pub fn draw_hints(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let width = usize::from(area.width);
     let kept = hints.len().saturating_sub(2);
     let tail: Vec<&String> = hints[kept..].iter().collect();
-    let tail_width: usize = tail.iter().map(|h| h.chars().count() + 2).sum();
+    // The tail's hints, two blanks between them (none after the last).
+    let tail_width: usize = tail
+        .iter()
+        .map(|h| h.chars().count() + 2)
+        .sum::<usize>()
+        .saturating_sub(2);
     let mut shown: Vec<&String> = Vec::new();
     let mut used = tail_width;
     for hint in &hints[..kept] {
