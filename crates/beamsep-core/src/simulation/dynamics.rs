@@ -18,7 +18,7 @@ pub(super) enum Phase {
 pub struct Model {
     pub(super) modes: ModeShapes,
     /// ωₙ² (1/s²).
-    omega_sq: Vec<f64>,
+    pub(super) omega_sq: Vec<f64>,
     /// 2ζωₙ (1/s).
     two_zeta_omega: Vec<f64>,
     /// ρAL (kg).

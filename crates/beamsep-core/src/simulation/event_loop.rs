@@ -43,6 +43,12 @@ const END_PROBE: f64 = 1e-3;
 /// smooth extreme is off by about 1e-10 of the function's curvature across the bracket.
 const EXTREME_ITERATIONS: usize = 24;
 
+/// The largest h·ω_N a DOP853 step may take. Its stability region reaches |hω| ≈ 6 on the imaginary axis, but near
+/// that edge the error estimate no longer controls the highest modes, whose errors the contact force multiplies by
+/// ω²: at 5 km/h with 80 modes, uncapped steps gave a peak contact force of 13.5 kN and 62 spurious events. Capped at
+/// 4 (or 3, or 2) the peak is 695.3 N, as at 20 and 40 modes (DOPRI5 at its own edge gives 732 N there).
+const DOP853_MAX_H_OMEGA: f64 = 4.0;
+
 /// The fewest integrator steps a traverse takes (the step is capped at 1/MIN_STEPS of the traverse time).
 const MIN_STEPS: f64 = 64.0;
 
@@ -137,6 +143,8 @@ impl<'m, 'o> Simulation<'m, 'o> {
         let (max_step, tolerances) = (self.t_end / MIN_STEPS, self.tolerances);
         match self.method {
             SolverMethod::Auto | SolverMethod::Dop853 => {
+                let omega_max = self.model.omega_sq.last().map_or(0.0, |w2| w2.sqrt());
+                let max_step = max_step.min(DOP853_MAX_H_OMEGA / omega_max);
                 self.run_with(Dop853::new(dimension, tolerances).with_max_step(max_step))
             }
             SolverMethod::Dopri5 => {
@@ -765,6 +773,31 @@ mod tests {
                 "{law} {method}: {few:?} vs {many:?}"
             );
         }
+    }
+
+    /// At 5 km/h the contact force is nearly the static weight and converged in the mode count: 40 modes give the
+    /// 20 modes' peak to 0.1 %. Without DOP853_MAX_H_OMEGA the 40-mode peak was 779 N against 695 N, the highest
+    /// modes' error at the edge of stability multiplied by ω².
+    #[test]
+    fn dop853_keeps_the_highest_modes_accurate_at_low_speed() {
+        let peak = |modes| {
+            let mut s = Scenario::default();
+            s.beam.modes = modes;
+            s.oscillator.speed_kmh = 5.0;
+            s.solver.method = SolverMethod::Dop853;
+            let options = RunOptions {
+                samples: 0,
+                ..RunOptions::default()
+            };
+            let run = simulate(&s, &options).unwrap();
+            assert!(run.events.is_empty(), "{modes} modes: {:?}", run.events);
+            run.summary.max_contact_force
+        };
+        let (twenty, forty) = (peak(20), peak(40));
+        assert!(
+            (forty - twenty).abs() <= 1e-3 * twenty,
+            "{forty} N at 40 modes, {twenty} N at 20"
+        );
     }
 
     #[test]
