@@ -11,7 +11,7 @@ use crate::view_section::{View, ViewName};
 use beamsep_core::convergence::{CONVERGED_CHANGE, ConvergenceRow, mode_convergence};
 use beamsep_core::keys;
 use beamsep_core::output;
-use beamsep_core::scenario::{Scenario, SetValue};
+use beamsep_core::scenario::{ContactLaw, Scenario, SetValue};
 use beamsep_core::schema;
 use beamsep_core::simulation::{MAX_SAMPLES, Progress, RunOptions, simulate};
 use beamsep_core::sweep::{Shard, SweepPlan, SweepProgress};
@@ -770,7 +770,7 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
     let write = |out: &mut dyn Write| match format {
         ConvergenceFormat::Json => Ok(output::write_convergence_json(&rows, &provenance, out)?),
         ConvergenceFormat::Csv => Ok(output::write_convergence_csv(&rows, &provenance, out)?),
-        ConvergenceFormat::Text => write_convergence_table(&rows, out),
+        ConvergenceFormat::Text => write_convergence_table(&rows, scenario.contact.law, out),
     };
     match &args.output {
         Some(path) => write_new_file(path, args.force, write),
@@ -783,7 +783,11 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
 }
 
 /// The convergence rows as a table for people, and what they mean.
-fn write_convergence_table(rows: &[ConvergenceRow], out: &mut dyn Write) -> anyhow::Result<()> {
+fn write_convergence_table(
+    rows: &[ConvergenceRow],
+    law: ContactLaw,
+    out: &mut dyn Write,
+) -> anyhow::Result<()> {
     writeln!(
         out,
         "{:>5}  {:>21}  {:>5}  {:>12}  {:>15}  {:>13}  {:>6}",
@@ -849,11 +853,15 @@ fn write_convergence_table(rows: &[ConvergenceRow], out: &mut dyn Write) -> anyh
             )?;
         }
     }
-    writeln!(
-        out,
-        "Deflections and the first separation converge with the mode count; the plastic impulse (1/M = ΣΨₙ²/ρAL)\n\
-         and contact-force peaks near a support (m_u v² w″) do not: compare before trusting them."
-    )?;
+    // The rigid laws' pitfall (docs/model.md "Pitfalls"); a Hertz contact has no impulse and converges.
+    if law != ContactLaw::Hertz {
+        writeln!(
+            out,
+            "Deflections and the first separation converge with the mode count; with rigid contact the plastic \
+             impulse (1/M = ΣΨₙ²/ρAL)\nand contact-force peaks near a support (m_u v² w″) do not: compare before \
+             trusting them, or use contact.law = hertz."
+        )?;
+    }
     Ok(())
 }
 
