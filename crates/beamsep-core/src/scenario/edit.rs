@@ -4,7 +4,7 @@
 use crate::modes::Supports;
 use crate::schema::{self, DefaultValue, MASS_RATIO_KEY};
 
-use super::error::{ScenarioError, line_column, locate_key};
+use super::error::{ScenarioError, locate_key};
 use super::types::{ContactLaw, LoadModel, Scenario, SetValue, SolverMethod};
 
 /// A field that holds one of a few names.
@@ -174,15 +174,7 @@ impl Scenario {
     /// that positions still point into the file. The result is validated.
     pub fn from_toml(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
         let scenario: Scenario = toml::from_str(text).map_err(|e| {
-            let (line, column) = e
-                .span()
-                .map_or((1, 1), |span| line_column(text, span.start));
-            ScenarioError::Syntax {
-                origin: origin.into(),
-                line,
-                column,
-                message: with_field_suggestion(e.message().trim()),
-            }
+            ScenarioError::syntax(text, origin, &e, with_field_suggestion(e.message().trim()))
         })?;
         scenario.validate().map_err(|e| {
             // Point at the first key of the error that the file sets; a rule between keys left at their defaults

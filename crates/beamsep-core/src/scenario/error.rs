@@ -75,6 +75,24 @@ fn settings(keys: &[String], values: &[String]) -> String {
 }
 
 impl ScenarioError {
+    /// A TOML reading error of `text`, at the line and column it points to (1:1 when it has none), with `message`.
+    pub fn syntax(
+        text: &str,
+        origin: &str,
+        error: &toml::de::Error,
+        message: String,
+    ) -> ScenarioError {
+        let (line, column) = error
+            .span()
+            .map_or((1, 1), |span| line_column(text, span.start));
+        ScenarioError::Syntax {
+            origin: origin.into(),
+            line,
+            column,
+            message,
+        }
+    }
+
     pub(crate) fn range(field: &str, value: impl fmt::Display, allowed: impl Into<String>) -> Self {
         ScenarioError::OutOfRange {
             field: field.into(),
@@ -156,7 +174,7 @@ pub fn locate_key(text: &str, dotted: &str) -> Option<(usize, usize)> {
 }
 
 /// Line and column (both from 1) of a byte offset in a text.
-pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let before = &text[..offset.min(text.len())];
     let line = before.matches('\n').count() + 1;
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;

@@ -13,7 +13,7 @@ mod types;
 mod validate;
 
 pub use edit::format_number;
-pub use error::{ScenarioError, line_column, locate_key};
+pub use error::{ScenarioError, locate_key};
 pub use types::*;
 pub use validate::MAX_OVERLAY_VALUES;
 
