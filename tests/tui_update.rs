@@ -493,14 +493,14 @@ fn a_cancelled_sweep_leaves_a_map_marked_as_the_previous_scenarios() {
 /// A run's progress reaches the status line with the time left from its pace (x/L 0.42 after 3 s: about 4.1 s
 /// left), and a stale job's progress is ignored.
 #[test]
-fn run_progress_shows_x_over_l_and_the_time_left() {
+fn run_progress_shows_the_share_of_the_run_and_the_time_left() {
     let mut app = app_with(Scenario::default());
     app.view.compare = false;
     let job = solver_jobs(&start(&mut app))[0].clone();
-    let progress = |generation, xi| Message::RunProgress {
+    let progress = |generation, fraction| Message::RunProgress {
         kind: job.kind,
         generation,
-        xi,
+        fraction,
         elapsed: Duration::from_secs(3),
     };
     update(&mut app, progress(job.generation + 100, 0.9));
@@ -508,7 +508,7 @@ fn run_progress_shows_x_over_l_and_the_time_left() {
     update(&mut app, progress(job.generation, 0.42));
     let text = render_text(&app, 120, 24);
     assert!(
-        text.contains("running x/L 0.42, 3 s, ~4.1 s left"),
+        text.contains("running 42 % of the run, 3 s, ~4.1 s left"),
         "{text}"
     );
 }

@@ -96,17 +96,17 @@ pub struct RunSlot {
     pub activity: Activity,
     /// The latest finished run, shown until a newer one finishes.
     pub shown: Option<ShownRun>,
-    /// The running job's latest report: x/L reached and the time since it started.
+    /// The running job's latest report: the fraction of the run's time reached (t / t_end) and the time since it
+    /// started.
     pub progress: Option<(f64, Duration)>,
 }
 
 impl RunSlot {
-    /// The time left of the running job, from its pace so far (x/L grows about linearly with time at a constant
-    /// speed).
+    /// The time left of the running job, from its pace so far (taken as even over the run's time).
     pub fn time_left(&self) -> Option<Duration> {
-        let (xi, elapsed) = self.progress?;
-        (xi > 0.0 && self.activity == Activity::Running)
-            .then(|| elapsed.mul_f64((1.0 - xi).max(0.0) / xi))
+        let (done, elapsed) = self.progress?;
+        (done > 0.0 && self.activity == Activity::Running)
+            .then(|| elapsed.mul_f64((1.0 - done).max(0.0) / done))
     }
 }
 
@@ -156,6 +156,45 @@ pub struct UndoStep {
     pub scenario: Scenario,
 }
 
+/// Which wheels of a train the trajectory, contact and map views draw (`W` cycles all → 1 → … → K → all). With one
+/// wheel both choices draw the same.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum WheelChoice {
+    /// Every wheel, each with its own glyph (its number) and colour.
+    #[default]
+    All,
+    /// One wheel, 0-based in train order (0 is the lead wheel).
+    One(usize),
+}
+
+impl WheelChoice {
+    /// The next choice for a train of `wheels` wheels.
+    pub fn next(self, wheels: usize) -> WheelChoice {
+        match self {
+            WheelChoice::All => WheelChoice::One(0),
+            WheelChoice::One(k) if k + 1 < wheels => WheelChoice::One(k + 1),
+            WheelChoice::One(_) => WheelChoice::All,
+        }
+    }
+
+    /// Whether wheel `k` (0-based) is drawn.
+    pub fn includes(self, k: usize) -> bool {
+        match self {
+            WheelChoice::All => true,
+            WheelChoice::One(chosen) => chosen == k,
+        }
+    }
+
+    /// How a title names it for a train of `wheels` wheels: "wheel 2 of 4", "all 4 wheels"; "" for one wheel.
+    pub fn describe(self, wheels: usize) -> String {
+        match self {
+            _ if wheels <= 1 => String::new(),
+            WheelChoice::All => format!("all {wheels} wheels"),
+            WheelChoice::One(k) => format!("wheel {} of {wheels}", k + 1),
+        }
+    }
+}
+
 /// What the map cursor reads off ([`App::map_reading`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct MapReading {
@@ -163,8 +202,10 @@ pub struct MapReading {
     pub index: usize,
     pub value: f64,
     pub xi: f64,
-    /// The layers whose run at this value is in flight at x/L `xi`.
+    /// The layers whose run at this value is in flight at x/L `xi` (of the wheels [`App::wheel`] chooses).
     pub flying: Vec<usize>,
+    /// For each layer of `flying`, the wheels (0-based) in flight there.
+    pub flying_wheels: Vec<Vec<usize>>,
     /// The layers whose run at this value has not finished.
     pub pending: Vec<usize>,
 }
@@ -308,6 +349,8 @@ pub struct App {
     pub cursor: f64,
     /// The map cursor's row: the index of a swept value (clamped to the sweep's values when read).
     pub sweep_cursor: usize,
+    /// The wheels of a train the trajectory, contact and map views draw. A choice of the session, like the cursor.
+    pub wheel: WheelChoice,
     /// The x/L range the line charts show (`+`/`-` zoom around the cursor, `0` resets).
     pub x_range: [f64; 2],
     /// The run pinned as a reference (`p`), kept whatever changes until unpinned.
@@ -353,6 +396,7 @@ impl App {
             focus: Focus::Form,
             cursor: 0.5,
             sweep_cursor: 0,
+            wheel: WheelChoice::All,
             x_range: FULL_RANGE,
             pinned: None,
             sweep: SweepMap::default(),
@@ -466,16 +510,23 @@ impl App {
         let index = self.sweep_cursor.min(sweep.values.len().checked_sub(1)?);
         let xi = self.cursor;
         let mut flying = Vec::new();
+        let mut flying_wheels = Vec::new();
         let mut pending = Vec::new();
         for (layer, runs) in sweep.runs.iter().enumerate() {
             match runs.get(index) {
                 Some(Some(run)) => {
-                    if run
+                    let mut wheels: Vec<usize> = run
                         .separations
                         .iter()
-                        .any(|f| f.xi_start <= xi && xi <= f.xi_end)
-                    {
+                        .filter(|f| self.wheel.includes(f.wheel))
+                        .filter(|f| f.xi_start <= xi && xi <= f.xi_end)
+                        .map(|f| f.wheel)
+                        .collect();
+                    wheels.sort_unstable();
+                    wheels.dedup();
+                    if !wheels.is_empty() {
                         flying.push(layer);
+                        flying_wheels.push(wheels);
                     }
                 }
                 _ => pending.push(layer),
@@ -486,8 +537,29 @@ impl App {
             value: sweep.values[index],
             xi,
             flying,
+            flying_wheels,
             pending,
         })
+    }
+
+    /// The wheels of the train: of the main run drawn, else of the scenario as edited.
+    pub fn wheel_count(&self) -> usize {
+        self.main
+            .shown
+            .as_ref()
+            .map_or(self.scenario.train.offsets.len(), |shown| {
+                shown.run.series.wheels.len()
+            })
+            .max(1)
+    }
+
+    /// The wheels of the train the map's sweep ran with.
+    pub fn sweep_wheel_count(&self) -> usize {
+        self.sweep
+            .inputs
+            .as_ref()
+            .map_or(1, |inputs| inputs.train.offsets.len())
+            .max(1)
     }
 
     /// The comparison run to draw, if any.

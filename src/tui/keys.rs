@@ -96,6 +96,8 @@ pub enum Action {
     ToggleCompare,
     /// Pins the run shown as a reference, or unpins it.
     Pin,
+    /// The next wheel of a train the trajectory, contact and map views draw: all, 1, …, K, all.
+    CycleWheel,
     /// Moves the focus between the form and the chart.
     ToggleFocus,
     CursorBack,
@@ -393,6 +395,12 @@ pub const BINDINGS: &[Binding] = &[
         "vs",
     ),
     bind(C::Views, &[ch('p')], A::Pin, "pin a reference / unpin"),
+    bind(
+        C::Views,
+        &[ch('W')],
+        A::CycleWheel,
+        "train: all wheels, wheel 1, 2, … (views 2-4)",
+    ),
     paired(
         bind(
             C::Views,

@@ -100,11 +100,12 @@ pub enum Message {
         /// How long the solver took.
         elapsed: Duration,
     },
-    /// A run's progress: the fraction x/L it has reached.
+    /// A run's progress: the fraction of its time (t / t_end) it has reached. That is x/L only for one wheel at a
+    /// constant speed without `solver.after_exit`.
     RunProgress {
         kind: JobKind,
         generation: u64,
-        xi: f64,
+        fraction: f64,
         /// Since the run started.
         elapsed: Duration,
     },

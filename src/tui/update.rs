@@ -14,7 +14,7 @@ use crate::view_section::ViewName;
 
 use super::app::{
     Activity, App, FULL_RANGE, Focus, Level, Notice, Overlay, Picker, RunSlot, SavePrompt,
-    ShownRun, SweepMap, UNDO_DEPTH, UndoStep, run_inputs, sweep_inputs,
+    ShownRun, SweepMap, UNDO_DEPTH, UndoStep, WheelChoice, run_inputs, sweep_inputs,
 };
 use super::form::{self, FieldError, Form};
 use super::keys::{self, Action};
@@ -70,6 +70,12 @@ pub fn update(app: &mut App, message: Message) -> Vec<Command> {
                         slot.activity = Activity::Idle;
                         if kind == JobKind::Main {
                             clamp_playback(app);
+                            // A shorter train than before: a wheel it lacks falls back to all.
+                            if let WheelChoice::One(k) = app.wheel
+                                && k >= app.wheel_count()
+                            {
+                                app.wheel = WheelChoice::All;
+                            }
                         }
                     }
                     Err(error) => {
@@ -87,12 +93,12 @@ pub fn update(app: &mut App, message: Message) -> Vec<Command> {
         Message::RunProgress {
             kind,
             generation,
-            xi,
+            fraction,
             elapsed,
         } => {
             let slot = slot_mut(app, kind);
             if slot.generation == generation {
-                slot.progress = Some((xi, elapsed));
+                slot.progress = Some((fraction, elapsed));
             }
             Vec::new()
         }
@@ -485,6 +491,17 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
             return show_tab(app, (index + step) % n);
         }
         Action::FoldForm => app.form_folded = !app.form_folded,
+        Action::CycleWheel => {
+            let wheels = app.wheel_count();
+            if wheels > 1 {
+                app.wheel = app.wheel.next(wheels);
+            } else {
+                app.notice = Some(Notice {
+                    level: Level::Info,
+                    text: "one wheel: W cycles the wheels of a train (train.offsets)".to_string(),
+                });
+            }
+        }
         Action::ToggleCompare => {
             app.view.compare = !app.view.compare;
             app.form.refresh(&app.scenario, &app.view);
@@ -672,14 +689,14 @@ fn edit_with(app: &mut App, edit: fn(&mut LineEdit)) {
     check_list(app);
 }
 
-/// A list field (the overlay values) is checked as it is typed: the reason it would be refused stands under the field
+/// A list field (the overlay values, the train's offsets) is checked as it is typed: the reason it would be refused stands under the field
 /// until the text is right.
 fn check_list(app: &mut App) {
     let field = app.form.field();
     let (Overlay::None, Some(edit)) = (&app.overlay, &app.form.editing) else {
         return;
     };
-    if field.spec.kind != Kind::List {
+    if !matches!(field.spec.kind, Kind::List | Kind::Numbers) {
         return;
     }
     let (mut scenario, mut view) = (app.scenario.clone(), app.view.clone());

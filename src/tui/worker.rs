@@ -35,11 +35,11 @@ pub fn solve(job: SolverJob, cancel: &AtomicBool, send: &(dyn Fn(Message) + Sync
     } = job;
     match kind {
         JobKind::Main | JobKind::Compare => {
-            let report = |xi| {
+            let report = |fraction| {
                 send(Message::RunProgress {
                     kind,
                     generation,
-                    xi,
+                    fraction,
                     elapsed: started.elapsed(),
                 })
             };

@@ -545,7 +545,6 @@ pub static KEYS: &[Key] = &[
     ),
     Key {
         sweepable: false,
-        in_form: false,
         ..number(
             "beam.accel_cutoff",
             "accel cut-off",
@@ -651,7 +650,6 @@ pub static KEYS: &[Key] = &[
         5.0,
     ),
     Key {
-        in_form: false,
         range: Some(Range::at_least(0.0)),
         ..key(
             "train.offsets",
@@ -863,8 +861,6 @@ pub static KEYS: &[Key] = &[
     )),
     Key {
         sweepable: false,
-        // The explorer's form gains it with its train views (issue 12); until then it is set in files and by --set.
-        in_form: false,
         ..number(
             "solver.after_exit",
             "after exit",

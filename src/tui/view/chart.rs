@@ -9,8 +9,6 @@ use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Wrap};
 
-use beamsep_core::simulation::Series;
-
 use super::super::app::{Activity, App, Focus, ShownRun};
 use super::super::glyphs::MarkerSet;
 use super::number::{Scale, plain, quantity, significant, write};
@@ -85,14 +83,9 @@ pub fn shown_runs(app: &App) -> Vec<&ShownRun> {
         .collect()
 }
 
-/// A series against x/L.
-pub fn against_xi(series: &Series, values: &[f64]) -> Vec<(f64, f64)> {
-    series
-        .xi
-        .iter()
-        .copied()
-        .zip(values.iter().copied())
-        .collect()
+/// Values against x/L (the run's lead wheel's, or a wheel's own).
+pub fn against_xi(xi: &[f64], values: &[f64]) -> Vec<(f64, f64)> {
+    xi.iter().copied().zip(values.iter().copied()).collect()
 }
 
 /// The smallest and largest y of some curves, or None when they have no point.
@@ -107,8 +100,12 @@ pub fn y_extent<'a>(curves: impl IntoIterator<Item = &'a Curve>) -> Option<(f64,
         })
 }
 
-/// The (value, x/L) of the least or greatest of `values`.
-pub fn extreme(series: &Series, values: &[f64], greatest: bool) -> Option<(f64, f64)> {
+/// How far past an end of the beam (in x/L) a sample still counts as on it: the rounding of x/L = v t / L at the exit.
+const ON_BEAM_SLACK: f64 = 1e-9;
+
+/// The (value, x/L) of the least or greatest of `values` while x/L is on the beam (0 to 1: a train's wheel, and the
+/// lead wheel after its exit, ride on level ground off it).
+pub fn extreme(xi: &[f64], values: &[f64], greatest: bool) -> Option<(f64, f64)> {
     let pick = |a: &(f64, f64), b: &(f64, f64)| {
         if greatest {
             a.0.total_cmp(&b.0)
@@ -119,7 +116,8 @@ pub fn extreme(series: &Series, values: &[f64], greatest: bool) -> Option<(f64, 
     values
         .iter()
         .copied()
-        .zip(series.xi.iter().copied())
+        .zip(xi.iter().copied())
+        .filter(|(_, xi)| (-ON_BEAM_SLACK..=1.0 + ON_BEAM_SLACK).contains(xi))
         .max_by(pick)
 }
 

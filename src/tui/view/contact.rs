@@ -1,37 +1,71 @@
-//! View 3: the contact force against x/L, zero in flight, with the flight intervals marked under the curves.
+//! View 3: the contact force against x/L, zero in flight, with the flight intervals marked under the curves. For a
+//! train, one wheel's force (against its own x/L) or every wheel's, each marked with its number (`W` cycles).
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
-use ratatui::text::Line;
+use ratatui::text::{Line, Span};
 use ratatui::widgets::GraphType;
 
-use super::super::app::App;
+use super::super::app::{App, ShownRun, WheelChoice};
 use super::chart::{
     self, Curve, Plot, against_xi, extreme, law_label, legend, shown_runs, y_extent,
 };
 use super::number::{position, quantity};
-use super::{Theme, panel};
+use super::wheels;
+use super::{Theme, panel, truncate};
 
 /// The characters that mark the flight intervals of the run and of the comparison run.
 const FLIGHT_MARKS: [char; 3] = ['=', '~', '-'];
 
 pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
-    let inner = panel(frame, area, Line::from(" 3 Contact force "), theme);
+    let train = app.wheel_count();
+    let choice = app.wheel.describe(train);
+    let title = if choice.is_empty() {
+        " 3 Contact force ".to_string()
+    } else {
+        format!(" 3 Contact force: {choice} (W) ")
+    };
+    let inner = panel(frame, area, Line::from(title), theme);
     let runs = shown_runs(app);
     if runs.is_empty() {
         return chart::placeholder(frame, inner, app, theme);
     }
+    let plot = match app.wheel {
+        WheelChoice::All if train > 1 => all_wheels(&runs, inner.width, theme),
+        WheelChoice::All => one_wheel(&runs, 0, inner.width, app, theme),
+        WheelChoice::One(k) => one_wheel(&runs, k, inner.width, app, theme),
+    };
+    chart::draw(frame, inner, plot, app, theme);
+}
+
+/// The y range of force curves with `rows` rows of flight marks under them, 6 % of the span apart, and the y of each
+/// row.
+fn with_mark_rows(curves: &[Curve], rows: usize) -> ((f64, f64), Vec<f64>) {
+    let (low, high) = y_extent(curves).unwrap_or((0.0, 1.0));
+    let (low, high) = (low.min(0.0), high.max(0.0));
+    let span = (high - low).max(f64::MIN_POSITIVE);
+    let ys = (1..=rows).map(|r| low - span * 0.06 * r as f64).collect();
+    ((low - span * 0.06 * rows as f64, high), ys)
+}
+
+/// Wheel `k` of every run drawn, its flights marked under the curves, a row per run.
+fn one_wheel(runs: &[&ShownRun], k: usize, width: u16, app: &App, theme: &Theme) -> Plot {
     let mut entries = Vec::new();
     let mut curves: Vec<Curve> = Vec::new();
+    let mut drawn = Vec::new();
     for (slot, shown) in runs.iter().enumerate() {
-        let series = &shown.run.series;
-        let mut readout = match extreme(series, &series.contact_force, true) {
+        let label = law_label(app.marker(), slot, shown.label(), theme);
+        let Some(trace) = wheels::trace(&shown.run, k) else {
+            entries.push((label, format!("has no wheel {}", k + 1)));
+            continue;
+        };
+        let mut readout = match extreme(trace.xi, trace.contact_force, true) {
             Some((high, at)) => format!("max {} at x/L {}", quantity(high, "N"), position(at, 2)),
             None => "no samples".to_string(),
         };
         // Only the bilateral law pulls: a negative minimum is where a unilateral contact would have let go.
         if let Some((low, at)) =
-            extreme(series, &series.contact_force, false).filter(|(low, _)| *low < 0.0)
+            extreme(trace.xi, trace.contact_force, false).filter(|(low, _)| *low < 0.0)
         {
             readout.push_str(&format!(
                 ", min {} at {}",
@@ -39,7 +73,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
                 position(at, 2)
             ));
         }
-        let flights = shown.run.separations.len();
+        let flights = wheels::flights(&shown.run, k).count();
         if flights > 0 {
             let plural = if flights == 1 { "" } else { "s" };
             readout.push_str(&format!(
@@ -47,29 +81,94 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
                 FLIGHT_MARKS[slot]
             ));
         }
-        entries.push((law_label(app.marker(), slot, shown.label(), theme), readout));
+        entries.push((label, readout));
         curves.insert(
             0,
-            Curve::line(against_xi(series, &series.contact_force), slot).of(shown),
+            Curve::line(against_xi(trace.xi, trace.contact_force), slot).of(shown),
         );
+        drawn.push((slot, *shown));
     }
-    let (low, high) = y_extent(&curves).unwrap_or((0.0, 1.0));
-    let (low, high) = (low.min(0.0), high.max(0.0));
-    let span = (high - low).max(f64::MIN_POSITIVE);
-    for (slot, shown) in runs.iter().enumerate() {
-        // The marks lie just under the lowest force, one row apart.
-        let y = low - span * 0.06 * (slot + 1) as f64;
-        for flight in &shown.run.separations {
-            let points = vec![(flight.xi_start, y), (flight.xi_end, y)];
+    let (y_range, rows) = with_mark_rows(&curves, runs.len());
+    for (slot, shown) in drawn {
+        for flight in wheels::flights(&shown.run, k) {
+            let points = vec![(flight.xi_start, rows[slot]), (flight.xi_end, rows[slot])];
             curves.push(Curve::marked(points, slot, GraphType::Line, FLIGHT_MARKS[slot]).of(shown));
         }
     }
-    let plot = Plot {
-        header: legend(entries, inner.width),
-        y_range: (low - span * 0.06 * runs.len() as f64, high),
+    Plot {
+        header: legend(entries, width),
+        y_range,
         curves,
         y_quantity: "contact force".to_string(),
         y_unit: "N",
+    }
+}
+
+/// Every wheel of the main run against its own x/L, each force and its flights drawn with the wheel's number (the
+/// flights on one row under the curves).
+fn all_wheels(runs: &[&ShownRun], width: u16, theme: &Theme) -> Plot {
+    let main = runs[0];
+    let run = &main.run;
+    let train = wheels::count(run);
+    let mut curves = Vec::new();
+    let mut label = vec![Span::raw("wheels")];
+    let mut peaks = Vec::new();
+    for k in 0..train {
+        let Some(trace) = wheels::trace(run, k) else {
+            continue;
+        };
+        let mark = wheels::mark(k);
+        curves.push(
+            Curve::marked(
+                against_xi(trace.xi, trace.contact_force),
+                k,
+                GraphType::Line,
+                mark,
+            )
+            .of(main),
+        );
+        label.push(Span::raw(" "));
+        label.push(Span::styled(mark.to_string(), theme.curve(k)));
+        let peak = extreme(trace.xi, trace.contact_force, true)
+            .map_or_else(|| "—".to_string(), |(high, _)| quantity(high, "N"));
+        let flights = wheels::flights(run, k).count();
+        peaks.push(format!("{mark} {peak}, {flights}"));
+    }
+    let repeat = if wheels::marks_repeat(train) {
+        ", marks repeat from wheel 36"
+    } else {
+        ""
     };
-    chart::draw(frame, inner, plot, app, theme);
+    label.push(Span::raw(format!("  {}", main.label())));
+    let mut header = vec![
+        Line::from(label),
+        Line::from(truncate(
+            &format!("force and flights (the row under) drawn with the wheel's number{repeat}"),
+            usize::from(width),
+        )),
+        Line::from(truncate(
+            &format!("max force, flights per wheel: {}", peaks.join("  ")),
+            usize::from(width),
+        )),
+    ];
+    if runs.len() > 1 {
+        header.push(Line::styled(
+            "the comparison and pinned runs are drawn for one wheel (W)",
+            theme.dim(),
+        ));
+    }
+    let (y_range, rows) = with_mark_rows(&curves, 1);
+    for k in 0..train {
+        for flight in wheels::flights(run, k) {
+            let points = vec![(flight.xi_start, rows[0]), (flight.xi_end, rows[0])];
+            curves.push(Curve::marked(points, k, GraphType::Line, wheels::mark(k)).of(main));
+        }
+    }
+    Plot {
+        header,
+        y_range,
+        curves,
+        y_quantity: "contact force".to_string(),
+        y_unit: "N",
+    }
 }

@@ -27,8 +27,8 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     for (slot, shown) in runs.into_iter().enumerate() {
         let series = &shown.run.series;
         let readout = match (
-            extreme(series, &series.w_load, false),
-            extreme(series, &series.w_load, true),
+            extreme(&series.xi, &series.w_load, false),
+            extreme(&series.xi, &series.w_load, true),
         ) {
             (Some((low, at)), Some((high, _))) => format!(
                 "min {} at x/L {}, max {}",
@@ -41,7 +41,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         entries.push((law_label(app.marker(), slot, shown.label(), theme), readout));
         curves.insert(
             0,
-            Curve::line(against_xi(series, &series.w_load), slot).of(shown),
+            Curve::line(against_xi(&series.xi, &series.w_load), slot).of(shown),
         );
     }
     let plot = Plot {

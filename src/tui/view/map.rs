@@ -1,7 +1,8 @@
 //! View 4: the separation-region map of a sweep (the paper's Fig. 8): x/L across, the swept value up, a cell marked
 //! where the oscillator is in flight, one glyph and colour per layer of the overlay (two contact laws, four mass
 //! ratios): side by side in each x/L step when the width allows, else the count of layers in flight where several
-//! fly. It fills as the sweep's runs finish, under a progress gauge.
+//! fly. It fills as the sweep's runs finish, under a progress gauge. For a train it draws the flights of the wheel `W`
+//! chooses, or of all of them: then a sweep of one layer marks each cell with the number of the wheel in flight.
 
 use ratatui::Frame;
 use ratatui::buffer::Buffer;
@@ -13,11 +14,12 @@ use beamsep_core::simulation::Interval;
 
 use beamsep_core::scenario::SetValue;
 
-use super::super::app::{Activity, App, Focus, MapReading, SweepMap};
+use super::super::app::{Activity, App, Focus, MapReading, SweepMap, WheelChoice};
 use super::super::form::{FieldKind, Unit, field_of, label_of, unit_of};
 use super::super::glyphs::LAYER_GLYPHS;
 use super::chart::{Axes, Y_TICK_ROWS, cell, decimals, duration, plot_rows, steps, x_ticks};
 use super::number::{Scale, plain, quantity, write};
+use super::wheels;
 use super::{STALE_NOTE, Theme, dim_area, panel};
 
 pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
@@ -145,11 +147,18 @@ fn read_off(app: &App, reading: &MapReading, theme: &Theme, width: u16) -> Vec<L
     );
     let labels = layer_labels(sweep);
     let mut entries: Vec<Vec<Span<'static>>> = vec![vec![Span::styled(head, theme.heading())]];
-    for &layer in &reading.flying {
+    let train = app.sweep_wheel_count() > 1;
+    for (&layer, wheels_flying) in reading.flying.iter().zip(&reading.flying_wheels) {
         let label = labels.get(layer).cloned().unwrap_or_default();
+        let which = if train {
+            let plural = if wheels_flying.len() == 1 { "" } else { "s" };
+            format!(" (wheel{plural} {})", wheels::numbers(wheels_flying))
+        } else {
+            String::new()
+        };
         entries.push(vec![
             Span::styled(layer_glyph(layer).to_string(), theme.curve(layer)),
-            Span::raw(format!(" {label}")),
+            Span::raw(format!(" {label}{which}")),
         ]);
     }
     entries.push(vec![Span::raw(match reading.flying.len() {
@@ -219,6 +228,9 @@ fn layer_legend(app: &App, packing: Packing, theme: &Theme, width: u16) -> Vec<L
         ]),
         Packing::Counted => {}
     }
+    if let Some(wheel_entry) = wheel_legend(app, theme) {
+        entries.push(wheel_entry);
+    }
     if sweep.done < sweep.total() {
         entries.push(vec![
             Span::raw(app.marker().pending()),
@@ -226,6 +238,44 @@ fn layer_legend(app: &App, packing: Packing, theme: &Theme, width: u16) -> Vec<L
         ]);
     }
     pack(entries, width, "  ")
+}
+
+/// The mark of a map cell where several wheels of a train fly.
+const SEVERAL_WHEELS: char = '#';
+
+/// Whether the map marks each cell with the wheel in flight there: a train's sweep of one layer, all wheels drawn.
+fn marks_wheels(app: &App) -> bool {
+    app.sweep.runs.len() == 1 && app.sweep_wheel_count() > 1 && app.wheel == WheelChoice::All
+}
+
+/// What the map's marks say about the wheels of a train, for the legend; None for one wheel.
+fn wheel_legend(app: &App, theme: &Theme) -> Option<Vec<Span<'static>>> {
+    let train = app.sweep_wheel_count();
+    if train == 1 {
+        return None;
+    }
+    Some(match app.wheel {
+        WheelChoice::One(k) => vec![Span::raw(format!(
+            "flights of wheel {} of {train} (W: another)",
+            k + 1
+        ))],
+        WheelChoice::All if marks_wheels(app) => {
+            let mut spans = vec![Span::raw("wheel in flight:")];
+            for k in 0..train.min(9) {
+                spans.push(Span::raw(" "));
+                spans.push(Span::styled(wheels::mark(k).to_string(), theme.curve(k)));
+            }
+            if train > 9 {
+                spans.push(Span::raw(" …"));
+            }
+            spans.push(Span::styled(format!("  {SEVERAL_WHEELS}"), theme.heading()));
+            spans.push(Span::raw(" several (W: one wheel)"));
+            spans
+        }
+        WheelChoice::All => vec![Span::raw(format!(
+            "flights of any of the {train} wheels (W: one wheel)"
+        ))],
+    })
 }
 
 fn layer_glyph(layer: usize) -> char {
@@ -415,6 +465,7 @@ impl Grid {
         axes.draw(buf, &y_title, &y_labels, &x_labels, theme);
 
         let pending = app.marker().pending();
+        let by_wheel = marks_wheels(app);
         for r in 0..rows.rows {
             let y = row_y(r);
             let indices = rows.indices(r);
@@ -427,6 +478,7 @@ impl Grid {
                         .iter()
                         .flatten()
                         .flat_map(|run| run.separations.iter().copied())
+                        .filter(|f| app.wheel.includes(f.wheel))
                         .collect()
                 })
                 .collect();
@@ -457,6 +509,21 @@ impl Grid {
                             [] if finished.iter().all(|&done| done) => {}
                             [] => {
                                 cell.set_symbol(pending).set_style(theme.dim());
+                            }
+                            [layer] if by_wheel => {
+                                let mut airborne: Vec<usize> = flights[layer]
+                                    .iter()
+                                    .filter(|f| f.xi_start < x1 && f.xi_end > x0)
+                                    .map(|f| f.wheel)
+                                    .collect();
+                                airborne.sort_unstable();
+                                airborne.dedup();
+                                match airborne[..] {
+                                    [wheel] => cell
+                                        .set_char(wheels::mark(wheel))
+                                        .set_style(theme.curve(wheel)),
+                                    _ => cell.set_char(SEVERAL_WHEELS).set_style(theme.heading()),
+                                };
                             }
                             [layer] => {
                                 cell.set_char(layer_glyph(layer))

@@ -15,6 +15,7 @@ mod shape;
 mod status;
 mod tabs;
 mod trajectory;
+mod wheels;
 
 use ratatui::backend::TestBackend;
 use ratatui::buffer::Buffer;

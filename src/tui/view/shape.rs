@@ -1,16 +1,17 @@
-//! View 5: the beam's shape along its length at one instant, with the oscillator drawn on it, played back over the
-//! traverse (space plays and pauses, `,` `.` step, `<` `>` scrub).
+//! View 5: the beam's shape along its length at one instant, with every oscillator on it drawn (those of a train
+//! still to come or gone greyed at the beam's ends), played back over the traverse (space plays and pauses, `,` `.` step, `<` `>` scrub).
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::text::Line;
 use ratatui::widgets::GraphType;
 
-use beamsep_core::simulation::Series;
+use beamsep_core::simulation::{Run, Series};
 
 use super::super::app::App;
 use super::chart::{self, Curve, Plot, law_label, legend, shown_runs};
 use super::number::{position, quantity};
+use super::wheels;
 use super::{Theme, panel};
 
 /// The sample of a uniform series nearest to time `t` (s).
@@ -51,16 +52,21 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         position(xi, 3)
     ))];
 
-    // One y range for the whole traverse, so that the playback does not rescale: the extremes under the load, of
-    // the unsprung mass and at midspan (m), with a margin for the shape elsewhere.
+    // One y range for the whole traverse, so that the playback does not rescale: the extremes under the wheels, of
+    // the unsprung masses and at midspan (m), with a margin for the shape elsewhere.
     let (mut low, mut high) = (0.0f64, 0.0f64);
     for shown in &runs {
         let series = &shown.run.series;
+        let wheels = series
+            .wheels
+            .iter()
+            .flat_map(|w| w.w_load.iter().chain(&w.u));
         for &w in series
             .w_load
             .iter()
             .chain(&series.u)
             .chain(&series.w_midspan)
+            .chain(wheels)
         {
             low = low.min(w);
             high = high.max(w);
@@ -72,19 +78,38 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
 
     let points = (usize::from(inner.width) * 2).clamp(16, 400);
     let mass = if marker.is_ascii() { 'o' } else { '●' };
+    let train = wheels::count(&main.run);
     let mut entries = Vec::new();
-    // Curves are drawn in order, the last on top: the comparison run's first, the run's beam and mass last.
+    // Curves are drawn in order, the last on top: the comparison run's first, the run's beam and masses last.
     let mut curves = Vec::new();
     let mut on_top = Vec::new();
+    // The main run's wheels on the beam at this instant: (x/L, u).
+    let mut on_beam = Vec::new();
     for (slot, shown) in runs.iter().enumerate() {
         let series = &shown.run.series;
         let k = nearest_sample(series, time);
         let beam = shown.run.beam_shape(series.t[k], points);
         let (u, w) = (series.u[k], series.w_load[k]);
-        let group = [
-            Curve::line(beam, slot).of(shown),
-            Curve::marked(vec![(series.xi[k], u)], slot, GraphType::Scatter, mass).of(shown),
-        ];
+        let mut group = vec![Curve::line(beam, slot).of(shown)];
+        for wheel in 0..wheels::count(&shown.run) {
+            let Some(trace) = wheels::trace(&shown.run, wheel) else {
+                continue;
+            };
+            let (x, u) = (trace.xi[k], trace.u[k]);
+            if (0.0..=1.0).contains(&x) {
+                group.push(Curve::marked(vec![(x, u)], slot, GraphType::Scatter, mass).of(shown));
+                if slot == 0 {
+                    on_beam.push((x, u));
+                }
+            } else {
+                // A wheel on the approach slab or past the exit: greyed at the beam's end it waits at or left by.
+                let edge = if x < 0.0 { 0.0 } else { 1.0 };
+                group.push(Curve {
+                    dimmed: true,
+                    ..Curve::marked(vec![(edge, u)], slot, GraphType::Scatter, mass)
+                });
+            }
+        }
         if slot == 0 {
             on_top.extend(group);
         } else {
@@ -95,27 +120,37 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         } else {
             "in flight"
         };
+        let lead = if train > 1 { "lead wheel: " } else { "" };
         entries.push((
             law_label(marker, slot, shown.label(), theme),
-            format!("w {}, u {}, {contact}", quantity(w, "m"), quantity(u, "m")),
+            format!(
+                "{lead}w {}, u {}, {contact}",
+                quantity(w, "m"),
+                quantity(u, "m")
+            ),
         ));
+    }
+    if train > 1 {
+        header.push(Line::from(wheel_places(&main.run, sample)));
     }
     header.extend(legend(entries, inner.width));
 
-    // The oscillator above its unsprung mass: the suspension as a strut, the sprung mass as a box (not to scale).
-    let u = main.run.series.u[sample];
+    // Each oscillator on the beam above its unsprung mass: the suspension as a strut, the sprung mass as a box (not
+    // to scale).
     let (box_low, box_high, half_width) = (high + 0.25 * span, high + 0.45 * span, 0.03);
-    curves.push(Curve::line(vec![(xi, u), (xi, box_low)], 0));
-    curves.push(Curve::line(
-        vec![
-            (xi - half_width, box_low),
-            (xi + half_width, box_low),
-            (xi + half_width, box_high),
-            (xi - half_width, box_high),
-            (xi - half_width, box_low),
-        ],
-        0,
-    ));
+    for (xi, u) in on_beam {
+        curves.push(Curve::line(vec![(xi, u), (xi, box_low)], 0));
+        curves.push(Curve::line(
+            vec![
+                (xi - half_width, box_low),
+                (xi + half_width, box_low),
+                (xi + half_width, box_high),
+                (xi - half_width, box_high),
+                (xi - half_width, box_low),
+            ],
+            0,
+        ));
+    }
     curves.extend(on_top);
     let plot = Plot {
         header,
@@ -125,6 +160,38 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         y_range: (low, high + 0.45 * span),
     };
     chart::draw(frame, inner, plot, app, theme);
+}
+
+/// Where the wheels of a train are at sample `k`: on the beam (and which of them fly), still to come, or gone.
+fn wheel_places(run: &Run, k: usize) -> String {
+    let (mut on, mut flying, mut to_come, mut gone) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for wheel in 0..wheels::count(run) {
+        let Some(trace) = wheels::trace(run, wheel) else {
+            continue;
+        };
+        match trace.xi[k] {
+            x if x < 0.0 => to_come.push(wheel),
+            x if x > 1.0 => gone.push(wheel),
+            _ => {
+                on.push(wheel);
+                if !trace.in_contact[k] {
+                    flying.push(wheel);
+                }
+            }
+        }
+    }
+    let flying = if flying.is_empty() {
+        String::new()
+    } else {
+        format!(" ({} in flight)", wheels::numbers(&flying))
+    };
+    format!(
+        "wheels on the beam: {}{flying}; to come: {}; gone: {}",
+        wheels::numbers(&on),
+        wheels::numbers(&to_come),
+        wheels::numbers(&gone)
+    )
 }
 
 #[cfg(test)]

@@ -101,8 +101,9 @@ fn previous(stale: bool) -> &'static str {
 fn run_segment(name: &str, slot: &RunSlot, detail: bool) -> String {
     match (&slot.activity, &slot.shown) {
         (Activity::Running, _) => match (slot.progress, slot.time_left()) {
-            (Some((xi, elapsed)), Some(left)) => format!(
-                "{name}: running x/L {xi:.2}, {}, ~{} left",
+            (Some((done, elapsed)), Some(left)) => format!(
+                "{name}: running {:.0} % of the run, {}, ~{} left",
+                done * 100.0,
                 duration(elapsed),
                 duration(left)
             ),
