@@ -399,7 +399,7 @@ pub const BINDINGS: &[Binding] = &[
         C::Views,
         &[ch('W')],
         A::CycleWheel,
-        "train: all wheels, wheel 1, 2, … (views 2-4)",
+        "train: all wheels, 1, 2…",
     ),
     paired(
         bind(
