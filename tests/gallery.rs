@@ -1,6 +1,10 @@
-//! The README's gallery: one explorer frame per figure preset of the paper, kept in sync with what the program draws.
-//! Each frame is also pinned as an insta snapshot; beside it the README shows the preset's SVG figure (written into
-//! `docs/figures` by `tests/figures.rs`).
+//! The README's gallery: one explorer frame per figure preset of the paper, kept in sync with what the program draws,
+//! then frames of the train presets (`two-axle`: all wheels' trajectories and the shape with both wheels on the beam;
+//! `hslm-a1`: the shape with several axles on the span). Each frame is also pinned as an insta snapshot; beside a
+//! figure preset's frame the README shows its SVG figure (written into `docs/figures` by `tests/figures.rs`).
+//!
+//! Cost: `hslm-a1` runs 50 axles over 10 modes for 7.6 s of simulated time at the explorer's 2001 samples, about 1 s
+//! of CPU in a debug build; `two-axle` about 0.2 s.
 //!
 //! These are the only frames drawn from real runs (the layout snapshots of tests/tui_snapshots.rs use a synthetic
 //! one), so they change whenever the physics or the integrator does: a step count, a peak, a flight's end. That is
@@ -18,6 +22,29 @@ use beamsep::tui::MarkerSet;
 use beamsep::tui::app::{App, AppConfig};
 use beamsep::tui::runtime::settle;
 use beamsep::tui::view::render_text;
+use beamsep::view_section::{View, ViewName};
+
+/// The frames of the train presets: the preset, the view, the playback instant (s) and what the frame shows.
+const TRAIN_FRAMES: [(&str, ViewName, f64, &str); 3] = [
+    (
+        "two-axle",
+        ViewName::Trajectory,
+        0.0,
+        "both wheels' u and w under them, each against its own x/L, marked with the wheel's number",
+    ),
+    (
+        "two-axle",
+        ViewName::Shape,
+        0.035,
+        "the beam at 35 ms, both wheels on it",
+    ),
+    (
+        "hslm-a1",
+        ViewName::Shape,
+        1.0,
+        "the beam at 1 s, the axles on the span drawn, those to come and gone greyed at its ends",
+    ),
+];
 
 const START: &str = "<!-- GALLERY START: written by tests/gallery.rs -->";
 const END: &str = "<!-- GALLERY END -->";
@@ -27,9 +54,14 @@ const HEIGHT: u16 = 30;
 /// A figure preset's frame as the explorer draws it once its runs are done, wall-clock times pinned (12 ms a run,
 /// 1.5 s a sweep) so the text is the same on every machine.
 fn frame(preset: &presets::Preset) -> String {
+    frame_of(preset, preset.view.clone())
+}
+
+/// A preset's frame in the view settings `view` (another open view, a playback instant).
+fn frame_of(preset: &presets::Preset, view: View) -> String {
     let mut app = App::new(
         preset.scenario.clone(),
-        preset.view.clone(),
+        view,
         AppConfig::plain(MarkerSet::Braille),
     );
     settle(&mut app);
@@ -56,6 +88,27 @@ fn gallery() -> String {
             frame.trim_end(),
             preset.description,
             name = preset.name,
+        ));
+    }
+    let all = presets::built_in();
+    for (name, open, time, shows) in TRAIN_FRAMES {
+        let preset = all
+            .iter()
+            .find(|p| p.name == name)
+            .expect("a built-in train preset");
+        let view = View {
+            open,
+            playback_time: time,
+            ..preset.view.clone()
+        };
+        let frame = frame_of(preset, view);
+        let view_name = open.name();
+        insta::assert_snapshot!(format!("{name}_{view_name}"), frame);
+        text.push_str(&format!(
+            "### {name}, {view_name} view: {shows}\n\n{}\n\n`beamsep tui --preset presets/{name}.toml`, then `{}` for this view (`W` cycles the wheels)\n\n```text\n{}\n```\n\n",
+            preset.description,
+            ViewName::ALL.iter().position(|v| *v == open).map_or(0, |i| i + 1),
+            frame.trim_end(),
         ));
     }
     text
