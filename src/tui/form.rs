@@ -1,10 +1,12 @@
-//! The parameter form: the schema's form keys, grouped as in a preset (Beam, Oscillator, Contact, Solver, Sweep,
-//! View), each with its unit, and the cursor, edit buffer and error of the form panel.
+//! The parameter form: the schema's form keys, grouped as in a preset (Beam, Oscillator, Contact, Track, Solver,
+//! Sweep, View), each with its unit, and the cursor, edit buffer and error of the form panel. A key the schema reads
+//! only under some value of a choice ([`Key::applies`]: the track profile's own keys) is shown only then.
 
 use std::sync::OnceLock;
 
-use beamsep_core::scenario::{Scenario, ScenarioError};
+use beamsep_core::scenario::{Scenario, ScenarioError, TrackProfile};
 use beamsep_core::schema::{self, Key, Kind};
+use beamsep_core::simulation::Model;
 use beamsep_core::sweep::SweepPlan;
 
 pub use beamsep_core::schema::Unit;
@@ -20,6 +22,7 @@ pub enum Group {
     Beam,
     Oscillator,
     Contact,
+    Track,
     Solver,
     Sweep,
     View,
@@ -32,6 +35,7 @@ impl Group {
             Group::Beam => "Beam",
             Group::Oscillator => "Oscillator",
             Group::Contact => "Contact",
+            Group::Track => "Track",
             Group::Solver => "Solver",
             Group::Sweep => "Sweep",
             Group::View => "View",
@@ -44,6 +48,7 @@ impl Group {
             "beam" => Group::Beam,
             "oscillator" => Group::Oscillator,
             "contact" => Group::Contact,
+            "track" => Group::Track,
             "solver" => Group::Solver,
             "sweep" => Group::Sweep,
             "view" => Group::View,
@@ -180,6 +185,8 @@ impl Field {
             SweepPlan::from_scenario(&changed)?;
             *scenario = changed;
             Ok(())
+        } else if self.spec.section() == "track" {
+            set_track(scenario, self.key, text)
         } else {
             scenario.set(self.key, text)
         }
@@ -216,6 +223,31 @@ impl Field {
         }
         first_error.map_or(Ok(()), Err)
     }
+}
+
+/// Sets a `[track]` key, and refuses a profile that does not build as a run would build it: a file that is missing,
+/// unsorted or too coarse is refused here with its file:line. A path given sets the file profile with it, and another
+/// profile drops the path (`track.file` is given exactly with `profile = "file"`).
+fn set_track(scenario: &mut Scenario, key: &str, text: &str) -> Result<(), ScenarioError> {
+    let mut changed = scenario.clone();
+    match key {
+        "track.file" => {
+            changed.assign(key, text)?;
+            if !changed.track.file.is_empty() {
+                changed.track.profile = TrackProfile::File;
+            }
+        }
+        "track.profile" => {
+            changed.assign(key, text)?;
+            if changed.track.profile != TrackProfile::File {
+                changed.track.file.clear();
+            }
+        }
+        _ => changed.assign(key, text)?,
+    }
+    Model::new(&changed)?;
+    *scenario = changed;
+    Ok(())
 }
 
 /// The text of every field of the form, in [`fields`] order, as [`Field::set`] reads it back.
@@ -283,6 +315,42 @@ impl Form {
 
     pub fn refresh(&mut self, scenario: &Scenario, view: &View) {
         self.values = field_texts(scenario, view);
+        self.settle();
+    }
+
+    /// Whether field `index` is shown: always, or while the choice its key depends on has one of the values that
+    /// make the schema read it (as the form's texts say).
+    pub fn shown(&self, index: usize) -> bool {
+        fields()[index].spec.applies(|key| {
+            fields()
+                .iter()
+                .position(|f| f.key == key)
+                .map(|i| self.values[i].clone())
+        })
+    }
+
+    /// The indices of the shown fields, in order.
+    fn shown_fields(&self) -> Vec<usize> {
+        (0..fields().len()).filter(|&i| self.shown(i)).collect()
+    }
+
+    /// Puts the cursor on field `index`, or on the nearest shown field above it when it is hidden (the field a
+    /// hidden one depends on lies above it).
+    pub fn place(&mut self, index: usize) {
+        self.cursor = index.min(fields().len() - 1);
+        self.settle();
+    }
+
+    /// Moves the cursor off a hidden field (after a choice hid it): to the nearest shown field above.
+    fn settle(&mut self) {
+        if self.shown(self.cursor) {
+            return;
+        }
+        let shown = self.shown_fields();
+        let above = shown.iter().rev().find(|&&i| i < self.cursor);
+        self.cursor = above.or(shown.first()).copied().unwrap_or(0);
+        self.editing = None;
+        self.error = None;
     }
 
     /// Moves the cursor to field `index` (clamped); leaving a field drops its error.
@@ -294,31 +362,80 @@ impl Form {
         }
     }
 
+    /// Moves the cursor by `delta` shown fields.
     pub fn select_by(&mut self, delta: isize) {
-        self.select(self.cursor.saturating_add_signed(delta));
+        let shown = self.shown_fields();
+        let at = shown.partition_point(|&i| i < self.cursor);
+        let to = at.saturating_add_signed(delta).min(shown.len() - 1);
+        self.select(shown[to]);
     }
 
     /// Moves to the first field of the next (or previous) group; back from inside a group goes to its first field.
     pub fn select_group(&mut self, forward: bool) {
-        let group = self.field().group;
+        let shown = self.shown_fields();
+        let group_of = |i: usize| fields()[i].group;
+        let group = group_of(self.cursor);
         let target = if forward {
-            fields()
+            shown
                 .iter()
-                .skip(self.cursor)
-                .position(|f| f.group != group)
-                .map(|i| self.cursor + i)
+                .find(|&&i| i > self.cursor && group_of(i) != group)
+                .copied()
         } else {
-            let start = fields().iter().position(|f| f.group == group).unwrap_or(0);
-            if start < self.cursor {
-                Some(start)
-            } else {
-                let previous = fields()[..start].last().map(|f| f.group);
-                fields().iter().position(|f| Some(f.group) == previous)
+            let start = shown.iter().find(|&&i| group_of(i) == group).copied();
+            match start {
+                Some(start) if start < self.cursor => Some(start),
+                _ => {
+                    let previous = shown
+                        .iter()
+                        .rev()
+                        .find(|&&i| i < self.cursor && group_of(i) != group)
+                        .map(|&i| group_of(i));
+                    shown
+                        .iter()
+                        .find(|&&i| Some(group_of(i)) == previous)
+                        .copied()
+                }
             }
         };
         if let Some(index) = target {
             self.select(index);
         }
+    }
+
+    /// Asks for a file profile's path when a cycle of the selected `track.profile` (forward or back) reaches "file"
+    /// and the scenario has no path: the profile reads "file", and the path's field, shown under it, opens for
+    /// typing. Enter loads the file with the profile (or says why not in place), Esc keeps the profile as it was.
+    /// Returns whether it asked.
+    pub fn ask_for_file(&mut self, scenario: &Scenario, forward: bool) -> bool {
+        let field = self.field();
+        let Some(choices) = field
+            .choices(scenario)
+            .filter(|_| field.key == "track.profile")
+        else {
+            return false;
+        };
+        let n = choices.len();
+        let next = choices
+            .iter()
+            .position(|c| c == self.value())
+            .map_or(0, |i| {
+                if forward {
+                    (i + 1) % n
+                } else {
+                    (i + n - 1) % n
+                }
+            });
+        let Some(file) = fields().iter().position(|f| f.key == "track.file") else {
+            return false;
+        };
+        if choices[next] != TrackProfile::File.name() || !scenario.track.file.is_empty() {
+            return false;
+        }
+        self.values[self.cursor] = choices[next].clone();
+        self.cursor = file;
+        self.editing = Some(LineEdit::new(""));
+        self.error = None;
+        true
     }
 }
 

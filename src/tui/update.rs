@@ -452,6 +452,8 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
         Action::CancelEdit => {
             app.form.editing = None;
             app.form.error = None;
+            // A file profile asked for and not given goes back to the profile the scenario has.
+            app.form.refresh(&app.scenario, &app.view);
         }
         Action::CycleNext => cycle(app, true),
         Action::CyclePrevious => cycle(app, false),
@@ -738,6 +740,16 @@ fn commit(app: &mut App) {
 }
 
 fn cycle(app: &mut App, forward: bool) {
+    if app.form.ask_for_file(&app.scenario, forward) {
+        app.notice = Some(Notice {
+            level: Level::Info,
+            text: format!(
+                "track.profile = file: type the path of a CSV of x, r (m), Enter loads it, Esc keeps {}",
+                app.scenario.track.profile
+            ),
+        });
+        return;
+    }
     let field = app.form.field();
     let raw = app.form.value().to_string();
     let before = undo_step(app);
@@ -861,7 +873,7 @@ fn load_scenario(app: &mut App, loaded: LoadedPreset, source: PresetSource) -> V
     app.saved_view = view.clone();
     app.undo.clear();
     app.form = Form::new(&scenario, &view);
-    app.form.cursor = cursor;
+    app.form.place(cursor);
     app.scenario = scenario;
     app.view = view;
     app.main = RunSlot::default();

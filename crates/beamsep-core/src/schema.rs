@@ -227,6 +227,16 @@ pub struct Key {
     pub derived: bool,
     /// Other names a choice accepts in files and `--set` (not cycled, not listed as choices).
     pub aliases: &'static [&'static str],
+    /// Some when the key is read only while a choice has one of some values (`track.wavelength` only for a harmonic
+    /// profile): the explorer's form shows it only then.
+    pub applies_when: Option<Condition>,
+}
+
+/// A choice key and the values of it under which another key is read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Condition {
+    pub key: &'static str,
+    pub values: &'static [&'static str],
 }
 
 impl Key {
@@ -264,6 +274,14 @@ impl Key {
     /// file may hold but the core neither reads nor writes.
     pub fn held_by_explorer(&self) -> bool {
         self.section() == "view"
+    }
+
+    /// Whether the key is read when the keys have the texts `text_of` gives (as [`crate::scenario::Scenario::text`]
+    /// writes them): always, or while its [`Key::applies_when`] holds.
+    pub fn applies(&self, text_of: impl Fn(&str) -> Option<String>) -> bool {
+        self.applies_when.is_none_or(|condition| {
+            text_of(condition.key).is_some_and(|value| condition.values.contains(&value.as_str()))
+        })
     }
 
     /// What an out-of-range error says is allowed.
@@ -364,6 +382,18 @@ const fn key(
         in_form: true,
         derived: false,
         aliases: &[],
+        applies_when: None,
+    }
+}
+
+/// The key, read (and shown in the explorer's form) only with a `track.profile` among `profiles`.
+const fn for_profiles(key: Key, profiles: &'static [&'static str]) -> Key {
+    Key {
+        applies_when: Some(Condition {
+            key: "track.profile",
+            values: profiles,
+        }),
+        ..key
     }
 }
 
@@ -732,103 +762,130 @@ pub static KEYS: &[Key] = &[
         profile_names,
         "Running surface r(x) above the beam's axis, x from the entry, also on the approach slabs: none (level), harmonic, bump, random (from the PSD of track.class), file (a CSV of x, r)",
     ),
-    sweeps(
-        number(
-            "track.amplitude",
-            "amplitude a",
-            "m",
-            0.005,
-            Range::closed(-1.0, 1.0),
-            "profile = harmonic: amplitude a of r = a sin(2πx/λ); bump: crest height a (negative for a dip)",
+    for_profiles(
+        sweeps(
+            number(
+                "track.amplitude",
+                "amplitude a",
+                "m",
+                0.005,
+                Range::closed(-1.0, 1.0),
+                "profile = harmonic: amplitude a of r = a sin(2πx/λ); bump: crest height a (negative for a dip)",
+            ),
+            0.0,
+            0.01,
         ),
-        0.0,
-        0.01,
+        &["harmonic", "bump"],
     ),
-    sweeps(
-        number(
-            "track.wavelength",
-            "wavelength λ",
-            "m",
-            2.0,
-            Range::closed(1e-3, 1e4),
-            "profile = harmonic: wavelength λ",
-        ),
-        0.5,
-        10.0,
-    ),
-    sweeps(
-        number(
-            "track.position",
-            "bump start x₀",
-            "m",
-            2.0,
-            Range::closed(-1e4, 1e4),
-            "profile = bump: where the bump starts, from the beam's entry (negative on the approach slab)",
-        ),
-        0.0,
-        4.0,
-    ),
-    sweeps(
-        number(
-            "track.length",
-            "bump length ℓ",
-            "m",
+    for_profiles(
+        sweeps(
+            number(
+                "track.wavelength",
+                "wavelength λ",
+                "m",
+                2.0,
+                Range::closed(1e-3, 1e4),
+                "profile = harmonic: wavelength λ",
+            ),
             0.5,
-            Range::closed(1e-3, 1e4),
-            "profile = bump: length ℓ of r = (a/2)(1 − cos(2π(x − x₀)/ℓ)) on [x₀, x₀ + ℓ]",
+            10.0,
         ),
-        0.1,
-        2.0,
+        &["harmonic"],
     ),
-    choice(
-        "track.class",
-        "PSD class",
-        "german-low",
-        class_names,
-        "profile = random: the one-sided PSD, ISO 8608 road class A–H, FRA track class fra-1 (worst) to fra-6 (best), or the German high-speed spectra german-low / german-high disturbance",
+    for_profiles(
+        sweeps(
+            number(
+                "track.position",
+                "bump start x₀",
+                "m",
+                2.0,
+                Range::closed(-1e4, 1e4),
+                "profile = bump: where the bump starts, from the beam's entry (negative on the approach slab)",
+            ),
+            0.0,
+            4.0,
+        ),
+        &["bump"],
     ),
-    Key {
-        range: Some(Range::closed(0.0, MAX_SEED as f64)),
-        ..key(
-            "track.seed",
-            "seed",
+    for_profiles(
+        sweeps(
+            number(
+                "track.length",
+                "bump length ℓ",
+                "m",
+                0.5,
+                Range::closed(1e-3, 1e4),
+                "profile = bump: length ℓ of r = (a/2)(1 − cos(2π(x − x₀)/ℓ)) on [x₀, x₀ + ℓ]",
+            ),
+            0.1,
+            2.0,
+        ),
+        &["bump"],
+    ),
+    for_profiles(
+        choice(
+            "track.class",
+            "PSD class",
+            "german-low",
+            class_names,
+            "profile = random: the one-sided PSD, ISO 8608 road class A–H, FRA track class fra-1 (worst) to fra-6 (best), or the German high-speed spectra german-low / german-high disturbance",
+        ),
+        &["random"],
+    ),
+    for_profiles(
+        Key {
+            range: Some(Range::closed(0.0, MAX_SEED as f64)),
+            ..key(
+                "track.seed",
+                "seed",
+                "",
+                Kind::Count,
+                DefaultValue::Count(1),
+                "profile = random: seed of the phases (SplitMix64); the same seed gives the same profile on every machine",
+            )
+        },
+        &["random"],
+    ),
+    for_profiles(
+        sweeps(
+            number(
+                "track.wavelength_min",
+                "λ min",
+                "m",
+                1.0,
+                Range::closed(1e-3, 1e4),
+                "profile = random: the shortest wavelength drawn, below track.wavelength_max",
+            ),
+            0.2,
+            5.0,
+        ),
+        &["random"],
+    ),
+    for_profiles(
+        sweeps(
+            number(
+                "track.wavelength_max",
+                "λ max",
+                "m",
+                50.0,
+                Range::closed(1e-3, 1e4),
+                "profile = random: the longest wavelength drawn, above track.wavelength_min",
+            ),
+            10.0,
+            150.0,
+        ),
+        &["random"],
+    ),
+    for_profiles(
+        key(
+            "track.file",
+            "file",
             "",
-            Kind::Count,
-            DefaultValue::Count(1),
-            "profile = random: seed of the phases (SplitMix64); the same seed gives the same profile on every machine",
-        )
-    },
-    sweeps(
-        number(
-            "track.wavelength_min",
-            "λ min",
-            "m",
-            1.0,
-            Range::closed(1e-3, 1e4),
-            "profile = random: the shortest wavelength drawn, below track.wavelength_max",
+            Kind::Path,
+            DefaultValue::Text(""),
+            "profile = file (and only then): a CSV of x, r in m, x increasing, at least 4 points, covering the whole run; a relative path is from the working directory",
         ),
-        0.2,
-        5.0,
-    ),
-    sweeps(
-        number(
-            "track.wavelength_max",
-            "λ max",
-            "m",
-            50.0,
-            Range::closed(1e-3, 1e4),
-            "profile = random: the longest wavelength drawn, above track.wavelength_min",
-        ),
-        10.0,
-        150.0,
-    ),
-    key(
-        "track.file",
-        "file",
-        "",
-        Kind::Path,
-        DefaultValue::Text(""),
-        "profile = file (and only then): a CSV of x, r in m, x increasing, at least 4 points, covering the whole run; a relative path is from the working directory",
+        &["file"],
     ),
     choice(
         "solver.method",
@@ -1022,6 +1079,51 @@ mod tests {
                 assert!(from < to, "{}", key.key);
             }
         }
+    }
+
+    #[test]
+    fn a_condition_names_an_earlier_choice_and_its_values() {
+        for (i, key) in KEYS.iter().enumerate() {
+            let Some(condition) = key.applies_when else {
+                continue;
+            };
+            let on = KEYS[..i]
+                .iter()
+                .find(|k| k.key == condition.key)
+                .unwrap_or_else(|| panic!("{}: {} is not above it", key.key, condition.key));
+            assert_eq!(on.kind, Kind::Choice, "{}", key.key);
+            let names = on.choice_names();
+            for value in condition.values {
+                assert!(
+                    names.contains(value),
+                    "{}: {value} is no {}",
+                    key.key,
+                    on.key
+                );
+            }
+        }
+        // Each profile reads the keys its formula names (README "Track profiles").
+        let read = |profile: &str| -> Vec<&str> {
+            KEYS.iter()
+                .filter(|k| k.section() == "track")
+                .filter(|k| k.applies(|key| (key == "track.profile").then(|| profile.to_string())))
+                .map(|k| k.name())
+                .collect()
+        };
+        assert_eq!(read("none"), ["profile"]);
+        assert_eq!(read("harmonic"), ["profile", "amplitude", "wavelength"]);
+        assert_eq!(read("bump"), ["profile", "amplitude", "position", "length"]);
+        assert_eq!(
+            read("random"),
+            [
+                "profile",
+                "class",
+                "seed",
+                "wavelength_min",
+                "wavelength_max"
+            ]
+        );
+        assert_eq!(read("file"), ["profile", "file"]);
     }
 
     #[test]

@@ -49,6 +49,9 @@ fn lines(app: &App, width: usize, total: u16, theme: &Theme) -> Lines {
     };
     let mut group = None;
     for (i, field) in fields().iter().enumerate() {
+        if !form.shown(i) {
+            continue;
+        }
         if group != Some(field.group) {
             out.lines
                 .push(Line::styled(field.group.title(), theme.heading()));
