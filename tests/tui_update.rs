@@ -1636,3 +1636,188 @@ fn home_and_end_in_the_picker() {
     assert_eq!(picker.selected, 0);
     assert_eq!(app.form.field().key, "beam.supports", "the form stays put");
 }
+
+/// The keys of the form's Track group as the cursor walks down it from the profile.
+fn track_keys(app: &mut App) -> Vec<&'static str> {
+    select(app, "track.profile");
+    let mut keys = vec![app.form.field().key];
+    loop {
+        press(app, KeyCode::Char('j'));
+        let key = app.form.field().key;
+        if !key.starts_with("track.") || keys.contains(&key) {
+            break;
+        }
+        keys.push(key);
+    }
+    select(app, "track.profile");
+    keys
+}
+
+#[test]
+fn choosing_a_track_profile_shows_only_the_keys_it_reads() {
+    use beamsep_core::scenario::TrackProfile;
+    let mut app = app_with(Scenario::default());
+    assert_eq!(track_keys(&mut app), ["track.profile"]);
+    // Cycling forward through the profiles the schema names, in order: each shows the keys of its formula.
+    let expected: [(TrackProfile, &[&str]); 3] = [
+        (
+            TrackProfile::Harmonic,
+            &["track.profile", "track.amplitude", "track.wavelength"],
+        ),
+        (
+            TrackProfile::Bump,
+            &[
+                "track.profile",
+                "track.amplitude",
+                "track.position",
+                "track.length",
+            ],
+        ),
+        (
+            TrackProfile::Random,
+            &[
+                "track.profile",
+                "track.class",
+                "track.seed",
+                "track.wavelength_min",
+                "track.wavelength_max",
+            ],
+        ),
+    ];
+    for (profile, keys) in expected {
+        press(&mut app, KeyCode::Right);
+        assert_eq!(app.scenario.track.profile, profile);
+        assert_eq!(track_keys(&mut app), keys, "{profile}");
+        assert_eq!(app.debounce, Some(DEBOUNCE_TICKS), "a new profile runs");
+    }
+    // A hidden key's field is not drawn: the bump's start is not on the random profile's form.
+    let screen = render_text(&app, 120, 40);
+    assert!(
+        screen.contains("λ min") && !screen.contains("bump start"),
+        "{screen}"
+    );
+
+    // Back to bump, its length edited; a profile chosen after it is undone with its keys.
+    press(&mut app, KeyCode::Left);
+    select(&mut app, "track.length");
+    press(&mut app, KeyCode::Enter);
+    clear_edit(&mut app);
+    type_text(&mut app, "0.8");
+    press(&mut app, KeyCode::Enter);
+    assert_eq!(app.scenario.track.length, 0.8);
+    select(&mut app, "track.profile");
+    press(&mut app, KeyCode::Left);
+    press(&mut app, KeyCode::Left);
+    assert_eq!(app.scenario.track.profile, TrackProfile::None);
+    assert_eq!(track_keys(&mut app), ["track.profile"]);
+    press(&mut app, KeyCode::Char('u'));
+    press(&mut app, KeyCode::Char('u'));
+    assert_eq!(app.scenario.track.profile, TrackProfile::Bump);
+    assert_eq!(app.scenario.track.length, 0.8);
+    assert_eq!(app.form.field().key, "track.profile");
+}
+
+#[test]
+fn a_file_profile_that_does_not_load_is_refused_in_place_with_its_line() {
+    use beamsep_core::scenario::TrackProfile;
+    let dir = std::env::temp_dir().join(format!("beamsep-tui-track-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let unsorted = dir.join("unsorted.csv");
+    std::fs::write(&unsorted, "x, r\n0, 0\n2, 0\n1, 0\n4.5, 0\n").unwrap();
+    let good = dir.join("level.csv");
+    let rows: String = (0..=450)
+        .map(|i| format!("{}, 0\n", f64::from(i) * 0.01))
+        .collect();
+    std::fs::write(&good, rows).unwrap();
+
+    let mut scenario = Scenario::default();
+    scenario.track.profile = TrackProfile::Random;
+    let mut app = app_with(scenario);
+    let before = app.scenario.clone();
+    select(&mut app, "track.profile");
+    // Random is the last profile before file: the next asks for the file's path, and Esc keeps random.
+    press(&mut app, KeyCode::Right);
+    assert_eq!(app.form.field().key, "track.file");
+    assert_eq!(editing_text(&app), Some(""));
+    assert_eq!(app.scenario, before, "nothing changes before a file loads");
+    assert!(
+        render_text(&app, 120, 40).contains("file ["),
+        "the path's field is open"
+    );
+    press(&mut app, KeyCode::Esc);
+    assert_eq!(app.form.field().key, "track.profile");
+    assert_eq!(app.form.value(), "random");
+    assert!(
+        ticks(&mut app, 10).is_empty(),
+        "no run for a file not given"
+    );
+
+    let missing = dir.join("missing.csv");
+    for (path, reason) in [
+        (
+            missing.display().to_string(),
+            "cannot read the profile".to_string(),
+        ),
+        (
+            unsorted.display().to_string(),
+            format!("{}:4: x = 1 m does not follow x = 2 m", unsorted.display()),
+        ),
+    ] {
+        press(&mut app, KeyCode::Right);
+        type_text(&mut app, &path);
+        press(&mut app, KeyCode::Enter);
+        let error = app.form.error.clone().expect("the file is refused");
+        assert_eq!(error.key, "track.file");
+        assert!(
+            error.message.contains(&reason) && error.message.contains(&path),
+            "{path}: {}",
+            error.message
+        );
+        assert_eq!(app.scenario, before, "the old profile is kept");
+        assert_eq!(
+            editing_text(&app),
+            Some(path.as_str()),
+            "the path is kept to fix"
+        );
+        assert!(
+            render_text(&app, 120, 40).contains("! "),
+            "shown under the field"
+        );
+        press(&mut app, KeyCode::Esc);
+        assert_eq!(app.form.value(), "random");
+    }
+
+    // Too coarse for the speed: 1.5 m between points at 360 km/h with ten modes (v/(2 f_max) is far shorter).
+    let coarse = dir.join("coarse.csv");
+    std::fs::write(&coarse, "0, 0\n1.5, 0\n3, 0\n4.5, 0\n").unwrap();
+    press(&mut app, KeyCode::Right);
+    type_text(&mut app, &coarse.display().to_string());
+    press(&mut app, KeyCode::Enter);
+    let message = app.form.error.clone().unwrap().message;
+    assert!(
+        message.starts_with(&format!(
+            "{}:2: 1.5 m from the point before",
+            coarse.display()
+        )) && message.contains("too coarse"),
+        "{message}"
+    );
+    press(&mut app, KeyCode::Esc);
+
+    press(&mut app, KeyCode::Right);
+    type_text(&mut app, &good.display().to_string());
+    press(&mut app, KeyCode::Enter);
+    assert!(app.form.error.is_none(), "{:?}", app.form.error);
+    assert_eq!(app.scenario.track.profile, TrackProfile::File);
+    assert_eq!(app.scenario.track.file, good.display().to_string());
+    let jobs: Vec<SolverJob> = solver_jobs(&ticks(&mut app, DEBOUNCE_TICKS + 1))
+        .into_iter()
+        .cloned()
+        .collect();
+    assert!(!jobs.is_empty(), "the file profile runs");
+    // Another profile drops the path (track.file is read only with the file profile).
+    select(&mut app, "track.profile");
+    press(&mut app, KeyCode::Right);
+    assert_eq!(app.scenario.track.profile, TrackProfile::None);
+    assert_eq!(app.scenario.track.file, "");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -334,21 +334,26 @@ impl Form {
         (0..fields().len()).filter(|&i| self.shown(i)).collect()
     }
 
-    /// Puts the cursor on field `index`, or on the nearest shown field above it when it is hidden (the field a
-    /// hidden one depends on lies above it).
+    /// Puts the cursor on field `index`, or, when that field is hidden, on the choice that hides it.
     pub fn place(&mut self, index: usize) {
         self.cursor = index.min(fields().len() - 1);
         self.settle();
     }
 
-    /// Moves the cursor off a hidden field (after a choice hid it): to the nearest shown field above.
+    /// Moves the cursor off a hidden field: to the choice it depends on (`track.profile` for the profile's keys),
+    /// else to the nearest shown field above.
     fn settle(&mut self) {
         if self.shown(self.cursor) {
             return;
         }
         let shown = self.shown_fields();
-        let above = shown.iter().rev().find(|&&i| i < self.cursor);
-        self.cursor = above.or(shown.first()).copied().unwrap_or(0);
+        let depends_on = fields()[self.cursor]
+            .spec
+            .applies_when
+            .and_then(|condition| fields().iter().position(|f| f.key == condition.key))
+            .filter(|&i| self.shown(i));
+        let above = shown.iter().rev().find(|&&i| i < self.cursor).copied();
+        self.cursor = depends_on.or(above).or(shown.first().copied()).unwrap_or(0);
         self.editing = None;
         self.error = None;
     }
@@ -554,6 +559,28 @@ mod tests {
             .unwrap();
         assert!(!view.compare);
         assert_eq!(scenario, before, "the view is not the scenario's");
+    }
+
+    #[test]
+    fn a_hidden_field_is_passed_over_and_the_cursor_leaves_it_for_its_choice() {
+        let index = |key: &str| fields().iter().position(|f| f.key == key).unwrap();
+        let mut bump = Scenario::default();
+        bump.set("track.profile", "bump").unwrap();
+        let mut form = Form::new(&bump, &View::default());
+        form.place(index("track.length"));
+        assert_eq!(form.field().key, "track.length");
+        form.select_by(1);
+        assert_eq!(
+            form.field().key,
+            "solver.method",
+            "the random profile's keys are hidden"
+        );
+        form.select_group(false);
+        assert_eq!(form.field().key, "track.profile");
+        // A preset without a profile, loaded with the cursor on the bump's length: the cursor goes to the profile.
+        let mut form = Form::new(&Scenario::default(), &View::default());
+        form.place(index("track.length"));
+        assert_eq!(form.field().key, "track.profile");
     }
 
     #[test]
