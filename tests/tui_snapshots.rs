@@ -25,6 +25,7 @@ use beamsep_core::modes::{ModeShapes, Supports};
 use beamsep_core::scenario::Scenario;
 use beamsep_core::simulation::{Event, EventKind, Interval, ModalSnapshots, Run, Series, Summary};
 use beamsep_core::sweep::{SweepProgress, SweepRun};
+use beamsep_core::track::Profile;
 
 fn config(marker: MarkerSet) -> AppConfig {
     AppConfig::plain(marker)
@@ -114,6 +115,8 @@ fn synthetic_run(amplitude: f64, flight: (f64, f64), impulse: f64) -> Run {
         warnings: Vec::new(),
         modes: ModeShapes::new(Supports::PinnedPinned, LENGTH, 1),
         modal,
+        profile: Profile::Level,
+        profile_origin: 0.0,
     }
 }
 
@@ -582,4 +585,109 @@ fn readme_lists_the_keys_of_the_key_table() {
         "explorer key table",
         "tui_snapshots",
     );
+}
+
+/// The track-bump preset's profile: a 5 mm cosine bump 0.5 m long starting 2 m from the entry (its crest at L/2).
+fn bump_scenario() -> Scenario {
+    let mut scenario = Scenario::default();
+    for (key, value) in [
+        ("track.profile", "bump"),
+        ("track.amplitude", "0.005"),
+        ("track.position", "2"),
+        ("track.length", "0.5"),
+    ] {
+        scenario.set(key, value).unwrap();
+    }
+    scenario
+}
+
+/// The synthetic run on the bump of [`bump_scenario`]: the running surface under the wheel (w_load) and the unsprung
+/// mass rise by r(x) = (a/2)(1 − cos(2π(x − x₀)/ℓ)) over the bump.
+fn synthetic_bump_run() -> Run {
+    let mut run = synthetic_run(2.5e-3, (0.62, 0.84), 0.42);
+    run.profile = Profile::Bump {
+        amplitude: 5e-3,
+        start: 2.0,
+        length: 0.5,
+    };
+    let length = run.modes.length();
+    for i in 0..run.series.len() {
+        let x = run.series.xi[i] * length;
+        let r = if (2.0..=2.5).contains(&x) {
+            2.5e-3 * (1.0 - (2.0 * std::f64::consts::PI * (x - 2.0) / 0.5).cos())
+        } else {
+            0.0
+        };
+        assert!(
+            (run.track_height(x) - r).abs() < 1e-15,
+            "the profile at {x}"
+        );
+        run.series.w_load[i] += r;
+        run.series.u[i] += r;
+    }
+    run
+}
+
+/// An explorer on `scenario` in `view`, without the comparison run, whose main run is `run`.
+fn app_with_run(scenario: Scenario, view: ViewName, run: Run) -> App {
+    let view = View {
+        open: view,
+        compare: false,
+        ..View::default()
+    };
+    let mut app = App::new(scenario, view, config(MarkerSet::Braille));
+    for command in start(&mut app) {
+        if let Command::Solve(job) = command
+            && job.kind == JobKind::Main
+        {
+            update(
+                &mut app,
+                Message::RunFinished {
+                    kind: job.kind,
+                    generation: job.generation,
+                    result: Ok(Box::new(run.clone())),
+                    elapsed: Duration::from_millis(12),
+                },
+            );
+        }
+    }
+    assert!(app.main.shown.is_some() && !app.chart_stale());
+    app
+}
+
+/// The form's Track group shows the profile's own keys only: a bump's amplitude, start and length; a random
+/// profile's PSD class, seed and wavelength band.
+#[test]
+fn the_form_track_group_of_a_bump_and_of_a_random_profile() {
+    for (profile, name) in [
+        ("bump", "form_track_bump_80x24"),
+        ("random", "form_track_random_80x24"),
+    ] {
+        let mut scenario = Scenario::default();
+        scenario.set("track.profile", profile).unwrap();
+        let mut app = App::new(scenario, View::default(), config(MarkerSet::Braille));
+        while app.form.field().key != "track.profile" {
+            keys(&mut app, "j");
+        }
+        assert_snapshot!(name, render_text(&app, 80, 24));
+    }
+}
+
+/// The trajectory over the bump: u and the running surface w + r under the wheel, with the profile r(x) as its own
+/// dotted trace; the shape view draws the running surface along the beam.
+#[test]
+fn the_trajectory_and_the_shape_over_a_bump() {
+    let mut app = app_with_run(bump_scenario(), ViewName::Trajectory, synthetic_bump_run());
+    let text = render_text(&app, 120, 40);
+    assert!(
+        text.contains("track r(x)") && text.contains("w + r"),
+        "{text}"
+    );
+    assert_snapshot!("trajectory_bump_120x40", text);
+    assert_snapshot!("trajectory_bump_80x24", render_text(&app, 80, 24));
+    app.view.open = ViewName::Shape;
+    app.view.playback_time = 0.5 * app.main.shown.as_ref().unwrap().run.t_end;
+    let text = render_text(&app, 120, 40);
+    assert!(text.contains("running surface w + r(x)"), "{text}");
+    assert_snapshot!("shape_bump_120x40", text);
 }

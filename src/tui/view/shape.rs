@@ -1,9 +1,10 @@
 //! View 5: the beam's shape along its length at one instant, with the oscillator drawn on it, played back over the
-//! traverse (space plays and pauses, `,` `.` step, `<` `>` scrub).
+//! traverse (space plays and pauses, `,` `.` step, `<` `>` scrub). On a track profile the running surface w + r(x),
+//! which the wheel rides on, is drawn dotted over the beam.
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
-use ratatui::text::Line;
+use ratatui::text::{Line, Span};
 use ratatui::widgets::GraphType;
 
 use beamsep_core::simulation::Series;
@@ -11,6 +12,7 @@ use beamsep_core::simulation::Series;
 use super::super::app::App;
 use super::chart::{self, Curve, Plot, law_label, legend, shown_runs};
 use super::number::{position, quantity};
+use super::trajectory::track_points;
 use super::{Theme, panel};
 
 /// The sample of a uniform series nearest to time `t` (s).
@@ -66,12 +68,22 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             high = high.max(w);
         }
     }
+    let points = (usize::from(inner.width) * 2).clamp(16, 400);
+    // The main run's track profile r at the beam's points (the shape's x/L), and room for the surface w + r.
+    let track = track_points(&main.run, [0.0, 1.0], points);
+    if let Some(track) = &track {
+        let (r_low, r_high) = track
+            .iter()
+            .fold((0.0f64, 0.0f64), |(lo, hi), p| (lo.min(p.1), hi.max(p.1)));
+        low += r_low;
+        high += r_high;
+    }
     let margin = 0.1 * (high - low).max(1e-9);
     let (low, high) = (low - margin, high + margin);
     let span = high - low;
 
-    let points = (usize::from(inner.width) * 2).clamp(16, 400);
     let mass = if marker.is_ascii() { 'o' } else { '●' };
+    let dot = if marker.is_ascii() { '.' } else { '·' };
     let mut entries = Vec::new();
     // Curves are drawn in order, the last on top: the comparison run's first, the run's beam and mass last.
     let mut curves = Vec::new();
@@ -81,11 +93,21 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         let k = nearest_sample(series, time);
         let beam = shown.run.beam_shape(series.t[k], points);
         let (u, w) = (series.u[k], series.w_load[k]);
+        // The running surface w + r of the main run, over the beam (the points share the beam's x/L).
+        let surface = track.as_ref().filter(|_| slot == 0).map(|track| {
+            let points = beam
+                .iter()
+                .zip(track)
+                .map(|(b, r)| (b.0, b.1 + r.1))
+                .collect();
+            Curve::marked(points, runs.len(), GraphType::Line, dot)
+        });
         let group = [
             Curve::line(beam, slot).of(shown),
             Curve::marked(vec![(series.xi[k], u)], slot, GraphType::Scatter, mass).of(shown),
         ];
         if slot == 0 {
+            on_top.extend(surface);
             on_top.extend(group);
         } else {
             curves.extend(group);
@@ -97,7 +119,21 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         };
         entries.push((
             law_label(marker, slot, shown.label(), theme),
-            format!("w {}, u {}, {contact}", quantity(w, "m"), quantity(u, "m")),
+            format!(
+                "{} {}, u {}, {contact}",
+                if track.is_some() { "w + r" } else { "w" },
+                quantity(w, "m"),
+                quantity(u, "m")
+            ),
+        ));
+    }
+    if track.is_some() {
+        entries.push((
+            vec![
+                Span::styled(dot.to_string(), theme.curve(runs.len())),
+                Span::raw(" running surface w + r(x)"),
+            ],
+            String::new(),
         ));
     }
     header.extend(legend(entries, inner.width));

@@ -238,6 +238,8 @@ impl<'m, 'o> Simulation<'m, 'o> {
                     t: Vec::with_capacity(options.modal_samples),
                     q: Vec::with_capacity(options.modal_samples * layout.n),
                 },
+                profile: model.profile.clone(),
+                profile_origin: model.profile_origin,
             },
             scratch: DVector::zeros(layout.dimension()),
             y_event: DVector::zeros(layout.dimension()),

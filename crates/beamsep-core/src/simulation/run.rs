@@ -3,6 +3,7 @@
 use serde::Serialize;
 
 use crate::modes::ModeShapes;
+use crate::track::Profile;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -188,6 +189,12 @@ pub struct Run {
     /// The modal coordinates at the instants [`RunOptions::modal_samples`](super::RunOptions) asked for.
     #[serde(skip)]
     pub modal: ModalSnapshots,
+    /// The track profile the wheels ran on, and the height subtracted from its r (a random profile's at the entry),
+    /// for drawing the running surface: see [`Run::track_height`].
+    #[serde(skip)]
+    pub profile: Profile,
+    #[serde(skip)]
+    pub profile_origin: f64,
 }
 
 /// All N modal coordinates q (m) at uniform instants of the traverse, for drawing the whole beam.
@@ -200,6 +207,17 @@ pub struct ModalSnapshots {
 }
 
 impl Run {
+    /// The running surface's height r(x) above the beam's axis (m) at x (m from the entry) as the wheels met it
+    /// (docs/model.md "Track profiles"); 0 everywhere on a level track.
+    pub fn track_height(&self, x: f64) -> f64 {
+        self.profile.at(x).r - self.profile_origin
+    }
+
+    /// Whether the run's track is level (r = 0 everywhere).
+    pub fn track_is_level(&self) -> bool {
+        self.profile.is_level()
+    }
+
     /// The beam's deflection w(x) (m) at `points` evenly spaced x/L from 0 to 1, at time `t` (s): the modal
     /// coordinates are interpolated linearly between the two kept instants around t (exact at a kept instant; q is
     /// continuous, also at an impact). Empty when the run kept no modal coordinates.
