@@ -420,3 +420,116 @@ fn a_log_sweep_spaces_its_values_by_ratio_and_records_the_spacing() {
         "{err}"
     );
 }
+
+/// The (value, separation count) of each run of a one-layer sweep's JSON.
+fn separations_by_value(json: &[u8]) -> Vec<(f64, usize)> {
+    let document: serde_json::Value = serde_json::from_slice(json).unwrap();
+    document["runs"]
+        .as_array()
+        .expect("one layer: the runs at the top")
+        .iter()
+        .map(|run| {
+            assert_eq!(run["complete"], true, "{run}");
+            (
+                run["value"].as_f64().unwrap(),
+                run["separations"].as_array().unwrap().len(),
+            )
+        })
+        .collect()
+}
+
+/// A sweep over a track key from the command line: the `track-bump` preset's wheel stays on a bump of 10 µm and leaves
+/// it at the preset's 5 mm.
+#[test]
+fn a_sweep_over_the_bump_amplitude_separates_at_the_presets_and_not_at_a_tiny_one() {
+    let dir = scratch("bump-amplitude");
+    let json = ok(beamsep(
+        &dir,
+        &[
+            "sweep",
+            "--preset",
+            "track-bump",
+            "--param",
+            "track.amplitude",
+            "--from",
+            "1e-5",
+            "--to",
+            "0.005",
+            "--steps",
+            "2",
+        ],
+    ));
+    let runs = separations_by_value(&json);
+    assert_eq!(runs.len(), 2);
+    assert_eq!(runs[0], (1e-5, 0), "a 10 µm bump");
+    assert_eq!(runs[1].0, 0.005);
+    assert!(runs[1].1 > 0, "the preset's 5 mm bump lifts the wheel off");
+}
+
+/// Issue 11's closed form: a moving mass over a cosine bump of height a and length ℓ on a nearly rigid beam presses
+/// with m(g − v² a (2π/ℓ)²/2) at the crest, so at speed v it lifts off above a = 2g(ℓ/(2πv))². Here ℓ = 1 m at midspan
+/// of a 10 m beam with EI = 1e12 N m², ρA = 100 kg/m (f₁ = 1.6 kHz) and 2 % modal damping, v = 10 m/s: a = 4.970 mm.
+/// The sweep's last amplitude without a separation and its first with one bracket the onset; both lie within 3 %.
+#[test]
+fn the_bump_amplitude_at_which_a_moving_mass_lifts_off_is_the_closed_forms() {
+    let dir = scratch("bump-onset");
+    let (g, length, speed) = (9.81, 1.0, 10.0);
+    let expected = 2.0 * g * (length / (2.0 * std::f64::consts::PI * speed)).powi(2);
+    let from = format!("{}", 0.9 * expected);
+    let to = format!("{}", 1.1 * expected);
+    let json = ok(beamsep(
+        &dir,
+        &[
+            "sweep",
+            "--preset",
+            "track-bump",
+            "--set",
+            "beam.length=10",
+            "--set",
+            "beam.mass_per_length=100",
+            "--set",
+            "beam.flexural_rigidity=1e12",
+            "--set",
+            "beam.modes=1",
+            "--set",
+            "beam.damping_ratio=0.02",
+            "--set",
+            "oscillator.model=moving-mass",
+            "--set",
+            "oscillator.speed_kmh=36",
+            "--set",
+            "track.position=4.5",
+            "--set",
+            "track.length=1",
+            "--param",
+            "track.amplitude",
+            "--from",
+            &from,
+            "--to",
+            &to,
+            "--steps",
+            "21",
+        ],
+    ));
+    let runs = separations_by_value(&json);
+    let first = runs
+        .iter()
+        .position(|&(_, count)| count > 0)
+        .expect("a separation in the sweep");
+    assert!(
+        first > 0,
+        "no separation at 0.9 times the closed form: {runs:?}"
+    );
+    assert!(
+        runs[first..].iter().all(|&(_, count)| count > 0),
+        "once it lifts off, a higher bump does too: {runs:?}"
+    );
+    let (below, above) = (runs[first - 1].0, runs[first].0);
+    eprintln!("lift-off between a = {below} and {above} m, closed form {expected} m");
+    for a in [below, above] {
+        assert!(
+            (a / expected - 1.0).abs() < 0.03,
+            "onset between {below} and {above} m, closed form {expected} m"
+        );
+    }
+}

@@ -1821,3 +1821,44 @@ fn a_file_profile_that_does_not_load_is_refused_in_place_with_its_line() {
     assert_eq!(app.scenario.track.file, "");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A sweep over the bump's amplitude chosen in the explorer's sweep form: the key brings its default range, the sweep
+/// runs on the bump, and the map's axis names the key with its unit.
+#[test]
+fn the_sweep_form_sweeps_a_track_key_and_the_map_names_it_with_its_unit() {
+    let mut scenario = Scenario::default();
+    scenario.set("track.profile", "bump").unwrap();
+    scenario.set("sweep.overlay", "").unwrap();
+    scenario.sweep.steps = 3;
+    scenario.beam.modes = 4;
+    let mut app = app_with(scenario);
+    app.view.compare = false;
+    select(&mut app, "sweep.param");
+    for _ in 0..40 {
+        if app.scenario.sweep.param == "track.amplitude" {
+            break;
+        }
+        press(&mut app, KeyCode::Right);
+    }
+    assert_eq!(app.scenario.sweep.param, "track.amplitude");
+    assert_eq!(
+        (app.scenario.sweep.from, app.scenario.sweep.to),
+        (0.0, 0.01)
+    );
+    let sweep = solver_jobs(&press(&mut app, KeyCode::Char('4')))
+        .into_iter()
+        .find(|j| j.kind == JobKind::Sweep)
+        .cloned()
+        .expect("the map starts the sweep");
+    for message in perform_sweep(&sweep) {
+        update(&mut app, message);
+    }
+    assert_eq!(app.sweep.values, [0.0, 0.005, 0.01]);
+    assert_eq!(app.sweep.done, 3);
+    let screen = render_text(&app, 120, 40);
+    assert!(
+        screen.contains("Separation map: amplitude a against x/L")
+            && screen.contains("amplitude a (mm)"),
+        "{screen}"
+    );
+}
