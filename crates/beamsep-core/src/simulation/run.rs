@@ -263,3 +263,50 @@ impl Run {
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::scenario::{ContactLaw, Scenario};
+    use crate::simulation::{RunOptions, simulate};
+
+    /// In bilateral contact the wheel rides on the running surface: at every sample on the beam w_load − Σψq, the
+    /// surface less the beam's own deflection there (from the modal coordinates kept at the same instants), is the
+    /// profile the run reports, and a random profile starts from 0 at the entry (it meets the level approach).
+    #[test]
+    fn the_running_surface_less_the_beam_is_the_track_height() {
+        let mut s = Scenario::default();
+        s.contact.law = ContactLaw::Bilateral;
+        s.set("track.profile", "random").unwrap();
+        s.set("track.class", "german-high").unwrap();
+        let options = RunOptions {
+            samples: 201,
+            modal_samples: 201,
+            ..RunOptions::default()
+        };
+        let run = simulate(&s, &options).unwrap();
+        assert!(!run.track_is_level());
+        assert_eq!(run.track_height(0.0), 0.0);
+        let (n, length) = (run.modes.count(), run.modes.length());
+        let mut psi = vec![0.0; n];
+        let mut peak = 0.0_f64;
+        for k in 0..run.series.len() {
+            let xi = run.series.xi[k];
+            if !(0.0..=1.0).contains(&xi) {
+                continue;
+            }
+            assert_eq!(run.modal.t[k], run.series.t[k]);
+            run.modes.values(xi * length, &mut psi);
+            let q = &run.modal.q[k * n..(k + 1) * n];
+            let beam: f64 = psi.iter().zip(q).map(|(p, q)| p * q).sum();
+            let r = run.track_height(xi * length);
+            peak = peak.max(r.abs());
+            assert!(
+                (run.series.w_load[k] - beam - r).abs() < 1e-12,
+                "x/L {xi}: w_load {} − w {beam} ≠ r {r}",
+                run.series.w_load[k]
+            );
+            assert_eq!(run.series.u[k], run.series.w_load[k], "in contact");
+        }
+        assert!(peak > 1e-5, "the profile is not level: {peak}");
+    }
+}
