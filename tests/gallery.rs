@@ -1,6 +1,8 @@
 //! The README's gallery: one explorer frame per figure preset of the paper, kept in sync with what the program draws,
 //! then frames of the train presets (`two-axle`: all wheels' trajectories and the shape with both wheels on the beam;
-//! `hslm-a1`: the shape with several axles on the span). Each frame is also pinned as an insta snapshot; beside a
+//! `hslm-a1`: the shape with several axles on the span) and the track presets' trajectory frames, with the profile
+//! r(x) drawn under the wheel (their own views are the contact force and a 72-run map, which would make this test
+//! slow). Each frame is also pinned as an insta snapshot; beside a
 //! figure preset's frame the README shows its SVG figure (written into `docs/figures` by `tests/figures.rs`).
 //!
 //! Cost: `hslm-a1` runs 50 axles over 10 modes for 7.6 s of simulated time at the explorer's 2001 samples, about 1 s
@@ -24,8 +26,9 @@ use beamsep::tui::runtime::settle;
 use beamsep::tui::view::render_text;
 use beamsep::view_section::{View, ViewName};
 
-/// The frames of the train presets: the preset, the view, the playback instant (s) and what the frame shows.
-const TRAIN_FRAMES: [(&str, ViewName, f64, &str); 3] = [
+/// The frames of the presets beyond the paper (trains, track profiles): the preset, the view, the playback instant
+/// (s) and what the frame shows.
+const EXTRA_FRAMES: [(&str, ViewName, f64, &str); 5] = [
     (
         "two-axle",
         ViewName::Trajectory,
@@ -43,6 +46,18 @@ const TRAIN_FRAMES: [(&str, ViewName, f64, &str); 3] = [
         ViewName::Shape,
         1.0,
         "the beam at 1 s, the axles on the span drawn, those to come and gone greyed at its ends",
+    ),
+    (
+        "track-bump",
+        ViewName::Trajectory,
+        0.0,
+        "the wheel's u and the running surface w + r under it, the bump's profile r(x) dotted",
+    ),
+    (
+        "track-random",
+        ViewName::Trajectory,
+        0.0,
+        "the wheel's u and the running surface w + r under it, the random profile r(x) dotted",
     ),
 ];
 
@@ -91,11 +106,11 @@ fn gallery() -> String {
         ));
     }
     let all = presets::built_in();
-    for (name, open, time, shows) in TRAIN_FRAMES {
+    for (name, open, time, shows) in EXTRA_FRAMES {
         let preset = all
             .iter()
             .find(|p| p.name == name)
-            .expect("a built-in train preset");
+            .expect("a built-in preset");
         let view = View {
             open,
             playback_time: time,
@@ -103,11 +118,15 @@ fn gallery() -> String {
         };
         let frame = frame_of(preset, view);
         let view_name = open.name();
+        if name.starts_with("track") {
+            assert!(frame.contains("track r(x)"), "{name} draws its profile");
+        }
         insta::assert_snapshot!(format!("{name}_{view_name}"), frame);
         text.push_str(&format!(
-            "### {name}, {view_name} view: {shows}\n\n{}\n\n`beamsep tui --preset presets/{name}.toml`, then `{}` for this view (`W` cycles the wheels)\n\n```text\n{}\n```\n\n",
+            "### {name}, {view_name} view: {shows}\n\n{}\n\n`beamsep tui --preset presets/{name}.toml`, then `{}` for this view{}\n\n```text\n{}\n```\n\n",
             preset.description,
             ViewName::ALL.iter().position(|v| *v == open).map_or(0, |i| i + 1),
+            if name.starts_with("track") { "" } else { " (`W` cycles the wheels)" },
             frame.trim_end(),
         ));
     }

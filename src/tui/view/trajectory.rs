@@ -1,10 +1,14 @@
 //! View 2: the unsprung mass's displacement u and the beam's deflection w under it against x/L (the paper's Fig. 3):
 //! where u rises above w the oscillator is in flight. For a train, one wheel (against its own x/L) or all of them,
-//! each marked with its number (`W` cycles).
+//! each marked with its number (`W` cycles). On a track profile w is the running surface w + r under the wheel, and
+//! the profile r(x) itself is drawn under the curves as a dotted trace, "track r(x)".
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
+use ratatui::widgets::GraphType;
+
+use beamsep_core::simulation::Run;
 
 use super::super::app::{App, ShownRun, WheelChoice};
 use super::chart::{self, Curve, Plot, against_xi, glyph, legend, shown_runs, y_extent};
@@ -12,25 +16,110 @@ use super::number::{percent, quantity};
 use super::wheels::{self, Trace};
 use super::{Theme, panel, truncate};
 
+/// The points over which the legend finds the profile's largest |r|.
+const PEAK_POINTS: usize = 2001;
+
+/// A profile whose largest |r| is below this share of the u, w curves' range is drawn magnified by a power of ten.
+const SMALL_PROFILE: f64 = 0.05;
+
+/// The track profile r(x) of `run` (m) at `points` even x/L over `x_range` within the beam, or None on a level
+/// track.
+pub fn track_points(run: &Run, x_range: [f64; 2], points: usize) -> Option<Vec<(f64, f64)>> {
+    if run.track_is_level() {
+        return None;
+    }
+    let length = run.modes.length();
+    let (from, to) = (x_range[0].max(0.0), x_range[1].min(1.0));
+    let count = points.max(2);
+    Some(
+        (0..count)
+            .map(|i| {
+                let xi = from + (to - from) * i as f64 / (count - 1) as f64;
+                (xi, run.track_height(xi * length))
+            })
+            .collect(),
+    )
+}
+
+/// The power of ten (1, 10, 100, …) that magnifies a profile of largest |r| `peak` to between a twentieth and a
+/// half of `span`, the range of the curves drawn with it; 1 when it is not that small. A power of ten keeps the
+/// trace's values readable off the axis (r is the tick value over the factor).
+pub fn magnification(peak: f64, span: f64) -> f64 {
+    if !(peak > 0.0 && span.is_finite()) || peak >= SMALL_PROFILE * span {
+        return 1.0;
+    }
+    10f64.powf((span / (2.0 * peak)).log10().floor())
+}
+
+/// The main run's track profile as drawn: r at the chart's points and its largest |r| on a finer grid.
+struct Track {
+    points: Vec<(f64, f64)>,
+    peak: f64,
+}
+
 pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let train = app.wheel_count();
     let choice = app.wheel.describe(train);
-    let title = if choice.is_empty() {
-        " 2 Unsprung mass u and beam w under it ".to_string()
+    let runs = shown_runs(app);
+    let track = runs.first().and_then(|shown| {
+        let points = track_points(
+            &shown.run,
+            app.x_range,
+            (usize::from(area.width) * 2).clamp(16, 400),
+        )?;
+        // The profile's peak on a grid of its own, fine enough for a bump's crest whatever the chart's width.
+        let peak = track_points(&shown.run, app.x_range, PEAK_POINTS)
+            .map_or(0.0, |fine| fine.iter().fold(0.0, |m: f64, p| m.max(p.1.abs())));
+        Some(Track { points, peak })
+    });
+    let base = if track.is_some() {
+        " 2 Unsprung mass u and running surface w + r"
     } else {
-        format!(" 2 Unsprung mass u and beam w under it: {choice} (W) ")
+        " 2 Unsprung mass u and beam w under it"
+    };
+    let title = if choice.is_empty() {
+        format!("{base} ")
+    } else {
+        format!("{base}: {choice} (W) ")
     };
     let inner = panel(frame, area, Line::from(title), theme);
-    let runs = shown_runs(app);
     if runs.is_empty() {
         return chart::placeholder(frame, inner, app, theme);
     }
+    let track = track.as_ref();
     let plot = match app.wheel {
-        WheelChoice::All if train > 1 => all_wheels(&runs, inner.width, app, theme),
-        WheelChoice::All => one_wheel(&runs, 0, inner.width, app, theme),
-        WheelChoice::One(k) => one_wheel(&runs, k, inner.width, app, theme),
+        WheelChoice::All if train > 1 => all_wheels(&runs, track, inner.width, app, theme),
+        WheelChoice::All => one_wheel(&runs, 0, track, inner.width, app, theme),
+        WheelChoice::One(k) => one_wheel(&runs, k, track, inner.width, app, theme),
     };
     chart::draw(frame, inner, plot, app, theme);
+}
+
+/// The profile drawn under `curves` (dotted, magnified into view when small), and its legend entry.
+fn track_layer(
+    track: &Track,
+    curves: &mut Vec<Curve>,
+    app: &App,
+    theme: &Theme,
+) -> (Vec<Span<'static>>, String) {
+    let slot = curves.len();
+    let (low, high) = y_extent(&*curves).unwrap_or((0.0, 0.0));
+    let factor = magnification(track.peak, high - low);
+    let scaled = if factor > 1.0 {
+        format!(" ×{factor}")
+    } else {
+        String::new()
+    };
+    let dot = if app.marker().is_ascii() { '.' } else { '·' };
+    let points = track.points.iter().map(|&(xi, r)| (xi, factor * r)).collect();
+    curves.insert(0, Curve::marked(points, slot, GraphType::Line, dot));
+    (
+        vec![
+            Span::styled(dot.to_string(), theme.curve(slot)),
+            Span::raw(format!(" track r(x){scaled}")),
+        ],
+        format!("max |r| {}", quantity(track.peak, "m")),
+    )
 }
 
 /// The largest gap u − w under a wheel (m), positive in flight.
@@ -44,8 +133,16 @@ fn max_gap(trace: &Trace) -> f64 {
 }
 
 /// Wheel `k` of every run drawn: its u and the w under it, a glyph each.
-fn one_wheel(runs: &[&ShownRun], k: usize, width: u16, app: &App, theme: &Theme) -> Plot {
+fn one_wheel(
+    runs: &[&ShownRun],
+    k: usize,
+    track: Option<&Track>,
+    width: u16,
+    app: &App,
+    theme: &Theme,
+) -> Plot {
     let marker = app.marker();
+    let surface = if track.is_some() { "w + r" } else { "w" };
     let mut entries = Vec::new();
     let mut curves = Vec::new();
     for (i, shown) in runs.iter().enumerate() {
@@ -55,7 +152,7 @@ fn one_wheel(runs: &[&ShownRun], k: usize, width: u16, app: &App, theme: &Theme)
             glyph(marker, u_slot, theme),
             Span::raw(" u  "),
             glyph(marker, w_slot, theme),
-            Span::raw(format!(" w  {}", shown.label())),
+            Span::raw(format!(" {surface}  {}", shown.label())),
         ];
         let Some(trace) = wheels::trace(run, k) else {
             entries.push((label, format!("has no wheel {}", k + 1)));
@@ -80,6 +177,9 @@ fn one_wheel(runs: &[&ShownRun], k: usize, width: u16, app: &App, theme: &Theme)
             ],
         );
     }
+    if let Some(track) = track {
+        entries.push(track_layer(track, &mut curves, app, theme));
+    }
     Plot {
         header: legend(entries, width),
         y_range: y_extent(&curves).unwrap_or((-1.0, 1.0)),
@@ -91,7 +191,13 @@ fn one_wheel(runs: &[&ShownRun], k: usize, width: u16, app: &App, theme: &Theme)
 
 /// Every wheel of the main run, each against its own x/L: w under it in the fine glyph, u in its number, both in the
 /// wheel's colour.
-fn all_wheels(runs: &[&ShownRun], width: u16, app: &App, theme: &Theme) -> Plot {
+fn all_wheels(
+    runs: &[&ShownRun],
+    track: Option<&Track>,
+    width: u16,
+    app: &App,
+    theme: &Theme,
+) -> Plot {
     let main = runs[0];
     let run = &main.run;
     let train = wheels::count(run);
@@ -155,6 +261,10 @@ fn all_wheels(runs: &[&ShownRun], width: u16, app: &App, theme: &Theme) -> Plot 
     }
     let mut curves = w_curves;
     curves.extend(u_curves);
+    if let Some(track) = track {
+        let entry = track_layer(track, &mut curves, app, theme);
+        header.extend(legend(vec![entry], width));
+    }
     Plot {
         header,
         y_range: y_extent(&curves).unwrap_or((-1.0, 1.0)),
@@ -166,4 +276,27 @@ fn all_wheels(runs: &[&ShownRun], width: u16, app: &App, theme: &Theme) -> Plot 
 
 fn plural(n: usize) -> &'static str {
     if n == 1 { "" } else { "s" }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_small_profile_is_magnified_by_a_power_of_ten_into_view() {
+        // Comparable to the curves: as it is.
+        assert_eq!(magnification(5e-3, 6e-3), 1.0);
+        assert_eq!(magnification(0.05, 1.0), 1.0);
+        // 0.3 mm against 25 mm: ×10 brings it to 3 mm, between a twentieth and a half of the range.
+        assert_eq!(magnification(0.3e-3, 25e-3), 10.0);
+        for (peak, span) in [(0.3e-3, 25e-3), (1e-6, 1e-3), (0.049, 1.0), (2e-9, 1.0)] {
+            let scaled = magnification(peak, span) * peak;
+            assert!(
+                (SMALL_PROFILE * span..=0.5 * span).contains(&scaled),
+                "{peak} in {span}: {scaled}"
+            );
+        }
+        assert_eq!(magnification(0.0, 1.0), 1.0);
+        assert_eq!(magnification(1e-3, f64::NAN), 1.0);
+    }
 }

@@ -3,6 +3,7 @@
 use serde::Serialize;
 
 use crate::modes::ModeShapes;
+use crate::track::Profile;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -188,6 +189,12 @@ pub struct Run {
     /// The modal coordinates at the instants [`RunOptions::modal_samples`](super::RunOptions) asked for.
     #[serde(skip)]
     pub modal: ModalSnapshots,
+    /// The track profile the wheels ran on, and the height subtracted from its r (a random profile's at the entry),
+    /// for drawing the running surface: see [`Run::track_height`].
+    #[serde(skip)]
+    pub profile: Profile,
+    #[serde(skip)]
+    pub profile_origin: f64,
 }
 
 /// All N modal coordinates q (m) at uniform instants of the traverse, for drawing the whole beam.
@@ -200,6 +207,17 @@ pub struct ModalSnapshots {
 }
 
 impl Run {
+    /// The running surface's height r(x) above the beam's axis (m) at x (m from the entry) as the wheels met it
+    /// (docs/model.md "Track profiles"); 0 everywhere on a level track.
+    pub fn track_height(&self, x: f64) -> f64 {
+        self.profile.at(x).r - self.profile_origin
+    }
+
+    /// Whether the run's track is level (r = 0 everywhere).
+    pub fn track_is_level(&self) -> bool {
+        self.profile.is_level()
+    }
+
     /// The beam's deflection w(x) (m) at `points` evenly spaced x/L from 0 to 1, at time `t` (s): the modal
     /// coordinates are interpolated linearly between the two kept instants around t (exact at a kept instant; q is
     /// continuous, also at an impact). Empty when the run kept no modal coordinates.
@@ -244,4 +262,51 @@ impl Run {
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scenario::{ContactLaw, Scenario};
+    use crate::simulation::{RunOptions, simulate};
+
+    /// In bilateral contact the wheel rides on the running surface: at every sample on the beam w_load − Σψq, the
+    /// surface less the beam's own deflection there (from the modal coordinates kept at the same instants), is the
+    /// profile the run reports, and a random profile starts from 0 at the entry (it meets the level approach).
+    #[test]
+    fn the_running_surface_less_the_beam_is_the_track_height() {
+        let mut s = Scenario::default();
+        s.contact.law = ContactLaw::Bilateral;
+        s.set("track.profile", "random").unwrap();
+        s.set("track.class", "german-high").unwrap();
+        let options = RunOptions {
+            samples: 201,
+            modal_samples: 201,
+            ..RunOptions::default()
+        };
+        let run = simulate(&s, &options).unwrap();
+        assert!(!run.track_is_level());
+        assert_eq!(run.track_height(0.0), 0.0);
+        let (n, length) = (run.modes.count(), run.modes.length());
+        let mut psi = vec![0.0; n];
+        let mut peak = 0.0_f64;
+        for k in 0..run.series.len() {
+            let xi = run.series.xi[k];
+            if !(0.0..=1.0).contains(&xi) {
+                continue;
+            }
+            assert_eq!(run.modal.t[k], run.series.t[k]);
+            run.modes.values(xi * length, &mut psi);
+            let q = &run.modal.q[k * n..(k + 1) * n];
+            let beam: f64 = psi.iter().zip(q).map(|(p, q)| p * q).sum();
+            let r = run.track_height(xi * length);
+            peak = peak.max(r.abs());
+            assert!(
+                (run.series.w_load[k] - beam - r).abs() < 1e-12,
+                "x/L {xi}: w_load {} − w {beam} ≠ r {r}",
+                run.series.w_load[k]
+            );
+            assert_eq!(run.series.u[k], run.series.w_load[k], "in contact");
+        }
+        assert!(peak > 1e-5, "the profile is not level: {peak}");
+    }
 }
