@@ -68,8 +68,9 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
             (usize::from(area.width) * 2).clamp(16, 400),
         )?;
         // The profile's peak on a grid of its own, fine enough for a bump's crest whatever the chart's width.
-        let peak = track_points(&shown.run, app.x_range, PEAK_POINTS)
-            .map_or(0.0, |fine| fine.iter().fold(0.0, |m: f64, p| m.max(p.1.abs())));
+        let peak = track_points(&shown.run, app.x_range, PEAK_POINTS).map_or(0.0, |fine| {
+            fine.iter().fold(0.0, |m: f64, p| m.max(p.1.abs()))
+        });
         Some(Track { points, peak })
     });
     let base = if track.is_some() {
@@ -111,7 +112,11 @@ fn track_layer(
         String::new()
     };
     let dot = if app.marker().is_ascii() { '.' } else { '·' };
-    let points = track.points.iter().map(|&(xi, r)| (xi, factor * r)).collect();
+    let points = track
+        .points
+        .iter()
+        .map(|&(xi, r)| (xi, factor * r))
+        .collect();
     curves.insert(0, Curve::marked(points, slot, GraphType::Line, dot));
     (
         vec![
