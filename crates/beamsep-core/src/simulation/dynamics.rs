@@ -10,16 +10,16 @@ use crate::modes::ModeShapes;
 use crate::scenario::{ContactLaw, GRAVITY, LoadModel, Scenario, ScenarioError, TrackProfile};
 use crate::track::{Coverage, Profile};
 
-/// Whether a wheel touches what it rides on (the beam, or the level ground off it) or flies.
+/// Whether a wheel touches what it rides on (the beam, or the slab off it) or flies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Phase {
     Contact,
     Flight,
 }
 
-/// Where a wheel is: on the approach slab before its entry, on the beam, or on the exit slab after its exit. Off the
-/// beam a wheel rides on rigid level ground in contact (its unsprung mass held at its static level) and does not load
-/// the beam.
+/// Where a wheel is: on the approach slab before its entry, on the beam, or on the exit slab after its exit. The slabs
+/// are rigid ground with the track's running surface r(x) (w ≡ 0): a wheel rides on them in contact or flies, by the
+/// same contact law as on the beam, and does not load the beam (docs/model.md "Track profiles", "The slabs").
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Place {
     Approach,
@@ -53,10 +53,10 @@ pub struct Model {
     /// Some for `contact.law = "hertz"`: then the unsprung mass is its own degree of freedom at all times and the
     /// contact force follows from the compression (docs/model.md "Hertz contact").
     pub(super) hertz: Option<Hertz>,
-    /// The running surface r(x) above the beam's axis on the beam (docs/model.md "Track profiles").
+    /// The running surface r(x) above the beam's axis, on the beam and on the slabs (docs/model.md "Track profiles").
     pub(super) profile: Profile,
-    /// Subtracted from r: a random profile's height at the entry, so that it meets the level approach slab; 0 for the
-    /// others, which are used as given.
+    /// Subtracted from r everywhere: a random profile's height at the entry, so that its surface is at 0 there; 0 for
+    /// the others, which are used as given.
     pub(super) profile_origin: f64,
     /// `train.offsets`: each wheel's distance behind the lead wheel (m), the first 0.
     pub(super) offsets: Vec<f64>,
@@ -134,33 +134,17 @@ impl Model {
                 .map_or(e.origin.clone(), |line| format!("{}:{line}", e.origin)),
             message: e.message,
         };
-        let profile = Profile::build(
-            &scenario.track,
-            Coverage {
-                from: 0.0,
-                to: b.length,
-            },
-        )
-        .map_err(track_error)?;
         let exit_speed = (scenario.speed().powi(2) + 2.0 * o.acceleration * b.length)
             .max(0.0)
             .sqrt();
         let highest = omega.iter().fold(0.0_f64, |m, w| m.max(*w)) / (2.0 * std::f64::consts::PI);
-        profile
-            .check_resolution(scenario.speed().max(exit_speed), highest)
-            .map_err(track_error)?;
-        let profile_origin = if scenario.track.profile == TrackProfile::Random {
-            profile.at(0.0).r
-        } else {
-            0.0
-        };
         let total = o.sprung_mass + o.unsprung_mass;
         let (sprung_mass, unsprung_mass, stiffness, damping, constant_force) = match o.model {
             LoadModel::TwoMass => (o.sprung_mass, o.unsprung_mass, o.stiffness, o.damping, None),
             LoadModel::MovingMass => (0.0, total, 0.0, 0.0, None),
             LoadModel::MovingForce => (0.0, 0.0, 0.0, 0.0, Some(total * GRAVITY)),
         };
-        Ok(Model {
+        let mut model = Model {
             omega_sq: omega.iter().map(|w| w * w).collect(),
             two_zeta_omega: omega.iter().map(|w| 2.0 * b.damping_ratio * w).collect(),
             modes,
@@ -186,11 +170,33 @@ impl Model {
                     exponent: scenario.contact.exponent,
                     damping: scenario.contact.damping,
                 }),
-            profile,
-            profile_origin,
+            profile: Profile::Level,
+            profile_origin: 0.0,
             offsets: scenario.train.offsets.clone(),
             after_exit: scenario.solver.after_exit,
-        })
+        };
+        // The stretch of track the run uses: from the rearmost wheel's start on the approach slab to where the lead
+        // wheel is at the end, past the exit slab's start by the train's length and the free vibration's travel.
+        let last_offset = model.offsets.last().copied().unwrap_or(0.0);
+        let last_exit = model.exit_time_of(model.wheels() - 1);
+        let coverage = Coverage {
+            // + 0.0: a single wheel's stretch starts at 0, not −0.
+            from: -last_offset + 0.0,
+            to: b.length
+                + last_offset
+                + (model.lead_travel(model.end_time()) - model.lead_travel(last_exit)),
+        };
+        let profile = Profile::build(&scenario.track, coverage).map_err(track_error)?;
+        profile
+            .check_resolution(scenario.speed().max(exit_speed), highest)
+            .map_err(track_error)?;
+        model.profile_origin = if scenario.track.profile == TrackProfile::Random {
+            profile.at(0.0).r
+        } else {
+            0.0
+        };
+        model.profile = profile;
+        Ok(model)
     }
 
     pub(super) fn layout(&self) -> Layout {
@@ -274,29 +280,30 @@ impl Model {
         self.sprung_mass > 0.0
     }
 
-    /// The level u of a wheel at rest on rigid ground: 0, or with a Hertz contact −δ₀, the static compression
-    /// δ₀ = ((m_s + m_u) g / k_H)^(1/n) (the ground is rigid and level; the wheel is held there off the beam).
+    /// The level u of a wheel at rest on rigid level ground: 0, or with a Hertz contact −δ₀, the static compression
+    /// δ₀ = ((m_s + m_u) g / k_H)^(1/n).
     pub(super) fn ground_level(&self) -> f64 {
         self.hertz
             .map_or(0.0, |h| -h.static_compression(self.weight()))
     }
 
-    /// Initial state: beam at rest, every wheel in static equilibrium on the level (the lead wheel at the entry, the
-    /// others on the approach): u = ground level, z = u − m_s g/k.
+    /// Initial state: beam at rest, every wheel standing on the running surface where it starts (the lead wheel at
+    /// the entry, the others on the approach slab; docs/model.md "Track profiles", "Start"): u = ground level + r(x_k),
+    /// u̇ = ẋ r′(x_k), the sprung mass at its static offset above it, z = u − m_s g/k, ż = u̇. On level track this is the
+    /// static equilibrium.
     pub(super) fn initial_state(&self) -> DVector<f64> {
         let layout = self.layout();
         let mut y = DVector::zeros(layout.dimension());
         let ground = self.ground_level();
+        let xd = self.velocity(0.0);
         for k in 0..layout.wheels {
-            // The lead wheel starts at the entry, on the track profile's height there (docs/model.md "Track profiles").
-            let u = if k == 0 {
-                ground + self.profile.at(0.0).r - self.profile_origin
-            } else {
-                ground
-            };
+            let r = self.profile.at(self.wheel_travel(k, 0.0));
+            let u = ground + r.r - self.profile_origin;
             y[layout.u(k)] = u;
+            y[layout.ud(k)] = xd * r.slope;
             if self.has_sprung_mass() {
                 y[layout.z(k)] = u - self.sprung_mass * GRAVITY / self.stiffness;
+                y[layout.zd(k)] = y[layout.ud(k)];
             }
         }
         y
@@ -334,13 +341,26 @@ impl Model {
                 - dp * (2.0 * xd * qd + xdd * q)
                 - xd * xd * ddp * q;
         }
-        // The track profile (docs/model.md "Track profiles"): the surface is w + r, its rate gains ẋr′ and its
-        // acceleration ẋ²r″ + ẍr′, so the contact force, the gap, a landing and a Hertz compression all see it.
+        self.add_profile(t, x, &mut s);
+        s
+    }
+
+    /// The sums under a wheel at x (m) on a slab (x < 0 or x > L): rigid ground, w ≡ 0 with no modal part (ΨΨᵀ = 0,
+    /// so the wheel is decoupled from the beam and a landing there meets an infinite mass), and the running surface.
+    pub(super) fn slab_sums(&self, t: f64, x: f64) -> PointSums {
+        let mut s = PointSums::default();
+        self.add_profile(t, x, &mut s);
+        s
+    }
+
+    /// The track profile under a wheel at x (docs/model.md "Track profiles"): the surface is w + r, its rate gains ẋr′
+    /// and its acceleration ẋ²r″ + ẍr′, so the contact force, the gap, a landing and a Hertz compression all see it.
+    fn add_profile(&self, t: f64, x: f64, s: &mut PointSums) {
+        let (xd, xdd) = (self.velocity(t), self.acceleration);
         let r = self.profile.at(x);
         s.w += r.r - self.profile_origin;
         s.w_dot += xd * r.slope;
         s.free_accel_deficit -= xd * xd * r.curvature + xdd * r.slope;
-        s
     }
 
     /// Spring + damper force on wheel k's unsprung mass (N), k(z − u) + c(ż − u̇), upward positive.
@@ -359,8 +379,8 @@ impl Model {
             + self.unsprung_mass * GRAVITY
     }
 
-    /// The force the ground presses wheel k with off the beam (N): what balances the unsprung mass held at its level,
-    /// m_u g − k(z − u) − c(ż − u̇) (u̇ = 0); for a moving force, P.
+    /// The force the ground presses wheel k with while it rests off the beam ([`Dynamics::rests_off_beam`]): what
+    /// balances the unsprung mass held at its level, m_u g − k(z − u) − c(ż − u̇) (u̇ = 0); for a moving force, P.
     pub(super) fn ground_force(&self, y: &DVector<f64>, k: usize) -> f64 {
         if let Some(force) = self.constant_force {
             return force;
@@ -490,12 +510,23 @@ impl<'m> Dynamics<'m> {
         &self.psi[k * n..(k + 1) * n]
     }
 
-    /// Whether wheel k is held on the beam by a rigid contact (u = w), so that its u slots are not integrated.
+    /// Whether wheel k is held by a rigid contact on the surface under it, the beam's (u = w + r) or a slab's
+    /// (u = r), so that its u slots are not integrated.
     pub(super) fn rigidly_held(&self, k: usize) -> bool {
-        self.places[k] == Place::OnBeam
-            && self.phases[k] == Phase::Contact
+        self.phases[k] == Phase::Contact
             && self.model.hertz.is_none()
             && self.model.constant_force.is_none()
+            && !self.rests_off_beam(k)
+    }
+
+    /// Whether wheel k rests off the beam with nothing to follow: a moving force, or any wheel on the slabs of a level
+    /// track, held at its static level (u = 0, with a Hertz contact −δ₀; u̇ = 0) in contact, with no events there (a
+    /// level slab excites nothing; so a level track runs exactly as it did before the slabs carried the profile, and
+    /// the modal stepper, which knows no slabs, sees the same model). Over a profile every other wheel off the beam
+    /// rides its slab's surface by its contact law.
+    pub(super) fn rests_off_beam(&self, k: usize) -> bool {
+        let m = self.model;
+        self.places[k] != Place::OnBeam && (m.constant_force.is_some() || m.profile.is_level())
     }
 
     /// Every wheel's sums and values at (t, y), into `sums` and `values`.
@@ -505,21 +536,28 @@ impl<'m> Dynamics<'m> {
         let n = l.n;
         self.set.clear();
         for k in 0..l.wheels {
-            if self.places[k] != Place::OnBeam {
+            if self.rests_off_beam(k) {
                 self.sums[k] = PointSums::default();
                 self.values[k] = PointValues::default();
                 continue;
             }
-            let x = m.wheel_travel(k, t).clamp(0.0, m.length);
+            let on_beam = self.places[k] == Place::OnBeam;
             let range = k * n..(k + 1) * n;
-            let s = m.point_sums(
-                t,
-                x,
-                y,
-                &mut self.psi[range.clone()],
-                &mut self.dpsi[range.clone()],
-                &mut self.ddpsi[range],
-            );
+            let s = if on_beam {
+                let x = m.wheel_travel(k, t).clamp(0.0, m.length);
+                m.point_sums(
+                    t,
+                    x,
+                    y,
+                    &mut self.psi[range.clone()],
+                    &mut self.dpsi[range.clone()],
+                    &mut self.ddpsi[range],
+                )
+            } else {
+                // A slab has no modes: Ψ = 0 there, so the wheel's impulses and forces never reach the beam.
+                self.psi[range].fill(0.0);
+                m.slab_sums(t, m.wheel_travel(k, t))
+            };
             self.sums[k] = s;
             let free = (y[l.u(k)] - s.w, y[l.ud(k)] - s.w_dot);
             self.values[k] = if let Some(force) = m.constant_force {
@@ -536,6 +574,14 @@ impl<'m> Dynamics<'m> {
                     force: hertz.force(-free.0, -free.1),
                     gap: free.0,
                     gap_rate: free.1,
+                }
+            } else if self.phases[k] == Phase::Contact && !on_beam {
+                // Rigid ground: f = b, the closed form with ΨΨᵀ = 0 (kept out of the coupled solve, which it would
+                // not change).
+                PointValues {
+                    w: s.w,
+                    force: m.rigid_numerator(y, k, &s),
+                    ..PointValues::default()
                 }
             } else if self.phases[k] == Phase::Contact {
                 self.set.push(k);
@@ -676,9 +722,10 @@ impl OdeSystem for Dynamics<'_> {
             }
         }
         for k in 0..l.wheels {
-            let on_beam = self.places[k] == Place::OnBeam;
-            // Off the beam the unsprung mass is held at its level on the ground; on it, a rigid contact ties u to w.
-            let free_mass = on_beam && (self.phases[k] == Phase::Flight || m.hertz.is_some());
+            // A rigid contact ties u to the surface under the wheel (beam or slab); a wheel resting off the beam is held
+            // at its level; in flight or with a Hertz contact the unsprung mass is free.
+            let free_mass =
+                !self.rests_off_beam(k) && (self.phases[k] == Phase::Flight || m.hertz.is_some());
             let (u, u_dot) = if self.rigidly_held(k) {
                 (self.sums[k].w, self.sums[k].w_dot)
             } else if free_mass {

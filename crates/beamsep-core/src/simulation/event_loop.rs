@@ -508,9 +508,10 @@ impl<'m, 'o> Simulation<'m, 'o> {
         ));
     }
 
-    /// Whether wheel k can have an event now: on the beam, and in flight or under a law that lets it separate.
+    /// Whether wheel k can have an event now: on the beam or riding a slab, and in flight or under a law that lets it
+    /// separate.
     fn may_have_event(&self, k: usize) -> bool {
-        self.dynamics.places[k] == Place::OnBeam
+        !self.dynamics.rests_off_beam(k)
             && (self.dynamics.phases[k] == Phase::Flight || self.model.law.allows_separation())
     }
 
@@ -677,7 +678,23 @@ impl<'m, 'o> Simulation<'m, 'o> {
     /// again, unless it would leave slower than `contact.stick_speed`: then it stays held, with its small pulling
     /// impulse (without that rule two wheels close together release each other at every landing, and their landings
     /// chatter forever). One wheel landing alone has the closed form (Eq. 18) of [`Impact::landing`].
+    ///
+    /// A wheel landing on a slab meets rigid ground (ΨΨᵀ = 0, an infinite point mass): its impulse is the closed form
+    /// with 1/M = 0, p = m_u (1 + e)(ẇ − u̇)⁻ with ẇ the slab surface's rate ẋ r′, and it touches no other wheel.
     fn land(&mut self, t: f64, y: &mut DVector<f64>, landing: &[usize]) {
+        let (on_beam, on_slab): (Vec<usize>, Vec<usize>) = landing
+            .iter()
+            .partition(|&&k| self.dynamics.places[k] == Place::OnBeam);
+        for k in on_slab {
+            self.land_on(t, y, &[k]);
+        }
+        if !on_beam.is_empty() {
+            self.land_on(t, y, &on_beam);
+        }
+    }
+
+    /// [`Simulation::land`] of wheels all on the beam, or of one wheel on a slab.
+    fn land_on(&mut self, t: f64, y: &mut DVector<f64>, landing: &[usize]) {
         let l = self.layout;
         let m = self.model;
         if m.law == ContactLaw::VelocityMatching {
@@ -706,8 +723,11 @@ impl<'m, 'o> Simulation<'m, 'o> {
                     .bounces
             })
             .collect();
+        let on_beam = self.dynamics.places[landing[0]] == Place::OnBeam;
         let mut held: Vec<usize> = (0..l.wheels)
-            .filter(|&k| self.dynamics.rigidly_held(k))
+            .filter(|&k| {
+                on_beam && self.dynamics.places[k] == Place::OnBeam && self.dynamics.rigidly_held(k)
+            })
             .collect();
         if let ([k], []) = (landing, held.as_slice()) {
             // The closed form, as one wheel always had it (q̇⁺ = q̇⁻ − p Ψᵀ/(ρAL), u̇⁺ = u̇⁻ + p/m_u, Eq. 14, 16).
@@ -837,16 +857,21 @@ impl<'m, 'o> Simulation<'m, 'o> {
         self.open_flight(t, k);
     }
 
-    /// Opens wheel k's flight interval at t, to its exit.
+    /// Opens wheel k's flight interval at t, to its exit (on the exit slab: to the end of the run).
     fn open_flight(&mut self, t: f64, k: usize) {
         let xi = self.wheel_xi(k, t);
+        let (xi_end, t_end) = if self.dynamics.places[k] == Place::Left {
+            (self.wheel_xi(k, self.t_end), self.t_end)
+        } else {
+            (1.0, self.model.exit_time_of(k).min(self.t_end))
+        };
         self.open[k] = Some(self.run.separations.len());
         self.run.separations.push(Interval {
             wheel: k,
             xi_start: xi,
-            xi_end: 1.0,
+            xi_end,
             t_start: t,
-            t_end: self.model.exit_time_of(k).min(self.t_end),
+            t_end,
         });
     }
 
@@ -873,41 +898,68 @@ impl<'m, 'o> Simulation<'m, 'o> {
         }
     }
 
-    /// A wheel enters or leaves the beam at t (README "Trains").
+    /// A wheel enters or leaves the beam at t (README "Trains", docs/model.md "The slabs").
     ///
-    /// Entry: the wheel comes off the level approach with u at its ground level and u̇ = 0 onto the beam's end, where
-    /// w = 0 but the beam may be sloped and moving, ẇ = ẋw′(0). With a Hertz contact or a moving force it is on the
-    /// beam at once, in contact. With a rigid contact, if the beam's surface runs away below it (ẇ < 0) it enters in
-    /// flight (a separation at x/L = 0) under the laws that allow one; if it comes up at it (ẇ > 0) the entry is a
-    /// landing by the contact law (with the other wheels held); bilateral contact takes the beam's velocity without an
-    /// impulse. Exit: the wheel goes on the exit slab: u back to its ground level, u̇ = 0, in contact, no longer
-    /// loading the beam; a flight open then ends at the exit, and no event is recorded.
+    /// Entry: the wheel comes off the approach slab onto the beam's end, where w = 0 but the beam may be sloped and
+    /// moving: the surface's rate jumps by ẋw′(0) (the profile r is continuous across the entry). With a Hertz contact
+    /// or a moving force it is on the beam at once, its state and phase unchanged. With a rigid contact a wheel in
+    /// flight flies on; one in contact, if the beam's surface runs away below it (its rate below the wheel's) enters
+    /// in flight (a separation at x/L = 0) under the laws that allow one; if it comes up at it the entry is a landing
+    /// by the contact law (with the other wheels held); bilateral contact takes the beam's velocity without an impulse.
+    /// Exit: the wheel goes on the exit slab, no longer loading the beam: a rigid-law wheel (or a Hertz one on a level
+    /// track) is set on the slab's surface there, u = r (plus the Hertz static level), u̇ = ẋr′, in contact, as by
+    /// velocity matching (a flight open then ends at the exit, and no event is recorded); it may leave the slab
+    /// afterwards. A Hertz wheel over a profile keeps its state, its compression now taken against the slab.
     fn transition(&mut self, t: f64, y: &mut DVector<f64>, tr: Transition) {
         let l = self.layout;
         let k = tr.wheel;
+        let m = self.model;
+        let rigid = m.hertz.is_none() && m.constant_force.is_none();
         match tr.to {
             Place::Left => {
                 self.dynamics.places[k] = Place::Left;
+                if m.hertz.is_some() && !self.dynamics.rests_off_beam(k) {
+                    if let Some(open) = self.open[k] {
+                        let xi_end = self.wheel_xi(k, self.t_end);
+                        let interval = &mut self.run.separations[open];
+                        interval.t_end = self.t_end;
+                        interval.xi_end = xi_end;
+                    }
+                    return;
+                }
                 self.dynamics.phases[k] = Phase::Contact;
                 self.open[k] = None;
-                y[l.u(k)] = self.model.ground_level();
-                y[l.ud(k)] = 0.0;
+                self.dynamics.evaluate(t, y);
+                let s = self.dynamics.sums[k];
+                y[l.u(k)] = s.w + m.ground_level();
+                y[l.ud(k)] = s.w_dot;
+                if rigid {
+                    self.leave_while_pulling(t, y);
+                }
             }
             Place::OnBeam => {
+                // The wheel's rate on the approach slab: the surface's if it rides it, else its own.
+                self.dynamics.evaluate(t, y);
+                let before = if self.dynamics.rigidly_held(k) {
+                    self.dynamics.sums[k].w_dot
+                } else {
+                    y[l.ud(k)]
+                };
                 self.dynamics.places[k] = Place::OnBeam;
-                self.dynamics.phases[k] = Phase::Contact;
-                let rigid = self.model.hertz.is_none() && self.model.constant_force.is_none();
-                if !rigid || self.model.law == ContactLaw::Bilateral {
+                if !rigid || self.dynamics.phases[k] == Phase::Flight {
+                    return;
+                }
+                if m.law == ContactLaw::Bilateral {
                     return;
                 }
                 self.dynamics.evaluate(t, y);
                 let s = self.dynamics.sums[k];
-                if s.w_dot == 0.0 {
+                if s.w_dot == before {
                     return;
                 }
                 y[l.u(k)] = s.w;
-                y[l.ud(k)] = 0.0;
-                if s.w_dot < 0.0 {
+                y[l.ud(k)] = before;
+                if s.w_dot < before {
                     self.start_flight(t, k);
                     return;
                 }
@@ -989,12 +1041,11 @@ impl<'m, 'o> Simulation<'m, 'o> {
     fn finish_record(&mut self, t: f64, y: &DVector<f64>) {
         let l = self.layout;
         for k in 0..l.wheels {
-            let on_beam = self.dynamics.places[k] == Place::OnBeam;
             let v = self.dynamics.values[k];
-            let (u, force) = if on_beam {
-                (v.w + v.gap, v.force)
-            } else {
+            let (u, force) = if self.dynamics.rests_off_beam(k) {
                 (y[l.u(k)], self.model.ground_force(y, k))
+            } else {
+                (v.w + v.gap, v.force)
             };
             let z = if self.model.has_sprung_mass() {
                 y[l.z(k)]

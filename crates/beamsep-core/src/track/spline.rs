@@ -196,8 +196,8 @@ impl FileProfile {
                 origin,
                 None,
                 format!(
-                    "covers x from {first} to {last} m, but the run covers {} to {} m (the approach slab, the beam \
-                     and the train's length): extend the file",
+                    "covers x from {first} to {last} m, but the run covers {} to {} m (the approach slab the rear \
+                     wheel starts on, the beam, and the exit slab as far as the lead wheel goes): extend the file",
                     coverage.from, coverage.to
                 ),
             ));
