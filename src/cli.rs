@@ -157,6 +157,9 @@ impl ScenarioArgs {
                 scenario.assign(key, value)
             }
             .with_context(|| format!("--set {assignment}"))?;
+            if key == "track.file" {
+                presets::resolve_track_file(&mut scenario, Path::new(""));
+            }
         }
         if let Err(error) = scenario.validate() {
             let named: Vec<String> = self

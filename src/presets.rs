@@ -158,12 +158,27 @@ pub fn load_file_with_text(path: &Path) -> Result<LoadedPreset, PresetError> {
             message: "the file is empty (a preset needs at least a name or one section)".into(),
         });
     }
-    let (scenario, view) = parse(&text, &origin)?;
+    let (mut scenario, view) = parse(&text, &origin)?;
+    resolve_track_file(&mut scenario, path.parent().unwrap_or(Path::new("")));
     Ok(LoadedPreset {
         scenario,
         view,
         text,
     })
+}
+
+/// Resolves a relative `track.file` against `base`, to an absolute path: a preset file's profile is named from the
+/// preset's folder (so that a study's folder runs from anywhere), a `--set track.file=…` from the working directory
+/// (`base` empty). The absolute path then names the file in every error and in a run's `scenario`, and means the same
+/// file wherever that scenario is saved again. An empty or absolute path is left as it is.
+pub fn resolve_track_file(scenario: &mut Scenario, base: &Path) {
+    let file = Path::new(&scenario.track.file);
+    if scenario.track.file.is_empty() || file.is_absolute() {
+        return;
+    }
+    let joined = base.join(file);
+    let resolved = std::path::absolute(&joined).unwrap_or(joined);
+    scenario.track.file = resolved.to_string_lossy().into_owned();
 }
 
 /// The `.toml` files of a folder, each read (or its error), sorted by name. A missing folder lists nothing.

@@ -1061,3 +1061,105 @@ fn train_hslm_prints_a_train_section_that_parses_to_the_generator_offsets() {
     assert!(!output.status.success());
     assert!(stderr(&output).contains("A1, A2"), "{}", stderr(&output));
 }
+
+/// A sine profile every 1 cm over the paper's beam, as `x, r` rows.
+fn profile_csv() -> String {
+    let mut text = String::from("x, r\n");
+    for i in 0..=450 {
+        let x = i as f64 / 100.0;
+        text.push_str(&format!(
+            "{x}, {}\n",
+            0.001 * (2.0 * std::f64::consts::PI * x / 2.25).sin()
+        ));
+    }
+    text
+}
+
+/// A preset's relative `track.file` names a file beside the preset, wherever the command runs; a `--set track.file`
+/// names one from the working directory. The run over `study/rough.csv` given either way (from the preset in
+/// `study/`, by `--set` from the scratch folder, by an absolute path) is the same run, and a missing file's error
+/// names the path it was resolved to.
+#[test]
+fn a_relative_track_file_is_read_from_the_preset_folder_and_a_set_one_from_the_working_directory() {
+    let scratch = Scratch::new("track-file");
+    std::fs::create_dir_all(scratch.path().join("study")).unwrap();
+    scratch.write("study/rough.csv", &profile_csv());
+    scratch.write(
+        "study/rough.toml",
+        "name = \"rough\"\n[track]\nprofile = \"file\"\nfile = \"rough.csv\"\n",
+    );
+    let summary = |output: &Output| {
+        assert!(output.status.success(), "{}", stderr(output));
+        let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+        json["summary"].clone()
+    };
+    let from_preset = run(
+        scratch.path(),
+        &["run", "--preset", "study/rough.toml", "--samples", "2"],
+    );
+    // The same preset from inside its folder, and the file by --set from the scratch folder and by absolute path.
+    let inside = run(
+        &scratch.path().join("study"),
+        &["run", "--preset", "rough.toml", "--samples", "2"],
+    );
+    let by_set = run(
+        scratch.path(),
+        &[
+            "run",
+            "--set",
+            "track.profile=file",
+            "--set",
+            "track.file=study/rough.csv",
+            "--samples",
+            "2",
+        ],
+    );
+    let absolute = scratch.path().join("study/rough.csv");
+    let by_absolute = run(
+        &std::env::temp_dir(),
+        &[
+            "run",
+            "--set",
+            "track.profile=file",
+            "--set",
+            &format!("track.file={}", absolute.display()),
+            "--samples",
+            "2",
+        ],
+    );
+    let reference = summary(&by_absolute);
+    assert_ne!(
+        reference["max_contact_force"],
+        summary(&run(scratch.path(), &["run", "--samples", "2"]))["max_contact_force"],
+        "the profile changes the run"
+    );
+    for output in [&from_preset, &inside, &by_set] {
+        assert_eq!(summary(output), reference);
+    }
+    // A preset naming a missing file: the error names it beside the preset.
+    scratch.write(
+        "study/missing.toml",
+        "[track]\nprofile = \"file\"\nfile = \"gone.csv\"\n",
+    );
+    let output = run(scratch.path(), &["run", "--preset", "study/missing.toml"]);
+    let resolved = scratch.path().join("study").join("gone.csv");
+    assert_refused(
+        &output,
+        &[&format!("{}: cannot read the profile", resolved.display())],
+    );
+    // By --set, from the working directory: run in study/, the same missing file.
+    let output = run(
+        &scratch.path().join("study"),
+        &[
+            "run",
+            "--set",
+            "track.profile=file",
+            "--set",
+            "track.file=gone.csv",
+        ],
+    );
+    assert_refused(
+        &output,
+        &[&format!("{}: cannot read the profile", resolved.display())],
+    );
+}
