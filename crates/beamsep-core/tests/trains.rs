@@ -357,3 +357,44 @@ fn neighbouring_wheels_do_not_chatter() {
             .any(|e| e.wheel == 1 && e.kind == EventKind::Reattachment)
     );
 }
+
+/// The series of a train is bounded in bytes, not only in samples: a 32-axle train at a million samples would hold
+/// 1.38 GB (65 + 41 × 32 = 1377 bytes a sample) and is refused before anything is allocated, with the size and the
+/// most samples it may have (256 MB / 1377 bytes = 185 911); at that many it is let through (a cancelled run shows it
+/// passed the check without running), and so are one and four wheels at a million samples (65 and 229 MB).
+#[test]
+fn a_train_series_too_large_for_memory_is_refused_with_its_size_and_the_most_samples() {
+    use beamsep_core::simulation::{MAX_SERIES_BYTES, series_bytes_per_sample};
+    let mut s = Scenario::default();
+    s.train.offsets = (0..32).map(|k| 2.5 * k as f64).collect();
+    s.solver.max_events = 1000;
+    let options = |samples| RunOptions {
+        samples,
+        ..RunOptions::default()
+    };
+    let error = simulate(&s, &options(1_000_000)).unwrap_err();
+    assert!(
+        matches!(error, SimError::SeriesTooLarge { .. }),
+        "{error:?}"
+    );
+    assert_eq!(
+        error.to_string(),
+        "samples = 1000000 with 32 wheels would hold 1.38 GB of series (1377 bytes a sample), above the 256 MB a \
+         run may hold: ask for at most 185911 samples (--samples), or fewer wheels"
+    );
+    assert_eq!(series_bytes_per_sample(32), 1377);
+    assert!(185_911 * 1377 <= MAX_SERIES_BYTES && 185_912 * 1377 > MAX_SERIES_BYTES);
+    let cancel = std::sync::atomic::AtomicBool::new(true);
+    for (wheels, samples) in [(32, 185_911), (1, 1_000_000), (4, 1_000_000)] {
+        let mut t = s.clone();
+        t.train.offsets.truncate(wheels);
+        let options = RunOptions {
+            cancel: Some(&cancel),
+            ..options(samples)
+        };
+        assert!(
+            matches!(simulate(&t, &options), Err(SimError::Cancelled)),
+            "{wheels} wheels at {samples} samples"
+        );
+    }
+}

@@ -51,6 +51,8 @@ fn kind_name(kind: EventKind, short: bool) -> &'static str {
         (EventKind::Bounce, _) => "bounce",
         (EventKind::Separation, true) => "leaves",
         (EventKind::Reattachment, true) => "lands",
+        (EventKind::HeldImpulse, false) => "held impulse",
+        (EventKind::HeldImpulse, true) => "held",
     }
 }
 

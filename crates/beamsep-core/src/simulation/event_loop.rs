@@ -111,6 +111,9 @@ pub(super) struct Simulation<'m, 'o> {
     /// Scratch of the extremes' sampling ((EXTREME_SAMPLES + 2) × extremes) and of one evaluation.
     extreme_samples: Vec<f64>,
     extreme_now: Vec<f64>,
+    /// The events that count against `solver.max_events`: separations, landings and bounces (not the `held-impulse`
+    /// records of a landing).
+    phase_events: usize,
     /// Scratch of a landing's impulses: the wheels in the system and their right-hand sides.
     impulse_wheels: Vec<usize>,
     impulse_values: Vec<f64>,
@@ -249,6 +252,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
             extremes: extreme_start,
             extreme_samples: vec![0.0; (EXTREME_SAMPLES + 2) * extremes],
             extreme_now: vec![0.0; extremes],
+            phase_events: 0,
             impulse_wheels: Vec::with_capacity(wheels),
             impulse_values: Vec::with_capacity(wheels),
             exact_flight: closed_form_flight.then(|| {
@@ -345,7 +349,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
                     self.next_transition += 1;
                     self.transition(t, &mut y, tr);
                 }
-                if self.pulling_without_events_left(t, &y) {
+                if !self.run.complete || self.pulling_without_events_left(t, &y) {
                     break;
                 }
                 integrator.reset(&mut self.dynamics, t, &y);
@@ -417,13 +421,14 @@ impl<'m, 'o> Simulation<'m, 'o> {
             self.dynamics.evaluate(t, &y);
             self.observe(&y);
             self.observe_acceleration(t, &y);
-            if self.run.events.len() >= self.max_events {
+            if self.phase_events >= self.max_events {
                 self.stop(t, self.event_bound());
                 break;
             }
             self.apply_events(t, &mut y);
             self.integrate_flight = false;
-            if self.pulling_without_events_left(t, &y) {
+            // A landing that would release more held wheels than events are left stopped the run.
+            if !self.run.complete || self.pulling_without_events_left(t, &y) {
                 break;
             }
             integrator.reset(&mut self.dynamics, t, &y);
@@ -478,7 +483,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
     /// A wheel in rigid contact whose force already pulls would leave again at once; with no event left, the run
     /// stops rather than hold a pulling contact (and says so).
     fn pulling_without_events_left(&mut self, t: f64, y: &DVector<f64>) -> bool {
-        if self.run.events.len() < self.max_events || !self.model.law.allows_separation() {
+        if self.phase_events < self.max_events || !self.model.law.allows_separation() {
             return false;
         }
         self.dynamics.evaluate(t, y);
@@ -649,7 +654,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
         if !self.model.law.allows_separation() {
             return;
         }
-        while self.run.events.len() < self.max_events {
+        while self.phase_events < self.max_events {
             self.dynamics.evaluate(t, y);
             let pulling = (0..self.layout.wheels)
                 .filter(|&k| self.dynamics.rigidly_held(k) && self.dynamics.values[k].force <= 0.0)
@@ -691,6 +696,24 @@ impl<'m, 'o> Simulation<'m, 'o> {
         if !on_beam.is_empty() {
             self.land_on(t, y, &on_beam);
         }
+    }
+
+    /// Stops the run at a landing whose releases would pass `solver.max_events` (README "Trains": the event bound).
+    fn stop_at_releases(&mut self, t: f64, landing: &[usize], released: usize) {
+        let left = self.max_events.saturating_sub(self.phase_events);
+        let why = format!(
+            "the event bound solver.max_events = {} would be passed by the landing of wheel {} there, which releases \
+             {released} held wheel{} ({} events, {left} left; raise solver.max_events)",
+            self.max_events,
+            landing
+                .iter()
+                .map(|k| k.to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            if released == 1 { "" } else { "s" },
+            released + landing.len(),
+        );
+        self.stop(t, why);
     }
 
     /// [`Simulation::land`] of wheels all on the beam, or of one wheel on a slab.
@@ -739,6 +762,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
             return;
         }
         let mut impulses = self.landing_impulses(y, landing, &bounces, &held);
+        let mut released = Vec::new();
         loop {
             let pulled = (landing.len()..impulses.len())
                 .filter(|&r| impulses[r] < 0.0)
@@ -767,9 +791,20 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 // neighbouring wheels cannot chatter forever), and its small pulling impulse keeps it on the beam.
                 break;
             }
-            self.separate(t, y, k);
+            released.push(k);
             held = without;
             impulses = trial;
+        }
+        // Every release is a separation: with too few events left for them and the landing, the run stops before
+        // the landing rather than hold a wheel that would be pulled.
+        if self.phase_events + released.len() + landing.len() > self.max_events
+            && !released.is_empty()
+        {
+            self.stop_at_releases(t, landing, released.len());
+            return;
+        }
+        for k in released {
+            self.separate(t, y, k);
         }
         self.finish_landing(t, y, landing, &bounces, &held, &impulses);
     }
@@ -809,7 +844,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
     }
 
     /// Applies a landing's impulses (landing wheels first, then the held ones) and records the landing wheels'
-    /// events.
+    /// events, then each held wheel's impulse as a `held-impulse` event (README "Trains").
     fn finish_landing(
         &mut self,
         t: f64,
@@ -837,9 +872,20 @@ impl<'m, 'o> Simulation<'m, 'o> {
             };
             self.push_event(kind, t, k, Some(p));
         }
+        for (r, &k) in held.iter().enumerate() {
+            self.push_event(
+                EventKind::HeldImpulse,
+                t,
+                k,
+                Some(impulses[landing.len() + r]),
+            );
+        }
     }
 
     fn push_event(&mut self, kind: EventKind, t: f64, wheel: usize, impulse: Option<f64>) {
+        if kind != EventKind::HeldImpulse {
+            self.phase_events += 1;
+        }
         let xi = self.wheel_xi(wheel, t);
         self.run.events.push(Event {
             kind,
@@ -1247,7 +1293,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
                     .run
                     .events
                     .iter()
-                    .filter(|ev| ev.wheel == k)
+                    .filter(|ev| ev.wheel == k && ev.kind != EventKind::HeldImpulse)
                     .filter_map(|ev| ev.impulse);
                 WheelSummary {
                     max_contact_force: max,
@@ -1690,8 +1736,9 @@ mod tests {
         let y_before = y.clone();
         sim.dynamics.evaluate(t, &y);
         sim.land(t, &mut y, &[landing]);
-        // The held wheels' impulses are not events; recover them from the held masses' velocity balance below.
-        assert_eq!(sim.run.events.len(), 1, "{:?}", sim.run.events);
+        // The landing, then each held wheel's impulse as a `held-impulse` event; checked against the held masses'
+        // velocity balance below.
+        assert_eq!(sim.run.events.len(), 3, "{:?}", sim.run.events);
         let event = sim.run.events[0];
         assert_eq!(
             (event.kind, event.wheel),
@@ -1710,10 +1757,23 @@ mod tests {
                     Phase::Contact,
                     "wheel {k} stays held"
                 );
-                m_u * (after[k] - before[k].1)
+                let recorded = sim.run.events[1..]
+                    .iter()
+                    .find(|e| e.wheel == k)
+                    .expect("a held-impulse event");
+                assert_eq!(recorded.kind, EventKind::HeldImpulse);
+                let balance = m_u * (after[k] - before[k].1);
+                assert!(
+                    (recorded.impulse.unwrap() - balance).abs() < 1e-12,
+                    "wheel {k}: recorded {:?}, momentum balance {balance}",
+                    recorded.impulse
+                );
+                balance
             };
         }
         assert!(impulses.iter().all(|&p| p > 0.0), "{impulses:?}");
+        // Held impulses do not count against solver.max_events.
+        assert_eq!(sim.phase_events, 1);
         assert!(
             (m_u * (y[l.ud(landing)] - y_before[l.ud(landing)]) - impulses[landing]).abs() < 1e-12
         );
@@ -1767,16 +1827,61 @@ mod tests {
             kinds,
             [
                 (EventKind::Separation, near),
-                (EventKind::Reattachment, landing)
+                (EventKind::Reattachment, landing),
+                (EventKind::HeldImpulse, far)
             ]
         );
         assert_eq!(sim.dynamics.phases[near], Phase::Flight);
         assert_eq!(sim.dynamics.phases[far], Phase::Contact);
+        assert_eq!(
+            sim.run.events.last().map(|e| (e.kind, e.wheel)),
+            Some((EventKind::HeldImpulse, far))
+        );
         assert_eq!(y[l.ud(near)], near_before.w_dot);
         // Released, its gap opens: the beam under it now moves down faster than it does.
         sim.dynamics.evaluate(t, &y);
         assert!(sim.dynamics.values[near].gap_rate > 0.0);
         assert_eq!(sim.run.separations.len(), 1);
+    }
+
+    /// A landing that releases a held wheel takes two events (the release's separation and the landing): with one
+    /// event left the run stops there, before the landing (no wheel is held that would be pulled, and no event is
+    /// recorded past the bound), and says why; with two left it lands.
+    #[test]
+    fn releases_at_a_landing_cannot_pass_the_event_bound() {
+        for (max_events, applied) in [(1, false), (2, true)] {
+            let (model, scenario, t, mut y) = landing_among_held_wheels([0.75, 0.3]);
+            let options = RunOptions::default();
+            let mut sim = Simulation::new(&model, &scenario, &options);
+            sim.max_events = max_events;
+            sim.dynamics.places = vec![Place::OnBeam; 3];
+            sim.dynamics.phases = vec![Phase::Contact; 3];
+            let (landing, near) = (sim_wheel_of(&sim, 0.25, t), sim_wheel_of(&sim, 0.3, t));
+            sim.dynamics.phases[landing] = Phase::Flight;
+            let l = sim.layout;
+            sim.dynamics.evaluate(t, &y);
+            y[l.u(landing)] = sim.dynamics.sums[landing].w;
+            y[l.ud(landing)] = sim.dynamics.sums[landing].w_dot - 1.5;
+            sim.dynamics.evaluate(t, &y);
+            let y_before = y.clone();
+            sim.land(t, &mut y, &[landing]);
+            assert_eq!(sim.run.complete, applied, "{:?}", sim.run.warnings);
+            if applied {
+                assert_eq!(sim.phase_events, 2);
+                continue;
+            }
+            assert!(sim.run.events.is_empty(), "{:?}", sim.run.events);
+            assert_eq!(y, y_before);
+            assert_eq!(sim.dynamics.phases[near], Phase::Contact);
+            let warning = &sim.run.warnings[0];
+            assert!(
+                warning.starts_with(&format!(
+                    "the event bound solver.max_events = 1 would be passed by the landing of wheel {landing} there, \
+                     which releases 1 held wheel (2 events, 1 left; raise solver.max_events) at t = "
+                )),
+                "{warning}"
+            );
+        }
     }
 
     /// A landing of one wheel and the separation of another at the same instant: the separation first (the wheel
@@ -1848,7 +1953,8 @@ mod tests {
         y[l.ud(landing)] = sim.dynamics.sums[landing].w_dot - 1e-3;
         sim.dynamics.evaluate(t, &y);
         sim.land(t, &mut y, &[landing]);
-        assert_eq!(sim.run.events.len(), 1, "{:?}", sim.run.events);
+        // The landing and the two held wheels' impulses.
+        assert_eq!(sim.run.events.len(), 3, "{:?}", sim.run.events);
         assert_eq!(sim.dynamics.phases[near], Phase::Contact);
         sim.dynamics.evaluate(t, &y);
         // Held, it moves with the beam, whose velocity under it the landing changed by p_near/m_u < 0.
@@ -1856,6 +1962,12 @@ mod tests {
         assert!(
             p_near < 0.0 && p_near > -model.unsprung_mass * model.stick_speed,
             "{p_near}"
+        );
+        let recorded = sim.run.events.iter().find(|e| e.wheel == near).unwrap();
+        assert_eq!(recorded.kind, EventKind::HeldImpulse);
+        assert!(
+            (recorded.impulse.unwrap() - p_near).abs() < 1e-12,
+            "{recorded:?} vs {p_near}"
         );
     }
 }

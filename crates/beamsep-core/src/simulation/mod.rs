@@ -39,12 +39,24 @@ fn uniform_time(i: usize, count: usize, t_end: f64) -> f64 {
 
 /// The most samples a run keeps, in its series or its modal snapshots.
 ///
-/// The series holds 7 numbers and a flag a sample (57 bytes; a train of K > 1 wheels adds 5 numbers and a flag a wheel),
-/// so a million samples are about 57 MB: more than any plot
+/// The series holds 8 numbers and a flag a sample (65 bytes; a train of K > 1 wheels adds 5 numbers and a flag a
+/// wheel, [`MAX_SERIES_BYTES`] bounds the whole), so a million samples are about 65 MB: more than any plot
 /// or table needs (at 360 km/h on the paper's beam that is a sample every 45 ns, far finer than the integrator's
 /// steps), and still well inside a laptop's memory. The bound turns a typo (`--samples 1000000000`) into an error
 /// instead of an exhausted machine.
 pub const MAX_SAMPLES: usize = 1_000_000;
+
+/// The most bytes a run's series may hold: samples × (65 + 41 K) for K > 1 wheels (65 for one). A million samples of
+/// one wheel (65 MB) or of 4 wheels (229 MB) fit; a 32-axle train at a million samples (1.38 GB) does not, and is
+/// refused with the most samples it may have (185 911).
+pub const MAX_SERIES_BYTES: usize = 256_000_000;
+
+/// The bytes one sample of the series holds with `wheels` wheels: t, x/L, w_load, u, z, the contact force,
+/// w_midspan and a_midspan, and the contact flag; with more than one wheel, x/L, w_load, u, z, the force and the flag
+/// of each.
+pub fn series_bytes_per_sample(wheels: usize) -> usize {
+    8 * 8 + 1 + if wheels > 1 { wheels * (5 * 8 + 1) } else { 0 }
+}
 
 /// Settings of one run that are not part of the physics. Build it with `..RunOptions::default()` so that a new setting
 /// does not break callers.
@@ -105,6 +117,18 @@ pub enum SimError {
         what: &'static str,
         requested: usize,
     },
+    #[error(
+        "samples = {samples} with {wheels} wheels would hold {:.2} GB of series ({per_sample} bytes a sample), above \
+         the {:.0} MB a run may hold: ask for at most {most} samples (--samples), or fewer wheels",
+        (*samples as f64) * (*per_sample as f64) / 1e9,
+        MAX_SERIES_BYTES as f64 / 1e6
+    )]
+    SeriesTooLarge {
+        samples: usize,
+        wheels: usize,
+        per_sample: usize,
+        most: usize,
+    },
 }
 
 /// Runs one traverse of the scenario.
@@ -118,5 +142,15 @@ pub fn simulate(scenario: &Scenario, options: &RunOptions) -> Result<Run, SimErr
         }
     }
     let model = Model::new(scenario)?;
+    let wheels = model.wheels();
+    let per_sample = series_bytes_per_sample(wheels);
+    if options.samples.saturating_mul(per_sample) > MAX_SERIES_BYTES {
+        return Err(SimError::SeriesTooLarge {
+            samples: options.samples,
+            wheels,
+            per_sample,
+            most: MAX_SERIES_BYTES / per_sample,
+        });
+    }
     Simulation::new(&model, scenario, options).run()
 }

@@ -13,6 +13,10 @@ pub enum EventKind {
     Reattachment,
     /// The gap closed and the oscillator bounced off again at once (restitution).
     Bounce,
+    /// Another wheel landed (or entered the beam) while this one was held on the beam in rigid contact: the impulse
+    /// (N s, positive pushing it up; negative by less than m_u × `contact.stick_speed` for a wheel the stick rule keeps held)
+    /// that kept it on the beam; it stays in contact. Not counted by `solver.max_events`.
+    HeldImpulse,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
