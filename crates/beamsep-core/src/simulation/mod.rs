@@ -2,8 +2,9 @@
 //! reattachment located as events on the integrator's dense output (docs/model.md).
 //!
 //! The state vector is y = (q, q̇, then (z, ż, u, u̇) for each wheel of the train) with N modal coordinates: the modal
-//! part at [0, 2N), wheel k's block at 2N + 4k. A wheel in rigid contact has u and u̇ tied to the beam (u = Ψq) and
-//! their slots frozen, as has a wheel off the beam (held on the level ground); in flight all of its block evolves.
+//! part at [0, 2N), wheel k's block at 2N + 4k. A wheel in rigid contact has u and u̇ tied to the surface under it
+//! (u = Ψq + r on the beam, u = r on a slab) and their slots frozen, as has a wheel resting on a level track's slab;
+//! in flight, and with a Hertz contact, all of its block evolves.
 //!
 //! - [`run`]: what a run returns ([`Run`], [`Series`], [`Summary`], [`Event`], [`Interval`]);
 //! - [`dynamics`]: the equations of motion of each phase ([`Model`], the contact force in closed form);
