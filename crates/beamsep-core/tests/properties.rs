@@ -343,6 +343,9 @@ fn check_run(scenario: &Scenario, run: &Run, samples: usize) -> Result<(), TestC
         prop_assert!((0.0..=1.0).contains(&e.xi));
         last_t = e.t;
         match e.kind {
+            EventKind::HeldImpulse => {
+                prop_assert!(false, "a held impulse with one wheel: {:?}", run.events);
+            }
             EventKind::Separation => {
                 prop_assert!(!flying, "a separation while in flight: {:?}", run.events);
                 prop_assert!(e.impulse.is_none());
@@ -543,6 +546,8 @@ fn check_event_values(run: &Run, scenario: &Scenario) -> Result<(), TestCaseErro
                 "contact force",
             ),
             EventKind::Reattachment | EventKind::Bounce => (gap(a), gap(b), "gap"),
+            // Only trains have them; these scenarios have one wheel.
+            EventKind::HeldImpulse => continue,
         };
         let tolerance = match e.kind {
             EventKind::Separation => 1e-9 * run.summary.max_contact_force.abs(),

@@ -383,7 +383,7 @@ fn a_train_series_too_large_for_memory_is_refused_with_its_size_and_the_most_sam
          run may hold: ask for at most 185911 samples (--samples), or fewer wheels"
     );
     assert_eq!(series_bytes_per_sample(32), 1377);
-    assert!(185_911 * 1377 <= MAX_SERIES_BYTES && 185_912 * 1377 > MAX_SERIES_BYTES);
+    const { assert!(185_911 * 1377 <= MAX_SERIES_BYTES && 185_912 * 1377 > MAX_SERIES_BYTES) };
     let cancel = std::sync::atomic::AtomicBool::new(true);
     for (wheels, samples) in [(32, 185_911), (1, 1_000_000), (4, 1_000_000)] {
         let mut t = s.clone();

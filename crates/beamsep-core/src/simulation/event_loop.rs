@@ -636,6 +636,10 @@ impl<'m, 'o> Simulation<'m, 'o> {
         }
         if !landing.is_empty() {
             self.land(t, y, &landing);
+            if !self.run.complete {
+                // The event bound stopped the run at the landing.
+                return;
+            }
         }
         self.leave_while_pulling(t, y);
     }
@@ -1011,6 +1015,9 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 }
                 self.dynamics.phases[k] = Phase::Flight;
                 self.land(t, y, &[k]);
+                if !self.run.complete {
+                    return;
+                }
                 if self.dynamics.phases[k] == Phase::Flight {
                     // It bounced off the beam's end.
                     self.open_flight(t, k);
