@@ -111,11 +111,12 @@ pub(super) struct PointSums {
 /// One wheel's values at one state.
 #[derive(Clone, Copy, Debug, Default)]
 pub(super) struct PointValues {
-    /// w under the wheel (m), 0 off the beam.
+    /// The surface under the wheel (m): w + r on the beam, r on a slab, 0 for a wheel resting off the beam.
     pub(super) w: f64,
-    /// The force the wheel presses on the beam with (N), 0 in flight and off the beam.
+    /// The contact force (N) of the wheel with the beam or its slab (only the beam's loads the beam), 0 in flight
+    /// and for a wheel resting off the beam.
     pub(super) force: f64,
-    /// u − w (m) in flight or with a Hertz contact, else 0.
+    /// u − w (m, w the surface under the wheel) in flight or with a Hertz contact, else 0.
     pub(super) gap: f64,
     /// u̇ − ẇ (m/s) in flight or with a Hertz contact, else 0.
     pub(super) gap_rate: f64,
@@ -280,8 +281,8 @@ impl Model {
         self.sprung_mass > 0.0
     }
 
-    /// The level u of a wheel at rest on rigid level ground: 0, or with a Hertz contact −δ₀, the static compression
-    /// δ₀ = ((m_s + m_u) g / k_H)^(1/n).
+    /// The level u of a wheel at rest on rigid ground, relative to its surface: 0, or with a Hertz contact −δ₀, the
+    /// static compression δ₀ = ((m_s + m_u) g / k_H)^(1/n).
     pub(super) fn ground_level(&self) -> f64 {
         self.hertz
             .map_or(0.0, |h| -h.static_compression(self.weight()))

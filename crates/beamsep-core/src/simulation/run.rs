@@ -51,7 +51,7 @@ pub struct Series {
     pub t: Vec<f64>,
     /// x/L of the lead wheel: past 1 after its exit (with `solver.after_exit` or a train).
     pub xi: Vec<f64>,
-    /// Beam deflection under the oscillator (m).
+    /// The running surface under the lead wheel (m): w + r on the beam, r on a slab.
     pub w_load: Vec<f64>,
     /// Unsprung mass displacement (m).
     pub u: Vec<f64>,
@@ -74,13 +74,13 @@ pub struct Series {
 pub struct WheelSeries {
     /// x/L of the wheel: below 0 before its entry, above 1 after its exit.
     pub xi: Vec<f64>,
-    /// Beam deflection under the wheel (m), 0 off the beam.
+    /// The running surface under the wheel (m): w + r on the beam, the slab's r off it (0 on a level track).
     pub w_load: Vec<f64>,
     /// Unsprung mass displacement (m).
     pub u: Vec<f64>,
     /// Sprung mass displacement (m).
     pub z: Vec<f64>,
-    /// Contact force (N): on the beam, 0 in flight; off it, the level ground's reaction.
+    /// Contact force (N), 0 in flight: on the beam the beam's, off it the slab's reaction.
     pub contact_force: Vec<f64>,
     pub in_contact: Vec<bool>,
 }
