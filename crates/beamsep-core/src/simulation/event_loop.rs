@@ -111,6 +111,9 @@ pub(super) struct Simulation<'m, 'o> {
     /// Scratch of the extremes' sampling ((EXTREME_SAMPLES + 2) × extremes) and of one evaluation.
     extreme_samples: Vec<f64>,
     extreme_now: Vec<f64>,
+    /// The events that count against `solver.max_events`: separations, landings and bounces (not the `held-impulse`
+    /// records of a landing).
+    phase_events: usize,
     /// Scratch of a landing's impulses: the wheels in the system and their right-hand sides.
     impulse_wheels: Vec<usize>,
     impulse_values: Vec<f64>,
@@ -251,6 +254,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
             extremes: extreme_start,
             extreme_samples: vec![0.0; (EXTREME_SAMPLES + 2) * extremes],
             extreme_now: vec![0.0; extremes],
+            phase_events: 0,
             impulse_wheels: Vec::with_capacity(wheels),
             impulse_values: Vec::with_capacity(wheels),
             exact_flight: closed_form_flight.then(|| {
@@ -347,7 +351,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
                     self.next_transition += 1;
                     self.transition(t, &mut y, tr);
                 }
-                if self.pulling_without_events_left(t, &y) {
+                if !self.run.complete || self.pulling_without_events_left(t, &y) {
                     break;
                 }
                 integrator.reset(&mut self.dynamics, t, &y);
@@ -419,13 +423,14 @@ impl<'m, 'o> Simulation<'m, 'o> {
             self.dynamics.evaluate(t, &y);
             self.observe(&y);
             self.observe_acceleration(t, &y);
-            if self.run.events.len() >= self.max_events {
+            if self.phase_events >= self.max_events {
                 self.stop(t, self.event_bound());
                 break;
             }
             self.apply_events(t, &mut y);
             self.integrate_flight = false;
-            if self.pulling_without_events_left(t, &y) {
+            // A landing that would release more held wheels than events are left stopped the run.
+            if !self.run.complete || self.pulling_without_events_left(t, &y) {
                 break;
             }
             integrator.reset(&mut self.dynamics, t, &y);
@@ -480,7 +485,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
     /// A wheel in rigid contact whose force already pulls would leave again at once; with no event left, the run
     /// stops rather than hold a pulling contact (and says so).
     fn pulling_without_events_left(&mut self, t: f64, y: &DVector<f64>) -> bool {
-        if self.run.events.len() < self.max_events || !self.model.law.allows_separation() {
+        if self.phase_events < self.max_events || !self.model.law.allows_separation() {
             return false;
         }
         self.dynamics.evaluate(t, y);
@@ -510,9 +515,10 @@ impl<'m, 'o> Simulation<'m, 'o> {
         ));
     }
 
-    /// Whether wheel k can have an event now: on the beam, and in flight or under a law that lets it separate.
+    /// Whether wheel k can have an event now: on the beam or riding a slab, and in flight or under a law that lets it
+    /// separate.
     fn may_have_event(&self, k: usize) -> bool {
-        self.dynamics.places[k] == Place::OnBeam
+        !self.dynamics.rests_off_beam(k)
             && (self.dynamics.phases[k] == Phase::Flight || self.model.law.allows_separation())
     }
 
@@ -632,6 +638,10 @@ impl<'m, 'o> Simulation<'m, 'o> {
         }
         if !landing.is_empty() {
             self.land(t, y, &landing);
+            if !self.run.complete {
+                // The event bound stopped the run at the landing.
+                return;
+            }
         }
         self.leave_while_pulling(t, y);
     }
@@ -650,7 +660,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
         if !self.model.law.allows_separation() {
             return;
         }
-        while self.run.events.len() < self.max_events {
+        while self.phase_events < self.max_events {
             self.dynamics.evaluate(t, y);
             let pulling = (0..self.layout.wheels)
                 .filter(|&k| self.dynamics.rigidly_held(k) && self.dynamics.values[k].force <= 0.0)
@@ -679,7 +689,41 @@ impl<'m, 'o> Simulation<'m, 'o> {
     /// again, unless it would leave slower than `contact.stick_speed`: then it stays held, with its small pulling
     /// impulse (without that rule two wheels close together release each other at every landing, and their landings
     /// chatter forever). One wheel landing alone has the closed form (Eq. 18) of [`Impact::landing`].
+    ///
+    /// A wheel landing on a slab meets rigid ground (ΨΨᵀ = 0, an infinite point mass): its impulse is the closed form
+    /// with 1/M = 0, p = m_u (1 + e)(ẇ − u̇)⁻ with ẇ the slab surface's rate ẋ r′, and it touches no other wheel.
     fn land(&mut self, t: f64, y: &mut DVector<f64>, landing: &[usize]) {
+        let (on_beam, on_slab): (Vec<usize>, Vec<usize>) = landing
+            .iter()
+            .partition(|&&k| self.dynamics.places[k] == Place::OnBeam);
+        for k in on_slab {
+            self.land_on(t, y, &[k]);
+        }
+        if !on_beam.is_empty() {
+            self.land_on(t, y, &on_beam);
+        }
+    }
+
+    /// Stops the run at a landing whose releases would pass `solver.max_events` (README "Trains": the event bound).
+    fn stop_at_releases(&mut self, t: f64, landing: &[usize], released: usize) {
+        let left = self.max_events.saturating_sub(self.phase_events);
+        let why = format!(
+            "the event bound solver.max_events = {} would be passed by the landing of wheel {} there, which releases \
+             {released} held wheel{} ({} events, {left} left; raise solver.max_events)",
+            self.max_events,
+            landing
+                .iter()
+                .map(|k| k.to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            if released == 1 { "" } else { "s" },
+            released + landing.len(),
+        );
+        self.stop(t, why);
+    }
+
+    /// [`Simulation::land`] of wheels all on the beam, or of one wheel on a slab.
+    fn land_on(&mut self, t: f64, y: &mut DVector<f64>, landing: &[usize]) {
         let l = self.layout;
         let m = self.model;
         if m.law == ContactLaw::VelocityMatching {
@@ -708,8 +752,11 @@ impl<'m, 'o> Simulation<'m, 'o> {
                     .bounces
             })
             .collect();
+        let on_beam = self.dynamics.places[landing[0]] == Place::OnBeam;
         let mut held: Vec<usize> = (0..l.wheels)
-            .filter(|&k| self.dynamics.rigidly_held(k))
+            .filter(|&k| {
+                on_beam && self.dynamics.places[k] == Place::OnBeam && self.dynamics.rigidly_held(k)
+            })
             .collect();
         if let ([k], []) = (landing, held.as_slice()) {
             // The closed form, as one wheel always had it (q̇⁺ = q̇⁻ − p Ψᵀ/(ρAL), u̇⁺ = u̇⁻ + p/m_u, Eq. 14, 16).
@@ -721,6 +768,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
             return;
         }
         let mut impulses = self.landing_impulses(y, landing, &bounces, &held);
+        let mut released = Vec::new();
         loop {
             let pulled = (landing.len()..impulses.len())
                 .filter(|&r| impulses[r] < 0.0)
@@ -749,9 +797,20 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 // neighbouring wheels cannot chatter forever), and its small pulling impulse keeps it on the beam.
                 break;
             }
-            self.separate(t, y, k);
+            released.push(k);
             held = without;
             impulses = trial;
+        }
+        // Every release is a separation: with too few events left for them and the landing, the run stops before
+        // the landing rather than hold a wheel that would be pulled.
+        if self.phase_events + released.len() + landing.len() > self.max_events
+            && !released.is_empty()
+        {
+            self.stop_at_releases(t, landing, released.len());
+            return;
+        }
+        for k in released {
+            self.separate(t, y, k);
         }
         self.finish_landing(t, y, landing, &bounces, &held, &impulses);
     }
@@ -791,7 +850,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
     }
 
     /// Applies a landing's impulses (landing wheels first, then the held ones) and records the landing wheels'
-    /// events.
+    /// events, then each held wheel's impulse as a `held-impulse` event (README "Trains").
     fn finish_landing(
         &mut self,
         t: f64,
@@ -819,9 +878,20 @@ impl<'m, 'o> Simulation<'m, 'o> {
             };
             self.push_event(kind, t, k, Some(p));
         }
+        for (r, &k) in held.iter().enumerate() {
+            self.push_event(
+                EventKind::HeldImpulse,
+                t,
+                k,
+                Some(impulses[landing.len() + r]),
+            );
+        }
     }
 
     fn push_event(&mut self, kind: EventKind, t: f64, wheel: usize, impulse: Option<f64>) {
+        if kind != EventKind::HeldImpulse {
+            self.phase_events += 1;
+        }
         let xi = self.wheel_xi(wheel, t);
         self.run.events.push(Event {
             kind,
@@ -839,16 +909,21 @@ impl<'m, 'o> Simulation<'m, 'o> {
         self.open_flight(t, k);
     }
 
-    /// Opens wheel k's flight interval at t, to its exit.
+    /// Opens wheel k's flight interval at t, to its exit (on the exit slab: to the end of the run).
     fn open_flight(&mut self, t: f64, k: usize) {
         let xi = self.wheel_xi(k, t);
+        let (xi_end, t_end) = if self.dynamics.places[k] == Place::Left {
+            (self.wheel_xi(k, self.t_end), self.t_end)
+        } else {
+            (1.0, self.model.exit_time_of(k).min(self.t_end))
+        };
         self.open[k] = Some(self.run.separations.len());
         self.run.separations.push(Interval {
             wheel: k,
             xi_start: xi,
-            xi_end: 1.0,
+            xi_end,
             t_start: t,
-            t_end: self.model.exit_time_of(k).min(self.t_end),
+            t_end,
         });
     }
 
@@ -875,46 +950,76 @@ impl<'m, 'o> Simulation<'m, 'o> {
         }
     }
 
-    /// A wheel enters or leaves the beam at t (README "Trains").
+    /// A wheel enters or leaves the beam at t (README "Trains", docs/model.md "The slabs").
     ///
-    /// Entry: the wheel comes off the level approach with u at its ground level and u̇ = 0 onto the beam's end, where
-    /// w = 0 but the beam may be sloped and moving, ẇ = ẋw′(0). With a Hertz contact or a moving force it is on the
-    /// beam at once, in contact. With a rigid contact, if the beam's surface runs away below it (ẇ < 0) it enters in
-    /// flight (a separation at x/L = 0) under the laws that allow one; if it comes up at it (ẇ > 0) the entry is a
-    /// landing by the contact law (with the other wheels held); bilateral contact takes the beam's velocity without an
-    /// impulse. Exit: the wheel goes on the exit slab: u back to its ground level, u̇ = 0, in contact, no longer
-    /// loading the beam; a flight open then ends at the exit, and no event is recorded.
+    /// Entry: the wheel comes off the approach slab onto the beam's end, where w = 0 but the beam may be sloped and
+    /// moving: the surface's rate jumps by ẋw′(0) (the profile r is continuous across the entry). With a Hertz contact
+    /// or a moving force it is on the beam at once, its state and phase unchanged. With a rigid contact a wheel in
+    /// flight flies on; one in contact, if the beam's surface runs away below it (its rate below the wheel's) enters
+    /// in flight (a separation at x/L = 0) under the laws that allow one; if it comes up at it the entry is a landing
+    /// by the contact law (with the other wheels held); bilateral contact takes the beam's velocity without an impulse.
+    /// Exit: the wheel goes on the exit slab, no longer loading the beam: a rigid-law wheel (or a Hertz one on a level
+    /// track) is set on the slab's surface there, u = r (plus the Hertz static level), u̇ = ẋr′, in contact, as by
+    /// velocity matching (a flight open then ends at the exit, and no event is recorded); it may leave the slab
+    /// afterwards. A Hertz wheel over a profile keeps its state, its compression now taken against the slab.
     fn transition(&mut self, t: f64, y: &mut DVector<f64>, tr: Transition) {
         let l = self.layout;
         let k = tr.wheel;
+        let m = self.model;
+        let rigid = m.hertz.is_none() && m.constant_force.is_none();
         match tr.to {
             Place::Left => {
                 self.dynamics.places[k] = Place::Left;
+                if m.hertz.is_some() && !self.dynamics.rests_off_beam(k) {
+                    if let Some(open) = self.open[k] {
+                        let xi_end = self.wheel_xi(k, self.t_end);
+                        let interval = &mut self.run.separations[open];
+                        interval.t_end = self.t_end;
+                        interval.xi_end = xi_end;
+                    }
+                    return;
+                }
                 self.dynamics.phases[k] = Phase::Contact;
                 self.open[k] = None;
-                y[l.u(k)] = self.model.ground_level();
-                y[l.ud(k)] = 0.0;
+                self.dynamics.evaluate(t, y);
+                let s = self.dynamics.sums[k];
+                y[l.u(k)] = s.w + m.ground_level();
+                y[l.ud(k)] = s.w_dot;
+                if rigid {
+                    self.leave_while_pulling(t, y);
+                }
             }
             Place::OnBeam => {
+                // The wheel's rate on the approach slab: the surface's if it rides it, else its own.
+                self.dynamics.evaluate(t, y);
+                let before = if self.dynamics.rigidly_held(k) {
+                    self.dynamics.sums[k].w_dot
+                } else {
+                    y[l.ud(k)]
+                };
                 self.dynamics.places[k] = Place::OnBeam;
-                self.dynamics.phases[k] = Phase::Contact;
-                let rigid = self.model.hertz.is_none() && self.model.constant_force.is_none();
-                if !rigid || self.model.law == ContactLaw::Bilateral {
+                if !rigid || self.dynamics.phases[k] == Phase::Flight {
+                    return;
+                }
+                if m.law == ContactLaw::Bilateral {
                     return;
                 }
                 self.dynamics.evaluate(t, y);
                 let s = self.dynamics.sums[k];
-                if s.w_dot == 0.0 {
+                if s.w_dot == before {
                     return;
                 }
                 y[l.u(k)] = s.w;
-                y[l.ud(k)] = 0.0;
-                if s.w_dot < 0.0 {
+                y[l.ud(k)] = before;
+                if s.w_dot < before {
                     self.start_flight(t, k);
                     return;
                 }
                 self.dynamics.phases[k] = Phase::Flight;
                 self.land(t, y, &[k]);
+                if !self.run.complete {
+                    return;
+                }
                 if self.dynamics.phases[k] == Phase::Flight {
                     // It bounced off the beam's end.
                     self.open_flight(t, k);
@@ -991,12 +1096,11 @@ impl<'m, 'o> Simulation<'m, 'o> {
     fn finish_record(&mut self, t: f64, y: &DVector<f64>) {
         let l = self.layout;
         for k in 0..l.wheels {
-            let on_beam = self.dynamics.places[k] == Place::OnBeam;
             let v = self.dynamics.values[k];
-            let (u, force) = if on_beam {
-                (v.w + v.gap, v.force)
-            } else {
+            let (u, force) = if self.dynamics.rests_off_beam(k) {
                 (y[l.u(k)], self.model.ground_force(y, k))
+            } else {
+                (v.w + v.gap, v.force)
             };
             let z = if self.model.has_sprung_mass() {
                 y[l.z(k)]
@@ -1198,7 +1302,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
                     .run
                     .events
                     .iter()
-                    .filter(|ev| ev.wheel == k)
+                    .filter(|ev| ev.wheel == k && ev.kind != EventKind::HeldImpulse)
                     .filter_map(|ev| ev.impulse);
                 WheelSummary {
                     max_contact_force: max,
@@ -1641,8 +1745,9 @@ mod tests {
         let y_before = y.clone();
         sim.dynamics.evaluate(t, &y);
         sim.land(t, &mut y, &[landing]);
-        // The held wheels' impulses are not events; recover them from the held masses' velocity balance below.
-        assert_eq!(sim.run.events.len(), 1, "{:?}", sim.run.events);
+        // The landing, then each held wheel's impulse as a `held-impulse` event; checked against the held masses'
+        // velocity balance below.
+        assert_eq!(sim.run.events.len(), 3, "{:?}", sim.run.events);
         let event = sim.run.events[0];
         assert_eq!(
             (event.kind, event.wheel),
@@ -1661,10 +1766,23 @@ mod tests {
                     Phase::Contact,
                     "wheel {k} stays held"
                 );
-                m_u * (after[k] - before[k].1)
+                let recorded = sim.run.events[1..]
+                    .iter()
+                    .find(|e| e.wheel == k)
+                    .expect("a held-impulse event");
+                assert_eq!(recorded.kind, EventKind::HeldImpulse);
+                let balance = m_u * (after[k] - before[k].1);
+                assert!(
+                    (recorded.impulse.unwrap() - balance).abs() < 1e-12,
+                    "wheel {k}: recorded {:?}, momentum balance {balance}",
+                    recorded.impulse
+                );
+                balance
             };
         }
         assert!(impulses.iter().all(|&p| p > 0.0), "{impulses:?}");
+        // Held impulses do not count against solver.max_events.
+        assert_eq!(sim.phase_events, 1);
         assert!(
             (m_u * (y[l.ud(landing)] - y_before[l.ud(landing)]) - impulses[landing]).abs() < 1e-12
         );
@@ -1718,16 +1836,61 @@ mod tests {
             kinds,
             [
                 (EventKind::Separation, near),
-                (EventKind::Reattachment, landing)
+                (EventKind::Reattachment, landing),
+                (EventKind::HeldImpulse, far)
             ]
         );
         assert_eq!(sim.dynamics.phases[near], Phase::Flight);
         assert_eq!(sim.dynamics.phases[far], Phase::Contact);
+        assert_eq!(
+            sim.run.events.last().map(|e| (e.kind, e.wheel)),
+            Some((EventKind::HeldImpulse, far))
+        );
         assert_eq!(y[l.ud(near)], near_before.w_dot);
         // Released, its gap opens: the beam under it now moves down faster than it does.
         sim.dynamics.evaluate(t, &y);
         assert!(sim.dynamics.values[near].gap_rate > 0.0);
         assert_eq!(sim.run.separations.len(), 1);
+    }
+
+    /// A landing that releases a held wheel takes two events (the release's separation and the landing): with one
+    /// event left the run stops there, before the landing (no wheel is held that would be pulled, and no event is
+    /// recorded past the bound), and says why; with two left it lands.
+    #[test]
+    fn releases_at_a_landing_cannot_pass_the_event_bound() {
+        for (max_events, applied) in [(1, false), (2, true)] {
+            let (model, scenario, t, mut y) = landing_among_held_wheels([0.75, 0.3]);
+            let options = RunOptions::default();
+            let mut sim = Simulation::new(&model, &scenario, &options);
+            sim.max_events = max_events;
+            sim.dynamics.places = vec![Place::OnBeam; 3];
+            sim.dynamics.phases = vec![Phase::Contact; 3];
+            let (landing, near) = (sim_wheel_of(&sim, 0.25, t), sim_wheel_of(&sim, 0.3, t));
+            sim.dynamics.phases[landing] = Phase::Flight;
+            let l = sim.layout;
+            sim.dynamics.evaluate(t, &y);
+            y[l.u(landing)] = sim.dynamics.sums[landing].w;
+            y[l.ud(landing)] = sim.dynamics.sums[landing].w_dot - 1.5;
+            sim.dynamics.evaluate(t, &y);
+            let y_before = y.clone();
+            sim.land(t, &mut y, &[landing]);
+            assert_eq!(sim.run.complete, applied, "{:?}", sim.run.warnings);
+            if applied {
+                assert_eq!(sim.phase_events, 2);
+                continue;
+            }
+            assert!(sim.run.events.is_empty(), "{:?}", sim.run.events);
+            assert_eq!(y, y_before);
+            assert_eq!(sim.dynamics.phases[near], Phase::Contact);
+            let warning = &sim.run.warnings[0];
+            assert!(
+                warning.starts_with(&format!(
+                    "the event bound solver.max_events = 1 would be passed by the landing of wheel {landing} there, \
+                     which releases 1 held wheel (2 events, 1 left; raise solver.max_events) at t = "
+                )),
+                "{warning}"
+            );
+        }
     }
 
     /// A landing of one wheel and the separation of another at the same instant: the separation first (the wheel
@@ -1799,7 +1962,8 @@ mod tests {
         y[l.ud(landing)] = sim.dynamics.sums[landing].w_dot - 1e-3;
         sim.dynamics.evaluate(t, &y);
         sim.land(t, &mut y, &[landing]);
-        assert_eq!(sim.run.events.len(), 1, "{:?}", sim.run.events);
+        // The landing and the two held wheels' impulses.
+        assert_eq!(sim.run.events.len(), 3, "{:?}", sim.run.events);
         assert_eq!(sim.dynamics.phases[near], Phase::Contact);
         sim.dynamics.evaluate(t, &y);
         // Held, it moves with the beam, whose velocity under it the landing changed by p_near/m_u < 0.
@@ -1807,6 +1971,12 @@ mod tests {
         assert!(
             p_near < 0.0 && p_near > -model.unsprung_mass * model.stick_speed,
             "{p_near}"
+        );
+        let recorded = sim.run.events.iter().find(|e| e.wheel == near).unwrap();
+        assert_eq!(recorded.kind, EventKind::HeldImpulse);
+        assert!(
+            (recorded.impulse.unwrap() - p_near).abs() < 1e-12,
+            "{recorded:?} vs {p_near}"
         );
     }
 }
