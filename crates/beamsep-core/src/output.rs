@@ -44,8 +44,6 @@ pub enum OutputError {
     #[error("{0}")]
     Io(#[from] std::io::Error),
     #[error("{0}")]
-    Csv(#[from] csv::Error),
-    #[error("{0}")]
     Json(#[from] serde_json::Error),
     #[error("refusing to write a non-finite number ({what})")]
     NonFinite { what: String },
@@ -57,9 +55,6 @@ impl OutputError {
         use std::io::ErrorKind::BrokenPipe;
         match self {
             OutputError::Io(e) => e.kind() == BrokenPipe,
-            OutputError::Csv(e) => {
-                matches!(e.kind(), csv::ErrorKind::Io(io) if io.kind() == BrokenPipe)
-            }
             OutputError::Json(e) => e.io_error_kind() == Some(BrokenPipe),
             OutputError::NonFinite { .. } => false,
         }
@@ -107,8 +102,10 @@ fn write_json(value: &impl Serialize, mut out: impl Write) -> Result<(), OutputE
 pub const WHEEL_COLUMNS: [&str; 6] = ["xi", "w_load", "u", "z", "contact_force", "in_contact"];
 
 /// The series of one run as CSV, one row per sample, with a header, after the provenance comments: `t, xi, w_load,
-/// u, z, contact_force, w_midspan, a_midspan, in_contact` (the lead wheel's; a_midspan the filtered deck acceleration), then with several wheels [`WHEEL_COLUMNS`] for
-/// each wheel in turn, named `wheel0_xi`, `wheel0_w_load`, …, `wheel1_xi`, ….
+/// u, z, contact_force, w_midspan, a_midspan, in_contact` (the lead wheel's; a_midspan the filtered deck
+/// acceleration), then with several wheels [`WHEEL_COLUMNS`] for each wheel in turn, named `wheel0_xi`,
+/// `wheel0_w_load`, …, `wheel1_xi`, …. Streamed: each row is formatted into one reused buffer and written on, so the
+/// table never exists whole in memory.
 pub fn write_run_csv(
     run: &Run,
     provenance: &Provenance,
@@ -116,8 +113,8 @@ pub fn write_run_csv(
 ) -> Result<(), OutputError> {
     check_finite(run)?;
     provenance.write_csv_comments(&mut out)?;
-    let mut csv = csv::Writer::from_writer(out);
-    let mut header: Vec<String> = [
+    let mut table = CsvTable::new(out);
+    for name in [
         "t",
         "xi",
         "w_load",
@@ -127,41 +124,45 @@ pub fn write_run_csv(
         "w_midspan",
         "a_midspan",
         "in_contact",
-    ]
-    .map(String::from)
-    .to_vec();
+    ] {
+        table.text(name);
+    }
     let s = &run.series;
     for k in 0..s.wheels.len() {
-        header.extend(WHEEL_COLUMNS.iter().map(|name| format!("wheel{k}_{name}")));
-    }
-    csv.write_record(&header)?;
-    for i in 0..s.len() {
-        let numbers = [
-            s.t[i],
-            s.xi[i],
-            s.w_load[i],
-            s.u[i],
-            s.z[i],
-            s.contact_force[i],
-            s.w_midspan[i],
-            s.a_midspan[i],
-        ];
-        let mut row: Vec<String> = numbers.into_iter().map(csv_number).collect();
-        row.push(u8::from(s.in_contact[i]).to_string());
-        for wheel in &s.wheels {
-            let numbers = [
-                wheel.xi[i],
-                wheel.w_load[i],
-                wheel.u[i],
-                wheel.z[i],
-                wheel.contact_force[i],
-            ];
-            row.extend(numbers.into_iter().map(csv_number));
-            row.push(u8::from(wheel.in_contact[i]).to_string());
+        for name in WHEEL_COLUMNS {
+            table.text(&format!("wheel{k}_{name}"));
         }
-        csv.write_record(&row)?;
     }
-    csv.flush()?;
+    table.end_row()?;
+    for i in 0..s.len() {
+        for column in [
+            &s.t,
+            &s.xi,
+            &s.w_load,
+            &s.u,
+            &s.z,
+            &s.contact_force,
+            &s.w_midspan,
+            &s.a_midspan,
+        ] {
+            table.number(column[i]);
+        }
+        table.flag(s.in_contact[i]);
+        for wheel in &s.wheels {
+            for column in [
+                &wheel.xi,
+                &wheel.w_load,
+                &wheel.u,
+                &wheel.z,
+                &wheel.contact_force,
+            ] {
+                table.number(column[i]);
+            }
+            table.flag(wheel.in_contact[i]);
+        }
+        table.end_row()?;
+    }
+    table.finish()?;
     Ok(())
 }
 
@@ -224,7 +225,7 @@ pub fn write_convergence_json(
 /// One row per separation interval (a run without separation has one row with empty interval fields), after the
 /// provenance comments. The overlay (or second key's) column is there only when the sweep has one; `complete` is 1
 /// or 0 (0: the run stopped at a bound or failed, so an empty interval does not mean no separation); the summary's
-/// fields follow, on every row of the run (empty for a failed run).
+/// fields follow, on every row of the run (empty for a failed run). Streamed row by row like [`write_run_csv`].
 pub fn write_sweep_csv(
     plan: &SweepPlan,
     layers: &[SweepLayer],
@@ -232,57 +233,67 @@ pub fn write_sweep_csv(
     mut out: impl Write,
 ) -> Result<(), OutputError> {
     provenance.write_csv_comments(&mut out)?;
-    let mut csv = csv::Writer::from_writer(out);
+    let mut table = CsvTable::new(out);
     let summary_keys: Vec<String> = summary_cells(&Summary::default())
         .into_iter()
         .map(|(key, _)| key)
         .collect();
-    let mut header = vec![plan.param.clone()];
-    header.extend(plan.overlay.clone());
-    header.extend(plan.param2.clone());
-    header.push("complete".into());
-    header.extend(["xi_start", "xi_end", "t_start", "t_end"].map(String::from));
-    header.extend(summary_keys.iter().cloned());
-    csv.write_record(&header)?;
+    table.text(&plan.param);
+    for key in plan.overlay.iter().chain(&plan.param2) {
+        table.text(key);
+    }
+    for name in ["complete", "xi_start", "xi_end", "t_start", "t_end"] {
+        table.text(name);
+    }
+    for key in &summary_keys {
+        table.text(key);
+    }
+    table.end_row()?;
     for layer in layers {
         for run in &layer.runs {
-            let mut lead = vec![csv_number(run.value)];
-            if plan.overlay.is_some() {
-                lead.push(layer.overlay_value.clone().unwrap_or_default());
-            }
-            if plan.param2.is_some() {
-                lead.push(layer.value2.map(csv_number).unwrap_or_default());
-            }
-            lead.push(u8::from(run.complete).to_string());
-            let summary: Vec<String> = match &run.summary {
-                Some(summary) => summary_cells(summary).into_iter().map(|(_, v)| v).collect(),
-                None => vec![String::new(); summary_keys.len()],
-            };
-            let empty = [const { String::new() }; 4];
-            let intervals: Vec<[String; 4]> = match run.separations.as_slice() {
-                [] => vec![empty],
-                separations => separations
-                    .iter()
-                    .map(|s| [s.xi_start, s.xi_end, s.t_start, s.t_end].map(csv_number))
-                    .collect(),
+            let summary = run.summary.as_ref().map(summary_cells);
+            let intervals = match run.separations.as_slice() {
+                [] => vec![None],
+                separations => separations.iter().map(Some).collect(),
             };
             for interval in intervals {
-                csv.write_record(
-                    lead.iter()
-                        .cloned()
-                        .chain(interval)
-                        .chain(summary.iter().cloned()),
-                )?;
+                table.number(run.value);
+                if plan.overlay.is_some() {
+                    table.text(layer.overlay_value.as_deref().unwrap_or_default());
+                }
+                if plan.param2.is_some() {
+                    table.optional(layer.value2);
+                }
+                table.flag(run.complete);
+                match interval {
+                    Some(s) => {
+                        for x in [s.xi_start, s.xi_end, s.t_start, s.t_end] {
+                            table.number(x);
+                        }
+                    }
+                    None => (0..4).for_each(|_| table.empty()),
+                }
+                match &summary {
+                    Some(cells) => cells.iter().for_each(|(_, cell)| table.cell(cell)),
+                    None => summary_keys.iter().for_each(|_| table.empty()),
+                }
+                table.end_row()?;
             }
         }
     }
-    csv.flush()?;
+    table.finish()?;
     Ok(())
+}
+
+/// A CSV cell of the summary: a number (written as [`write_number`] does) or text (an integer, `null`).
+enum Cell {
+    Number(f64),
+    Text(String),
 }
 
 /// The summary's fields as (name, CSV cell), in the order of the JSON document, whatever fields it gains; the
 /// per-wheel summaries (`wheels`, a list) are the JSON document's only.
-fn summary_cells(summary: &Summary) -> Vec<(String, String)> {
+fn summary_cells(summary: &Summary) -> Vec<(String, Cell)> {
     // A struct of numbers always serialises as an object.
     let fields = match serde_json::to_value(summary) {
         Ok(serde_json::Value::Object(fields)) => fields,
@@ -293,8 +304,8 @@ fn summary_cells(summary: &Summary) -> Vec<(String, String)> {
         .filter(|(_, value)| !value.is_array())
         .map(|(key, value)| {
             let cell = match value.as_f64() {
-                Some(x) if value.is_f64() => csv_number(x),
-                _ => value.to_string(),
+                Some(x) if value.is_f64() => Cell::Number(x),
+                _ => Cell::Text(value.to_string()),
             };
             (key, cell)
         })
@@ -309,8 +320,8 @@ pub fn write_convergence_csv(
     mut out: impl Write,
 ) -> Result<(), OutputError> {
     provenance.write_csv_comments(&mut out)?;
-    let mut csv = csv::Writer::from_writer(out);
-    csv.write_record([
+    let mut table = CsvTable::new(out);
+    for name in [
         "modes",
         "first_xi_start",
         "first_xi_end",
@@ -320,29 +331,207 @@ pub fn write_convergence_csv(
         "first_impulse",
         "steps",
         "complete",
-    ])?;
-    for r in rows {
-        let optional = |x: Option<f64>| x.map(csv_number).unwrap_or_default();
-        csv.write_record([
-            r.modes.to_string(),
-            optional(r.first_separation.map(|i| i.xi_start)),
-            optional(r.first_separation.map(|i| i.xi_end)),
-            r.separation_count.to_string(),
-            csv_number(r.min_w_load),
-            csv_number(r.max_contact_force),
-            optional(r.first_impulse),
-            r.steps.to_string(),
-            u8::from(r.complete).to_string(),
-        ])?;
+    ] {
+        table.text(name);
     }
-    csv.flush()?;
+    table.end_row()?;
+    for r in rows {
+        table.count(r.modes);
+        table.optional(r.first_separation.map(|i| i.xi_start));
+        table.optional(r.first_separation.map(|i| i.xi_end));
+        table.count(r.separation_count);
+        table.number(r.min_w_load);
+        table.number(r.max_contact_force);
+        table.optional(r.first_impulse);
+        table.count(r.steps);
+        table.flag(r.complete);
+        table.end_row()?;
+    }
+    table.finish()?;
     Ok(())
 }
 
-/// A number in a CSV cell: the shortest text that reads back to the same `f64`, plain between 0.001 and 10⁷ and
-/// in scientific notation outside (`1.5e-9`, not `0.0000000015`), which every CSV reader parses.
-fn csv_number(x: f64) -> String {
-    format_number(x)
+/// A CSV table written row by row: each row is formatted into one buffer, which goes to `out` whenever it holds
+/// [`CsvTable::CHUNK`] bytes or more, so that a million-row table costs one buffer, not a `String` a cell. Cells are
+/// separated by `,` and rows end with `\n`; text is quoted only when it holds a `,`, a `"` or a line break, with its
+/// quotes doubled (RFC 4180, as the `csv` crate's writer quotes by default).
+struct CsvTable<W: Write> {
+    out: W,
+    buffer: Vec<u8>,
+    /// No cell yet in the current row.
+    row_start: bool,
+}
+
+impl<W: Write> CsvTable<W> {
+    /// The bytes gathered before they are written on: large enough that a buffered `out` passes them straight
+    /// through.
+    const CHUNK: usize = 1 << 16;
+
+    fn new(out: W) -> Self {
+        CsvTable {
+            out,
+            buffer: Vec::with_capacity(Self::CHUNK + 1024),
+            row_start: true,
+        }
+    }
+
+    fn separate(&mut self) {
+        if !self.row_start {
+            self.buffer.push(b',');
+        }
+        self.row_start = false;
+    }
+
+    fn number(&mut self, x: f64) {
+        self.separate();
+        write_number(&mut self.buffer, x);
+    }
+
+    fn optional(&mut self, x: Option<f64>) {
+        match x {
+            Some(x) => self.number(x),
+            None => self.empty(),
+        }
+    }
+
+    /// 1 or 0.
+    fn flag(&mut self, on: bool) {
+        self.separate();
+        self.buffer.push(if on { b'1' } else { b'0' });
+    }
+
+    fn count(&mut self, n: usize) {
+        self.separate();
+        // Writing into a Vec cannot fail.
+        let _ = write!(self.buffer, "{n}");
+    }
+
+    fn empty(&mut self) {
+        self.separate();
+    }
+
+    fn text(&mut self, text: &str) {
+        self.separate();
+        if text
+            .bytes()
+            .any(|b| matches!(b, b',' | b'"' | b'\r' | b'\n'))
+        {
+            self.buffer.push(b'"');
+            for b in text.bytes() {
+                if b == b'"' {
+                    self.buffer.push(b'"');
+                }
+                self.buffer.push(b);
+            }
+            self.buffer.push(b'"');
+        } else {
+            self.buffer.extend_from_slice(text.as_bytes());
+        }
+    }
+
+    fn cell(&mut self, cell: &Cell) {
+        match cell {
+            Cell::Number(x) => self.number(*x),
+            Cell::Text(text) => self.text(text),
+        }
+    }
+
+    fn end_row(&mut self) -> std::io::Result<()> {
+        self.buffer.push(b'\n');
+        self.row_start = true;
+        if self.buffer.len() >= Self::CHUNK {
+            self.out.write_all(&self.buffer)?;
+            self.buffer.clear();
+        }
+        Ok(())
+    }
+
+    fn finish(mut self) -> std::io::Result<()> {
+        self.out.write_all(&self.buffer)?;
+        self.out.flush()
+    }
+}
+
+/// Appends the text [`format_number`] gives for `x` (the shortest text that reads back to the same `f64`, plain
+/// between 0.001 and 10⁷ and in scientific notation outside: `1.5e-9`, not `0.0000000015`, which every CSV reader
+/// parses), without the `String` and at about a third of `std::fmt`'s cost: the digits come from `ryu`, laid out as
+/// `std::fmt` lays them out. Ryu and `std::fmt` both give the shortest digits that read back, and of those the
+/// closest to `x`; they differ only on an exact tie between two closest, where Ryu rounds half to even. A tie needs
+/// the exact decimal value of `x` to have at most 18 significant digits, so those `x` (odd mantissa times 2^e with
+/// e > −27, e.g. every integer; below that the expansion of m·5^−e has at least 19 digits) go to `std::fmt` itself.
+fn write_number(out: &mut Vec<u8>, x: f64) {
+    if !x.is_finite() || x == 0.0 || may_tie(x) {
+        // Writing into a Vec cannot fail.
+        let _ = out.write_all(format_number(x).as_bytes());
+        return;
+    }
+    let mut digits = ryu::Buffer::new();
+    // Ryu writes `1.0`, `0.00012`, `12026.46` for 1e-5 ≤ |x| < 1e16 and `1.5e-9`, `1e16` (as std's `{:e}`) outside.
+    let text = digits.format_finite(x).as_bytes();
+    let magnitude = x.abs();
+    if text.contains(&b'e') {
+        out.extend_from_slice(text);
+        return;
+    }
+    if (1e-3..1e7).contains(&magnitude) {
+        out.extend_from_slice(text.strip_suffix(b".0").unwrap_or(text));
+        return;
+    }
+    // Here 1e-5 ≤ |x| < 1e-3 or 1e7 ≤ |x| < 1e16: Ryu's plain text (always with a point) in scientific notation.
+    let (sign, body) = match text {
+        [b'-', body @ ..] => (&b"-"[..], body),
+        body => (&b""[..], body),
+    };
+    let point = body.iter().position(|&b| b == b'.').unwrap_or(body.len());
+    let (whole, fraction) = (&body[..point], body.get(point + 1..).unwrap_or_default());
+    // The significant digits as a head and a tail to join, and the power of ten of the first.
+    let (head, tail, exponent) = if magnitude < 1e-3 {
+        // 0.000ddd: the digits after the zeros.
+        let zeros = fraction.iter().take_while(|&&b| b == b'0').count();
+        (&fraction[zeros..], &b""[..], -(zeros as i64 + 1))
+    } else {
+        // dddd.ff (dddd.0 for an integer): the trailing zeros dropped.
+        match fraction {
+            b"0" => (trim_trailing_zeros(whole), &b""[..], point as i64 - 1),
+            fraction => (whole, fraction, point as i64 - 1),
+        }
+    };
+    out.extend_from_slice(sign);
+    out.push(head[0]);
+    if head.len() > 1 || !tail.is_empty() {
+        out.push(b'.');
+        out.extend_from_slice(&head[1..]);
+        out.extend_from_slice(tail);
+    }
+    out.push(b'e');
+    if exponent < 0 {
+        out.push(b'-');
+    }
+    // |exponent| is 4 or 5, or 7 to 15.
+    let exponent = exponent.unsigned_abs();
+    if exponent >= 10 {
+        out.push(b'0' + (exponent / 10) as u8);
+    }
+    out.push(b'0' + (exponent % 10) as u8);
+}
+
+/// `digits` without its trailing zeros (one digit kept).
+fn trim_trailing_zeros(digits: &[u8]) -> &[u8] {
+    let kept = digits.iter().rposition(|&b| b != b'0').map_or(1, |i| i + 1);
+    &digits[..kept]
+}
+
+/// Whether the exact decimal value of `x` (finite, not 0) may have 18 significant digits or fewer: x = m·2^e with m
+/// odd and e > −27 (below, x = m·5^−e / 10^−e, whose digits m·5^−e number at least those of 5^27, 19).
+fn may_tie(x: f64) -> bool {
+    let bits = x.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    let fraction = bits & ((1 << 52) - 1);
+    let (mantissa, exponent) = match biased {
+        0 => (fraction, -1074),
+        _ => (fraction | (1 << 52), biased - 1075),
+    };
+    exponent + mantissa.trailing_zeros() as i32 > -27
 }
 
 fn check_finite(run: &Run) -> Result<(), OutputError> {
@@ -568,6 +757,12 @@ struct ShardField {
 mod tests {
     use super::*;
 
+    fn number_text(x: f64) -> String {
+        let mut text = Vec::new();
+        write_number(&mut text, x);
+        String::from_utf8(text).expect("ASCII")
+    }
+
     #[test]
     fn csv_numbers_read_back_exactly_and_tiny_ones_in_scientific_notation() {
         for (x, text) in [
@@ -576,10 +771,92 @@ mod tests {
             (0.1 + 0.2, "0.30000000000000004"),
             (12026.463335195935, "12026.463335195935"),
             (0.0, "0"),
+            (-0.0, "-0"),
             (2.5e9, "2.5e9"),
+            (-1.9303611219666288e-4, "-1.9303611219666288e-4"),
+            (0.001, "0.001"),
+            (1e7, "1e7"),
+            (12345678.9, "1.23456789e7"),
+            (-4.4999999999999996e-5, "-4.4999999999999996e-5"),
+            (1e16, "1e16"),
+            (5e-324, "5e-324"),
         ] {
-            assert_eq!(csv_number(x), text);
+            assert_eq!(number_text(x), text);
             assert_eq!(text.parse::<f64>(), Ok(x));
         }
+    }
+
+    /// The fast writer against `std::fmt` (an independent implementation of shortest round-trip digits): random bit
+    /// patterns, random values across 40 decades of either sign, and the decades' edges with their neighbours.
+    #[test]
+    fn numbers_are_written_as_std_fmt_writes_them() {
+        // SplitMix64.
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = state;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^ (z >> 31)
+        };
+        let mut values = Vec::new();
+        for _ in 0..100_000 {
+            values.push(f64::from_bits(next()));
+            let bits = next();
+            let unit = (bits >> 11) as f64 / (1_u64 << 53) as f64;
+            let x = unit * 10_f64.powi((bits % 40) as i32 - 20);
+            values.extend([x, -x]);
+        }
+        for decade in -325..310 {
+            for mantissa in [1.0, 1.5, 2.5, 9.999999999999999] {
+                let x = mantissa * 10_f64.powi(decade);
+                values.extend([x, x.next_up(), x.next_down(), -x]);
+            }
+        }
+        values.extend([f64::MAX, f64::MIN_POSITIVE, f64::NAN, f64::INFINITY]);
+        let mut mismatches = Vec::new();
+        for x in values {
+            if number_text(x) != format_number(x) {
+                mismatches.push((x, number_text(x), format_number(x)));
+            }
+        }
+        assert!(
+            mismatches.is_empty(),
+            "{:?}",
+            &mismatches[..mismatches.len().min(5)]
+        );
+    }
+
+    /// An exact tie between two closest 17-digit texts: Ryu rounds it half to even, `std::fmt` up; the writer must
+    /// take `std::fmt`'s (its exact value, 1308548795726862.25, has 18 digits).
+    #[test]
+    fn a_tie_is_written_as_std_fmt_breaks_it() {
+        let x = 1308548795726862.25;
+        assert_eq!(ryu::Buffer::new().format(x), "1308548795726862.2");
+        assert_eq!(format_number(x), "1.3085487957268623e15");
+        assert_eq!(number_text(x), "1.3085487957268623e15");
+    }
+
+    /// Rows with awkward text come out as the `csv` crate's writer (RFC 4180 quoting) writes them.
+    #[test]
+    fn the_table_quotes_text_as_the_csv_crate_does() {
+        let rows: [&[&str]; 4] = [
+            &["a", "b,c", "say \"hi\""],
+            &["", "line\nbreak", "carriage\rreturn"],
+            &["plain", "", ""],
+            &["\"", ",", "velocity-matching"],
+        ];
+        let mut reference = csv::Writer::from_writer(Vec::new());
+        let mut ours = CsvTable::new(Vec::new());
+        for row in rows {
+            reference.write_record(row).unwrap();
+            row.iter().for_each(|cell| ours.text(cell));
+            ours.end_row().unwrap();
+        }
+        ours.out.write_all(&ours.buffer).unwrap();
+        assert_eq!(
+            String::from_utf8(ours.out).unwrap(),
+            String::from_utf8(reference.into_inner().unwrap()).unwrap()
+        );
     }
 }
