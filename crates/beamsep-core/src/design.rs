@@ -64,6 +64,9 @@ pub struct DeckAcceleration {
     cutoff_hz: f64,
     /// Shapes of the kept modes only (the first `kept` modes of the beam), None when no mode is kept.
     kept_shapes: Option<ModeShapes>,
+    /// The search grid of the kept modes, made at the first [`DeckAcceleration::max_over_beam`] (a sweep's runs,
+    /// without series, never need it).
+    kept_grid: Option<BeamGrid>,
     /// ωₙ (rad/s) of the kept modes.
     omega: Vec<f64>,
     /// ψₙ(L/2) of the kept modes.
@@ -103,6 +106,7 @@ impl DeckAcceleration {
         DeckAcceleration {
             modes: shapes.count(),
             cutoff_hz,
+            kept_grid: None,
             kept_shapes,
             omega: omega[..kept].to_vec(),
             midspan,
@@ -175,7 +179,7 @@ impl DeckAcceleration {
             .sum()
     }
 
-    /// The largest |a(x)| over the beam and where it is (x in m, |a| in m/s²), located by [`max_over_beam`].
+    /// The largest |a(x)| over the beam and where it is (x in m, |a| in m/s²), located by [`BeamGrid::max`].
     pub fn max_over_beam(
         &mut self,
         state: &[f64],
@@ -184,56 +188,99 @@ impl DeckAcceleration {
     ) -> (f64, f64) {
         self.modal_accelerations(state, positions, forces);
         match &self.kept_shapes {
-            Some(shapes) => max_over_beam(shapes, &self.modal_acceleration),
+            Some(shapes) => self
+                .kept_grid
+                .get_or_insert_with(|| BeamGrid::new(shapes))
+                .max(&self.modal_acceleration),
             None => (0.0, 0.0),
         }
     }
 }
 
-/// The largest |Σₙ cₙ ψₙ(x)| over x ∈ [0, L] and where it is, for the modes of `shapes` (one coefficient each):
+/// The largest |Σₙ cₙ ψₙ(x)| over x ∈ [0, L] and where it is, for the modes of a beam (one coefficient each):
 /// evaluated on a grid of 4N + 1 evenly spaced points (four per half-wave of the highest mode, ends included), then
 /// refined around the best grid point by the vertex of the parabola through it and its two neighbours (kept inside
-/// that bracket). Serves the deflection (cₙ = qₙ) and the acceleration (cₙ = q̈ₙ).
-pub fn max_over_beam(shapes: &ModeShapes, coefficients: &[f64]) -> (f64, f64) {
-    assert_eq!(
-        coefficients.len(),
-        shapes.count(),
-        "one coefficient per mode"
-    );
-    let length = shapes.length();
-    let mut psi = vec![0.0; shapes.count()];
-    let mut value = |x: f64| {
-        shapes.values(x, &mut psi);
-        psi.iter()
+/// that bracket). Serves the deflection (cₙ = qₙ) and the acceleration (cₙ = q̈ₙ). The shapes at the grid points
+/// are tabulated once, so a search costs (4N + 1)·N multiply-adds and one evaluation of the shapes (at the vertex),
+/// not 4N + 2 evaluations: at every sample of a series this was most of a run's cost.
+#[derive(Clone, Debug)]
+pub struct BeamGrid {
+    shapes: ModeShapes,
+    /// ψₙ at grid point j in `table[n * points + j]`: mode by mode, so that the sums over the modes at every point
+    /// are formed side by side.
+    table: Vec<f64>,
+    /// Scratch: Σₙ cₙ ψₙ at each grid point.
+    sums: Vec<f64>,
+    /// Scratch for ψₙ at a grid point or the vertex.
+    psi: Vec<f64>,
+}
+
+impl BeamGrid {
+    pub fn new(shapes: &ModeShapes) -> BeamGrid {
+        let count = shapes.count();
+        let points = 4 * count + 1;
+        let h = shapes.length() / (4 * count) as f64;
+        let mut table = vec![0.0; points * count];
+        let mut psi = vec![0.0; count];
+        for j in 0..points {
+            shapes.values(j as f64 * h, &mut psi);
+            for (n, &p) in psi.iter().enumerate() {
+                table[n * points + j] = p;
+            }
+        }
+        BeamGrid {
+            shapes: shapes.clone(),
+            table,
+            sums: vec![0.0; points],
+            psi,
+        }
+    }
+
+    /// The largest |Σₙ cₙ ψₙ(x)| and its x (m), for one coefficient a mode.
+    pub fn max(&mut self, coefficients: &[f64]) -> (f64, f64) {
+        let count = self.shapes.count();
+        assert_eq!(coefficients.len(), count, "one coefficient per mode");
+        let intervals = 4 * count;
+        let h = self.shapes.length() / intervals as f64;
+        // The sums at every point, mode after mode: each point's terms are added in the order of the modes.
+        self.sums.fill(0.0);
+        for (c, shape) in coefficients
+            .iter()
+            .zip(self.table.chunks_exact(intervals + 1))
+        {
+            for (sum, p) in self.sums.iter_mut().zip(shape) {
+                *sum += p * c;
+            }
+        }
+        let value = |j: usize| self.sums[j].abs();
+        let (best, peak) = (0..=intervals)
+            .map(|j| (j, value(j)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .expect("the grid has points");
+        if best == 0 || best == intervals {
+            return (best as f64 * h, peak);
+        }
+        let (left, right) = (value(best - 1), value(best + 1));
+        let curvature = left - 2.0 * peak + right;
+        if curvature >= 0.0 {
+            return (best as f64 * h, peak);
+        }
+        // Vertex of the parabola through (−h, left), (0, peak), (h, right), within (−h, h).
+        let offset = (0.5 * h * (left - right) / curvature).clamp(-h, h);
+        let x = best as f64 * h + offset;
+        self.shapes.values(x, &mut self.psi);
+        let refined = self
+            .psi
+            .iter()
             .zip(coefficients)
             .map(|(p, c)| p * c)
             .sum::<f64>()
-            .abs()
-    };
-    let intervals = 4 * shapes.count();
-    let h = length / intervals as f64;
-    let grid: Vec<f64> = (0..=intervals).map(|j| value(j as f64 * h)).collect();
-    let (best, &peak) = grid
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.total_cmp(b.1))
-        .expect("the grid has points");
-    if best == 0 || best == intervals {
-        return (best as f64 * h, peak);
-    }
-    let (left, right) = (grid[best - 1], grid[best + 1]);
-    let curvature = left - 2.0 * peak + right;
-    if curvature >= 0.0 {
-        return (best as f64 * h, peak);
-    }
-    // Vertex of the parabola through (−h, left), (0, peak), (h, right), within (−h, h).
-    let offset = (0.5 * h * (left - right) / curvature).clamp(-h, h);
-    let x = best as f64 * h + offset;
-    let refined = value(x);
-    if refined > peak {
-        (x, refined)
-    } else {
-        (best as f64 * h, peak)
+            .abs();
+        if refined > peak {
+            (x, refined)
+        } else {
+            (best as f64 * h, peak)
+        }
     }
 }
 
@@ -377,7 +424,7 @@ mod tests {
         for supports in Supports::ALL {
             let shapes = ModeShapes::new(supports, L, 4);
             let coefficients = [1.0, -0.7, 0.45, 0.2];
-            let (x, peak) = max_over_beam(&shapes, &coefficients);
+            let (x, peak) = BeamGrid::new(&shapes).max(&coefficients);
             let mut psi = [0.0; 4];
             let dense = (0..=200_000)
                 .map(|j| {

@@ -77,7 +77,7 @@ struct RunDocument<'a> {
 pub fn write_run_json(
     run: &Run,
     provenance: &Provenance,
-    mut out: impl Write,
+    out: impl Write,
 ) -> Result<(), OutputError> {
     check_finite(run)?;
     let doc = RunDocument {
@@ -85,15 +85,16 @@ pub fn write_run_json(
         name: &provenance.scenario.name,
         run,
     };
-    serde_json::to_writer_pretty(&mut out, &doc)?;
-    writeln!(out)?;
-    Ok(())
+    write_json(&doc, out)
 }
 
-/// Writes `value` pretty-printed and ended by a newline.
-fn write_json(value: &impl Serialize, mut out: impl Write) -> Result<(), OutputError> {
-    serde_json::to_writer_pretty(&mut out, value)?;
-    writeln!(out)?;
+/// Writes `value` pretty-printed and ended by a newline. The serialiser's many small writes (a number, an indent)
+/// go to a buffer of its own, so that `out` (often a `&mut dyn Write`) sees only 64 KiB chunks.
+fn write_json(value: &impl Serialize, out: impl Write) -> Result<(), OutputError> {
+    let mut buffered = std::io::BufWriter::with_capacity(1 << 16, out);
+    serde_json::to_writer_pretty(&mut buffered, value)?;
+    writeln!(buffered)?;
+    buffered.flush()?;
     Ok(())
 }
 

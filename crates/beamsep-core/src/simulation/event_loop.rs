@@ -14,7 +14,7 @@ use super::{
     RunOptions, Series, SimError, Summary, WheelSummary, uniform_time,
 };
 use crate::contact::Impact;
-use crate::design::{self, DeckAcceleration};
+use crate::design::{self, BeamGrid, DeckAcceleration};
 use crate::integrate::{
     Crossing, DenseOutput, Dop853, Dopri5, Stats, Stepper, Tolerances, find_crossing_with_ends,
 };
@@ -86,6 +86,8 @@ pub(super) struct Simulation<'m, 'o> {
     /// Scratch: each wheel's position (m) and the force it presses the beam with (N), 0 off the beam, for `deck`.
     deck_positions: Vec<f64>,
     deck_forces: Vec<f64>,
+    /// The search grid of the beam-wide deflection maximum, made at the first sample that needs it.
+    beam_grid: Option<BeamGrid>,
     /// The largest |w| and filtered |a| over the whole beam at the series samples (m, m/s²).
     beam_w_max: f64,
     beam_a_max: f64,
@@ -213,6 +215,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
             },
             psi_midspan,
             deck,
+            beam_grid: None,
             deck_positions: vec![0.0; wheels],
             deck_forces: vec![0.0; wheels],
             beam_w_max: 0.0,
@@ -979,7 +982,11 @@ impl<'m, 'o> Simulation<'m, 'o> {
             &self.deck_positions,
             &self.deck_forces,
         );
-        let (_, w_beam) = design::max_over_beam(&self.model.modes, &y.as_slice()[..l.n]);
+        let modes = &self.model.modes;
+        let (_, w_beam) = self
+            .beam_grid
+            .get_or_insert_with(|| BeamGrid::new(modes))
+            .max(&y.as_slice()[..l.n]);
         self.beam_a_max = self.beam_a_max.max(a_beam);
         self.beam_w_max = self.beam_w_max.max(w_beam);
         self.finish_record(t, y);
