@@ -419,26 +419,29 @@ mod tests {
         }
     }
 
+    /// One grid serves every search of a run: two sets of coefficients in turn, each against a dense search.
     #[test]
     fn the_maximum_over_the_beam_matches_a_dense_search() {
         for supports in Supports::ALL {
             let shapes = ModeShapes::new(supports, L, 4);
-            let coefficients = [1.0, -0.7, 0.45, 0.2];
-            let (x, peak) = BeamGrid::new(&shapes).max(&coefficients);
-            let mut psi = [0.0; 4];
-            let dense = (0..=200_000)
-                .map(|j| {
-                    let x = L * j as f64 / 200_000.0;
-                    shapes.values(x, &mut psi);
-                    let v: f64 = psi.iter().zip(&coefficients).map(|(p, c)| p * c).sum();
-                    v.abs()
-                })
-                .fold(0.0, f64::max);
-            assert!(
-                (peak - dense).abs() <= 1e-4 * dense,
-                "{supports}: {peak} at {x} vs {dense}"
-            );
-            assert!(peak >= dense * (1.0 - 1e-4));
+            let mut grid = BeamGrid::new(&shapes);
+            for coefficients in [[1.0, -0.7, 0.45, 0.2], [-0.1, 0.3, 1.0, -0.6]] {
+                let (x, peak) = grid.max(&coefficients);
+                let mut psi = [0.0; 4];
+                let dense = (0..=200_000)
+                    .map(|j| {
+                        let x = L * j as f64 / 200_000.0;
+                        shapes.values(x, &mut psi);
+                        let v: f64 = psi.iter().zip(&coefficients).map(|(p, c)| p * c).sum();
+                        v.abs()
+                    })
+                    .fold(0.0, f64::max);
+                assert!(
+                    (peak - dense).abs() <= 1e-4 * dense,
+                    "{supports}: {peak} at {x} vs {dense}"
+                );
+                assert!(peak >= dense * (1.0 - 1e-4));
+            }
         }
     }
 
