@@ -828,11 +828,12 @@ mod tests {
         );
     }
 
-    /// An exact tie between two closest 17-digit texts: Ryu rounds it half to even, `std::fmt` up; the writer must
+    /// An exact tie between two closest 17-digit texts: Ryu rounds it half to even, `std::fmt` away from zero; the writer must
     /// take `std::fmt`'s (its exact value, 1308548795726862.25, has 18 digits).
     #[test]
     fn a_tie_is_written_as_std_fmt_breaks_it() {
-        let x = 1308548795726862.25;
+        // 1308548795726862.25, exactly (a quarter is the spacing of doubles there).
+        let x = 1_308_548_795_726_862.0 + 0.25;
         assert_eq!(ryu::Buffer::new().format(x), "1308548795726862.2");
         assert_eq!(format_number(x), "1.3085487957268623e15");
         assert_eq!(number_text(x), "1.3085487957268623e15");
