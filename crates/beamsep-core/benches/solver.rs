@@ -4,7 +4,8 @@
 //! side by side, so that their ratio is measured in one run on one machine (issue 9's targets: 2.5× with the series,
 //! 1.7× for a sweep); the default scenario's also with `dop853` (DOP853 throughout), which isolates what the
 //! closed-form flight saves.
-//! The Hertz benches compare the exact modal stepper with DOP853 at 10, 40 and 160 modes.
+//! The Hertz benches compare the exact modal stepper with DOP853 at 10, 40 and 160 modes, and for a two-axle vehicle at
+//! 10, 20 and 40; the one-mass sprung vehicle (m_u = 0) and the moving force at 10 and 30 modes.
 //!
 //! `cargo bench -p beamsep-core --bench solver`
 
@@ -152,4 +153,76 @@ fn two_hundred_modes_at_5_kmh() -> usize {
         .unwrap()
         .summary
         .steps
+}
+
+/// A Hertz two-axle vehicle (wheels 2.5 m apart, otherwise as [`hertz`]): where `auto` switches from DOP853 to the
+/// modal stepper for a train.
+fn hertz_two_axle(bencher: divan::Bencher, method: SolverMethod, modes: usize) {
+    let mut scenario = with_method(method);
+    scenario.beam.modes = modes;
+    scenario.contact.law = beamsep_core::scenario::ContactLaw::Hertz;
+    scenario.contact.stiffness = 1e10;
+    scenario.train.offsets = vec![0.0, 2.5];
+    weakly_coupled(bencher, scenario);
+}
+
+#[divan::bench(args = [10, 20, 40], sample_count = 10)]
+fn hertz_two_axle_modal(bencher: divan::Bencher, modes: usize) {
+    hertz_two_axle(bencher, SolverMethod::Modal, modes);
+}
+
+#[divan::bench(args = [10, 20, 40], sample_count = 10)]
+fn hertz_two_axle_dop853(bencher: divan::Bencher, modes: usize) {
+    hertz_two_axle(bencher, SolverMethod::Dop853, modes);
+}
+
+/// A run of a weakly coupled load, its steps as divan's counter.
+fn weakly_coupled(bencher: divan::Bencher, scenario: Scenario) {
+    let steps = simulate(&scenario, &no_samples()).unwrap().summary.steps;
+    bencher
+        .counter(divan::counter::ItemsCount::new(steps))
+        .bench(|| {
+            simulate(divan::black_box(&scenario), &no_samples())
+                .unwrap()
+                .summary
+                .max_contact_force
+        });
+}
+
+/// The one-mass sprung vehicle (issue 9's target: 30 modes cost less than 10× 10 modes): the default oscillator
+/// without its unsprung mass, in bilateral contact, 360 km/h; the modal stepper and DOP853 side by side.
+fn one_mass_sprung(bencher: divan::Bencher, method: SolverMethod, modes: usize) {
+    let mut scenario = with_method(method);
+    scenario.beam.modes = modes;
+    scenario.oscillator.unsprung_mass = 0.0;
+    scenario.contact.law = beamsep_core::scenario::ContactLaw::Bilateral;
+    weakly_coupled(bencher, scenario);
+}
+
+#[divan::bench(args = [10, 30], sample_count = 10)]
+fn one_mass_sprung_modal(bencher: divan::Bencher, modes: usize) {
+    one_mass_sprung(bencher, SolverMethod::Modal, modes);
+}
+
+#[divan::bench(args = [10, 30], sample_count = 10)]
+fn one_mass_sprung_dop853(bencher: divan::Bencher, modes: usize) {
+    one_mass_sprung(bencher, SolverMethod::Dop853, modes);
+}
+
+/// A moving constant force (the default oscillator's weight), 360 km/h: the modal stepper and DOP853 side by side.
+fn moving_force(bencher: divan::Bencher, method: SolverMethod, modes: usize) {
+    let mut scenario = with_method(method);
+    scenario.beam.modes = modes;
+    scenario.oscillator.model = beamsep_core::scenario::LoadModel::MovingForce;
+    weakly_coupled(bencher, scenario);
+}
+
+#[divan::bench(args = [10, 30], sample_count = 10)]
+fn moving_force_modal(bencher: divan::Bencher, modes: usize) {
+    moving_force(bencher, SolverMethod::Modal, modes);
+}
+
+#[divan::bench(args = [10, 30], sample_count = 10)]
+fn moving_force_dop853(bencher: divan::Bencher, modes: usize) {
+    moving_force(bencher, SolverMethod::Dop853, modes);
 }

@@ -290,18 +290,379 @@ fn the_hertz_peak_force_converges_from_80_to_160_modes() {
     );
 }
 
-/// `solver.method = modal` integrates a Hertz contact only: with a rigid law, or a moving force (no contact at all),
-/// it is refused, naming the keys involved.
+/// `solver.method = modal` integrates the weakly coupled loads only: a rigid contact with an unsprung mass, or a moving
+/// mass, is refused naming the keys involved; a Hertz contact, a one-mass sprung oscillator and a moving force are
+/// taken, with trains and track profiles.
 #[test]
-fn the_modal_stepper_needs_a_hertz_contact() {
+fn the_modal_stepper_takes_the_weakly_coupled_loads() {
     let mut s = Scenario::default();
     s.solver.method = SolverMethod::Modal;
     let message = s.validate().unwrap_err().to_string();
-    for key in ["solver.method", "contact.law", "oscillator.model"] {
+    for key in [
+        "solver.method",
+        "contact.law",
+        "oscillator.model",
+        "oscillator.unsprung_mass",
+    ] {
         assert!(message.contains(key), "{message}");
     }
+    s.oscillator.model = LoadModel::MovingMass;
+    assert!(s.validate().is_err());
     s.contact.law = ContactLaw::Hertz;
     assert!(s.validate().is_ok());
+    s.oscillator.model = LoadModel::TwoMass;
+    s.train.offsets = vec![0.0, 2.5];
+    s.track.profile = beamsep_core::scenario::TrackProfile::Harmonic;
+    assert!(s.validate().is_ok(), "{:?}", s.validate());
+    s.contact.law = ContactLaw::Bilateral;
+    s.oscillator.unsprung_mass = 0.0;
+    assert!(s.validate().is_ok(), "{:?}", s.validate());
     s.oscillator.model = LoadModel::MovingForce;
-    assert!(s.validate().is_err());
+    assert!(s.validate().is_ok(), "{:?}", s.validate());
+}
+
+/// Runs `scenario` with `method` at tolerances (rtol, atol), with 101 samples and the modal state at both ends.
+fn run_with(scenario: &Scenario, method: SolverMethod, rtol: f64, atol: f64) -> Run {
+    let mut s = scenario.clone();
+    s.solver.method = method;
+    s.solver.rtol = rtol;
+    s.solver.atol = atol;
+    s.solver.max_steps = 2_000_000;
+    simulate(
+        &s,
+        &RunOptions {
+            samples: 101,
+            modal_samples: 2,
+            ..RunOptions::default()
+        },
+    )
+    .unwrap_or_else(|e| panic!("{method}: {e}\n{}", s.to_toml()))
+}
+
+/// Each wheel's (w under it, u, z, contact force) at the last sample.
+fn exit_state(r: &Run) -> Vec<[f64; 4]> {
+    let s = &r.series;
+    let last = s.len() - 1;
+    if s.wheels.is_empty() {
+        vec![[s.w_load[last], s.u[last], s.z[last], s.contact_force[last]]]
+    } else {
+        s.wheels
+            .iter()
+            .map(|w| [w.w_load[last], w.u[last], w.z[last], w.contact_force[last]])
+            .collect()
+    }
+}
+
+/// The largest relative differences between two runs of one scenario (`exact` the one tested, `reference` the
+/// cross-check), after asserting the same events: [event times over the run's length, extremes (peak and least force
+/// over the peak, least w_load and max |w_midspan| over the deflection), exit modal coordinates over the largest, exit
+/// w, u, z over the deflection, exit forces over the peak].
+fn differences(case: &str, exact: &Run, reference: &Run) -> [f64; 5] {
+    assert!(exact.complete && reference.complete, "{case}");
+    assert_eq!(
+        exact.events.len(),
+        reference.events.len(),
+        "{case}: {:?}\nvs {:?}",
+        exact.events,
+        reference.events
+    );
+    assert_eq!(
+        exact.separations.len(),
+        reference.separations.len(),
+        "{case}"
+    );
+    let mut worst = [0.0_f64; 5];
+    for (a, b) in exact.events.iter().zip(&reference.events) {
+        assert_eq!(
+            (a.kind, a.wheel),
+            (b.kind, b.wheel),
+            "{case}: {a:?} vs {b:?}"
+        );
+        worst[0] = worst[0].max((a.t - b.t).abs() / reference.t_end);
+    }
+    let (x, y) = (&exact.summary, &reference.summary);
+    let peak = y.max_contact_force.abs().max(y.min_contact_force.abs());
+    let deflection = y.min_w_load.abs().max(y.max_abs_w_midspan);
+    for (a, b, scale) in [
+        (x.max_contact_force, y.max_contact_force, peak),
+        (x.min_contact_force, y.min_contact_force, peak),
+        (x.min_w_load, y.min_w_load, deflection),
+        (x.max_abs_w_midspan, y.max_abs_w_midspan, deflection),
+    ] {
+        worst[1] = worst[1].max((a - b).abs() / scale);
+    }
+    let n = exact.modes.count();
+    let (qa, qb) = (&exact.modal.q[n..], &reference.modal.q[n..]);
+    let largest = qb.iter().fold(0.0_f64, |m, q| m.max(q.abs()));
+    for (a, b) in qa.iter().zip(qb) {
+        worst[2] = worst[2].max((a - b).abs() / largest);
+    }
+    for (a, b) in exit_state(exact).iter().zip(exit_state(reference)) {
+        for j in 0..3 {
+            worst[3] = worst[3].max((a[j] - b[j]).abs() / deflection);
+        }
+        worst[4] = worst[4].max((a[3] - b[3]).abs() / peak);
+    }
+    eprintln!(
+        "{case}: steps {} (modal) vs {} (DOPRI5), {} events, peak {:.6} vs {:.6} N; relative differences: event \
+         times {:.1e}, extremes {:.1e}, exit q {:.1e}, exit w, u, z {:.1e}, exit forces {:.1e}",
+        x.steps,
+        y.steps,
+        exact.events.len(),
+        x.max_contact_force,
+        y.max_contact_force,
+        worst[0],
+        worst[1],
+        worst[2],
+        worst[3],
+        worst[4],
+    );
+    worst
+}
+
+/// The exact modal stepper against DOPRI5 at tight tolerances on Hertz trains and track profiles (k_H = 1e10
+/// N/m^1.5, 10 modes): a two-axle vehicle (2.5 m) at 360 km/h on a level track, one wheel at 360 km/h over a harmonic
+/// profile (0.5 mm, 1 m), and the two-axle vehicle over it at 200 km/h. Each wheel separates and lands on the beam in
+/// turn, and leaves it onto the exit slab (held there on the level ground, its sprung mass still swinging) while the
+/// other is on it. The same events (kind, wheel) at the same instants to 1e-8 of the run, the extremes to 1e-7, the
+/// exit state (every modal coordinate, each wheel's w, u, z and force) to 1e-7. Measured (the test prints them):
+/// event times within 5.6e-10 of the run, extremes 5.0e-9, exit state 1.3e-8.
+///
+/// A known weakness, kept visible: in the third case the second wheel enters the beam at rest while the profile
+/// rises under it at ẋr′(0) = 0.17 m/s, a Hertz impact of about 0.1 ms that throws it off. At rtol 1e-9 and 1e-10 the
+/// modal stepper puts that separation 7.5e-7 s late (the same instant at both tolerances), and the chatter after it
+/// differs; from rtol 1e-11 it agrees with DOPRI5 and DOP853 (1e-10 to 1e-12) to 1e-12 s there. That case runs at
+/// 1e-11, and its 36 events of chatter are sensitive (DOPRI5's own peak moves by 2e-7 from rtol 1e-11 to 1e-12): its
+/// bounds are 2e-7 for the events, 5e-6 for the extremes and 5e-7 for the exit state (measured 1.0e-7, 1.8e-6, 1.5e-7).
+#[test]
+fn the_modal_stepper_agrees_with_dopri5_on_trains_and_profiles() {
+    let two_axle = |speed| {
+        let mut s = hertz(1e10, 1.5, speed);
+        s.train.offsets = vec![0.0, 2.5];
+        s
+    };
+    let harmonic = |mut s: Scenario| {
+        s.track.profile = beamsep_core::scenario::TrackProfile::Harmonic;
+        s.track.amplitude = 5e-4;
+        s.track.wavelength = 1.0;
+        s
+    };
+    let tight = [1e-8, 1e-7, 1e-7, 1e-7, 1e-7];
+    for (case, scenario, rtol, bounds) in [
+        ("two-axle, level, 360 km/h", two_axle(360.0), 1e-10, tight),
+        (
+            "one wheel, harmonic, 360 km/h",
+            harmonic(hertz(1e10, 1.5, 360.0)),
+            1e-10,
+            tight,
+        ),
+        (
+            "two-axle, harmonic, 200 km/h",
+            harmonic(two_axle(200.0)),
+            1e-11,
+            [2e-7, 5e-6, 5e-7, 5e-7, 5e-7],
+        ),
+    ] {
+        let exact = run_with(&scenario, SolverMethod::Modal, rtol, 1e-3 * rtol);
+        let reference = run_with(&scenario, SolverMethod::Dopri5, 1e-11, 1e-14);
+        assert!(
+            reference.events.len() >= 2,
+            "{case}: {:?}",
+            reference.events
+        );
+        let worst = differences(case, &exact, &reference);
+        let names = [
+            "event times",
+            "extremes",
+            "exit q",
+            "exit w, u, z",
+            "exit forces",
+        ];
+        for ((what, got), bound) in names.iter().zip(worst).zip(bounds) {
+            assert!(got < bound, "{case}: {what} differ by {got:e}");
+        }
+    }
+}
+
+/// The Hertz law's static limit with two wheels (1.5 m apart, k_H = 1e10 N/m^1.5, 5 km/h, on the modal stepper): each
+/// wheel is pressed in by δ₀ = ((m_s + m_u) g / k_H)^(2/3) from the formula at the start (the lead wheel at the entry,
+/// the other on the approach, to 1e-9 of δ₀); over the middle half of the beam (x/L 0.25–0.75) by the static Hertz
+/// compression (F/k_H)^(2/3) of the force F that the rigid bilateral two-wheel run (DOP853, the coupled rigid forces)
+/// finds there, to 1e-2 of δ₀ (measured 5.9e-3; the force itself moves by 2 % with the beam's slow vibration, and the
+/// two laws let the second wheel onto the beam differently, which leaves the beams ringing a little apart); and the beam's
+/// deflection under each wheel is the rigid run's to 1e-3 of its peak. The second wheel meets the beam's end sloped
+/// under the first and moving (ẇ = ẋw′), so it rings on the contact spring (60 % of δ₀ undamped); a little
+/// Hunt–Crossley damping (α = 20 s/m, ζ ≈ 0.2 of the contact oscillation) lets that die out in a few milliseconds.
+#[test]
+fn the_hertz_static_limit_holds_under_each_of_two_wheels() {
+    let mut s = hertz(1e10, 1.5, 5.0);
+    s.train.offsets = vec![0.0, 1.5];
+    s.contact.damping = 20.0;
+    s.solver.method = SolverMethod::Modal;
+    let o = &s.oscillator;
+    let delta0 = ((o.sprung_mass + o.unsprung_mass) * 9.81 / 1e10).powf(1.0 / 1.5);
+    let compliant = run(&s);
+    let mut rigid_scenario = s.clone();
+    rigid_scenario.contact.law = ContactLaw::Bilateral;
+    rigid_scenario.solver.method = SolverMethod::Dop853;
+    let rigid = run(&rigid_scenario);
+    assert!(compliant.events.is_empty(), "{:?}", compliant.events);
+    let (c, r) = (&compliant.series, &rigid.series);
+    assert_eq!(c.wheels.len(), 2);
+    let peak = r
+        .wheels
+        .iter()
+        .flat_map(|w| &w.w_load)
+        .fold(0.0_f64, |m, w| m.max(w.abs()));
+    let mut worst = [0.0_f64; 3];
+    for (k, (cw, rw)) in c.wheels.iter().zip(&r.wheels).enumerate() {
+        let start = cw.w_load[0] - cw.u[0];
+        assert!(
+            (start - delta0).abs() < 1e-9 * delta0,
+            "wheel {k}: δ {start} at t = 0 vs δ₀ {delta0}"
+        );
+        for i in 0..c.len() {
+            if (0.0..=1.0).contains(&cw.xi[i]) {
+                worst[1] = worst[1].max((cw.w_load[i] - rw.w_load[i]).abs() / peak);
+            }
+            if (0.25..=0.75).contains(&cw.xi[i]) {
+                let delta = cw.w_load[i] - cw.u[i];
+                let quasi_static = (rw.contact_force[i] / 1e10).powf(1.0 / 1.5);
+                worst[0] = worst[0].max((delta - quasi_static).abs() / delta0);
+                worst[2] = worst[2].max((delta - delta0).abs() / delta0);
+            }
+        }
+    }
+    eprintln!(
+        "δ₀ {delta0:e} m: compression off the rigid force's static one by {:.1e} of δ₀ (off δ₀ by {:.1e}), w under \
+         the wheels off the rigid run's by {:.1e} of its peak",
+        worst[0], worst[2], worst[1]
+    );
+    assert!(worst[0] < 1e-2, "compression off by {:e} of δ₀", worst[0]);
+    assert!(worst[1] < 1e-3, "w off by {:e} of its peak", worst[1]);
+}
+
+/// Issue 9's weakly coupled loads: a one-mass sprung oscillator (m_u = 0, bilateral) near the paper's case, as the
+/// property tests draw it (supports, beam, mode count, damping, oscillator, speed, acceleration), on the modal stepper
+/// against DOPRI5 at rtol 1e-9, atol 1e-12: the same (no) events, the extremes, the exit modal state, the sprung mass's
+/// exit state and force to 1e-6 (measured at most 5.6e-9 over 16 cases; the property tests allow 2e-5 at these
+/// tolerances).
+mod one_mass_sprung {
+    use super::*;
+    use beamsep_core::modes::Supports;
+    use proptest::prelude::*;
+
+    fn scenario() -> impl Strategy<Value = Scenario> {
+        (
+            prop_oneof![
+                Just(Supports::PinnedPinned),
+                Just(Supports::FixedPinned),
+                Just(Supports::FixedFree),
+                Just(Supports::FixedFixed)
+            ],
+            2.0..8.0,
+            (4.0..5.5f64).prop_map(|e| 10f64.powf(e)),
+            10.0..60.0,
+            1..=8usize,
+            prop_oneof![Just(0.0), 0.0..0.05],
+            (
+                10.0..200.0,
+                (3.0..6.0f64).prop_map(|e| 10f64.powf(e)),
+                0.0..2000.0,
+            ),
+            (50.0..500.0, prop_oneof![Just(0.0), -5.0..20.0]),
+        )
+            .prop_map(|(supports, length, ei, rho_a, modes, zeta, o, motion)| {
+                let mut s = Scenario::default();
+                s.beam.supports = supports;
+                s.beam.length = length;
+                s.beam.flexural_rigidity = ei;
+                s.beam.mass_per_length = rho_a;
+                s.beam.modes = modes;
+                s.beam.damping_ratio = zeta;
+                s.oscillator.model = LoadModel::TwoMass;
+                s.oscillator.unsprung_mass = 0.0;
+                (
+                    s.oscillator.sprung_mass,
+                    s.oscillator.stiffness,
+                    s.oscillator.damping,
+                ) = o;
+                (s.oscillator.speed_kmh, s.oscillator.acceleration) = motion;
+                s.contact.law = ContactLaw::Bilateral;
+                s
+            })
+    }
+
+    proptest! {
+        // A fixed seed, as the property tests use: the same 16 cases every run.
+        #![proptest_config(ProptestConfig {
+            cases: 16,
+            failure_persistence: None,
+            rng_seed: proptest::test_runner::RngSeed::Fixed(0x6d6f_6461_6c6b),
+            ..ProptestConfig::default()
+        })]
+
+        #[test]
+        fn the_modal_stepper_agrees_with_dopri5(s in scenario()) {
+            let exact = run_with(&s, SolverMethod::Modal, 1e-9, 1e-12);
+            let reference = run_with(&s, SolverMethod::Dopri5, 1e-9, 1e-12);
+            let worst = differences("one-mass sprung", &exact, &reference);
+            for (what, got) in ["events", "extremes", "exit q", "exit w, u, z", "exit forces"].iter().zip(worst) {
+                prop_assert!(got <= 1e-6, "{} differ by {:e}\n{}", what, got, s.to_toml());
+            }
+        }
+    }
+}
+
+/// A moving constant force P over a simply supported, undamped beam on the modal stepper against Frýba's closed form
+/// (PHYSICS.md "Checks with public answers"): mode n, ψₙ = √2 sin(nπx/L), solves q̈ₙ + ωₙ²qₙ = −√2 P/(ρAL) sin(Ωₙt),
+/// Ωₙ = nπv/L, from rest: qₙ = −√2 P/(ρAL) (sin Ωₙt − (Ωₙ/ωₙ) sin ωₙt)/(ωₙ² − Ωₙ²). The midspan deflection Σ qₙψₙ(L/2)
+/// over the traverse, at α = v/v_cr = 0.62 and 1.3, 10 modes, agrees to 1e-8 of its peak at every sample.
+#[test]
+fn a_moving_force_on_the_modal_stepper_is_frybas_closed_form() {
+    for alpha in [0.62, 1.3] {
+        let mut s = Scenario::default();
+        s.oscillator.model = LoadModel::MovingForce;
+        s.beam.damping_ratio = 0.0;
+        s.beam.modes = 10;
+        let b = &s.beam;
+        let (l, ei, rho_a) = (b.length, b.flexural_rigidity, b.mass_per_length);
+        let omega = |n: f64| (n * std::f64::consts::PI).powi(2) * (ei / (rho_a * l.powi(4))).sqrt();
+        let v = alpha * omega(1.0) * l / std::f64::consts::PI;
+        s.oscillator.speed_kmh = v * 3.6;
+        s.oscillator.acceleration = 0.0;
+        let p = (s.oscillator.sprung_mass + s.oscillator.unsprung_mass) * 9.81;
+        let r = run_with(&s, SolverMethod::Modal, 1e-10, 1e-13);
+        assert!(r.complete && r.events.is_empty());
+        let closed_form = |t: f64| -> f64 {
+            (1..=10)
+                .map(|n| {
+                    let nf = n as f64;
+                    let (w, big) = (omega(nf), nf * std::f64::consts::PI * v / l);
+                    let q = -std::f64::consts::SQRT_2 * p / (rho_a * l)
+                        * ((big * t).sin() - big / w * (w * t).sin())
+                        / (w * w - big * big);
+                    q * std::f64::consts::SQRT_2 * (0.5 * nf * std::f64::consts::PI).sin()
+                })
+                .sum()
+        };
+        let expected: Vec<f64> = r.series.t.iter().map(|&t| closed_form(t)).collect();
+        let peak = expected.iter().fold(0.0_f64, |m, w| m.max(w.abs()));
+        let worst = r
+            .series
+            .w_midspan
+            .iter()
+            .zip(&expected)
+            .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+        eprintln!(
+            "α {alpha}: peak |w(L/2)| {peak:e} m, off by {:.1e} of it, {} steps",
+            worst / peak,
+            r.summary.steps
+        );
+        assert!(
+            worst < 1e-8 * peak,
+            "α {alpha}: off by {:e} of {peak:e}",
+            worst / peak
+        );
+    }
 }

@@ -7,8 +7,9 @@
 //!
 //! - [`dopri5`]: the stepper, Dormand & Prince's 5(4) pair as in Hairer's DOPRI5;
 //! - [`dop853`]: Dormand & Prince's 8(5,3) pair as in Hairer's DOP853, with its lazily completed 7th-order dense output;
-//! - [`modal`]: the exact modal stepper of the Hertz law ([`Modal`]): every mode and wheel propagated in closed form
-//!   under interpolated contact forces, solved implicitly at the step's nodes, with its own [`ModalSystem`] trait;
+//! - [`modal`]: the exact modal stepper of the weakly coupled loads ([`Modal`]: the Hertz law, the one-mass sprung
+//!   oscillator, the moving force): every mode and wheel propagated in closed form under interpolated contact forces,
+//!   solved implicitly at the step's nodes, with its own [`ModalSystem`] trait;
 //! - [`stepper`]: the [`Stepper`] trait the event loop can be generic over;
 //! - [`dense`]: its continuous extension over one accepted step ([`DenseStep`]), and the [`DenseOutput`] trait that
 //!   event location asks of any integrator's step;
@@ -30,7 +31,7 @@ pub use dense::{DenseOutput, DenseStep};
 pub use dop853::{Dop853, Dop853Dense};
 pub use dopri5::Dopri5;
 pub use events::{Crossing, find_crossing, find_crossing_with_ends};
-pub use modal::{Modal, ModalSystem, WheelVehicle};
+pub use modal::{Modal, ModalSystem, SprungMass, WheelVehicle};
 pub use stepper::Stepper;
 
 use nalgebra::DVector;

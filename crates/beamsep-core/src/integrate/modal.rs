@@ -1,4 +1,7 @@
-//! Exact modal propagation with implicit point coupling, for a beam under compliant (Hertz) contacts.
+//! Exact modal propagation with implicit point coupling, for a beam under point forces that are functions of the state
+//! and not of its accelerations (weak coupling): compliant (Hertz) contacts, the spring and damper of a one-mass sprung
+//! oscillator (m_u = 0) in contact, moving constant forces. A rigid contact with an unsprung mass is not of this kind:
+//! its force holds q̈ (docs/model.md "The contact force").
 //!
 //! Each mode is a damped linear oscillator q̈ₙ + 2ζₙωₙq̇ₙ + ωₙ²qₙ = gₙ(t) driven by the contact forces through
 //! gₙ = −Σₖ ψₙ(xₖ(t)) fₖ(t)/(ρAL), and each wheel's vehicle part (sprung and unsprung mass, spring and damper) is
@@ -22,21 +25,36 @@ use nalgebra::DVector;
 
 use super::{DenseOutput, IntegratorError, OdeSystem, Stats, Stepper, Tolerances};
 
-/// The vehicle part of one wheel: a sprung mass on a spring and damper over an unsprung mass, which carries the
-/// contact force. Its state is (z, ż, u, u̇) at `offset..offset + 4` of the state vector.
+/// The vehicle part of one wheel: the mass that carries the contact force, and a sprung mass over it on a spring and
+/// damper if there is one. Slots of the state that neither mass names are left as they are.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WheelVehicle {
-    /// m_s (kg); 0 for a moving mass, whose z and ż then move freely (ż constant).
-    pub sprung_mass: f64,
-    /// m_u (kg) > 0.
-    pub unsprung_mass: f64,
-    /// k (N/m) and c (N s/m) between the two masses.
-    pub stiffness: f64,
-    pub damping: f64,
+    /// The mass that carries the contact force (kg) > 0: the unsprung mass m_u; or, for a one-mass sprung oscillator
+    /// (m_u = 0), the sprung mass itself, with the spring and damper as its contact law.
+    pub contact_mass: f64,
+    /// Index of that mass's position in the state (its velocity next).
+    pub contact_slot: usize,
+    /// The sprung mass over the contact mass, if any.
+    pub sprung: Option<SprungMass>,
     /// g (m/s²), pulling both masses down.
     pub gravity: f64,
-    /// Index of z in the state.
-    pub offset: usize,
+}
+
+/// A sprung mass m_s (kg) on a spring k (N/m) and damper c (N s/m) over a wheel's contact mass, its z at `slot` (ż
+/// next).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SprungMass {
+    pub mass: f64,
+    pub stiffness: f64,
+    pub damping: f64,
+    pub slot: usize,
+}
+
+impl WheelVehicle {
+    /// The wheel's static load (N), (m_s + m_c) g: the scale of its force.
+    fn weight(&self) -> f64 {
+        (self.contact_mass + self.sprung.map_or(0.0, |s| s.mass)) * self.gravity
+    }
 }
 
 /// What the stepper needs to know of the beam, the wheels and the contact law. The modal part of the state is
@@ -50,12 +68,18 @@ pub trait ModalSystem {
     fn modal_mass(&self) -> f64;
     /// The wheels, each with its vehicle part.
     fn wheels(&self) -> &[WheelVehicle];
-    /// ψₙ and ψₙ′ (1/m) at the contact point of wheel `wheel` at time t; 0 where the wheel is off the beam.
-    fn shapes(&mut self, wheel: usize, t: f64, psi: &mut [f64], dpsi: &mut [f64]);
+    /// Called at every (re)start at t: the wheels' places hold from here to the next restart (a wheel entering or
+    /// leaving the beam restarts the stepper). Sets `held[k]` for each wheel whose contact mass is held where it is
+    /// until then (u fixed, its rate taken as 0; a sprung mass still moves on its spring over it), as on rigid
+    /// level ground off the beam or for a moving force.
+    fn restart(&mut self, t: f64, held: &mut [bool]);
+    /// ψₙ and ψₙ′ (1/m) at the contact point of wheel `wheel` at time t (0 where the wheel is off the beam), and the
+    /// height (m) and rate (m/s) of the running surface there beyond the beam's Σψₙqₙ: the track profile r and ẋr′.
+    fn shapes(&mut self, wheel: usize, t: f64, psi: &mut [f64], dpsi: &mut [f64]) -> [f64; 2];
     /// ẋ (m/s) of wheel `wheel` at t.
     fn wheel_velocity(&self, wheel: usize, t: f64) -> f64;
-    /// The contact force (N, compressive positive) at compression δ and rate δ̇ and its partial derivatives
-    /// (∂f/∂δ, ∂f/∂δ̇).
+    /// The contact force (N, compressive positive) at compression δ = w + r − u and rate δ̇ and its partial
+    /// derivatives (∂f/∂δ, ∂f/∂δ̇).
     fn contact_force(&self, wheel: usize, compression: f64, rate: f64) -> (f64, f64, f64);
 }
 
@@ -325,30 +349,43 @@ fn double(phi: &Phis, tr: f64, det: f64) -> Phis {
 }
 
 /// The centre-of-mass and relative coordinates of a wheel's two masses, in which its vehicle part is two
-/// independent oscillators: Z = (m_s z + m_u u)/(m_s + m_u) with Z̈ = f/(m_s + m_u) − g, and r = z − u with
-/// r̈ + (c/m_r) ṙ + (k/m_r) r = −f/m_u, 1/m_r = 1/m_s + 1/m_u. Without a sprung mass Z = u and r is not used.
+/// independent oscillators: Z = (m_s z + m_c u)/(m_s + m_c) with Z̈ = f/(m_s + m_c) − g, and r = z − u with
+/// r̈ + (c/m_r) ṙ + (k/m_r) r = −f/m_c, 1/m_r = 1/m_s + 1/m_c. Without a sprung mass Z = u and r is not used. With the
+/// contact mass held, r̈ + (c/m_s) ṙ + (k/m_s) r = −g.
 #[derive(Clone, Copy, Debug)]
 struct WheelModes {
     total: f64,
     centre: Oscillator,
     relative: Oscillator,
+    held_relative: Oscillator,
 }
 
 impl WheelModes {
     fn new(v: &WheelVehicle) -> Self {
-        let total = v.sprung_mass + v.unsprung_mass;
-        let relative = if v.sprung_mass > 0.0 {
-            let inverse_reduced = 1.0 / v.sprung_mass + 1.0 / v.unsprung_mass;
-            Oscillator::new(v.stiffness * inverse_reduced, v.damping * inverse_reduced)
-        } else {
-            Oscillator::new(0.0, 0.0)
+        let (relative, held_relative) = match v.sprung {
+            Some(s) => {
+                let inverse_reduced = 1.0 / s.mass + 1.0 / v.contact_mass;
+                (
+                    Oscillator::new(s.stiffness * inverse_reduced, s.damping * inverse_reduced),
+                    Oscillator::new(s.stiffness / s.mass, s.damping / s.mass),
+                )
+            }
+            None => (Oscillator::new(0.0, 0.0), Oscillator::new(0.0, 0.0)),
         };
         WheelModes {
-            total,
+            total: v.contact_mass + v.sprung.map_or(0.0, |s| s.mass),
             centre: Oscillator::new(0.0, 0.0),
             relative,
+            held_relative,
         }
     }
+}
+
+/// A wheel's masses at an instant: the contact mass's (u, u̇) and the sprung mass's (z, ż) if there is one.
+#[derive(Clone, Copy, Debug)]
+struct WheelState {
+    contact: [f64; 2],
+    sprung: Option<[f64; 2]>,
 }
 
 /// One piece of the solution: from (t0, y0) over h with the modal forcing gₙ(s) = Σ cₙⱼ sʲ and the wheel forces
@@ -383,6 +420,8 @@ struct Plant {
     modes: Vec<Oscillator>,
     wheels: Vec<WheelVehicle>,
     wheel_modes: Vec<WheelModes>,
+    /// Which wheels' contact masses are held, since the last restart ([`ModalSystem::restart`]).
+    held: Vec<bool>,
     modal_mass: f64,
 }
 
@@ -408,59 +447,88 @@ impl Plant {
             out[i] = y[0];
             out[n + i] = y[1];
         }
-        for k in 0..self.wheels.len() {
-            let o = self.wheels[k].offset;
+        for (k, v) in self.wheels.iter().enumerate() {
             let state = self.wheel_state(k, &piece.y0, piece.wheel[k], sigma);
-            for (j, v) in state.into_iter().enumerate() {
-                out[o + j] = v;
+            out[v.contact_slot] = state.contact[0];
+            out[v.contact_slot + 1] = state.contact[1];
+            if let (Some(s), Some(z)) = (v.sprung, state.sprung) {
+                out[s.slot] = z[0];
+                out[s.slot + 1] = z[1];
             }
         }
     }
 
-    /// Wheel k's (z, ż, u, u̇) at σ from its state in `y0` under the force f(s) = Σ fⱼ sʲ.
-    fn wheel_state(&self, k: usize, y0: &DVector<f64>, f: [f64; 3], sigma: f64) -> [f64; 4] {
+    /// Wheel k's masses at σ from their state in `y0` under the force f(s) = Σ fⱼ sʲ.
+    fn wheel_state(&self, k: usize, y0: &DVector<f64>, f: [f64; 3], sigma: f64) -> WheelState {
         let v = &self.wheels[k];
         let m = &self.wheel_modes[k];
-        let o = v.offset;
-        let (z, zd, u, ud) = (y0[o], y0[o + 1], y0[o + 2], y0[o + 3]);
+        let c = v.contact_slot;
+        let (u, ud) = (y0[c], y0[c + 1]);
+        if self.held[k] {
+            // The contact mass stays; a sprung mass swings over it, ż − u̇ = ż (Dynamics: u̇ = 0 where u is held).
+            let sprung = v.sprung.map(|s| {
+                let rel = m
+                    .held_relative
+                    .propagator(sigma)
+                    .apply([y0[s.slot] - u, y0[s.slot + 1]], [-v.gravity, 0.0, 0.0]);
+                [u + rel[0], rel[1]]
+            });
+            return WheelState {
+                contact: [u, ud],
+                sprung,
+            };
+        }
         let centre_force = [f[0] / m.total - v.gravity, f[1] / m.total, f[2] / m.total];
-        if v.sprung_mass > 0.0 {
-            let (ms, mu) = (v.sprung_mass, v.unsprung_mass);
-            let centre0 = [(ms * z + mu * u) / m.total, (ms * zd + mu * ud) / m.total];
-            let centre = m.centre.propagator(sigma).apply(centre0, centre_force);
-            let rel_force = [-f[0] / mu, -f[1] / mu, -f[2] / mu];
-            let rel = m
-                .relative
-                .propagator(sigma)
-                .apply([z - u, zd - ud], rel_force);
-            [
-                centre[0] + mu / m.total * rel[0],
-                centre[1] + mu / m.total * rel[1],
-                centre[0] - ms / m.total * rel[0],
-                centre[1] - ms / m.total * rel[1],
-            ]
-        } else {
-            let centre = m.centre.propagator(sigma).apply([u, ud], centre_force);
-            [z + zd * sigma, zd, centre[0], centre[1]]
+        match v.sprung {
+            Some(s) => {
+                let (ms, mc) = (s.mass, v.contact_mass);
+                let (z, zd) = (y0[s.slot], y0[s.slot + 1]);
+                let centre0 = [(ms * z + mc * u) / m.total, (ms * zd + mc * ud) / m.total];
+                let centre = m.centre.propagator(sigma).apply(centre0, centre_force);
+                let rel_force = [-f[0] / mc, -f[1] / mc, -f[2] / mc];
+                let rel = m
+                    .relative
+                    .propagator(sigma)
+                    .apply([z - u, zd - ud], rel_force);
+                WheelState {
+                    contact: [
+                        centre[0] - ms / m.total * rel[0],
+                        centre[1] - ms / m.total * rel[1],
+                    ],
+                    sprung: Some([
+                        centre[0] + mc / m.total * rel[0],
+                        centre[1] + mc / m.total * rel[1],
+                    ]),
+                }
+            }
+            None => WheelState {
+                contact: m.centre.propagator(sigma).apply([u, ud], centre_force),
+                sprung: None,
+            },
         }
     }
 
-    /// The response of wheel k's (u, u̇) at σ to a unit force at each Lagrange node of a piece of length h, from rest.
+    /// The response of wheel k's (u, u̇) at σ to a unit force at each Lagrange node of a piece of length h, from rest
+    /// (none where the contact mass is held).
     fn wheel_lagrange(&self, k: usize, sigma: f64, h: f64) -> [[f64; 2]; 3] {
+        if self.held[k] {
+            return [[0.0; 2]; 3];
+        }
         let v = &self.wheels[k];
         let m = &self.wheel_modes[k];
         let centre = m.centre.propagator(sigma).lagrange(h);
-        if v.sprung_mass > 0.0 {
-            let rel = m.relative.propagator(sigma).lagrange(h);
-            let share = v.sprung_mass / m.total;
-            std::array::from_fn(|j| {
-                [
-                    centre[j][0] / m.total + share * rel[j][0] / v.unsprung_mass,
-                    centre[j][1] / m.total + share * rel[j][1] / v.unsprung_mass,
-                ]
-            })
-        } else {
-            std::array::from_fn(|j| [centre[j][0] / m.total, centre[j][1] / m.total])
+        match v.sprung {
+            Some(s) => {
+                let rel = m.relative.propagator(sigma).lagrange(h);
+                let share = s.mass / m.total;
+                std::array::from_fn(|j| {
+                    [
+                        centre[j][0] / m.total + share * rel[j][0] / v.contact_mass,
+                        centre[j][1] / m.total + share * rel[j][1] / v.contact_mass,
+                    ]
+                })
+            }
+            None => std::array::from_fn(|j| [centre[j][0] / m.total, centre[j][1] / m.total]),
         }
     }
 }
@@ -481,6 +549,8 @@ struct Solve {
     /// ψ, ψ′ of every wheel at the piece's three nodes, wheel-major: [node][wheel] → N values.
     psi: [Vec<Vec<f64>>; 3],
     dpsi: [Vec<Vec<f64>>; 3],
+    /// The running surface's height and rate under every wheel at the three nodes ([`ModalSystem::shapes`]).
+    surface: [Vec<[f64; 2]>; 3],
     /// Each mode's state at the two new nodes from y0 and the known force at t0 only.
     free: [Vec<[f64; 2]>; 2],
     /// Each mode's Lagrange responses at the two new nodes: [node of evaluation][mode] → [forcing node][q, q̇].
@@ -598,6 +668,7 @@ impl<S: ModalSystem> Modal<S> {
         let (n, k) = (modes.len(), wheels.len());
         let plant = Plant {
             wheel_modes: wheels.iter().map(WheelModes::new).collect(),
+            held: vec![false; wheels.len()],
             modal_mass: system.modal_mass(),
             modes,
             wheels,
@@ -626,6 +697,7 @@ impl<S: ModalSystem> Modal<S> {
             solve: Solve {
                 psi: nodes(),
                 dpsi: nodes(),
+                surface: std::array::from_fn(|_| vec![[0.0; 2]; k]),
                 free: std::array::from_fn(|_| vec![[0.0; 2]; n]),
                 responses: std::array::from_fn(|_| vec![[[0.0; 2]; 3]; n]),
                 delta_free: vec![0.0; unknowns],
@@ -646,10 +718,12 @@ impl<S: ModalSystem> Modal<S> {
         &self.system
     }
 
-    /// (Re)starts at (t, y): the contact forces there follow from the state.
+    /// (Re)starts at (t, y): the wheels' places are asked of the system ([`ModalSystem::restart`]), and the contact
+    /// forces there follow from the state.
     pub fn restart(&mut self, t: f64, y: &DVector<f64>) {
         self.t = t;
         self.y.copy_from(y);
+        self.system.restart(t, &mut self.plant.held);
         for k in 0..self.plant.wheels.len() {
             self.f[k] = self.force_at(k, t, y, 0).0;
         }
@@ -659,15 +733,15 @@ impl<S: ModalSystem> Modal<S> {
     fn force_at(&mut self, k: usize, t: f64, y: &DVector<f64>, node: usize) -> (f64, f64, f64) {
         let n = self.plant.modes.len();
         let (psi, dpsi) = (&mut self.solve.psi[node][k], &mut self.solve.dpsi[node][k]);
-        self.system.shapes(k, t, psi, dpsi);
+        let [mut w, mut wd] = self.system.shapes(k, t, psi, dpsi);
+        self.solve.surface[node][k] = [w, wd];
         let xd = self.system.wheel_velocity(k, t);
-        let (mut w, mut wd) = (0.0, 0.0);
         for i in 0..n {
             w += psi[i] * y[i];
             wd += psi[i] * y[n + i] + xd * dpsi[i] * y[i];
         }
-        let o = self.plant.wheels[k].offset;
-        let (delta, rate) = (w - y[o + 2], wd - y[o + 3]);
+        let c = self.plant.wheels[k].contact_slot;
+        let (delta, rate) = (w - y[c], wd - y[c + 1]);
         let f = self.system.contact_force(k, delta, rate).0;
         self.stats.rhs_evaluations += 1;
         (delta, rate, f)
@@ -687,7 +761,7 @@ impl<S: ModalSystem> Modal<S> {
         for (node, &t) in times.iter().enumerate() {
             for k in 0..kk {
                 let (psi, dpsi) = (&mut self.solve.psi[node][k], &mut self.solve.dpsi[node][k]);
-                self.system.shapes(k, t, psi, dpsi);
+                self.solve.surface[node][k] = self.system.shapes(k, t, psi, dpsi);
             }
         }
         let lagrange = lagrange_monomials(h);
@@ -719,7 +793,7 @@ impl<S: ModalSystem> Modal<S> {
                 let row = slot * kk + k;
                 let xd = self.system.wheel_velocity(k, t);
                 let (psi, dpsi) = (&self.solve.psi[node][k], &self.solve.dpsi[node][k]);
-                let (mut w, mut wd) = (0.0, 0.0);
+                let [mut w, mut wd] = self.solve.surface[node][k];
                 for i in 0..n {
                     let [q, qd] = self.solve.free[slot][i];
                     w += psi[i] * q;
@@ -727,7 +801,7 @@ impl<S: ModalSystem> Modal<S> {
                 }
                 // The wheel's own (u, u̇) from y0 and f0 alone, then its response to the unknown forces.
                 let c = monomials(h, [f0k, 0.0, 0.0]);
-                let [_, _, u, ud] = self.plant.wheel_state(k, y0, c, sigma);
+                let [u, ud] = self.plant.wheel_state(k, y0, c, sigma).contact;
                 self.solve.delta_free[row] = w - u;
                 self.solve.rate_free[row] = wd - ud;
                 let own = self.plant.wheel_lagrange(k, sigma, h);
@@ -785,8 +859,7 @@ impl<S: ModalSystem> Modal<S> {
             let mut worst = 0.0_f64;
             for row in 0..m {
                 let k = row % kk;
-                let v = &self.plant.wheels[k];
-                let load = (v.sprung_mass + v.unsprung_mass) * v.gravity;
+                let load = self.plant.wheels[k].weight();
                 s.x[row] += s.residual[row];
                 worst = worst.max(s.residual[row].abs() / load);
             }

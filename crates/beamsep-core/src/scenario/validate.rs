@@ -186,33 +186,23 @@ impl Scenario {
                 }
             }
         }
-        if self.solver.method == SolverMethod::Modal
-            && (self.contact.law != ContactLaw::Hertz || o.model == LoadModel::MovingForce)
-        {
+        // The modal stepper takes the weakly coupled loads, whose force is a function of the state: a Hertz contact,
+        // a one-mass sprung oscillator (bilateral, by the rule above) and a moving force (docs/model.md "Hertz
+        // contact": how it is integrated).
+        let weakly_coupled = self.contact.law == ContactLaw::Hertz
+            || o.model == LoadModel::MovingForce
+            || (o.model == LoadModel::TwoMass && o.unsprung_mass == 0.0);
+        if self.solver.method == SolverMethod::Modal && !weakly_coupled {
             return Err(ScenarioError::conflict(
                 &[
                     ("solver.method", self.solver.method.to_string()),
                     ("contact.law", self.contact.law.to_string()),
                     model(),
+                    ("oscillator.unsprung_mass", o.unsprung_mass.to_string()),
                 ],
-                "solver.method = modal integrates a Hertz contact only: it needs contact.law = hertz and a two-mass \
-                 or moving-mass oscillator",
-            ));
-        }
-        if self.solver.method == SolverMethod::Modal
-            && (self.train.offsets.len() > 1 || self.track.profile != TrackProfile::None)
-        {
-            return Err(ScenarioError::conflict(
-                &[
-                    ("solver.method", self.solver.method.to_string()),
-                    (
-                        "train.offsets",
-                        format!("{} wheels", self.train.offsets.len()),
-                    ),
-                    ("track.profile", self.track.profile.to_string()),
-                ],
-                "solver.method = modal takes one wheel on a level track so far: use dop853 for a train or a track \
-                 profile",
+                "solver.method = modal integrates loads whose force does not hold the beam's acceleration: a Hertz \
+                 contact, a one-mass sprung oscillator (unsprung_mass = 0) or a moving force; a rigid contact with a \
+                 mass on it needs dop853 or dopri5",
             ));
         }
         let v = self.speed();

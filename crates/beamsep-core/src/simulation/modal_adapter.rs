@@ -1,60 +1,159 @@
-//! The model as a [`ModalSystem`] for the exact modal stepper ([`crate::integrate::modal`]), used for the Hertz law
-//! when `solver.method` is `auto` or `modal` (docs/model.md "Hertz contact").
+//! The model as a [`ModalSystem`] for the exact modal stepper ([`crate::integrate::modal`]), used for the weakly
+//! coupled loads, whose force on the beam is a function of the state and not of its accelerations, when
+//! `solver.method` is `modal`, or `auto` where it is the faster (docs/model.md "Hertz contact": how it is integrated):
+//! - a Hertz contact: f = k_H δⁿ(1 + αδ̇) with δ = w + r − u, any number of wheels, any track profile;
+//! - a one-mass sprung oscillator (m_u = 0, in bilateral contact): the spring and damper are the contact,
+//!   f = k(w + r − z) + c(ẇ + ṙ − ż), and the sprung mass is the mass that carries it;
+//! - a moving constant force: f = P, no vehicle to move.
+//!
+//! A moving mass in rigid contact is not weakly coupled (its force holds the beam's acceleration under it), nor is a
+//! two-mass oscillator in rigid contact: DOP853 takes those.
+//!
+//! The wheels are seen through the [`Model`]: each wheel's place follows from its entry and exit times, and the running
+//! surface under a wheel on the beam is what [`Model::point_sums`] puts there (w + r − r₀, ẇ + ẋr′) for an undeflected
+//! beam. Off the beam the Model holds a wheel on rigid level ground ([`ModalModel::off_beam`], the one place that says
+//! so here).
+
+use nalgebra::DVector;
 
 use super::dynamics::Model;
 use crate::contact::Hertz;
-use crate::integrate::{Modal, ModalSystem, Tolerances, WheelVehicle};
+use crate::integrate::{Modal, ModalSystem, SprungMass, Tolerances, WheelVehicle};
 use crate::scenario::{GRAVITY, SolverMethod};
 
-/// The model seen by the modal stepper: one wheel (the oscillator) on a Hertz contact.
-pub(super) struct ModalModel<'m> {
-    model: &'m Model,
-    hertz: Hertz,
-    wheels: [WheelVehicle; 1],
-    /// ψ″, which [`crate::modes::ModeShapes::evaluate`] fills and the stepper does not need.
-    ddpsi: Vec<f64>,
+/// What couples a wheel to the beam, for the weakly coupled loads.
+#[derive(Clone, Copy, Debug)]
+enum Coupling {
+    /// The Hertz (Hunt–Crossley) law on the compression w + r − u.
+    Hertz(Hertz),
+    /// A one-mass sprung oscillator in bilateral contact: the spring k (N/m) and damper c (N s/m) on w + r − z.
+    Suspension { stiffness: f64, damping: f64 },
+    /// A moving constant force P (N).
+    Force(f64),
 }
 
-/// The fewest modes at which `auto` picks the modal stepper for a Hertz contact: below, DOP853 is faster (360 km/h,
-/// k_H = 1e10, benches/solver.rs: DOP853 2.8× faster at 10 modes, the two even at 40, the modal stepper 8× faster at
-/// 160).
-const AUTO_MIN_MODES: usize = 40;
+/// The model seen by the modal stepper.
+pub(super) struct ModalModel<'m> {
+    model: &'m Model,
+    coupling: Coupling,
+    wheels: Vec<WheelVehicle>,
+    /// Whether each wheel is on the beam, since the last restart.
+    on_beam: Vec<bool>,
+    /// ψ″, which [`Model::point_sums`] fills and the stepper does not need.
+    ddpsi: Vec<f64>,
+    /// The state of a beam at rest, under which [`Model::point_sums`] gives the running surface alone.
+    rest: DVector<f64>,
+}
 
-/// The modal stepper for the model, if `method` asks for it: `modal`, or `auto` with a Hertz contact. Validation
-/// refuses `modal` without one.
+/// The fewest modes at which `auto` picks the modal stepper over DOP853, per load and train length (benches/solver.rs,
+/// README "Speed"): a Hertz contact (360 km/h, k_H = 1e10) from 40 modes with one wheel, and with two; the one-mass
+/// sprung oscillator and the moving force from 10.
+const AUTO_MIN_MODES_HERTZ: usize = 40;
+const AUTO_MIN_MODES_WEAK: usize = 10;
+
+impl Coupling {
+    fn of(model: &Model) -> Option<Coupling> {
+        if let Some(force) = model.constant_force {
+            Some(Coupling::Force(force))
+        } else if let Some(hertz) = model.hertz {
+            Some(Coupling::Hertz(hertz))
+        } else if model.unsprung_mass == 0.0 && model.has_sprung_mass() {
+            // Validation allows only bilateral contact without an unsprung mass.
+            Some(Coupling::Suspension {
+                stiffness: model.stiffness,
+                damping: model.damping,
+            })
+        } else {
+            None
+        }
+    }
+
+    /// The fewest modes from which `auto` picks the modal stepper.
+    fn auto_min_modes(self) -> usize {
+        match self {
+            Coupling::Hertz(_) => AUTO_MIN_MODES_HERTZ,
+            Coupling::Suspension { .. } | Coupling::Force(_) => AUTO_MIN_MODES_WEAK,
+        }
+    }
+}
+
+/// The modal stepper for the model, if `method` asks for it: `modal`, or `auto` for a weakly coupled load from the
+/// mode count where it is faster than DOP853. Validation refuses `modal` for the other loads.
 pub(super) fn stepper<'m>(
     model: &'m Model,
     method: SolverMethod,
     tolerances: Tolerances,
     max_step: f64,
 ) -> Option<Modal<ModalModel<'m>>> {
-    let hertz = model.hertz?;
+    let coupling = Coupling::of(model)?;
     let layout = model.layout();
-    // One wheel on a level track only (validation refuses `modal` otherwise); under `auto` only from
-    // AUTO_MIN_MODES modes, where it is faster than DOP853 (README "Speed").
-    let fits = layout.wheels == 1 && matches!(model.profile, crate::track::Profile::Level);
     let wanted = match method {
         SolverMethod::Modal => true,
-        SolverMethod::Auto => layout.n >= AUTO_MIN_MODES,
+        SolverMethod::Auto => layout.n >= coupling.auto_min_modes(),
         _ => false,
     };
-    if !(fits && wanted) {
+    if !wanted {
         return None;
     }
+    let wheels = (0..layout.wheels)
+        .map(|k| match coupling {
+            Coupling::Hertz(_) => WheelVehicle {
+                contact_mass: model.unsprung_mass,
+                contact_slot: layout.u(k),
+                sprung: model.has_sprung_mass().then(|| SprungMass {
+                    mass: model.sprung_mass,
+                    stiffness: model.stiffness,
+                    damping: model.damping,
+                    slot: layout.z(k),
+                }),
+                gravity: GRAVITY,
+            },
+            // The sprung mass carries the contact force; the (frozen) u slots are left as they are.
+            Coupling::Suspension { .. } => WheelVehicle {
+                contact_mass: model.sprung_mass,
+                contact_slot: layout.z(k),
+                sprung: None,
+                gravity: GRAVITY,
+            },
+            // Nothing moves (the wheel is held): the mass only scales the force, P/g.
+            Coupling::Force(force) => WheelVehicle {
+                contact_mass: force / GRAVITY,
+                contact_slot: layout.u(k),
+                sprung: None,
+                gravity: GRAVITY,
+            },
+        })
+        .collect();
     let system = ModalModel {
         model,
-        hertz,
-        wheels: [WheelVehicle {
-            sprung_mass: model.sprung_mass,
-            unsprung_mass: model.unsprung_mass,
-            stiffness: model.stiffness,
-            damping: model.damping,
-            gravity: GRAVITY,
-            offset: layout.z(0),
-        }],
+        coupling,
+        wheels,
+        on_beam: vec![false; layout.wheels],
         ddpsi: vec![0.0; layout.n],
+        rest: DVector::zeros(layout.dimension()),
     };
     Some(Modal::new(system, layout.dimension(), tolerances, max_step))
+}
+
+impl ModalModel<'_> {
+    /// Whether wheel k is on the beam at t, as the event loop places it: from its entry (the lead wheel from t = 0)
+    /// until its exit, both stepped to exactly.
+    fn places_on_beam(&self, k: usize, t: f64) -> bool {
+        let m = self.model;
+        t >= m.entry_time_of(k) && t < m.exit_time_of(k)
+    }
+
+    /// A wheel off the beam as the Model treats it (`Dynamics::rhs`): on rigid level ground, the running surface at
+    /// height 0 (a wheel's u there is [`Model::ground_level`], 0 without a Hertz contact) with its unsprung mass held
+    /// at its level: held under a Hertz contact; a one-mass sprung oscillator's sprung mass rides the ground on its
+    /// spring (its u slot, 0, is the ground), which is its contact law with ψ = 0. Returns (held, surface).
+    fn off_beam(&self) -> (bool, [f64; 2]) {
+        let held = match self.coupling {
+            Coupling::Hertz(_) | Coupling::Force(_) => true,
+            Coupling::Suspension { .. } => false,
+        };
+        (held, [0.0, 0.0])
+    }
 }
 
 impl ModalSystem for ModalModel<'_> {
@@ -74,29 +173,57 @@ impl ModalSystem for ModalModel<'_> {
         &self.wheels
     }
 
-    fn shapes(&mut self, _wheel: usize, t: f64, psi: &mut [f64], dpsi: &mut [f64]) {
+    fn restart(&mut self, t: f64, held: &mut [bool]) {
+        for (k, held) in held.iter_mut().enumerate() {
+            let on_beam = self.places_on_beam(k, t);
+            self.on_beam[k] = on_beam;
+            *held = match self.coupling {
+                // A moving force has no vehicle to move.
+                Coupling::Force(_) => true,
+                _ if on_beam => false,
+                _ => self.off_beam().0,
+            };
+        }
+    }
+
+    fn shapes(&mut self, wheel: usize, t: f64, psi: &mut [f64], dpsi: &mut [f64]) -> [f64; 2] {
+        if !self.on_beam[wheel] {
+            psi.fill(0.0);
+            dpsi.fill(0.0);
+            return self.off_beam().1;
+        }
         let m = self.model;
-        m.modes.evaluate(m.position(t), psi, dpsi, &mut self.ddpsi);
+        let x = m.wheel_travel(wheel, t).clamp(0.0, m.length);
+        let s = m.point_sums(t, x, &self.rest, psi, dpsi, &mut self.ddpsi);
+        [s.w, s.w_dot]
     }
 
     fn wheel_velocity(&self, _wheel: usize, t: f64) -> f64 {
         self.model.velocity(t)
     }
 
-    /// f = k_H δⁿ (1 + α δ̇) for δ > 0 where that is positive, else 0 ([`Hertz::force`]), with its slopes.
+    /// Hertz: f = k_H δⁿ (1 + α δ̇) for δ > 0 where that is positive, else 0 ([`Hertz::force`]); the one-mass sprung
+    /// oscillator: f = kδ + cδ̇ of either sign (bilateral); a moving force: P. With the slopes.
     fn contact_force(&self, _wheel: usize, compression: f64, rate: f64) -> (f64, f64, f64) {
-        let h = self.hertz;
-        let force = h.force(compression, rate);
-        if force <= 0.0 {
-            return (0.0, 0.0, 0.0);
+        match self.coupling {
+            Coupling::Hertz(h) => {
+                let force = h.force(compression, rate);
+                if force <= 0.0 {
+                    return (0.0, 0.0, 0.0);
+                }
+                let elastic = h.stiffness * compression.powf(h.exponent);
+                let d_elastic = h.exponent * elastic / compression;
+                (
+                    force,
+                    d_elastic * (1.0 + h.damping * rate),
+                    elastic * h.damping,
+                )
+            }
+            Coupling::Suspension { stiffness, damping } => {
+                (stiffness * compression + damping * rate, stiffness, damping)
+            }
+            Coupling::Force(force) => (force, 0.0, 0.0),
         }
-        let elastic = h.stiffness * compression.powf(h.exponent);
-        let d_elastic = h.exponent * elastic / compression;
-        (
-            force,
-            d_elastic * (1.0 + h.damping * rate),
-            elastic * h.damping,
-        )
     }
 }
 
