@@ -5,7 +5,7 @@
 //! 1.7× for a sweep); the default scenario's also with `dop853` (DOP853 throughout), which isolates what the
 //! closed-form flight saves.
 //! The Hertz benches compare the exact modal stepper with DOP853 at 10, 40 and 160 modes, and for a two-axle vehicle at
-//! 10, 20 and 40; the one-mass sprung vehicle (m_u = 0) and the moving force at 10 and 30 modes.
+//! 10, 40 and 80; the one-mass sprung vehicle (m_u = 0) and the moving force at 10, 20 and 30 modes.
 //!
 //! `cargo bench -p beamsep-core --bench solver`
 
@@ -166,12 +166,12 @@ fn hertz_two_axle(bencher: divan::Bencher, method: SolverMethod, modes: usize) {
     weakly_coupled(bencher, scenario);
 }
 
-#[divan::bench(args = [10, 20, 40], sample_count = 10)]
+#[divan::bench(args = [10, 40, 80], sample_count = 10)]
 fn hertz_two_axle_modal(bencher: divan::Bencher, modes: usize) {
     hertz_two_axle(bencher, SolverMethod::Modal, modes);
 }
 
-#[divan::bench(args = [10, 20, 40], sample_count = 10)]
+#[divan::bench(args = [10, 40, 80], sample_count = 10)]
 fn hertz_two_axle_dop853(bencher: divan::Bencher, modes: usize) {
     hertz_two_axle(bencher, SolverMethod::Dop853, modes);
 }
@@ -199,12 +199,12 @@ fn one_mass_sprung(bencher: divan::Bencher, method: SolverMethod, modes: usize) 
     weakly_coupled(bencher, scenario);
 }
 
-#[divan::bench(args = [10, 30], sample_count = 10)]
+#[divan::bench(args = [10, 20, 30], sample_count = 10)]
 fn one_mass_sprung_modal(bencher: divan::Bencher, modes: usize) {
     one_mass_sprung(bencher, SolverMethod::Modal, modes);
 }
 
-#[divan::bench(args = [10, 30], sample_count = 10)]
+#[divan::bench(args = [10, 20, 30], sample_count = 10)]
 fn one_mass_sprung_dop853(bencher: divan::Bencher, modes: usize) {
     one_mass_sprung(bencher, SolverMethod::Dop853, modes);
 }
@@ -217,12 +217,12 @@ fn moving_force(bencher: divan::Bencher, method: SolverMethod, modes: usize) {
     weakly_coupled(bencher, scenario);
 }
 
-#[divan::bench(args = [10, 30], sample_count = 10)]
+#[divan::bench(args = [10, 20, 30], sample_count = 10)]
 fn moving_force_modal(bencher: divan::Bencher, modes: usize) {
     moving_force(bencher, SolverMethod::Modal, modes);
 }
 
-#[divan::bench(args = [10, 30], sample_count = 10)]
+#[divan::bench(args = [10, 20, 30], sample_count = 10)]
 fn moving_force_dop853(bencher: divan::Bencher, modes: usize) {
     moving_force(bencher, SolverMethod::Dop853, modes);
 }

@@ -835,7 +835,7 @@ pub static KEYS: &[Key] = &[
         "method",
         "auto",
         method_names,
-        "Integrator: dop853 (8th order, wider stability), dopri5 (5th order, the cross-check), modal (exact modal propagation, contact.law = hertz only); auto picks modal for hertz (from 40 modes, one wheel, level track), else dop853, with a rigid law's flights in closed form (one wheel, level track)",
+        "Integrator: dop853 (8th order, wider stability), dopri5 (5th order, the cross-check), modal (exact modal propagation: a hertz contact, a one-mass sprung oscillator or a moving force, any train or track profile); auto picks modal for hertz from 40 modes (60 for a train), for the one-mass sprung oscillator and the moving force from 30, else dop853, with a rigid law's flights in closed form (one wheel, level track)",
     ),
     log_sweeps(number(
         "solver.rtol",

@@ -82,14 +82,15 @@ impl ContactLaw {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SolverMethod {
-    /// The cheapest at equal accuracy, as measured: modal for the Hertz law, DOP853 for the others.
+    /// The cheapest at equal accuracy, as measured: modal for the weakly coupled loads from the mode counts where it is
+    /// faster, DOP853 for the others.
     Auto,
     /// Dormand & Prince's 8(5,3) pair (Hairer's DOP853), stable to |hω| ≈ 6 on an undamped mode.
     Dop853,
     /// Dormand & Prince's 5(4) pair (Hairer's DOPRI5), kept as the cross-check.
     Dopri5,
-    /// Exact modal propagation with the contact forces solved implicitly (contact.law = hertz only); what auto picks
-    /// for the Hertz law.
+    /// Exact modal propagation with the contact forces solved implicitly, for the weakly coupled loads (a Hertz
+    /// contact, a one-mass sprung oscillator, a moving force); what auto picks for them at high mode counts.
     Modal,
 }
 

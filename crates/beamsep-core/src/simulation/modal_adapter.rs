@@ -45,11 +45,14 @@ pub(super) struct ModalModel<'m> {
     rest: DVector<f64>,
 }
 
-/// The fewest modes at which `auto` picks the modal stepper over DOP853, per load and train length (benches/solver.rs,
-/// README "Speed"): a Hertz contact (360 km/h, k_H = 1e10) from 40 modes with one wheel, and with two; the one-mass
-/// sprung oscillator and the moving force from 10.
+/// The fewest modes at which `auto` picks the modal stepper over DOP853, per load (benches/solver.rs, README "Speed",
+/// fastest times in one bench run): a Hertz contact (360 km/h, k_H = 1e10) from 40 modes with one wheel (2.8× slower
+/// at 10, even at 40, 8× faster at 160) and from 60 with a train (a two-axle vehicle: 1.4× slower at 40, 2× faster at
+/// 80); the one-mass sprung oscillator (1.4×, 1.1× slower at 10, 20 modes, 1.3× faster at 30) and the moving force
+/// (1.2×, 1.1× slower at 10, 20, 1.08× faster at 30) from 30.
 const AUTO_MIN_MODES_HERTZ: usize = 40;
-const AUTO_MIN_MODES_WEAK: usize = 10;
+const AUTO_MIN_MODES_HERTZ_TRAIN: usize = 60;
+const AUTO_MIN_MODES_WEAK: usize = 30;
 
 impl Coupling {
     fn of(model: &Model) -> Option<Coupling> {
@@ -68,9 +71,10 @@ impl Coupling {
         }
     }
 
-    /// The fewest modes from which `auto` picks the modal stepper.
-    fn auto_min_modes(self) -> usize {
+    /// The fewest modes from which `auto` picks the modal stepper, for `wheels` wheels.
+    fn auto_min_modes(self, wheels: usize) -> usize {
         match self {
+            Coupling::Hertz(_) if wheels > 1 => AUTO_MIN_MODES_HERTZ_TRAIN,
             Coupling::Hertz(_) => AUTO_MIN_MODES_HERTZ,
             Coupling::Suspension { .. } | Coupling::Force(_) => AUTO_MIN_MODES_WEAK,
         }
@@ -89,7 +93,7 @@ pub(super) fn stepper<'m>(
     let layout = model.layout();
     let wanted = match method {
         SolverMethod::Modal => true,
-        SolverMethod::Auto => layout.n >= coupling.auto_min_modes(),
+        SolverMethod::Auto => layout.n >= coupling.auto_min_modes(layout.wheels),
         _ => false,
     };
     if !wanted {
