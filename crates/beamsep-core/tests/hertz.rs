@@ -666,3 +666,44 @@ fn a_moving_force_on_the_modal_stepper_is_frybas_closed_form() {
         );
     }
 }
+
+/// Where `auto` takes the modal stepper (benches/solver.rs, README "Speed"): the one-mass sprung oscillator and the
+/// moving force from 30 modes, a Hertz train from 60 (a single Hertz wheel from 40), DOP853 below. An `auto` run is
+/// the same run, step for step, as the method it picks.
+#[test]
+fn auto_picks_the_modal_stepper_where_it_is_faster() {
+    let summary = |s: &Scenario, method| {
+        let mut s = s.clone();
+        s.solver.method = method;
+        let r = simulate(
+            &s,
+            &RunOptions {
+                samples: 0,
+                ..RunOptions::default()
+            },
+        )
+        .expect("runs");
+        (r.summary.steps, r.summary.max_contact_force.to_bits())
+    };
+    let mut one_mass = Scenario::default();
+    one_mass.oscillator.unsprung_mass = 0.0;
+    one_mass.contact.law = ContactLaw::Bilateral;
+    let mut force = Scenario::default();
+    force.oscillator.model = LoadModel::MovingForce;
+    let mut train = hertz(1e10, 1.5, 360.0);
+    train.train.offsets = vec![0.0, 2.5];
+    for (case, mut s, below, from) in [
+        ("one-mass sprung", one_mass, 29, 30),
+        ("moving force", force, 29, 30),
+        ("Hertz two-axle", train, 59, 60),
+    ] {
+        for (modes, picked) in [(below, SolverMethod::Dop853), (from, SolverMethod::Modal)] {
+            s.beam.modes = modes;
+            assert_eq!(
+                summary(&s, SolverMethod::Auto),
+                summary(&s, picked),
+                "{case}, {modes} modes: auto should be {picked}"
+            );
+        }
+    }
+}
