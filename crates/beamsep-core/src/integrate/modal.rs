@@ -414,7 +414,7 @@ impl Piece {
     }
 }
 
-/// The parts of the stepper that are fixed for a run: the oscillators and the wheels.
+/// The oscillators and the wheels, fixed for a run, and which wheels are held, set at each restart.
 #[derive(Clone, Debug)]
 struct Plant {
     modes: Vec<Oscillator>,
