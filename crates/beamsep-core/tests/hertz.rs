@@ -426,14 +426,14 @@ fn differences(case: &str, exact: &Run, reference: &Run) -> [f64; 5] {
 /// turn, and leaves it onto the exit slab (held there on the level ground, its sprung mass still swinging) while the
 /// other is on it. The same events (kind, wheel) at the same instants to 1e-8 of the run, the extremes to 1e-7, the
 /// exit state (every modal coordinate, each wheel's w, u, z and force) to 1e-7. Measured (the test prints them):
-/// event times within 5.6e-10 of the run, extremes 5.0e-9, exit state 1.3e-8.
+/// event times within 7.5e-10 of the run, extremes 3.7e-8, exit state 9.1e-8 (the third case: 1.1e-7, 1.9e-6,
+/// 1.6e-7).
 ///
-/// A known weakness, kept visible: in the third case the second wheel enters the beam at rest while the profile
-/// rises under it at ẋr′(0) = 0.17 m/s, a Hertz impact of about 0.1 ms that throws it off. At rtol 1e-9 and 1e-10 the
-/// modal stepper puts that separation 7.5e-7 s late (the same instant at both tolerances), and the chatter after it
-/// differs; from rtol 1e-11 it agrees with DOPRI5 and DOP853 (1e-10 to 1e-12) to 1e-12 s there. That case runs at
-/// 1e-11, and its 36 events of chatter are sensitive (DOPRI5's own peak moves by 2e-7 from rtol 1e-11 to 1e-12): its
-/// bounds are 2e-7 for the events, 5e-6 for the extremes and 5e-7 for the exit state (measured 1.0e-7, 1.8e-6, 1.5e-7).
+/// The third case's 36 events of chatter are sensitive (DOPRI5's own peak moves by 2e-7 from rtol 1e-11 to 1e-12; at
+/// rtol 1e-10 the modal stepper's event times differ from DOPRI5's by 7.1e-7 of the run, its extremes by 1.2e-5), so it
+/// runs at rtol 1e-11 with wider bounds: 2e-7 for the event times, 5e-6 for the extremes and 5e-7 for the exit state. That case found a
+/// bug: a restart set each wheel's force to its compression, invisible where both are 0 (at a Hertz event) but not at
+/// a wheel's entry, where the stepper then put the separation that follows 7.5e-7 s late at every tolerance.
 #[test]
 fn the_modal_stepper_agrees_with_dopri5_on_trains_and_profiles() {
     let two_axle = |speed| {

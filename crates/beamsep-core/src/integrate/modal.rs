@@ -725,7 +725,7 @@ impl<S: ModalSystem> Modal<S> {
         self.y.copy_from(y);
         self.system.restart(t, &mut self.plant.held);
         for k in 0..self.plant.wheels.len() {
-            self.f[k] = self.force_at(k, t, y, 0).0;
+            self.f[k] = self.force_at(k, t, y, 0).2;
         }
     }
 
