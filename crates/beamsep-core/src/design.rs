@@ -201,27 +201,21 @@ pub fn max_over_beam(shapes: &ModeShapes, coefficients: &[f64]) -> (f64, f64) {
         "one coefficient per mode"
     );
     let length = shapes.length();
-    let mut psi = vec![0.0; shapes.count()];
-    let mut value = |x: f64| {
-        shapes.values(x, &mut psi);
-        psi.iter()
-            .zip(coefficients)
-            .map(|(p, c)| p * c)
-            .sum::<f64>()
-            .abs()
-    };
-    let intervals = 4 * shapes.count();
+    let grid = shapes.grid();
+    let intervals = grid.intervals();
     let h = length / intervals as f64;
-    let grid: Vec<f64> = (0..=intervals).map(|j| value(j as f64 * h)).collect();
-    let (best, &peak) = grid
+    let mut values = vec![0.0; intervals + 1];
+    grid.combine(coefficients, &mut values);
+    let (best, peak) = values
         .iter()
+        .map(|v| v.abs())
         .enumerate()
-        .max_by(|a, b| a.1.total_cmp(b.1))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
         .expect("the grid has points");
     if best == 0 || best == intervals {
         return (best as f64 * h, peak);
     }
-    let (left, right) = (grid[best - 1], grid[best + 1]);
+    let (left, right) = (values[best - 1].abs(), values[best + 1].abs());
     let curvature = left - 2.0 * peak + right;
     if curvature >= 0.0 {
         return (best as f64 * h, peak);
@@ -229,7 +223,14 @@ pub fn max_over_beam(shapes: &ModeShapes, coefficients: &[f64]) -> (f64, f64) {
     // Vertex of the parabola through (−h, left), (0, peak), (h, right), within (−h, h).
     let offset = (0.5 * h * (left - right) / curvature).clamp(-h, h);
     let x = best as f64 * h + offset;
-    let refined = value(x);
+    let mut psi = vec![0.0; shapes.count()];
+    shapes.values(x, &mut psi);
+    let refined = psi
+        .iter()
+        .zip(coefficients)
+        .map(|(p, c)| p * c)
+        .sum::<f64>()
+        .abs();
     if refined > peak {
         (x, refined)
     } else {

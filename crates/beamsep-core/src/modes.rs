@@ -15,6 +15,7 @@
 use std::f64::consts::{FRAC_PI_4, PI, SQRT_2};
 use std::fmt;
 use std::str::FromStr;
+use std::sync::OnceLock;
 
 use serde::{Deserialize, Serialize};
 
@@ -91,6 +92,9 @@ impl FromStr for Supports {
     }
 }
 
+/// Independent rotation chains of the pinned-pinned fast path of [`ModeShapes::evaluate`].
+const LANES: usize = 4;
+
 /// Modes whose βL lies within this of its asymptote are reached by recurrence. The Taylor series of
 /// [`Phasor::detuning`] then err by at most t⁴/24 ≈ 4e−18 relative, below double precision.
 const DETUNING_LIMIT: f64 = 1e-4;
@@ -104,6 +108,43 @@ pub struct ModeShapes {
     modes: Vec<ModeConstants>,
     /// Index of the first mode reached by recurrence; the ones before it are evaluated directly.
     first_recurrent: usize,
+    /// ψₙ on the grid of [`ModeShapes::grid`], built at its first use.
+    grid: OnceLock<ShapeGrid>,
+}
+
+/// ψₙ(x_j) of every mode at the 4N + 1 evenly spaced points x_j = jL/(4N), j = 0…4N (four a half-wave of the
+/// highest mode, ends included): a combination Σₙ cₙ ψₙ on the whole grid is then N vector updates, with no sine, cosine
+/// or exponential. The beam-wide maxima of the series ([`crate::design::max_over_beam`]) look over it at every sample.
+#[derive(Clone, Debug)]
+pub struct ShapeGrid {
+    intervals: usize,
+    /// Mode-major: ψₙ(x_j) at `n * (intervals + 1) + j`.
+    values: Vec<f64>,
+}
+
+impl ShapeGrid {
+    /// 4N: the grid's points are x_j = jL/intervals for j = 0…intervals.
+    pub fn intervals(&self) -> usize {
+        self.intervals
+    }
+
+    /// Σₙ cₙ ψₙ(x_j) at every grid point into `out` (intervals + 1 entries), one coefficient a mode. Each point's sum
+    /// runs over the modes in order, as the same sum of [`ModeShapes::values`] at x_j would.
+    pub fn combine(&self, coefficients: &[f64], out: &mut [f64]) {
+        let points = self.intervals + 1;
+        assert_eq!(out.len(), points, "one output a grid point");
+        assert_eq!(
+            coefficients.len() * points,
+            self.values.len(),
+            "one coefficient a mode"
+        );
+        out.fill(0.0);
+        for (&c, row) in coefficients.iter().zip(self.values.chunks_exact(points)) {
+            for (o, &psi) in out.iter_mut().zip(row) {
+                *o += psi * c;
+            }
+        }
+    }
 }
 
 impl ModeShapes {
@@ -130,7 +171,28 @@ impl ModeShapes {
             beta_l,
             modes,
             first_recurrent,
+            grid: OnceLock::new(),
         }
+    }
+
+    /// ψₙ on the grid of 4N + 1 evenly spaced points ([`ShapeGrid`]), evaluated by [`ModeShapes::values`] at the
+    /// first call and kept (8 (4N + 1) N bytes: 5 MB at 400 modes).
+    pub fn grid(&self) -> &ShapeGrid {
+        self.grid.get_or_init(|| {
+            let n = self.count();
+            let intervals = 4 * n;
+            let points = intervals + 1;
+            let mut values = vec![0.0; n * points];
+            let mut psi = vec![0.0; n];
+            let h = self.length / intervals as f64;
+            for j in 0..points {
+                self.values(j as f64 * h, &mut psi);
+                for (i, &p) in psi.iter().enumerate() {
+                    values[i * points + j] = p;
+                }
+            }
+            ShapeGrid { intervals, values }
+        })
     }
 
     pub fn supports(&self) -> Supports {
@@ -165,21 +227,12 @@ impl ModeShapes {
             "slices must have count() entries"
         );
         if self.supports == Supports::PinnedPinned {
-            // √2 sin(nπx/L) and its derivatives by rotating (sin, cos) of πx/L: the hot path of most runs.
-            let (sin1, cos1) = (PI * x / self.length).sin_cos();
-            let (mut sin, mut cos) = (sin1, cos1);
-            for (((p, dp), ddp), mode) in psi
-                .iter_mut()
-                .zip(dpsi.iter_mut())
-                .zip(ddpsi.iter_mut())
-                .zip(&self.modes)
-            {
-                let beta = mode.beta;
-                *p = SQRT_2 * sin;
-                *dp = SQRT_2 * beta * cos;
-                *ddp = -SQRT_2 * beta * beta * sin;
-                (sin, cos) = (sin * cos1 + cos * sin1, cos * cos1 - sin * sin1);
-            }
+            // √2 sin(nπx/L) and its derivatives: the hot path of most runs.
+            self.for_each_pinned_pinned_mode(x, |i, beta, sin, cos| {
+                psi[i] = SQRT_2 * sin;
+                dpsi[i] = SQRT_2 * beta * cos;
+                ddpsi[i] = -SQRT_2 * beta * beta * sin;
+            });
             return;
         }
         self.for_each_mode(x, |i, beta, t| {
@@ -204,7 +257,40 @@ impl ModeShapes {
     /// ψₙ(x) only (cheaper).
     pub fn values(&self, x: f64, psi: &mut [f64]) {
         assert_eq!(psi.len(), self.count(), "slice must have count() entries");
+        if self.supports == Supports::PinnedPinned {
+            self.for_each_pinned_pinned_mode(x, |i, _, sin, _| psi[i] = SQRT_2 * sin);
+            return;
+        }
         self.for_each_mode(x, |i, _, t| psi[i] = t.value());
+    }
+
+    /// Calls `visit(index, βₙ, sin βₙx, cos βₙx)` for every pinned-pinned mode, by rotating (sin, cos) of πx/L. The
+    /// modes are taken LANES at a time, lane l holding modes l + 1, l + 1 + LANES, …, each lane rotated by LANES·πx/L:
+    /// the lanes do not wait on one another, so the loop pipelines where one chain of rotations would be
+    /// latency-bound at hundreds of modes. Each lane takes n/LANES rotations where one chain took n, so the rounding
+    /// grows no faster than along one chain.
+    #[inline(always)]
+    fn for_each_pinned_pinned_mode(&self, x: f64, mut visit: impl FnMut(usize, f64, f64, f64)) {
+        let (sin1, cos1) = (PI * x / self.length).sin_cos();
+        let (mut sin, mut cos) = ([sin1; LANES], [cos1; LANES]);
+        for l in 1..LANES {
+            (sin[l], cos[l]) = (
+                sin[l - 1] * cos1 + cos[l - 1] * sin1,
+                cos[l - 1] * cos1 - sin[l - 1] * sin1,
+            );
+        }
+        let (step_sin, step_cos) = (sin[LANES - 1], cos[LANES - 1]);
+        for (block, modes) in self.modes.chunks(LANES).enumerate() {
+            for (l, mode) in modes.iter().enumerate() {
+                visit(block * LANES + l, mode.beta, sin[l], cos[l]);
+            }
+            for l in 0..LANES {
+                (sin[l], cos[l]) = (
+                    sin[l] * step_cos + cos[l] * step_sin,
+                    cos[l] * step_cos - sin[l] * step_sin,
+                );
+            }
+        }
     }
 
     /// ψₙ‴(x) (1/m³), which only the free-end boundary condition needs.
@@ -227,27 +313,12 @@ impl ModeShapes {
             return;
         };
         // Consecutive asymptotes differ by π/L in wavenumber: each is the previous one times the phasor of π/L.
-        let pinned = self.supports == Supports::PinnedPinned;
-        let (step, mut asymptotic) = if pinned {
-            // No hyperbolic part to carry, and the first asymptote, π/L, is the step itself.
-            let (sin, cos) = (PI * x / l).sin_cos();
-            let step = Phasor {
-                growing: 0.0,
-                decaying: 0.0,
-                sin,
-                cos,
-            };
-            (step, step)
-        } else {
-            (Phasor::of(PI / l, x, l), Phasor::of(first.asymptote, x, l))
-        };
+        // (Pinned-pinned shapes come here only for ψ‴ in tests; their ψ, ψ′, ψ″ take the lanes of
+        // `for_each_pinned_pinned_mode`.)
+        let step = Phasor::of(PI / l, x, l);
+        let mut asymptotic = Phasor::of(first.asymptote, x, l);
         for (i, mode) in recurrent.iter().enumerate() {
-            // Pinned-pinned roots are their asymptotes; their detuning is rounding noise, not worth the series.
-            let phasor = if pinned {
-                asymptotic
-            } else {
-                asymptotic.times(Phasor::detuning(mode.detuning, x, l))
-            };
+            let phasor = asymptotic.times(Phasor::detuning(mode.detuning, x, l));
             visit(self.first_recurrent + i, mode.beta, mode.terms(phasor));
             asymptotic = asymptotic.times(step);
         }
@@ -887,16 +958,54 @@ mod tests {
 
     #[test]
     fn pinned_pinned_shapes_are_root_two_sines() {
+        // The recurrence (four rotation chains) against the direct formula to 1e-12 of each derivative's scale βᵏ,
+        // over 200 modes at 1001 points and a few irrational ones. The direct side rounds its own phase nπx/L (up to
+        // about 7e-14 at mode 200), so this is within an order of magnitude of what the comparison can resolve.
         let shapes = ModeShapes::new(Supports::PinnedPinned, L, 200);
-        for fraction in [0.0, 0.13, 0.5, 0.71, 1.0] {
+        let points = (0..=1000).map(|j| f64::from(j) / 1000.0).chain([
+            1.0 / 3.0,
+            0.5f64.sqrt(),
+            PI / 4.0,
+            1.0 / 7.0,
+        ]);
+        let mut worst = 0.0_f64;
+        for fraction in points {
             let x = fraction * L;
             let [psi, dpsi, ddpsi] = shapes_at(&shapes, x);
             for i in 0..200 {
                 let k = (i + 1) as f64 * PI / L;
                 let (s, c) = (k * x).sin_cos();
-                assert!((psi[i] - SQRT_2 * s).abs() < 1e-11);
-                assert!((dpsi[i] - SQRT_2 * k * c).abs() < 1e-11 * k);
-                assert!((ddpsi[i] + SQRT_2 * k * k * s).abs() < 1e-11 * k * k);
+                worst = worst
+                    .max((psi[i] - SQRT_2 * s).abs())
+                    .max((dpsi[i] - SQRT_2 * k * c).abs() / k)
+                    .max((ddpsi[i] + SQRT_2 * k * k * s).abs() / (k * k));
+            }
+        }
+        assert!(worst < 1e-12, "worst error {worst:e}");
+    }
+
+    /// The grid's combinations are the sums of [`ModeShapes::values`] at the grid points, to the last bit (same
+    /// products, same order), for every support and at a mode count where the recurrences are used.
+    #[test]
+    fn grid_combinations_equal_the_pointwise_sums() {
+        for supports in Supports::ALL {
+            let shapes = ModeShapes::new(supports, L, 40);
+            let grid = shapes.grid();
+            assert_eq!(grid.intervals(), 160);
+            let coefficients: Vec<f64> = (0..40)
+                .map(|i| (0.7 * i as f64).sin() / (1.0 + i as f64))
+                .collect();
+            let mut combined = vec![0.0; 161];
+            grid.combine(&coefficients, &mut combined);
+            let mut psi = vec![0.0; 40];
+            for (j, &got) in combined.iter().enumerate() {
+                shapes.values(j as f64 * (L / 160.0), &mut psi);
+                let want: f64 = psi.iter().zip(&coefficients).map(|(p, c)| p * c).sum();
+                assert_eq!(
+                    got.to_bits(),
+                    want.to_bits(),
+                    "{supports} at point {j}: {got} vs {want}"
+                );
             }
         }
     }

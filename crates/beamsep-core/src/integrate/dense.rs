@@ -119,8 +119,13 @@ impl DenseStep {
         );
         let theta = (t - self.t0) / self.h;
         let theta1 = 1.0 - theta;
-        for (i, value) in out.iter_mut().enumerate() {
-            *value = r1[i] + theta * (r2[i] + theta1 * (r3[i] + theta * (r4[i] + theta1 * r5[i])));
+        // Slices zipped, not indexed: no bounds checks in the loop of every sampled point.
+        let [r1, r2, r3, r4, r5] = [r1, r2, r3, r4, r5].map(|r| r.as_slice());
+        let coefficients = r1.iter().zip(r2).zip(r3).zip(r4).zip(r5);
+        for (value, ((((&r1, &r2), &r3), &r4), &r5)) in
+            out.as_mut_slice().iter_mut().zip(coefficients)
+        {
+            *value = r1 + theta * (r2 + theta1 * (r3 + theta * (r4 + theta1 * r5)));
         }
     }
 }

@@ -470,9 +470,7 @@ impl Dop853 {
         for stage in 1..STEP_STAGES {
             let (known, unknown) = self.k.split_at_mut(stage);
             self.y_stage.copy_from(&self.y);
-            for &(j, a) in A[stage] {
-                self.y_stage.axpy(h * a, &known[j], 1.0);
-            }
+            add_stages(&mut self.y_stage, h, A[stage], known);
             system.rhs(self.t + C[stage] * h, &self.y_stage, &mut unknown[0]);
         }
 
@@ -591,6 +589,18 @@ impl Stepper for Dop853 {
     }
 }
 
+/// out += Σ (h a_j) k_j over a row of (j, a_j): one pass over raw slices a term, in the row's order, so the sums round
+/// exactly as a chain of `axpy`s would, without nalgebra's per-call dispatch on these short vectors.
+fn add_stages(out: &mut DVector<f64>, h: f64, row: &[(usize, f64)], k: &[DVector<f64>]) {
+    let out = out.as_mut_slice();
+    for &(j, a) in row {
+        let c = h * a;
+        for (o, &x) in out.iter_mut().zip(k[j].as_slice()) {
+            *o += c * x;
+        }
+    }
+}
+
 fn all_finite(v: &DVector<f64>) -> bool {
     v.iter().all(|x| x.is_finite())
 }
@@ -672,18 +682,14 @@ impl DenseOutput for Dop853Dense {
         for stage in STEP_STAGES + 1..STAGES {
             let (known, unknown) = self.k.split_at_mut(stage);
             self.y_stage.copy_from(&self.y0);
-            for &(j, a) in A[stage] {
-                self.y_stage.axpy(h * a, &known[j], 1.0);
-            }
+            add_stages(&mut self.y_stage, h, A[stage], known);
             system.rhs(self.t0 + C[stage] * h, &self.y_stage, &mut unknown[0]);
         }
         self.extra_evaluations += STAGES - STEP_STAGES - 1;
         let [_, _, _, highest @ ..] = &mut self.coefficients;
         for (r, row) in highest.iter_mut().zip(D) {
             r.fill(0.0);
-            for &(j, d) in row {
-                r.axpy(h * d, &self.k[j], 1.0);
-            }
+            add_stages(r, h, row, &self.k);
         }
         self.prepared = true;
     }
@@ -698,13 +704,17 @@ impl DenseOutput for Dop853Dense {
             self.y0.len(),
             "interpolate needs a vector of the state dimension"
         );
-        let [r2, r3, r4, r5, r6, r7, r8] = &self.coefficients;
+        let [r2, r3, r4, r5, r6, r7, r8] = self.coefficients.each_ref().map(|r| r.as_slice());
         let theta = (t - self.t0) / self.h;
         let theta1 = 1.0 - theta;
-        for (i, value) in out.iter_mut().enumerate() {
-            let high = r5[i] + theta * (r6[i] + theta1 * (r7[i] + theta * r8[i]));
-            *value =
-                self.y0[i] + theta * (r2[i] + theta1 * (r3[i] + theta * (r4[i] + theta1 * high)));
+        // Slices zipped, not indexed: the hot loop of every sampled point, with no bounds checks.
+        let ends = self.y0.as_slice().iter().zip(r2).zip(r3).zip(r4);
+        let highest = r5.iter().zip(r6).zip(r7).zip(r8);
+        for (value, ((((&y0, &r2), &r3), &r4), (((&r5, &r6), &r7), &r8))) in
+            out.as_mut_slice().iter_mut().zip(ends.zip(highest))
+        {
+            let high = r5 + theta * (r6 + theta1 * (r7 + theta * r8));
+            *value = y0 + theta * (r2 + theta1 * (r3 + theta * (r4 + theta1 * high)));
         }
     }
 }

@@ -95,6 +95,9 @@ impl Layout {
     }
 }
 
+/// Partial sums kept by [`Model::point_sums`] for each sum over the modes.
+const SUM_LANES: usize = 4;
+
 /// Sums over modes that the equations need, at one wheel and state.
 #[derive(Clone, Copy, Debug, Default)]
 pub(super) struct PointSums {
@@ -319,21 +322,35 @@ impl Model {
         let xdd = self.acceleration;
         let (q, rest) = y.as_slice().split_at(n);
         let qd = &rest[..n];
-        let mut s = PointSums::default();
+        // Four sums over the modes, each kept in SUM_LANES partial sums (mode i in lane i mod SUM_LANES) that are
+        // added at the end: the lanes are independent, so the loop vectorises instead of waiting on one chain of
+        // additions at hundreds of modes.
+        let mut lanes = [[0.0; SUM_LANES]; 4];
         let modal = q
             .iter()
             .zip(qd)
             .zip(&self.omega_sq)
             .zip(&self.two_zeta_omega);
         let shapes = psi.iter().zip(dpsi.iter()).zip(ddpsi.iter());
-        for ((((&q, &qd), &omega_sq), &two_zeta_omega), ((&p, &dp), &ddp)) in modal.zip(shapes) {
-            s.w += p * q;
-            s.w_dot += p * qd + xd * dp * q;
-            s.psi_sq += p * p;
-            s.free_accel_deficit += p * (omega_sq * q + two_zeta_omega * qd)
+        for (i, ((((&q, &qd), &omega_sq), &two_zeta_omega), ((&p, &dp), &ddp))) in
+            modal.zip(shapes).enumerate()
+        {
+            let l = i % SUM_LANES;
+            lanes[0][l] += p * q;
+            lanes[1][l] += p * qd + xd * dp * q;
+            lanes[2][l] += p * p;
+            lanes[3][l] += p * (omega_sq * q + two_zeta_omega * qd)
                 - dp * (2.0 * xd * qd + xdd * q)
                 - xd * xd * ddp * q;
         }
+        let [w, w_dot, psi_sq, free_accel_deficit] =
+            lanes.map(|lane| (lane[0] + lane[1]) + (lane[2] + lane[3]));
+        let mut s = PointSums {
+            w,
+            w_dot,
+            psi_sq,
+            free_accel_deficit,
+        };
         // The track profile (docs/model.md "Track profiles"): the surface is w + r, its rate gains ẋr′ and its
         // acceleration ẋ²r″ + ẍr′, so the contact force, the gap, a landing and a Hertz compression all see it.
         let r = self.profile.at(x);
@@ -660,10 +677,16 @@ impl OdeSystem for Dynamics<'_> {
         let m = self.model;
         let l = m.layout();
         self.evaluate(t, y);
-        // q̈ = −Ω²q − 2ζΩq̇ − Σ_k Ψ_kᵀ f_k/(ρAL) (docs/model.md "The oscillator and the load models").
-        for i in 0..l.n {
-            dydt[l.q(i)] = y[l.qd(i)];
-            dydt[l.qd(i)] = -m.omega_sq[i] * y[l.q(i)] - m.two_zeta_omega[i] * y[l.qd(i)];
+        // q̈ = −Ω²q − 2ζΩq̇ − Σ_k Ψ_kᵀ f_k/(ρAL) (docs/model.md "The oscillator and the load models"). On slices of
+        // the layout's modal part: the loops over the modes carry no bounds checks.
+        let (q, rest) = y.as_slice().split_at(l.n);
+        let qd = &rest[..l.n];
+        let (dq, rest) = dydt.as_mut_slice().split_at_mut(l.n);
+        let dqd = &mut rest[..l.n];
+        dq.copy_from_slice(qd);
+        let modal = q.iter().zip(qd).zip(&m.omega_sq).zip(&m.two_zeta_omega);
+        for (a, (((&q, &qd), &omega_sq), &two_zeta_omega)) in dqd.iter_mut().zip(modal) {
+            *a = -omega_sq * q - two_zeta_omega * qd;
         }
         for k in 0..l.wheels {
             if self.places[k] != Place::OnBeam || self.values[k].force == 0.0 {
@@ -671,8 +694,8 @@ impl OdeSystem for Dynamics<'_> {
             }
             let load = self.values[k].force / m.beam_mass;
             let psi = &self.psi[k * l.n..(k + 1) * l.n];
-            for i in 0..l.n {
-                dydt[l.qd(i)] -= psi[i] * load;
+            for (a, &psi) in dqd.iter_mut().zip(psi) {
+                *a -= psi * load;
             }
         }
         for k in 0..l.wheels {
