@@ -259,3 +259,48 @@ fn the_train_offsets_are_edited_as_a_list() {
     press(&mut app, KeyCode::Backspace);
     assert_eq!(app.scenario.train.offsets, [0.0]);
 }
+
+/// The events table lists the wheels `W` chose: all of them, then each wheel's own events, counted against the run's
+/// events (`Run::events`, with their `wheel`), and its wheel column numbers the wheels as the charts do (1 the lead).
+#[test]
+fn the_events_table_lists_the_chosen_wheels() {
+    let mut app = settled("two-axle");
+    press(&mut app, KeyCode::Char('6'));
+    assert!(app.events_open, "6 opens the events table");
+    let events: Vec<usize> = {
+        let run = &app.main.shown.as_ref().expect("a run").run;
+        run.events.iter().map(|e| e.wheel).collect()
+    };
+    let per_wheel = |k: usize| events.iter().filter(|&&w| w == k).count();
+    assert!(per_wheel(0) > 0 && per_wheel(1) > 0, "{events:?}");
+    // Tall enough that every row is on screen.
+    let height = 12 + events.len() as u16;
+    // The table's rows: lines of the right pane whose kind cell names an event.
+    let rows = |text: &str| -> Vec<String> {
+        text.lines()
+            .filter_map(|line| line.split('│').nth(3))
+            .filter(|cell| {
+                ["separation", "reattachment", "held impulse", "bounce"]
+                    .iter()
+                    .any(|kind| cell.contains(kind))
+            })
+            .map(str::to_string)
+            .collect()
+    };
+    let text = render_text(&app, 160, height);
+    assert_eq!(rows(&text).len(), events.len(), "all wheels: {text}");
+    for k in 0..2 {
+        press(&mut app, KeyCode::Char('W'));
+        let text = render_text(&app, 160, height);
+        assert!(
+            text.contains(&format!("Events of the run: wheel {} of 2 (W)", k + 1)),
+            "{text}"
+        );
+        let listed = rows(&text);
+        assert_eq!(listed.len(), per_wheel(k), "wheel {}: {text}", k + 1);
+        for row in &listed {
+            let wheel = row.split_whitespace().next().unwrap_or_default();
+            assert_eq!(wheel, (k + 1).to_string(), "{row}");
+        }
+    }
+}

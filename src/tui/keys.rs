@@ -96,7 +96,8 @@ pub enum Action {
     ToggleCompare,
     /// Pins the run shown as a reference, or unpins it.
     Pin,
-    /// The next wheel of a train the trajectory, contact and map views draw: all, 1, …, K, all.
+    /// The next wheel of a train the trajectory, contact and map views draw and the events table lists: all, 1, …, K,
+    /// all.
     CycleWheel,
     /// Moves the focus between the form and the chart.
     ToggleFocus,

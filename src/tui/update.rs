@@ -497,6 +497,8 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
             let wheels = app.wheel_count();
             if wheels > 1 {
                 app.wheel = app.wheel.next(wheels);
+                // The events table lists the chosen wheels' events: from its top again.
+                app.events_scroll = 0;
             } else {
                 app.notice = Some(Notice {
                     level: Level::Info,
@@ -650,7 +652,11 @@ fn page(app: &App) -> isize {
 fn move_row(app: &mut App, delta: isize) {
     if app.events_open {
         // The last scroll position shows the last row at the bottom of the table.
-        let events = app.main.shown.as_ref().map_or(0, |s| s.run.events.len());
+        let events = app
+            .main
+            .shown
+            .as_ref()
+            .map_or(0, |s| super::view::listed_events(&s.run, app.wheel).len());
         let last = events.saturating_sub(super::view::events_rows(app.frame_size.1));
         app.events_scroll = app
             .events_scroll

@@ -1,17 +1,19 @@
 //! View 6: the events of the main run as a table (t, x/L, kind, impulse, and the contact force at the samples just
 //! before and just after each event), scrolled with ↑/↓, PgUp/PgDn and Home/End while the chart pane has the focus.
-//! The numbers behind the charts, readable without leaving the explorer.
+//! The numbers behind the charts, readable without leaving the explorer. For a train the table has a wheel column
+//! (the wheel's number as the charts mark it, 1 the lead) and lists the wheels `W` chose.
 
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
 
-use beamsep_core::simulation::{Event, EventKind, Series};
+use beamsep_core::simulation::{Event, EventKind, Run, Series};
 
-use super::super::app::App;
+use super::super::app::{App, WheelChoice};
 use super::chart;
 use super::number::{MISSING, position, quantity};
+use super::wheels;
 use super::{STALE_NOTE, Theme, dim_area, panel, wrap};
 
 /// Lines of the pane that are not rows of the table: its borders, the header lines (two at 80 columns) and the
@@ -22,6 +24,18 @@ const CHROME_ROWS: u16 = 5;
 /// besides): what a page key moves by.
 pub fn rows_for_height(height: u16) -> usize {
     usize::from(height.saturating_sub(3 + CHROME_ROWS))
+}
+
+/// The events of `run` the table lists under the wheel choice `choice`: all of them, or one wheel's of a train.
+pub fn listed<'r>(run: &'r Run, choice: WheelChoice) -> Vec<&'r Event> {
+    let train = run.series.wheels.len() > 1;
+    run.events
+        .iter()
+        .filter(|event| match choice {
+            WheelChoice::One(k) if train => event.wheel == k,
+            _ => true,
+        })
+        .collect()
 }
 
 /// The contact force at the last sample before time `t` and at the first after it (uniform samples: an event falls
@@ -103,7 +117,7 @@ fn row_text(cells: &[String], columns: &[Column]) -> String {
 fn cells(event: &Event, series: &Series, short: bool, train: bool) -> Vec<String> {
     let (before, after) = forces_of_wheel_around(series, event.wheel, event.t);
     let force = |f: Option<f64>| f.map_or_else(|| MISSING.to_string(), |f| quantity(f, "N"));
-    let wheel = train.then(|| event.wheel.to_string());
+    let wheel = train.then(|| wheels::mark(event.wheel).to_string());
     wheel
         .into_iter()
         .chain([
@@ -120,7 +134,13 @@ fn cells(event: &Event, series: &Series, short: bool, train: bool) -> Vec<String
 }
 
 pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
-    let inner = panel(frame, area, Line::from(" 6 Events of the run "), theme);
+    let choice = app.wheel.describe(app.wheel_count());
+    let title = if choice.is_empty() {
+        " 6 Events of the run ".to_string()
+    } else {
+        format!(" 6 Events of the run: {choice} (W) ")
+    };
+    let inner = panel(frame, area, Line::from(title), theme);
     let Some(shown) = &app.main.shown else {
         return chart::placeholder(frame, inner, app, theme);
     };
@@ -133,7 +153,8 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     if stale {
         header.push(Line::styled(STALE_NOTE, theme.warning()));
     }
-    let count = run.events.len();
+    let events = listed(run, app.wheel);
+    let count = events.len();
     let about = format!(
         "{}: {count} event{}; before, after: the contact force at the samples either side",
         shown.label(),
@@ -148,8 +169,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     frame.render_widget(Paragraph::new(header), header_area);
     let visible = usize::from(rows_area.height);
     let first = app.events_scroll.min(count.saturating_sub(visible));
-    let mut lines: Vec<Line<'static>> = run
-        .events
+    let mut lines: Vec<Line<'static>> = events
         .iter()
         .skip(first)
         .take(visible)
@@ -157,7 +177,11 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         .collect();
     if count == 0 {
         lines.push(Line::styled(
-            "no events: the oscillator stays on the beam",
+            if run.events.is_empty() {
+                "no events: the oscillator stays on the beam"
+            } else {
+                "no events of this wheel: it stays on the beam (W chooses another)"
+            },
             theme.dim(),
         ));
     }
