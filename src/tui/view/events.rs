@@ -27,7 +27,7 @@ pub fn rows_for_height(height: u16) -> usize {
 }
 
 /// The events of `run` the table lists under the wheel choice `choice`: all of them, or one wheel's of a train.
-pub fn listed<'r>(run: &'r Run, choice: WheelChoice) -> Vec<&'r Event> {
+pub fn listed(run: &Run, choice: WheelChoice) -> Vec<&Event> {
     let train = run.series.wheels.len() > 1;
     run.events
         .iter()
