@@ -181,6 +181,22 @@ pub fn resolve_track_file(scenario: &mut Scenario, base: &Path) {
     scenario.track.file = resolved.to_string_lossy().into_owned();
 }
 
+/// The inverse of [`resolve_track_file`] for a preset saved into `folder`: an absolute `track.file` inside that folder
+/// (or below it) is written relative to it, so that the study's folder can move with its profile and be loaded from
+/// anywhere; a file elsewhere stays absolute.
+pub fn relative_track_file(scenario: &mut Scenario, folder: &Path) {
+    let file = Path::new(&scenario.track.file);
+    if !file.is_absolute() {
+        return;
+    }
+    let Ok(folder) = std::path::absolute(folder) else {
+        return;
+    };
+    if let Ok(inside) = file.strip_prefix(&folder) {
+        scenario.track.file = inside.to_string_lossy().into_owned();
+    }
+}
+
 /// The `.toml` files of a folder, each read (or its error), sorted by name. A missing folder lists nothing.
 pub fn list_dir(dir: &Path) -> Vec<(PathBuf, Result<Scenario, PresetError>)> {
     let Ok(entries) = std::fs::read_dir(dir) else {

@@ -1,6 +1,6 @@
 //! The presets built into the binary: the same as the files of `presets/`, each one loads and runs.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use beamsep_core::scenario::Scenario;
 
@@ -317,5 +317,32 @@ fn floats_are_written_in_their_shortest_form() {
     for x in [4.5, 20.245, 1e-10, 360.0 / 3.6, 123456.789, 6.02214076e23] {
         let text = presets::readable_float(x);
         assert_eq!(text.parse::<f64>().unwrap(), x, "{text} is {x:e} exactly");
+    }
+}
+
+/// A preset saved into a study's folder names a profile file in that folder relative to it, and loading it back (from
+/// any working directory) reads the same file; a file elsewhere stays absolute. The round trip goes through the
+/// explorer's writer (`preset_document` + `save`) and the loader.
+#[test]
+fn a_profile_beside_a_saved_preset_is_named_relative_to_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = dir.path().join("study");
+    std::fs::create_dir_all(study.join("profiles")).unwrap();
+    let beside = study.join("profiles").join("joint.csv");
+    let elsewhere = dir.path().join("other.csv");
+    for (file, relative) in [(&beside, Some("profiles/joint.csv")), (&elsewhere, None)] {
+        let mut scenario = Scenario::default();
+        scenario.track.profile = beamsep_core::scenario::TrackProfile::File;
+        scenario.track.file = file.to_string_lossy().into_owned();
+        let mut saved = scenario.clone();
+        presets::relative_track_file(&mut saved, &study);
+        let expected = relative.map_or_else(|| file.to_string_lossy().into_owned(), str::to_string);
+        assert_eq!(saved.track.file, expected);
+        let target = study.join("bump.toml");
+        let text = presets::preset_document(&saved, &View::default(), None);
+        assert!(text.contains(&format!("file = \"{expected}\"")), "{text}");
+        presets::save(&text, &target, true).unwrap();
+        let loaded = presets::load_file(&target).unwrap();
+        assert_eq!(Path::new(&loaded.track.file), file.as_path(), "{text}");
     }
 }

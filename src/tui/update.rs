@@ -2,7 +2,7 @@
 //! runtime is to carry out (start or cancel solver jobs, read or write presets); it does no work itself, so that it
 //! can be tested by feeding it messages.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent, MouseEvent, MouseEventKind};
 
@@ -922,10 +922,12 @@ fn save(app: &mut App, overwrite: bool) -> Vec<Command> {
         );
         return Vec::new();
     };
-    let scenario = Scenario {
+    let mut scenario = Scenario {
         name,
         ..app.scenario.clone()
     };
+    // A profile file beside the preset is named relative to it, as loading reads it.
+    crate::presets::relative_track_file(&mut scenario, path.parent().unwrap_or(Path::new("")));
     let text = preset_document(&scenario, &app.view, app.original.as_deref());
     vec![Command::Io(Task::SavePreset {
         text,
