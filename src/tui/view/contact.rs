@@ -12,7 +12,7 @@ use super::chart::{
 };
 use super::number::{position, quantity};
 use super::wheels;
-use super::{Theme, panel, truncate};
+use super::{Theme, panel};
 
 /// The characters that mark the flight intervals of the run and of the comparison run.
 const FLIGHT_MARKS: [char; 3] = ['=', '~', '-'];
@@ -134,29 +134,16 @@ fn all_wheels(runs: &[&ShownRun], width: u16, theme: &Theme) -> Plot {
         let flights = wheels::flights(run, k).count();
         peaks.push(format!("{mark} {peak}, {flights}"));
     }
-    let repeat = if wheels::marks_repeat(train) {
-        ", marks repeat from wheel 36"
-    } else {
-        ""
-    };
     label.push(Span::raw(format!("  {}", main.label())));
-    let mut header = vec![
-        Line::from(label),
-        Line::from(truncate(
-            &format!("force and flights (the row under) drawn with the wheel's number{repeat}"),
-            usize::from(width),
-        )),
-        Line::from(truncate(
-            &format!("max force, flights per wheel: {}", peaks.join("  ")),
-            usize::from(width),
-        )),
-    ];
-    if runs.len() > 1 {
-        header.push(Line::styled(
-            "the comparison and pinned runs are drawn for one wheel (W)",
-            theme.dim(),
-        ));
-    }
+    let header = wheels::all_wheels_header(
+        label,
+        "force and flights (the row under) drawn with the wheel's number",
+        &format!("max force, flights per wheel: {}", peaks.join("  ")),
+        train,
+        runs.len() > 1,
+        width,
+        theme,
+    );
     let (y_range, rows) = with_mark_rows(&curves, 1);
     for k in 0..train {
         for flight in wheels::flights(run, k) {

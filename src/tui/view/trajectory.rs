@@ -14,7 +14,7 @@ use super::super::app::{App, ShownRun, WheelChoice};
 use super::chart::{self, Curve, Plot, against_xi, glyph, legend, shown_runs, y_extent};
 use super::number::{percent, quantity};
 use super::wheels::{self, Trace};
-use super::{Theme, panel, truncate};
+use super::{Theme, panel};
 
 /// The points over which the legend finds the profile's largest |r|.
 const PEAK_POINTS: usize = 2001;
@@ -238,32 +238,19 @@ fn all_wheels(
             percent(wheels::flight_share(run, k))
         ));
     }
-    let repeat = if wheels::marks_repeat(train) {
-        ", marks repeat from wheel 36"
-    } else {
-        ""
-    };
-    let mut header = vec![
-        Line::from(label),
-        Line::from(truncate(
-            &format!(
-                "u drawn with the wheel's number{repeat}, {} w under it  {}",
-                fine.sample,
-                main.label()
-            ),
-            usize::from(width),
-        )),
-        Line::from(truncate(
-            &format!("flights (share of x/L) per wheel: {}", flights.join("  ")),
-            usize::from(width),
-        )),
-    ];
-    if runs.len() > 1 {
-        header.push(Line::styled(
-            "the comparison and pinned runs are drawn for one wheel (W)",
-            theme.dim(),
-        ));
-    }
+    let mut header = wheels::all_wheels_header(
+        label,
+        &format!(
+            "u drawn with the wheel's number, {} w under it  {}",
+            fine.sample,
+            main.label()
+        ),
+        &format!("flights (share of x/L) per wheel: {}", flights.join("  ")),
+        train,
+        runs.len() > 1,
+        width,
+        theme,
+    );
     let mut curves = w_curves;
     curves.extend(u_curves);
     if let Some(track) = track {

@@ -1,7 +1,11 @@
 //! The wheels of a train as the charts draw them: one wheel's samples (for one wheel, the run's flat series), the
 //! character that marks each wheel where all are drawn (its number), and the words that name the wheels chosen.
 
+use ratatui::text::{Line, Span};
+
 use beamsep_core::simulation::{Interval, Run};
+
+use super::{Theme, truncate};
 
 /// One wheel's samples, at the times of the run's series; x/L is the wheel's own (below 0 before its entry, above 1
 /// after its exit).
@@ -55,6 +59,37 @@ const MARKS: &[u8] = b"123456789abcdefghijklmnopqrstuvwxyz";
 /// The character that marks wheel `k` (0-based): its number 1–9, then a–z.
 pub fn mark(k: usize) -> char {
     char::from(MARKS[k % MARKS.len()])
+}
+
+/// The header of a view drawing all wheels of a train: the legend `label` (each wheel's mark), a line saying how
+/// the wheels are drawn (`drawn`, then whether the marks repeat), a line of per-wheel numbers, and, with other runs
+/// shown, that those are drawn for one wheel only.
+pub fn all_wheels_header(
+    label: Vec<Span<'static>>,
+    drawn: &str,
+    per_wheel: &str,
+    train: usize,
+    others: bool,
+    width: u16,
+    theme: &Theme,
+) -> Vec<Line<'static>> {
+    let repeat = if marks_repeat(train) {
+        ", marks repeat from wheel 36"
+    } else {
+        ""
+    };
+    let mut header = vec![
+        Line::from(label),
+        Line::from(truncate(&format!("{drawn}{repeat}"), usize::from(width))),
+        Line::from(truncate(per_wheel, usize::from(width))),
+    ];
+    if others {
+        header.push(Line::styled(
+            "the comparison and pinned runs are drawn for one wheel (W)",
+            theme.dim(),
+        ));
+    }
+    header
 }
 
 /// Whether the marks of `wheels` wheels repeat.
