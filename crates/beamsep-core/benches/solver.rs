@@ -120,15 +120,7 @@ fn hertz(bencher: divan::Bencher, method: SolverMethod, modes: usize) {
     scenario.beam.modes = modes;
     scenario.contact.law = beamsep_core::scenario::ContactLaw::Hertz;
     scenario.contact.stiffness = 1e10;
-    let steps = simulate(&scenario, &no_samples()).unwrap().summary.steps;
-    bencher
-        .counter(divan::counter::ItemsCount::new(steps))
-        .bench(|| {
-            simulate(divan::black_box(&scenario), &no_samples())
-                .unwrap()
-                .summary
-                .max_contact_force
-        });
+    weakly_coupled(bencher, scenario);
 }
 
 #[divan::bench(args = [10, 40, 160], sample_count = 10)]
