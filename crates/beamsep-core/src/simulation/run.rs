@@ -275,7 +275,7 @@ mod tests {
 
     /// In bilateral contact the wheel rides on the running surface: at every sample on the beam w_load − Σψq, the
     /// surface less the beam's own deflection there (from the modal coordinates kept at the same instants), is the
-    /// profile the run reports, and a random profile starts from 0 at the entry (it meets the level approach).
+    /// profile the run reports, and a random profile is shifted to start from 0 at the entry.
     #[test]
     fn the_running_surface_less_the_beam_is_the_track_height() {
         let mut s = Scenario::default();
