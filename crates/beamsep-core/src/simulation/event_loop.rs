@@ -308,14 +308,21 @@ impl<'m, 'o> Simulation<'m, 'o> {
         }
     }
 
+    /// Starts the integrator afresh at (t, y) (the run's start, a transition, an event, a flight handed back to the
+    /// integrator): the contact forces there become the next step's start values, and the state's extremes are
+    /// observed.
+    fn restart<M: Stepper>(&mut self, integrator: &mut M, t: f64, y: &DVector<f64>) {
+        integrator.reset(&mut self.dynamics, t, y);
+        self.dynamics.evaluate(t, y);
+        self.start.copy_from_slice(&self.dynamics.values);
+        self.observe(y);
+        self.observe_acceleration(t, y);
+    }
+
     fn run_with<M: Stepper>(mut self, mut integrator: M) -> Result<Run, SimError> {
         let mut y = self.model.initial_state();
         let mut t = 0.0;
-        integrator.reset(&mut self.dynamics, t, &y);
-        self.dynamics.evaluate(t, &y);
-        self.start.copy_from_slice(&self.dynamics.values);
-        self.observe(&y);
-        self.observe_acceleration(t, &y);
+        self.restart(&mut integrator, t, &y);
         let mut reported = (0.0, Instant::now());
         while t < self.t_end {
             if let Some(Progress(report)) = self.options.progress {
@@ -357,11 +364,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 if !self.run.complete || self.pulling_without_events_left(t, &y) {
                     break;
                 }
-                integrator.reset(&mut self.dynamics, t, &y);
-                self.dynamics.evaluate(t, &y);
-                self.start.copy_from_slice(&self.dynamics.values);
-                self.observe(&y);
-                self.observe_acceleration(t, &y);
+                self.restart(&mut integrator, t, &y);
                 continue;
             }
             let t_bound = self
@@ -382,11 +385,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
                         t = end;
                         y.copy_from(&self.y_event);
                         self.integrate_flight = true;
-                        integrator.reset(&mut self.dynamics, t, &y);
-                        self.dynamics.evaluate(t, &y);
-                        self.start.copy_from_slice(&self.dynamics.values);
-                        self.observe(&y);
-                        self.observe_acceleration(t, &y);
+                        self.restart(&mut integrator, t, &y);
                         continue;
                     }
                 }
@@ -436,11 +435,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
             if !self.run.complete || self.pulling_without_events_left(t, &y) {
                 break;
             }
-            integrator.reset(&mut self.dynamics, t, &y);
-            self.dynamics.evaluate(t, &y);
-            self.start.copy_from_slice(&self.dynamics.values);
-            self.observe(&y);
-            self.observe_acceleration(t, &y);
+            self.restart(&mut integrator, t, &y);
         }
         if let Some(Progress(report)) = self.options.progress {
             report(t / self.t_end);
