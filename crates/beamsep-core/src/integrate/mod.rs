@@ -10,6 +10,8 @@
 //! - [`modal`]: the exact modal stepper of the weakly coupled loads ([`Modal`]: the Hertz law, the one-mass sprung
 //!   oscillator, the moving force): every mode and wheel propagated in closed form under interpolated contact forces,
 //!   solved implicitly at the step's nodes, with its own [`ModalSystem`] trait;
+//! - [`sdirk`]: an L-stable 4th-order SDIRK ([`Sdirk4`]) for the rigid laws at many modes, whose linear stages are
+//!   solved by GMRES preconditioned with the modes' own blocks;
 //! - [`stepper`]: the [`Stepper`] trait the event loop can be generic over;
 //! - [`dense`]: its continuous extension over one accepted step ([`DenseStep`]), and the [`DenseOutput`] trait that
 //!   event location asks of any integrator's step;
@@ -23,6 +25,7 @@ pub mod dop853;
 pub mod dopri5;
 pub mod events;
 pub mod modal;
+pub mod sdirk;
 pub mod stepper;
 #[cfg(test)]
 mod testing;
@@ -32,6 +35,7 @@ pub use dop853::{Dop853, Dop853Dense};
 pub use dopri5::Dopri5;
 pub use events::{Crossing, find_crossing, find_crossing_with_ends};
 pub use modal::{Modal, ModalSystem, SprungMass, WheelVehicle};
+pub use sdirk::{HermiteStep, LinearStats, Sdirk4, StiffModes};
 pub use stepper::Stepper;
 
 use nalgebra::DVector;

@@ -92,14 +92,18 @@ pub enum SolverMethod {
     /// Exact modal propagation with the contact forces solved implicitly, for the weakly coupled loads (a Hertz
     /// contact, a one-mass sprung oscillator, a moving force); what auto picks for them at high mode counts.
     Modal,
+    /// An L-stable 4th-order SDIRK whose linear stages are solved by GMRES, for the rigid laws (and the other loads
+    /// whose equations are linear) at many modes: its step follows the solution, not ω_N.
+    Sdirk4,
 }
 
 impl SolverMethod {
-    pub const ALL: [SolverMethod; 4] = [
+    pub const ALL: [SolverMethod; 5] = [
         SolverMethod::Auto,
         SolverMethod::Dop853,
         SolverMethod::Dopri5,
         SolverMethod::Modal,
+        SolverMethod::Sdirk4,
     ];
 
     pub fn name(self) -> &'static str {
@@ -108,6 +112,7 @@ impl SolverMethod {
             SolverMethod::Dop853 => "dop853",
             SolverMethod::Dopri5 => "dopri5",
             SolverMethod::Modal => "modal",
+            SolverMethod::Sdirk4 => "sdirk4",
         }
     }
 }

@@ -205,6 +205,17 @@ impl Scenario {
                  mass on it needs dop853 or dopri5",
             ));
         }
+        // SDIRK4's stages are linear solves: a Hertz contact's force is not linear in the state.
+        if self.solver.method == SolverMethod::Sdirk4 && self.contact.law == ContactLaw::Hertz {
+            return Err(ScenarioError::conflict(
+                &[
+                    ("solver.method", self.solver.method.to_string()),
+                    ("contact.law", self.contact.law.to_string()),
+                ],
+                "solver.method = sdirk4 solves equations linear in the state (the rigid laws, a moving force or mass, \
+                 a one-mass sprung oscillator); a hertz contact needs modal, dop853 or dopri5",
+            ));
+        }
         let v = self.speed();
         let length = self.beam.length;
         let last = self.train.offsets.last().copied().unwrap_or(0.0);

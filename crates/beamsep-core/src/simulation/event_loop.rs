@@ -16,7 +16,8 @@ use super::{
 use crate::contact::Impact;
 use crate::design::{self, BeamGrid, DeckAcceleration};
 use crate::integrate::{
-    Crossing, DenseOutput, Dop853, Dopri5, Stats, Stepper, Tolerances, find_crossing_with_ends,
+    Crossing, DenseOutput, Dop853, Dopri5, Sdirk4, Stats, Stepper, StiffModes, Tolerances,
+    find_crossing_with_ends,
 };
 use crate::scenario::{ContactLaw, Scenario, SolverMethod};
 
@@ -50,6 +51,15 @@ const EXTREME_ITERATIONS: usize = 24;
 /// ω²: at 5 km/h with 80 modes, uncapped steps gave a peak contact force of 13.5 kN and 62 spurious events. Capped at
 /// 4 (or 3, or 2) the peak is 695.3 N, as at 20 and 40 modes (DOPRI5 at its own edge gives 732 N there).
 const DOP853_MAX_H_OMEGA: f64 = 4.0;
+
+/// `auto` integrates a rigid contact with SDIRK4 instead of DOP853 when DOP853 would need at least this many steps at
+/// its cap h·ω_N = [`DOP853_MAX_H_OMEGA`] over the run. Measured on the default oscillator at 5 km/h (rigid plastic,
+/// `--samples 2`, one run each, same machine): SDIRK4 costs about five DOP853 steps a step, and takes 20 000, 18 000
+/// and 15 000 steps at 80, 120 and 200 modes, where DOP853 takes 141 000, 317 000 and 881 000 (3.9 against 2.7 s,
+/// 12.1 against 3.1 s, 70 against 4.3 s); at 360 km/h, where the landings ring every mode, SDIRK4 takes four times
+/// DOP853's steps (26 158 against 6 543 at 160 modes) and is nine times slower. So the switch sits where the capped
+/// DOP853 is sure to be the slower (README "Speed").
+const AUTO_SDIRK4_MIN_CAPPED_STEPS: f64 = 200_000.0;
 
 /// The most series samples at which the beam-wide maxima (`summary.max_abs_w_beam`, `max_abs_a_beam`) are looked
 /// for, evenly spread over the run; each looks over a grid of 4N + 1 points of the beam (README "Design-code
@@ -296,7 +306,11 @@ impl<'m, 'o> Simulation<'m, 'o> {
         {
             return self.run_with(stepper);
         }
-        match self.method {
+        let method = match self.method {
+            SolverMethod::Auto if self.stiff_in_contact() => SolverMethod::Sdirk4,
+            method => method,
+        };
+        match method {
             SolverMethod::Auto | SolverMethod::Dop853 | SolverMethod::Modal => {
                 let omega_max = self.model.omega_sq.last().map_or(0.0, |w2| w2.sqrt());
                 let max_step = max_step.min(DOP853_MAX_H_OMEGA / omega_max);
@@ -305,7 +319,22 @@ impl<'m, 'o> Simulation<'m, 'o> {
             SolverMethod::Dopri5 => {
                 self.run_with(Dopri5::new(dimension, tolerances).with_max_step(max_step))
             }
+            SolverMethod::Sdirk4 => {
+                let modes = StiffModes {
+                    omega_sq: self.model.omega_sq.clone(),
+                    two_zeta_omega: self.model.two_zeta_omega.clone(),
+                };
+                self.run_with(Sdirk4::new(dimension, tolerances, modes).with_max_step(max_step))
+            }
         }
+    }
+
+    /// Whether `auto` takes SDIRK4: a rigid contact (a Hertz contact went to the modal stepper or DOP853) whose run
+    /// would take DOP853 at least [`AUTO_SDIRK4_MIN_CAPPED_STEPS`] steps at its stability cap.
+    fn stiff_in_contact(&self) -> bool {
+        let omega_max = self.model.omega_sq.last().map_or(0.0, |w2| w2.sqrt());
+        self.model.hertz.is_none()
+            && self.t_end * omega_max / DOP853_MAX_H_OMEGA >= AUTO_SDIRK4_MIN_CAPPED_STEPS
     }
 
     /// Starts the integrator afresh at (t, y) (the run's start, a transition, an event, a flight handed back to the

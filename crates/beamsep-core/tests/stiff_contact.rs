@@ -1,0 +1,176 @@
+//! SDIRK4 (`solver.method = "sdirk4"`, what `auto` takes for a rigid contact at many modes and low speed) against
+//! DOP853, an independent integrator of the same equations: the same events and extremes on the rigid laws and a
+//! train, and at 5 km/h with many modes the same contact force to the tolerance asked, in far fewer steps.
+
+use beamsep_core::scenario::{ContactLaw, Scenario, SolverMethod};
+use beamsep_core::simulation::{Run, RunOptions, simulate};
+
+fn run(scenario: &Scenario) -> Run {
+    let options = RunOptions {
+        samples: 0,
+        ..RunOptions::default()
+    };
+    simulate(scenario, &options).expect("the scenario runs")
+}
+
+fn with_method(mut s: Scenario, method: SolverMethod) -> Scenario {
+    s.solver.method = method;
+    s
+}
+
+/// Events (kind, wheel, time) and the summary's extremes agree: times to `dt` s, forces to `force` of the peak, the
+/// least deflection under the wheel to `w` of itself.
+fn assert_agree(label: &str, a: &Run, b: &Run, [dt, force, w]: [f64; 3]) {
+    assert_eq!(
+        a.events.len(),
+        b.events.len(),
+        "{label}: {:?}\n{:?}",
+        a.events,
+        b.events
+    );
+    for (x, y) in a.events.iter().zip(&b.events) {
+        assert_eq!((x.kind, x.wheel), (y.kind, y.wheel), "{label}");
+        assert!((x.t - y.t).abs() <= dt, "{label}: {x:?} against {y:?}");
+    }
+    let (sa, sb) = (&a.summary, &b.summary);
+    let peak = sb.max_contact_force.abs();
+    for (what, p, q) in [
+        (
+            "max_contact_force",
+            sa.max_contact_force,
+            sb.max_contact_force,
+        ),
+        (
+            "min_contact_force",
+            sa.min_contact_force,
+            sb.min_contact_force,
+        ),
+    ] {
+        assert!(
+            (p - q).abs() <= force * peak,
+            "{label}: {what} {p} against {q}"
+        );
+    }
+    assert!(
+        (sa.min_w_load - sb.min_w_load).abs() <= w * sb.min_w_load.abs(),
+        "{label}: min_w_load {} against {}",
+        sa.min_w_load,
+        sb.min_w_load
+    );
+}
+
+/// The default scenario (10 modes, 360 km/h) under each rigid law, and a two-axle vehicle (2.5 m), at the default
+/// tolerances. Measured for one wheel: event times within 1.6e-8 s, force extremes within 2.1e-7 of the peak, least
+/// deflection within 2.2e-8 (DOPRI5 against DOP853: 1.8e-8 s, 5.9e-7, 2.8e-7). The train flies by the integrator, whose
+/// landings SDIRK4 finds on its cubic Hermite interpolant: its nearly grazing second landing of the rear wheel (impulse
+/// 3.5e-3 N s) moves the next events by up to 7.0e-6 s, the force extremes by 1.3e-4 of the peak and the least
+/// deflection by 2.8e-6 (DOPRI5: 3.6e-8 s, 5.6e-7, 1.4e-7).
+#[test]
+fn sdirk4_finds_the_events_and_extremes_dop853_finds() {
+    let mut cases = Vec::new();
+    for law in [
+        ContactLaw::Plastic,
+        ContactLaw::Restitution,
+        ContactLaw::Bilateral,
+    ] {
+        let mut s = Scenario::default();
+        s.contact.law = law;
+        cases.push((format!("{law}"), s));
+    }
+    let mut train = Scenario::default();
+    train.train.offsets = vec![0.0, 2.5];
+    cases.push(("two-axle".to_string(), train));
+    for (label, s) in cases {
+        let sdirk = run(&with_method(s.clone(), SolverMethod::Sdirk4));
+        let dop853 = run(&with_method(s, SolverMethod::Dop853));
+        assert!(sdirk.complete && dop853.complete, "{label}");
+        let bounds = if label == "two-axle" {
+            [2e-5, 1e-3, 1e-5]
+        } else {
+            [1e-7, 1e-5, 1e-6]
+        };
+        assert_agree(&label, &sdirk, &dop853, bounds);
+    }
+}
+
+#[test]
+fn sdirk4_refuses_a_hertz_contact_naming_both_keys() {
+    let mut s = Scenario::default();
+    s.contact.law = ContactLaw::Hertz;
+    s.solver.method = SolverMethod::Sdirk4;
+    let message = s.validate().unwrap_err().to_string();
+    assert!(
+        message.contains("solver.method = sdirk4") && message.contains("contact.law = hertz"),
+        "{message}"
+    );
+}
+
+fn low_speed(modes: usize) -> Scenario {
+    let mut s = Scenario::default();
+    s.beam.modes = modes;
+    s.oscillator.speed_kmh = 5.0;
+    s
+}
+
+/// At 5 km/h the wheel never leaves the beam and the contact force stays near the weight; the highest modes follow
+/// the load quasi-statically, and the lower ones ring after the entry. At 40 modes SDIRK4 at rtol 1e-8 gives DOP853's
+/// peak and least force at rtol 1e-11 to 0.02 N, and at the default tolerances to 0.3 N (measured 0.14 and 0.12 N;
+/// README "Validation").
+#[test]
+#[ignore = "release: about 10 s (cargo test --release --test stiff_contact -- --ignored)"]
+fn sdirk4_converges_to_dop853s_contact_force_at_low_speed() {
+    let mut reference = with_method(low_speed(40), SolverMethod::Dop853);
+    reference.solver.rtol = 1e-11;
+    reference.solver.atol = 1e-13;
+    let reference = run(&reference).summary;
+    for (rtol, atol, limit) in [(1e-6, 1e-8, 0.3), (1e-8, 1e-10, 0.02)] {
+        let mut s = with_method(low_speed(40), SolverMethod::Sdirk4);
+        s.solver.rtol = rtol;
+        s.solver.atol = atol;
+        let ours = run(&s);
+        assert!(ours.events.is_empty(), "{:?}", ours.events);
+        for (what, p, q) in [
+            (
+                "peak",
+                ours.summary.max_contact_force,
+                reference.max_contact_force,
+            ),
+            (
+                "least",
+                ours.summary.min_contact_force,
+                reference.min_contact_force,
+            ),
+        ] {
+            assert!(
+                (p - q).abs() <= limit,
+                "rtol {rtol:e}: {what} {p} N against {q} N"
+            );
+        }
+    }
+}
+
+/// Issue 9's 200 modes at 5 km/h: `auto` takes SDIRK4 and finishes without a bound in under 20 000 steps (DOP853 at its
+/// stability cap: 880 910), with the contact force of DOP853 at 80 modes, where it has converged in the mode count
+/// (695.3 N and 674.55 N; 200 modes by DOP853: 695.36 and 674.53 N), to 0.5 N.
+#[test]
+#[ignore = "release: about 10 s (cargo test --release --test stiff_contact -- --ignored)"]
+fn two_hundred_modes_at_5_kmh_take_sdirk4_and_agree_with_dop853_at_80() {
+    let ours = run(&low_speed(200));
+    assert!(ours.complete, "{:?}", ours.warnings);
+    assert!(ours.summary.steps < 20_000, "{} steps", ours.summary.steps);
+    let reference = run(&with_method(low_speed(80), SolverMethod::Dop853)).summary;
+    for (what, p, q) in [
+        (
+            "peak",
+            ours.summary.max_contact_force,
+            reference.max_contact_force,
+        ),
+        (
+            "least",
+            ours.summary.min_contact_force,
+            reference.min_contact_force,
+        ),
+    ] {
+        assert!((p - q).abs() <= 0.5, "{what} {p} N against {q} N");
+    }
+}
