@@ -1,10 +1,14 @@
 //! Writing a file so that a failure never leaves half of it: the text goes to a temporary file beside the target
 //! (`tempfile`), is flushed to disk, and only then takes the target's name, in one step that either keeps or replaces
 //! an existing file as asked, so no other writer can slip in between a check and the rename. Used by `--output` and
-//! by preset saving.
+//! by preset saving; the command line makes the temporary file before its work and an interrupt removes it.
 
 use std::io::{BufWriter, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+use tempfile::NamedTempFile;
+
+use crate::interrupt::{self, Tracked};
 
 /// Whether the write may replace a file that exists.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -26,66 +30,127 @@ pub enum WriteError<E> {
     Io(#[from] std::io::Error),
 }
 
-/// Writes `path` atomically with what `write` produces: to a new temporary file in the target's folder, synced, then
-/// renamed to the target (failing with [`WriteError::Exists`] if the target exists and `existing` is
-/// [`Existing::Keep`]), and the folder synced so that the new name survives a crash.
+/// An output file being made: until [`AtomicFile::write`] renames it into place it is a temporary file beside the
+/// target, removed when dropped (a command that failed or was interrupted, see [`crate::interrupt`]), so the target
+/// is never half-written. Made before long work, it stops the command at once when the folder cannot be written or
+/// the target exists, not after a sweep.
+pub struct AtomicFile {
+    /// The target, a link that may be replaced followed.
+    path: PathBuf,
+    existing: Existing,
+    kind: Kind,
+}
+
+enum Kind {
+    /// A temporary file in the target's folder.
+    Temporary {
+        file: Tracked<NamedTempFile>,
+        dir: PathBuf,
+    },
+    /// A target that exists and is not a regular file (a device such as /dev/null, a FIFO), written in place when it
+    /// may be replaced: a rename would put a regular file where the device was. It is opened only to be written (a
+    /// FIFO's opening waits for a reader).
+    InPlace,
+}
+
+impl AtomicFile {
+    /// A new temporary file beside `path` (in place for a special file, see [`Kind::InPlace`]), or
+    /// [`WriteError::Exists`] if the target exists and `existing` is [`Existing::Keep`]. The rename checks that again,
+    /// so no other writer can slip in between.
+    pub fn create<E>(path: &Path, existing: Existing) -> Result<AtomicFile, WriteError<E>> {
+        let named = path;
+        let found = std::fs::symlink_metadata(path);
+        if existing == Existing::Keep && found.is_ok() {
+            return Err(WriteError::Exists);
+        }
+        // A link that may be replaced is followed, so the link stays and its target gets the text.
+        let path = match found {
+            Ok(meta) if meta.file_type().is_symlink() => std::fs::canonicalize(path)?,
+            _ => path.to_path_buf(),
+        };
+        let target = std::fs::metadata(&path).ok();
+        if let Some(meta) = &target {
+            if meta.is_dir() {
+                return Err(std::io::Error::from(std::io::ErrorKind::IsADirectory).into());
+            }
+            if !meta.is_file() {
+                return Ok(AtomicFile {
+                    path,
+                    existing,
+                    kind: Kind::InPlace,
+                });
+            }
+        }
+        let dir = path
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."))
+            .to_path_buf();
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(".beamsep-").suffix(".tmp");
+        // A new file gets the permissions `File::create` would give it (0666 less the umask), not tempfile's private
+        // 0600; a file replaced keeps its own.
+        #[cfg(unix)]
+        builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+        let file = interrupt::track(named, || builder.tempfile_in(&dir))?;
+        if let Some(old) = target {
+            file.get().as_file().set_permissions(old.permissions())?;
+        }
+        Ok(AtomicFile {
+            path,
+            existing,
+            kind: Kind::Temporary { file, dir },
+        })
+    }
+
+    /// Writes what `write` produces, flushes it to disk and renames the temporary file to the target (failing with
+    /// [`WriteError::Exists`] if the target exists and was to be kept), then syncs the folder so that the new name
+    /// survives a crash.
+    pub fn write<E>(
+        self,
+        write: impl FnOnce(&mut dyn Write) -> Result<(), E>,
+    ) -> Result<(), WriteError<E>> {
+        let AtomicFile {
+            path,
+            existing,
+            kind,
+        } = self;
+        let (file, dir) = match kind {
+            Kind::InPlace => {
+                let mut out = BufWriter::new(std::fs::OpenOptions::new().write(true).open(&path)?);
+                write(&mut out).map_err(WriteError::Write)?;
+                out.flush()?;
+                return Ok(());
+            }
+            Kind::Temporary { file, dir } => (file, dir),
+        };
+        let mut out = BufWriter::new(file.get().as_file());
+        write(&mut out).map_err(WriteError::Write)?;
+        out.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+        file.rename(|temporary| {
+            let persisted = match existing {
+                Existing::Keep => temporary.persist_noclobber(&path),
+                Existing::Replace => temporary.persist(&path),
+            };
+            // A failed rename drops the temporary file here, which removes it.
+            persisted.map(drop).map_err(|e| e.error)
+        })
+        .map_err(|e| match e.kind() {
+            std::io::ErrorKind::AlreadyExists if existing == Existing::Keep => WriteError::Exists,
+            _ => WriteError::Io(e),
+        })?;
+        sync_dir(&dir)?;
+        Ok(())
+    }
+}
+
+/// Writes `path` atomically with what `write` produces: [`AtomicFile::create`] then [`AtomicFile::write`].
 pub fn write_atomically<E>(
     path: &Path,
     existing: Existing,
     write: impl FnOnce(&mut dyn Write) -> Result<(), E>,
 ) -> Result<(), WriteError<E>> {
-    // A link that may be replaced is followed, so the link stays and its target gets the text.
-    let resolved;
-    let path = match std::fs::symlink_metadata(path) {
-        Ok(meta) if meta.file_type().is_symlink() && existing == Existing::Replace => {
-            resolved = std::fs::canonicalize(path)?;
-            resolved.as_path()
-        }
-        _ => path,
-    };
-    // A target that exists and is not a regular file (a device such as /dev/null, a FIFO) is written in place when it
-    // may be replaced: a rename would put a regular file where the device was.
-    if existing == Existing::Replace
-        && let Ok(meta) = std::fs::metadata(path)
-        && !meta.is_file()
-        && !meta.is_dir()
-    {
-        let mut out = BufWriter::new(std::fs::OpenOptions::new().write(true).open(path)?);
-        write(&mut out).map_err(WriteError::Write)?;
-        out.flush()?;
-        return Ok(());
-    }
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(".beamsep-").suffix(".tmp");
-    // A new file gets the permissions `File::create` would give it (0666 less the umask), not tempfile's private
-    // 0600; a file replaced keeps its own.
-    #[cfg(unix)]
-    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
-    let temporary = builder.tempfile_in(dir)?;
-    if existing == Existing::Replace
-        && let Ok(old) = std::fs::metadata(path)
-        && old.is_file()
-    {
-        temporary.as_file().set_permissions(old.permissions())?;
-    }
-    let mut out = BufWriter::new(temporary);
-    write(&mut out).map_err(WriteError::Write)?;
-    let temporary = out.into_inner().map_err(|e| e.into_error())?;
-    temporary.as_file().sync_all()?;
-    let persisted = match existing {
-        Existing::Keep => temporary.persist_noclobber(path),
-        Existing::Replace => temporary.persist(path),
-    };
-    persisted.map_err(|e| match e.error.kind() {
-        std::io::ErrorKind::AlreadyExists if existing == Existing::Keep => WriteError::Exists,
-        _ => WriteError::Io(e.error),
-    })?;
-    sync_dir(dir)?;
-    Ok(())
+    AtomicFile::create(path, existing)?.write(write)
 }
 
 /// Syncs a folder, so that a rename into it is on disk. Only Unix can open a folder to sync it.

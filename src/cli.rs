@@ -16,7 +16,8 @@ use beamsep_core::schema;
 use beamsep_core::simulation::{MAX_SAMPLES, Progress, RunOptions, simulate};
 use beamsep_core::sweep::{Shard, SweepPlan, SweepProgress};
 
-use crate::atomic_file::{Existing, WriteError, write_atomically};
+use crate::atomic_file::{AtomicFile, Existing, WriteError};
+use crate::interrupt;
 use crate::presets::{self, PresetSource};
 use crate::tui::{self, ExplorerOptions, MarkerSet};
 
@@ -452,7 +453,9 @@ fn format_name(format: impl ValueEnum) -> String {
 /// Parses the arguments, runs the command and turns any error into a message on stderr and a non-zero exit.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
-    match execute(cli) {
+    let result = execute(cli);
+    interrupt::end_if_interrupted();
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
@@ -479,7 +482,12 @@ fn is_broken_pipe(e: &anyhow::Error) -> bool {
 }
 
 fn execute(cli: Cli) -> anyhow::Result<()> {
-    match cli.command.unwrap_or(Command::Tui(cli.explore)) {
+    let command = cli.command.unwrap_or(Command::Tui(cli.explore));
+    // The explorer reads Ctrl-C as a key in raw mode; every other command stops cleanly on a signal.
+    if !matches!(command, Command::Tui(_)) {
+        interrupt::install().context("cannot watch for Ctrl-C (SIGINT, SIGTERM, SIGHUP)")?;
+    }
+    match command {
         Command::Tui(args) => explore(args),
         Command::Run(args) => run(args),
         Command::Sweep(args) => sweep(args),
@@ -586,6 +594,7 @@ fn explore(args: TuiArgs) -> anyhow::Result<()> {
 
 fn run(args: RunArgs) -> anyhow::Result<()> {
     let scenario = args.scenario.scenario()?;
+    let (format, destination) = args.output.open()?;
     // On a terminal, a bar of the run's time reached (t / t_end: x/L for one wheel at constant speed and no
     // after_exit) with the time left; in thousandths, so that a 1 % report moves it.
     let bar = std::io::stderr().is_terminal().then(|| {
@@ -604,15 +613,17 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
             bar.set_message(format!("{:.0} %", 100.0 * xi));
         }
     };
-    let result = simulate(
-        &scenario,
-        &RunOptions {
-            samples: args.samples,
-            cancel: None,
-            progress: bar.is_some().then_some(Progress(&report)),
-            ..RunOptions::default()
-        },
-    );
+    let result = interrupt::cancellable(|cancel| {
+        simulate(
+            &scenario,
+            &RunOptions {
+                samples: args.samples,
+                cancel: Some(cancel),
+                progress: bar.is_some().then_some(Progress(&report)),
+                ..RunOptions::default()
+            },
+        )
+    });
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
@@ -621,7 +632,7 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
         eprintln!("warning: {warning}");
     }
     let provenance = provenance(&scenario);
-    write_output(&args.output, |out, format| match format {
+    destination.write(|out| match format {
         Format::Json => Ok(output::write_run_json(&result, &provenance, out)?),
         Format::Csv => Ok(output::write_run_csv(&result, &provenance, out)?),
     })
@@ -630,11 +641,7 @@ fn run(args: RunArgs) -> anyhow::Result<()> {
 fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     let scenario = args.scenario.scenario()?;
     let (swept, plan) = sweep_plan(scenario, &args.range)?;
-    let format = chosen_format(
-        args.output.format,
-        args.output.output.as_deref(),
-        Format::Json,
-    )?;
+    let (format, destination) = args.output.open()?;
     if args.shard.is_some() && format != Format::Json {
         bail!("--shard writes JSON parts for `beamsep merge`: leave out --format csv");
     }
@@ -653,14 +660,16 @@ fn sweep(args: SweepArgs) -> anyhow::Result<()> {
             bar.inc(1);
         }
     };
-    let layers = plan.run_part(args.shard, &progress, None)?;
+    let layers =
+        interrupt::cancellable(|cancel| plan.run_part(args.shard, &progress, Some(cancel)));
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
+    let layers = layers?;
     warn_of_failed_runs(&plan, &layers);
     let provenance = provenance(&swept);
     let shard = args.shard;
-    write_output(&args.output, |out, format| match format {
+    destination.write(|out| match format {
         Format::Json => Ok(output::write_sweep_json(
             &plan,
             &layers,
@@ -801,18 +810,8 @@ fn merge(args: MergeArgs) -> anyhow::Result<()> {
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
     let merged = output::merge_sweep_parts(&parts)?;
-    match &args.output {
-        Some(path) => write_new_file(
-            path,
-            args.force,
-            |out| Ok(out.write_all(merged.as_bytes())?),
-        ),
-        None => {
-            let mut out = std::io::stdout().lock();
-            out.write_all(merged.as_bytes())?;
-            Ok(out.flush()?)
-        }
-    }
+    Destination::open(args.output.as_deref(), args.force)?
+        .write(|out| Ok(out.write_all(merged.as_bytes())?))
 }
 
 fn render(args: RenderArgs) -> anyhow::Result<()> {
@@ -851,23 +850,17 @@ fn convergence(args: ConvergenceArgs) -> anyhow::Result<()> {
         s.set("beam.modes", &modes.to_string())
             .with_context(|| format!("--modes {modes}"))?;
     }
-    let rows = mode_convergence(&scenario, &args.modes)?;
     let given = args.format.or(args.json.then_some(ConvergenceFormat::Json));
     let format = chosen_format(given, args.output.as_deref(), ConvergenceFormat::Text)?;
+    let destination = Destination::open(args.output.as_deref(), args.force)?;
+    let rows = mode_convergence(&scenario, &args.modes)?;
     let provenance = provenance(&scenario);
     let write = |out: &mut dyn Write| match format {
         ConvergenceFormat::Json => Ok(output::write_convergence_json(&rows, &provenance, out)?),
         ConvergenceFormat::Csv => Ok(output::write_convergence_csv(&rows, &provenance, out)?),
         ConvergenceFormat::Text => write_convergence_table(&rows, scenario.contact.law, out),
     };
-    match &args.output {
-        Some(path) => write_new_file(path, args.force, write),
-        None => {
-            let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-            write(&mut out)?;
-            Ok(out.flush()?)
-        }
-    }
+    destination.write(write)
 }
 
 /// The convergence rows as a table for people, and what they mean.
@@ -1008,44 +1001,69 @@ fn provenance(scenario: &Scenario) -> output::Provenance<'_> {
     }
 }
 
-/// Writes a result to stdout, or atomically to a new file (a temporary file renamed into place, so a failure never
-/// leaves half a file, and an existing file is kept unless --force, even one created while the result was written).
-fn write_output(
-    args: &OutputArgs,
-    write: impl FnOnce(&mut dyn Write, Format) -> anyhow::Result<()>,
-) -> anyhow::Result<()> {
-    let format = chosen_format(args.format, args.output.as_deref(), Format::Json)?;
-    let Some(path) = &args.output else {
-        let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-        write(&mut out, format)?;
-        out.flush()?;
-        return Ok(());
-    };
-    write_new_file(path, args.force, |out| write(out, format))
+impl OutputArgs {
+    /// The format and where the result goes, checked before the work.
+    fn open(&self) -> anyhow::Result<(Format, Destination)> {
+        let format = chosen_format(self.format, self.output.as_deref(), Format::Json)?;
+        Ok((
+            format,
+            Destination::open(self.output.as_deref(), self.force)?,
+        ))
+    }
 }
 
-/// Writes a file given on the command line (`--output`) atomically, never over an existing one without --force; the
-/// errors name the flag and the path.
-fn write_new_file(
-    path: &std::path::Path,
-    force: bool,
-    write: impl FnOnce(&mut dyn Write) -> anyhow::Result<()>,
-) -> anyhow::Result<()> {
-    let existing = if force {
-        Existing::Replace
-    } else {
-        Existing::Keep
-    };
-    write_atomically(path, existing, write).map_err(|e| {
-        let shown = path.display();
-        match e {
-            WriteError::Exists => {
-                anyhow::anyhow!("--output {shown}: the file exists; pass --force to replace it")
-            }
-            WriteError::Write(e) => e.context(format!("--output {shown}")),
-            WriteError::Io(e) => anyhow::Error::new(e).context(format!("--output {shown}")),
+/// Where a result goes: standard output, or the file of `--output`, made (as a temporary file beside it) before the
+/// work, so that a folder that cannot be written or a file that exists (without --force) stops the command at once
+/// rather than after a sweep. The file is written atomically: a failure or an interrupt never leaves half of it, and
+/// an existing file is kept unless --force, even one created while the result was written.
+enum Destination {
+    Stdout,
+    File { file: AtomicFile, path: PathBuf },
+}
+
+impl Destination {
+    fn open(output: Option<&Path>, force: bool) -> anyhow::Result<Destination> {
+        let Some(path) = output else {
+            return Ok(Destination::Stdout);
+        };
+        let existing = if force {
+            Existing::Replace
+        } else {
+            Existing::Keep
+        };
+        match AtomicFile::create(path, existing) {
+            Ok(file) => Ok(Destination::File {
+                file,
+                path: path.to_path_buf(),
+            }),
+            Err(e) => Err(output_error(path, e)),
         }
-    })
+    }
+
+    fn write(self, write: impl FnOnce(&mut dyn Write) -> anyhow::Result<()>) -> anyhow::Result<()> {
+        match self {
+            Destination::Stdout => {
+                let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+                write(&mut out)?;
+                Ok(out.flush()?)
+            }
+            Destination::File { file, path } => {
+                file.write(write).map_err(|e| output_error(&path, e))
+            }
+        }
+    }
+}
+
+/// An error of `--output`, naming the flag and the path.
+fn output_error(path: &Path, e: WriteError<anyhow::Error>) -> anyhow::Error {
+    let shown = path.display();
+    match e {
+        WriteError::Exists => {
+            anyhow::anyhow!("--output {shown}: the file exists; pass --force to replace it")
+        }
+        WriteError::Write(e) => e.context(format!("--output {shown}")),
+        WriteError::Io(e) => anyhow::Error::new(e).context(format!("--output {shown}")),
+    }
 }
 
 #[derive(Args, Debug)]
@@ -1092,12 +1110,7 @@ fn plot(args: PlotArgs) -> anyhow::Result<()> {
             args.output.display()
         );
     }
-    if args.output.exists() && !args.force {
-        bail!(
-            "--output {}: the file exists; pass --force to replace it",
-            args.output.display()
-        );
-    }
+    let destination = Destination::open(Some(&args.output), args.force)?;
     let (mut scenario, view, _) = args.scenario.scenario_and_text()?;
     // The preset's description says what it shows; edits change that, and the title says which were made.
     if !args.scenario.set.is_empty() {
@@ -1119,9 +1132,7 @@ fn plot(args: PlotArgs) -> anyhow::Result<()> {
             );
         }
         let svg = sweep_figure(scenario, &args, sweep)?;
-        return write_new_file(&args.output, args.force, |out| {
-            Ok(out.write_all(svg.as_bytes())?)
-        });
+        return destination.write(|out| Ok(out.write_all(svg.as_bytes())?));
     }
     // The map view draws the sweep the flags describe, as `sweep` runs it.
     if args.range.is_given() {
@@ -1154,9 +1165,7 @@ fn plot(args: PlotArgs) -> anyhow::Result<()> {
         eprintln!("warning: {warning}");
     }
     let svg = plot::render(&scenario, &views, &data, args.width, height)?;
-    write_new_file(&args.output, args.force, |out| {
-        Ok(out.write_all(svg.as_bytes())?)
-    })
+    destination.write(|out| Ok(out.write_all(svg.as_bytes())?))
 }
 
 /// The SVG of `plot --view sweep-summary` or `sweep-map`: the sweep the flags describe, run, and its summary field
@@ -1168,7 +1177,7 @@ fn sweep_figure(scenario: Scenario, args: &PlotArgs, view: PlotView) -> anyhow::
         bail!("--view sweep-map draws a 2-D sweep: give its second key with --param2");
     }
     let (swept, plan) = sweep_plan(scenario, &args.range)?;
-    let layers = plan.run(&|_| {}, None)?;
+    let layers = interrupt::cancellable(|cancel| plan.run(&|_| {}, Some(cancel)))?;
     warn_of_failed_runs(&plan, &layers);
     let labels = match (&plan.param2, plan.overlay.is_some()) {
         (Some(param2), _) => plan

@@ -1,0 +1,316 @@
+//! Ctrl-C (SIGINT) and SIGTERM during a command that writes `--output`, sent to the built binary as a terminal or a
+//! job scheduler would: the command stops at once, leaves no temporary file, keeps an existing target byte for byte,
+//! says so on stderr, and ends by the signal, so that the shell reports 128 + its number (130, 143).
+//!
+//! The temporary file `.beamsep-*.tmp` is made before the work starts; each test waits until it exists (the binary
+//! then watches for signals and is computing), so no test depends on a fixed sleep.
+#![cfg(unix)]
+
+use std::os::unix::process::{CommandExt, ExitStatusExt};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::time::{Duration, Instant};
+
+/// Far longer than any step takes on a loaded machine; a test that waits this long has failed.
+const PATIENCE: Duration = Duration::from_secs(120);
+
+/// A sweep that takes minutes unless stopped: 5000 runs at 40 modes.
+const LONG_SWEEP: &[&str] = &[
+    "sweep",
+    "--param",
+    "oscillator.speed_kmh",
+    "--from",
+    "100",
+    "--to",
+    "400",
+    "--steps",
+    "5000",
+    "--set",
+    "beam.modes=40",
+];
+
+/// A folder of its own under the system's temporary folder, removed when dropped.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(name: &str) -> Scratch {
+        let dir =
+            std::env::temp_dir().join(format!("beamsep-interrupt-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Scratch(dir)
+    }
+
+    fn path(&self) -> &Path {
+        &self.0
+    }
+
+    /// The names in the folder, sorted.
+    fn names(&self) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(&self.0)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn beamsep(dir: &Path) -> Command {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_beamsep"));
+    command
+        .current_dir(dir)
+        .env_remove("RUST_BACKTRACE")
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped());
+    command
+}
+
+fn is_temporary(name: &str) -> bool {
+    name.starts_with(".beamsep-") && name.ends_with(".tmp")
+}
+
+/// Waits until the command has made its temporary file in `dir`; fails if it ends first.
+fn wait_for_temporary(child: &mut Child, dir: &Scratch) {
+    let start = Instant::now();
+    while !dir.names().iter().any(|n| is_temporary(n)) {
+        if let Some(status) = child.try_wait().unwrap() {
+            panic!("the command ended ({status}) before making its temporary file");
+        }
+        assert!(
+            start.elapsed() < PATIENCE,
+            "no temporary file after {PATIENCE:?}"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+/// Sends `signal` to a child (or, negated, to its process group).
+fn send(pid: libc::pid_t, signal: libc::c_int) {
+    // SAFETY: kill has no memory preconditions; the pid is our own child's or its group's.
+    assert_eq!(unsafe { libc::kill(pid, signal) }, 0, "kill");
+}
+
+fn pid(child: &Child) -> libc::pid_t {
+    libc::pid_t::try_from(child.id()).expect("a pid fits a pid_t")
+}
+
+/// Waits for the child to end, killing it (and failing) if it does not within [`PATIENCE`]; its status and stderr.
+fn wait_for_end(mut child: Child) -> (ExitStatus, String) {
+    let start = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > PATIENCE {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("the command was still running {PATIENCE:?} after the signal");
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let output = child.wait_with_output().unwrap();
+    (
+        output.status,
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+/// Starts `args` in `dir`, waits for its temporary file, sends `signal` and returns how it ended.
+fn interrupt(dir: &Scratch, args: &[&str], signal: libc::c_int) -> (ExitStatus, String) {
+    let mut child = beamsep(dir.path()).args(args).spawn().unwrap();
+    wait_for_temporary(&mut child, dir);
+    send(pid(&child), signal);
+    wait_for_end(child)
+}
+
+/// Ended by `signal` itself, as the shell's `$?` = 128 + its number shows.
+fn assert_ended_by(status: ExitStatus, signal: libc::c_int, stderr: &str) {
+    assert_eq!(
+        status.signal(),
+        Some(signal),
+        "ended by the signal, not {status}; stderr: {stderr}"
+    );
+    assert_eq!(stderr.lines().count(), 1, "one line on stderr:\n{stderr}");
+}
+
+#[test]
+fn ctrl_c_during_a_sweep_keeps_the_existing_output_and_leaves_no_temporary_file() {
+    let dir = Scratch::new("sweep-int");
+    let old = b"{\"an earlier\": \"result\"}\n\xff not even UTF-8\n";
+    std::fs::write(dir.path().join("map.json"), old).unwrap();
+    let args = [LONG_SWEEP, &["--output", "map.json", "--force"]].concat();
+    let (status, stderr) = interrupt(&dir, &args, libc::SIGINT);
+    assert_ended_by(status, libc::SIGINT, &stderr);
+    assert_eq!(
+        stderr.trim_end(),
+        "interrupted by SIGINT: nothing written, map.json is as it was"
+    );
+    assert_eq!(dir.names(), ["map.json"], "no temporary file left");
+    assert_eq!(std::fs::read(dir.path().join("map.json")).unwrap(), old);
+}
+
+#[test]
+fn sigterm_during_a_sweep_writes_nothing() {
+    let dir = Scratch::new("sweep-term");
+    let args = [LONG_SWEEP, &["--output", "map.csv"]].concat();
+    let (status, stderr) = interrupt(&dir, &args, libc::SIGTERM);
+    assert_ended_by(status, libc::SIGTERM, &stderr);
+    assert_eq!(
+        stderr.trim_end(),
+        "interrupted by SIGTERM: nothing written to map.csv"
+    );
+    assert!(dir.names().is_empty(), "{:?}", dir.names());
+}
+
+/// One long run (120 modes at 8 km/h) stops through the core's cancel flag, as a sweep does.
+#[test]
+fn ctrl_c_during_a_long_run_keeps_the_existing_output() {
+    let dir = Scratch::new("run-int");
+    std::fs::write(dir.path().join("run.csv"), "old\n").unwrap();
+    let args = [
+        "run",
+        "--set",
+        "beam.modes=120",
+        "--set",
+        "oscillator.speed_kmh=8",
+        "--output",
+        "run.csv",
+        "--force",
+    ];
+    let (status, stderr) = interrupt(&dir, &args, libc::SIGINT);
+    assert_ended_by(status, libc::SIGINT, &stderr);
+    assert_eq!(
+        stderr.trim_end(),
+        "interrupted by SIGINT: nothing written, run.csv is as it was"
+    );
+    assert_eq!(dir.names(), ["run.csv"]);
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("run.csv")).unwrap(),
+        "old\n"
+    );
+}
+
+/// `convergence` has no cancel flag: the signal's thread removes the temporary file and ends the process itself.
+#[test]
+fn sigterm_during_a_convergence_study_removes_its_temporary_file() {
+    let dir = Scratch::new("convergence-term");
+    let args = [
+        "convergence",
+        "--set",
+        "oscillator.speed_kmh=8",
+        "--modes",
+        "100,120",
+        "--output",
+        "modes.json",
+    ];
+    let (status, stderr) = interrupt(&dir, &args, libc::SIGTERM);
+    assert_ended_by(status, libc::SIGTERM, &stderr);
+    assert_eq!(
+        stderr.trim_end(),
+        "interrupted by SIGTERM: nothing written to modes.json"
+    );
+    assert!(dir.names().is_empty(), "{:?}", dir.names());
+}
+
+/// A signal the process started with ignored stays ignored (`nohup`, a shell's background job): here SIGINT is
+/// ignored, so the SIGTERM sent after it is the one that ends the sweep.
+#[test]
+fn an_ignored_signal_stays_ignored() {
+    let dir = Scratch::new("ignored");
+    let mut child = Command::new("sh");
+    child
+        .arg("-c")
+        .arg("trap '' INT; exec \"$0\" \"$@\"")
+        .arg(env!("CARGO_BIN_EXE_beamsep"))
+        .args(LONG_SWEEP)
+        .args(["--output", "map.json"])
+        .current_dir(dir.path())
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped());
+    let mut child = child.spawn().unwrap();
+    wait_for_temporary(&mut child, &dir);
+    send(pid(&child), libc::SIGINT);
+    send(pid(&child), libc::SIGTERM);
+    let (status, stderr) = wait_for_end(child);
+    assert_ended_by(status, libc::SIGTERM, &stderr);
+    assert_eq!(
+        stderr.trim_end(),
+        "interrupted by SIGTERM: nothing written to map.json"
+    );
+    assert!(dir.names().is_empty(), "{:?}", dir.names());
+}
+
+/// Ctrl-C at a terminal reaches the whole foreground process group: a shell loop running the command stops with it
+/// (bash does, because the command ended by SIGINT rather than exiting with 130), and prints nothing more.
+#[test]
+fn ctrl_c_stops_a_shell_loop_running_the_command() {
+    let dir = Scratch::new("loop");
+    let script = "for n in 1 2; do \"$0\" \"$@\" --output map-$n.json; echo \"after $n\" >&2; done";
+    let mut child = Command::new("bash");
+    child
+        .arg("-c")
+        .arg(script)
+        .arg(env!("CARGO_BIN_EXE_beamsep"))
+        .args(LONG_SWEEP)
+        .current_dir(dir.path())
+        .process_group(0)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped());
+    let mut child = child.spawn().unwrap();
+    wait_for_temporary(&mut child, &dir);
+    // As the terminal sends it: to the process group, the shell included.
+    send(-pid(&child), libc::SIGINT);
+    let (status, stderr) = wait_for_end(child);
+    assert_ended_by(status, libc::SIGINT, &stderr);
+    assert_eq!(
+        stderr.trim_end(),
+        "interrupted by SIGINT: nothing written to map-1.json"
+    );
+    assert!(dir.names().is_empty(), "{:?}", dir.names());
+}
+
+/// The CPU time the process has used, from /proc/PID/stat (utime + stime, in clock ticks).
+#[cfg(target_os = "linux")]
+fn cpu_ticks(pid: libc::pid_t) -> Option<u64> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // The fields after the command's name, which is in parentheses: state is the 3rd field, utime the 14th.
+    let fields: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
+    Some(fields.get(11)?.parse::<u64>().ok()? + fields.get(12)?.parse::<u64>().ok()?)
+}
+
+/// Deep in the sweep (a second of CPU time spent, far more than reading the scenario takes), the signal reaches
+/// the runs through the core's cancel flag: the sweep returns, clears up and ends itself.
+#[cfg(target_os = "linux")]
+#[test]
+fn ctrl_c_deep_in_a_sweep_stops_its_runs() {
+    // SAFETY: sysconf has no preconditions.
+    let ticks_per_second = u64::try_from(unsafe { libc::sysconf(libc::_SC_CLK_TCK) }).unwrap();
+    let dir = Scratch::new("deep");
+    let args = [LONG_SWEEP, &["--output", "map.json"]].concat();
+    let mut child = beamsep(dir.path()).args(&args).spawn().unwrap();
+    wait_for_temporary(&mut child, &dir);
+    let start = Instant::now();
+    while cpu_ticks(pid(&child)).unwrap() < ticks_per_second {
+        assert!(child.try_wait().unwrap().is_none(), "the sweep ended early");
+        assert!(
+            start.elapsed() < PATIENCE,
+            "no CPU time spent in {PATIENCE:?}"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    send(pid(&child), libc::SIGINT);
+    let (status, stderr) = wait_for_end(child);
+    assert_ended_by(status, libc::SIGINT, &stderr);
+    assert_eq!(
+        stderr.trim_end(),
+        "interrupted by SIGINT: nothing written to map.json"
+    );
+    assert!(dir.names().is_empty(), "{:?}", dir.names());
+}
