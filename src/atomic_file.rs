@@ -264,6 +264,39 @@ mod tests {
         assert_eq!(std::fs::read_to_string(&target).unwrap(), "new");
     }
 
+    /// The command line makes its output before the work: a target that may not be replaced, or a folder in its
+    /// place, is refused then; the temporary file exists from then on, and dropping the output removes it.
+    #[test]
+    fn an_output_made_before_the_work_is_refused_early_and_removed_when_dropped() {
+        let dir = scratch("early");
+        let taken = dir.path().join("taken.txt");
+        std::fs::write(&taken, "old").unwrap();
+        let create = |path: &Path, existing| AtomicFile::create::<std::io::Error>(path, existing);
+        assert!(matches!(
+            create(&taken, Existing::Keep),
+            Err(WriteError::Exists)
+        ));
+        std::fs::create_dir(dir.path().join("folder")).unwrap();
+        let Err(WriteError::Io(e)) = create(&dir.path().join("folder"), Existing::Replace) else {
+            panic!("a folder cannot be replaced");
+        };
+        assert_eq!(e.kind(), std::io::ErrorKind::IsADirectory);
+        let output = create(&dir.path().join("new.txt"), Existing::Keep).unwrap();
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            3,
+            "with the temporary file"
+        );
+        drop(output);
+        let mut names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        names.sort();
+        assert_eq!(names, ["folder", "taken.txt"]);
+        assert_eq!(std::fs::read_to_string(&taken).unwrap(), "old");
+    }
+
     #[test]
     fn keeping_an_existing_file_refuses_and_leaves_it_whole() {
         let dir = scratch("keep");

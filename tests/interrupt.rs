@@ -195,6 +195,53 @@ fn ctrl_c_during_a_long_run_keeps_the_existing_output() {
     );
 }
 
+/// While a large output is being written (a million samples, about 160 MB of CSV, seconds of writing): the signal's
+/// thread removes the temporary file under the writer and ends the process before the rename.
+#[test]
+fn ctrl_c_while_the_output_is_written_keeps_the_existing_output() {
+    let dir = Scratch::new("writing");
+    std::fs::write(dir.path().join("run.csv"), "old\n").unwrap();
+    let args = [
+        "run",
+        "--samples",
+        "1000000",
+        "--output",
+        "run.csv",
+        "--force",
+    ];
+    let mut child = beamsep(dir.path()).args(args).spawn().unwrap();
+    wait_for_temporary(&mut child, &dir);
+    let start = Instant::now();
+    let written = |dir: &Scratch| {
+        dir.names()
+            .iter()
+            .filter(|n| is_temporary(n))
+            .filter_map(|n| std::fs::metadata(dir.path().join(n)).ok())
+            .map(|m| m.len())
+            .sum::<u64>()
+    };
+    while written(&dir) == 0 {
+        assert!(child.try_wait().unwrap().is_none(), "the run ended early");
+        assert!(
+            start.elapsed() < PATIENCE,
+            "nothing written in {PATIENCE:?}"
+        );
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    send(pid(&child), libc::SIGINT);
+    let (status, stderr) = wait_for_end(child);
+    assert_ended_by(status, libc::SIGINT, &stderr);
+    assert_eq!(
+        stderr.trim_end(),
+        "interrupted by SIGINT: nothing written, run.csv is as it was"
+    );
+    assert_eq!(dir.names(), ["run.csv"]);
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("run.csv")).unwrap(),
+        "old\n"
+    );
+}
+
 /// `convergence` has no cancel flag: the signal's thread removes the temporary file and ends the process itself.
 #[test]
 fn sigterm_during_a_convergence_study_removes_its_temporary_file() {
