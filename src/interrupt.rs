@@ -14,7 +14,7 @@
 //! The explorer installs none of this: in raw mode Ctrl-C is a key, and its own quit restores the terminal.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
 /// The cancel flag handed to the core while [`cancellable`] work runs; set by the first signal.
@@ -58,6 +58,7 @@ pub fn install() -> std::io::Result<()> {
     #[cfg(unix)]
     {
         use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+        use std::sync::atomic::Ordering;
         // A signal ignored when the process started stays ignored: `nohup` ignores SIGHUP, a shell SIGINT for a
         // command it starts in the background.
         let watched = [SIGINT, SIGTERM, SIGHUP]
@@ -128,23 +129,24 @@ fn end(state: &mut State, signal: i32) -> ! {
     #[cfg(not(unix))]
     let name = "a signal";
     // stderr may be gone (SIGHUP from a closed terminal): nothing to do about that.
-    let _ = writeln!(std::io::stderr(), "interrupted by {name}: {}", kept(state));
+    let _ = writeln!(std::io::stderr(), "interrupted by {name}{}", kept(state));
     #[cfg(unix)]
     let _ = signal_hook::low_level::emulate_default_handler(signal);
     std::process::exit(128 + signal)
 }
 
-/// What the output is after an interrupt, for the message.
+/// What the output is after an interrupt, for the message; nothing to say of standard output, which the reader
+/// has had as far as it came.
 fn kept(state: &State) -> String {
     match &state.target {
-        None => "nothing written".to_string(),
+        None => String::new(),
         Some(target) if state.written => {
-            format!("{} was written in full before it", target.display())
+            format!(": {} was already written in full", target.display())
         }
         Some(target) if target.exists() => {
-            format!("nothing written, {} is as it was", target.display())
+            format!(": nothing written, {} is as it was", target.display())
         }
-        Some(target) => format!("nothing written to {}", target.display()),
+        Some(target) => format!(": nothing written to {}", target.display()),
     }
 }
 
