@@ -5,7 +5,8 @@
 //! 1.7× for a sweep); the default scenario's also with `dop853` (DOP853 throughout), which isolates what the
 //! closed-form flight saves.
 //! The Hertz benches compare the exact modal stepper with DOP853 at 10, 40 and 160 modes, and for a two-axle vehicle at
-//! 10, 40 and 80; the one-mass sprung vehicle (m_u = 0) and the moving force at 10, 20 and 30 modes.
+//! 10, 40 and 80; the one-mass sprung vehicle (m_u = 0) and the moving force at 10, 20 and 30 modes; SDIRK4 against
+//! DOP853 at 5 km/h with 40 and 80 modes, and `auto` at 200.
 //!
 //! `cargo bench -p beamsep-core --bench solver`
 
@@ -133,18 +134,48 @@ fn hertz_dop853(bencher: divan::Bencher, modes: usize) {
     hertz(bencher, SolverMethod::Dop853, modes);
 }
 
-/// 200 modes at 5 km/h (rigid plastic), issue 9's "well under 30 s": the beam never leaves the wheel here, so the
-/// whole run is DOP853 in contact, its step capped at h·ω_N = 4 (about 880 000 steps). One sample, `auto` only: DOPRI5
-/// takes several times longer.
+/// 200 modes at 5 km/h (rigid plastic), issue 9's "well under 30 s": the wheel never leaves the beam here. `auto`
+/// takes SDIRK4 (about 15 000 steps); DOP853 at its cap h·ω_N = 4 would take about 880 000 (see `low_speed_*`).
 #[divan::bench(sample_count = 1, sample_size = 1)]
 fn two_hundred_modes_at_5_kmh() -> usize {
-    let mut scenario = Scenario::default();
-    scenario.beam.modes = 200;
+    simulate(
+        divan::black_box(&low_speed(200, SolverMethod::Auto)),
+        &no_samples(),
+    )
+    .unwrap()
+    .summary
+    .steps
+}
+
+fn low_speed(modes: usize, method: SolverMethod) -> Scenario {
+    let mut scenario = with_method(method);
+    scenario.beam.modes = modes;
     scenario.oscillator.speed_kmh = 5.0;
-    simulate(divan::black_box(&scenario), &no_samples())
-        .unwrap()
-        .summary
-        .steps
+    scenario
+}
+
+/// SDIRK4 against DOP853 at 5 km/h, rigid plastic, 40 and 80 modes: where `auto`'s switch between them sits
+/// (DOP853 capped at h·ω_N = 4 takes about N²; SDIRK4 about 20 000 steps at five DOP853 steps' cost each).
+#[divan::bench(args = [40, 80], sample_count = 1, sample_size = 1)]
+fn low_speed_sdirk4(modes: usize) -> usize {
+    simulate(
+        divan::black_box(&low_speed(modes, SolverMethod::Sdirk4)),
+        &no_samples(),
+    )
+    .unwrap()
+    .summary
+    .steps
+}
+
+#[divan::bench(args = [40, 80], sample_count = 1, sample_size = 1)]
+fn low_speed_dop853(modes: usize) -> usize {
+    simulate(
+        divan::black_box(&low_speed(modes, SolverMethod::Dop853)),
+        &no_samples(),
+    )
+    .unwrap()
+    .summary
+    .steps
 }
 
 /// A Hertz two-axle vehicle (wheels 2.5 m apart, otherwise as [`hertz`]): where `auto` switches from DOP853 to the

@@ -298,7 +298,12 @@ impl Sdirk4 {
         }
         let Tolerances { rtol, atol } = self.tolerances;
         let mut sum = 0.0;
-        for ((e, y0), y1) in self.base.iter().zip(self.y.iter()).zip(self.y_new.iter()) {
+        let (e, y0, y1) = (
+            self.base.as_slice(),
+            self.y.as_slice(),
+            self.y_new.as_slice(),
+        );
+        for ((e, y0), y1) in e.iter().zip(y0).zip(y1) {
             let scale = atol + rtol * y0.abs().max(y1.abs());
             sum += (e / scale).powi(2);
         }
@@ -382,7 +387,8 @@ impl StageOperator<'_> {
         system.rhs(self.t, point, out);
         // out = v − hγ (f(base + σv) − f(base))/σ
         let c = self.hg / sigma;
-        for ((o, &fb), &vi) in out.iter_mut().zip(self.f_base.iter()).zip(v.iter()) {
+        let (fb, v) = (self.f_base.as_slice(), v.as_slice());
+        for ((o, &fb), &vi) in out.as_mut_slice().iter_mut().zip(fb).zip(v) {
             *o = vi - c * (*o - fb);
         }
     }
@@ -393,13 +399,20 @@ impl StageOperator<'_> {
         x.copy_from(v);
         let n = self.modes.omega_sq.len();
         let hg = self.hg;
-        for i in 0..n {
-            let (a, b) = (v[i], v[n + i]);
-            let w2 = self.modes.omega_sq[i];
-            let d = 1.0 + hg * self.modes.two_zeta_omega[i];
+        let (vq, rest) = v.as_slice().split_at(n);
+        let (xq, xrest) = x.as_mut_slice().split_at_mut(n);
+        let modes = self.modes.omega_sq.iter().zip(&self.modes.two_zeta_omega);
+        for ((((xq, xqd), &a), &b), (&w2, &two_zeta_omega)) in xq
+            .iter_mut()
+            .zip(&mut xrest[..n])
+            .zip(vq)
+            .zip(&rest[..n])
+            .zip(modes)
+        {
+            let d = 1.0 + hg * two_zeta_omega;
             let det = d + hg * hg * w2;
-            x[i] = (d * a + hg * b) / det;
-            x[n + i] = (b - hg * w2 * a) / det;
+            *xq = (d * a + hg * b) / det;
+            *xqd = (b - hg * w2 * a) / det;
         }
     }
 }
@@ -436,11 +449,21 @@ impl Gmres {
     }
 
     fn dot(&self, a: &DVector<f64>, b: &DVector<f64>) -> f64 {
-        a.iter()
-            .zip(b.iter())
-            .zip(self.weights.iter())
-            .map(|((a, b), w)| a * b * w)
-            .sum()
+        // On slices, in four partial sums: the loop vectorises.
+        let mut lanes = [0.0; 4];
+        let (a, b, w) = (a.as_slice(), b.as_slice(), self.weights.as_slice());
+        let chunks = a
+            .chunks_exact(4)
+            .zip(b.chunks_exact(4))
+            .zip(w.chunks_exact(4));
+        for ((a, b), w) in chunks {
+            for l in 0..4 {
+                lanes[l] += a[l] * b[l] * w[l];
+            }
+        }
+        let tail = a.len() - a.len() % 4;
+        let rest: f64 = (tail..a.len()).map(|i| a[i] * b[i] * w[i]).sum();
+        (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + rest
     }
 
     /// Solves the stage equation for `x` with right-hand side `rhs`, from x = 0. Returns the iterations (evaluations
@@ -617,16 +640,17 @@ impl DenseOutput for HermiteStep {
             theta * (theta - 1.0) * (theta - 1.0),
             theta * (theta - 1.0) * theta,
         );
-        let ends = self.y0.iter().zip(self.increment.iter());
-        let slopes = self.slope0.iter().zip(self.slope1.iter());
-        for (value, ((&y0, &d), (&s0, &s1))) in out.iter_mut().zip(ends.zip(slopes)) {
+        let ends = self.y0.as_slice().iter().zip(self.increment.as_slice());
+        let slopes = self.slope0.as_slice().iter().zip(self.slope1.as_slice());
+        for (value, ((&y0, &d), (&s0, &s1))) in out.as_mut_slice().iter_mut().zip(ends.zip(slopes))
+        {
             *value = y0 + (theta + a) * d + b * s0 + c * s1;
         }
     }
 }
 
 fn all_finite(v: &DVector<f64>) -> bool {
-    v.iter().all(|x| x.is_finite())
+    v.as_slice().iter().all(|x| x.is_finite())
 }
 
 fn weighted_rms(v: &DVector<f64>, scale: &DVector<f64>) -> f64 {
