@@ -53,13 +53,13 @@ const EXTREME_ITERATIONS: usize = 24;
 const DOP853_MAX_H_OMEGA: f64 = 4.0;
 
 /// `auto` integrates a rigid contact with SDIRK4 instead of DOP853 when DOP853 would need at least this many steps at
-/// its cap h·ω_N = [`DOP853_MAX_H_OMEGA`] over the run. Measured on the default oscillator at 5 km/h (rigid plastic,
-/// `--samples 2`, one run each, same machine): SDIRK4 costs about five DOP853 steps a step, and takes 20 000, 18 000
-/// and 15 000 steps at 80, 120 and 200 modes, where DOP853 takes 141 000, 317 000 and 881 000 (3.9 against 2.7 s,
-/// 12.1 against 3.1 s, 70 against 4.3 s); at 360 km/h, where the landings ring every mode, SDIRK4 takes four times
-/// DOP853's steps (26 158 against 6 543 at 160 modes) and is nine times slower. So the switch sits where the capped
-/// DOP853 is sure to be the slower (README "Speed").
-const AUTO_SDIRK4_MIN_CAPPED_STEPS: f64 = 200_000.0;
+/// its cap h·ω_N = [`DOP853_MAX_H_OMEGA`] over the run. Measured on the default oscillator, rigid plastic
+/// (`beamsep run --samples 2`, user CPU, one run each, load average about 3; README "Speed"): a SDIRK4 step costs
+/// about five DOP853 steps, and at 5 km/h SDIRK4 takes 21 638, 19 982, 18 750 steps at 60, 80, 100 modes (1.6, 2.1,
+/// 2.3 s) where DOP853 takes 79 282, 140 946, 220 228 (2.0, 5.7, 10.7 s); at 100 km/h with 300 modes 9 550 steps
+/// (3.4 s) against 99 103 (13.5 s). At 360 km/h, where the landings ring every mode, SDIRK4 takes four times DOP853's
+/// steps (26 158 against 6 543 at 160 modes) and is nine times slower, and the capped count stays far below this.
+const AUTO_SDIRK4_MIN_CAPPED_STEPS: f64 = 80_000.0;
 
 /// The most series samples at which the beam-wide maxima (`summary.max_abs_w_beam`, `max_abs_a_beam`) are looked
 /// for, evenly spread over the run; each looks over a grid of 4N + 1 points of the beam (README "Design-code
