@@ -18,6 +18,10 @@ use nalgebra::DVector;
 
 use super::{DenseOutput, IntegratorError, OdeSystem, Stats, Stepper, Tolerances};
 
+/// The largest h·ωᵢ at which a mode is interpolated by the cubic Hermite polynomial ([`HermiteStep`]); above it the
+/// step does not follow the mode's oscillation (the cubic is within 1 % of a resolved one to about h·ω = 1.5).
+const RESOLVED_H_OMEGA: f64 = 2.0;
+
 /// Stages of the method.
 const STAGES: usize = 5;
 /// The diagonal of the Butcher matrix.
@@ -242,8 +246,15 @@ impl Sdirk4 {
                 self.last_rejected = false;
                 self.step_guess = Some(h_new);
                 self.stats.accepted += 1;
-                self.dense
-                    .store(self.t, t_new, &self.y, &self.y_new, &self.f, &self.f_base);
+                self.dense.store(
+                    self.t,
+                    t_new,
+                    &self.y,
+                    &self.y_new,
+                    &self.f,
+                    &self.f_base,
+                    &self.modes.omega_sq,
+                );
                 self.t = t_new;
                 std::mem::swap(&mut self.y, &mut self.y_new);
                 std::mem::swap(&mut self.f, &mut self.f_base);
@@ -569,8 +580,12 @@ impl Gmres {
     }
 }
 
-/// The cubic Hermite interpolant of one accepted step on [t0, t1]: y0 and y1 at the ends, with slopes f0 and f1, so
-/// that the interpolant is C¹ across steps and of order 3 (HNW I, Sect. II.6).
+/// The interpolant of one accepted step on [t0, t1]: the cubic Hermite of y0 and y1 at the ends with slopes f0 and f1
+/// (C¹ across steps, of order 3; HNW I, Sect. II.6), except for the modes the step leaves unresolved, h·ωᵢ >
+/// [`RESOLVED_H_OMEGA`], whose qᵢ and q̇ᵢ are interpolated linearly. Their slopes are ωᵢ² times whatever small distance
+/// they still have to their quasi-static value, which L-stability damps but does not zero; times h in the Hermite
+/// polynomial that would put errors ωᵢ²h·δ into the step's interior, and the contact force multiplies them by ωᵢ² again
+/// (a beam of EI = 10¹⁵ N m² with 400 modes showed −3.4 kN inside steps whose ends were at the weight).
 #[derive(Clone, Debug)]
 pub struct HermiteStep {
     t0: f64,
@@ -596,6 +611,7 @@ impl HermiteStep {
         }
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn store(
         &mut self,
         t0: f64,
@@ -604,6 +620,7 @@ impl HermiteStep {
         y1: &DVector<f64>,
         f0: &DVector<f64>,
         f1: &DVector<f64>,
+        omega_sq: &[f64],
     ) {
         let h = t1 - t0;
         self.t0 = t0;
@@ -614,6 +631,16 @@ impl HermiteStep {
             self.increment[i] = y1[i] - y0[i];
             self.slope0[i] = h * f0[i];
             self.slope1[i] = h * f1[i];
+        }
+        // The modes come in increasing frequency; the state's modal part is [q, q̇] at [0, 2n).
+        let limit = (RESOLVED_H_OMEGA / h).powi(2);
+        let (n, first) = (omega_sq.len(), omega_sq.partition_point(|&w2| w2 <= limit));
+        for range in [first..n, n + first..2 * n] {
+            for i in range {
+                // The slopes of the straight line: the Hermite polynomial with them is the linear interpolant.
+                self.slope0[i] = self.increment[i];
+                self.slope1[i] = self.increment[i];
+            }
         }
     }
 }

@@ -61,6 +61,15 @@ const DOP853_MAX_H_OMEGA: f64 = 4.0;
 /// steps (26 158 against 6 543 at 160 modes) and is nine times slower, and the capped count stays far below this.
 const AUTO_SDIRK4_MIN_CAPPED_STEPS: f64 = 80_000.0;
 
+/// The largest h·Ω_N an SDIRK4 step may take, Ω_N = Nπv/L the rate at which the load's force on the highest mode
+/// turns as it crosses that mode's half-waves. The modes above the step's reach follow the load quasi-statically, and
+/// the contact force holds their sum Ψ(Ω²q) ≈ μΨΨᵀ f, so their small relative errors, which the state's tolerance does
+/// not see (qₙ is far below atol), reach the force; with stage order 1 they grow like (h·Ω_N)². Measured on EI =
+/// 10¹⁵ N m² (a nearly rigid beam, whose force must stay at the weight, 686.7 N), 10 modes, 360 km/h: least force
+/// 678.24 N uncapped (69 steps), 683.53 N at h·Ω_N ≤ 0.3, 686.35 N at 0.1, 686.67 N at 0.03; the cap costs nothing at
+/// 5 km/h up to 200 modes (15 335 steps either way) and 40 % more steps at 0.03.
+const SDIRK4_MAX_H_PASSAGE: f64 = 0.05;
+
 /// The most series samples at which the beam-wide maxima (`summary.max_abs_w_beam`, `max_abs_a_beam`) are looked
 /// for, evenly spread over the run; each looks over a grid of 4N + 1 points of the beam (README "Design-code
 /// quantities").
@@ -324,6 +333,14 @@ impl<'m, 'o> Simulation<'m, 'o> {
                     omega_sq: self.model.omega_sq.clone(),
                     two_zeta_omega: self.model.two_zeta_omega.clone(),
                 };
+                // The load's passage over the highest mode's shape: its force on mode N turns at Ω_N = Nπv/L.
+                let n = self.model.omega_sq.len() as f64;
+                let last_exit = self.model.exit_time_of(self.layout.wheels - 1);
+                let fastest =
+                    (self.model.velocity(0.0).abs()).max(self.model.velocity(last_exit).abs());
+                let passage =
+                    SDIRK4_MAX_H_PASSAGE * self.model.length / (n * std::f64::consts::PI * fastest);
+                let max_step = max_step.min(passage);
                 self.run_with(Sdirk4::new(dimension, tolerances, modes).with_max_step(max_step))
             }
         }
