@@ -4,7 +4,7 @@
 //! The cost of a run grows with modes × exit time × highest mode frequency. Times below are for `cargo test` with the
 //! core compiled at `opt-level = 3` in the dev profile (the workspace's Cargo.toml); without it a run is some 30 times
 //! slower. Each heavy case also runs with a low `solver.max_steps`, where the bound acts, which is itself under test.
-//! The one case that takes minutes even optimised is `#[ignore]`d: `cargo test --release --test extremes -- --ignored`.
+//! The one case that takes seconds even optimised is `#[ignore]`d: `cargo test --release --test extremes -- --ignored`.
 
 use beamsep_core::output;
 use beamsep_core::scenario::{ContactLaw, Scenario};
@@ -322,25 +322,43 @@ fn the_heaviest_moving_mass_reaches_the_exit() {
     assert_eq!(end, End::Exit);
 }
 
-/// The stiffest beam allowed, EI = 10¹⁵ N m²: its modes are at ~10⁸ rad/s; the step bound stops it.
+/// The stiffest beam allowed, EI = 10¹⁵ N m²: its modes are at ~10⁵…10⁷ rad/s, so DOP853's step, bound by the highest
+/// mode, is stopped by the step bound; `auto` takes SDIRK4 there, whose step follows the load, and reaches the exit.
+/// The beam then barely moves (static deflection 10⁻¹³ m), so the contact force stays at the weight (m_s + m_u) g =
+/// 686.7 N (measured: least 686.61 N).
 #[test]
-fn the_stiffest_beam_stops_at_the_step_bound() {
+fn the_stiffest_beam_stops_dop853_at_the_step_bound_and_sdirk4_at_the_exit() {
+    let s = scenario(&[
+        ("beam.flexural_rigidity", "1e15"),
+        ("solver.max_steps", "2000"),
+        ("solver.method", "dop853"),
+    ]);
+    let (_, end) = run_to_an_end(&s);
+    assert_eq!(end, End::StepBound);
     let s = scenario(&[
         ("beam.flexural_rigidity", "1e15"),
         ("solver.max_steps", "2000"),
     ]);
-    let (_, end) = run_to_an_end(&s);
-    assert_eq!(end, End::StepBound);
+    let (run, end) = run_to_an_end(&s);
+    assert_eq!(end, End::Exit);
+    let weight = 686.7;
+    for force in [run.summary.max_contact_force, run.summary.min_contact_force] {
+        assert!((force - weight).abs() < 0.2, "{:?}", run.summary);
+    }
 }
 
-/// The stiffest beam with the most modes and the default bounds: 2 000 000 steps of 400 modes before the step bound
-/// acts, about 5 minutes in release. It ends, as documented, but a user waits that long for the warning.
+/// The stiffest beam with the most modes: under DOP853 2 000 000 steps of 400 modes before the step bound acts (about
+/// 5 minutes in release); `auto` (SDIRK4) reaches the exit in about 25 000 steps (9 s in release), the contact force at
+/// the weight (measured: least 686.58 N).
 #[test]
-#[ignore = "about 5 minutes in release: cargo test --release --test extremes -- --ignored"]
-fn the_stiffest_beam_with_the_most_modes_ends_at_the_step_bound() {
+#[ignore = "about 10 s in release: cargo test --release --test extremes -- --ignored"]
+fn the_stiffest_beam_with_the_most_modes_reaches_the_exit() {
     let s = scenario(&[("beam.flexural_rigidity", "1e15"), ("beam.modes", "400")]);
-    let (_, end) = run_to_an_end(&s);
-    assert_eq!(end, End::StepBound);
+    let (run, end) = run_to_an_end(&s);
+    assert_eq!(end, End::Exit);
+    for force in [run.summary.max_contact_force, run.summary.min_contact_force] {
+        assert!((force - 686.7).abs() < 0.2, "{:?}", run.summary);
+    }
 }
 
 /// 10 000 t on a 1 m, 1 kg beam as floppy as allowed, bouncing (e = 0.97): the beam's deflection reaches metres, so
