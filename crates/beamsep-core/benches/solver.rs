@@ -5,7 +5,8 @@
 //! 1.7× for a sweep); the default scenario's also with `dop853` (DOP853 throughout), which isolates what the
 //! closed-form flight saves.
 //! The Hertz benches compare the exact modal stepper with DOP853 at 10, 40 and 160 modes, and for a two-axle vehicle at
-//! 10, 40 and 80; the one-mass sprung vehicle (m_u = 0) and the moving force at 10, 20 and 30 modes.
+//! 10, 40 and 80; the one-mass sprung vehicle (m_u = 0) and the moving force at 10, 20 and 30 modes. `tolerance_auto`
+//! and `tolerance_dopri5` time the default scenario at rtol 1e-5 to 1e-10 (the tolerance study in README "Speed").
 //!
 //! `cargo bench -p beamsep-core --bench solver`
 
@@ -60,6 +61,28 @@ fn default_scenario_with_series(method: SolverMethod) -> usize {
         .unwrap()
         .series
         .len()
+}
+
+/// The tolerance study (README "Speed"): the default scenario, events only, at rtol = 10⁻ᵏ and atol = rtol/100 (the
+/// defaults' ratio), auto and dopri5 at the same values.
+fn at_tolerance(method: SolverMethod, exponent: i32) -> usize {
+    let mut scenario = with_method(method);
+    scenario.solver.rtol = 10f64.powi(-exponent);
+    scenario.solver.atol = 10f64.powi(-exponent - 2);
+    simulate(divan::black_box(&scenario), &no_samples())
+        .unwrap()
+        .summary
+        .steps
+}
+
+#[divan::bench(args = [5, 6, 7, 8, 9, 10])]
+fn tolerance_auto(exponent: i32) -> usize {
+    at_tolerance(SolverMethod::Auto, exponent)
+}
+
+#[divan::bench(args = [5, 6, 7, 8, 9, 10])]
+fn tolerance_dopri5(exponent: i32) -> usize {
+    at_tolerance(SolverMethod::Dopri5, exponent)
 }
 
 /// 400 speeds from 100 to 400 km/h, in parallel on all cores (rayon).

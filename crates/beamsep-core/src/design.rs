@@ -147,6 +147,21 @@ impl DeckAcceleration {
         positions: &[f64],
         forces: &[f64],
     ) -> &[f64] {
+        self.modal_accelerations_with(state, positions, forces, |_| None)
+    }
+
+    /// [`DeckAcceleration::modal_accelerations`], taking ψₙ at wheel k from `shapes_at(k)` where it gives them: the
+    /// model's shapes at `positions[k]` (at least the kept modes, which are its first), as the dynamics evaluated
+    /// them for the same instant. The kept modes' shapes are the model's first ones to the last bit (the same
+    /// constants, the same evaluation), so the result is the one `modal_accelerations` computes, without evaluating
+    /// the shapes again.
+    pub fn modal_accelerations_with<'a>(
+        &mut self,
+        state: &[f64],
+        positions: &[f64],
+        forces: &[f64],
+        shapes_at: impl Fn(usize) -> Option<&'a [f64]>,
+    ) -> &[f64] {
         assert!(state.len() >= 2 * self.modes, "the modal state [q, q̇]");
         assert_eq!(positions.len(), forces.len(), "one force per wheel");
         let n = self.modes;
@@ -156,12 +171,18 @@ impl DeckAcceleration {
         }
         if let Some(shapes) = &self.kept_shapes {
             let length = shapes.length();
-            for (&x, &f) in positions.iter().zip(forces) {
+            for (k, (&x, &f)) in positions.iter().zip(forces).enumerate() {
                 if !(0.0..=length).contains(&x) {
                     continue;
                 }
-                shapes.values(x, &mut self.psi);
-                for (a, psi) in self.modal_acceleration.iter_mut().zip(&self.psi) {
+                let psi = match shapes_at(k) {
+                    Some(given) => &given[..self.psi.len()],
+                    None => {
+                        shapes.values(x, &mut self.psi);
+                        &self.psi
+                    }
+                };
+                for (a, psi) in self.modal_acceleration.iter_mut().zip(psi) {
                     *a -= psi * f / self.modal_mass;
                 }
             }
@@ -171,7 +192,19 @@ impl DeckAcceleration {
 
     /// The filtered midspan acceleration a(L/2) = Σ_kept ψₙ(L/2) q̈ₙ (m/s², upward positive).
     pub fn midspan(&mut self, state: &[f64], positions: &[f64], forces: &[f64]) -> f64 {
-        self.modal_accelerations(state, positions, forces);
+        self.midspan_with(state, positions, forces, |_| None)
+    }
+
+    /// [`DeckAcceleration::midspan`] with the shapes at the wheels given as in
+    /// [`DeckAcceleration::modal_accelerations_with`].
+    pub fn midspan_with<'a>(
+        &mut self,
+        state: &[f64],
+        positions: &[f64],
+        forces: &[f64],
+        shapes_at: impl Fn(usize) -> Option<&'a [f64]>,
+    ) -> f64 {
+        self.modal_accelerations_with(state, positions, forces, shapes_at);
         self.midspan
             .iter()
             .zip(&self.modal_acceleration)
@@ -187,13 +220,18 @@ impl DeckAcceleration {
         forces: &[f64],
     ) -> (f64, f64) {
         self.modal_accelerations(state, positions, forces);
-        match &self.kept_shapes {
-            Some(shapes) => self
-                .kept_grid
-                .get_or_insert_with(|| BeamGrid::new(shapes))
-                .max(&self.modal_acceleration),
-            None => (0.0, 0.0),
-        }
+        self.last_max_over_beam(0.0).unwrap_or((0.0, 0.0))
+    }
+
+    /// [`DeckAcceleration::max_over_beam`] for the modal accelerations of the last [`DeckAcceleration::midspan`] (or
+    /// `modal_accelerations`) call, or None when [`BeamGrid::below`] shows that |a| stays under `floor` everywhere
+    /// (then the search is not made; a search would have found less than `floor`). With no mode kept, a = 0.
+    pub fn last_max_over_beam(&mut self, floor: f64) -> Option<(f64, f64)> {
+        let Some(shapes) = &self.kept_shapes else {
+            return Some((0.0, 0.0));
+        };
+        let grid = self.kept_grid.get_or_insert_with(|| BeamGrid::new(shapes));
+        (!grid.below(&self.modal_acceleration, floor)).then(|| grid.max(&self.modal_acceleration))
     }
 }
 
@@ -206,34 +244,66 @@ impl DeckAcceleration {
 #[derive(Clone, Debug)]
 pub struct BeamGrid {
     shapes: ModeShapes,
-    /// ψₙ at grid point j in `table[n * points + j]`: mode by mode, so that the sums over the modes at every point
-    /// are formed side by side.
+    /// ψₙ at grid point j in `table[n * stride + j]`: mode by mode, so that the sums over the modes at every point
+    /// are formed side by side; each row padded with zeros to `stride`, a whole number of [`GRID_BLOCK`]s.
     table: Vec<f64>,
-    /// Scratch: Σₙ cₙ ψₙ at each grid point.
+    stride: usize,
+    /// Scratch: Σₙ cₙ ψₙ at each grid point (and the padding).
     sums: Vec<f64>,
     /// Scratch for ψₙ at a grid point or the vertex.
     psi: Vec<f64>,
+    /// Cₙ ≥ |ψₙ(x)| everywhere on the beam and at every grid point as tabulated: the larger of
+    /// [`ModeShapes::derivative_bounds`]' Bₙ and the table's largest |ψₙ|.
+    bounds: Vec<f64>,
 }
+
+/// Grid points whose sums [`BeamGrid::max`] forms together, in registers, over all the modes.
+const GRID_BLOCK: usize = 8;
+
+/// The relative margin of [`BeamGrid::below`] over the rounding of the sums it bounds: a sum of N products is off by
+/// at most about N·2⁻⁵³ of Σ|terms|, 1e-10 at a million modes.
+const BOUND_MARGIN: f64 = 1e-9;
 
 impl BeamGrid {
     pub fn new(shapes: &ModeShapes) -> BeamGrid {
         let count = shapes.count();
         let points = 4 * count + 1;
         let h = shapes.length() / (4 * count) as f64;
-        let mut table = vec![0.0; points * count];
+        let stride = points.next_multiple_of(GRID_BLOCK);
+        let mut table = vec![0.0; stride * count];
         let mut psi = vec![0.0; count];
         for j in 0..points {
             shapes.values(j as f64 * h, &mut psi);
             for (n, &p) in psi.iter().enumerate() {
-                table[n * points + j] = p;
+                table[n * stride + j] = p;
             }
         }
+        let bounds = shapes
+            .derivative_bounds()
+            .iter()
+            .zip(table.chunks_exact(stride))
+            .map(|(&b, shape)| shape.iter().fold(b, |most, p| most.max(p.abs())))
+            .collect();
         BeamGrid {
             shapes: shapes.clone(),
             table,
-            sums: vec![0.0; points],
+            stride,
+            sums: vec![0.0; stride],
             psi,
+            bounds,
         }
+    }
+
+    /// Whether |Σₙ cₙ ψₙ(x)| is below `floor` at every x of the beam, by Σₙ |cₙ| Cₙ (with a margin for rounding):
+    /// then [`BeamGrid::max`] would return less than `floor`, and a caller that only wants a maximum above it can
+    /// skip the search. N multiply-adds against the search's (4N + 1)·N and one evaluation of the shapes.
+    pub fn below(&self, coefficients: &[f64], floor: f64) -> bool {
+        let bound: f64 = coefficients
+            .iter()
+            .zip(&self.bounds)
+            .map(|(c, b)| c.abs() * b)
+            .sum();
+        bound * (1.0 + BOUND_MARGIN) < floor
     }
 
     /// The largest |Σₙ cₙ ψₙ(x)| and its x (m), for one coefficient a mode.
@@ -242,21 +312,32 @@ impl BeamGrid {
         assert_eq!(coefficients.len(), count, "one coefficient per mode");
         let intervals = 4 * count;
         let h = self.shapes.length() / intervals as f64;
-        // The sums at every point, mode after mode: each point's terms are added in the order of the modes.
-        self.sums.fill(0.0);
-        for (c, shape) in coefficients
-            .iter()
-            .zip(self.table.chunks_exact(intervals + 1))
-        {
-            for (sum, p) in self.sums.iter_mut().zip(shape) {
-                *sum += p * c;
+        // The sums at every point, mode after mode: each point's terms are added in the order of the modes, a block
+        // of points at a time so that its sums stay in registers across the modes.
+        let stride = self.stride;
+        for (block, sums) in self.sums.chunks_exact_mut(GRID_BLOCK).enumerate() {
+            let mut acc = [0.0; GRID_BLOCK];
+            for (c, shape) in coefficients.iter().zip(self.table.chunks_exact(stride)) {
+                let p: &[f64; GRID_BLOCK] = shape[block * GRID_BLOCK..][..GRID_BLOCK]
+                    .try_into()
+                    .expect("a whole block");
+                for (a, p) in acc.iter_mut().zip(p) {
+                    *a += p * c;
+                }
             }
+            sums.copy_from_slice(&acc);
         }
         let value = |j: usize| self.sums[j].abs();
-        let (best, peak) = (0..=intervals)
-            .map(|j| (j, value(j)))
-            .max_by(|a, b| a.1.total_cmp(&b.1))
-            .expect("the grid has points");
+        // The last of the largest, as `max_by(total_cmp)` picks it: on values without a sign bit (abs clears it, NaN
+        // included), the total order is the order of the bits as integers.
+        let (mut best, mut most) = (0, 0);
+        for (j, sum) in self.sums[..=intervals].iter().enumerate() {
+            let bits = sum.abs().to_bits();
+            if bits >= most {
+                (best, most) = (j, bits);
+            }
+        }
+        let peak = f64::from_bits(most);
         if best == 0 || best == intervals {
             return (best as f64 * h, peak);
         }
@@ -441,6 +522,61 @@ mod tests {
                     "{supports}: {peak} at {x} vs {dense}"
                 );
                 assert!(peak >= dense * (1.0 - 1e-4));
+            }
+        }
+    }
+
+    /// The skip test of the series' beam-wide maxima: `below` may only say "below" for a floor above the largest
+    /// |Σ cₙ ψₙ| found by a dense search (so a skipped search could not have raised the maximum), and does say it
+    /// for a floor above Σ|cₙ| Cₙ with room for its margin. A pinned-pinned mode alone reaches its Cₙ = √2 at the
+    /// crest, so the bound is tight there (for clamped supports Bₙ is looser: it bounds each term of the shape).
+    #[test]
+    fn the_grid_bound_is_never_below_the_maximum() {
+        for supports in Supports::ALL {
+            let shapes = ModeShapes::new(supports, L, 6);
+            let grid = BeamGrid::new(&shapes);
+            let mut psi = [0.0; 6];
+            let mut sets = vec![
+                [1.0, -0.7, 0.45, 0.2, -0.05, 0.3],
+                [-1e-3, 2e-4, 0.0, 5e-4, -1e-4, 1e-5],
+            ];
+            sets.extend((0..6).map(|n| {
+                let mut single = [0.0; 6];
+                single[n] = 1.0;
+                single
+            }));
+            for coefficients in sets {
+                let dense = (0..=100_000)
+                    .map(|j| {
+                        shapes.values(L * j as f64 / 100_000.0, &mut psi);
+                        psi.iter()
+                            .zip(&coefficients)
+                            .map(|(p, c)| p * c)
+                            .sum::<f64>()
+                            .abs()
+                    })
+                    .fold(0.0, f64::max);
+                assert!(
+                    !grid.below(&coefficients, dense),
+                    "{supports}: {coefficients:?}"
+                );
+                let bound: f64 = coefficients
+                    .iter()
+                    .zip(&grid.bounds)
+                    .map(|(c, b)| c.abs() * b)
+                    .sum();
+                assert!(
+                    grid.below(&coefficients, bound * (1.0 + 1e-8)),
+                    "{supports}"
+                );
+                if supports == Supports::PinnedPinned
+                    && coefficients.iter().filter(|c| **c != 0.0).count() == 1
+                {
+                    assert!(
+                        dense >= bound * 0.99,
+                        "{supports}: one mode reaches {dense} of {bound}"
+                    );
+                }
             }
         }
     }

@@ -1068,7 +1068,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
         let l = self.layout;
         self.dynamics.evaluate(t, y);
         let midspan = self.observe(y);
-        let acceleration = self.deck_acceleration(t, y);
+        let acceleration = self.fresh_deck_acceleration(t, y);
         self.run.series.t.push(t);
         self.run.series.w_midspan.push(midspan);
         self.run.series.a_midspan.push(acceleration);
@@ -1079,18 +1079,21 @@ impl<'m, 'o> Simulation<'m, 'o> {
             self.finish_record(t, y);
             return;
         }
-        let (_, a_beam) = self.deck.max_over_beam(
-            &y.as_slice()[..2 * l.n],
-            &self.deck_positions,
-            &self.deck_forces,
-        );
+        // The summary takes the larger of each beam-wide maximum and its midspan extreme (`finish`), so a sample
+        // whose bound stays under both running values cannot change it and is not searched. The acceleration's
+        // modal accelerations are the ones of the midspan value just taken.
+        let slot = 3 * l.wheels;
+        let a_floor = self.beam_a_max.max(self.extremes[slot + 1]);
+        if let Some((_, a_beam)) = self.deck.last_max_over_beam(a_floor) {
+            self.beam_a_max = self.beam_a_max.max(a_beam);
+        }
         let modes = &self.model.modes;
-        let (_, w_beam) = self
-            .beam_grid
-            .get_or_insert_with(|| BeamGrid::new(modes))
-            .max(&y.as_slice()[..l.n]);
-        self.beam_a_max = self.beam_a_max.max(a_beam);
-        self.beam_w_max = self.beam_w_max.max(w_beam);
+        let grid = self.beam_grid.get_or_insert_with(|| BeamGrid::new(modes));
+        let q = &y.as_slice()[..l.n];
+        if !grid.below(q, self.beam_w_max.max(self.extremes[slot])) {
+            let (_, w_beam) = grid.max(q);
+            self.beam_w_max = self.beam_w_max.max(w_beam);
+        }
         self.finish_record(t, y);
     }
 
@@ -1226,13 +1229,37 @@ impl<'m, 'o> Simulation<'m, 'o> {
         }
         let midspan: f64 = (0..l.n).map(|i| self.psi_midspan[i] * y[l.q(i)]).sum();
         self.extreme_now[3 * wheels] = midspan.abs();
-        self.extreme_now[3 * wheels + 1] = self.deck_acceleration(t, y).abs();
+        self.extreme_now[3 * wheels + 1] = self.fresh_deck_acceleration(t, y).abs();
     }
 
     /// The filtered midspan acceleration (m/s²) at a state whose values `dynamics` holds; fills `deck_positions` and
     /// `deck_forces` with the wheels' positions and the forces they press the beam with (0 off the beam or in flight).
     fn deck_acceleration(&mut self, t: f64, y: &DVector<f64>) -> f64 {
+        self.fill_deck_loads(t);
         let n = self.layout.n;
+        self.deck.midspan(
+            &y.as_slice()[..2 * n],
+            &self.deck_positions,
+            &self.deck_forces,
+        )
+    }
+
+    /// [`Simulation::deck_acceleration`] just after `dynamics` was evaluated at (t, y): the shapes at the wheels on
+    /// the beam are the ones that evaluation took at the same positions, not evaluated again.
+    fn fresh_deck_acceleration(&mut self, t: f64, y: &DVector<f64>) -> f64 {
+        self.fill_deck_loads(t);
+        let n = self.layout.n;
+        let dynamics = &self.dynamics;
+        self.deck.midspan_with(
+            &y.as_slice()[..2 * n],
+            &self.deck_positions,
+            &self.deck_forces,
+            |k| (dynamics.places[k] == Place::OnBeam).then(|| dynamics.psi(k)),
+        )
+    }
+
+    /// The wheels' positions and the forces they press the beam with, into `deck_positions` and `deck_forces`.
+    fn fill_deck_loads(&mut self, t: f64) {
         for k in 0..self.layout.wheels {
             let on_beam = self.dynamics.places[k] == Place::OnBeam;
             self.deck_positions[k] = self.model.wheel_travel(k, t).clamp(0.0, self.model.length);
@@ -1242,11 +1269,6 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 0.0
             };
         }
-        self.deck.midspan(
-            &y.as_slice()[..2 * n],
-            &self.deck_positions,
-            &self.deck_forces,
-        )
     }
 
     /// Updates the extremes with a state whose values `dynamics` holds; returns the deflection at midspan (m).
