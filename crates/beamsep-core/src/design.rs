@@ -64,7 +64,7 @@ pub struct DeckAcceleration {
     cutoff_hz: f64,
     /// Shapes of the kept modes only (the first `kept` modes of the beam), None when no mode is kept.
     kept_shapes: Option<ModeShapes>,
-    /// The search grid of the kept modes, made at the first [`DeckAcceleration::max_over_beam`] (a sweep's runs,
+    /// The search grid of the kept modes, made at the first [`DeckAcceleration::last_max_over_beam`] (a sweep's runs,
     /// without series, never need it).
     kept_grid: Option<BeamGrid>,
     /// ωₙ (rad/s) of the kept modes.
@@ -141,21 +141,12 @@ impl DeckAcceleration {
     /// q̈ₙ of the kept modes: q̈ₙ = −ωₙ²qₙ − 2ζωₙq̇ₙ − Σ_k ψₙ(x_k) f_k/(ρAL) (docs/model.md "Modal basis"), from the
     /// modal state `[q, q̇]` (the first 2N entries of `state`) and the wheels' positions `x_k` (m) and contact forces
     /// `f_k` (N, compressive positive). A wheel off the beam (x outside [0, L]) loads nothing.
-    pub fn modal_accelerations(
-        &mut self,
-        state: &[f64],
-        positions: &[f64],
-        forces: &[f64],
-    ) -> &[f64] {
-        self.modal_accelerations_with(state, positions, forces, |_| None)
-    }
-
-    /// [`DeckAcceleration::modal_accelerations`], taking ψₙ at wheel k from `shapes_at(k)` where it gives them: the
-    /// model's shapes at `positions[k]` (at least the kept modes, which are its first), as the dynamics evaluated
-    /// them for the same instant. The kept modes' shapes are the model's first ones to the last bit (the same
-    /// constants, the same evaluation), so the result is the one `modal_accelerations` computes, without evaluating
-    /// the shapes again.
-    pub fn modal_accelerations_with<'a>(
+    ///
+    /// ψₙ at wheel k is taken from `shapes_at(k)` where it gives them (else evaluated): the model's shapes at
+    /// `positions[k]` (at least the kept modes, which are its first), as the dynamics evaluated them for the same
+    /// instant. The kept modes' shapes are the model's first ones to the last bit (the same constants, the same
+    /// evaluation), so the result does not depend on which.
+    pub fn modal_accelerations<'a>(
         &mut self,
         state: &[f64],
         positions: &[f64],
@@ -196,7 +187,7 @@ impl DeckAcceleration {
     }
 
     /// [`DeckAcceleration::midspan`] with the shapes at the wheels given as in
-    /// [`DeckAcceleration::modal_accelerations_with`].
+    /// [`DeckAcceleration::modal_accelerations`].
     pub fn midspan_with<'a>(
         &mut self,
         state: &[f64],
@@ -204,7 +195,7 @@ impl DeckAcceleration {
         forces: &[f64],
         shapes_at: impl Fn(usize) -> Option<&'a [f64]>,
     ) -> f64 {
-        self.modal_accelerations_with(state, positions, forces, shapes_at);
+        self.modal_accelerations(state, positions, forces, shapes_at);
         self.midspan
             .iter()
             .zip(&self.modal_acceleration)
@@ -212,20 +203,10 @@ impl DeckAcceleration {
             .sum()
     }
 
-    /// The largest |a(x)| over the beam and where it is (x in m, |a| in m/s²), located by [`BeamGrid::max`].
-    pub fn max_over_beam(
-        &mut self,
-        state: &[f64],
-        positions: &[f64],
-        forces: &[f64],
-    ) -> (f64, f64) {
-        self.modal_accelerations(state, positions, forces);
-        self.last_max_over_beam(0.0).unwrap_or((0.0, 0.0))
-    }
-
-    /// [`DeckAcceleration::max_over_beam`] for the modal accelerations of the last [`DeckAcceleration::midspan`] (or
-    /// `modal_accelerations`) call, or None when [`BeamGrid::below`] shows that |a| stays under `floor` everywhere
-    /// (then the search is not made; a search would have found less than `floor`). With no mode kept, a = 0.
+    /// The largest |a(x)| over the beam and where it is (x in m, |a| in m/s², located by [`BeamGrid::max`]), for the
+    /// modal accelerations of the last [`DeckAcceleration::midspan`] (or `modal_accelerations`) call; None when
+    /// [`BeamGrid::below`] shows that |a| stays under `floor` everywhere (then the search is not made: it would have
+    /// found less than `floor`). With no mode kept, a = 0.
     pub fn last_max_over_beam(&mut self, floor: f64) -> Option<(f64, f64)> {
         let Some(shapes) = &self.kept_shapes else {
             return Some((0.0, 0.0));
