@@ -1176,7 +1176,14 @@ impl<'m, 'o> Simulation<'m, 'o> {
             if v + margin <= self.extremes[which] {
                 continue;
             }
+            // |w_midspan| needs the modal coordinates only: not the contact forces nor the deck acceleration that
+            // `extreme_values` evaluates for the other extremes (the same sum, so the same value).
+            let midspan_only = which == 3 * self.layout.wheels;
             let mut value_at = |this: &mut Self, t: f64| {
+                if midspan_only {
+                    step.interpolate(t, &mut y);
+                    return this.midspan_deflection(&y).abs();
+                }
                 this.extreme_values(step, t, &mut y);
                 this.extreme_now[which]
             };
@@ -1227,8 +1234,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
             self.extreme_now[wheels + k] = off(-f);
             self.extreme_now[2 * wheels + k] = off(-w);
         }
-        let midspan: f64 = (0..l.n).map(|i| self.psi_midspan[i] * y[l.q(i)]).sum();
-        self.extreme_now[3 * wheels] = midspan.abs();
+        self.extreme_now[3 * wheels] = self.midspan_deflection(y).abs();
         self.extreme_now[3 * wheels + 1] = self.fresh_deck_acceleration(t, y).abs();
     }
 
@@ -1285,9 +1291,15 @@ impl<'m, 'o> Simulation<'m, 'o> {
             e[wheels + k] = e[wheels + k].max(-v.force);
             e[2 * wheels + k] = e[2 * wheels + k].max(-v.w);
         }
-        let midspan: f64 = (0..l.n).map(|i| self.psi_midspan[i] * y[l.q(i)]).sum();
+        let midspan = self.midspan_deflection(y);
         self.extremes[3 * wheels] = self.extremes[3 * wheels].max(midspan.abs());
         midspan
+    }
+
+    /// The deflection at midspan (m) of a state.
+    fn midspan_deflection(&self, y: &DVector<f64>) -> f64 {
+        let l = self.layout;
+        (0..l.n).map(|i| self.psi_midspan[i] * y[l.q(i)]).sum()
     }
 
     /// Like [`Simulation::observe`] for the filtered midspan acceleration, at a step end or an event.
