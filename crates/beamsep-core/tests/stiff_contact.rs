@@ -60,8 +60,8 @@ fn assert_agree(label: &str, a: &Run, b: &Run, [dt, force, w]: [f64; 3]) {
 }
 
 /// The default scenario (10 modes, 360 km/h) under each rigid law, and a two-axle vehicle (2.5 m), at the default
-/// tolerances. Measured for one wheel: event times within 1.6e-8 s, force extremes within 2.1e-7 of the peak, least
-/// deflection within 2.2e-8 (DOPRI5 against DOP853: 1.8e-8 s, 5.9e-7, 2.8e-7). The train flies by the integrator, whose
+/// tolerances. Measured for one wheel: event times within 1.6e-8 s, force extremes within 2.9e-7 of the peak, least
+/// deflection within 2.1e-8 (DOPRI5 against DOP853: 1.8e-8 s, 5.9e-7, 2.8e-7). The train flies by the integrator, whose
 /// landings SDIRK4 finds on its cubic Hermite interpolant: its nearly grazing second landing of the rear wheel (impulse
 /// 3.5e-3 N s) moves the next events by up to 7.0e-6 s, the force extremes by 1.3e-4 of the peak and the least
 /// deflection by 2.8e-6 (DOPRI5: 3.6e-8 s, 5.6e-7, 1.4e-7).
@@ -114,8 +114,8 @@ fn low_speed(modes: usize) -> Scenario {
 
 /// At 5 km/h the wheel never leaves the beam and the contact force stays near the weight; the highest modes follow
 /// the load quasi-statically, and the lower ones ring after the entry. At 40 modes SDIRK4 at rtol 1e-8 gives DOP853's
-/// peak and least force at rtol 1e-11 to 0.02 N, and at the default tolerances to 0.3 N (measured 0.14 and 0.12 N;
-/// README "Validation").
+/// peak and least force at rtol 1e-11 to 0.02 N, and at the default tolerances to 0.3 N (measured 0.13 and 0.14 N
+/// against DOPRI5 at rtol 1e-10; README "Validation").
 #[test]
 #[ignore = "release: about 10 s (cargo test --release --test stiff_contact -- --ignored)"]
 fn sdirk4_converges_to_dop853s_contact_force_at_low_speed() {
@@ -151,7 +151,8 @@ fn sdirk4_converges_to_dop853s_contact_force_at_low_speed() {
 
 /// Issue 9's 200 modes at 5 km/h: `auto` takes SDIRK4 and finishes without a bound in under 20 000 steps (DOP853 at its
 /// stability cap: 880 910), with the contact force of DOP853 at 80 modes, where it has converged in the mode count
-/// (695.3 N and 674.55 N; 200 modes by DOP853: 695.36 and 674.53 N), to 0.5 N.
+/// (695.31 N and 674.55 N; 200 modes by DOP853: 695.36 and 674.53 N), to 0.5 N (measured 695.26 and 674.82 N in
+/// 15 816 steps).
 #[test]
 #[ignore = "release: about 10 s (cargo test --release --test stiff_contact -- --ignored)"]
 fn two_hundred_modes_at_5_kmh_take_sdirk4_and_agree_with_dop853_at_80() {

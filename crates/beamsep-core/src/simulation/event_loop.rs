@@ -54,11 +54,12 @@ const DOP853_MAX_H_OMEGA: f64 = 4.0;
 
 /// `auto` integrates a rigid contact with SDIRK4 instead of DOP853 when DOP853 would need at least this many steps at
 /// its cap h·ω_N = [`DOP853_MAX_H_OMEGA`] over the run. Measured on the default oscillator, rigid plastic
-/// (`beamsep run --samples 2`, user CPU, one run each, load average about 3; README "Speed"): a SDIRK4 step costs
-/// about five DOP853 steps, and at 5 km/h SDIRK4 takes 21 638, 19 982, 18 750 steps at 60, 80, 100 modes (1.6, 2.1,
-/// 2.3 s) where DOP853 takes 79 282, 140 946, 220 228 (2.0, 5.7, 10.7 s); at 100 km/h with 300 modes 9 550 steps
-/// (3.4 s) against 99 103 (13.5 s). At 360 km/h, where the landings ring every mode, SDIRK4 takes four times DOP853's
-/// steps (26 158 against 6 543 at 160 modes) and is nine times slower, and the capped count stays far below this.
+/// (`beamsep run --samples 2`, user CPU, one run each, load average 1–2; README "Speed"): a SDIRK4 step costs about
+/// five DOP853 steps, and at 5 km/h SDIRK4 takes 23 775, 21 638, 19 982, 18 750 steps at 40, 60, 80, 100 modes (0.82,
+/// 1.09, 1.33, 1.58 s) where DOP853 takes 35 237, 79 282, 140 946, 220 228 (0.46, 1.46, 3.38, 6.34 s); at 100 km/h
+/// with 300 modes 18 960 steps (4.8 s) against 99 103 (9.8 s). At 360 km/h, where the landings ring every mode,
+/// SDIRK4 takes four times DOP853's steps (27 730 against 6 543 at 160 modes) and is five times slower, and the capped
+/// count stays far below this.
 const AUTO_SDIRK4_MIN_CAPPED_STEPS: f64 = 80_000.0;
 
 /// The largest h·Ω_N an SDIRK4 step may take, Ω_N = Nπv/L the rate at which the load's force on the highest mode
@@ -66,8 +67,8 @@ const AUTO_SDIRK4_MIN_CAPPED_STEPS: f64 = 80_000.0;
 /// the contact force holds their sum Ψ(Ω²q) ≈ μΨΨᵀ f, so their small relative errors, which the state's tolerance does
 /// not see (qₙ is far below atol), reach the force; with stage order 1 they grow like (h·Ω_N)². Measured on EI =
 /// 10¹⁵ N m² (a nearly rigid beam, whose force must stay at the weight, 686.7 N), 10 modes, 360 km/h: least force
-/// 678.24 N uncapped (69 steps), 683.53 N at h·Ω_N ≤ 0.3, 686.35 N at 0.1, 686.67 N at 0.03; the cap costs nothing at
-/// 5 km/h up to 200 modes (15 335 steps either way) and 40 % more steps at 0.03.
+/// 678.24 N uncapped (69 steps), 683.53 N at h·Ω_N ≤ 0.3, 686.35 N at 0.1, 686.61 N at 0.05 (631 steps), 686.67 N at
+/// 0.03; at 5 km/h with 200 modes the cap at 0.05 costs 3 % more steps (15 816 against 15 335), at 0.03 40 %.
 const SDIRK4_MAX_H_PASSAGE: f64 = 0.05;
 
 /// The most series samples at which the beam-wide maxima (`summary.max_abs_w_beam`, `max_abs_a_beam`) are looked
