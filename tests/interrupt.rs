@@ -138,6 +138,16 @@ fn assert_ended_by(status: ExitStatus, signal: libc::c_int, stderr: &str) {
     assert_eq!(stderr.lines().count(), 1, "one line on stderr:\n{stderr}");
 }
 
+/// The one line on stderr says the existing target was kept, and it was: no temporary file beside it, the same bytes.
+fn assert_kept(dir: &Scratch, stderr: &str, signal: &str, name: &str, old: &[u8]) {
+    assert_eq!(
+        stderr.trim_end(),
+        format!("interrupted by {signal}: nothing written, {name} is as it was")
+    );
+    assert_eq!(dir.names(), [name], "no temporary file left");
+    assert_eq!(std::fs::read(dir.path().join(name)).unwrap(), old);
+}
+
 #[test]
 fn ctrl_c_during_a_sweep_keeps_the_existing_output_and_leaves_no_temporary_file() {
     let dir = Scratch::new("sweep-int");
@@ -146,12 +156,7 @@ fn ctrl_c_during_a_sweep_keeps_the_existing_output_and_leaves_no_temporary_file(
     let args = [LONG_SWEEP, &["--output", "map.json", "--force"]].concat();
     let (status, stderr) = interrupt(&dir, &args, libc::SIGINT);
     assert_ended_by(status, libc::SIGINT, &stderr);
-    assert_eq!(
-        stderr.trim_end(),
-        "interrupted by SIGINT: nothing written, map.json is as it was"
-    );
-    assert_eq!(dir.names(), ["map.json"], "no temporary file left");
-    assert_eq!(std::fs::read(dir.path().join("map.json")).unwrap(), old);
+    assert_kept(&dir, &stderr, "SIGINT", "map.json", old);
 }
 
 #[test]
@@ -184,15 +189,7 @@ fn ctrl_c_during_a_long_run_keeps_the_existing_output() {
     ];
     let (status, stderr) = interrupt(&dir, &args, libc::SIGINT);
     assert_ended_by(status, libc::SIGINT, &stderr);
-    assert_eq!(
-        stderr.trim_end(),
-        "interrupted by SIGINT: nothing written, run.csv is as it was"
-    );
-    assert_eq!(dir.names(), ["run.csv"]);
-    assert_eq!(
-        std::fs::read_to_string(dir.path().join("run.csv")).unwrap(),
-        "old\n"
-    );
+    assert_kept(&dir, &stderr, "SIGINT", "run.csv", b"old\n");
 }
 
 /// While a large output is being written (a million samples, about 160 MB of CSV, seconds of writing): the signal's
@@ -231,15 +228,7 @@ fn ctrl_c_while_the_output_is_written_keeps_the_existing_output() {
     send(pid(&child), libc::SIGINT);
     let (status, stderr) = wait_for_end(child);
     assert_ended_by(status, libc::SIGINT, &stderr);
-    assert_eq!(
-        stderr.trim_end(),
-        "interrupted by SIGINT: nothing written, run.csv is as it was"
-    );
-    assert_eq!(dir.names(), ["run.csv"]);
-    assert_eq!(
-        std::fs::read_to_string(dir.path().join("run.csv")).unwrap(),
-        "old\n"
-    );
+    assert_kept(&dir, &stderr, "SIGINT", "run.csv", b"old\n");
 }
 
 /// `convergence` has no cancel flag: the signal's thread removes the temporary file and ends the process itself.

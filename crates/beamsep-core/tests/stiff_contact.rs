@@ -3,7 +3,7 @@
 //! train, and at 5 km/h with many modes the same contact force to the tolerance asked, in far fewer steps.
 
 use beamsep_core::scenario::{ContactLaw, Scenario, SolverMethod};
-use beamsep_core::simulation::{Run, RunOptions, simulate};
+use beamsep_core::simulation::{Run, RunOptions, Summary, simulate};
 
 fn run(scenario: &Scenario) -> Run {
     let options = RunOptions {
@@ -105,6 +105,19 @@ fn sdirk4_refuses_a_hertz_contact_naming_both_keys() {
     );
 }
 
+/// The peak and the least contact force of `ours` within `limit` N of the reference's.
+fn assert_forces_within(label: &str, ours: &Summary, reference: &Summary, limit: f64) {
+    for (what, p, q) in [
+        ("peak", ours.max_contact_force, reference.max_contact_force),
+        ("least", ours.min_contact_force, reference.min_contact_force),
+    ] {
+        assert!(
+            (p - q).abs() <= limit,
+            "{label}: {what} {p} N against {q} N"
+        );
+    }
+}
+
 fn low_speed(modes: usize) -> Scenario {
     let mut s = Scenario::default();
     s.beam.modes = modes;
@@ -129,23 +142,8 @@ fn sdirk4_converges_to_dop853s_contact_force_at_low_speed() {
         s.solver.atol = atol;
         let ours = run(&s);
         assert!(ours.events.is_empty(), "{:?}", ours.events);
-        for (what, p, q) in [
-            (
-                "peak",
-                ours.summary.max_contact_force,
-                reference.max_contact_force,
-            ),
-            (
-                "least",
-                ours.summary.min_contact_force,
-                reference.min_contact_force,
-            ),
-        ] {
-            assert!(
-                (p - q).abs() <= limit,
-                "rtol {rtol:e}: {what} {p} N against {q} N"
-            );
-        }
+        let label = format!("rtol {rtol:e}");
+        assert_forces_within(&label, &ours.summary, &reference, limit);
     }
 }
 
@@ -160,18 +158,5 @@ fn two_hundred_modes_at_5_kmh_take_sdirk4_and_agree_with_dop853_at_80() {
     assert!(ours.complete, "{:?}", ours.warnings);
     assert!(ours.summary.steps < 20_000, "{} steps", ours.summary.steps);
     let reference = run(&with_method(low_speed(80), SolverMethod::Dop853)).summary;
-    for (what, p, q) in [
-        (
-            "peak",
-            ours.summary.max_contact_force,
-            reference.max_contact_force,
-        ),
-        (
-            "least",
-            ours.summary.min_contact_force,
-            reference.min_contact_force,
-        ),
-    ] {
-        assert!((p - q).abs() <= 0.5, "{what} {p} N against {q} N");
-    }
+    assert_forces_within("200 modes", &ours.summary, &reference, 0.5);
 }
