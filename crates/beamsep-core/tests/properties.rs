@@ -692,16 +692,20 @@ fn agree(scenario: &Scenario, a: &Run, b: &Run, names: (&str, &str)) -> Result<(
 proptest! {
     #![proptest_config(config(24))]
 
-    /// Near the paper's case, DOP853 throughout and `auto` (DOP853 in contact, the rigid laws' flights in closed
-    /// form) agree with DOPRI5 (the cross-check): the same events at the same places and the same extremes, to
-    /// [`AGREEMENT`].
+    /// Near the paper's case, DOP853 throughout, `auto` (DOP853 in contact, the rigid laws' flights in closed form)
+    /// and SDIRK4 (integrated flights, a Hertz contact excepted: its stages are linear solves) agree with DOPRI5 (the
+    /// cross-check): the same events at the same places and the same extremes, to [`AGREEMENT`].
     #[test]
-    fn dop853_and_closed_form_flight_agree_with_dopri5(scenario in near_the_paper()) {
+    fn dop853_closed_form_flight_and_sdirk4_agree_with_dopri5(scenario in near_the_paper()) {
         let dopri5 = run_with_method(&scenario, SolverMethod::Dopri5)?;
         let dop853 = run_with_method(&scenario, SolverMethod::Dop853)?;
         agree(&scenario, &dop853, &dopri5, ("DOP853", "DOPRI5"))?;
         let auto = run_with_method(&scenario, SolverMethod::Auto)?;
         agree(&scenario, &auto, &dopri5, ("auto", "DOPRI5"))?;
+        if scenario.contact.law != ContactLaw::Hertz {
+            let sdirk4 = run_with_method(&scenario, SolverMethod::Sdirk4)?;
+            agree(&scenario, &sdirk4, &dopri5, ("SDIRK4", "DOPRI5"))?;
+        }
     }
 }
 

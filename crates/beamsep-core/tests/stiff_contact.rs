@@ -59,12 +59,11 @@ fn assert_agree(label: &str, a: &Run, b: &Run, [dt, force, w]: [f64; 3]) {
     );
 }
 
-/// The default scenario (10 modes, 360 km/h) under each rigid law, and a two-axle vehicle (2.5 m), at the default
-/// tolerances. Measured for one wheel: event times within 1.6e-8 s, force extremes within 2.9e-7 of the peak, least
-/// deflection within 2.1e-8 (DOPRI5 against DOP853: 1.8e-8 s, 5.9e-7, 2.8e-7). The train flies by the integrator, whose
-/// landings SDIRK4 finds on its cubic Hermite interpolant: its nearly grazing second landing of the rear wheel (impulse
-/// 3.5e-3 N s) moves the next events by up to 7.0e-6 s, the force extremes by 1.3e-4 of the peak and the least
-/// deflection by 2.8e-6 (DOPRI5: 3.6e-8 s, 5.6e-7, 1.4e-7).
+/// The default scenario (10 modes, 360 km/h) under each rigid law, and a two-axle vehicle (2.5 m), whose flights
+/// SDIRK4 integrates, at the default tolerances. Measured: event times within 2.4e-8 s, force extremes within 6.6e-7
+/// of the peak, least deflection within 4.9e-8 (DOPRI5 against DOP853: 3.6e-8 s, 5.9e-7, 2.8e-7). Before GMRES's
+/// breakdown test was made relative to the product's own size (it was relative to the right-hand side's, so it stopped
+/// early on a direction still worth 1e-5 of it), the two-axle vehicle's events were 7e-6 s off.
 #[test]
 fn sdirk4_finds_the_events_and_extremes_dop853_finds() {
     let mut cases = Vec::new();
@@ -84,12 +83,7 @@ fn sdirk4_finds_the_events_and_extremes_dop853_finds() {
         let sdirk = run(&with_method(s.clone(), SolverMethod::Sdirk4));
         let dop853 = run(&with_method(s, SolverMethod::Dop853));
         assert!(sdirk.complete && dop853.complete, "{label}");
-        let bounds = if label == "two-axle" {
-            [2e-5, 1e-3, 1e-5]
-        } else {
-            [1e-7, 1e-5, 1e-6]
-        };
-        assert_agree(&label, &sdirk, &dop853, bounds);
+        assert_agree(&label, &sdirk, &dop853, [1e-7, 1e-5, 1e-6]);
     }
 }
 
@@ -159,4 +153,37 @@ fn two_hundred_modes_at_5_kmh_take_sdirk4_and_agree_with_dop853_at_80() {
     assert!(ours.summary.steps < 20_000, "{} steps", ours.summary.steps);
     let reference = run(&with_method(low_speed(80), SolverMethod::Dop853)).summary;
     assert_forces_within("200 modes", &ours.summary, &reference, 0.5);
+}
+
+/// A case the property test comparing SDIRK4 with DOPRI5 found (1 mode, bilateral, a 10 kg sprung mass on a damper of
+/// 1 896 N s/m, 393 km/h): the peak contact force, at the exit, converges to DOPRI5's at rtol 1e-11 as the tolerance
+/// tightens, within 1000 × rtol of itself (measured 4.7e-9, 5.4e-10, 5.2e-11 at rtol 1e-6, 1e-8, 1e-9). When GMRES stopped
+/// early (its breakdown test relative to the right-hand side's size) the error grew as the tolerance tightened: 4.6e-5
+/// at rtol 1e-9, 2.8e-4 at 1e-11.
+#[test]
+fn sdirk4_converges_on_a_fast_damped_suspension() {
+    let mut s = Scenario::default();
+    s.beam.length = 2.0;
+    s.beam.flexural_rigidity = 1e4;
+    s.beam.mass_per_length = 10.0;
+    s.beam.modes = 1;
+    s.oscillator.sprung_mass = 10.0;
+    s.oscillator.unsprung_mass = 1.0;
+    s.oscillator.stiffness = 1000.0;
+    s.oscillator.damping = 1896.0348522270342;
+    s.oscillator.speed_kmh = 393.4527721342958;
+    s.contact.law = ContactLaw::Bilateral;
+    let mut reference = with_method(s.clone(), SolverMethod::Dopri5);
+    (reference.solver.rtol, reference.solver.atol) = (1e-11, 1e-14);
+    let peak = run(&reference).summary.max_contact_force;
+    for rtol in [1e-6, 1e-8, 1e-9] {
+        let mut ours = with_method(s.clone(), SolverMethod::Sdirk4);
+        (ours.solver.rtol, ours.solver.atol) = (rtol, rtol * 1e-3);
+        let got = run(&ours).summary.max_contact_force;
+        let error = (got - peak).abs() / peak;
+        assert!(
+            error <= 1e3 * rtol,
+            "rtol {rtol:e}: {got} N against {peak} N, {error:e}"
+        );
+    }
 }

@@ -519,6 +519,9 @@ impl Gmres {
             }
             let mut column = std::mem::take(&mut self.hessenberg[j]);
             column.clear();
+            // The product's own size: the breakdown test below is relative to it, not to the right-hand side's (the
+            // basis vectors are of unit norm, so the product is of the operator's size, far from β).
+            let before = self.dot(&self.w, &self.w).sqrt();
             for i in 0..=j {
                 let hij = self.dot(&self.w, &self.basis[i]);
                 self.w.axpy(-hij, &self.basis[i], 1.0);
@@ -549,7 +552,10 @@ impl Gmres {
             self.g.push(-s * gj);
             self.hessenberg[j] = column;
             columns += 1;
-            if self.g[j + 1].abs() <= LINEAR_TOLERANCE * beta || norm <= f64::EPSILON * beta {
+            // Converged, or the Krylov space is exhausted (the new direction is rounding of the product): then the
+            // last residual is the least there is.
+            if self.g[j + 1].abs() <= LINEAR_TOLERANCE * beta || norm <= 1e3 * f64::EPSILON * before
+            {
                 converged = true;
                 break;
             }

@@ -58,7 +58,7 @@ const DOP853_MAX_H_OMEGA: f64 = 4.0;
 /// five DOP853 steps, and at 5 km/h SDIRK4 takes 23 775, 21 638, 19 982, 18 750 steps at 40, 60, 80, 100 modes (0.82,
 /// 1.09, 1.33, 1.58 s) where DOP853 takes 35 237, 79 282, 140 946, 220 228 (0.46, 1.46, 3.38, 6.34 s); at 100 km/h
 /// with 300 modes 18 960 steps (4.8 s) against 99 103 (9.8 s). At 360 km/h, where the landings ring every mode,
-/// SDIRK4 takes four times DOP853's steps (27 730 against 6 543 at 160 modes) and is five times slower, and the capped
+/// SDIRK4 takes four times DOP853's steps (27 510 against 6 543 at 160 modes) and is six times slower, and the capped
 /// count stays far below this.
 const AUTO_SDIRK4_MIN_CAPPED_STEPS: f64 = 80_000.0;
 
