@@ -569,34 +569,53 @@ fn check_event_values(run: &Run, scenario: &Scenario) -> Result<(), TestCaseErro
 proptest! {
     #![proptest_config(config(64))]
 
-    /// Anywhere in the valid space: the scenario is accepted, the run ends within its bounds, finite and consistent.
+    /// Anywhere in the valid space: the scenario is accepted, the run ends within its bounds, finite and consistent;
+    /// under `auto` and, for the laws linear in the state (all but Hertz), under SDIRK4 too.
     #[test]
     fn every_valid_scenario_runs_to_a_bound_or_the_exit(scenario in anywhere()) {
         prop_assert!(scenario.validate().is_ok(), "{:?}", scenario.validate());
-        let samples = 200;
-        let run = simulate(&scenario, &RunOptions { samples, cancel: None, ..RunOptions::default() });
-        let run = match run {
-            Ok(run) => run,
-            // Where the explicit integrator cannot follow (a damper of 10⁹ N s/m on a 1 mg mass, say) the run ends with
-            // an error that says where and why; that is an end too, not a hang or a panic.
-            Err(e @ SimError::Integrator { .. }) => {
-                let text = e.to_string();
-                prop_assert!(text.contains("x/L = ") && text.contains(" s"), "{}", text);
-                return Ok(());
-            }
-            Err(e) => return Err(TestCaseError::fail(format!("a valid scenario gave no run: {e}\n{}", scenario.to_toml()))),
-        };
-        check_run(&scenario, &run, samples).map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
+        let mut methods = vec![SolverMethod::Auto];
+        if scenario.contact.law != ContactLaw::Hertz {
+            methods.push(SolverMethod::Sdirk4);
+        }
+        for method in methods {
+            let mut scenario = scenario.clone();
+            scenario.solver.method = method;
+            let samples = 200;
+            let run = simulate(&scenario, &RunOptions { samples, cancel: None, ..RunOptions::default() });
+            let run = match run {
+                Ok(run) => run,
+                // Where the integrator cannot follow (a damper of 10⁹ N s/m on a 1 mg mass, say) the run ends with an
+                // error that says where and why; that is an end too, not a hang or a panic.
+                Err(e @ SimError::Integrator { .. }) => {
+                    let text = e.to_string();
+                    prop_assert!(text.contains("x/L = ") && text.contains(" s"), "{}", text);
+                    continue;
+                }
+                Err(e) => return Err(TestCaseError::fail(format!("a valid scenario gave no run: {e}\n{}", scenario.to_toml()))),
+            };
+            check_run(&scenario, &run, samples).map_err(|e| TestCaseError::fail(format!("{method}: {e}\n{}", scenario.to_toml())))?;
+        }
     }
 
-    /// Near the paper's case, densely sampled: the same properties, and the values at events reach zero.
+    /// Near the paper's case, densely sampled: the same properties, and the values at events reach zero; under `auto`
+    /// and SDIRK4 (all laws but Hertz).
     #[test]
     fn events_happen_where_the_force_or_the_gap_reaches_zero(scenario in near_the_paper()) {
         let samples = 3000;
-        let run = simulate(&scenario, &RunOptions { samples, cancel: None, ..RunOptions::default() })
-            .map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
-        check_run(&scenario, &run, samples).map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
-        check_event_values(&run, &scenario).map_err(|e| TestCaseError::fail(format!("{e}\n{}", scenario.to_toml())))?;
+        let mut methods = vec![SolverMethod::Auto];
+        if scenario.contact.law != ContactLaw::Hertz {
+            methods.push(SolverMethod::Sdirk4);
+        }
+        for method in methods {
+            let mut scenario = scenario.clone();
+            scenario.solver.method = method;
+            let fail = |e: String| TestCaseError::fail(format!("{method}: {e}\n{}", scenario.to_toml()));
+            let run = simulate(&scenario, &RunOptions { samples, cancel: None, ..RunOptions::default() })
+                .map_err(|e| fail(e.to_string()))?;
+            check_run(&scenario, &run, samples).map_err(|e| fail(e.to_string()))?;
+            check_event_values(&run, &scenario).map_err(|e| fail(e.to_string()))?;
+        }
     }
 }
 
