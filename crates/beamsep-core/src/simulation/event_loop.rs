@@ -347,8 +347,9 @@ impl<'m, 'o> Simulation<'m, 'o> {
         }
     }
 
-    /// Whether `auto` takes SDIRK4: a rigid contact (a Hertz contact went to the modal stepper or DOP853) whose run
-    /// would take DOP853 at least [`AUTO_SDIRK4_MIN_CAPPED_STEPS`] steps at its stability cap.
+    /// Whether `auto` takes SDIRK4: equations linear in the state (any law but Hertz, whose runs went to the modal
+    /// stepper or stay with DOP853; the weakly coupled loads from 30 modes went to the modal stepper before this) whose
+    /// run would take DOP853 at least [`AUTO_SDIRK4_MIN_CAPPED_STEPS`] steps at its stability cap.
     fn stiff_in_contact(&self) -> bool {
         let omega_max = self.model.omega_sq.last().map_or(0.0, |w2| w2.sqrt());
         self.model.hertz.is_none()
