@@ -61,6 +61,9 @@ pub struct StiffModes {
     pub omega_sq: Vec<f64>,
     /// 2ζᵢωᵢ (1/s).
     pub two_zeta_omega: Vec<f64>,
+    /// A bound on the rate (1/s) of the slots after the modal part (the vehicle's), for the interpolant: a step longer
+    /// than [`RESOLVED_H_OMEGA`] over it interpolates them linearly, as an unresolved mode's.
+    pub others_rate: f64,
 }
 
 /// Work of the stage solves, counted since [`Sdirk4::new`].
@@ -254,6 +257,7 @@ impl Sdirk4 {
                     &self.f,
                     &self.f_base,
                     &self.modes.omega_sq,
+                    self.modes.others_rate,
                 );
                 self.t = t_new;
                 std::mem::swap(&mut self.y, &mut self.y_new);
@@ -627,6 +631,7 @@ impl HermiteStep {
         f0: &DVector<f64>,
         f1: &DVector<f64>,
         omega_sq: &[f64],
+        others_rate: f64,
     ) {
         let h = t1 - t0;
         self.t0 = t0;
@@ -641,7 +646,12 @@ impl HermiteStep {
         // The modes come in increasing frequency; the state's modal part is [q, q̇] at [0, 2n).
         let limit = (RESOLVED_H_OMEGA / h).powi(2);
         let (n, first) = (omega_sq.len(), omega_sq.partition_point(|&w2| w2 <= limit));
-        for range in [first..n, n + first..2 * n] {
+        let others = if others_rate * h > RESOLVED_H_OMEGA {
+            2 * n..y0.len()
+        } else {
+            0..0
+        };
+        for range in [first..n, n + first..2 * n, others] {
             for i in range {
                 // The slopes of the straight line: the Hermite polynomial with them is the linear interpolant.
                 self.slope0[i] = self.increment[i];
@@ -817,6 +827,7 @@ mod tests {
         let modes = StiffModes {
             omega_sq: vec![9.0],
             two_zeta_omega: vec![0.0],
+            others_rate: 0.0,
         };
         let mut errors = Vec::new();
         for tol in [1e-6, 1e-8, 1e-10] {
@@ -876,6 +887,7 @@ mod tests {
             StiffModes {
                 omega_sq: self.omega_sq.clone(),
                 two_zeta_omega: self.two_zeta_omega.clone(),
+                others_rate: 0.0,
             }
         }
     }

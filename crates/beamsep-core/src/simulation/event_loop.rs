@@ -71,6 +71,26 @@ const AUTO_SDIRK4_MIN_CAPPED_STEPS: f64 = 80_000.0;
 /// 0.03; at 5 km/h with 200 modes the cap at 0.05 costs 3 % more steps (15 816 against 15 335), at 0.03 40 %.
 const SDIRK4_MAX_H_PASSAGE: f64 = 0.05;
 
+/// A bound on the vehicle's own rate (1/s): each mass on its spring and damper, √(k/m) + c/m (a bound on the modulus of
+/// its eigenvalues), for SDIRK4's interpolant ([`StiffModes::others_rate`]): a micro mass on a stiff spring rings far
+/// above the beam (1 kg on 10¹² N/m: 10⁶ rad/s, with the beam's mode at 10⁻³ rad/s), and a step across it must not
+/// interpolate those slots with their slopes.
+fn vehicle_rate(model: &Model) -> f64 {
+    let (k, c) = (model.stiffness, model.damping);
+    let rate = |m: f64| {
+        if m > 0.0 && model.constant_force.is_none() {
+            (k / m).sqrt() + c / m
+        } else {
+            0.0
+        }
+    };
+    if model.has_sprung_mass() {
+        rate(model.sprung_mass).max(rate(model.unsprung_mass))
+    } else {
+        0.0
+    }
+}
+
 /// The most series samples at which the beam-wide maxima (`summary.max_abs_w_beam`, `max_abs_a_beam`) are looked
 /// for, evenly spread over the run; each looks over a grid of 4N + 1 points of the beam (README "Design-code
 /// quantities").
@@ -333,6 +353,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 let modes = StiffModes {
                     omega_sq: self.model.omega_sq.clone(),
                     two_zeta_omega: self.model.two_zeta_omega.clone(),
+                    others_rate: vehicle_rate(self.model),
                 };
                 // The load's passage over the highest mode's shape: its force on mode N turns at Ω_N = Nπv/L.
                 let n = self.model.omega_sq.len() as f64;
@@ -351,6 +372,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
     /// stepper or stay with DOP853; the weakly coupled loads from 30 modes went to the modal stepper before this) whose
     /// run would take DOP853 at least [`AUTO_SDIRK4_MIN_CAPPED_STEPS`] steps at its stability cap.
     fn stiff_in_contact(&self) -> bool {
+        // The beam's modes only: SDIRK4's preconditioner is theirs, and a vehicle stiffer than the beam is DOP853's.
         let omega_max = self.model.omega_sq.last().map_or(0.0, |w2| w2.sqrt());
         self.model.hertz.is_none()
             && self.t_end * omega_max / DOP853_MAX_H_OMEGA >= AUTO_SDIRK4_MIN_CAPPED_STEPS
