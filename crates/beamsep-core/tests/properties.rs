@@ -566,6 +566,22 @@ fn check_event_values(run: &Run, scenario: &Scenario) -> Result<(), TestCaseErro
     Ok(())
 }
 
+/// The scenario under `auto` and, for the laws linear in the state (all but Hertz), under SDIRK4.
+fn with_each_method(scenario: &Scenario) -> Vec<Scenario> {
+    let mut methods = vec![SolverMethod::Auto];
+    if scenario.contact.law != ContactLaw::Hertz {
+        methods.push(SolverMethod::Sdirk4);
+    }
+    methods
+        .into_iter()
+        .map(|method| {
+            let mut s = scenario.clone();
+            s.solver.method = method;
+            s
+        })
+        .collect()
+}
+
 proptest! {
     #![proptest_config(config(64))]
 
@@ -574,13 +590,8 @@ proptest! {
     #[test]
     fn every_valid_scenario_runs_to_a_bound_or_the_exit(scenario in anywhere()) {
         prop_assert!(scenario.validate().is_ok(), "{:?}", scenario.validate());
-        let mut methods = vec![SolverMethod::Auto];
-        if scenario.contact.law != ContactLaw::Hertz {
-            methods.push(SolverMethod::Sdirk4);
-        }
-        for method in methods {
-            let mut scenario = scenario.clone();
-            scenario.solver.method = method;
+        for scenario in with_each_method(&scenario) {
+            let method = scenario.solver.method;
             let samples = 200;
             let run = simulate(&scenario, &RunOptions { samples, cancel: None, ..RunOptions::default() });
             let run = match run {
@@ -603,13 +614,8 @@ proptest! {
     #[test]
     fn events_happen_where_the_force_or_the_gap_reaches_zero(scenario in near_the_paper()) {
         let samples = 3000;
-        let mut methods = vec![SolverMethod::Auto];
-        if scenario.contact.law != ContactLaw::Hertz {
-            methods.push(SolverMethod::Sdirk4);
-        }
-        for method in methods {
-            let mut scenario = scenario.clone();
-            scenario.solver.method = method;
+        for scenario in with_each_method(&scenario) {
+            let method = scenario.solver.method;
             let fail = |e: String| TestCaseError::fail(format!("{method}: {e}\n{}", scenario.to_toml()));
             let run = simulate(&scenario, &RunOptions { samples, cancel: None, ..RunOptions::default() })
                 .map_err(|e| fail(e.to_string()))?;
