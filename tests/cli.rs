@@ -199,6 +199,38 @@ fn zero_speed_names_the_field_and_the_range() {
     );
 }
 
+/// A huge value is echoed as the user would write it (`1e20`, not twenty digits), and a range whose ends are plain
+/// numbers says them plainly.
+#[test]
+fn an_out_of_range_value_and_its_range_read_as_numbers() {
+    let scratch = Scratch::new("huge-value");
+    let output = run(
+        scratch.path(),
+        &[
+            "run",
+            "--set",
+            "contact.law=hertz",
+            "--set",
+            "contact.stiffness=1e20",
+        ],
+    );
+    assert_refused(
+        &output,
+        &["contact.stiffness = 1e20: must be > 0, from 1e5 to 1e13 N/m^n"],
+    );
+    let output = run(
+        scratch.path(),
+        &[
+            "run",
+            "--set",
+            "contact.law=hertz",
+            "--set",
+            "contact.exponent=3",
+        ],
+    );
+    assert_refused(&output, &["contact.exponent = 3: must be > 0, from 1 to 2"]);
+}
+
 #[test]
 fn zero_modes_names_the_field_and_the_range() {
     let scratch = Scratch::new("zero-modes");

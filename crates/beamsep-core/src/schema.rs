@@ -128,8 +128,9 @@ impl Range {
                 format!("must be a whole number from {} to {}", self.min, self.max)
             }
             (true, true) if self.min > 0.0 => format!(
-                "must be > 0, from {:e} to {:e}{unit_suffix}",
-                self.min, self.max
+                "must be > 0, from {} to {}{unit_suffix}",
+                decade(self.min),
+                decade(self.max)
             ),
             (true, true) => format!(
                 "must be from {} to {}{unit_suffix}",
@@ -154,6 +155,16 @@ impl fmt::Display for Range {
             }
         };
         write!(f, "{open}{}, {}{close}", end(self.min), end(self.max))
+    }
+}
+
+/// An end of a positive range, whose ends are mostly decades: with an exponent (`1e-3`, `1e4`) outside 0.01 to 10⁴,
+/// plain inside (`1`, `2`, `0.5`), where `1e0` would read worse.
+fn decade(x: f64) -> String {
+    if (0.01..1e4).contains(&x) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
     }
 }
 
@@ -1131,6 +1142,11 @@ mod tests {
         assert_eq!(
             r.describe(Kind::Number, "m"),
             "must be > 0, from 1e-3 to 1e4 m"
+        );
+        // The Hertz exponent's range: its ends read as numbers, not as `1e0 to 2e0`.
+        assert_eq!(
+            Range::closed(1.0, 2.0).describe(Kind::Number, ""),
+            "must be > 0, from 1 to 2"
         );
         assert_eq!(Range::at_least(0.0).to_string(), "[0, ∞)");
         let open = Range {

@@ -115,9 +115,11 @@ impl Scenario {
             _ => return Ok(()),
         };
         match key.range {
-            Some(range) if !range.contains(value) => {
-                Err(ScenarioError::range(key.key, value, key.allowed()))
-            }
+            Some(range) if !range.contains(value) => Err(ScenarioError::range(
+                key.key,
+                format_number(value),
+                key.allowed(),
+            )),
             _ => Ok(()),
         }
     }
