@@ -262,7 +262,8 @@ struct SweepRangeArgs {
     /// Last value (default as for --from).
     #[arg(long, allow_negative_numbers = true)]
     to: Option<f64>,
-    /// Number of values from --from to --to, both included (default: the preset's sweep.steps).
+    /// Number of values from --from to --to, both included (default: the preset's sweep.steps); a whole-number key
+    /// (beam.modes) runs each value rounded, a count met twice once
     #[arg(long)]
     steps: Option<usize>,
     /// How the values are spaced: linear, log (evenly in the logarithm; --from and --to > 0), or auto, the key's

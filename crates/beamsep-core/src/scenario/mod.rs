@@ -430,6 +430,36 @@ mod tests {
         assert_eq!(w.values(), vec![100.0, 200.0, 300.0, 400.0]);
     }
 
+    /// A sweep over the mode count runs whole counts, each once, and every one of them is a valid scenario.
+    #[test]
+    fn a_sweep_over_a_count_runs_whole_counts_each_once() {
+        let sweep = |from: f64, to: f64, steps: usize, spacing: Spacing| Sweep {
+            param: "beam.modes".into(),
+            from,
+            to,
+            steps,
+            spacing,
+            ..Sweep::default()
+        };
+        assert_eq!(
+            sweep(1.0, 400.0, 3, Spacing::Linear).values(),
+            [1.0, 201.0, 400.0]
+        );
+        assert_eq!(
+            sweep(10.0, 160.0, 5, Spacing::Log).values(),
+            [10.0, 20.0, 40.0, 80.0, 160.0]
+        );
+        let counts: Vec<f64> = (1..=10).map(f64::from).collect();
+        assert_eq!(sweep(1.0, 10.0, 61, Spacing::Linear).values(), counts);
+        let down: Vec<f64> = counts.iter().rev().copied().collect();
+        assert_eq!(sweep(10.0, 1.0, 61, Spacing::Linear).values(), down);
+        let plan = crate::sweep::SweepPlan::from_scenario(&Scenario {
+            sweep: sweep(1.0, 400.0, 3, Spacing::Linear),
+            ..Scenario::default()
+        });
+        assert!(plan.is_ok(), "{:?}", plan.err());
+    }
+
     #[test]
     fn log_sweeps_space_by_ratio_and_auto_follows_the_key() {
         let mut w = Sweep {

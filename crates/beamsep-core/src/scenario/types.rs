@@ -443,8 +443,20 @@ impl Sweep {
         }
     }
 
-    /// The swept values from `from` to `to`, both included: evenly spaced, or evenly spaced in the logarithm.
+    /// The swept values from `from` to `to`, both included: evenly spaced, or evenly spaced in the logarithm. A
+    /// whole-number key (`beam.modes`) takes each value rounded to the nearest whole number, a value met twice once:
+    /// `beam.modes` from 1 to 400 in 3 steps is 1, 201, 400; from 10 to 160 in 5 log-spaced steps 10, 20, 40, 80, 160
+    /// (where the logarithms' rounding gives 19.999…); from 1 to 10 in 61 steps the 10 counts.
     pub fn values(&self) -> Vec<f64> {
+        let mut values = self.spaced();
+        if crate::schema::find(&self.param).is_some_and(|k| k.kind == crate::schema::Kind::Count) {
+            values.iter_mut().for_each(|x| *x = x.round());
+            values.dedup();
+        }
+        values
+    }
+
+    fn spaced(&self) -> Vec<f64> {
         let (from, to) = (self.from, self.to);
         match (self.steps, self.spacing_used()) {
             (0, _) => Vec::new(),
