@@ -667,7 +667,7 @@ fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         bar.finish_and_clear();
     }
     let layers = layers?;
-    warn_of_failed_runs(&plan, &layers);
+    warn_of_failed_runs(&plan.param, plan.param2.as_deref(), &layers);
     let provenance = provenance(&swept);
     let shard = args.shard;
     destination.write(|out| match format {
@@ -683,21 +683,25 @@ fn sweep(args: SweepArgs) -> anyhow::Result<()> {
 }
 
 /// A warning on stderr for each run that failed or warned, naming its value and layer.
-fn warn_of_failed_runs(plan: &SweepPlan, layers: &[beamsep_core::sweep::SweepLayer]) {
+fn warn_of_failed_runs(
+    param: &str,
+    param2: Option<&str>,
+    layers: &[beamsep_core::sweep::SweepLayer],
+) {
     for (layer, run) in layers
         .iter()
         .flat_map(|l| l.runs.iter().map(move |r| (l, r)))
     {
-        let label = match (&layer.overlay_value, layer.value2, &plan.param2) {
+        let label = match (&layer.overlay_value, layer.value2, param2) {
             (Some(value), _, _) => format!(" ({value})"),
             (None, Some(value2), Some(param2)) => format!(" ({param2} = {value2})"),
             _ => String::new(),
         };
         if let Some(e) = &run.error {
-            eprintln!("warning: {} = {}{label}: {e}", plan.param, run.value);
+            eprintln!("warning: {param} = {}{label}: {e}", run.value);
         }
         for w in &run.warnings {
-            eprintln!("warning: {} = {}{label}: {w}", plan.param, run.value);
+            eprintln!("warning: {param} = {}{label}: {w}", run.value);
         }
     }
 }
@@ -1099,6 +1103,14 @@ struct PlotArgs {
     /// Height in pixels (default: 440 per panel).
     #[arg(long, value_parser = clap::value_parser!(u32).range(i64::from(crate::plot::MIN_PANEL_HEIGHT)..=20_000))]
     height: Option<u32>,
+    /// Draw the sweep saved in this file (the JSON of `beamsep sweep`, or of `beamsep merge` for a sharded one)
+    /// instead of running it: the map, sweep-summary or sweep-map view (default: sweep-map for a 2-D sweep, else the
+    /// map). The file's scenario is the figure's, so the flags that would change it are refused with it.
+    #[arg(long, value_name = "SWEEP.json", conflicts_with_all = [
+        "preset", "set", "param", "from", "to", "steps", "spacing", "overlay", "overlay_values", "param2", "from2",
+        "to2",
+    ])]
+    sweep: Option<PathBuf>,
 }
 
 fn plot(args: PlotArgs) -> anyhow::Result<()> {
@@ -1112,6 +1124,10 @@ fn plot(args: PlotArgs) -> anyhow::Result<()> {
         );
     }
     let destination = Destination::open(Some(&args.output), args.force)?;
+    if let Some(path) = &args.sweep {
+        let svg = saved_sweep_figure(path, &args)?;
+        return destination.write(|out| Ok(out.write_all(svg.as_bytes())?));
+    }
     let (mut scenario, view, _) = args.scenario.scenario_and_text()?;
     // The preset's description says what it shows; edits change that, and the title says which were made.
     if !args.scenario.set.is_empty() {
@@ -1172,48 +1188,139 @@ fn plot(args: PlotArgs) -> anyhow::Result<()> {
 /// The SVG of `plot --view sweep-summary` or `sweep-map`: the sweep the flags describe, run, and its summary field
 /// drawn.
 fn sweep_figure(scenario: Scenario, args: &PlotArgs, view: PlotView) -> anyhow::Result<String> {
-    use crate::plot::{self, map::SweepData, summary};
-    let field = summary::field_name(&args.field)?;
+    let field = crate::plot::summary::field_name(&args.field)?;
     if view == PlotView::SweepMap && args.range.param2.is_none() {
         bail!("--view sweep-map draws a 2-D sweep: give its second key with --param2");
     }
     let (swept, plan) = sweep_plan(scenario, &args.range)?;
     let layers = interrupt::cancellable(|cancel| plan.run(&|_| {}, Some(cancel)))?;
-    warn_of_failed_runs(&plan, &layers);
-    let labels = match (&plan.param2, plan.overlay.is_some()) {
-        (Some(param2), _) => plan
-            .layer_labels()
-            .into_iter()
-            .map(|l| {
-                format!(
-                    "{} {}",
-                    crate::labels::axis_title(param2, ""),
-                    l.unwrap_or_default()
-                )
-            })
-            .collect(),
-        (None, true) => crate::labels::layer_labels(&swept),
-        (None, false) => vec![String::new()],
-    };
-    let values2: Vec<f64> = layers.iter().filter_map(|l| l.value2).collect();
-    let data = SweepData {
+    warn_of_failed_runs(&plan.param, plan.param2.as_deref(), &layers);
+    let sweep = Swept {
+        scenario: swept,
         param: plan.param.clone(),
+        param2: plan.param2.clone(),
+        overlay: plan.overlay.is_some(),
         values: plan.values.clone(),
         layers,
+    };
+    Ok(summary_figure(sweep, args, view, &field))
+}
+
+/// A finished sweep, run here or read back from its JSON, as its figures need it.
+struct Swept {
+    /// The scenario with the `[sweep]` section that ran.
+    scenario: Scenario,
+    param: String,
+    param2: Option<String>,
+    overlay: bool,
+    values: Vec<f64>,
+    layers: Vec<beamsep_core::sweep::SweepLayer>,
+}
+
+impl Swept {
+    /// The layers' names in the legend: the second key's values, the overlay's, or none.
+    fn labels(&self) -> Vec<String> {
+        match (&self.param2, self.overlay) {
+            (Some(param2), _) => self
+                .layers
+                .iter()
+                .map(|l| {
+                    format!(
+                        "{} {}",
+                        crate::labels::axis_title(param2, ""),
+                        l.value2.map(format_number).unwrap_or_default()
+                    )
+                })
+                .collect(),
+            (None, true) => crate::labels::layer_labels(&self.scenario),
+            (None, false) => vec![String::new()],
+        }
+    }
+}
+
+/// A sweep's summary field drawn: against the swept value, a line per layer, or as a map of a 2-D sweep.
+fn summary_figure(sweep: Swept, args: &PlotArgs, view: PlotView, field: &str) -> String {
+    use crate::plot::{self, map::SweepData, summary};
+    let labels = sweep.labels();
+    let values2: Vec<f64> = sweep.layers.iter().filter_map(|l| l.value2).collect();
+    let title = match sweep.scenario.description.as_str() {
+        "" => format!("{} against {}", args.field, sweep.param),
+        text => format!("{text}: {} against {}", args.field, sweep.param),
+    };
+    let data = SweepData {
+        param: sweep.param,
+        values: sweep.values,
+        layers: sweep.layers,
         labels,
     };
-    let title = match swept.description.as_str() {
-        "" => format!("{} against {}", args.field, plan.param),
-        text => format!("{text}: {} against {}", args.field, plan.param),
-    };
-    let panel = match (&plan.param2, view) {
+    let panel = match (&sweep.param2, view) {
         (Some(param2), PlotView::SweepMap) => {
-            summary::map(&data, param2, &values2, &field, args.field.clone())
+            summary::map(&data, param2, &values2, field, args.field.clone())
         }
-        _ => summary::lines(&data, &field, args.field.clone()),
+        _ => summary::lines(&data, field, args.field.clone()),
     };
     let height = args.height.unwrap_or(plot::PANEL_HEIGHT);
-    Ok(plot::render_panels(&title, &[panel], args.width, height))
+    plot::render_panels(&title, &[panel], args.width, height)
+}
+
+/// `plot --sweep FILE`: the figure of a sweep saved as JSON, drawn as `plot` draws the sweep when it runs it.
+fn saved_sweep_figure(path: &Path, args: &PlotArgs) -> anyhow::Result<String> {
+    use crate::plot::{self, FigureData, map::SweepData};
+    let shown = path.display();
+    let text = std::fs::read_to_string(path).with_context(|| format!("--sweep {shown}"))?;
+    let saved = output::read_sweep_json(&text).with_context(|| format!("--sweep {shown}"))?;
+    if saved.version != env!("CARGO_PKG_VERSION") {
+        eprintln!(
+            "warning: --sweep {shown}: written by beamsep {}, drawn by {}",
+            saved.version,
+            env!("CARGO_PKG_VERSION")
+        );
+    }
+    let view = match args.view.as_slice() {
+        [] if saved.param2.is_some() => PlotView::SweepMap,
+        [] => PlotView::Scenario(ViewName::Map),
+        [view] => *view,
+        _ => bail!("--sweep: a saved sweep is drawn as one view, map, sweep-summary or sweep-map"),
+    };
+    match (view, saved.param2.is_some()) {
+        (PlotView::Scenario(ViewName::Map), true) => {
+            bail!("--sweep {shown}: a 2-D sweep is drawn by --view sweep-map or sweep-summary")
+        }
+        (PlotView::SweepMap, false) => bail!(
+            "--sweep {shown}: --view sweep-map draws a 2-D sweep (sweep --param2); this one sweeps {} alone",
+            saved.param
+        ),
+        (PlotView::Scenario(ViewName::Map), false)
+        | (PlotView::SweepMap | PlotView::SweepSummary, _) => {}
+        (PlotView::Scenario(other), _) => bail!(
+            "--sweep {shown}: a saved sweep holds each run's separations and summary, not its series: draw it \
+             with --view map, sweep-summary or sweep-map (the {other} view needs a run: beamsep plot --view {other})"
+        ),
+    }
+    warn_of_failed_runs(&saved.param, saved.param2.as_deref(), &saved.layers);
+    let sweep = Swept {
+        overlay: saved.overlay.is_some(),
+        scenario: saved.scenario,
+        param: saved.param,
+        param2: saved.param2,
+        values: saved.values,
+        layers: saved.layers,
+    };
+    if view != PlotView::Scenario(ViewName::Map) {
+        let field = plot::summary::field_name(&args.field)?;
+        return Ok(summary_figure(sweep, args, view, &field));
+    }
+    let data = FigureData {
+        runs: None,
+        sweep: Some(SweepData {
+            labels: crate::labels::layer_labels(&sweep.scenario),
+            param: sweep.param,
+            values: sweep.values,
+            layers: sweep.layers,
+        }),
+    };
+    let height = args.height.unwrap_or(plot::PANEL_HEIGHT);
+    plot::render(&sweep.scenario, &[ViewName::Map], &data, args.width, height)
 }
 
 #[cfg(test)]

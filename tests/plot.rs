@@ -401,3 +401,134 @@ fn plot_refuses_bad_views_sizes_and_formats_with_the_reason() {
         assert!(!scratch.0.join("a.svg").exists() && !scratch.0.join("a.png").exists());
     }
 }
+
+/// `plot --sweep FILE` draws a saved sweep byte for byte as `plot` draws the same sweep when it runs it (an
+/// independent path: there the runs never pass through JSON): the separation map, a summary field against the
+/// swept value, a 2-D sweep's map, and a sharded sweep joined by `beamsep merge`.
+#[test]
+fn a_saved_sweep_draws_what_the_sweep_run_here_draws() {
+    let scratch = Scratch::new("saved-sweep");
+    let ok = |args: &[&str]| {
+        let output = beamsep(&scratch, args);
+        assert!(output.status.success(), "{args:?}: {output:?}");
+    };
+    let read = |name: &str| std::fs::read_to_string(scratch.0.join(name)).unwrap();
+    ok(&[
+        "sweep", "--preset", "fig08", "--steps", "4", "--output", "s.json",
+    ]);
+    for (view, field) in [("map", None), ("sweep-summary", Some("summary.min_w_load"))] {
+        let field_args: &[&str] = match field {
+            Some(field) => &["--field", field],
+            None => &[],
+        };
+        let live = format!("live-{view}.svg");
+        let saved = format!("saved-{view}.svg");
+        ok(&[
+            &[
+                "plot", "--preset", "fig08", "--steps", "4", "--view", view, "--output", &live,
+            ][..],
+            field_args,
+        ]
+        .concat());
+        ok(&[
+            &[
+                "plot", "--sweep", "s.json", "--view", view, "--output", &saved,
+            ][..],
+            field_args,
+        ]
+        .concat());
+        assert_eq!(read(&live), read(&saved), "{view}");
+    }
+    // The map is the default view of a saved 1-D sweep.
+    ok(&["plot", "--sweep", "s.json", "--output", "default.svg"]);
+    assert_eq!(read("default.svg"), read("live-map.svg"));
+
+    let grid = [
+        "--steps",
+        "3",
+        "--param2",
+        "oscillator.stiffness",
+        "--steps2",
+        "2",
+    ];
+    ok(&[&["sweep"][..], &grid, &["--output", "grid.json"]].concat());
+    ok(&[
+        &["plot", "--view", "sweep-map"][..],
+        &grid,
+        &["--output", "live-grid.svg"],
+    ]
+    .concat());
+    // sweep-map is the default view of a saved 2-D sweep.
+    ok(&["plot", "--sweep", "grid.json", "--output", "saved-grid.svg"]);
+    assert_eq!(read("live-grid.svg"), read("saved-grid.svg"));
+
+    for i in ["1", "2"] {
+        let shard = format!("{i}/2");
+        let part = format!("part-{i}.json");
+        ok(&[
+            "sweep", "--preset", "fig08", "--steps", "4", "--shard", &shard, "--output", &part,
+        ]);
+    }
+    ok(&[
+        "merge",
+        "part-1.json",
+        "part-2.json",
+        "--output",
+        "merged.json",
+    ]);
+    ok(&["plot", "--sweep", "merged.json", "--output", "merged.svg"]);
+    assert_eq!(read("merged.svg"), read("live-map.svg"));
+}
+
+/// What `plot --sweep` refuses, and why: a shard part, a view the file cannot feed, flags that would change the
+/// scenario, a file that is not a sweep. Nothing is written.
+#[test]
+fn a_saved_sweep_refuses_what_it_cannot_draw_with_the_reason() {
+    let scratch = Scratch::new("saved-sweep-refusals");
+    let run = |args: &[&str]| beamsep(&scratch, args);
+    let setup = [
+        &["sweep", "--steps", "2", "--output", "one.json"][..],
+        &[
+            "sweep",
+            "--steps",
+            "2",
+            "--shard",
+            "1/2",
+            "--output",
+            "part.json",
+        ][..],
+        &["run", "--samples", "2", "--output", "run.json"][..],
+    ];
+    for args in setup {
+        assert!(run(args).status.success(), "{args:?}");
+    }
+    for (args, expected) in [
+        (
+            &["--sweep", "part.json"][..],
+            "--sweep part.json: part 1 of 2 of a sharded sweep (sweep --shard 1/2): join the parts first, with beamsep merge",
+        ),
+        (
+            &["--sweep", "one.json", "--view", "contact"][..],
+            "not its series: draw it with --view map, sweep-summary or sweep-map",
+        ),
+        (
+            &["--sweep", "one.json", "--view", "sweep-map"][..],
+            "--view sweep-map draws a 2-D sweep (sweep --param2); this one sweeps oscillator.speed_kmh alone",
+        ),
+        (
+            &["--sweep", "one.json", "--set", "beam.modes=3"][..],
+            "the argument '--sweep <SWEEP.json>' cannot be used with '--set <KEY=VALUE>'",
+        ),
+        (
+            &["--sweep", "run.json"][..],
+            "--sweep run.json: not a sweep document",
+        ),
+        (&["--sweep", "missing.json"][..], "--sweep missing.json: "),
+    ] {
+        let output = run(&[&["plot"][..], args, &["--output", "a.svg"]].concat());
+        assert!(!output.status.success(), "{args:?}");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(stderr.contains(expected), "{args:?}: {stderr}");
+        assert!(!scratch.0.join("a.svg").exists(), "{args:?} wrote a file");
+    }
+}

@@ -850,6 +850,95 @@ struct ShardField {
     count: usize,
 }
 
+/// A sweep read back from the JSON `beamsep sweep` (or `beamsep merge`) wrote: what made it, its keys, its values and
+/// every layer's runs, to be drawn again without running it (`beamsep plot --sweep`).
+#[derive(Clone, Debug)]
+pub struct SavedSweep {
+    /// The version of beamsep that wrote it.
+    pub version: String,
+    pub scenario: Scenario,
+    pub param: String,
+    pub overlay: Option<String>,
+    pub param2: Option<String>,
+    /// The swept values, the same in every layer.
+    pub values: Vec<f64>,
+    /// One layer without an overlay or a second key, else one for each of their values.
+    pub layers: Vec<SweepLayer>,
+}
+
+/// Why a file is not a whole sweep document.
+#[derive(Debug, thiserror::Error)]
+pub enum ReadSweepError {
+    #[error("not a sweep document (beamsep sweep --format json, or beamsep merge): {0}")]
+    NotASweep(String),
+    #[error(
+        "part {index} of {count} of a sharded sweep (sweep --shard {index}/{count}): join the parts first, with \
+         beamsep merge PART.json... --output SWEEP.json"
+    )]
+    Part { index: usize, count: usize },
+    #[error("layer {layer} swept other values than the first layer: not a document beamsep wrote")]
+    Layers { layer: usize },
+}
+
+#[derive(serde::Deserialize)]
+struct SweepDocumentIn {
+    version: String,
+    scenario: Scenario,
+    param: String,
+    #[serde(default)]
+    overlay: Option<String>,
+    #[serde(default)]
+    param2: Option<String>,
+    runs: Vec<crate::sweep::SweepRun>,
+    #[serde(default)]
+    layers: Option<Vec<SweepLayer>>,
+    #[serde(default)]
+    shard: Option<ShardField>,
+}
+
+/// Reads a sweep document. A part of a sharded sweep is refused (the other parts' runs are missing), and so is a
+/// document whose layers disagree on the swept values.
+pub fn read_sweep_json(text: &str) -> Result<SavedSweep, ReadSweepError> {
+    let doc: SweepDocumentIn =
+        serde_json::from_str(text).map_err(|e| ReadSweepError::NotASweep(e.to_string()))?;
+    if let Some(ShardField { index, count }) = doc.shard {
+        return Err(ReadSweepError::Part { index, count });
+    }
+    let layers = doc.layers.unwrap_or_else(|| {
+        vec![SweepLayer {
+            overlay_value: None,
+            value2: None,
+            runs: doc.runs,
+        }]
+    });
+    let values: Vec<f64> = layers
+        .first()
+        .map(|l| l.runs.iter().map(|r| r.value).collect())
+        .unwrap_or_default();
+    if values.is_empty() {
+        return Err(ReadSweepError::NotASweep("it holds no runs".into()));
+    }
+    for (i, layer) in layers.iter().enumerate() {
+        if !layer
+            .runs
+            .iter()
+            .map(|r| r.value)
+            .eq(values.iter().copied())
+        {
+            return Err(ReadSweepError::Layers { layer: i + 1 });
+        }
+    }
+    Ok(SavedSweep {
+        version: doc.version,
+        scenario: doc.scenario,
+        param: doc.param,
+        overlay: doc.overlay,
+        param2: doc.param2,
+        values,
+        layers,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -978,5 +1067,44 @@ mod tests {
             String::from_utf8(ours.out).unwrap(),
             String::from_utf8(reference.into_inner().unwrap()).unwrap()
         );
+    }
+
+    /// A sweep written as JSON reads back to the same runs, values, keys and scenario (every number exactly: the
+    /// writer's shortest digits parse to the same f64), and a shard part is refused with what to do.
+    #[test]
+    fn a_sweep_document_reads_back_to_what_was_written() {
+        let mut scenario = Scenario::default();
+        scenario.sweep.steps = 3;
+        let plan = SweepPlan::from_scenario(&scenario).unwrap();
+        let layers = plan.run(&|_| {}, None).unwrap();
+        assert_eq!(layers.len(), 2, "the default sweep overlays two laws");
+        let provenance = Provenance {
+            version: "9.9.9",
+            scenario: &scenario,
+        };
+        let mut text = Vec::new();
+        write_sweep_json(&plan, &layers, None, &provenance, &mut text).unwrap();
+        let saved = read_sweep_json(std::str::from_utf8(&text).unwrap()).unwrap();
+        assert_eq!(saved.version, "9.9.9");
+        assert_eq!(saved.scenario, scenario);
+        assert_eq!(
+            (saved.param.as_str(), saved.overlay.as_deref(), saved.param2),
+            ("oscillator.speed_kmh", Some("contact.law"), None)
+        );
+        assert_eq!(saved.values, plan.values);
+        assert_eq!(saved.layers, layers);
+
+        let mut part = Vec::new();
+        let shard = Some(Shard { index: 2, count: 3 });
+        write_sweep_json(&plan, &layers, shard, &provenance, &mut part).unwrap();
+        let err = read_sweep_json(std::str::from_utf8(&part).unwrap()).unwrap_err();
+        assert!(
+            err.to_string()
+                .starts_with("part 2 of 3 of a sharded sweep")
+                && err.to_string().contains("beamsep merge"),
+            "{err}"
+        );
+        let err = read_sweep_json("{\"rows\": []}").unwrap_err();
+        assert!(err.to_string().starts_with("not a sweep document"), "{err}");
     }
 }

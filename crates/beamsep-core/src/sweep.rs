@@ -6,14 +6,14 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::scenario::{Scenario, ScenarioError, SetValue, format_number};
 use crate::schema;
 use crate::simulation::{Interval, RunOptions, SimError, Summary, simulate};
 
 /// One run of a sweep.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SweepRun {
     pub value: f64,
     /// False when the run stopped at a bound or failed: its separations and summary cover only part of the span
@@ -22,21 +22,21 @@ pub struct SweepRun {
     pub separations: Vec<Interval>,
     /// The same extremes as `run`'s summary; None when the run failed.
     pub summary: Option<Summary>,
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
     /// Set when the integrator failed for this value; the other runs stand.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
 }
 
 /// The runs of one overlay value (or of the scenario as it is, when there is no overlay).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SweepLayer {
     /// The overlay value, e.g. "plastic" or "200000"; None without an overlay.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub overlay_value: Option<String>,
     /// The second swept key's value, in a 2-D sweep.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub value2: Option<f64>,
     pub runs: Vec<SweepRun>,
 }

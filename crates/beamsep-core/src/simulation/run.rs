@@ -1,6 +1,6 @@
 //! What one traverse returns: events, separation intervals, the sampled series and the summary.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::modes::ModeShapes;
 use crate::track::Profile;
@@ -35,7 +35,7 @@ pub struct Event {
 }
 
 /// An interval of one wheel in flight, x/L of that wheel. One still open at its exit ends at xi_end = 1.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Interval {
     /// The wheel (0-based, train order).
     pub wheel: usize,
@@ -128,28 +128,41 @@ impl Series {
     }
 }
 
-/// Extremes of the run, found on the integrator's dense output, over all wheels while they are on the beam.
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+/// Extremes of the run, found on the integrator's dense output, over all wheels while they are on the beam. Read
+/// back from a sweep's JSON (`beamsep plot --sweep`): a number JSON wrote as null (not finite) reads as NaN, a field
+/// missing (a document of another version) as its default.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct Summary {
     /// N.
+    #[serde(deserialize_with = "null_as_nan")]
     pub max_contact_force: f64,
     /// N; below zero only with the bilateral law (where a unilateral contact would have separated).
+    #[serde(deserialize_with = "null_as_nan")]
     pub min_contact_force: f64,
     /// m, the beam under a wheel.
+    #[serde(deserialize_with = "null_as_nan")]
     pub min_w_load: f64,
     /// m.
+    #[serde(deserialize_with = "null_as_nan")]
     pub max_abs_w_midspan: f64,
     /// m/s², the filtered deck acceleration at midspan, located on the dense output like the other extremes.
+    #[serde(deserialize_with = "null_as_nan")]
     pub max_abs_a_midspan: f64,
     /// m, the largest |w| anywhere on the beam, at the series samples (and at least max_abs_w_midspan).
+    #[serde(deserialize_with = "null_as_nan")]
     pub max_abs_w_beam: f64,
     /// m/s², the largest filtered |a| anywhere on the beam, at the series samples (and at least max_abs_a_midspan).
+    #[serde(deserialize_with = "null_as_nan")]
     pub max_abs_a_beam: f64,
     /// Hz, the cut-off of the deck-acceleration filter: `beam.accel_cutoff`, or the greater of 30 Hz, 1.5 f₁ and f₃.
+    #[serde(deserialize_with = "null_as_nan")]
     pub accel_cutoff: f64,
     /// m, the static midspan deflection under the whole train's weight at midspan.
+    #[serde(deserialize_with = "null_as_nan")]
     pub static_w_midspan: f64,
     /// max_abs_w_midspan / static_w_midspan.
+    #[serde(deserialize_with = "null_as_nan")]
     pub dynamic_amplification: f64,
     pub separation_count: usize,
     pub steps: usize,
@@ -159,7 +172,8 @@ pub struct Summary {
 }
 
 /// One wheel's extremes while it is on the beam, and its flights and landings.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct WheelSummary {
     /// N; null for a wheel that never reached the beam (a run stopped early).
     pub max_contact_force: Option<f64>,
@@ -169,11 +183,19 @@ pub struct WheelSummary {
     /// wheel left the beam.
     pub unloading_ratio: Option<f64>,
     /// s in flight over the beam.
+    #[serde(deserialize_with = "null_as_nan")]
     pub time_in_flight: f64,
     /// N s, the sum and the largest of the impulses of its landings.
+    #[serde(deserialize_with = "null_as_nan")]
     pub impulse_sum: f64,
+    #[serde(deserialize_with = "null_as_nan")]
     pub impulse_max: f64,
     pub separation_count: usize,
+}
+
+/// A number as `serde_json` writes an `f64`: null where it was not finite, read back as NaN.
+fn null_as_nan<'de, D: serde::Deserializer<'de>>(deserializer: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(deserializer)?.unwrap_or(f64::NAN))
 }
 
 /// The result of one traverse.
