@@ -77,6 +77,12 @@ fn shards_merge_into_the_unsharded_document_byte_for_byte() {
         String::from_utf8_lossy(&missing.stderr).trim_end(),
         "error: parts missing: 2/3"
     );
+    // The same part twice is named as such, not as the part it displaced.
+    let twice = beamsep(&dir, &["merge", &parts[0], &parts[1], &parts[0]]);
+    assert_eq!(
+        String::from_utf8_lossy(&twice.stderr).trim_end(),
+        format!("error: {0} and {0} are both part 1/3", parts[0])
+    );
     ok(beamsep(
         &dir,
         &[

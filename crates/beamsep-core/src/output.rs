@@ -778,16 +778,26 @@ pub fn merge_sweep_parts(parts: &[(String, String)]) -> Result<String, MergeErro
             ));
         }
     }
+    // Sorted by index: a part given twice (the same file, or two runs of one shard) sits next to itself.
+    if let Some(pair) = docs
+        .windows(2)
+        .find(|pair| pair[0].1.index == pair[1].1.index)
+    {
+        return Err(MergeError::Parts(format!(
+            "{} and {} are both part {}/{count}",
+            pair[0].0, pair[1].0, pair[0].1.index
+        )));
+    }
     let indices: Vec<usize> = docs.iter().map(|(_, shard, _)| shard.index).collect();
     if indices != (1..=count).collect::<Vec<_>>() {
         let missing: Vec<String> = (1..=count)
             .filter(|i| !indices.contains(i))
             .map(|i| format!("{i}/{count}"))
             .collect();
-        return Err(MergeError::Parts(match missing.is_empty() {
-            true => format!("a part is given twice (parts {indices:?} of {count})"),
-            false => format!("parts missing: {}", missing.join(", ")),
-        }));
+        return Err(MergeError::Parts(format!(
+            "parts missing: {}",
+            missing.join(", ")
+        )));
     }
     let layered = docs[0].2.contains_key("layers");
     // The runs of each part, layer by layer, in the order the part holds them.
