@@ -10,8 +10,8 @@ use nalgebra::DVector;
 use super::dynamics::{Dynamics, Layout, Model, Phase, Place, PointValues};
 use super::flight::{FlightEnd, FlightStep, LandingFinder};
 use super::{
-    Event, EventKind, Interval, ModalSnapshots, PROGRESS_INTERVAL, PROGRESS_STEP, Progress, Run,
-    RunOptions, Series, SimError, Summary, WheelSummary, uniform_time,
+    Event, EventKind, Integrator, Interval, ModalSnapshots, PROGRESS_INTERVAL, PROGRESS_STEP,
+    Progress, Run, RunOptions, Series, SimError, Summary, WheelSummary, uniform_time,
 };
 use crate::contact::Impact;
 use crate::design::{self, BeamGrid, DeckAcceleration};
@@ -277,7 +277,10 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 separations: Vec::new(),
                 events: Vec::new(),
                 series,
-                summary: Summary::default(),
+                summary: Summary {
+                    closed_form_flights: closed_form_flight,
+                    ..Summary::default()
+                },
                 warnings,
                 modes: model.modes.clone(),
                 modal: ModalSnapshots {
@@ -325,7 +328,8 @@ impl<'m, 'o> Simulation<'m, 'o> {
     }
 
     /// Runs the traverse with the stepper `solver.method` names.
-    pub(super) fn run(self) -> Result<Run, SimError> {
+    /// The integrator that ran is recorded in the summary ([`Integrator`]).
+    pub(super) fn run(mut self) -> Result<Run, SimError> {
         let dimension = self.layout.dimension();
         // At least MIN_STEPS steps per run, so that event sampling never spans a large part of it (a first step
         // guessed from a quiet start can be long).
@@ -334,6 +338,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
         if let Some(stepper) =
             super::modal_adapter::stepper(self.model, self.method, tolerances, max_step)
         {
+            self.run.summary.integrator = Integrator::Modal;
             return self.run_with(stepper);
         }
         let method = match self.method {
@@ -342,14 +347,17 @@ impl<'m, 'o> Simulation<'m, 'o> {
         };
         match method {
             SolverMethod::Auto | SolverMethod::Dop853 | SolverMethod::Modal => {
+                self.run.summary.integrator = Integrator::Dop853;
                 let omega_max = self.model.omega_sq.last().map_or(0.0, |w2| w2.sqrt());
                 let max_step = max_step.min(DOP853_MAX_H_OMEGA / omega_max);
                 self.run_with(Dop853::new(dimension, tolerances).with_max_step(max_step))
             }
             SolverMethod::Dopri5 => {
+                self.run.summary.integrator = Integrator::Dopri5;
                 self.run_with(Dopri5::new(dimension, tolerances).with_max_step(max_step))
             }
             SolverMethod::Sdirk4 => {
+                self.run.summary.integrator = Integrator::Sdirk4;
                 let modes = StiffModes {
                     omega_sq: self.model.omega_sq.clone(),
                     two_zeta_omega: self.model.two_zeta_omega.clone(),

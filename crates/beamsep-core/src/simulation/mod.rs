@@ -6,7 +6,7 @@
 //! (u = Ψq + r on the beam, u = r on a slab) and their slots frozen, as has a wheel resting on a level track's slab;
 //! in flight, and with a Hertz contact, all of its block evolves.
 //!
-//! - [`run`]: what a run returns ([`Run`], [`Series`], [`Summary`], [`Event`], [`Interval`]);
+//! - [`run`]: what a run returns ([`Run`], [`Series`], [`Summary`], [`Event`], [`Interval`], [`Integrator`]);
 //! - [`dynamics`]: the equations of motion of each phase ([`Model`], the contact force in closed form);
 //! - [`event_loop`]: the loop that steps, locates events, switches phases and samples the series.
 
@@ -23,7 +23,8 @@ mod run;
 
 pub use dynamics::Model;
 pub use run::{
-    Event, EventKind, Interval, ModalSnapshots, Run, Series, Summary, WheelSeries, WheelSummary,
+    Event, EventKind, Integrator, Interval, ModalSnapshots, Run, Series, Summary, WheelSeries,
+    WheelSummary,
 };
 
 use event_loop::Simulation;

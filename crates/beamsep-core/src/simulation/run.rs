@@ -3,7 +3,48 @@
 use serde::Serialize;
 
 use crate::modes::ModeShapes;
+use crate::scenario::SolverMethod;
 use crate::track::Profile;
+
+/// The integrator a run stepped with: `solver.method` as named, or what `auto` picked for the run (docs/model.md
+/// says when it picks what). Written as the method's name (`"dop853"`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Integrator {
+    /// DOP853, the explicit 8(5,3) Dormand–Prince pair (the default only of [`Summary::default`]: every run says
+    /// which integrator it used).
+    #[default]
+    Dop853,
+    /// DOPRI5, the explicit 5(4) pair.
+    Dopri5,
+    /// The exact modal stepper of the weakly coupled loads.
+    Modal,
+    /// The L-stable SDIRK4 with GMRES stages, for the linear equations at many modes.
+    Sdirk4,
+}
+
+impl Integrator {
+    /// The `solver.method` that names this integrator.
+    pub fn method(self) -> SolverMethod {
+        match self {
+            Integrator::Dop853 => SolverMethod::Dop853,
+            Integrator::Dopri5 => SolverMethod::Dopri5,
+            Integrator::Modal => SolverMethod::Modal,
+            Integrator::Sdirk4 => SolverMethod::Sdirk4,
+        }
+    }
+
+    /// Its name, as `solver.method` writes it: `dop853`, `dopri5`, `modal`, `sdirk4`.
+    pub fn name(self) -> &'static str {
+        self.method().name()
+    }
+}
+
+impl std::fmt::Display for Integrator {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -154,6 +195,13 @@ pub struct Summary {
     pub separation_count: usize,
     pub steps: usize,
     pub rhs_evaluations: usize,
+    /// The integrator that took those steps: `solver.method`, or what `auto` picked.
+    pub integrator: Integrator,
+    /// Whether the flights of the wheel over the beam are solved in closed form instead of stepped by `integrator`
+    /// (docs/model.md "Closed-form flight": under `auto`, for a rigid law that separates, one wheel on a level
+    /// track); a flight whose landing search gives up is finished by the integrator. Whether there were any flights
+    /// is `separation_count`'s to say.
+    pub closed_form_flights: bool,
     /// Each wheel's summary, in train order (one entry for one wheel).
     pub wheels: Vec<WheelSummary>,
 }
