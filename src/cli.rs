@@ -871,8 +871,15 @@ fn write_convergence_table(
 ) -> anyhow::Result<()> {
     writeln!(
         out,
-        "{:>5}  {:>21}  {:>5}  {:>12}  {:>15}  {:>13}  {:>6}",
-        "modes", "first flight x/L", "count", "min w (mm)", "max f_c (N)", "1st impulse", "steps"
+        "{:>5}  {:>21}  {:>5}  {:>12}  {:>15}  {:>13}  {:>6}  {}",
+        "modes",
+        "first flight x/L",
+        "count",
+        "min w (mm)",
+        "max f_c (N)",
+        "1st impulse",
+        "steps",
+        "integrator"
     )?;
     for r in rows {
         let flight = r.first_separation.map_or("none".to_string(), |i| {
@@ -888,12 +895,13 @@ fn write_convergence_table(
         };
         writeln!(
             out,
-            "{:>5}  {flight:>21}  {:>5}  {:>12.4}  {:>15.1}  {impulse:>13}  {:>6}{bound}",
+            "{:>5}  {flight:>21}  {:>5}  {:>12.4}  {:>15.1}  {impulse:>13}  {:>6}  {}{bound}",
             r.modes,
             r.separation_count,
             r.min_w_load * 1e3,
             r.max_contact_force,
-            r.steps
+            r.steps,
+            r.integrator.name()
         )?;
     }
     if let (Some(last), Some(before)) = (rows.last(), rows.len().checked_sub(2).map(|i| &rows[i]))

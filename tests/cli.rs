@@ -298,7 +298,38 @@ fn run_json_has_the_documented_keys_and_one_value_per_sample() {
         );
     }
     assert!(doc["separations"].is_array() && doc["events"].is_array());
-    assert!(doc["summary"].is_object());
+    // The summary's keys in README's order ("`run` JSON"); the integrator's two are the last before the wheels, so
+    // that a script reading the keys in order finds the older ones where they were.
+    let summary: Vec<&str> = doc["summary"]
+        .as_object()
+        .expect("summary is an object")
+        .keys()
+        .map(String::as_str)
+        .collect();
+    assert_eq!(
+        summary,
+        [
+            "max_contact_force",
+            "min_contact_force",
+            "min_w_load",
+            "max_abs_w_midspan",
+            "max_abs_a_midspan",
+            "max_abs_w_beam",
+            "max_abs_a_beam",
+            "accel_cutoff",
+            "static_w_midspan",
+            "dynamic_amplification",
+            "separation_count",
+            "steps",
+            "rhs_evaluations",
+            "integrator",
+            "closed_form_flights",
+            "wheels",
+        ]
+    );
+    // The default scenario: "else dop853, with a rigid law's flights in closed form (one wheel, level track)".
+    assert_eq!(doc["summary"]["integrator"], "dop853");
+    assert_eq!(doc["summary"]["closed_form_flights"], true);
     let series = doc["series"]
         .as_object()
         .expect("series is an object of columns");
@@ -352,6 +383,12 @@ fn run_csv_has_provenance_comments_a_header_and_one_row_per_sample() {
         "{text}"
     );
     let (comments, lines) = comments_and_table(&text);
+    // The last comment says which integrator ran (the default's, as in its JSON).
+    assert_eq!(
+        comments.lines().last(),
+        Some("# integrator dop853 (flights in closed form)"),
+        "{comments}"
+    );
     let mut expected = Scenario::default();
     expected.set("oscillator.speed_kmh", "260").unwrap();
     assert_eq!(
@@ -467,6 +504,66 @@ fn convergence_text_ends_with_a_verdict() {
         "{text}"
     );
     assert!(text.contains("first_impulse"), "{text}");
+}
+
+/// Under `auto` the integrator may change with the mode count ("auto picks modal for hertz from 40 modes", README's
+/// key table): each row of the table, the JSON and the CSV names its own, and the run's CSV names it in its last
+/// comment (without closed-form flights: a Hertz contact's are integrated).
+#[test]
+fn convergence_and_run_csv_say_which_integrator_ran_at_each_mode_count() {
+    let scratch = Scratch::new("convergence-integrator");
+    let hertz = ["--set", "contact.law=hertz"];
+    let convergence = |format: &str| {
+        let output = run(
+            scratch.path(),
+            &[
+                &["convergence", "--modes", "39,40", "--format", format],
+                &hertz[..],
+            ]
+            .concat(),
+        );
+        assert!(output.status.success(), "{}", stderr(&output));
+        String::from_utf8(output.stdout).unwrap()
+    };
+    let text = convergence("text");
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(lines[0].ends_with("  steps  integrator"), "{text}");
+    assert!(
+        lines[1].starts_with("   39 ") && lines[1].ends_with(" dop853"),
+        "{text}"
+    );
+    assert!(
+        lines[2].starts_with("   40 ") && lines[2].ends_with(" modal"),
+        "{text}"
+    );
+    let doc: serde_json::Value = serde_json::from_str(&convergence("json")).unwrap();
+    let names: Vec<&str> = doc["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["integrator"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["dop853", "modal"]);
+    let csv = convergence("csv");
+    let (_, table) = comments_and_table(&csv);
+    assert!(table[0].ends_with(",steps,complete,integrator"), "{csv}");
+    assert!(
+        table[1].ends_with(",1,dop853") && table[2].ends_with(",1,modal"),
+        "{csv}"
+    );
+
+    let output = run(
+        scratch.path(),
+        &[
+            &["run", "--format", "csv", "--samples", "2"][..],
+            &hertz,
+            &["--set", "beam.modes=40"],
+        ]
+        .concat(),
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    let (comments, _) = comments_and_table(std::str::from_utf8(&output.stdout).unwrap());
+    assert_eq!(comments.lines().last(), Some("# integrator modal"));
 }
 
 /// Where t_end·i/(n − 1) at i = n − 1 rounds above t_end, the last row (at the exit) was missing: 265 km/h with the

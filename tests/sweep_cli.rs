@@ -194,6 +194,21 @@ fn sweep_csv_has_a_row_per_run_with_complete_and_the_summary() {
     assert_eq!(bilateral.len(), 5);
     assert!(bilateral.iter().all(|r| r[2] == "1" && r[3].is_empty()));
     assert!(rows.iter().all(|r| r.len() == header.len()));
+    // The summary's last columns, as in the JSON: the integrator by name, and the closed-form flights as 1/0 (a rigid
+    // law that separates under `auto` with one wheel on a level track: plastic, not bilateral).
+    assert_eq!(
+        header[header.len() - 4..],
+        [
+            "steps",
+            "rhs_evaluations",
+            "integrator",
+            "closed_form_flights"
+        ]
+    );
+    for r in &rows {
+        let closed_form = if r[1] == "plastic" { "1" } else { "0" };
+        assert_eq!(r[r.len() - 2..], ["dop853", closed_form], "{r:?}");
+    }
 }
 
 #[test]

@@ -32,11 +32,12 @@ const RAMP: [&str; 6] = [
     "#440154", "#414487", "#2a788e", "#22a884", "#7ad151", "#fde725",
 ];
 
-/// The summary's number fields by name, as the JSON documents have them (the per-wheel list `wheels` left out).
+/// The summary's number fields by name, as the JSON documents have them (the per-wheel list `wheels`, the
+/// integrator's name and the flag of closed-form flights left out: they are not drawn).
 fn summary_fields(summary: &Summary) -> serde_json::Map<String, serde_json::Value> {
     match serde_json::to_value(summary) {
         Ok(serde_json::Value::Object(fields)) => {
-            fields.into_iter().filter(|(_, v)| !v.is_array()).collect()
+            fields.into_iter().filter(|(_, v)| v.is_number()).collect()
         }
         _ => serde_json::Map::new(),
     }

@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::scenario::Scenario;
-use crate::simulation::{EventKind, Interval, RunOptions, SimError, simulate};
+use crate::simulation::{EventKind, Integrator, Interval, RunOptions, SimError, simulate};
 
 /// One mode count's results.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -23,6 +23,8 @@ pub struct ConvergenceRow {
     pub first_impulse: Option<f64>,
     pub steps: usize,
     pub complete: bool,
+    /// The integrator that took the steps: under `auto` it may change with the mode count.
+    pub integrator: Integrator,
     /// The relative change of each quantity from the previous row's mode count (None in the first row).
     pub change: Option<Changes>,
 }
@@ -126,6 +128,7 @@ pub fn mode_convergence(
                     .and_then(|e| e.impulse),
                 steps: run.summary.steps,
                 complete: run.complete,
+                integrator: run.summary.integrator,
                 change: None,
             })
         })

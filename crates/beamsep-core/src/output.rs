@@ -198,9 +198,20 @@ impl serde_json::ser::Formatter for Pretty {
 /// (0-based, the lead wheel included).
 pub const WHEEL_COLUMNS: [&str; 6] = ["xi", "w_load", "u", "z", "contact_force", "in_contact"];
 
-/// The series of one run as CSV, one row per sample, with a header, after the provenance comments: `t, xi, w_load,
-/// u, z, contact_force, w_midspan, a_midspan, in_contact` (the lead wheel's; a_midspan the filtered deck
-/// acceleration), then with several wheels [`WHEEL_COLUMNS`] for each wheel in turn, named `wheel0_xi`,
+/// The comment line after the provenance comments of a run's CSV table that says which integrator ran:
+/// `# # integrator dop853`, followed by ` (flights in closed form)` when they were (`summary.closed_form_flights`).
+fn integrator_comment(summary: &Summary) -> String {
+    let flights = if summary.closed_form_flights {
+        " (flights in closed form)"
+    } else {
+        ""
+    };
+    format!("# # integrator {}{flights}", summary.integrator)
+}
+
+/// The series of one run as CSV, one row per sample, with a header, after the provenance comments and the
+/// integrator's line ([`integrator_comment`]): `t, xi, w_load, u, z, contact_force, w_midspan, a_midspan, in_contact`
+/// (the lead wheel's; a_midspan the filtered deck acceleration), then with several wheels [`WHEEL_COLUMNS`] for each wheel in turn, named `wheel0_xi`,
 /// `wheel0_w_load`, …, `wheel1_xi`, …. Streamed: each row is formatted into one reused buffer and written on, so the
 /// table never exists whole in memory.
 pub fn write_run_csv(
@@ -210,6 +221,7 @@ pub fn write_run_csv(
 ) -> Result<(), OutputError> {
     check_finite(run)?;
     provenance.write_csv_comments(&mut out)?;
+    writeln!(out, "{}", integrator_comment(&run.summary))?;
     let mut table = CsvTable::new(out);
     for name in [
         "t",
@@ -389,20 +401,24 @@ enum Cell {
 }
 
 /// The summary's fields as (name, CSV cell), in the order of the JSON document, whatever fields it gains; the
-/// per-wheel summaries (`wheels`, a list) are the JSON document's only.
+/// per-wheel summaries (`wheels`, a list) are the JSON document's only. A name (the integrator) is written bare, a
+/// flag as 1/0 like `complete`.
 fn summary_cells(summary: &Summary) -> Vec<(String, Cell)> {
-    // A struct of numbers always serialises as an object.
+    use serde_json::Value;
+    // A struct always serialises as an object.
     let fields = match serde_json::to_value(summary) {
-        Ok(serde_json::Value::Object(fields)) => fields,
+        Ok(Value::Object(fields)) => fields,
         _ => serde_json::Map::new(),
     };
     fields
         .into_iter()
         .filter(|(_, value)| !value.is_array())
         .map(|(key, value)| {
-            let cell = match value.as_f64() {
-                Some(x) if value.is_f64() => Cell::Number(x),
-                _ => Cell::Text(value.to_string()),
+            let cell = match (value.as_f64(), value) {
+                (Some(x), value) if value.is_f64() => Cell::Number(x),
+                (_, Value::String(text)) => Cell::Text(text),
+                (_, Value::Bool(on)) => Cell::Text(if on { "1" } else { "0" }.to_string()),
+                (_, other) => Cell::Text(other.to_string()),
             };
             (key, cell)
         })
@@ -428,6 +444,7 @@ pub fn write_convergence_csv(
         "first_impulse",
         "steps",
         "complete",
+        "integrator",
     ] {
         table.text(name);
     }
@@ -442,6 +459,7 @@ pub fn write_convergence_csv(
         table.optional(r.first_impulse);
         table.count(r.steps);
         table.flag(r.complete);
+        table.text(r.integrator.name());
         table.end_row()?;
     }
     table.finish()?;
