@@ -23,7 +23,9 @@ use beamsep::tui::view::render_text;
 use beamsep::view_section::{View, ViewName};
 use beamsep_core::modes::{ModeShapes, Supports};
 use beamsep_core::scenario::Scenario;
-use beamsep_core::simulation::{Event, EventKind, Interval, ModalSnapshots, Run, Series, Summary};
+use beamsep_core::simulation::{
+    Event, EventKind, Integrator, Interval, ModalSnapshots, Run, Series, Summary,
+};
 use beamsep_core::sweep::{SweepProgress, SweepRun};
 use beamsep_core::track::Profile;
 
@@ -80,6 +82,7 @@ fn synthetic_run(amplitude: f64, flight: (f64, f64), impulse: f64) -> Run {
         separation_count: 1,
         steps: 250,
         rhs_evaluations: 3250,
+        integrator: Integrator::Dop853,
         wheels: Vec::new(),
         ..Summary::default()
     };

@@ -364,6 +364,31 @@ fn failed(job: &SolverJob, error: JobError) -> Message {
     }
 }
 
+/// The status line names the integrator that took the run's steps, and follows it when an edit makes `auto` pick
+/// another ("auto picks modal for hertz from 40 modes", README's key table).
+#[test]
+fn the_status_line_names_the_integrator_that_ran() {
+    let mut scenario = Scenario::default();
+    scenario.contact.law = ContactLaw::Hertz;
+    scenario.beam.modes = 40;
+    let mut app = app_with(scenario);
+    app.view.compare = false;
+    let job = solver_jobs(&start(&mut app))[0].clone();
+    update(&mut app, finished(&job));
+    let status = |app: &App| {
+        let frame = render_text(app, 120, 24);
+        frame
+            .lines()
+            .find(|l| l.starts_with("run "))
+            .unwrap_or_else(|| panic!("a status line in\n{frame}"))
+            .to_string()
+    };
+    assert!(status(&app).contains(" steps of modal, "), "{}", status(&app));
+    let jobs = edit_field(&mut app, "beam.modes", "39");
+    update(&mut app, finished(&jobs[0]));
+    assert!(status(&app).contains(" steps of dop853, "), "{}", status(&app));
+}
+
 /// Sets a field by typing into it and runs the debounce out; returns the jobs it starts.
 fn edit_field(app: &mut App, key: &str, value: &str) -> Vec<SolverJob> {
     select(app, key);

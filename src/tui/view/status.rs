@@ -1,5 +1,5 @@
 //! The status lines and the key hints. The first status line says what is running and how the last runs went (time,
-//! steps, events); under it come any problem (a failed run, a solver warning, a notice), said in words.
+//! steps and the integrator that took them, events); under it come any problem (a failed run, a solver warning, a notice), said in words.
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
@@ -97,7 +97,7 @@ fn previous(stale: bool) -> &'static str {
     if stale { " (previous scenario)" } else { "" }
 }
 
-/// What a run is doing, or how long the last one took (and its steps and events, in `detail`).
+/// What a run is doing, or how long the last one took (and its steps, their integrator and its events, in `detail`).
 fn run_segment(name: &str, slot: &RunSlot, detail: bool) -> String {
     match (&slot.activity, &slot.shown) {
         (Activity::Running, _) => match (slot.progress, slot.time_left()) {
@@ -118,8 +118,9 @@ fn run_segment(name: &str, slot: &RunSlot, detail: bool) -> String {
             let stopped = if run.complete { "" } else { ", stopped early" };
             if detail {
                 format!(
-                    "{took}, {} steps, {} events{stopped}",
+                    "{took}, {} steps of {}, {} events{stopped}",
                     run.summary.steps,
+                    run.summary.integrator,
                     run.events.len()
                 )
             } else {
