@@ -871,15 +871,8 @@ fn write_convergence_table(
 ) -> anyhow::Result<()> {
     writeln!(
         out,
-        "{:>5}  {:>21}  {:>5}  {:>12}  {:>15}  {:>13}  {:>6}  {}",
-        "modes",
-        "first flight x/L",
-        "count",
-        "min w (mm)",
-        "max f_c (N)",
-        "1st impulse",
-        "steps",
-        "integrator"
+        "{:>5}  {:>21}  {:>5}  {:>12}  {:>15}  {:>13}  {:>6}  integrator",
+        "modes", "first flight x/L", "count", "min w (mm)", "max f_c (N)", "1st impulse", "steps"
     )?;
     for r in rows {
         let flight = r.first_separation.map_or("none".to_string(), |i| {

@@ -383,10 +383,12 @@ fn the_status_line_names_the_integrator_that_ran() {
             .unwrap_or_else(|| panic!("a status line in\n{frame}"))
             .to_string()
     };
-    assert!(status(&app).contains(" steps of modal, "), "{}", status(&app));
+    let line = status(&app);
+    assert!(line.contains(" steps of modal, "), "{line}");
     let jobs = edit_field(&mut app, "beam.modes", "39");
     update(&mut app, finished(&jobs[0]));
-    assert!(status(&app).contains(" steps of dop853, "), "{}", status(&app));
+    let line = status(&app);
+    assert!(line.contains(" steps of dop853, "), "{line}");
 }
 
 /// Sets a field by typing into it and runs the debounce out; returns the jobs it starts.
