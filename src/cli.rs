@@ -876,7 +876,7 @@ fn write_convergence_table(
 ) -> anyhow::Result<()> {
     writeln!(
         out,
-        "{:>5}  {:>21}  {:>5}  {:>12}  {:>15}  {:>13}  {:>6}",
+        "{:>5}  {:>21}  {:>5}  {:>12}  {:>15}  {:>13}  {:>6}  integrator",
         "modes", "first flight x/L", "count", "min w (mm)", "max f_c (N)", "1st impulse", "steps"
     )?;
     for r in rows {
@@ -893,12 +893,13 @@ fn write_convergence_table(
         };
         writeln!(
             out,
-            "{:>5}  {flight:>21}  {:>5}  {:>12.4}  {:>15.1}  {impulse:>13}  {:>6}{bound}",
+            "{:>5}  {flight:>21}  {:>5}  {:>12.4}  {:>15.1}  {impulse:>13}  {:>6}  {}{bound}",
             r.modes,
             r.separation_count,
             r.min_w_load * 1e3,
             r.max_contact_force,
-            r.steps
+            r.steps,
+            r.integrator.name()
         )?;
     }
     if let (Some(last), Some(before)) = (rows.last(), rows.len().checked_sub(2).map(|i| &rows[i]))
