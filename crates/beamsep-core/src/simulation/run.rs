@@ -8,7 +8,7 @@ use crate::track::Profile;
 
 /// The integrator a run stepped with: `solver.method` as named, or what `auto` picked for the run (docs/model.md
 /// says when it picks what). Written as the method's name (`"dop853"`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Integrator {
     /// DOP853, the explicit 8(5,3) Dormand–Prince pair (the default only of [`Summary::default`]: every run says
