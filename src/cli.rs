@@ -459,7 +459,8 @@ pub fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            // Not eprintln!, which panics when stderr is gone (the explorer's terminal hung up).
+            let _ = writeln!(std::io::stderr(), "error: {e:#}");
             ExitCode::FAILURE
         }
     }
@@ -483,10 +484,9 @@ fn is_broken_pipe(e: &anyhow::Error) -> bool {
 
 fn execute(cli: Cli) -> anyhow::Result<()> {
     let command = cli.command.unwrap_or(Command::Tui(cli.explore));
-    // The explorer reads Ctrl-C as a key in raw mode; every other command stops cleanly on a signal.
-    if !matches!(command, Command::Tui(_)) {
-        interrupt::install().context("cannot watch for Ctrl-C (SIGINT, SIGTERM, SIGHUP)")?;
-    }
+    // Every command stops cleanly on a signal, the explorer too (where Ctrl-C is a key in raw mode, so a signal comes
+    // from outside: `kill`, a closed terminal).
+    interrupt::install().context("cannot watch for Ctrl-C (SIGINT, SIGTERM, SIGHUP)")?;
     match command {
         Command::Tui(args) => explore(args),
         Command::Run(args) => run(args),

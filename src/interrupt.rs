@@ -11,18 +11,28 @@
 //! itself. Both remove the temporary file first. One lock orders that against the rename of the temporary file into
 //! place ([`Tracked::rename`]), so the target is either as it was or whole, and the message says which.
 //!
-//! The explorer installs none of this: in raw mode Ctrl-C is a key, and its own quit restores the terminal.
+//! The explorer ([`explorer`]) is the third case: in raw mode Ctrl-C is a key, so a signal comes from outside (`kill`,
+//! a closed terminal or SSH connection sends SIGHUP). Its event loop sees [`received`] and ends as its own quit does,
+//! the terminal restored on the UI thread; then `main` ends the process by the signal. That wait is bounded
+//! ([`EXPLORER_GRACE`]), and a second signal does not wait.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::AtomicBool;
-use std::sync::{Mutex, MutexGuard, PoisonError};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Mutex, MutexGuard, PoisonError, mpsc};
+use std::time::Duration;
 
 /// The cancel flag handed to the core while [`cancellable`] work runs; set by the first signal.
 static CANCEL: AtomicBool = AtomicBool::new(false);
 
+/// The number of the last signal delivered, stored by the signal handler itself, so at once: the signals' thread
+/// takes a moment to wake, and a command that ends because of the signal (the explorer's terminal hung up, its next
+/// write fails) may return in between.
+static DELIVERED: AtomicUsize = AtomicUsize::new(0);
+
 static STATE: Mutex<State> = Mutex::new(State {
     signal: None,
     cancellable: false,
+    explorer: None,
     target: None,
     temporary: None,
     written: false,
@@ -34,6 +44,8 @@ struct State {
     signal: Option<i32>,
     /// Whether the main thread runs [`cancellable`] work, which sees [`CANCEL`] and returns.
     cancellable: bool,
+    /// While the explorer runs, how to restore the terminal if the process must end without its UI thread.
+    explorer: Option<fn()>,
     /// The output file as the user named it.
     target: Option<PathBuf>,
     /// The temporary file beside it, until it is renamed into place or removed.
@@ -58,12 +70,16 @@ pub fn install() -> std::io::Result<()> {
     #[cfg(unix)]
     {
         use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
-        use std::sync::atomic::Ordering;
         // A signal ignored when the process started stays ignored: `nohup` ignores SIGHUP, a shell SIGINT for a
         // command it starts in the background.
-        let watched = [SIGINT, SIGTERM, SIGHUP]
+        let watched: Vec<i32> = [SIGINT, SIGTERM, SIGHUP]
             .into_iter()
-            .filter(|&s| !is_ignored(s));
+            .filter(|&s| !is_ignored(s))
+            .collect();
+        for &signal in &watched {
+            let number = usize::try_from(signal).expect("signal numbers are positive");
+            signal_hook::flag::register_usize(signal, &DELIVERED, number)?;
+        }
         let mut signals = signal_hook::iterator::Signals::new(watched)?;
         std::thread::Builder::new()
             .name("beamsep-signals".into())
@@ -73,9 +89,14 @@ pub fn install() -> std::io::Result<()> {
                     let mut state = state();
                     let first = state.signal.is_none();
                     let signal = *state.signal.get_or_insert(signal);
-                    // The main thread sees the flag and ends the command itself; a second signal does not wait.
-                    if !(first && state.cancellable) {
+                    // The main thread (a cancellable computation, the explorer's UI thread) sees the flag and ends the
+                    // command itself; a second signal does not wait.
+                    if !first || !(state.cancellable || state.explorer.is_some()) {
                         end(&mut state, signal);
+                    }
+                    if state.explorer.is_some() {
+                        drop(state);
+                        end_after_grace(signal);
                     }
                 }
             })?;
@@ -85,7 +106,7 @@ pub fn install() -> std::io::Result<()> {
 
 /// Whether `signal` is ignored (`SIG_IGN`) in this process.
 #[cfg(unix)]
-fn is_ignored(signal: i32) -> bool {
+pub(crate) fn is_ignored(signal: i32) -> bool {
     let mut action = std::mem::MaybeUninit::<libc::sigaction>::uninit();
     // SAFETY: a null new action only reads the current one into `action`, which sigaction fills on success.
     let read = unsafe { libc::sigaction(signal, std::ptr::null(), action.as_mut_ptr()) };
@@ -109,10 +130,78 @@ where
     Ok(result?)
 }
 
+/// Whether a signal came: the explorer's event loop polls this.
+pub fn received() -> bool {
+    delivered().is_some()
+}
+
+/// Waits at most `limit` for a signal to come.
+pub fn wait_for_signal(limit: Duration) {
+    let start = std::time::Instant::now();
+    while !received() && start.elapsed() < limit {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+fn delivered() -> Option<i32> {
+    i32::try_from(DELIVERED.load(Ordering::SeqCst))
+        .ok()
+        .filter(|&signal| signal != 0)
+}
+
+/// How long the explorer's UI thread has, after the first signal, to restore the terminal and return before the
+/// process ends without it. It needs one turn of its loop (a message or
+/// [`FRAME_INTERVAL`](crate::tui::runtime::FRAME_INTERVAL) and a frame: milliseconds); more means it is stuck, most likely writing a frame to a terminal that no longer
+/// reads (a frozen SSH connection fills the output buffer), and waiting longer would not help.
+pub const EXPLORER_GRACE: Duration = Duration::from_secs(2);
+
+/// How long [`end`] waits for the explorer's terminal to be restored from another thread than the UI thread: that
+/// write may block as the UI thread's did.
+const RESTORE_GRACE: Duration = Duration::from_millis(500);
+
+/// Marks the explorer running until dropped: the first signal is left to its event loop (it polls [`received`]),
+/// which ends as the explorer's own quit does, the terminal restored on the UI thread, so that no escape sequence
+/// of the restore lands inside a frame being written and a preset save or an export (done on the UI thread)
+/// finishes first, leaving no temporary file. If the process must end without the UI thread (a second signal, or
+/// [`EXPLORER_GRACE`] passed), `restore` restores the terminal first. Drop it once the terminal is restored.
+pub fn explorer(restore: fn()) -> Explorer {
+    state().explorer = Some(restore);
+    Explorer(())
+}
+
+/// The explorer running, see [`explorer`].
+pub struct Explorer(());
+
+impl Drop for Explorer {
+    fn drop(&mut self) {
+        let mut state = state();
+        state.explorer = None;
+        // A preset saved in the explorer is no output of a command: the message says nothing of it.
+        state.target = None;
+        state.written = false;
+    }
+}
+
+/// Gives the explorer's UI thread [`EXPLORER_GRACE`] to return (then `main` ends the process by `signal`), and ends
+/// it here if it has not. On a thread of its own, so that the signals' thread still ends the process at once at a
+/// second signal.
+#[cfg(unix)]
+fn end_after_grace(signal: i32) {
+    let spawned = std::thread::Builder::new()
+        .name("beamsep-grace".into())
+        .spawn(move || {
+            std::thread::sleep(EXPLORER_GRACE);
+            end(&mut state(), signal);
+        });
+    if spawned.is_err() {
+        end(&mut state(), signal);
+    }
+}
+
 /// Ends the process by the signal received, if one was: called by `main` when the command has returned.
 pub fn end_if_interrupted() {
     let mut state = state();
-    if let Some(signal) = state.signal {
+    if let Some(signal) = state.signal.or_else(delivered) {
         end(&mut state, signal);
     }
 }
@@ -121,6 +210,9 @@ pub fn end_if_interrupted() {
 /// rename follows.
 fn end(state: &mut State, signal: i32) -> ! {
     use std::io::Write;
+    if let Some(restore) = state.explorer {
+        restore_bounded(restore);
+    }
     if let Some(temporary) = state.temporary.take() {
         let _ = std::fs::remove_file(temporary);
     }
@@ -135,11 +227,27 @@ fn end(state: &mut State, signal: i32) -> ! {
     std::process::exit(128 + signal)
 }
 
+/// Runs the explorer's `restore` on a thread of its own and waits for it at most [`RESTORE_GRACE`].
+fn restore_bounded(restore: fn()) {
+    let (done, finished) = mpsc::channel();
+    let spawned = std::thread::Builder::new()
+        .name("beamsep-restore".into())
+        .spawn(move || {
+            restore();
+            let _ = done.send(());
+        });
+    if spawned.is_ok() {
+        let _ = finished.recv_timeout(RESTORE_GRACE);
+    }
+}
+
 /// What the output is after an interrupt, for the message; nothing to say of standard output, which the reader
 /// has had as far as it came.
 fn kept(state: &State) -> String {
     match &state.target {
         None => String::new(),
+        // The explorer's last preset save finished: nothing was cut short.
+        Some(_) if state.explorer.is_some() && state.written => String::new(),
         Some(target) if state.written => {
             format!(": {} was already written in full", target.display())
         }

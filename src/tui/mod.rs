@@ -16,9 +16,11 @@ pub mod update;
 pub mod view;
 pub mod worker;
 
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
 
 use anyhow::Context;
 
@@ -65,7 +67,12 @@ pub fn fault_injected(fault: Fault) -> bool {
     }) == Some(fault)
 }
 
-/// Opens the explorer on a scenario and runs it until the user quits. The terminal is restored however it ends.
+/// How long the explorer waits for the SIGHUP of a terminal that hung up (see [`run_explorer`]); the kernel sends it
+/// at once, so this is only ever reached if the signal is ignored (`nohup`).
+const HANGUP_GRACE: Duration = Duration::from_secs(1);
+
+/// Opens the explorer on a scenario and runs it until the user quits or a signal comes. The terminal is restored
+/// however it ends; after a signal the caller ends the process by it ([`crate::interrupt::end_if_interrupted`]).
 pub fn run_explorer(
     scenario: Scenario,
     view: View,
@@ -81,18 +88,33 @@ pub fn run_explorer(
         },
     );
     app.original = options.original;
+    // Before the session, so that a signal while the terminal is being set up is left to the event loop too.
+    let explorer = crate::interrupt::explorer(terminal::restore);
     let mut session =
         terminal::Session::start().context("cannot open the terminal for the explorer")?;
     let mut runtime = Runtime::new(app);
     let stop = Arc::new(AtomicBool::new(false));
     let input = terminal::spawn_input(runtime.sender(), stop.clone())
         .context("cannot start the input thread")?;
-    let result = runtime.run(session.terminal());
-    stop.store(true, Ordering::Relaxed);
-    let _ = input.join();
+    let result = runtime.run(&mut session);
     let fatal = runtime.app.fatal.take();
+    // A terminal that hangs up (its window closed, an SSH connection dropped) fails the explorer's next write or read
+    // a moment before the kernel's SIGHUP reaches the signal handler, which may wait for a thread to be scheduled:
+    // give it that moment, so that the explorer ends by the signal, as after `kill -HUP`, not with an error nobody
+    // can read. A hung-up terminal is no longer one (isatty fails).
+    if (result.is_err() || fatal.is_some()) && !std::io::stdout().is_terminal() {
+        crate::interrupt::wait_for_signal(HANGUP_GRACE);
+    }
+    stop.store(true, Ordering::Relaxed);
+    // After a signal the process ends by it as soon as the terminal is restored, taking the input thread with it: it
+    // is not waited for, as after a hangup crossterm's read of the dead terminal may never return. The workers are
+    // never waited for (dropping the runtime cancels their jobs).
+    if !crate::interrupt::received() {
+        let _ = input.join();
+    }
     drop(runtime);
     drop(session);
+    drop(explorer);
     result?;
     match fatal {
         Some(message) => Err(anyhow::anyhow!(message)),

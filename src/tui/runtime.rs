@@ -7,10 +7,9 @@ use std::sync::atomic::AtomicBool;
 use std::sync::mpsc::{self, Receiver, Sender};
 use std::time::{Duration, Instant};
 
-use ratatui::DefaultTerminal;
-
 use super::app::App;
 use super::message::{Command, Message};
+use super::terminal::Session;
 use super::update::{start, update};
 use super::view;
 use super::worker::{Worker, perform, solve};
@@ -62,11 +61,14 @@ impl Runtime {
         self.receiver.recv_timeout(timeout).ok()
     }
 
-    /// Draws and handles messages until the state says to quit.
-    pub fn run(&mut self, terminal: &mut DefaultTerminal) -> anyhow::Result<()> {
+    /// Draws and handles messages until the state says to quit or a signal came (SIGTERM, SIGHUP, SIGINT: see
+    /// [`crate::interrupt::explorer`]); follows a stop and a continue (SIGTSTP, SIGCONT) in between.
+    pub fn run(&mut self, session: &mut Session) -> anyhow::Result<()> {
         let mut dirty = true;
         let mut last_draw: Option<Instant> = None;
-        while !self.app.quit {
+        while !self.app.quit && !crate::interrupt::received() {
+            dirty |= session.follow_job_control()?;
+            let terminal = session.terminal();
             if dirty && last_draw.is_none_or(|t| t.elapsed() >= FRAME_INTERVAL) {
                 let size = terminal.size()?;
                 self.app.frame_size = (size.width, size.height);

@@ -1,6 +1,7 @@
 //! The real terminal: raw mode and the alternate screen for as long as a [`Session`] lives, restored on every way out
-//! (normal exit, error, panic), with the mouse reported (clicks and the wheel), and the input thread that turns keys,
-//! the mouse, resizes and the clock into messages.
+//! (normal exit, error, panic, a signal: see [`crate::interrupt::explorer`]) and while the process is stopped by
+//! SIGTSTP, with the mouse reported (clicks and the wheel), and the input thread that turns keys, the mouse, resizes
+//! and the clock into messages.
 
 use std::io::{self, stdout};
 use std::panic::{self, AssertUnwindSafe, PanicHookInfo, catch_unwind};
@@ -30,8 +31,49 @@ type PanicHook = Box<dyn Fn(&PanicHookInfo<'_>) + Sync + Send + 'static>;
 
 /// The terminal in raw mode on the alternate screen, with a panic hook that restores it.
 pub struct Session {
-    terminal: DefaultTerminal,
+    /// Always there but in [`Session::drop`].
+    terminal: Option<DefaultTerminal>,
     previous_hook: Arc<PanicHook>,
+    #[cfg(unix)]
+    job_control: JobControl,
+}
+
+/// SIGTSTP and SIGCONT, seen by the event loop through [`Session::follow_job_control`]. In raw mode Ctrl-Z is a key, so
+/// a SIGTSTP comes from outside (`kill -TSTP`); left to its default action it would stop the process with the terminal
+/// in raw mode on the alternate screen, the mouse reported, under the shell that takes it back.
+#[cfg(unix)]
+struct JobControl {
+    stop: Arc<AtomicBool>,
+    continued: Arc<AtomicBool>,
+    registered: Vec<signal_hook::SigId>,
+}
+
+#[cfg(unix)]
+impl JobControl {
+    /// Watches SIGTSTP (unless it was ignored when the process started: it stays so) and SIGCONT.
+    fn watch() -> io::Result<JobControl> {
+        use signal_hook::consts::{SIGCONT, SIGTSTP};
+        let stop = Arc::new(AtomicBool::new(false));
+        let continued = Arc::new(AtomicBool::new(false));
+        let mut registered = vec![signal_hook::flag::register(SIGCONT, continued.clone())?];
+        if !crate::interrupt::is_ignored(SIGTSTP) {
+            registered.push(signal_hook::flag::register(SIGTSTP, stop.clone())?);
+        }
+        Ok(JobControl {
+            stop,
+            continued,
+            registered,
+        })
+    }
+}
+
+#[cfg(unix)]
+impl Drop for JobControl {
+    fn drop(&mut self) {
+        for id in self.registered.drain(..) {
+            signal_hook::low_level::unregister(id);
+        }
+    }
 }
 
 impl Session {
@@ -48,12 +90,19 @@ impl Session {
                 chained(info);
             }
         }));
-        let started = enable_raw_mode()
-            .and_then(|()| execute!(stdout(), EnterAlternateScreen, EnableMouseCapture))
-            .and_then(|()| Terminal::new(CrosstermBackend::new(stdout())));
+        let started = enter().and_then(|()| Terminal::new(CrosstermBackend::new(stdout())));
+        #[cfg(unix)]
+        let started = started.and_then(|terminal| Ok((terminal, JobControl::watch()?)));
         match started {
+            #[cfg(unix)]
+            Ok((terminal, job_control)) => Ok(Session {
+                terminal: Some(terminal),
+                previous_hook,
+                job_control,
+            }),
+            #[cfg(not(unix))]
             Ok(terminal) => Ok(Session {
-                terminal,
+                terminal: Some(terminal),
                 previous_hook,
             }),
             Err(e) => {
@@ -65,13 +114,47 @@ impl Session {
     }
 
     pub fn terminal(&mut self) -> &mut DefaultTerminal {
-        &mut self.terminal
+        self.terminal
+            .as_mut()
+            .expect("taken only when the session ends")
+    }
+
+    /// After a SIGTSTP: gives the terminal back as quitting does, stops the process as the signal would have, and once
+    /// continued takes the terminal again. After a SIGCONT alone (the process was stopped by SIGSTOP, which cannot be
+    /// caught, and the shell may have changed the terminal meanwhile): takes the terminal again. Either way the next
+    /// frame is drawn whole, over whatever the screen shows now. Returns whether it did either.
+    pub fn follow_job_control(&mut self) -> io::Result<bool> {
+        #[cfg(unix)]
+        {
+            let stop = self.job_control.stop.swap(false, Ordering::Relaxed);
+            if stop {
+                restore();
+                // Raises SIGSTOP; returns when the process is continued.
+                signal_hook::low_level::emulate_default_handler(signal_hook::consts::SIGTSTP)?;
+            }
+            if self.job_control.continued.swap(false, Ordering::Relaxed) || stop {
+                // crossterm skips enabling raw mode when it believes it on: give it the mode it saved first.
+                disable_raw_mode()?;
+                enter()?;
+                self.terminal().clear()?;
+                return Ok(true);
+            }
+        }
+        Ok(false)
     }
 }
 
 impl Drop for Session {
     fn drop(&mut self) {
         restore();
+        // ratatui's Terminal, dropped with the cursor hidden, shows it and prints with eprintln! if that fails, which
+        // panics when stderr is gone too (a terminal that hung up): the cursor is shown above if it can be, and a
+        // terminal that cannot take it is forgotten rather than dropped (the session ends with the explorer).
+        if let Some(mut terminal) = self.terminal.take()
+            && terminal.show_cursor().is_err()
+        {
+            std::mem::forget(terminal);
+        }
         if !thread::panicking() {
             reinstate(&self.previous_hook);
         }
@@ -85,7 +168,14 @@ fn reinstate(previous: &Arc<PanicHook>) {
     panic::set_hook(Box::new(move |info| previous(info)));
 }
 
+/// Enters raw mode and the alternate screen and starts the mouse reports: what [`restore`] undoes.
+fn enter() -> io::Result<()> {
+    enable_raw_mode()?;
+    execute!(stdout(), EnterAlternateScreen, EnableMouseCapture)
+}
+
 /// Stops the mouse reports, leaves raw mode and the alternate screen and shows the cursor; harmless when already done.
+/// The one place that knows how to give the terminal back: a session's end, a panic, a stop and a signal all use it.
 pub fn restore() {
     let _ = disable_raw_mode();
     let _ = execute!(
