@@ -200,9 +200,16 @@ impl Explorer {
 
     /// Waits until the explorer is on the alternate screen and has drawn its first frame there (the view's tab).
     fn wait_for_first_frame(&mut self) {
+        self.wait_for_frame_after(0);
+    }
+
+    /// Waits until the explorer, from byte `from` of what it wrote on, has entered the alternate screen and drawn a
+    /// whole frame there (the view's tab is in it; a frame drawn over one already on the screen has only what
+    /// changed).
+    fn wait_for_frame_after(&mut self, from: usize) {
         let start = Instant::now();
         loop {
-            let written = self.written();
+            let written = self.written().split_off(from);
             if let Some(at) = find(&written, ENTER_ALTERNATE_SCREEN)
                 && find(&written[at..], b"deflection").is_some()
             {
@@ -227,6 +234,45 @@ impl Explorer {
         let pid = libc::pid_t::try_from(self.child.id()).unwrap();
         // SAFETY: kill has no memory preconditions; the pid is our own child's.
         check(unsafe { libc::kill(pid, signal) }, "kill");
+    }
+
+    fn set_modes(&self, modes: &libc::termios) {
+        let master = self.master.as_ref().expect("the terminal is open");
+        // SAFETY: tcsetattr reads the modes given.
+        check(
+            unsafe { libc::tcsetattr(master.as_raw_fd(), libc::TCSANOW, modes) },
+            "tcsetattr",
+        );
+    }
+
+    /// Types `keys` at the terminal.
+    fn type_keys(&self, keys: &[u8]) {
+        let master = self.master.as_ref().expect("the terminal is open");
+        // SAFETY: writes the bytes given from their buffer.
+        let n = unsafe { libc::write(master.as_raw_fd(), keys.as_ptr().cast(), keys.len()) };
+        assert_eq!(usize::try_from(n).ok(), Some(keys.len()), "typed");
+    }
+
+    /// Waits until the process's state (Linux's /proc/PID/stat: `T` stopped, `R` running, `S` sleeping, …)
+    /// satisfies `done`.
+    #[cfg(target_os = "linux")]
+    fn wait_until(&self, what: &str, done: impl Fn(char) -> bool) {
+        let start = Instant::now();
+        loop {
+            let stat = std::fs::read_to_string(format!("/proc/{}/stat", self.child.id())).unwrap();
+            // The state follows the command's name, which is in parentheses.
+            let state = stat
+                .rsplit_once(')')
+                .and_then(|(_, rest)| rest.trim_start().chars().next());
+            if state.is_some_and(&done) {
+                return;
+            }
+            assert!(
+                start.elapsed() < PATIENCE,
+                "the explorer not {what} after {PATIENCE:?} (state {state:?})"
+            );
+            std::thread::sleep(Duration::from_millis(10));
+        }
     }
 
     /// Closes the terminal, as a terminal window or an SSH connection does when it goes away: the kernel hangs up
@@ -413,4 +459,84 @@ fn an_ignored_sighup_stays_ignored() {
         "SIGHUP was ignored"
     );
     assert!(dir.names().is_empty(), "left behind: {:?}", dir.names());
+}
+
+/// A SIGTSTP from outside (Ctrl-Z is a key in raw mode): the explorer gives the terminal back before it stops, as a
+/// shell needs to take it; continued (SIGCONT, as `fg` sends), it takes the terminal again and goes on.
+#[cfg(target_os = "linux")]
+#[test]
+fn sigtstp_gives_the_terminal_back_until_continued() {
+    let dir = Scratch::new("tstp");
+    let mut explorer = Explorer::start(&dir, &mut beamsep(LONG_RUN));
+    explorer.wait_for_first_frame();
+    let before = explorer.written().len();
+    explorer.send(libc::SIGTSTP);
+    explorer.wait_until("stopped", |state| state == 'T');
+    // Written before it stopped; read from the terminal a moment later.
+    let start = Instant::now();
+    let gave_back = |after: &[u8]| {
+        [LEAVE_ALTERNATE_SCREEN, SHOW_CURSOR, STOP_MOUSE_CLICKS]
+            .iter()
+            .all(|sequence| find(after, sequence).is_some())
+    };
+    while !gave_back(&explorer.written()[before..]) {
+        assert!(
+            start.elapsed() < PATIENCE,
+            "the explorer did not leave the alternate screen, show the cursor and stop the mouse reports before it \
+             stopped; it wrote then:\n{:?}",
+            String::from_utf8_lossy(&explorer.written()[before..])
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let modes = explorer.modes();
+    assert_eq!(
+        modes.c_lflag & (libc::ICANON | libc::ECHO),
+        libc::ICANON | libc::ECHO,
+        "raw mode is off while stopped"
+    );
+    let stopped = explorer.written().len();
+    explorer.send(libc::SIGCONT);
+    explorer.wait_until("running again", |state| state != 'T');
+    explorer.wait_for_frame_after(stopped);
+    assert_eq!(
+        explorer.modes().c_lflag & (libc::ICANON | libc::ECHO),
+        0,
+        "raw mode again"
+    );
+    // And it still answers: `q` quits it as usual, with the terminal given back.
+    explorer.type_keys(b"q");
+    let status = explorer.wait_for_end();
+    assert!(
+        status.success(),
+        "{status}; the explorer wrote:\n{}",
+        String::from_utf8_lossy(&explorer.written()[stopped..])
+    );
+    assert!(dir.names().is_empty(), "left behind: {:?}", dir.names());
+}
+
+/// SIGSTOP cannot be caught, so the explorer stops with the terminal as it is, and a shell may then set its own modes
+/// on it: continued, the explorer takes the terminal again (raw mode, the alternate screen, a whole frame).
+#[cfg(target_os = "linux")]
+#[test]
+fn sigcont_after_sigstop_takes_the_terminal_again() {
+    let dir = Scratch::new("stop");
+    let mut explorer = Explorer::start(&dir, &mut beamsep(LONG_RUN));
+    explorer.wait_for_first_frame();
+    explorer.send(libc::SIGSTOP);
+    explorer.wait_until("stopped", |state| state == 'T');
+    // As a shell taking the terminal back does: lines edited and echoed.
+    let mut modes = explorer.modes();
+    modes.c_lflag |= libc::ICANON | libc::ECHO;
+    explorer.set_modes(&modes);
+    let stopped = explorer.written().len();
+    explorer.send(libc::SIGCONT);
+    explorer.wait_for_frame_after(stopped);
+    assert_eq!(
+        explorer.modes().c_lflag & (libc::ICANON | libc::ECHO),
+        0,
+        "raw mode again"
+    );
+    explorer.type_keys(b"q");
+    let status = explorer.wait_for_end();
+    assert!(status.success(), "{status}");
 }

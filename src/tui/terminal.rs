@@ -136,7 +136,11 @@ impl Session {
                 // crossterm skips enabling raw mode when it believes it on: give it the mode it saved first.
                 disable_raw_mode()?;
                 enter()?;
-                self.terminal().clear()?;
+                // Terminal::clear would ask the terminal where its cursor is, which a terminal may not answer; a
+                // resize to its size now (it may have changed meanwhile) clears it all the same.
+                let terminal = self.terminal();
+                let size = terminal.size()?;
+                terminal.resize(ratatui::layout::Rect::new(0, 0, size.width, size.height))?;
                 return Ok(true);
             }
         }
