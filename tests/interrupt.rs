@@ -350,3 +350,48 @@ fn ctrl_c_deep_in_a_sweep_stops_its_runs() {
     );
     assert!(dir.names().is_empty(), "{:?}", dir.names());
 }
+
+/// The state of a process (`T` stopped, `R` running, …), from /proc/PID/stat.
+#[cfg(target_os = "linux")]
+fn process_state(pid: libc::pid_t) -> Option<char> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    stat.rsplit_once(')')?.1.trim_start().chars().next()
+}
+
+/// A second signal while the command winds down after the first: the signals' thread ends the process itself,
+/// without waiting for the main thread, by the first signal. Both signals reach the sweep deep in its runs (so the
+/// main thread is in its cancellable part) while it is stopped, so that the signals' thread takes them together
+/// (SIGINT, the lower number, first) before the main thread has seen the cancel flag; whichever thread ends the
+/// process, it ends by SIGINT with the existing output kept and no temporary file.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_second_signal_ends_the_process_by_the_first() {
+    // SAFETY: sysconf has no preconditions.
+    let ticks_per_second = u64::try_from(unsafe { libc::sysconf(libc::_SC_CLK_TCK) }).unwrap();
+    let dir = Scratch::new("second");
+    let old = b"the previous map\n";
+    std::fs::write(dir.path().join("map.json"), old).unwrap();
+    let args = [LONG_SWEEP, &["--output", "map.json", "--force"]].concat();
+    let mut child = beamsep(dir.path()).args(&args).spawn().unwrap();
+    wait_for_temporary(&mut child, &dir);
+    let start = Instant::now();
+    while cpu_ticks(pid(&child)).unwrap() < ticks_per_second {
+        assert!(child.try_wait().unwrap().is_none(), "the sweep ended early");
+        assert!(
+            start.elapsed() < PATIENCE,
+            "no CPU time spent in {PATIENCE:?}"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    send(pid(&child), libc::SIGSTOP);
+    while process_state(pid(&child)) != Some('T') {
+        assert!(start.elapsed() < PATIENCE, "not stopped in {PATIENCE:?}");
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    send(pid(&child), libc::SIGINT);
+    send(pid(&child), libc::SIGTERM);
+    send(pid(&child), libc::SIGCONT);
+    let (status, stderr) = wait_for_end(child);
+    assert_ended_by(status, libc::SIGINT, &stderr);
+    assert_kept(&dir, &stderr, "SIGINT", "map.json", old);
+}
