@@ -151,8 +151,9 @@ fn delivered() -> Option<i32> {
 
 /// How long the explorer's UI thread has, after the first signal, to restore the terminal and return before the
 /// process ends without it. It needs one turn of its loop (a message or
-/// [`FRAME_INTERVAL`](crate::tui::runtime::FRAME_INTERVAL) and a frame: milliseconds); more means it is stuck, most likely writing a frame to a terminal that no longer
-/// reads (a frozen SSH connection fills the output buffer), and waiting longer would not help.
+/// [`FRAME_INTERVAL`](crate::tui::runtime::FRAME_INTERVAL), and a frame: milliseconds); more means it is stuck, most
+/// likely writing a frame to a terminal that no longer reads (a frozen SSH connection fills the output buffer), and
+/// waiting longer would not help.
 pub const EXPLORER_GRACE: Duration = Duration::from_secs(2);
 
 /// How long [`end`] waits for the explorer's terminal to be restored from another thread than the UI thread: that
