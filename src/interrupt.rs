@@ -156,8 +156,8 @@ fn delivered() -> Option<i32> {
 /// waiting longer would not help.
 pub const EXPLORER_GRACE: Duration = Duration::from_secs(2);
 
-/// How long [`end`] waits for the explorer's terminal to be restored from another thread than the UI thread: that
-/// write may block as the UI thread's did.
+/// How long [`end`] waits for the explorer's terminal to be restored (and its message written) from another thread
+/// than the UI thread: those writes may block as the UI thread's did.
 const RESTORE_GRACE: Duration = Duration::from_millis(500);
 
 /// Marks the explorer running until dropped: the first signal is left to its event loop (it polls [`received`]),
@@ -210,10 +210,6 @@ pub fn end_if_interrupted() {
 /// Removes the temporary file, says what was kept, and ends the process by `signal`, holding the lock, so that no
 /// rename follows.
 fn end(state: &mut State, signal: i32) -> ! {
-    use std::io::Write;
-    if let Some(restore) = state.explorer {
-        restore_bounded(restore);
-    }
     if let Some(temporary) = state.temporary.take() {
         let _ = std::fs::remove_file(temporary);
     }
@@ -221,15 +217,28 @@ fn end(state: &mut State, signal: i32) -> ! {
     let name = signal_hook::low_level::signal_name(signal).unwrap_or("a signal");
     #[cfg(not(unix))]
     let name = "a signal";
-    // stderr may be gone (SIGHUP from a closed terminal): nothing to do about that.
-    let _ = writeln!(std::io::stderr(), "interrupted by {name}{}", kept(state));
+    let message = format!("interrupted by {name}{}", kept(state));
+    match state.explorer {
+        // The explorer's terminal, which may not be reading: restored and told with a bounded wait.
+        Some(restore) => restore_bounded(move || {
+            restore();
+            say(&message);
+        }),
+        None => say(&message),
+    }
     #[cfg(unix)]
     let _ = signal_hook::low_level::emulate_default_handler(signal);
     std::process::exit(128 + signal)
 }
 
-/// Runs the explorer's `restore` on a thread of its own and waits for it at most [`RESTORE_GRACE`].
-fn restore_bounded(restore: fn()) {
+/// Writes the line on stderr, which may be gone (SIGHUP from a closed terminal): nothing to do about that.
+fn say(message: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "{message}");
+}
+
+/// Runs `restore` on a thread of its own and waits for it at most [`RESTORE_GRACE`].
+fn restore_bounded(restore: impl FnOnce() + Send + 'static) {
     let (done, finished) = mpsc::channel();
     let spawned = std::thread::Builder::new()
         .name("beamsep-restore".into())

@@ -81,6 +81,14 @@ struct Explorer {
     reader: Option<JoinHandle<()>>,
 }
 
+/// Whether the test reads what the explorer writes to the terminal.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Reading {
+    On,
+    /// Never: once the terminal's buffer is full, the explorer's next write blocks, as on a frozen SSH connection.
+    Off,
+}
+
 /// Reads what the explorer writes to the terminal `master` into `sink`, until the terminal has no writer left (EIO on
 /// Linux, end of file elsewhere) or `stop` is set. It polls, so that it can let go of the descriptor when told.
 fn read_terminal(master: libc::c_int, sink: &Mutex<Vec<u8>>, stop: &AtomicBool) {
@@ -119,11 +127,21 @@ impl Explorer {
     /// Starts `program` (the binary, or a shell that execs it) in `dir` on a new 80×24 pseudo-terminal, which becomes
     /// its controlling terminal in a session of its own, as a login over SSH has.
     fn start(dir: &Scratch, program: &mut Command) -> Explorer {
+        Explorer::start_on(dir, program, (80, 24), Reading::On)
+    }
+
+    /// As [`Explorer::start`] on a terminal of `(columns, rows)`, read or not.
+    fn start_on(
+        dir: &Scratch,
+        program: &mut Command,
+        (columns, rows): (u16, u16),
+        reading: Reading,
+    ) -> Explorer {
         let _spawning = SPAWNING.lock().unwrap_or_else(PoisonError::into_inner);
         let (mut master, mut slave) = (-1, -1);
         let mut size = libc::winsize {
-            ws_row: 24,
-            ws_col: 80,
+            ws_row: rows,
+            ws_col: columns,
             ws_xpixel: 0,
             ws_ypixel: 0,
         };
@@ -178,16 +196,16 @@ impl Explorer {
             .stderr(Stdio::null());
         let written = Arc::new(Mutex::new(Vec::new()));
         let stop_reading = Arc::new(AtomicBool::new(false));
-        let reader = {
+        let reader = (reading == Reading::On).then(|| {
             let (fd, sink, stop) = (master.as_raw_fd(), written.clone(), stop_reading.clone());
             std::thread::spawn(move || read_terminal(fd, &sink, &stop))
-        };
+        });
         Explorer {
             child,
             master: Some(master),
             written,
             stop_reading,
-            reader: Some(reader),
+            reader,
         }
     }
 
@@ -539,4 +557,43 @@ fn sigcont_after_sigstop_takes_the_terminal_again() {
     explorer.type_keys(b"q");
     let status = explorer.wait_for_end();
     assert!(status.success(), "{status}");
+}
+
+/// A terminal that no longer reads (a frozen SSH connection): the explorer's UI thread blocks writing its first frame
+/// (500×200 cells, more than the terminal buffers) and never sees the signal. After its grace the process ends by the
+/// signal all the same, from another thread: raw mode off, nothing left behind.
+#[cfg(target_os = "linux")]
+#[test]
+fn sigterm_ends_the_explorer_stuck_writing_to_a_terminal_that_does_not_read() {
+    let dir = Scratch::new("stuck");
+    let mut explorer = Explorer::start_on(&dir, &mut beamsep(LONG_RUN), (500, 200), Reading::Off);
+    // The UI (main) thread in write(1, …): /proc/PID/syscall has the call's number and its arguments.
+    let start = Instant::now();
+    let writing = |explorer: &Explorer| {
+        let call = std::fs::read_to_string(format!("/proc/{}/syscall", explorer.child.id()))
+            .unwrap_or_default();
+        let mut fields = call.split_whitespace();
+        fields.next() == Some(&libc::SYS_write.to_string()) && fields.next() == Some("0x1")
+    };
+    while !writing(&explorer) {
+        assert!(
+            explorer.child.try_wait().unwrap().is_none(),
+            "the explorer ended"
+        );
+        assert!(
+            start.elapsed() < PATIENCE,
+            "the explorer not blocked writing after {PATIENCE:?}"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    assert_eq!(explorer.modes().c_lflag & libc::ICANON, 0, "raw mode");
+    explorer.send(libc::SIGTERM);
+    let status = explorer.wait_for_end();
+    assert_ended_by(status, libc::SIGTERM, b"");
+    assert_eq!(
+        explorer.modes().c_lflag & (libc::ICANON | libc::ECHO),
+        libc::ICANON | libc::ECHO,
+        "raw mode is off"
+    );
+    assert!(dir.names().is_empty(), "left behind: {:?}", dir.names());
 }
