@@ -3,7 +3,9 @@
 //! on a pseudo-terminal of its own (its controlling terminal, 80×24); each test waits until it has drawn a frame on the
 //! alternate screen, with a long run on a worker thread, then signals it and checks that it ended as its own quit
 //! does (the terminal given back: alternate screen left, cursor shown, mouse reports stopped, raw mode off), left
-//! nothing in its working directory and ended by the signal itself, so that a shell reports 128 + its number.
+//! nothing in its working directory and ended by the signal itself, so that a shell reports 128 + its number. Also:
+//! `nohup`'s ignored SIGHUP stays ignored; SIGTSTP gives the terminal back until SIGCONT, which takes it again (as
+//! after SIGSTOP); an explorer stuck writing to a terminal that does not read still ends by the signal.
 //!
 //! Every wait is bounded and fails with what was seen; nothing is timed.
 #![cfg(unix)]
