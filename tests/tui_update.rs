@@ -1043,6 +1043,35 @@ fn e_exports_the_run_the_frame_and_the_chart_without_overwriting() {
         "never overwritten"
     );
     assert_eq!(std::fs::read(&second[0]).unwrap(), export.files[0].contents);
+    // Each file whole, through a temporary file that is gone once it is renamed into place.
+    for (path, file) in second.iter().zip(&export.files) {
+        assert_eq!(&std::fs::read(path).unwrap(), &file.contents, "{path:?}");
+    }
+    let mut names: Vec<String> = std::fs::read_dir(scratch.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names.len(), 2 * export.files.len(), "{names:?}");
+    assert!(
+        names.iter().all(|n| n.starts_with("default-trajectory")),
+        "{names:?}"
+    );
+    // A folder that is not there: the error names the file, nothing is written.
+    let missing = scratch.path().join("no-such-folder");
+    match perform(task(&missing)) {
+        Message::Exported { result: Err(e), .. } => {
+            assert!(
+                e.starts_with(&format!(
+                    "{}",
+                    missing.join("default-trajectory.csv").display()
+                )),
+                "{e}"
+            )
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(!missing.exists());
 
     let message = Message::Exported {
         result: Ok(second.clone()),

@@ -9,6 +9,7 @@ use beamsep_core::output::{self, Provenance};
 use beamsep_core::scenario::Scenario;
 use beamsep_core::sweep::{SweepLayer, SweepPlan};
 
+use crate::atomic_file::Existing;
 use crate::plot;
 use crate::presets::file_for_name;
 use crate::view_section::ViewName;
@@ -206,7 +207,9 @@ fn svg(
 }
 
 /// Writes the files of an export into `dir` as `STEM.csv`, … or, when any of those exists, `STEM-2.csv`, … (the first
-/// number free for every file); a file is never replaced. Returns the paths written.
+/// number free for every file); a file is never replaced, and each is written whole or not at all (through a
+/// temporary file renamed into place, as `--output` is), so a failure (a full disk) leaves no half file. Returns the
+/// paths written; an error names the file that failed and those already written.
 pub fn write(dir: &Path, export: &Export) -> Result<Vec<PathBuf>, String> {
     let paths = |n: usize| -> Vec<PathBuf> {
         let stem = if n == 1 {
@@ -224,14 +227,18 @@ pub fn write(dir: &Path, export: &Export) -> Result<Vec<PathBuf>, String> {
         .map(paths)
         .find(|paths| paths.iter().all(|p| !p.exists()))
         .ok_or_else(|| format!("no free name for {} in {}", export.stem, dir.display()))?;
-    for (path, file) in free.iter().zip(&export.files) {
-        use std::io::Write;
-        std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(path)
-            .and_then(|mut out| out.write_all(&file.contents))
-            .map_err(|e| format!("{}: {e}", path.display()))?;
+    for (i, (path, file)) in free.iter().zip(&export.files).enumerate() {
+        let written = crate::atomic_file::write_atomically(path, Existing::Keep, |out| {
+            out.write_all(&file.contents)
+        });
+        if let Err(e) = written {
+            let before: Vec<String> = free[..i].iter().map(|p| p.display().to_string()).collect();
+            let kept = match before.is_empty() {
+                true => String::new(),
+                false => format!(" (written before it: {})", before.join(", ")),
+            };
+            return Err(format!("{}: {e}{kept}", path.display()));
+        }
     }
     Ok(free)
 }
