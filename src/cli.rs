@@ -195,6 +195,10 @@ struct TuiArgs {
     /// saved instead of the current directory.
     #[arg(long, value_name = "DIR")]
     presets_dir: Option<PathBuf>,
+    /// Open on the map of the sweep saved in this file (the JSON of `beamsep sweep` or `beamsep merge`), without
+    /// running it; the scenario is the file's, and an edit runs the sweep anew.
+    #[arg(long, value_name = "SWEEP.json", conflicts_with_all = ["preset", "set"])]
+    sweep: Option<PathBuf>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, ValueEnum)]
@@ -335,6 +339,10 @@ struct RenderArgs {
     /// Plot glyphs (default: braille, or ascii when the locale is not UTF-8).
     #[arg(long, value_parser = marker_parser())]
     marker: Option<MarkerSet>,
+    /// Draw the map of the sweep saved in this file (the JSON of `beamsep sweep` or `beamsep merge`), without
+    /// running it; the scenario is the file's, the view the map unless --view says another.
+    #[arg(long, value_name = "SWEEP.json", conflicts_with_all = ["preset", "set"])]
+    sweep: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]
@@ -578,7 +586,16 @@ fn list_keys(args: KeysArgs) -> anyhow::Result<()> {
 }
 
 fn explore(args: TuiArgs) -> anyhow::Result<()> {
-    let (scenario, mut view, original) = args.scenario.scenario_and_text()?;
+    let (scenario, mut view, original, saved_sweep) = match &args.sweep {
+        Some(path) => {
+            let (scenario, view, saved) = saved_sweep_scenario(path)?;
+            (scenario, view, None, Some(saved))
+        }
+        None => {
+            let (scenario, view, original) = args.scenario.scenario_and_text()?;
+            (scenario, view, original, None)
+        }
+    };
     if let Some(open) = args.view {
         view.open = open;
     }
@@ -589,8 +606,49 @@ fn explore(args: TuiArgs) -> anyhow::Result<()> {
             marker: MarkerSet::resolve(args.marker),
             presets_dir: args.presets_dir,
             original,
+            saved_sweep,
         },
     )
+    .with_context(|| match &args.sweep {
+        Some(path) => format!("--sweep {}", path.display()),
+        None => "the explorer".into(),
+    })
+}
+
+/// A sweep saved as JSON (`--sweep FILE`), read and checked, with a warning when another version wrote it.
+fn read_saved_sweep(path: &Path) -> anyhow::Result<output::SavedSweep> {
+    let shown = path.display();
+    let text = std::fs::read_to_string(path).with_context(|| format!("--sweep {shown}"))?;
+    let saved = output::read_sweep_json(&text).with_context(|| format!("--sweep {shown}"))?;
+    if saved.version != env!("CARGO_PKG_VERSION") {
+        eprintln!(
+            "warning: --sweep {shown}: written by beamsep {}, read by {}",
+            saved.version,
+            env!("CARGO_PKG_VERSION")
+        );
+    }
+    Ok(saved)
+}
+
+/// The explorer's scenario and view for a saved sweep: the file's scenario, validated as a preset is, opening on the
+/// map; with the file's name, which the map shows.
+fn saved_sweep_scenario(
+    path: &Path,
+) -> anyhow::Result<(Scenario, View, (String, output::SavedSweep))> {
+    let saved = read_saved_sweep(path)?;
+    let scenario = saved.scenario.clone();
+    scenario
+        .validate()
+        .with_context(|| format!("--sweep {}: its scenario", path.display()))?;
+    let view = View {
+        open: ViewName::Map,
+        ..View::default()
+    };
+    let name = path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    Ok((scenario, view, (name, saved)))
 }
 
 fn run(args: RunArgs) -> anyhow::Result<()> {
@@ -828,17 +886,31 @@ fn render(args: RenderArgs) -> anyhow::Result<()> {
             args.height
         );
     }
-    let (scenario, mut view, _) = args.scenario.scenario_and_text()?;
+    let (scenario, mut view, saved) = match &args.sweep {
+        Some(path) => {
+            let (scenario, view, saved) = saved_sweep_scenario(path)?;
+            (scenario, view, Some(saved))
+        }
+        None => {
+            let (scenario, view, _) = args.scenario.scenario_and_text()?;
+            (scenario, view, None)
+        }
+    };
     if let Some(open) = args.view {
         view.open = open;
     }
-    let frame = tui::render_frame(
+    let frame = tui::render_frame_with_sweep(
         &scenario,
         &view,
         args.width,
         args.height,
         MarkerSet::resolve(args.marker),
-    )?;
+        saved,
+    )
+    .with_context(|| match &args.sweep {
+        Some(path) => format!("--sweep {}", path.display()),
+        None => "render".into(),
+    })?;
     let mut out = std::io::stdout().lock();
     out.write_all(frame.as_bytes())?;
     if !frame.ends_with('\n') {
@@ -1268,15 +1340,7 @@ fn summary_figure(sweep: Swept, args: &PlotArgs, view: PlotView, field: &str) ->
 fn saved_sweep_figure(path: &Path, args: &PlotArgs) -> anyhow::Result<String> {
     use crate::plot::{self, FigureData, map::SweepData};
     let shown = path.display();
-    let text = std::fs::read_to_string(path).with_context(|| format!("--sweep {shown}"))?;
-    let saved = output::read_sweep_json(&text).with_context(|| format!("--sweep {shown}"))?;
-    if saved.version != env!("CARGO_PKG_VERSION") {
-        eprintln!(
-            "warning: --sweep {shown}: written by beamsep {}, drawn by {}",
-            saved.version,
-            env!("CARGO_PKG_VERSION")
-        );
-    }
+    let saved = read_saved_sweep(path)?;
     let view = match args.view.as_slice() {
         [] if saved.param2.is_some() => PlotView::SweepMap,
         [] => PlotView::Scenario(ViewName::Map),

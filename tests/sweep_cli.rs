@@ -554,3 +554,63 @@ fn the_bump_amplitude_at_which_a_moving_mass_lifts_off_is_the_closed_forms() {
         );
     }
 }
+
+/// `render --sweep FILE` (the explorer's `--sweep`) draws the map of a saved sweep as the explorer draws the sweep it
+/// runs itself for the same preset: the same frame but where the one says how long the sweep took and the other
+/// which file it came from. A 2-D sweep has no map there and is refused with where to draw it.
+#[test]
+fn a_saved_sweep_draws_the_explorers_map_as_the_sweep_run_there() {
+    let dir = scratch("saved-map");
+    ok(beamsep(
+        &dir,
+        &["sweep", "--preset", "fig08", "--output", "fig08.json"],
+    ));
+    let frame = |args: &[&str]| {
+        let text = String::from_utf8(ok(beamsep(
+            &dir,
+            &[&["render", "--width", "100", "--height", "30"][..], args].concat(),
+        )))
+        .unwrap();
+        text.lines().map(str::to_string).collect::<Vec<_>>()
+    };
+    let live = frame(&["--preset", "fig08", "--view", "map"]);
+    let saved = frame(&["--sweep", "fig08.json"]);
+    assert_eq!(live.len(), saved.len());
+    let mut differing = Vec::new();
+    for (i, (a, b)) in live.iter().zip(&saved).enumerate() {
+        if a != b {
+            differing.push(i);
+            assert!(b.contains("from fig08.json"), "line {i}:\n{a}\n{b}");
+        }
+    }
+    assert_eq!(
+        differing.len(),
+        2,
+        "the map's note and the status line: {differing:?}"
+    );
+
+    ok(beamsep(
+        &dir,
+        &[
+            "sweep",
+            "--steps",
+            "2",
+            "--param2",
+            "oscillator.stiffness",
+            "--steps2",
+            "2",
+            "--output",
+            "grid.json",
+        ],
+    ));
+    let output = beamsep(&dir, &["render", "--sweep", "grid.json"]);
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains(
+            "has no map in the explorer: draw it with beamsep plot --sweep FILE --view sweep-map"
+        ),
+        "{stderr}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

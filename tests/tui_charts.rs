@@ -91,6 +91,7 @@ fn fig10_map() -> App {
         runs,
         failures: 0,
         elapsed: Duration::from_millis(1500),
+        source: None,
     };
     app
 }

@@ -1918,3 +1918,73 @@ fn the_sweep_form_sweeps_a_track_key_and_the_map_names_it_with_its_unit() {
         "{screen}"
     );
 }
+
+/// A sweep read from a file (`beamsep tui --sweep FILE`) fills the map as if it had run here, from the runs beamsep
+/// sweep's plan makes for the same scenario: no sweep starts for it, an edit starts one, and a file whose runs are
+/// not its scenario's sweep is refused with what differs.
+#[test]
+fn a_saved_sweep_fills_the_map_until_an_edit() {
+    use beamsep::tui::update::show_saved_sweep;
+    use beamsep_core::output::{Provenance, read_sweep_json, write_sweep_json};
+    use beamsep_core::sweep::SweepPlan;
+
+    let mut scenario = Scenario::default();
+    scenario.sweep.steps = 3;
+    let plan = SweepPlan::from_scenario(&scenario).unwrap();
+    let layers = plan.run(&|_| {}, None).unwrap();
+    let provenance = Provenance {
+        version: env!("CARGO_PKG_VERSION"),
+        scenario: &scenario,
+    };
+    let mut text = Vec::new();
+    write_sweep_json(&plan, &layers, None, &provenance, &mut text).unwrap();
+    let saved = read_sweep_json(std::str::from_utf8(&text).unwrap()).unwrap();
+
+    let view = View {
+        open: ViewName::Map,
+        ..View::default()
+    };
+    let mut app = App::new(
+        saved.scenario.clone(),
+        view,
+        AppConfig::plain(MarkerSet::Braille),
+    );
+    show_saved_sweep(&mut app, saved.clone(), "s.json").unwrap();
+    assert_eq!(app.sweep.done, app.sweep.total());
+    assert_eq!(app.sweep.activity, Activity::Idle);
+    for (shown, layer) in app.sweep.runs.iter().zip(&layers) {
+        let shown: Vec<_> = shown.iter().map(|r| r.clone().unwrap()).collect();
+        assert_eq!(shown, layer.runs);
+    }
+    let jobs: Vec<JobKind> = solver_jobs(&start(&mut app))
+        .iter()
+        .map(|j| j.kind)
+        .collect();
+    assert!(!jobs.contains(&JobKind::Sweep), "{jobs:?}");
+    assert!(render_text(&app, 100, 30).contains("from s.json"));
+
+    select(&mut app, "oscillator.speed_kmh");
+    press(&mut app, KeyCode::Enter);
+    clear_edit(&mut app);
+    type_text(&mut app, "260");
+    press(&mut app, KeyCode::Enter);
+    let jobs: Vec<JobKind> = solver_jobs(&ticks(&mut app, DEBOUNCE_TICKS))
+        .iter()
+        .map(|j| j.kind)
+        .collect();
+    assert!(
+        jobs.contains(&JobKind::Sweep),
+        "an edit runs the sweep anew: {jobs:?}"
+    );
+
+    let mut other = App::new(
+        Scenario::default(),
+        View::default(),
+        AppConfig::plain(MarkerSet::Braille),
+    );
+    let err = show_saved_sweep(&mut other, saved, "s.json").unwrap_err();
+    assert!(
+        err.contains("3 values of oscillator.speed_kmh") && err.contains("61 values"),
+        "{err}"
+    );
+}

@@ -128,6 +128,8 @@ pub struct SweepMap {
     pub failures: usize,
     /// Since the sweep started, as of its latest report.
     pub elapsed: Duration,
+    /// The file the runs were read from (`--sweep FILE`), None for a sweep run here.
+    pub source: Option<String>,
 }
 
 impl SweepMap {

@@ -24,6 +24,7 @@ use std::time::Duration;
 
 use anyhow::Context;
 
+use beamsep_core::output::SavedSweep;
 use beamsep_core::scenario::Scenario;
 
 use crate::view_section::View;
@@ -41,6 +42,9 @@ pub struct ExplorerOptions {
     pub presets_dir: Option<PathBuf>,
     /// The text of the preset the scenario was loaded from, if any (a save keeps its comments).
     pub original: Option<String>,
+    /// A sweep saved as JSON (`--sweep FILE`: the file's name, what it holds), shown on the map without running it;
+    /// the scenario is its own.
+    pub saved_sweep: Option<(String, SavedSweep)>,
 }
 
 /// Whether to use colours: not when NO_COLOR is set to anything but the empty string (no-color.org).
@@ -88,6 +92,9 @@ pub fn run_explorer(
         },
     );
     app.original = options.original;
+    if let Some((source, saved)) = options.saved_sweep {
+        update::show_saved_sweep(&mut app, saved, &source).map_err(anyhow::Error::msg)?;
+    }
     // Before the session, so that a signal while the terminal is being set up is left to the event loop too.
     let explorer = crate::interrupt::explorer(terminal::restore);
     let mut session =
@@ -131,7 +138,22 @@ pub fn render_frame(
     height: u16,
     marker: MarkerSet,
 ) -> anyhow::Result<String> {
+    render_frame_with_sweep(scenario, view, width, height, marker, None)
+}
+
+/// [`render_frame`] with the map's sweep read from a file instead of run (`beamsep render --sweep FILE`).
+pub fn render_frame_with_sweep(
+    scenario: &Scenario,
+    view: &View,
+    width: u16,
+    height: u16,
+    marker: MarkerSet,
+    saved: Option<(String, SavedSweep)>,
+) -> anyhow::Result<String> {
     let mut app = App::new(scenario.clone(), view.clone(), AppConfig::plain(marker));
+    if let Some((source, saved)) = saved {
+        update::show_saved_sweep(&mut app, saved, &source).map_err(anyhow::Error::msg)?;
+    }
     runtime::settle(&mut app);
     Ok(view::render_text(&app, width, height))
 }

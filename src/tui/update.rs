@@ -6,8 +6,10 @@ use std::path::{Path, PathBuf};
 
 use ratatui::crossterm::event::{KeyCode, KeyEvent, MouseEvent, MouseEventKind};
 
+use beamsep_core::output::SavedSweep;
 use beamsep_core::scenario::{Scenario, SetValue};
 use beamsep_core::schema::Kind;
+use beamsep_core::sweep::SweepRun;
 
 use crate::presets::{LoadedPreset, PresetSource, SaveError, preset_document};
 use crate::view_section::ViewName;
@@ -261,8 +263,86 @@ fn start_run(app: &mut App, kind: JobKind, inputs: Scenario) -> Command {
 
 fn start_sweep(app: &mut App, inputs: Scenario) -> Command {
     let generation = app.next_generation();
+    let labels = sweep_labels(&inputs);
+    let values = inputs.sweep.values();
+    app.sweep = SweepMap {
+        generation,
+        activity: Activity::Running,
+        param: inputs.sweep.param.clone(),
+        runs: vec![vec![None; values.len()]; labels.len()],
+        values,
+        labels,
+        inputs: Some(inputs.clone()),
+        ..SweepMap::default()
+    };
+    Command::Solve(SolverJob {
+        kind: JobKind::Sweep,
+        generation,
+        scenario: Box::new(inputs),
+    })
+}
+
+/// Shows a sweep saved as JSON (`beamsep tui --sweep FILE`) on the map as if it had just finished here, for the
+/// scenario it was run on: its inputs are the scenario's, so no sweep starts until an edit changes them. The saved
+/// sweep must be the scenario's `[sweep]` (its values and layers), which `beamsep sweep` records; a 2-D sweep has no
+/// map here.
+pub fn show_saved_sweep(app: &mut App, saved: SavedSweep, source: &str) -> Result<(), String> {
+    if let Some(param2) = &saved.param2 {
+        return Err(format!(
+            "a 2-D sweep ({} and {param2}) has no map in the explorer: draw it with beamsep plot --sweep FILE \
+             --view sweep-map",
+            saved.param
+        ));
+    }
+    let inputs = sweep_inputs(&app.scenario);
+    let labels = sweep_labels(&inputs);
+    let values = inputs.sweep.values();
+    if saved.param != inputs.sweep.param
+        || saved.values != values
+        || saved.layers.len() != labels.len()
+    {
+        return Err(format!(
+            "its runs ({} values of {}, {} layer(s)) are not the sweep its scenario's [sweep] describes ({} values \
+             of {}, {} layer(s))",
+            saved.values.len(),
+            saved.param,
+            saved.layers.len(),
+            values.len(),
+            inputs.sweep.param,
+            labels.len()
+        ));
+    }
+    let runs: Vec<Vec<Option<SweepRun>>> = saved
+        .layers
+        .into_iter()
+        .map(|layer| layer.runs.into_iter().map(Some).collect())
+        .collect();
+    let failures = runs
+        .iter()
+        .flatten()
+        .flatten()
+        .filter(|r| r.error.is_some())
+        .count();
+    app.sweep = SweepMap {
+        generation: app.next_generation(),
+        activity: Activity::Idle,
+        param: inputs.sweep.param.clone(),
+        done: runs.iter().map(Vec::len).sum(),
+        failures,
+        runs,
+        values,
+        labels,
+        inputs: Some(inputs),
+        source: Some(source.to_string()),
+        ..SweepMap::default()
+    };
+    Ok(())
+}
+
+/// The name of each layer of the map's sweep in its legend.
+fn sweep_labels(inputs: &Scenario) -> Vec<String> {
     let sweep = &inputs.sweep;
-    let labels: Vec<String> = if sweep.overlay.is_empty() {
+    if sweep.overlay.is_empty() {
         vec![inputs.contact.law.name().to_string()]
     } else {
         // A number alone says little on the legend: name the field and its unit ("stiffness k 200000 N/m").
@@ -280,23 +360,7 @@ fn start_sweep(app: &mut App, inputs: Scenario) -> Command {
                 _ => value.to_string(),
             })
             .collect()
-    };
-    let values = sweep.values();
-    app.sweep = SweepMap {
-        generation,
-        activity: Activity::Running,
-        param: sweep.param.clone(),
-        runs: vec![vec![None; values.len()]; labels.len()],
-        values,
-        labels,
-        inputs: Some(inputs.clone()),
-        ..SweepMap::default()
-    };
-    Command::Solve(SolverJob {
-        kind: JobKind::Sweep,
-        generation,
-        scenario: Box::new(inputs),
-    })
+    }
 }
 
 /// Asks every busy job to stop.

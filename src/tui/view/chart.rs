@@ -515,6 +515,14 @@ pub fn placeholder(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
 }
 
 /// A duration for the status: two significant digits below ten seconds ("4.3 ms", "2.4 s"), whole seconds above.
+/// How a finished sweep came: `in 1.2 s` when run here, `from FILE` when read from one (`--sweep FILE`).
+pub fn sweep_origin(sweep: &crate::tui::app::SweepMap) -> String {
+    match &sweep.source {
+        Some(file) => format!("from {file}"),
+        None => format!("in {}", duration(sweep.elapsed)),
+    }
+}
+
 pub fn duration(d: std::time::Duration) -> String {
     let seconds = d.as_secs_f64();
     if seconds < 10.0 {

@@ -17,7 +17,9 @@ use beamsep_core::scenario::SetValue;
 use super::super::app::{Activity, App, Focus, MapReading, SweepMap, WheelChoice};
 use super::super::form::{FieldKind, Unit, field_of, label_of, unit_of};
 use super::super::glyphs::LAYER_GLYPHS;
-use super::chart::{Axes, Y_TICK_ROWS, cell, decimals, duration, plot_rows, steps, x_ticks};
+use super::chart::{
+    Axes, Y_TICK_ROWS, cell, decimals, duration, plot_rows, steps, sweep_origin, x_ticks,
+};
 use super::number::{Scale, plain, quantity, write};
 use super::wheels;
 use super::{STALE_NOTE, Theme, dim_area, panel};
@@ -321,8 +323,8 @@ fn draw_progress(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
                 .filter(|r| !r.separations.is_empty())
                 .count();
             Span::raw(format!(
-                "{total} runs, {separated} with a separation{failed}, in {}",
-                duration(sweep.elapsed)
+                "{total} runs, {separated} with a separation{failed}, {}",
+                sweep_origin(sweep)
             ))
         }
     };

@@ -10,7 +10,7 @@ use crate::view_section::ViewName;
 
 use super::super::app::{Activity, App, Level, RunSlot};
 use super::super::keys;
-use super::chart::duration;
+use super::chart::{duration, sweep_origin};
 use super::{Theme, form, truncate, wrap};
 
 /// The most lines problems take under the status line.
@@ -143,7 +143,7 @@ fn sweep_segment(app: &App) -> String {
         Activity::Cancelled => format!("sweep cancelled at {done}/{total}"),
         Activity::Failed(_) => "sweep: failed".to_string(),
         Activity::Idle if total == 0 => "sweep: none yet".to_string(),
-        Activity::Idle => format!("sweep {total} runs in {}", duration(sweep.elapsed)),
+        Activity::Idle => format!("sweep {total} runs {}", sweep_origin(sweep)),
     }
 }
 
