@@ -4,46 +4,16 @@
 //!
 //! Tests run as root in CI, where `chmod 000` does not stop a read: an unreadable preset is given as a directory.
 
+#[path = "common/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
+
 use std::io::Read;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use beamsep::presets;
 use beamsep_core::scenario::Scenario;
-
-/// A folder of its own under the system's temporary folder, removed when dropped.
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(name: &str) -> Scratch {
-        static COUNT: AtomicUsize = AtomicUsize::new(0);
-        let unique = COUNT.fetch_add(1, Ordering::Relaxed);
-        let dir = std::env::temp_dir().join(format!(
-            "beamsep-cli-{name}-{}-{unique}",
-            std::process::id()
-        ));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        Scratch(dir)
-    }
-
-    fn path(&self) -> &Path {
-        &self.0
-    }
-
-    /// Writes a file in the folder and returns its name (relative to the folder, where the binary runs).
-    fn write(&self, name: &str, text: &str) -> String {
-        std::fs::write(self.0.join(name), text).unwrap();
-        name.to_string()
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
 
 /// The binary, run in `dir` (so that relative paths and the default `presets` folder are the scratch folder's).
 fn beamsep(dir: &Path) -> Command {
@@ -92,7 +62,7 @@ fn assert_refused(output: &Output, facts: &[&str]) {
 
 #[test]
 fn a_missing_preset_names_the_path() {
-    let scratch = Scratch::new("missing");
+    let scratch = Scratch::new("cli", "missing");
     let output = run(scratch.path(), &["run", "--preset", "no-such-preset.toml"]);
     assert_refused(
         &output,
@@ -106,7 +76,7 @@ fn a_missing_preset_names_the_path() {
 /// As root `chmod 000` does not stop a read, so a directory stands in for an unreadable file.
 #[test]
 fn an_unreadable_preset_names_the_path_and_the_reason() {
-    let scratch = Scratch::new("unreadable");
+    let scratch = Scratch::new("cli", "unreadable");
     std::fs::create_dir(scratch.path().join("folder.toml")).unwrap();
     let output = run(scratch.path(), &["run", "--preset", "folder.toml"]);
     assert_refused(&output, &["error: folder.toml: ", "Is a directory"]);
@@ -114,7 +84,7 @@ fn an_unreadable_preset_names_the_path_and_the_reason() {
 
 #[test]
 fn an_empty_preset_says_it_is_empty() {
-    let scratch = Scratch::new("empty");
+    let scratch = Scratch::new("cli", "empty");
     for (name, text) in [("empty.toml", ""), ("blank.toml", "  \n\n\t\n")] {
         scratch.write(name, text);
         let output = run(scratch.path(), &["run", "--preset", name]);
@@ -124,7 +94,7 @@ fn an_empty_preset_says_it_is_empty() {
 
 #[test]
 fn a_corrupt_preset_gives_path_line_and_column() {
-    let scratch = Scratch::new("corrupt");
+    let scratch = Scratch::new("cli", "corrupt");
     let name = scratch.write("corrupt.toml", "name = \"x\"\n[beam]\nlength = = 4\n");
     let output = run(scratch.path(), &["run", "--preset", &name]);
     assert_refused(&output, &["error: corrupt.toml:3:10: ", "extra `=`"]);
@@ -141,7 +111,7 @@ fn a_corrupt_preset_gives_path_line_and_column() {
 
 #[test]
 fn an_unknown_key_in_a_preset_gives_its_place_and_the_known_ones() {
-    let scratch = Scratch::new("unknown-key");
+    let scratch = Scratch::new("cli", "unknown-key");
     let name = scratch.write("typo.toml", "[beam]\nlength = 4.5\nlenght = 3\n");
     let output = run(scratch.path(), &["run", "--preset", &name]);
     assert_refused(
@@ -156,7 +126,7 @@ fn an_unknown_key_in_a_preset_gives_its_place_and_the_known_ones() {
 
 #[test]
 fn a_wrong_type_in_a_preset_gives_its_place_and_the_type() {
-    let scratch = Scratch::new("wrong-type");
+    let scratch = Scratch::new("cli", "wrong-type");
     let name = scratch.write("wrong.toml", "[oscillator]\nspeed_kmh = \"fast\"\n");
     let output = run(scratch.path(), &["run", "--preset", &name]);
     assert_refused(
@@ -172,7 +142,7 @@ fn a_wrong_type_in_a_preset_gives_its_place_and_the_type() {
 /// A value out of range in a file names the file, the line and column of the key, the field and the range.
 #[test]
 fn a_negative_mass_in_a_preset_names_its_place_the_field_and_the_range() {
-    let scratch = Scratch::new("negative-mass");
+    let scratch = Scratch::new("cli", "negative-mass");
     let name = scratch.write("negative.toml", "[oscillator]\nsprung_mass = -50\n");
     let output = run(scratch.path(), &["run", "--preset", &name]);
     assert_refused(
@@ -188,7 +158,7 @@ fn a_negative_mass_in_a_preset_names_its_place_the_field_and_the_range() {
 
 #[test]
 fn zero_speed_names_the_field_and_the_range() {
-    let scratch = Scratch::new("zero-speed");
+    let scratch = Scratch::new("cli", "zero-speed");
     let output = run(scratch.path(), &["run", "--set", "oscillator.speed_kmh=0"]);
     assert_refused(
         &output,
@@ -203,7 +173,7 @@ fn zero_speed_names_the_field_and_the_range() {
 /// numbers says them plainly.
 #[test]
 fn an_out_of_range_value_and_its_range_read_as_numbers() {
-    let scratch = Scratch::new("huge-value");
+    let scratch = Scratch::new("cli", "huge-value");
     let output = run(
         scratch.path(),
         &[
@@ -233,7 +203,7 @@ fn an_out_of_range_value_and_its_range_read_as_numbers() {
 
 #[test]
 fn zero_modes_names_the_field_and_the_range() {
-    let scratch = Scratch::new("zero-modes");
+    let scratch = Scratch::new("cli", "zero-modes");
     let output = run(scratch.path(), &["run", "--set", "beam.modes=0"]);
     assert_refused(
         &output,
@@ -248,7 +218,7 @@ fn zero_modes_names_the_field_and_the_range() {
 
 #[test]
 fn a_negative_mass_by_set_names_the_field_and_the_range() {
-    let scratch = Scratch::new("negative-set");
+    let scratch = Scratch::new("cli", "negative-set");
     let output = run(
         scratch.path(),
         &["run", "--set", "oscillator.sprung_mass=-50"],
@@ -263,7 +233,7 @@ fn a_negative_mass_by_set_names_the_field_and_the_range() {
 
 #[test]
 fn a_set_without_equals_shows_the_form() {
-    let scratch = Scratch::new("set-form");
+    let scratch = Scratch::new("cli", "set-form");
     let output = run(scratch.path(), &["run", "--set", "beam.modes"]);
     assert_refused(
         &output,
@@ -273,7 +243,7 @@ fn a_set_without_equals_shows_the_form() {
 
 #[test]
 fn an_unknown_set_key_gets_the_nearest_known_one() {
-    let scratch = Scratch::new("set-key");
+    let scratch = Scratch::new("cli", "set-key");
     let output = run(scratch.path(), &["run", "--set", "beam.lenght=3"]);
     assert_refused(
         &output,
@@ -289,7 +259,7 @@ fn an_unknown_set_key_gets_the_nearest_known_one() {
 
 #[test]
 fn a_misspelt_preset_or_choice_gets_the_nearest_valid_ones() {
-    let scratch = Scratch::new("suggest");
+    let scratch = Scratch::new("cli", "suggest");
     let output = run(scratch.path(), &["run", "--preset", "fig5"]);
     assert_refused(
         &output,
@@ -317,7 +287,7 @@ fn a_misspelt_preset_or_choice_gets_the_nearest_valid_ones() {
 
 #[test]
 fn run_json_has_the_documented_keys_and_one_value_per_sample() {
-    let scratch = Scratch::new("json");
+    let scratch = Scratch::new("cli", "json");
     let output = run(scratch.path(), &["run", "--samples", "50"]);
     assert!(output.status.success(), "{}", stderr(&output));
     assert!(stderr(&output).is_empty(), "{}", stderr(&output));
@@ -395,7 +365,7 @@ fn comments_and_table(text: &str) -> (String, Vec<&str>) {
 
 #[test]
 fn run_csv_has_provenance_comments_a_header_and_one_row_per_sample() {
-    let scratch = Scratch::new("csv");
+    let scratch = Scratch::new("cli", "csv");
     let output = run(
         scratch.path(),
         &[
@@ -441,7 +411,7 @@ fn run_csv_has_provenance_comments_a_header_and_one_row_per_sample() {
 /// The `scenario` of a run's JSON, saved as a preset file and run again, gives the same document.
 #[test]
 fn run_json_scenario_saved_as_a_preset_reruns_to_the_same_result() {
-    let scratch = Scratch::new("rerun");
+    let scratch = Scratch::new("cli", "rerun");
     let settings = [
         "--set",
         "oscillator.speed_kmh=300",
@@ -480,7 +450,7 @@ fn run_json_scenario_saved_as_a_preset_reruns_to_the_same_result() {
 /// `convergence --json` is an object with the version, the scenario and one row per mode count.
 #[test]
 fn convergence_json_carries_the_scenario_and_the_rows() {
-    let scratch = Scratch::new("convergence");
+    let scratch = Scratch::new("cli", "convergence");
     let output = run(
         scratch.path(),
         &[
@@ -525,7 +495,7 @@ fn convergence_json_carries_the_scenario_and_the_rows() {
 /// The text table ends with the last change and a verdict naming what moved by more than 1 %.
 #[test]
 fn convergence_text_ends_with_a_verdict() {
-    let scratch = Scratch::new("convergence-text");
+    let scratch = Scratch::new("cli", "convergence-text");
     let output = run(scratch.path(), &["convergence", "--modes", "10,40"]);
     assert!(output.status.success(), "{}", stderr(&output));
     let text = String::from_utf8(output.stdout).unwrap();
@@ -543,7 +513,7 @@ fn convergence_text_ends_with_a_verdict() {
 /// comment (without closed-form flights: a Hertz contact's are integrated).
 #[test]
 fn convergence_and_run_csv_say_which_integrator_ran_at_each_mode_count() {
-    let scratch = Scratch::new("convergence-integrator");
+    let scratch = Scratch::new("cli", "convergence-integrator");
     let hertz = ["--set", "contact.law=hertz"];
     let convergence = |format: &str| {
         let output = run(
@@ -602,7 +572,7 @@ fn convergence_and_run_csv_say_which_integrator_ran_at_each_mode_count() {
 /// default 1001 samples.
 #[test]
 fn run_csv_has_every_sample_at_any_speed() {
-    let scratch = Scratch::new("csv-rounding");
+    let scratch = Scratch::new("cli", "csv-rounding");
     let output = run(
         scratch.path(),
         &[
@@ -621,7 +591,7 @@ fn run_csv_has_every_sample_at_any_speed() {
 /// More samples than the stated maximum are refused before anything runs, with the bound and the reason.
 #[test]
 fn too_many_samples_are_refused_with_the_maximum() {
-    let scratch = Scratch::new("samples");
+    let scratch = Scratch::new("cli", "samples");
     for samples in ["1000001", "1", "many"] {
         let output = run(scratch.path(), &["run", "--samples", samples]);
         assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
@@ -640,7 +610,7 @@ fn too_many_samples_are_refused_with_the_maximum() {
 /// samples up to where it stopped.
 #[test]
 fn a_run_stopped_by_a_bound_warns_and_says_it_is_incomplete() {
-    let scratch = Scratch::new("bound");
+    let scratch = Scratch::new("cli", "bound");
     let output = run(
         scratch.path(),
         &["run", "--samples", "20", "--set", "solver.max_steps=10"],
@@ -665,7 +635,7 @@ fn a_run_stopped_by_a_bound_warns_and_says_it_is_incomplete() {
 
 #[test]
 fn output_refuses_an_existing_file_without_force_and_keeps_it() {
-    let scratch = Scratch::new("output-exists");
+    let scratch = Scratch::new("cli", "output-exists");
     let name = scratch.write("result.json", "keep me\n");
     let output = run(
         scratch.path(),
@@ -695,7 +665,7 @@ fn output_refuses_an_existing_file_without_force_and_keeps_it() {
 
 #[test]
 fn output_into_a_missing_folder_is_an_error() {
-    let scratch = Scratch::new("output-missing-dir");
+    let scratch = Scratch::new("cli", "output-missing-dir");
     let output = run(
         scratch.path(),
         &[
@@ -720,7 +690,7 @@ fn output_into_a_missing_folder_is_an_error() {
 /// file is left beside it.
 #[test]
 fn output_over_a_directory_is_an_error_that_leaves_nothing_behind() {
-    let scratch = Scratch::new("output-dir");
+    let scratch = Scratch::new("cli", "output-dir");
     std::fs::create_dir(scratch.path().join("taken")).unwrap();
     std::fs::write(scratch.path().join("taken").join("inside"), "x").unwrap();
     let output = run(
@@ -737,7 +707,7 @@ fn output_over_a_directory_is_an_error_that_leaves_nothing_behind() {
 
 #[test]
 fn sweep_output_is_written_whole_or_not_at_all() {
-    let scratch = Scratch::new("sweep-output");
+    let scratch = Scratch::new("cli", "sweep-output");
     let args = [
         "sweep",
         "--set",
@@ -779,7 +749,7 @@ fn assert_only_files(dir: &Path, names: &[&str]) {
 /// `beamsep run … | head -c 100`: the binary is spawned with stdout piped, a little is read, the pipe is dropped.
 /// It ends with status 0 and says nothing on stderr (no broken-pipe panic).
 fn ends_quietly_when_the_reader_leaves(args: &[&str]) {
-    let scratch = Scratch::new("pipe");
+    let scratch = Scratch::new("cli", "pipe");
     let mut child = beamsep(scratch.path())
         .args(args)
         .stdout(Stdio::piped())
@@ -809,7 +779,7 @@ fn run_csv_into_a_closed_pipe_ends_quietly() {
 
 #[test]
 fn sweep_json_has_the_documented_shape() {
-    let scratch = Scratch::new("sweep");
+    let scratch = Scratch::new("cli", "sweep");
     let output = run(
         scratch.path(),
         &[
@@ -877,7 +847,7 @@ fn sweep_json_has_the_documented_shape() {
 
 #[test]
 fn sweep_refuses_a_bad_parameter_with_the_field() {
-    let scratch = Scratch::new("sweep-bad");
+    let scratch = Scratch::new("cli", "sweep-bad");
     let output = run(
         scratch.path(),
         &[
@@ -914,7 +884,7 @@ fn swept_values(output: &Output) -> Vec<f64> {
 
 #[test]
 fn a_sweep_of_another_key_uses_its_own_default_range() {
-    let scratch = Scratch::new("sweep-range");
+    let scratch = Scratch::new("cli", "sweep-range");
     let args = [
         "sweep",
         "--set",
@@ -963,7 +933,7 @@ fn a_sweep_of_another_key_uses_its_own_default_range() {
 
 #[test]
 fn a_sweep_of_a_key_without_a_default_range_asks_for_one() {
-    let scratch = Scratch::new("sweep-norange");
+    let scratch = Scratch::new("cli", "sweep-norange");
     let output = run(
         scratch.path(),
         &["sweep", "--param", "beam.modes", "--steps", "3"],
@@ -973,7 +943,7 @@ fn a_sweep_of_a_key_without_a_default_range_asks_for_one() {
 
 #[test]
 fn the_order_of_set_does_not_matter() {
-    let scratch = Scratch::new("set-order");
+    let scratch = Scratch::new("cli", "set-order");
     let one = ["--set", "oscillator.unsprung_mass=0"];
     let two = ["--set", "contact.law=bilateral"];
     let common = ["run", "--samples", "5", "--set", "beam.modes=3"];
@@ -1017,7 +987,7 @@ fn the_order_of_set_does_not_matter() {
 
 #[test]
 fn presets_lists_the_built_in_ones() {
-    let scratch = Scratch::new("presets");
+    let scratch = Scratch::new("cli", "presets");
     let output = run(scratch.path(), &["presets"]);
     assert!(output.status.success(), "{}", stderr(&output));
     let text = String::from_utf8(output.stdout).unwrap();
@@ -1038,7 +1008,7 @@ fn presets_lists_the_built_in_ones() {
 
 #[test]
 fn presets_lists_a_broken_file_with_its_error() {
-    let scratch = Scratch::new("presets-dir");
+    let scratch = Scratch::new("cli", "presets-dir");
     std::fs::create_dir(scratch.path().join("mine")).unwrap();
     std::fs::write(
         scratch.path().join("mine").join("bad.toml"),
@@ -1068,7 +1038,7 @@ fn presets_lists_a_broken_file_with_its_error() {
 /// TOML file that is no preset (a Cargo.toml) not at all, while a broken preset says why.
 #[test]
 fn presets_lists_the_current_directory_each_preset_once() {
-    let scratch = Scratch::new("presets-cwd");
+    let scratch = Scratch::new("cli", "presets-cwd");
     scratch.write("mine.toml", "name = \"mine\"\ndescription = \"my own\"\n");
     scratch.write("fig05.toml", presets::built_in_text("fig05").unwrap());
     scratch.write("Cargo.toml", "[package]\nname = \"x\"\n");
@@ -1105,7 +1075,7 @@ fn presets_lists_the_current_directory_each_preset_once() {
 
 #[test]
 fn saving_replaces_the_file_by_a_rename_and_reads_back() {
-    let scratch = Scratch::new("save");
+    let scratch = Scratch::new("cli", "save");
     let target = scratch.path().join("mine.toml");
     let mut scenario = Scenario::default();
     let text = |s: &Scenario| presets::preset_document(s, &Default::default(), None);
@@ -1130,7 +1100,7 @@ fn saving_replaces_the_file_by_a_rename_and_reads_back() {
 /// what was there is what it was, with no temporary file left beside it.
 #[test]
 fn a_failed_save_keeps_the_old_file_and_says_why() {
-    let scratch = Scratch::new("save-fails");
+    let scratch = Scratch::new("cli", "save-fails");
     let target = scratch.path().join("mine.toml");
     std::fs::create_dir(&target).unwrap();
     let old = scratch.write("mine.toml/inside.txt", "the old one\n");
@@ -1210,7 +1180,7 @@ fn profile_csv() -> String {
 /// names the path it was resolved to.
 #[test]
 fn a_relative_track_file_is_read_from_the_preset_folder_and_a_set_one_from_the_working_directory() {
-    let scratch = Scratch::new("track-file");
+    let scratch = Scratch::new("cli", "track-file");
     std::fs::create_dir_all(scratch.path().join("study")).unwrap();
     scratch.write("study/rough.csv", &profile_csv());
     scratch.write(

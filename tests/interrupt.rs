@@ -6,8 +6,12 @@
 //! then watches for signals and is computing), so no test depends on a fixed sleep.
 #![cfg(unix)]
 
+#[path = "common/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
+
 use std::os::unix::process::{CommandExt, ExitStatusExt};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Child, Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
 
@@ -28,39 +32,6 @@ const LONG_SWEEP: &[&str] = &[
     "--set",
     "beam.modes=40",
 ];
-
-/// A folder of its own under the system's temporary folder, removed when dropped.
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(name: &str) -> Scratch {
-        let dir =
-            std::env::temp_dir().join(format!("beamsep-interrupt-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        Scratch(dir)
-    }
-
-    fn path(&self) -> &Path {
-        &self.0
-    }
-
-    /// The names in the folder, sorted.
-    fn names(&self) -> Vec<String> {
-        let mut names: Vec<String> = std::fs::read_dir(&self.0)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        names.sort();
-        names
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
 
 fn beamsep(dir: &Path) -> Command {
     let mut command = Command::new(env!("CARGO_BIN_EXE_beamsep"));
@@ -150,7 +121,7 @@ fn assert_kept(dir: &Scratch, stderr: &str, signal: &str, name: &str, old: &[u8]
 
 #[test]
 fn ctrl_c_during_a_sweep_keeps_the_existing_output_and_leaves_no_temporary_file() {
-    let dir = Scratch::new("sweep-int");
+    let dir = Scratch::new("interrupt", "sweep-int");
     let old = b"{\"an earlier\": \"result\"}\n\xff not even UTF-8\n";
     std::fs::write(dir.path().join("map.json"), old).unwrap();
     let args = [LONG_SWEEP, &["--output", "map.json", "--force"]].concat();
@@ -161,7 +132,7 @@ fn ctrl_c_during_a_sweep_keeps_the_existing_output_and_leaves_no_temporary_file(
 
 #[test]
 fn sigterm_during_a_sweep_writes_nothing() {
-    let dir = Scratch::new("sweep-term");
+    let dir = Scratch::new("interrupt", "sweep-term");
     let args = [LONG_SWEEP, &["--output", "map.csv"]].concat();
     let (status, stderr) = interrupt(&dir, &args, libc::SIGTERM);
     assert_ended_by(status, libc::SIGTERM, &stderr);
@@ -175,7 +146,7 @@ fn sigterm_during_a_sweep_writes_nothing() {
 /// One long run (120 modes at 8 km/h) stops through the core's cancel flag, as a sweep does.
 #[test]
 fn ctrl_c_during_a_long_run_keeps_the_existing_output() {
-    let dir = Scratch::new("run-int");
+    let dir = Scratch::new("interrupt", "run-int");
     std::fs::write(dir.path().join("run.csv"), "old\n").unwrap();
     let args = [
         "run",
@@ -196,7 +167,7 @@ fn ctrl_c_during_a_long_run_keeps_the_existing_output() {
 /// thread removes the temporary file under the writer and ends the process before the rename.
 #[test]
 fn ctrl_c_while_the_output_is_written_keeps_the_existing_output() {
-    let dir = Scratch::new("writing");
+    let dir = Scratch::new("interrupt", "writing");
     std::fs::write(dir.path().join("run.csv"), "old\n").unwrap();
     let args = [
         "run",
@@ -234,7 +205,7 @@ fn ctrl_c_while_the_output_is_written_keeps_the_existing_output() {
 /// `convergence` has no cancel flag: the signal's thread removes the temporary file and ends the process itself.
 #[test]
 fn sigterm_during_a_convergence_study_removes_its_temporary_file() {
-    let dir = Scratch::new("convergence-term");
+    let dir = Scratch::new("interrupt", "convergence-term");
     let args = [
         "convergence",
         "--set",
@@ -257,7 +228,7 @@ fn sigterm_during_a_convergence_study_removes_its_temporary_file() {
 /// ignored, so the SIGTERM sent after it is the one that ends the sweep.
 #[test]
 fn an_ignored_signal_stays_ignored() {
-    let dir = Scratch::new("ignored");
+    let dir = Scratch::new("interrupt", "ignored");
     let mut child = Command::new("sh");
     child
         .arg("-c")
@@ -286,7 +257,7 @@ fn an_ignored_signal_stays_ignored() {
 /// (bash does, because the command ended by SIGINT rather than exiting with 130), and prints nothing more.
 #[test]
 fn ctrl_c_stops_a_shell_loop_running_the_command() {
-    let dir = Scratch::new("loop");
+    let dir = Scratch::new("interrupt", "loop");
     let script = "for n in 1 2; do \"$0\" \"$@\" --output map-$n.json; echo \"after $n\" >&2; done";
     let mut child = Command::new("bash");
     child
@@ -328,7 +299,7 @@ fn cpu_ticks(pid: libc::pid_t) -> Option<u64> {
 fn ctrl_c_deep_in_a_sweep_stops_its_runs() {
     // SAFETY: sysconf has no preconditions.
     let ticks_per_second = u64::try_from(unsafe { libc::sysconf(libc::_SC_CLK_TCK) }).unwrap();
-    let dir = Scratch::new("deep");
+    let dir = Scratch::new("interrupt", "deep");
     let args = [LONG_SWEEP, &["--output", "map.json"]].concat();
     let mut child = beamsep(dir.path()).args(&args).spawn().unwrap();
     wait_for_temporary(&mut child, &dir);
@@ -368,7 +339,7 @@ fn process_state(pid: libc::pid_t) -> Option<char> {
 fn a_second_signal_ends_the_process_by_the_first() {
     // SAFETY: sysconf has no preconditions.
     let ticks_per_second = u64::try_from(unsafe { libc::sysconf(libc::_SC_CLK_TCK) }).unwrap();
-    let dir = Scratch::new("second");
+    let dir = Scratch::new("interrupt", "second");
     let old = b"the previous map\n";
     std::fs::write(dir.path().join("map.json"), old).unwrap();
     let args = [LONG_SWEEP, &["--output", "map.json", "--force"]].concat();

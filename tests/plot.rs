@@ -1,7 +1,10 @@
 //! `beamsep plot`: the SVG is well-formed XML, has one series per curve of each run, axis titles with units, and tick
 //! labels at round values placed where their values lie; the command refuses to overwrite and names bad views.
 
-use std::path::PathBuf;
+#[path = "common/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
+
 use std::process::Command;
 
 use beamsep::plot::{self, default_views};
@@ -307,27 +310,9 @@ fn the_map_draws_every_flight_of_every_layer() {
     check_ticks(&ticks, "y");
 }
 
-/// A folder of its own under the system's temporary folder, removed when dropped.
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(name: &str) -> Scratch {
-        let dir = std::env::temp_dir().join(format!("beamsep-plot-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        Scratch(dir)
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
 fn beamsep(dir: &Scratch, args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_beamsep"))
-        .current_dir(&dir.0)
+        .current_dir(dir.path())
         .args(args)
         .output()
         .expect("the binary starts")
@@ -335,13 +320,13 @@ fn beamsep(dir: &Scratch, args: &[&str]) -> std::process::Output {
 
 #[test]
 fn plot_writes_a_figure_and_never_over_a_file_without_force() {
-    let scratch = Scratch::new("overwrite");
+    let scratch = Scratch::new("plot", "overwrite");
     let args = ["plot", "--preset", "fig07", "--output", "fig.svg"];
     let first = beamsep(&scratch, &args);
     assert!(first.status.success(), "{first:?}");
-    let written = std::fs::read_to_string(scratch.0.join("fig.svg")).unwrap();
+    let written = std::fs::read_to_string(scratch.path().join("fig.svg")).unwrap();
     assert!(roxmltree::Document::parse(&written).is_ok());
-    std::fs::write(scratch.0.join("fig.svg"), "mine").unwrap();
+    std::fs::write(scratch.path().join("fig.svg"), "mine").unwrap();
     let again = beamsep(&scratch, &args);
     assert!(!again.status.success());
     let stderr = String::from_utf8_lossy(&again.stderr);
@@ -350,20 +335,20 @@ fn plot_writes_a_figure_and_never_over_a_file_without_force() {
         "{stderr}"
     );
     assert_eq!(
-        std::fs::read_to_string(scratch.0.join("fig.svg")).unwrap(),
+        std::fs::read_to_string(scratch.path().join("fig.svg")).unwrap(),
         "mine"
     );
     let forced = beamsep(&scratch, &[&args[..], &["--force"]].concat());
     assert!(forced.status.success(), "{forced:?}");
     assert_eq!(
-        std::fs::read_to_string(scratch.0.join("fig.svg")).unwrap(),
+        std::fs::read_to_string(scratch.path().join("fig.svg")).unwrap(),
         written
     );
 }
 
 #[test]
 fn plot_refuses_bad_views_sizes_and_formats_with_the_reason() {
-    let scratch = Scratch::new("refusals");
+    let scratch = Scratch::new("plot", "refusals");
     for (args, expected) in [
         (
             &["plot", "--view", "deflexion", "--output", "a.svg"][..],
@@ -398,7 +383,7 @@ fn plot_refuses_bad_views_sizes_and_formats_with_the_reason() {
         assert!(!output.status.success(), "{args:?}");
         let stderr = String::from_utf8_lossy(&output.stderr);
         assert!(stderr.contains(expected), "{args:?}: {stderr}");
-        assert!(!scratch.0.join("a.svg").exists() && !scratch.0.join("a.png").exists());
+        assert!(!scratch.path().join("a.svg").exists() && !scratch.path().join("a.png").exists());
     }
 }
 
@@ -407,12 +392,12 @@ fn plot_refuses_bad_views_sizes_and_formats_with_the_reason() {
 /// swept value, a 2-D sweep's map, and a sharded sweep joined by `beamsep merge`.
 #[test]
 fn a_saved_sweep_draws_what_the_sweep_run_here_draws() {
-    let scratch = Scratch::new("saved-sweep");
+    let scratch = Scratch::new("plot", "saved-sweep");
     let ok = |args: &[&str]| {
         let output = beamsep(&scratch, args);
         assert!(output.status.success(), "{args:?}: {output:?}");
     };
-    let read = |name: &str| std::fs::read_to_string(scratch.0.join(name)).unwrap();
+    let read = |name: &str| std::fs::read_to_string(scratch.path().join(name)).unwrap();
     ok(&[
         "sweep", "--preset", "fig08", "--steps", "4", "--output", "s.json",
     ]);
@@ -484,7 +469,7 @@ fn a_saved_sweep_draws_what_the_sweep_run_here_draws() {
 /// scenario, a file that is not a sweep. Nothing is written.
 #[test]
 fn a_saved_sweep_refuses_what_it_cannot_draw_with_the_reason() {
-    let scratch = Scratch::new("saved-sweep-refusals");
+    let scratch = Scratch::new("plot", "saved-sweep-refusals");
     let run = |args: &[&str]| beamsep(&scratch, args);
     let setup = [
         &["sweep", "--steps", "2", "--output", "one.json"][..],
@@ -529,6 +514,9 @@ fn a_saved_sweep_refuses_what_it_cannot_draw_with_the_reason() {
         assert!(!output.status.success(), "{args:?}");
         let stderr = String::from_utf8_lossy(&output.stderr);
         assert!(stderr.contains(expected), "{args:?}: {stderr}");
-        assert!(!scratch.0.join("a.svg").exists(), "{args:?} wrote a file");
+        assert!(
+            !scratch.path().join("a.svg").exists(),
+            "{args:?} wrote a file"
+        );
     }
 }

@@ -10,9 +10,12 @@
 //! Every wait is bounded and fails with what was seen; nothing is timed.
 #![cfg(unix)]
 
+#[path = "common/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
+
 use std::os::fd::{AsRawFd, FromRawFd, OwnedFd};
 use std::os::unix::process::{CommandExt, ExitStatusExt};
-use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, PoisonError};
@@ -40,38 +43,6 @@ const LONG_RUN: &[&str] = &[
 /// Spawning is serialised: a pty's descriptors are made without close-on-exec, and another test's child must not
 /// inherit one in between (it would keep the terminal open after the test closes it).
 static SPAWNING: Mutex<()> = Mutex::new(());
-
-/// A folder of its own under the system's temporary folder, removed when dropped.
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(name: &str) -> Scratch {
-        let dir =
-            std::env::temp_dir().join(format!("beamsep-tui-signals-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        Scratch(dir)
-    }
-
-    fn path(&self) -> &Path {
-        &self.0
-    }
-
-    fn names(&self) -> Vec<String> {
-        let mut names: Vec<String> = std::fs::read_dir(&self.0)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        names.sort();
-        names
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
 
 /// The explorer on a pseudo-terminal: its process, the terminal's master side, and everything it wrote there.
 struct Explorer {
@@ -389,7 +360,7 @@ fn assert_ended_by(status: ExitStatus, signal: libc::c_int, written: &[u8]) {
 
 /// Signals a running explorer and checks that it gave the terminal back and ended by the signal, leaving nothing.
 fn signal_ends_the_explorer(name: &str, signal: libc::c_int, signal_name: &str) {
-    let dir = Scratch::new(name);
+    let dir = Scratch::new("tui-signals", name);
     let mut explorer = Explorer::start(&dir, &mut beamsep(LONG_RUN));
     explorer.wait_for_first_frame();
     // Raw mode is on: no line editing, no echo.
@@ -447,7 +418,7 @@ fn sigint_from_outside_ends_the_explorer_with_the_terminal_restored() {
 /// ends by it with nothing left behind, though it can no longer write to the terminal.
 #[test]
 fn the_terminal_closing_ends_the_explorer_by_sighup() {
-    let dir = Scratch::new("hangup");
+    let dir = Scratch::new("tui-signals", "hangup");
     let mut explorer = Explorer::start(&dir, &mut beamsep(LONG_RUN));
     explorer.wait_for_first_frame();
     explorer.hang_up();
@@ -460,7 +431,7 @@ fn the_terminal_closing_ends_the_explorer_by_sighup() {
 /// it is what ends it.
 #[test]
 fn an_ignored_sighup_stays_ignored() {
-    let dir = Scratch::new("nohup");
+    let dir = Scratch::new("tui-signals", "nohup");
     let mut shell = Command::new("sh");
     shell
         .arg("-c")
@@ -486,7 +457,7 @@ fn an_ignored_sighup_stays_ignored() {
 #[cfg(target_os = "linux")]
 #[test]
 fn sigtstp_gives_the_terminal_back_until_continued() {
-    let dir = Scratch::new("tstp");
+    let dir = Scratch::new("tui-signals", "tstp");
     let mut explorer = Explorer::start(&dir, &mut beamsep(LONG_RUN));
     explorer.wait_for_first_frame();
     let before = explorer.written().len();
@@ -539,7 +510,7 @@ fn sigtstp_gives_the_terminal_back_until_continued() {
 #[cfg(target_os = "linux")]
 #[test]
 fn sigcont_after_sigstop_takes_the_terminal_again() {
-    let dir = Scratch::new("stop");
+    let dir = Scratch::new("tui-signals", "stop");
     let mut explorer = Explorer::start(&dir, &mut beamsep(LONG_RUN));
     explorer.wait_for_first_frame();
     explorer.send(libc::SIGSTOP);
@@ -567,7 +538,7 @@ fn sigcont_after_sigstop_takes_the_terminal_again() {
 #[cfg(target_os = "linux")]
 #[test]
 fn sigterm_ends_the_explorer_stuck_writing_to_a_terminal_that_does_not_read() {
-    let dir = Scratch::new("stuck");
+    let dir = Scratch::new("tui-signals", "stuck");
     let mut explorer = Explorer::start_on(&dir, &mut beamsep(LONG_RUN), (500, 200), Reading::Off);
     // The UI (main) thread in write(1, …): /proc/PID/syscall has the call's number and its arguments.
     let start = Instant::now();

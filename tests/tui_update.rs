@@ -1,6 +1,10 @@
 //! The explorer's update logic, driven by messages as the runtime would send them: key sequences that edit, commit
 //! and refuse values, switch views, start and cancel sweeps; stale and failed results; presets loaded and saved.
 
+#[path = "common/scratch.rs"]
+mod scratch;
+use scratch::Scratch;
+
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
@@ -713,28 +717,6 @@ fn playback_plays_steps_and_stops_at_the_exit() {
     );
 }
 
-/// A folder of its own under the system's temporary folder, removed at the end.
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(name: &str) -> Scratch {
-        let dir = std::env::temp_dir().join(format!("beamsep-tui-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        Scratch(dir)
-    }
-
-    fn path(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
 /// Carries out the file tasks among commands, as the runtime does, and feeds back their messages.
 fn perform_io(app: &mut App, commands: Vec<Command>) -> Vec<Command> {
     let mut rest = Vec::new();
@@ -749,7 +731,7 @@ fn perform_io(app: &mut App, commands: Vec<Command>) -> Vec<Command> {
 
 #[test]
 fn a_preset_that_fails_to_load_says_where_and_the_explorer_goes_on() {
-    let scratch = Scratch::new("load");
+    let scratch = Scratch::new("tui", "load");
     std::fs::write(scratch.path().join("broken.toml"), "[beam]\nlength = = 4\n").unwrap();
     let mut good = Scenario {
         name: "slow".into(),
@@ -829,7 +811,7 @@ fn name_the_save(app: &mut App, name: &str) -> PathBuf {
 
 #[test]
 fn saving_asks_for_the_name_and_before_overwriting_and_a_failed_save_says_why() {
-    let scratch = Scratch::new("save");
+    let scratch = Scratch::new("tui", "save");
     let mut app = app_with(Scenario::default());
     app.config.presets_dir = Some(scratch.path().to_path_buf());
     press(&mut app, KeyCode::Char('w'));
@@ -937,7 +919,7 @@ fn saving_asks_for_the_name_and_before_overwriting_and_a_failed_save_says_why() 
 /// A preset opened from a file and saved keeps that file's comments.
 #[test]
 fn a_loaded_preset_saved_keeps_its_comments() {
-    let scratch = Scratch::new("save-comments");
+    let scratch = Scratch::new("tui", "save-comments");
     let mut app = app_with(Scenario::default());
     app.config.presets_dir = Some(scratch.path().to_path_buf());
     let commands = vec![Command::Io(Task::LoadPreset {
@@ -1023,7 +1005,7 @@ fn e_exports_the_run_the_frame_and_the_chart_without_overwriting() {
     assert_eq!(text(".txt").trim_end(), render_text(&app, 100, 30));
     assert!(text(".svg").starts_with("<svg"), "{}", &text(".svg")[..40]);
 
-    let scratch = Scratch::new("export");
+    let scratch = Scratch::new("tui", "export");
     let task = |dir: &Path| Task::Export {
         dir: dir.to_path_buf(),
         export: export.clone(),
