@@ -297,21 +297,11 @@ fn cpu_ticks(pid: libc::pid_t) -> Option<u64> {
 #[cfg(target_os = "linux")]
 #[test]
 fn ctrl_c_deep_in_a_sweep_stops_its_runs() {
-    // SAFETY: sysconf has no preconditions.
-    let ticks_per_second = u64::try_from(unsafe { libc::sysconf(libc::_SC_CLK_TCK) }).unwrap();
     let dir = Scratch::new("interrupt", "deep");
     let args = [LONG_SWEEP, &["--output", "map.json"]].concat();
     let mut child = beamsep(dir.path()).args(&args).spawn().unwrap();
     wait_for_temporary(&mut child, &dir);
-    let start = Instant::now();
-    while cpu_ticks(pid(&child)).unwrap() < ticks_per_second {
-        assert!(child.try_wait().unwrap().is_none(), "the sweep ended early");
-        assert!(
-            start.elapsed() < PATIENCE,
-            "no CPU time spent in {PATIENCE:?}"
-        );
-        std::thread::sleep(Duration::from_millis(10));
-    }
+    wait_for_a_cpu_second(&mut child);
     send(pid(&child), libc::SIGINT);
     let (status, stderr) = wait_for_end(child);
     assert_ended_by(status, libc::SIGINT, &stderr);
@@ -320,6 +310,24 @@ fn ctrl_c_deep_in_a_sweep_stops_its_runs() {
         "interrupted by SIGINT: nothing written to map.json"
     );
     assert!(dir.names().is_empty(), "{:?}", dir.names());
+}
+
+/// Waits until the child has spent a second of CPU time (deep in its work, far more than reading the scenario takes);
+/// returns when the wait began.
+#[cfg(target_os = "linux")]
+fn wait_for_a_cpu_second(child: &mut Child) -> Instant {
+    // SAFETY: sysconf has no preconditions.
+    let ticks_per_second = u64::try_from(unsafe { libc::sysconf(libc::_SC_CLK_TCK) }).unwrap();
+    let start = Instant::now();
+    while cpu_ticks(pid(child)).unwrap() < ticks_per_second {
+        assert!(child.try_wait().unwrap().is_none(), "the sweep ended early");
+        assert!(
+            start.elapsed() < PATIENCE,
+            "no CPU time spent in {PATIENCE:?}"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    start
 }
 
 /// The state of a process (`T` stopped, `R` running, …), from /proc/PID/stat.
@@ -337,23 +345,13 @@ fn process_state(pid: libc::pid_t) -> Option<char> {
 #[cfg(target_os = "linux")]
 #[test]
 fn a_second_signal_ends_the_process_by_the_first() {
-    // SAFETY: sysconf has no preconditions.
-    let ticks_per_second = u64::try_from(unsafe { libc::sysconf(libc::_SC_CLK_TCK) }).unwrap();
     let dir = Scratch::new("interrupt", "second");
     let old = b"the previous map\n";
     std::fs::write(dir.path().join("map.json"), old).unwrap();
     let args = [LONG_SWEEP, &["--output", "map.json", "--force"]].concat();
     let mut child = beamsep(dir.path()).args(&args).spawn().unwrap();
     wait_for_temporary(&mut child, &dir);
-    let start = Instant::now();
-    while cpu_ticks(pid(&child)).unwrap() < ticks_per_second {
-        assert!(child.try_wait().unwrap().is_none(), "the sweep ended early");
-        assert!(
-            start.elapsed() < PATIENCE,
-            "no CPU time spent in {PATIENCE:?}"
-        );
-        std::thread::sleep(Duration::from_millis(10));
-    }
+    let start = wait_for_a_cpu_second(&mut child);
     send(pid(&child), libc::SIGSTOP);
     while process_state(pid(&child)) != Some('T') {
         assert!(start.elapsed() < PATIENCE, "not stopped in {PATIENCE:?}");
