@@ -367,9 +367,89 @@ pub fn static_midspan_deflection(
     }
 }
 
-/// The dynamic amplification factor: the largest |w(L/2, t)| of the run over the static midspan deflection under
-/// the whole train's weight at midspan, [`static_midspan_deflection`] of Σ_k (m_s + m_u)_k g (README
-/// "Design-code quantities").
+/// The static midspan deflection (m per N of load, magnitude) under a unit point load at `x` (m from the entry; 0
+/// off the beam). By Maxwell's reciprocity it is the deflection at `x` under a unit load at midspan, a piecewise
+/// cubic in closed form for each support (docs/model.md "Static deflection"); the tests check it against the static
+/// modal sum Σₙ ψₙ(L/2) ψₙ(x)/(ρAL ωₙ²).
+pub fn midspan_influence(supports: Supports, length: f64, flexural_rigidity: f64, x: f64) -> f64 {
+    if !(0.0..=length).contains(&x) {
+        return 0.0;
+    }
+    let (l, ei) = (length, flexural_rigidity);
+    // A cantilever clamped at the entry under a unit load at c: its deflection at x.
+    let cantilever = |x: f64, c: f64| {
+        if x <= c {
+            x * x * (3.0 * c - x) / (6.0 * ei)
+        } else {
+            c * c * (3.0 * x - c) / (6.0 * ei)
+        }
+    };
+    let a = x.min(l - x);
+    match supports {
+        Supports::PinnedPinned => a * (3.0 * l * l - 4.0 * a * a) / (48.0 * ei),
+        Supports::FixedFixed => a * a * (3.0 * l - 4.0 * a) / (48.0 * ei),
+        Supports::FixedFree => cantilever(x, 0.5 * l),
+        // The prop at L carries 5/16 of a midspan load: the cantilever's deflection under the load less the prop's.
+        Supports::FixedPinned => cantilever(x, 0.5 * l) - 5.0 / 16.0 * cantilever(x, l),
+    }
+}
+
+/// The largest static midspan deflection (m, magnitude) as a train of equal point loads `load` (N), `offsets` (m)
+/// behind its lead, crawls over the beam: the greatest over the lead's position s of
+/// Σ_k load · [`midspan_influence`](s − offset_k), the static response the dynamic one is compared with (EN 1991-2
+/// 6.4.6.5 compares the same quantity under the same train). One load on a symmetric beam takes it at midspan
+/// ([`static_midspan_deflection`]); a cantilever takes it with the load at its tip, a long train with several axles
+/// on the span. The positions are searched on a grid of L/256 and the best refined by golden section to 1e-12 L.
+pub fn static_midspan_deflection_of_train(
+    supports: Supports,
+    length: f64,
+    flexural_rigidity: f64,
+    load: f64,
+    offsets: &[f64],
+) -> f64 {
+    let at = |s: f64| -> f64 {
+        offsets
+            .iter()
+            .map(|o| midspan_influence(supports, length, flexural_rigidity, s - o))
+            .sum::<f64>()
+            * load
+    };
+    let last = offsets.iter().copied().fold(0.0, f64::max);
+    let h = length / 256.0;
+    let count = ((length + last) / h).ceil() as usize;
+    let (best, _) = (0..=count)
+        .map(|i| (i as f64 * h).min(length + last))
+        .map(|s| (s, at(s)))
+        .fold(
+            (0.0, f64::NEG_INFINITY),
+            |b, c| if c.1 > b.1 { c } else { b },
+        );
+    // Golden section on [best − h, best + h], where the grid's best lies within a step of the maximum.
+    let ratio = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut lo, mut hi) = (best - h, best + h);
+    let (mut x1, mut x2) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
+    let (mut f1, mut f2) = (at(x1), at(x2));
+    while hi - lo > 1e-12 * length {
+        if f1 < f2 {
+            lo = x1;
+            (x1, f1) = (x2, f2);
+            x2 = lo + ratio * (hi - lo);
+            f2 = at(x2);
+        } else {
+            hi = x2;
+            (x2, f2) = (x1, f1);
+            x1 = hi - ratio * (hi - lo);
+            f1 = at(x1);
+        }
+    }
+    [at(best), f1, f2]
+        .into_iter()
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The dynamic amplification factor: the largest |w(L/2, t)| of the run over the largest static midspan deflection
+/// under the same train crawling over the beam, [`static_midspan_deflection_of_train`] (README "Design-code
+/// quantities").
 pub fn dynamic_amplification(max_abs_midspan_deflection: f64, static_deflection: f64) -> f64 {
     max_abs_midspan_deflection / static_deflection
 }
@@ -559,6 +639,58 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    /// The influence line's closed forms against the static modal sum Σₙ ψₙ(L/2) ψₙ(x)/(ρAL ωₙ²) (an independent
+    /// solution of the same statics) at points on both halves, for every support; and the train's largest static
+    /// deflection for one load: at midspan on the symmetric beams, at the tip of the cantilever (5PL³/48EI), and for
+    /// the propped cantilever the largest of the modal sum on a grid of 20 001 positions.
+    #[test]
+    fn the_midspan_influence_line_matches_the_modal_sum() {
+        let count = 200;
+        for supports in Supports::ALL {
+            let shapes = ModeShapes::new(supports, L, count);
+            let omega = shapes.angular_frequencies(EI, RHO_A);
+            let mut mid = vec![0.0; count];
+            shapes.values(L / 2.0, &mut mid);
+            let mut psi = vec![0.0; count];
+            let mut modal = |x: f64| {
+                shapes.values(x, &mut psi);
+                mid.iter()
+                    .zip(&psi)
+                    .zip(&omega)
+                    .map(|((m, p), w)| m * p / (RHO_A * L * w * w))
+                    .sum::<f64>()
+            };
+            let scale = midspan_influence(supports, L, EI, L / 2.0);
+            for xi in [0.0, 0.1, 0.3, 0.5, 0.62, 0.77, 0.95, 1.0] {
+                let closed = midspan_influence(supports, L, EI, xi * L);
+                let sum = modal(xi * L);
+                assert!(
+                    (closed - sum).abs() < 1e-6 * scale,
+                    "{supports} at x/L {xi}: {closed} vs {sum}"
+                );
+            }
+            let one = static_midspan_deflection_of_train(supports, L, EI, 1000.0, &[0.0]);
+            let expected = match supports {
+                Supports::PinnedPinned | Supports::FixedFixed => {
+                    static_midspan_deflection(supports, L, EI, 1000.0)
+                }
+                Supports::FixedFree => 5.0 * 1000.0 * L.powi(3) / (48.0 * EI),
+                Supports::FixedPinned => {
+                    (0..=20_000)
+                        .map(|i| modal(i as f64 * L / 20_000.0))
+                        .fold(0.0, f64::max)
+                        * 1000.0
+                }
+            };
+            assert!(
+                (one / expected - 1.0).abs() < 1e-6,
+                "{supports}: {one} vs {expected}"
+            );
+            assert!(midspan_influence(supports, L, EI, -0.1) == 0.0);
+            assert!(midspan_influence(supports, L, EI, L + 0.1) == 0.0);
         }
     }
 

@@ -66,12 +66,15 @@ fn the_unfiltered_deck_acceleration_is_the_second_derivative_of_the_midspan_defl
     );
 }
 
-/// At a crawl the beam follows the load statically, so the largest midspan deflection is the static one under the
-/// load at midspan (PL³/48EI for the simply supported beam) and the dynamic amplification factor is 1; for a
-/// two-wheel train much shorter than the beam the static deflection is that of twice the load.
+/// At a crawl the beam follows the load statically, so the largest midspan deflection is the largest static one as
+/// the load crosses, and the dynamic amplification factor is 1, for every support: under one load at midspan on the
+/// symmetric beams (PL³/48EI, PL³/192EI), at the tip of the cantilever (5PL³/48EI), somewhere between for the propped
+/// cantilever. So too for a train: two loads 1 cm apart give twice one load's static deflection, and a train of eight
+/// loads 1.5 m apart, longer than the 4.5 m beam, has three on the span at a time (taking the whole train's weight at
+/// midspan instead, as beamsep did before, gave this train a DAF of 0.25).
 #[test]
 fn a_crawling_load_has_a_dynamic_amplification_of_one() {
-    for supports in [Supports::PinnedPinned, Supports::FixedFixed] {
+    for supports in Supports::ALL {
         let mut s = moving_force(0.5);
         s.beam.supports = supports;
         s.beam.modes = 6;
@@ -82,10 +85,18 @@ fn a_crawling_load_has_a_dynamic_amplification_of_one() {
         let l = s.beam.length;
         let p = (s.oscillator.sprung_mass + s.oscillator.unsprung_mass) * 9.81;
         let closed = match supports {
-            Supports::PinnedPinned => p * l.powi(3) / (48.0 * ei),
-            _ => p * l.powi(3) / (192.0 * ei),
+            Supports::PinnedPinned => Some(p * l.powi(3) / (48.0 * ei)),
+            Supports::FixedFixed => Some(p * l.powi(3) / (192.0 * ei)),
+            Supports::FixedFree => Some(5.0 * p * l.powi(3) / (48.0 * ei)),
+            Supports::FixedPinned => None,
         };
-        assert!((r.summary.static_w_midspan / closed - 1.0).abs() < 1e-12);
+        if let Some(closed) = closed {
+            assert!(
+                (r.summary.static_w_midspan / closed - 1.0).abs() < 1e-9,
+                "{supports:?}: {} vs {closed}",
+                r.summary.static_w_midspan
+            );
+        }
         // Six modes reproduce the static midspan deflection to about 1e-3 (the modal sum's tail, design.rs's tests);
         // the crawl (v = 0.14 m/s against 2 f₁ L = 39 m/s) adds a dynamic part of a few 1e-3 at most.
         assert!(
@@ -102,6 +113,18 @@ fn a_crawling_load_has_a_dynamic_amplification_of_one() {
     let mut one = moving_force(0.5);
     one.beam.modes = 6;
     let single = run(&one, 11);
-    assert!((r.summary.static_w_midspan / single.summary.static_w_midspan - 2.0).abs() < 1e-12);
+    assert!(
+        (r.summary.static_w_midspan / single.summary.static_w_midspan / 2.0 - 1.0).abs() < 1e-4
+    );
     assert!((r.summary.dynamic_amplification - 1.0).abs() < 2e-2);
+
+    let mut long = moving_force(0.5);
+    long.train.offsets = (0..8).map(|k| 1.5 * f64::from(k)).collect();
+    long.beam.modes = 6;
+    let r = run(&long, 11);
+    assert!(
+        (r.summary.dynamic_amplification - 1.0).abs() < 2e-2,
+        "DAF {}",
+        r.summary.dynamic_amplification
+    );
 }

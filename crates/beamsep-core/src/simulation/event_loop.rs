@@ -131,7 +131,7 @@ pub(super) struct Simulation<'m, 'o> {
     /// The largest |w| and filtered |a| over the whole beam at the series samples (m, m/s²).
     beam_w_max: f64,
     beam_a_max: f64,
-    /// The static midspan deflection under the whole train's weight at midspan (m), the DAF's denominator.
+    /// The largest static midspan deflection as the train crawls over the beam (m), the DAF's denominator.
     static_w_midspan: f64,
     /// Index of the next series sample and of the next modal snapshot to take.
     next_sample: usize,
@@ -263,11 +263,12 @@ impl<'m, 'o> Simulation<'m, 'o> {
             deck_forces: vec![0.0; wheels],
             beam_w_max: 0.0,
             beam_a_max: 0.0,
-            static_w_midspan: design::static_midspan_deflection(
+            static_w_midspan: design::static_midspan_deflection_of_train(
                 b.supports,
                 b.length,
                 b.flexural_rigidity,
-                model.static_load() * wheels as f64,
+                model.static_load(),
+                &scenario.train.offsets,
             ),
             next_sample: 0,
             next_snapshot: 0,

@@ -199,7 +199,7 @@ pub struct Summary {
     /// Hz, the cut-off of the deck-acceleration filter: `beam.accel_cutoff`, or the greater of 30 Hz, 1.5 f₁ and f₃.
     #[serde(deserialize_with = "null_as_nan")]
     pub accel_cutoff: f64,
-    /// m, the static midspan deflection under the whole train's weight at midspan.
+    /// m, the largest static midspan deflection as the same train crawls over the beam (the DAF's reference).
     #[serde(deserialize_with = "null_as_nan")]
     pub static_w_midspan: f64,
     /// max_abs_w_midspan / static_w_midspan.
