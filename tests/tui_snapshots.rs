@@ -24,7 +24,7 @@ use beamsep::view_section::{View, ViewName};
 use beamsep_core::modes::{ModeShapes, Supports};
 use beamsep_core::scenario::Scenario;
 use beamsep_core::simulation::{
-    Event, EventKind, Integrator, Interval, ModalSnapshots, Run, Series, Summary,
+    Event, EventKind, Integrator, Interval, ModalSnapshots, Run, Series, Summary, WheelSummary,
 };
 use beamsep_core::sweep::{SweepProgress, SweepRun};
 use beamsep_core::track::Profile;
@@ -83,7 +83,17 @@ fn synthetic_run(amplitude: f64, flight: (f64, f64), impulse: f64) -> Run {
         steps: 250,
         rhs_evaluations: 3250,
         integrator: Integrator::Dop853,
-        wheels: Vec::new(),
+        // The design-code quantities the events view lists: the paper's static 20.7 mm under 70 kg at midspan, a
+        // deck acceleration within both EN 1990 limits, a wheel that leaves the beam (unloading ratio 0).
+        static_w_midspan: 0.0207,
+        dynamic_amplification: amplitude / 0.0207,
+        accel_cutoff: 38.9,
+        max_abs_a_midspan: 2.8,
+        max_abs_a_beam: 3.1,
+        wheels: vec![WheelSummary {
+            unloading_ratio: Some(0.0),
+            ..WheelSummary::default()
+        }],
         ..Summary::default()
     };
     let at = |xi: f64| xi * T_END;

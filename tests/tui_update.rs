@@ -1970,3 +1970,55 @@ fn a_saved_sweep_fills_the_map_until_an_edit() {
         "{err}"
     );
 }
+
+/// The events view's design-code lines say the run's summary as the JSON has it (peak and least force, the least
+/// unloading ratio to two decimals, the DAF) and judge the largest deck acceleration on the beam against EN 1990
+/// Annex A2's 3.5 and 5 m/s²: the paper's light beam at 360 km/h is far over both, a heavy moving force at a crawl
+/// within both.
+#[test]
+fn the_events_view_judges_the_deck_acceleration_against_the_limits() {
+    use beamsep::tui::view::design_summary;
+    use beamsep_core::scenario::LoadModel;
+    let fast = simulate(&Scenario::default(), &RunOptions::default()).unwrap();
+    assert!(fast.summary.max_abs_a_beam > 5.0);
+    let [forces, deck] = design_summary(&fast);
+    // The numbers as shown (three significant digits) read back to the summary's.
+    let shown = |text: &str, after: &str| -> f64 {
+        let rest = &text[text.find(after).expect(after) + after.len()..];
+        let end = rest.find([' ', ',']).unwrap_or(rest.len());
+        rest[..end].parse().unwrap()
+    };
+    let peak = shown(&forces, "peak ") * 1e3; // kN
+    assert!(
+        (peak / fast.summary.max_contact_force - 1.0).abs() < 5e-3,
+        "{forces}"
+    );
+    assert!(forces.contains(" kN, least "), "{forces}");
+    assert!(
+        forces.ends_with("unloading 0"),
+        "a wheel that separates: {forces}"
+    );
+    let daf = shown(&deck, "DAF ");
+    assert!(
+        (daf / fast.summary.dynamic_amplification - 1.0).abs() < 5e-3,
+        "{deck}"
+    );
+    assert!(deck.ends_with(": over 3.5 and 5"), "{deck}");
+
+    let mut crawl = Scenario::default();
+    crawl.oscillator.model = LoadModel::MovingForce;
+    crawl.oscillator.speed_kmh = 5.0;
+    crawl.beam.damping_ratio = 0.02;
+    let slow = simulate(&crawl, &RunOptions::default()).unwrap();
+    assert!(
+        slow.summary.max_abs_a_beam < 3.5,
+        "{}",
+        slow.summary.max_abs_a_beam
+    );
+    let [forces, deck] = design_summary(&slow);
+    assert!(
+        forces.ends_with("unloading 1"),
+        "a force that never lightens: {forces}"
+    );
+    assert!(deck.ends_with(": within 3.5 and 5"), "{deck}");
+}

@@ -8,17 +8,20 @@ use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
 
+use beamsep_core::design::{
+    DECK_ACCELERATION_LIMIT_BALLASTED, DECK_ACCELERATION_LIMIT_DIRECT_FASTENING,
+};
 use beamsep_core::simulation::{Event, EventKind, Run, Series};
 
 use super::super::app::{App, WheelChoice};
 use super::chart;
-use super::number::{MISSING, position, quantity};
+use super::number::{MISSING, plain, position, quantity};
 use super::wheels;
 use super::{STALE_NOTE, Theme, dim_area, panel, wrap};
 
-/// Lines of the pane that are not rows of the table: its borders, the header lines (two at 80 columns) and the
-/// column titles.
-const CHROME_ROWS: u16 = 5;
+/// Lines of the pane that are not rows of the table: its borders, the design-code summary (two lines), the header
+/// lines (two at 80 columns) and the column titles.
+const CHROME_ROWS: u16 = 7;
 
 /// The rows of the table on screen in a terminal `height` rows tall (the tab bar, one status line and the hints
 /// besides): what a page key moves by.
@@ -133,6 +136,57 @@ fn cells(event: &Event, series: &Series, short: bool, train: bool) -> Vec<String
         .collect()
 }
 
+/// The design codes' quantities of a run, in two lines short enough for the pane at 80 columns: the contact force's
+/// extremes over all wheels and the least unloading ratio (to two decimals, as it is compared with limits); the
+/// dynamic amplification of the midspan deflection and the largest filtered deck acceleration on the beam, against
+/// EN 1990 Annex A2's recommended limits, 3.5 m/s² on ballasted track and 5 m/s² on direct-fastened track (README
+/// "Design-code quantities").
+pub fn design_summary(run: &Run) -> [String; 2] {
+    let s = &run.summary;
+    let unloading = s
+        .wheels
+        .iter()
+        .filter_map(|w| w.unloading_ratio)
+        .fold(f64::NAN, f64::min);
+    let forces = format!(
+        "peak {}, least {}, unloading {}",
+        quantity(s.max_contact_force, "N"),
+        quantity(s.min_contact_force, "N"),
+        two_decimals(unloading)
+    );
+    let (ballasted, direct) = (
+        DECK_ACCELERATION_LIMIT_BALLASTED,
+        DECK_ACCELERATION_LIMIT_DIRECT_FASTENING,
+    );
+    let a = s.max_abs_a_beam;
+    let verdict = if !a.is_finite() {
+        String::new()
+    } else if a > direct {
+        format!(": over {} and {}", plain(ballasted), plain(direct))
+    } else if a > ballasted {
+        format!(": over {}, within {}", plain(ballasted), plain(direct))
+    } else {
+        format!(": within {} and {}", plain(ballasted), plain(direct))
+    };
+    let deck = format!(
+        "DAF {}, deck {}{verdict}",
+        plain(s.dynamic_amplification),
+        quantity(a, "m/s²")
+    );
+    [forces, deck]
+}
+
+/// A ratio to two decimals, trailing zeros dropped, never `-0` (a separation's −2e-6, the event tolerance's worth of
+/// force past the root, reads 0).
+fn two_decimals(x: f64) -> String {
+    if !x.is_finite() {
+        return MISSING.to_string();
+    }
+    let rounded = (x * 100.0).round() / 100.0;
+    let text = format!("{:.2}", if rounded == 0.0 { 0.0 } else { rounded });
+    text.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
 pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let choice = app.wheel.describe(app.wheel_count());
     let title = if choice.is_empty() {
@@ -153,6 +207,12 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     if stale {
         header.push(Line::styled(STALE_NOTE, theme.warning()));
     }
+    header.extend(
+        design_summary(run)
+            .iter()
+            .flat_map(|line| wrap(line, inner.width.into()))
+            .map(Line::from),
+    );
     let events = listed(run, app.wheel);
     let count = events.len();
     let about = format!(
