@@ -178,7 +178,7 @@ pub struct Summary {
     /// N.
     #[serde(deserialize_with = "null_as_nan")]
     pub max_contact_force: f64,
-    /// N; below zero with the bilateral law (where a unilateral contact would have separated), and by at most the
+    /// N; below zero with the bilateral law (where a unilateral contact would have separated), and by about the
     /// force's rate times `solver.event_tolerance` at a located separation of a unilateral law.
     #[serde(deserialize_with = "null_as_nan")]
     pub min_contact_force: f64,
