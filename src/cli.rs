@@ -609,10 +609,6 @@ fn explore(args: TuiArgs) -> anyhow::Result<()> {
             saved_sweep,
         },
     )
-    .with_context(|| match &args.sweep {
-        Some(path) => format!("--sweep {}", path.display()),
-        None => "the explorer".into(),
-    })
 }
 
 /// A sweep saved as JSON (`--sweep FILE`), read and checked, with a warning when another version wrote it.
@@ -640,6 +636,8 @@ fn saved_sweep_scenario(
     scenario
         .validate()
         .with_context(|| format!("--sweep {}: its scenario", path.display()))?;
+    tui::update::check_saved_sweep(&scenario, &saved)
+        .map_err(|e| anyhow::anyhow!("--sweep {}: {e}", path.display()))?;
     let view = View {
         open: ViewName::Map,
         ..View::default()
@@ -906,11 +904,7 @@ fn render(args: RenderArgs) -> anyhow::Result<()> {
         args.height,
         MarkerSet::resolve(args.marker),
         saved,
-    )
-    .with_context(|| match &args.sweep {
-        Some(path) => format!("--sweep {}", path.display()),
-        None => "render".into(),
-    })?;
+    )?;
     let mut out = std::io::stdout().lock();
     out.write_all(frame.as_bytes())?;
     if !frame.ends_with('\n') {

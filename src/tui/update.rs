@@ -283,35 +283,13 @@ fn start_sweep(app: &mut App, inputs: Scenario) -> Command {
 }
 
 /// Shows a sweep saved as JSON (`beamsep tui --sweep FILE`) on the map as if it had just finished here, for the
-/// scenario it was run on: its inputs are the scenario's, so no sweep starts until an edit changes them. The saved
-/// sweep must be the scenario's `[sweep]` (its values and layers), which `beamsep sweep` records; a 2-D sweep has no
-/// map here.
+/// scenario it was run on: its inputs are the scenario's, so no sweep starts until an edit changes them. It must be
+/// the sweep [`check_saved_sweep`] accepts.
 pub fn show_saved_sweep(app: &mut App, saved: SavedSweep, source: &str) -> Result<(), String> {
-    if let Some(param2) = &saved.param2 {
-        return Err(format!(
-            "a 2-D sweep ({} and {param2}) has no map in the explorer: draw it with beamsep plot --sweep FILE \
-             --view sweep-map",
-            saved.param
-        ));
-    }
+    check_saved_sweep(&app.scenario, &saved)?;
     let inputs = sweep_inputs(&app.scenario);
     let labels = sweep_labels(&inputs);
     let values = inputs.sweep.values();
-    if saved.param != inputs.sweep.param
-        || saved.values != values
-        || saved.layers.len() != labels.len()
-    {
-        return Err(format!(
-            "its runs ({} values of {}, {} layer(s)) are not the sweep its scenario's [sweep] describes ({} values \
-             of {}, {} layer(s))",
-            saved.values.len(),
-            saved.param,
-            saved.layers.len(),
-            values.len(),
-            inputs.sweep.param,
-            labels.len()
-        ));
-    }
     let runs: Vec<Vec<Option<SweepRun>>> = saved
         .layers
         .into_iter()
@@ -336,6 +314,34 @@ pub fn show_saved_sweep(app: &mut App, saved: SavedSweep, source: &str) -> Resul
         source: Some(source.to_string()),
         ..SweepMap::default()
     };
+    Ok(())
+}
+
+/// Whether a saved sweep is the one the explorer's map draws for `scenario`: a 1-D sweep whose key, values and layers
+/// are those of the scenario's `[sweep]` (which `beamsep sweep` records); the command line checks it before the
+/// explorer opens.
+pub fn check_saved_sweep(scenario: &Scenario, saved: &SavedSweep) -> Result<(), String> {
+    if let Some(param2) = &saved.param2 {
+        return Err(format!(
+            "a 2-D sweep ({} and {param2}) has no map in the explorer: draw it with beamsep plot --sweep FILE \
+             --view sweep-map",
+            saved.param
+        ));
+    }
+    let inputs = sweep_inputs(scenario);
+    let layers = sweep_labels(&inputs).len();
+    let values = inputs.sweep.values();
+    if saved.param != inputs.sweep.param || saved.values != values || saved.layers.len() != layers {
+        return Err(format!(
+            "its runs ({} values of {}, {} layer(s)) are not the sweep its scenario's [sweep] describes ({} values \
+             of {}, {layers} layer(s))",
+            saved.values.len(),
+            saved.param,
+            saved.layers.len(),
+            values.len(),
+            inputs.sweep.param,
+        ));
+    }
     Ok(())
 }
 
