@@ -15,7 +15,7 @@ use beamsep_core::simulation::{Event, EventKind, Run, Series};
 
 use super::super::app::{App, WheelChoice};
 use super::chart;
-use super::number::{MISSING, plain, position, quantity};
+use super::number::{MISSING, plain, position, quantity, ratio};
 use super::wheels;
 use super::{STALE_NOTE, Theme, dim_area, panel, wrap};
 
@@ -152,7 +152,7 @@ pub fn design_summary(run: &Run) -> [String; 2] {
         "peak {}, least {}, unloading {}",
         quantity(s.max_contact_force, "N"),
         quantity(s.min_contact_force, "N"),
-        two_decimals(unloading)
+        ratio(unloading, 2)
     );
     let (ballasted, direct) = (
         DECK_ACCELERATION_LIMIT_BALLASTED,
@@ -174,17 +174,6 @@ pub fn design_summary(run: &Run) -> [String; 2] {
         quantity(a, "m/s²")
     );
     [forces, deck]
-}
-
-/// A ratio to two decimals, trailing zeros dropped, never `-0` (a separation's −2e-6, the event tolerance's worth of
-/// force past the root, reads 0).
-fn two_decimals(x: f64) -> String {
-    if !x.is_finite() {
-        return MISSING.to_string();
-    }
-    let rounded = (x * 100.0).round() / 100.0;
-    let text = format!("{:.2}", if rounded == 0.0 { 0.0 } else { rounded });
-    text.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {

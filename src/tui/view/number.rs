@@ -142,6 +142,12 @@ pub fn position(xi: f64, decimals: usize) -> String {
     write(xi, decimals, Scale::ONE, "")
 }
 
+/// A ratio with at most `decimals` decimals, trailing zeros dropped: "0.5", "1", never "-0" (an unloading ratio of
+/// −2e-6 reads 0).
+pub fn ratio(value: f64, decimals: usize) -> String {
+    trim_zeros(write(value, decimals, Scale::ONE, ""))
+}
+
 /// A share (0.25 for 25 %) as a whole percentage: "25%", never "-0%".
 pub fn percent(share: f64) -> String {
     let text = write(share * 100.0, 0, Scale::ONE, "");
