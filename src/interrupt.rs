@@ -7,8 +7,8 @@
 //!
 //! A thread waits for the signals ([`install`]). While the main thread runs a computation that checks the core's
 //! cancel flag ([`cancellable`]: a run, a sweep), the thread sets the flag and the command ends itself as soon as the
-//! computation returns, its progress bar cleared; anywhere else, or at a second signal, the thread ends the process
-//! itself. Both remove the temporary file first. One lock orders that against the rename of the temporary file into
+//! computation returns, its progress bar cleared; if it has not returned within [`CANCEL_GRACE`] (a loop that does not
+//! look at the flag), anywhere else, or at a second signal, the thread ends the process itself. Both remove the temporary file first. One lock orders that against the rename of the temporary file into
 //! place ([`Tracked::rename`]), so the target is either as it was or whole, and the message says which.
 //!
 //! The explorer ([`explorer`]) is the third case: in raw mode Ctrl-C is a key, so a signal comes from outside (`kill`,
@@ -94,10 +94,15 @@ pub fn install() -> std::io::Result<()> {
                     if !first || !(state.cancellable || state.explorer.is_some()) {
                         end(&mut state, signal);
                     }
-                    if state.explorer.is_some() {
-                        drop(state);
-                        end_after_grace(signal);
-                    }
+                    // The first signal during cancellable work or the explorer is left to the main thread, for a
+                    // bounded time: a loop that does not look at the flag (a parse, a search) is ended from here.
+                    let grace = if state.explorer.is_some() {
+                        EXPLORER_GRACE
+                    } else {
+                        CANCEL_GRACE
+                    };
+                    drop(state);
+                    end_after_grace(signal, grace);
                 }
             })?;
     }
@@ -183,15 +188,21 @@ impl Drop for Explorer {
     }
 }
 
-/// Gives the explorer's UI thread [`EXPLORER_GRACE`] to return (then `main` ends the process by `signal`), and ends
-/// it here if it has not. On a thread of its own, so that the signals' thread still ends the process at once at a
-/// second signal.
+/// How long cancellable work has, after the first signal, to see the cancel flag and return before the process
+/// ends without it. A run checks the flag every step and a sweep every run, so they return in milliseconds, their
+/// progress bar cleared; what runs longer is a loop that does not check it, and the command must still end within a
+/// second of the signal.
+pub const CANCEL_GRACE: Duration = Duration::from_millis(500);
+
+/// Gives the main thread (the explorer's UI thread, or a command in cancellable work) `grace` to return (then `main`
+/// ends the process by `signal`), and ends it here if it has not. On a thread of its own, so that the signals' thread
+/// still ends the process at once at a second signal.
 #[cfg(unix)]
-fn end_after_grace(signal: i32) {
+fn end_after_grace(signal: i32, grace: Duration) {
     let spawned = std::thread::Builder::new()
         .name("beamsep-grace".into())
         .spawn(move || {
-            std::thread::sleep(EXPLORER_GRACE);
+            std::thread::sleep(grace);
             end(&mut state(), signal);
         });
     if spawned.is_err() {
@@ -224,7 +235,13 @@ fn end(state: &mut State, signal: i32) -> ! {
             restore();
             say(&message);
         }),
-        None => say(&message),
+        None => {
+            // A progress bar the command had no time to clear is erased first, so the message starts its own line.
+            if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+                say_inline("\r\x1b[2K");
+            }
+            say(&message);
+        }
     }
     #[cfg(unix)]
     let _ = signal_hook::low_level::emulate_default_handler(signal);
@@ -235,6 +252,11 @@ fn end(state: &mut State, signal: i32) -> ! {
 fn say(message: &str) {
     use std::io::Write;
     let _ = writeln!(std::io::stderr(), "{message}");
+}
+
+fn say_inline(text: &str) {
+    use std::io::Write;
+    let _ = write!(std::io::stderr(), "{text}");
 }
 
 /// Runs `restore` on a thread of its own and waits for it at most [`RESTORE_GRACE`].
@@ -310,5 +332,87 @@ impl<T: AsRef<Path>> Drop for Tracked<T> {
             drop(file);
             state.temporary = None;
         }
+    }
+}
+
+#[cfg(all(test, unix))]
+mod tests {
+    use super::*;
+    use std::io::{BufRead, BufReader, Read};
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::{Command, Stdio};
+    use std::time::Instant;
+
+    /// Set in the process [`cancellable_work_that_never_looks_at_the_flag`] runs in.
+    const CHILD: &str = "BEAMSEP_INTERRUPT_TEST_CHILD";
+
+    /// The child process of [`the_first_signal_ends_work_that_never_looks_at_the_flag`]: cancellable work that spins
+    /// and never returns, as a parse or a search that does not check the cancel flag would.
+    #[test]
+    #[ignore = "the child of the_first_signal_ends_work_that_never_looks_at_the_flag, run by it in a process of its own"]
+    fn cancellable_work_that_never_looks_at_the_flag() {
+        if std::env::var_os(CHILD).is_none() {
+            return;
+        }
+        install().expect("signals watched");
+        let _ = cancellable(|_| -> Result<(), Interrupted> {
+            println!("working");
+            loop {
+                std::hint::spin_loop();
+            }
+        });
+    }
+
+    #[test]
+    fn the_first_signal_ends_work_that_never_looks_at_the_flag() {
+        let mut child = Command::new(std::env::current_exe().expect("the test binary"))
+            .args([
+                "--exact",
+                "interrupt::tests::cancellable_work_that_never_looks_at_the_flag",
+                "--ignored",
+                "--nocapture",
+                "--test-threads=1",
+            ])
+            .env(CHILD, "1")
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("the child starts");
+        let mut lines = BufReader::new(child.stdout.take().expect("piped")).lines();
+        assert!(
+            lines.any(|line| line.is_ok_and(|l| l.contains("working"))),
+            "the child never started its work"
+        );
+        let pid = libc::pid_t::try_from(child.id()).expect("a pid fits");
+        let sent = Instant::now();
+        // SAFETY: kill has no memory preconditions; the pid is our own child's.
+        assert_eq!(unsafe { libc::kill(pid, libc::SIGTERM) }, 0);
+        let status = loop {
+            if let Some(status) = child.try_wait().expect("wait") {
+                break status;
+            }
+            if sent.elapsed() > Duration::from_secs(60) {
+                let _ = child.kill();
+                panic!("the first SIGTERM did not end the work in a minute");
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        };
+        let took = sent.elapsed();
+        let mut stderr = String::new();
+        child
+            .stderr
+            .take()
+            .expect("piped")
+            .read_to_string(&mut stderr)
+            .expect("stderr");
+        assert_eq!(status.signal(), Some(libc::SIGTERM), "{status}: {stderr}");
+        assert!(stderr.contains("interrupted by SIGTERM"), "{stderr}");
+        // The grace is half a second; the bound is a second from the signal.
+        assert!(
+            took >= CANCEL_GRACE,
+            "ended after {took:?}, before its grace"
+        );
+        assert!(took < Duration::from_secs(1), "ended only after {took:?}");
     }
 }

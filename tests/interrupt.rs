@@ -91,12 +91,25 @@ fn wait_for_end(mut child: Child) -> (ExitStatus, String) {
     )
 }
 
-/// Starts `args` in `dir`, waits for its temporary file, sends `signal` and returns how it ended.
+/// How soon after the first signal a command ends, whatever loop it is in: a run or a sweep sees the cancel flag at
+/// its next step, any other loop is ended after `interrupt::CANCEL_GRACE` (half a second).
+const PROMPT: Duration = Duration::from_secs(1);
+
+/// Starts `args` in `dir`, waits for its temporary file, sends `signal` and returns how it ended; fails if it took
+/// longer than [`PROMPT`] to end.
 fn interrupt(dir: &Scratch, args: &[&str], signal: libc::c_int) -> (ExitStatus, String) {
     let mut child = beamsep(dir.path()).args(args).spawn().unwrap();
     wait_for_temporary(&mut child, dir);
+    let sent = Instant::now();
     send(pid(&child), signal);
-    wait_for_end(child)
+    let ended = wait_for_end(child);
+    let took = sent.elapsed();
+    assert!(
+        took < PROMPT,
+        "ended {took:?} after the signal, not within {PROMPT:?}; stderr: {}",
+        ended.1
+    );
+    ended
 }
 
 /// Ended by `signal` itself, as the shell's `$?` = 128 + its number shows.
@@ -161,6 +174,64 @@ fn ctrl_c_during_a_long_run_keeps_the_existing_output() {
     let (status, stderr) = interrupt(&dir, &args, libc::SIGINT);
     assert_ended_by(status, libc::SIGINT, &stderr);
     assert_kept(&dir, &stderr, "SIGINT", "run.csv", b"old\n");
+}
+
+/// A train whose last wheel is 10⁵ spans behind its lead (the most allowed): its static deflection is found at once
+/// (the search visits only positions with a wheel on the span), and its run, hours of beam time, stops at the signal.
+#[test]
+fn sigterm_during_the_run_of_the_longest_train_writes_nothing() {
+    let dir = Scratch::new("interrupt", "long-train");
+    let args = [
+        "run",
+        "--set",
+        "train.offsets=[0, 450000]",
+        "--output",
+        "run.json",
+    ];
+    let (status, stderr) = interrupt(&dir, &args, libc::SIGTERM);
+    assert_ended_by(status, libc::SIGTERM, &stderr);
+    assert_eq!(
+        stderr.trim_end(),
+        "interrupted by SIGTERM: nothing written to run.json"
+    );
+    assert!(dir.names().is_empty(), "{:?}", dir.names());
+}
+
+/// A track profile of a million rows (36 MB): the signal comes while it is read or, once read, while the run
+/// steps; either way the command ends within [`PROMPT`] and writes nothing.
+#[test]
+fn sigterm_while_a_large_track_profile_is_read_writes_nothing() {
+    use std::io::Write;
+    let dir = Scratch::new("interrupt", "large-track");
+    let rows = 1_000_000;
+    let mut csv = std::io::BufWriter::new(std::fs::File::create(dir.path().join("r.csv")).unwrap());
+    writeln!(csv, "x,r").unwrap();
+    for i in 0..=rows {
+        // x from -1 m to 9 m covers the default beam and the approach; r = 0.1 mm sin(x), far inside the limits.
+        let x = -1.0 + 10.0 * i as f64 / rows as f64;
+        writeln!(csv, "{x},{}", 1e-4 * x.sin()).unwrap();
+    }
+    csv.into_inner().unwrap().sync_all().unwrap();
+    let args = [
+        "run",
+        "--set",
+        "track.profile=file",
+        "--set",
+        "track.file=r.csv",
+        "--set",
+        "beam.modes=120",
+        "--set",
+        "oscillator.speed_kmh=8",
+        "--output",
+        "run.json",
+    ];
+    let (status, stderr) = interrupt(&dir, &args, libc::SIGTERM);
+    assert_ended_by(status, libc::SIGTERM, &stderr);
+    assert_eq!(
+        stderr.trim_end(),
+        "interrupted by SIGTERM: nothing written to run.json"
+    );
+    assert_eq!(dir.names(), ["r.csv"], "no temporary file left");
 }
 
 /// While a large output is being written (a million samples, about 160 MB of CSV, seconds of writing): the signal's

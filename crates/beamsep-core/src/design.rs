@@ -399,7 +399,8 @@ pub fn midspan_influence(supports: Supports, length: f64, flexural_rigidity: f64
 /// Σ_k load · [`midspan_influence`](s − offset_k), the static response the dynamic one is compared with (EN 1991-2
 /// 6.4.6.5 compares the same quantity under the same train). One load on a symmetric beam takes it at midspan
 /// ([`static_midspan_deflection`]); a cantilever takes it with the load at its tip, a long train with several axles
-/// on the span. The positions are searched on a grid of L/256 and the best refined by golden section to 1e-12 L.
+/// on the span. The positions are searched on a grid of L/256 where some load is on the beam (so a long train costs no
+/// more than its loads) and the best refined by golden section to 1e-12 L.
 pub fn static_midspan_deflection_of_train(
     supports: Supports,
     length: f64,
@@ -407,8 +408,12 @@ pub fn static_midspan_deflection_of_train(
     load: f64,
     offsets: &[f64],
 ) -> f64 {
+    // The offsets ascend (validated), so the wheels on the beam at s, those with s − offset in [0, L], are a run of
+    // them; the others add 0.
     let at = |s: f64| -> f64 {
-        offsets
+        let first = offsets.partition_point(|&o| o < s - length);
+        let end = offsets.partition_point(|&o| o <= s);
+        offsets[first..end.max(first)]
             .iter()
             .map(|o| midspan_influence(supports, length, flexural_rigidity, s - o))
             .sum::<f64>()
@@ -417,13 +422,23 @@ pub fn static_midspan_deflection_of_train(
     let last = offsets.iter().copied().fold(0.0, f64::max);
     let h = length / 256.0;
     let count = ((length + last) / h).ceil() as usize;
-    let (best, _) = (0..=count)
-        .map(|i| (i as f64 * h).min(length + last))
-        .map(|s| (s, at(s)))
-        .fold(
-            (0.0, f64::NEG_INFINITY),
-            |b, c| if c.1 > b.1 { c } else { b },
-        );
+    // The grid i·h, visited only where a wheel is on the beam (each wheel's L/h + 2 points): elsewhere the sum is 0,
+    // below the maximum, so the search costs the same for a long train as for a short one.
+    let mut best = (0.0, f64::NEG_INFINITY);
+    let mut next = 0;
+    for &o in offsets {
+        let from = ((o / h).floor() as usize).max(next);
+        let to = (((o + length) / h).ceil() as usize).min(count);
+        for i in from..=to {
+            let s = (i as f64 * h).min(length + last);
+            let value = at(s);
+            if value > best.1 {
+                best = (s, value);
+            }
+        }
+        next = next.max(to + 1);
+    }
+    let (best, _) = best;
     // Golden section on [best − h, best + h], where the grid's best lies within a step of the maximum.
     let ratio = 0.5 * (5f64.sqrt() - 1.0);
     let (mut lo, mut hi) = (best - h, best + h);
@@ -691,6 +706,36 @@ mod tests {
             );
             assert!(midspan_influence(supports, L, EI, -0.1) == 0.0);
             assert!(midspan_influence(supports, L, EI, L + 0.1) == 0.0);
+        }
+    }
+
+    /// Loads so far apart that one at most is on the span at a time: the train's largest static deflection is one
+    /// load's (no superposition), and finding it costs no more for loads 10⁵ spans apart than for loads 2 spans apart
+    /// (the search visits only the positions where a load is on the beam; a grid over the whole train's length would
+    /// take 2.6 × 10⁷ positions here).
+    #[test]
+    fn loads_one_span_apart_or_more_deflect_the_beam_as_one() {
+        for supports in Supports::ALL {
+            let one = static_midspan_deflection_of_train(supports, L, EI, 1000.0, &[0.0]);
+            for offsets in [
+                vec![0.0, 2.0 * L],
+                vec![0.0, 1.5 * L, 3.0 * L],
+                vec![0.0, 1e5 * L],
+                vec![0.0, 5e4 * L, 1e5 * L],
+            ] {
+                let train = static_midspan_deflection_of_train(supports, L, EI, 1000.0, &offsets);
+                assert!(
+                    (train / one - 1.0).abs() < 1e-12,
+                    "{supports} {offsets:?}: {train} vs {one}"
+                );
+            }
+            // Two loads a span apart, each at midspan of its own passage: still one load at a time but for the
+            // instant both stand on the supports, where they deflect nothing.
+            let two = static_midspan_deflection_of_train(supports, L, EI, 1000.0, &[0.0, L]);
+            assert!(
+                (two / one - 1.0).abs() < 1e-12,
+                "{supports}: {two} vs {one}"
+            );
         }
     }
 

@@ -572,4 +572,29 @@ mod tests {
         );
         assert_eq!(s, Scenario::default());
     }
+
+    /// A run lasts until the last wheel has crossed the beam: a wheel 10⁵ spans behind the lead is allowed, one
+    /// further is refused naming the offsets and the length (finite and ascending, `[0, 1e308]` ran for ever).
+    #[test]
+    fn a_train_longer_than_the_most_spans_is_refused() {
+        let mut s = Scenario::default();
+        let length = s.beam.length;
+        s.set("train.offsets", &format!("[0, {}]", 1e5 * length))
+            .expect("10⁵ spans are allowed");
+        for value in [
+            "[0, 1e308]".to_string(),
+            format!("[0, 1, {}]", 1.01e5 * length),
+        ] {
+            let err = Scenario::default()
+                .set("train.offsets", &value)
+                .unwrap_err();
+            let text = err.to_string();
+            assert!(
+                text.contains("train.offsets")
+                    && text.contains("beam.length")
+                    && text.contains("spans behind the lead, more than 100000"),
+                "{text}"
+            );
+        }
+    }
 }

@@ -43,6 +43,10 @@ fn check_offsets(key: &str, offsets: &[f64]) -> Result<(), ScenarioError> {
     Ok(())
 }
 
+/// How far behind the lead, in spans, the last wheel may be: the longest real train (about 750 m) on a 1 m span is
+/// 750 spans; a run lasts until the last wheel leaves, so an offset of 10⁸ spans would run for days.
+pub const MAX_TRAIN_SPANS: f64 = 1e5;
+
 /// The most values a sweep overlay may list.
 pub const MAX_OVERLAY_VALUES: usize = 8;
 
@@ -221,6 +225,20 @@ impl Scenario {
         let v = self.speed();
         let length = self.beam.length;
         let last = self.train.offsets.last().copied().unwrap_or(0.0);
+        if last > MAX_TRAIN_SPANS * length {
+            return Err(ScenarioError::conflict(
+                &[
+                    ("train.offsets", format!("[…, {}]", format_number(last))),
+                    ("beam.length", format_number(length)),
+                ],
+                format!(
+                    "the last wheel is {} spans behind the lead, more than {}: a run lasts until the last wheel \
+                     has crossed the beam",
+                    format_number(last / length),
+                    format_number(MAX_TRAIN_SPANS),
+                ),
+            ));
+        }
         if last > 0.0 && v * v + 2.0 * o.acceleration * length > 0.0 {
             let travel = length + last;
             if v * v + 2.0 * o.acceleration * travel <= 0.0 {
