@@ -398,3 +398,78 @@ fn a_train_series_too_large_for_memory_is_refused_with_its_size_and_the_most_sam
         );
     }
 }
+
+/// A wheel entering at a clamped end (w = w′ = 0 there) meets a surface moving no faster than the slab it leaves, so
+/// it enters in contact: under a rigid law whose bilateral force stays positive throughout, the run is the bilateral
+/// run (no separation, the same forces and deflections), on every support with a clamped entry and for one wheel and
+/// a train. The rates there differ by round-off (about 10⁻¹⁷ m/s), which an exact comparison took for a drop of the
+/// surface: a flight of 26 µs and an impact at the entry of the second wheel, under 600 N.
+#[test]
+fn a_wheel_entering_a_clamped_end_under_load_stays_in_contact() {
+    for supports in [
+        Supports::FixedFixed,
+        Supports::FixedPinned,
+        Supports::FixedFree,
+    ] {
+        for offsets in [vec![0.0], vec![0.0, 2.0], vec![0.0, 1.0, 2.5]] {
+            let mut s = Scenario::default();
+            s.beam.supports = supports;
+            s.beam.modes = 10;
+            s.beam.damping_ratio = 0.0;
+            s.oscillator.speed_kmh = 80.0;
+            s.solver.after_exit = 0.0;
+            s.train.offsets = offsets.clone();
+            let mut bilateral = s.clone();
+            bilateral.contact.law = ContactLaw::Bilateral;
+            let reference = run_with(&bilateral, 0, 0);
+            for law in [
+                ContactLaw::Plastic,
+                ContactLaw::VelocityMatching,
+                ContactLaw::Restitution,
+            ] {
+                let mut rigid = s.clone();
+                rigid.contact.law = law;
+                let run = run_with(&rigid, 0, 0);
+                let case = format!("{supports}, {law}, offsets {offsets:?}");
+                // No wheel leaves the beam at its entry, whatever happens later.
+                assert!(
+                    run.separations.iter().all(|i| i.xi_start > 0.0),
+                    "{case}: {:?}",
+                    run.separations
+                );
+                if reference.summary.min_contact_force > 0.0 {
+                    assert!(run.separations.is_empty(), "{case}: {:?}", run.separations);
+                    let (a, b) = (&run.summary, &reference.summary);
+                    for (name, x, y) in [
+                        ("min force", a.min_contact_force, b.min_contact_force),
+                        ("max force", a.max_contact_force, b.max_contact_force),
+                        ("max |w(L/2)|", a.max_abs_w_midspan, b.max_abs_w_midspan),
+                    ] {
+                        assert!((x / y - 1.0).abs() < 1e-9, "{case}: {name} {x} vs {y}");
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// At a pinned entry the beam's end turns (w′ ≠ 0 under the lead wheel's load), so the surface a trailing wheel meets
+/// drops at v·w′(0), centimetres a second at 80 km/h: that jump is real and still starts a flight at the entry.
+#[test]
+fn a_wheel_entering_a_pinned_end_behind_a_load_flies() {
+    let mut s = Scenario::default();
+    s.beam.modes = 10;
+    s.beam.damping_ratio = 0.0;
+    s.contact.law = ContactLaw::Plastic;
+    s.oscillator.speed_kmh = 80.0;
+    s.solver.after_exit = 0.0;
+    s.train.offsets = vec![0.0, 2.0];
+    let run = run_with(&s, 0, 0);
+    let entry = run
+        .events
+        .iter()
+        .find(|e| e.wheel == 1)
+        .expect("wheel 2 has events");
+    assert_eq!(entry.kind, EventKind::Separation);
+    assert_eq!(entry.xi, 0.0);
+}

@@ -91,6 +91,19 @@ fn vehicle_rate(model: &Model) -> f64 {
     }
 }
 
+/// The slope jump (dimensionless) below which a wheel entering the beam is taken to meet a surface as fast as the one
+/// it leaves: the rates are v·w′ at the end, and at a clamped end w′ = 0, where the modal sum leaves a round-off of
+/// about 10⁻¹⁷ m/s that a comparison with `==` took for a jump (a flight and an impact at an entry under load).
+const ENTRY_SLOPE_TOLERANCE: f64 = 1e-12;
+
+/// Whether the surface's rate jumps from `before` (the approach slab, or the wheel's own) to `after` (the beam's end)
+/// as a wheel moving at `speed` (m/s) enters: by more than [`ENTRY_SLOPE_TOLERANCE`] of its speed, or of the rates
+/// themselves where they are larger.
+fn rate_jumps(before: f64, after: f64, speed: f64) -> bool {
+    let scale = speed.abs().max(before.abs()).max(after.abs());
+    (after - before).abs() > ENTRY_SLOPE_TOLERANCE * scale
+}
+
 /// The most series samples at which the beam-wide maxima (`summary.max_abs_w_beam`, `max_abs_a_beam`) are looked
 /// for, evenly spread over the run; each looks over a grid of 4N + 1 points of the beam (README "Design-code
 /// quantities").
@@ -1083,7 +1096,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 }
                 self.dynamics.evaluate(t, y);
                 let s = self.dynamics.sums[k];
-                if s.w_dot == before {
+                if !rate_jumps(before, s.w_dot, m.velocity(t)) {
                     return;
                 }
                 y[l.u(k)] = s.w;
