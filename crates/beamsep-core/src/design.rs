@@ -36,6 +36,36 @@ pub fn natural_frequencies(
         .collect()
 }
 
+/// The relative tolerance within which a mode's frequency reaches the cut-off: the rule's cut-off is a mode's own
+/// frequency (f₃), computed apart from the model's, and the two may differ in the last bits.
+pub const CUTOFF_TOLERANCE: f64 = 1e-9;
+
+/// Whether a mode of `frequency_hz` reaches the cut-off `cutoff_hz` ([`CUTOFF_TOLERANCE`]).
+fn reaches(frequency_hz: f64, cutoff_hz: f64) -> bool {
+    frequency_hz >= cutoff_hz * (1.0 - CUTOFF_TOLERANCE)
+}
+
+/// The fewest modes (up to [`crate::schema::MAX_MODES`]) whose highest reaches the cut-off `cutoff_hz`, for the
+/// warning of a model that stops below it; `None` if even that many do not.
+pub fn modes_reaching_cutoff(
+    supports: Supports,
+    length: f64,
+    flexural_rigidity: f64,
+    mass_per_length: f64,
+    cutoff_hz: f64,
+) -> Option<usize> {
+    natural_frequencies(
+        supports,
+        length,
+        flexural_rigidity,
+        mass_per_length,
+        crate::schema::MAX_MODES,
+    )
+    .iter()
+    .position(|&f| reaches(f, cutoff_hz))
+    .map(|i| i + 1)
+}
+
 /// The cut-off frequency (Hz) of the deck acceleration: `requested` when it is > 0 (the key `beam.accel_cutoff`),
 /// else the code's rule, the greater of 30 Hz, 1.5 f₁ and f₃ (EN 1990 Annex A2, A2.4.4.2.1). f₁ and f₃ are the
 /// beam's own, whatever the number of modes N of the model.
@@ -74,7 +104,8 @@ pub struct DeckAcceleration {
     damping_ratio: f64,
     /// ρAL (kg), the modal mass.
     modal_mass: f64,
-    /// Whether the model has a mode above the cut-off, i.e. the filter, not the mode count, decides what is kept.
+    /// Whether the model's modes reach the cut-off (one above it, or the highest at it to [`CUTOFF_TOLERANCE`]), so
+    /// that the filter, not the mode count, decides what is kept.
     covers_cutoff: bool,
     /// Scratch for ψₙ at a wheel or grid point, one per kept mode.
     psi: Vec<f64>,
@@ -112,7 +143,10 @@ impl DeckAcceleration {
             midspan,
             damping_ratio,
             modal_mass: mass_per_length * shapes.length(),
-            covers_cutoff: kept < shapes.count(),
+            covers_cutoff: kept < shapes.count()
+                || omega
+                    .last()
+                    .is_some_and(|w| reaches(w / (2.0 * PI), cutoff_hz)),
             psi: vec![0.0; kept],
             modal_acceleration: vec![0.0; kept],
         }
@@ -127,8 +161,9 @@ impl DeckAcceleration {
         self.omega.len()
     }
 
-    /// False when every mode of the model lies below the cut-off: then the mode count N, not the cut-off, limits
-    /// the acceleration, and more modes would change it (worth a warning).
+    /// False when the model's highest mode lies below the cut-off (by more than [`CUTOFF_TOLERANCE`]): then the mode
+    /// count N, not the cut-off, limits the acceleration, and more modes would change it (worth a warning). A model
+    /// whose highest mode is the cut-off (the rule's f₃ with three modes) has every mode the filter sums.
     pub fn covers_cutoff(&self) -> bool {
         self.covers_cutoff
     }

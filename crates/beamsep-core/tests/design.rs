@@ -128,3 +128,47 @@ fn a_crawling_load_has_a_dynamic_amplification_of_one() {
         r.summary.dynamic_amplification
     );
 }
+
+/// The rule's cut-off on the paper's beam is its own f₃ (38.9 Hz): a model of three modes sums every mode the filter
+/// keeps, so it is not warned of; two modes stop at f₂ = 17.3 Hz and are, with the count that reaches the cut-off
+/// (fₙ = n² f₁ on a pinned span, so 3).
+#[test]
+fn the_cutoff_warning_comes_only_when_the_highest_mode_is_below_the_cutoff() {
+    let warned = |modes: usize| {
+        let mut s = Scenario::default();
+        s.beam.modes = modes;
+        run(&s, 2)
+            .warnings
+            .into_iter()
+            .find(|w| w.contains("deck-acceleration cut-off"))
+    };
+    assert_eq!(warned(3), None);
+    assert_eq!(warned(4), None);
+    let two = warned(2).expect("two modes are below the cut-off");
+    assert!(
+        two.starts_with(
+            "beam.modes = 2 reaches only 17.3 Hz, below the deck-acceleration cut-off 38.9 Hz"
+        ) && two.ends_with("; beam.modes = 3 reaches it"),
+        "{two}"
+    );
+    // A cantilever's rule gives the 30 Hz floor, between f₃ = 27.1 Hz and f₄ = 53.1 Hz ((β₄/β₁)² f₁, β₄L = 10.9955).
+    let mut s = Scenario::default();
+    s.beam.supports = Supports::FixedFree;
+    s.beam.modes = 3;
+    let three = run(&s, 2).warnings.join("\n");
+    assert!(three.contains("; beam.modes = 4 reaches it"), "{three}");
+}
+
+/// A wheel that never flew has spent 0 s in flight and taken no impulse: 0, not the −0 of an empty sum, which the
+/// JSON would write as -0.0.
+#[test]
+fn a_wheel_that_never_flew_has_zero_flight_time_and_impulse() {
+    let mut s = Scenario::default();
+    s.oscillator.speed_kmh = 100.0;
+    let r = run(&s, 2);
+    assert_eq!(r.summary.separation_count, 0);
+    for wheel in &r.summary.wheels {
+        assert!(wheel.time_in_flight == 0.0 && wheel.time_in_flight.is_sign_positive());
+        assert!(wheel.impulse_sum == 0.0 && wheel.impulse_sum.is_sign_positive());
+    }
+}

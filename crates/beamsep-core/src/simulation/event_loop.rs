@@ -215,9 +215,20 @@ impl<'m, 'o> Simulation<'m, 'o> {
             b.mass_per_length,
         );
         if !deck.covers_cutoff() {
+            let needed = design::modes_reaching_cutoff(
+                b.supports,
+                b.length,
+                b.flexural_rigidity,
+                b.mass_per_length,
+                cutoff,
+            )
+            .map_or_else(
+                || format!("not even {} modes reach it", crate::schema::MAX_MODES),
+                |n| format!("beam.modes = {n} reaches it"),
+            );
             warnings.push(format!(
                 "beam.modes = {} reaches only {:.1} Hz, below the deck-acceleration cut-off {cutoff:.1} Hz: the \
-                 filtered acceleration a_midspan sums every mode and may still change with more modes",
+                 filtered acceleration a_midspan sums every mode and may still change with more modes; {needed}",
                 layout.n,
                 omega.last().map_or(0.0, |w| w / (2.0 * std::f64::consts::PI)),
             ));
@@ -1432,12 +1443,14 @@ impl<'m, 'o> Simulation<'m, 'o> {
                     .iter()
                     .filter(|ev| ev.wheel == k && ev.kind != EventKind::HeldImpulse)
                     .filter_map(|ev| ev.impulse);
+                // Sums from +0, so that a wheel that never flew has 0, not the −0 of an empty f64 sum.
+                let total = |values: &mut dyn Iterator<Item = f64>| values.fold(0.0, |a, b| a + b);
                 WheelSummary {
                     max_contact_force: max,
                     min_contact_force: min,
                     unloading_ratio: min.map(|f| f / weight),
-                    time_in_flight: flights.clone().map(|s| s.t_end - s.t_start).sum(),
-                    impulse_sum: impulses.clone().sum(),
+                    time_in_flight: total(&mut flights.clone().map(|s| s.t_end - s.t_start)),
+                    impulse_sum: total(&mut impulses.clone()),
                     impulse_max: impulses.fold(0.0, f64::max),
                     separation_count: flights.count(),
                 }
