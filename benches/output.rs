@@ -1,5 +1,5 @@
-//! The whole process and its output (issue 9's target: `beamsep run`, the default scenario as JSON with 1001 samples,
-//! 1.5× faster than at the issue's filing, 2.7–3.6 ms then): the release binary spawned as a user runs it, its output
+//! The whole process and its output (`beamsep run`, the default scenario as JSON with 1001 samples; numbers in
+//! docs/performance.md, "The whole process"): the release binary spawned as a user runs it, its output
 //! thrown away, beside its start-up alone (`--version`) and the run without the series (`--samples 2`); and the JSON
 //! and CSV writers alone on a 1001-sample run, into a sink.
 //!

@@ -64,7 +64,7 @@ enum Command {
     /// Print the axle offsets of a standard train, for a preset's `train.offsets`.
     #[command(subcommand)]
     Train(TrainCommand),
-    /// Print a shell completion script (see README for where each shell reads it).
+    /// Print a shell completion script (see docs/guide.md for where each shell reads it).
     Completions(CompletionsArgs),
     /// Print the manual page (roff), e.g. `beamsep man > ~/.local/share/man/man1/beamsep.1`.
     Man,

@@ -2,6 +2,7 @@
 
 pub mod atomic_file;
 pub mod cli;
+pub mod docgen;
 pub mod interrupt;
 pub mod labels;
 pub mod plot;

@@ -300,8 +300,8 @@ fn run_json_has_the_documented_keys_and_one_value_per_sample() {
         );
     }
     assert!(doc["separations"].is_array() && doc["events"].is_array());
-    // The summary's keys in README's order ("`run` JSON"); the integrator's two are the last before the wheels, so
-    // that a script reading the keys in order finds the older ones where they were.
+    // The summary's keys in the user guide's order (docs/guide.md, "`run` JSON"); the integrator's two are the last
+    // before the wheels, so that a script reading the keys in order finds the older ones where they were.
     let summary: Vec<&str> = doc["summary"]
         .as_object()
         .expect("summary is an object")
@@ -508,9 +508,9 @@ fn convergence_text_ends_with_a_verdict() {
     assert!(text.contains("first_impulse"), "{text}");
 }
 
-/// Under `auto` the integrator may change with the mode count ("auto picks modal for hertz from 40 modes", README's
-/// key table): each row of the table, the JSON and the CSV names its own, and the run's CSV names it in its last
-/// comment (without closed-form flights: a Hertz contact's are integrated).
+/// Under `auto` the integrator may change with the mode count ("auto picks modal for hertz from 40 modes", the key
+/// table of docs/reference/keys.md): each row of the table, the JSON and the CSV names its own, and the run's CSV names
+/// it in its last comment (without closed-form flights: a Hertz contact's are integrated).
 #[test]
 fn convergence_and_run_csv_say_which_integrator_ran_at_each_mode_count() {
     let scratch = Scratch::new("cli", "convergence-integrator");

@@ -1,23 +1,20 @@
-//! The schema as users and tools see it: `beamsep keys` lists every preset key, README's key table is the one the
-//! schema generates, and the JSON Schema of the preset format accepts every built-in preset and refuses bad values,
-//! checked by an independent validator (`boon`).
+//! The schema as users and tools see it: `beamsep keys` lists every preset key, the key table of
+//! docs/reference/keys.md is the one the schema generates, and the JSON Schema of the preset format accepts every
+//! built-in preset and refuses bad values, checked by an independent validator (`boon`).
 //!
-//! After an intended change of the schema: `BEAMSEP_UPDATE_README=1 cargo test --test keys` rewrites README's table.
+//! After an intended change of the schema: `cargo run --example regenerate-docs` writes the table anew.
 
 mod common;
 
 use std::process::Command;
 
+use beamsep::docgen;
 use beamsep::presets;
 use beamsep_core::keys;
 
-const START: &str = "<!-- KEYS START: written by tests/keys.rs -->";
-const END: &str = "<!-- KEYS END -->";
-
 #[test]
-fn readme_key_table_matches_the_schema() {
-    let expected = format!("\n\n{}\n", keys::markdown_table());
-    common::readme_section_matches(START, END, &expected, "key table", "keys");
+fn key_table_matches_the_schema() {
+    common::doc_section_matches(&docgen::KEYS, &docgen::keys_table());
 }
 
 #[test]

@@ -582,21 +582,18 @@ fn the_events_table() {
     assert_snapshot!("events_160x48", render_text(&app, 160, 48));
 }
 
-/// README's table of the explorer's keys is the key table's, as the help shows it; after a change of the bindings
-/// `BEAMSEP_UPDATE_README=1 cargo test --test tui_snapshots` rewrites it (review the diff).
+/// The explorer's key table (docs/reference/explorer-keys.md) is the key table's, as the help shows it; after a change
+/// of the bindings `cargo run --example regenerate-docs` writes it anew (review the diff).
 #[test]
-fn readme_lists_the_keys_of_the_key_table() {
-    let table = beamsep::tui::view::readme_keys_table();
+fn the_explorer_key_reference_lists_the_keys_of_the_key_table() {
+    let table = beamsep::tui::view::keys_markdown_table();
     for binding in beamsep::tui::keys::BINDINGS {
         let keys = binding.keys_text(MarkerSet::Braille).replace('|', "\\|");
         assert!(table.contains(&keys), "{keys} is in the table");
     }
-    common::readme_section_matches(
-        "<!-- explorer-keys:start -->\n",
-        "<!-- explorer-keys:end -->",
-        &table,
-        "explorer key table",
-        "tui_snapshots",
+    common::doc_section_matches(
+        &beamsep::docgen::EXPLORER_KEYS,
+        &beamsep::docgen::explorer_keys_table(),
     );
 }
 

@@ -369,7 +369,7 @@ fn failed(job: &SolverJob, error: JobError) -> Message {
 }
 
 /// The status line names the integrator that took the run's steps, and follows it when an edit makes `auto` pick
-/// another ("auto picks modal for hertz from 40 modes", README's key table).
+/// another ("auto picks modal for hertz from 40 modes", the key table of docs/reference/keys.md).
 #[test]
 fn the_status_line_names_the_integrator_that_ran() {
     let mut scenario = Scenario::default();

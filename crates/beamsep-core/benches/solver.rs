@@ -1,13 +1,11 @@
-//! Solver speed (issue targets, on one core of a developer machine): the default scenario in under 200 µs per run,
-//! a 400-speed sweep from 100 to 400 km/h in under 0.2 s on two cores, cost per step linear in the mode count.
-//! Each bench runs with `solver.method = auto` (DOP853 in contact, the rigid laws' flights in closed form) and `dopri5`
-//! side by side, so that their ratio is measured in one run on one machine (issue 9's targets: 2.5× with the series,
-//! 1.7× for a sweep); the default scenario's also with `dop853` (DOP853 throughout), which isolates what the
-//! closed-form flight saves.
+//! Solver speed: the default scenario, a 400-speed sweep from 100 to 400 km/h on two cores, and the cost as the mode
+//! count grows. Each bench runs with `solver.method = auto` (DOP853 in contact, the rigid laws' flights in closed form)
+//! and `dopri5` side by side, so that their ratio is measured in one run on one machine; the default scenario's also
+//! with `dop853` (DOP853 throughout), which isolates what the closed-form flight saves.
 //! The Hertz benches compare the exact modal stepper with DOP853 at 10, 40 and 160 modes, and for a two-axle vehicle at
 //! 10, 40 and 80; the one-mass sprung vehicle (m_u = 0) and the moving force at 10, 20 and 30 modes; SDIRK4 against
 //! DOP853 at 5 km/h with 40 and 80 modes, and `auto` at 200. `tolerance_auto` and `tolerance_dopri5` time the default
-//! scenario at rtol 1e-5 to 1e-10 (the tolerance study in README "Speed").
+//! scenario at rtol 1e-5 to 1e-10 (the tolerance study). What these measure is in docs/performance.md.
 //!
 //! `cargo bench -p beamsep-core --bench solver`
 
@@ -64,8 +62,8 @@ fn default_scenario_with_series(method: SolverMethod) -> usize {
         .len()
 }
 
-/// The tolerance study (README "Speed"): the default scenario, events only, at rtol = 10⁻ᵏ and atol = rtol/100 (the
-/// defaults' ratio), auto and dopri5 at the same values.
+/// The tolerance study (docs/performance.md, "Tolerances"): the default scenario, events only, at rtol = 10⁻ᵏ and atol
+/// = rtol/100 (the defaults' ratio), auto and dopri5 at the same values.
 fn at_tolerance(method: SolverMethod, exponent: i32) -> usize {
     let mut scenario = with_method(method);
     scenario.solver.rtol = 10f64.powi(-exponent);

@@ -1,4 +1,4 @@
-//! The quantities bridge design codes check (README "Design-code quantities"): the deck acceleration filtered to
+//! The quantities bridge design codes check (docs/model.md "Design-code quantities"): the deck acceleration filtered to
 //! the modes below a cut-off frequency, the static midspan deflection that the dynamic amplification factor is taken
 //! against, the wheel unloading ratio, and the deck-acceleration limits.
 //!
@@ -448,8 +448,8 @@ pub fn static_midspan_deflection_of_train(
 }
 
 /// The dynamic amplification factor: the largest |w(L/2, t)| of the run over the largest static midspan deflection
-/// under the same train crawling over the beam, [`static_midspan_deflection_of_train`] (README "Design-code
-/// quantities").
+/// under the same train crawling over the beam, [`static_midspan_deflection_of_train`] (docs/model.md
+/// "Static deflection and the dynamic amplification factor").
 pub fn dynamic_amplification(max_abs_midspan_deflection: f64, static_deflection: f64) -> f64 {
     max_abs_midspan_deflection / static_deflection
 }

@@ -1,6 +1,6 @@
 //! The Eurocode high-speed load model HSLM-A (EN 1991-2 Annex E, Table E.1 and Fig. E.2): ten articulated
 //! "universal" trains, A1 to A10, that stand for the interoperable high-speed trains in the dynamic check of a
-//! railway bridge (README "Design-code quantities").
+//! railway bridge (docs/model.md "HSLM-A trains").
 //!
 //! Each train is a power car, an end coach, N intermediate coaches of length D, an end coach and a power car; the
 //! coaches share bogies (one bogie of axle spacing d at each coach joint), and every axle carries the same point

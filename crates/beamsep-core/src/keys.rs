@@ -1,5 +1,6 @@
 //! The schema in the forms people and tools read: `beamsep keys` (text and JSON rows), the JSON Schema of the preset
-//! format (for TOML editors), and README's key table. All are generated from [`crate::schema::KEYS`].
+//! format (for TOML editors), and the key table of docs/reference/keys.md. All are generated from
+//! [`crate::schema::KEYS`].
 //!
 //! The JSON Schema is built from our own table rather than derived from the serde types (e.g. with `schemars`): the
 //! types know the field types but not the ranges, choices of the swept key, units or descriptions, which live in the
@@ -272,7 +273,7 @@ pub fn keys_text() -> String {
     out
 }
 
-/// README's key table (Markdown), generated here and kept in sync by a test.
+/// The key table of docs/reference/keys.md (Markdown), generated here; `tests/keys.rs` keeps the document in step.
 pub fn markdown_table() -> String {
     let mut out = String::from(
         "| key | unit | kind | default | allowed | default sweep | description |\n|---|---|---|---|---|---|---|\n",

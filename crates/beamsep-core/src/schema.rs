@@ -1,6 +1,6 @@
 //! The parameter schema: every key a preset file may hold, with its label, unit, kind, default, valid range or
 //! choices, a one-line description and its default sweep range. Validation, the explorer's form, sweeps, `beamsep
-//! keys`, the JSON Schema of the preset format, README's key table and the tests' range oracle all read this table.
+//! keys`, the JSON Schema of the preset format, docs/reference/keys.md and the tests' range oracle all read this table.
 //!
 //! A new key is one entry here plus the code that uses it (its field in [`crate::scenario`] and one line in the
 //! scenario's field table).
@@ -1109,7 +1109,7 @@ mod tests {
                 );
             }
         }
-        // Each profile reads the keys its formula names (README "Track profiles").
+        // Each profile reads the keys its formula names (docs/guide.md "Track profiles").
         let read = |profile: &str| -> Vec<&str> {
             KEYS.iter()
                 .filter(|k| k.section() == "track")

@@ -1,6 +1,6 @@
-//! The design-code quantities of a run (README "Design-code quantities") against independent answers: the filtered
-//! deck acceleration against the second time derivative of the midspan deflection, the dynamic amplification factor
-//! against the static closed form at a crawling speed, and a train's static deflection against superposition.
+//! The design-code quantities of a run (docs/model.md "Design-code quantities") against independent answers: the
+//! filtered deck acceleration against the second time derivative of the midspan deflection, the dynamic amplification
+//! factor against the static closed form at a crawling speed, and a train's static deflection against superposition.
 
 use beamsep_core::modes::Supports;
 use beamsep_core::scenario::{LoadModel, Scenario};

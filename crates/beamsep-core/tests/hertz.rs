@@ -667,8 +667,8 @@ fn a_moving_force_on_the_modal_stepper_is_frybas_closed_form() {
     }
 }
 
-/// Where `auto` takes the modal stepper (benches/solver.rs, README "Speed"): the one-mass sprung oscillator and the
-/// moving force from 30 modes, a Hertz train from 60 (a single Hertz wheel from 40), DOP853 below. An `auto` run is
+/// Where `auto` takes the modal stepper (benches/solver.rs, docs/performance.md): the one-mass sprung oscillator and
+/// the moving force from 30 modes, a Hertz train from 60 (a single Hertz wheel from 40), DOP853 below. An `auto` run is
 /// the same run, step for step, as the method it picks.
 #[test]
 fn auto_picks_the_modal_stepper_where_it_is_faster() {

@@ -1,5 +1,5 @@
 //! Which integrator a run reports (`summary.integrator`, `summary.closed_form_flights`) against the documented rule of
-//! `solver.method = "auto"`, in the key table's words (README "Preset keys", `solver.method`):
+//! `solver.method = "auto"`, in the key table's words (docs/reference/keys.md, `solver.method`):
 //!
 //! > auto picks modal for hertz from 40 modes (60 for a train), for the one-mass sprung oscillator and the moving
 //! > force from 30, sdirk4 for a rigid contact where dop853 would take 80 000 steps at its stability cap (many modes

@@ -5,7 +5,7 @@
 //! this program produces for the same figures are pinned, as regression tests only, in `regression_pins.rs`.
 //!
 //! Where the program disagrees with the paper, the test asserts the part that holds and its comment says what does
-//! not (README, "The paper's claims, measured", lists the same).
+//! not (docs/validation.md, "The paper's claims, measured", lists the same).
 //!
 //! The runs use the figure presets (`presets/fig*.toml`, 20 modes). Sweeps here run on coarser grids than the
 //! presets' (5 km/h) to stay fast in debug builds, some at 10 modes where a claim is about the first separation,

@@ -1,4 +1,4 @@
-//! Property tests over the valid parameter space (README "Preset keys", generated from the schema).
+//! Property tests over the valid parameter space (docs/reference/keys.md, generated from the schema).
 //!
 //! Inside the space every run ends within its bounds (`solver.max_steps`, `solver.max_events`), complete or with a
 //! warning saying which bound acted, with finite numbers and events consistent with the sampled state: separation

@@ -5,8 +5,8 @@
 //!
 //! When a change is meant to move these numbers (a better integrator, a fixed bug, a different default), regenerate
 //! them deliberately: run the failing test, read the new value in its message, check that the move is explained by the
-//! change, and update the pin here together with README ("The paper's claims, measured") and the presets' comments
-//! that quote it.
+//! change, and update the pin here together with docs/validation.md ("The paper's claims, measured") and the presets'
+//! comments that quote it.
 //!
 //! Tolerances are those of the printed digits (x/L to 1e-4, other values to about 1e-3 relative), far above rounding
 //! noise between platforms and far below any change of the physics. The presets' full maps are pinned in the one
@@ -315,7 +315,7 @@ fn fig11_flights_and_overlap() {
     pin("overlap", overlap(&layers[0], &layers[1]), 0.9397, 1e-4);
 }
 
-/// The presets' full maps (Figs. 8–11 at 20 modes), as README quotes them.
+/// The presets' full maps (Figs. 8–11 at 20 modes), as docs/validation.md quotes them.
 #[test]
 #[ignore = "the presets' full sweeps: about 15 s in release, minutes in debug"]
 fn the_figures_full_maps_pins() {

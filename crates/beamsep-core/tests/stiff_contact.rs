@@ -61,9 +61,9 @@ fn assert_agree(label: &str, a: &Run, b: &Run, [dt, force, w]: [f64; 3]) {
 
 /// The default scenario (10 modes, 360 km/h) under each rigid law, and a two-axle vehicle (2.5 m), whose flights
 /// SDIRK4 integrates, at the default tolerances. Measured: event times within 2.4e-8 s, force extremes within 6.6e-7
-/// of the peak, least deflection within 4.9e-8 (DOPRI5 against DOP853: 3.6e-8 s, 5.9e-7, 2.8e-7). Before GMRES's
-/// breakdown test was made relative to the product's own size (it was relative to the right-hand side's, so it stopped
-/// early on a direction still worth 1e-5 of it), the two-axle vehicle's events were 7e-6 s off.
+/// of the peak, least deflection within 4.9e-8 (DOPRI5 against DOP853: 3.6e-8 s, 5.9e-7, 2.8e-7). It guards GMRES's
+/// breakdown test, which must be relative to the product's own size: relative to the right-hand side's it stops early
+/// on a direction still worth 1e-5 of it, and the two-axle vehicle's events come out 7e-6 s off.
 #[test]
 fn sdirk4_finds_the_events_and_extremes_dop853_finds() {
     let mut cases = Vec::new();
@@ -122,7 +122,7 @@ fn low_speed(modes: usize) -> Scenario {
 /// At 5 km/h the wheel never leaves the beam and the contact force stays near the weight; the highest modes follow
 /// the load quasi-statically, and the lower ones ring after the entry. At 40 modes SDIRK4 at rtol 1e-8 gives DOP853's
 /// peak and least force at rtol 1e-11 to 0.02 N, and at the default tolerances to 0.3 N (measured 0.13 and 0.14 N
-/// against DOPRI5 at rtol 1e-10; README "Validation").
+/// against DOPRI5 at rtol 1e-10; docs/validation.md).
 #[test]
 #[ignore = "release: about 10 s (cargo test --release --test stiff_contact -- --ignored)"]
 fn sdirk4_converges_to_dop853s_contact_force_at_low_speed() {
@@ -157,9 +157,9 @@ fn two_hundred_modes_at_5_kmh_take_sdirk4_and_agree_with_dop853_at_80() {
 
 /// A case the property test comparing SDIRK4 with DOPRI5 found (1 mode, bilateral, a 10 kg sprung mass on a damper of
 /// 1 896 N s/m, 393 km/h): the peak contact force, at the exit, converges to DOPRI5's at rtol 1e-11 as the tolerance
-/// tightens, within 1000 × rtol of itself (measured 4.7e-9, 5.4e-10, 5.2e-11 at rtol 1e-6, 1e-8, 1e-9). When GMRES stopped
-/// early (its breakdown test relative to the right-hand side's size) the error grew as the tolerance tightened: 4.6e-5
-/// at rtol 1e-9, 2.8e-4 at 1e-11.
+/// tightens, within 1000 × rtol of itself (measured 4.7e-9, 5.4e-10, 5.2e-11 at rtol 1e-6, 1e-8, 1e-9). A GMRES that
+/// stops early (its breakdown test relative to the right-hand side's size) fails it: its error grows as the tolerance
+/// tightens, 4.6e-5 at rtol 1e-9, 2.8e-4 at 1e-11.
 #[test]
 fn sdirk4_converges_on_a_fast_damped_suspension() {
     let mut s = Scenario::default();

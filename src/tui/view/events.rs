@@ -139,8 +139,8 @@ fn cells(event: &Event, series: &Series, short: bool, train: bool) -> Vec<String
 /// The design codes' quantities of a run, in two lines short enough for the pane at 80 columns: the contact force's
 /// extremes over all wheels and the least unloading ratio (to two decimals, as it is compared with limits); the
 /// dynamic amplification of the midspan deflection and the largest filtered deck acceleration on the beam, against
-/// EN 1990 Annex A2's recommended limits, 3.5 m/s² on ballasted track and 5 m/s² on direct-fastened track (README
-/// "Design-code quantities").
+/// EN 1990 Annex A2's recommended limits, 3.5 m/s² on ballasted track and 5 m/s² on direct-fastened track
+/// (docs/model.md "Limits").
 pub fn design_summary(run: &Run) -> [String; 2] {
     let s = &run.summary;
     let unloading = s

@@ -62,10 +62,10 @@ pub fn rows(context: Context, marker: MarkerSet) -> Vec<(String, &'static str)> 
     rows
 }
 
-/// README's table of the explorer's keys: a row per line of the help (a pair of keys shares one), section by
-/// section, keys named as the help names them on a UTF-8 terminal. `tests/tui_snapshots.rs` keeps README
-/// in step with it.
-pub fn readme_table() -> String {
+/// The explorer's keys as a Markdown table (docs/reference/explorer-keys.md): a row per line of the help (a pair of
+/// keys shares one), section by section, keys named as the help names them on a UTF-8 terminal.
+/// `tests/tui_snapshots.rs` keeps the document in step with it.
+pub fn markdown_table() -> String {
     let mut table = String::from("| where | keys | what they do |\n|---|---|---|\n");
     for (title, contexts) in SECTIONS {
         for context in contexts.iter() {

@@ -33,7 +33,7 @@ use super::glyphs::fold_to_ascii;
 pub use events::{
     design_summary, forces_around, listed as listed_events, rows_for_height as events_rows,
 };
-pub use help::{main_screen_contexts, readme_table as readme_keys_table, rows as help_rows};
+pub use help::{main_screen_contexts, markdown_table as keys_markdown_table, rows as help_rows};
 
 /// The legend's note over a chart or map drawn from results of an earlier form (after a cancelled or failed run).
 pub const STALE_NOTE: &str = "from the previous scenario (r runs it again)";

@@ -78,7 +78,8 @@ impl ContactLaw {
     }
 }
 
-/// Which Runge–Kutta pair integrates the smooth phases (README "The model": the integrator, and the accuracy table).
+/// Which integrator takes the smooth phases (docs/model.md, "The integrators, and what `auto` picks"; the accuracy
+/// table in docs/validation.md).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SolverMethod {
@@ -117,7 +118,7 @@ impl SolverMethod {
     }
 }
 
-/// How a sweep spaces its values from `from` to `to` (README "Command line", `--spacing`).
+/// How a sweep spaces its values from `from` to `to` (docs/reference/cli.md, `--spacing`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Spacing {
@@ -141,7 +142,7 @@ impl Spacing {
     }
 }
 
-/// The shape of the running surface, `track.profile` (README "Track profiles").
+/// The shape of the running surface, `track.profile` (docs/guide.md, "Track profiles").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum TrackProfile {

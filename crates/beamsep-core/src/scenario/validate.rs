@@ -47,7 +47,7 @@ fn check_offsets(key: &str, offsets: &[f64]) -> Result<(), ScenarioError> {
 pub const MAX_OVERLAY_VALUES: usize = 8;
 
 impl Scenario {
-    /// Checks every key against its range (README's key table) and the rules between keys. The first problem found
+    /// Checks every key against its range (docs/reference/keys.md) and the rules between keys. The first problem found
     /// is returned.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         // The ranges the model narrows come first, so that a value outside them names the model.

@@ -444,7 +444,7 @@ impl Model {
 
 /// Solves (I + μG) x = b for the wheels of `set` (indices into the wheels), G_jk = Ψ_j·Ψ_k with each wheel's Ψ a row
 /// of `psi` (N values a wheel): the contact forces of several wheels in rigid contact, or the impulses of a landing
-/// with others held (README "Trains"). `b` holds the right-hand sides in its first |set| entries and gets the
+/// with others held (docs/model.md "Trains"). `b` holds the right-hand sides in its first |set| entries and gets the
 /// solution. The matrix is symmetric positive definite (its eigenvalues are at least 1), so Cholesky; one matrix is
 /// kept a size, allocated at its first use. Returns false if the factorisation failed (a non-finite state).
 pub(super) fn solve_coupled(

@@ -48,27 +48,24 @@ const EXTREME_ITERATIONS: usize = 24;
 
 /// The largest h·ω_N a DOP853 step may take. Its stability region reaches |hω| ≈ 6 on the imaginary axis, but near
 /// that edge the error estimate no longer controls the highest modes, whose errors the contact force multiplies by
-/// ω²: at 5 km/h with 80 modes, uncapped steps gave a peak contact force of 13.5 kN and 62 spurious events. Capped at
-/// 4 (or 3, or 2) the peak is 695.3 N, as at 20 and 40 modes (DOPRI5 at its own edge gives 732 N there).
+/// ω² (spurious events and a wrong peak force at many modes and low speed). 4 keeps the step at two thirds of the
+/// edge, where accuracy rather than stability sets it (docs/performance.md, "The DOP853 step cap").
 const DOP853_MAX_H_OMEGA: f64 = 4.0;
 
 /// `auto` integrates a rigid contact with SDIRK4 instead of DOP853 when DOP853 would need at least this many steps at
-/// its cap h·ω_N = [`DOP853_MAX_H_OMEGA`] over the run. Measured on the default oscillator, rigid plastic
-/// (`beamsep run --samples 2`, user CPU, one run each, load average 1–2; README "Speed"): a SDIRK4 step costs about
-/// five DOP853 steps, and at 5 km/h SDIRK4 takes 23 775, 21 638, 19 982, 18 750 steps at 40, 60, 80, 100 modes (0.82,
-/// 1.09, 1.33, 1.58 s) where DOP853 takes 35 237, 79 282, 140 946, 220 228 (0.46, 1.46, 3.38, 6.34 s); at 100 km/h
-/// with 300 modes 18 960 steps (4.8 s) against 99 103 (9.8 s). At 360 km/h, where the landings ring every mode,
-/// SDIRK4 takes four times DOP853's steps (27 510 against 6 543 at 160 modes) and is six times slower, and the capped
-/// count stays far below this.
+/// its cap h·ω_N = [`DOP853_MAX_H_OMEGA`] over the run. A SDIRK4 step costs about five DOP853 steps, and its step
+/// follows the solution rather than ω_N, so it pays where DOP853 is held at its cap for a long run (many modes at low
+/// speed); the measured cross-over lies below this count (docs/performance.md, "Low speed and many modes: SDIRK4").
+/// Where the landings ring every mode (high speed) SDIRK4 takes more steps than DOP853, and the capped count stays far
+/// below this.
 const AUTO_SDIRK4_MIN_CAPPED_STEPS: f64 = 80_000.0;
 
 /// The largest h·Ω_N an SDIRK4 step may take, Ω_N = Nπv/L the rate at which the load's force on the highest mode
 /// turns as it crosses that mode's half-waves. The modes above the step's reach follow the load quasi-statically, and
 /// the contact force holds their sum Ψ(Ω²q) ≈ μΨΨᵀ f, so their small relative errors, which the state's tolerance does
-/// not see (qₙ is far below atol), reach the force; with stage order 1 they grow like (h·Ω_N)². Measured on EI =
-/// 10¹⁵ N m² (a nearly rigid beam, whose force must stay at the weight, 686.7 N), 10 modes, 360 km/h: least force
-/// 678.24 N uncapped (69 steps), 683.53 N at h·Ω_N ≤ 0.3, 686.35 N at 0.1, 686.61 N at 0.05 (631 steps), 686.67 N at
-/// 0.03; at 5 km/h with 200 modes the cap at 0.05 costs 3 % more steps (15 816 against 15 335), at 0.03 40 %.
+/// not see (qₙ is far below atol), reach the force; with stage order 1 they grow like (h·Ω_N)². 0.05 keeps a nearly
+/// rigid beam's force at the weight while costing little where the step is set by the solution (docs/model.md,
+/// "Integrating rigid contact at many modes").
 const SDIRK4_MAX_H_PASSAGE: f64 = 0.05;
 
 /// A bound on the vehicle's own rate (1/s): each mass on its spring and damper, √(k/m) + c/m (a bound on the modulus of
@@ -92,8 +89,8 @@ fn vehicle_rate(model: &Model) -> f64 {
 }
 
 /// The most series samples at which the beam-wide maxima (`summary.max_abs_w_beam`, `max_abs_a_beam`) are looked
-/// for, evenly spread over the run; each looks over a grid of 4N + 1 points of the beam (README "Design-code
-/// quantities").
+/// for, evenly spread over the run; each looks over a grid of 4N + 1 points of the beam (docs/model.md, "Where the
+/// maxima are").
 const BEAM_MAXIMA_SAMPLES: usize = 1001;
 
 /// The fewest integrator steps a traverse takes (the step is capped at 1/MIN_STEPS of the run's time).
@@ -121,7 +118,7 @@ pub(super) struct Simulation<'m, 'o> {
     method: SolverMethod,
     tolerances: Tolerances,
     psi_midspan: Vec<f64>,
-    /// The deck acceleration filtered to the modes below the cut-off (README "Design-code quantities").
+    /// The deck acceleration filtered to the modes below the cut-off (docs/model.md, "Deck acceleration").
     deck: DeckAcceleration,
     /// Scratch: each wheel's position (m) and the force it presses the beam with (N), 0 off the beam, for `deck`.
     deck_positions: Vec<f64>,
@@ -377,9 +374,9 @@ impl<'m, 'o> Simulation<'m, 'o> {
         }
     }
 
-    /// Whether `auto` takes SDIRK4: equations linear in the state (any law but Hertz, whose runs went to the modal
-    /// stepper or stay with DOP853; the weakly coupled loads from 30 modes went to the modal stepper before this) whose
-    /// run would take DOP853 at least [`AUTO_SDIRK4_MIN_CAPPED_STEPS`] steps at its stability cap.
+    /// Whether `auto` takes SDIRK4: equations linear in the state (any law but Hertz, whose runs go to the modal
+    /// stepper or stay with DOP853; the weakly coupled loads from their switch count have already gone to the modal
+    /// stepper) whose run would take DOP853 at least [`AUTO_SDIRK4_MIN_CAPPED_STEPS`] steps at its stability cap.
     fn stiff_in_contact(&self) -> bool {
         // The beam's modes only: SDIRK4's preconditioner is theirs, and a vehicle stiffer than the beam is DOP853's.
         let omega_max = self.model.omega_sq.last().map_or(0.0, |w2| w2.sqrt());
@@ -754,8 +751,8 @@ impl<'m, 'o> Simulation<'m, 'o> {
         self.dynamics.evaluate(t, y);
     }
 
-    /// The wheels of `landing` (in flight, gap closed) land at t by the contact law (docs/model.md "Landing laws",
-    /// README "Trains").
+    /// The wheels of `landing` (in flight, gap closed) land at t by the contact law (docs/model.md "Landing laws" and
+    /// "Trains").
     ///
     /// Velocity matching: each takes the beam's displacement and velocity, no impulse. Plastic and restitution: the
     /// impulses p of the landing wheels and of every wheel held in rigid contact solve (I + μG) p = b with
@@ -781,7 +778,8 @@ impl<'m, 'o> Simulation<'m, 'o> {
         }
     }
 
-    /// Stops the run at a landing whose releases would pass `solver.max_events` (README "Trains": the event bound).
+    /// Stops the run at a landing whose releases would pass `solver.max_events` (docs/model.md "Trains": the event
+    /// bound).
     fn stop_at_releases(&mut self, t: f64, landing: &[usize], released: usize) {
         let left = self.max_events.saturating_sub(self.phase_events);
         let why = format!(
@@ -927,7 +925,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
     }
 
     /// Applies a landing's impulses (landing wheels first, then the held ones) and records the landing wheels'
-    /// events, then each held wheel's impulse as a `held-impulse` event (README "Trains").
+    /// events, then each held wheel's impulse as a `held-impulse` event (docs/model.md "Trains").
     fn finish_landing(
         &mut self,
         t: f64,
@@ -1027,7 +1025,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
         }
     }
 
-    /// A wheel enters or leaves the beam at t (README "Trains", docs/model.md "The slabs").
+    /// A wheel enters or leaves the beam at t (docs/model.md "Trains" and "The slabs").
     ///
     /// Entry: the wheel comes off the approach slab onto the beam's end, where w = 0 but the beam may be sloped and
     /// moving: the surface's rate jumps by ẋw′(0) (the profile r is continuous across the entry). With a Hertz contact

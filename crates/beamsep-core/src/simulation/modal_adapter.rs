@@ -45,11 +45,11 @@ pub(super) struct ModalModel<'m> {
     rest: DVector<f64>,
 }
 
-/// The fewest modes at which `auto` picks the modal stepper over DOP853, per load (benches/solver.rs, README "Speed",
-/// fastest times in one bench run): a Hertz contact (360 km/h, k_H = 1e10) from 40 modes with one wheel (2.8× slower
-/// at 10, even at 40, 8× faster at 160) and from 60 with a train (a two-axle vehicle: 1.4× slower at 40, 2× faster at
-/// 80); the one-mass sprung oscillator (1.4×, 1.1× slower at 10, 20 modes, 1.3× faster at 30) and the moving force
-/// (1.2×, 1.1× slower at 10, 20, 1.08× faster at 30) from 30.
+/// The fewest modes at which `auto` picks the modal stepper over DOP853, per load: where the modal stepper, whose step
+/// follows the contact rather than ω_N, becomes the faster (benches/solver.rs; the measurements are in
+/// docs/performance.md, "Hertz contact and the other weakly coupled loads"). Below these counts DOP853's step is set by
+/// the tolerances anyway and its dense output is the cheaper; a train costs the modal stepper more a step (the forces
+/// of all its wheels are solved together), so it pays from more modes.
 const AUTO_MIN_MODES_HERTZ: usize = 40;
 const AUTO_MIN_MODES_HERTZ_TRAIN: usize = 60;
 const AUTO_MIN_MODES_WEAK: usize = 30;
