@@ -51,7 +51,7 @@ pub const MAX_TRAIN_SPANS: f64 = 1e5;
 pub const MAX_OVERLAY_VALUES: usize = 8;
 
 impl Scenario {
-    /// Checks every key against its range (README's key table) and the rules between keys. The first problem found
+    /// Checks every key against its range (docs/reference/keys.md) and the rules between keys. The first problem found
     /// is returned.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         // The ranges the model narrows come first, so that a value outside them names the model.
