@@ -20,6 +20,9 @@
 
 use nalgebra::DVector;
 
+use super::control::{
+    self, Control, EmbeddedPair, RatioForm, StepControl, Trial, all_finite, hairer_initial_step,
+};
 use super::{DenseOutput, IntegratorError, OdeSystem, Stats, Stepper, Tolerances};
 
 /// Stages of a step, with the three of the dense output: 12 for the step, the 13th is f at the new point (FSAL).
@@ -261,17 +264,22 @@ const D: [&[(usize, f64)]; 4] = [
     ],
 ];
 
-/// Safety factor on the optimal step (`dop853.f` default SAFE).
-const SAFETY: f64 = 0.9;
-/// Smallest allowed ratio h_new / h (`dop853.f` default FAC1).
-const FAC_MIN: f64 = 0.333;
-/// Largest allowed ratio h_new / h (`dop853.f` default FAC2).
-const FAC_MAX: f64 = 6.0;
-/// Exponent of the error in the step ratio: 1/8 for the order of the pair. `dop853.f` defaults to BETA = 0, no PI
-/// term: the stabilised control DOPRI5 needs at its edge of stability is not needed by this method's wider region.
+/// Exponent of the error in the step ratio: 1/8 for the order of the pair.
 const EXPONENT: f64 = 1.0 / 8.0;
 /// Weight of the 3rd-order estimate in Hairer's combined error (`dop853.f`: DENO = ERR + 0.01 ERR2).
 const THIRD_ORDER_WEIGHT: f64 = 0.01;
+
+/// `dop853.f`'s defaults: SAFE = 0.9, FAC1 = 0.333 and FAC2 = 6 bound h_new / h, and BETA = 0, no PI term: the
+/// stabilised control DOPRI5 needs at its edge of stability is not needed by this method's wider region.
+const CONTROL: Control = Control {
+    name: "Dop853",
+    safety: 0.9,
+    fac_min: 0.333,
+    fac_max: 6.0,
+    exponent: EXPONENT,
+    beta: 0.0,
+    ratio: RatioForm::Quotient,
+};
 
 /// DOP853: the 8(5,3) pair of Dormand & Prince with FSAL, Hairer's combined error estimate, his step-size control
 /// (safety 0.9, facmin 0.333, facmax 6, no PI term) and starting step, and the 7th-order dense output.
@@ -283,9 +291,7 @@ const THIRD_ORDER_WEIGHT: f64 = 0.01;
 /// event time, change the state and `reset` there. Integrates forward in time only.
 #[derive(Clone, Debug)]
 pub struct Dop853 {
-    tolerances: Tolerances,
-    max_step: f64,
-    t: f64,
+    control: StepControl,
     y: DVector<f64>,
     /// Stage derivatives k1…k13 of the current trial; between steps k1 = f(t, y), the k13 of the last accepted step.
     k: [DVector<f64>; STEP_STAGES + 1],
@@ -293,14 +299,7 @@ pub struct Dop853 {
     y_stage: DVector<f64>,
     /// The 8th-order solution of the current trial (the argument of stage 13).
     y_new: DVector<f64>,
-    /// Size of the next trial step; `None` until the first reset.
-    step_guess: Option<f64>,
-    /// Hairer's rule: right after a rejection the step must not grow, or the controller oscillates.
-    last_rejected: bool,
-    /// Whether t, y and f(t, y) at the last reset were finite; no step size can repair a bad start.
-    start_is_finite: bool,
     dense: Dop853Dense,
-    stats: Stats,
 }
 
 impl Dop853 {
@@ -314,24 +313,13 @@ impl Dop853 {
             dimension > 0,
             "Dop853 needs a state of at least one component"
         );
-        let Tolerances { rtol, atol } = tolerances;
-        assert!(
-            rtol.is_finite() && atol.is_finite() && rtol >= 0.0 && atol >= 0.0 && rtol + atol > 0.0,
-            "Dop853 tolerances must be finite, non-negative and not both zero (got rtol = {rtol}, atol = {atol})"
-        );
         Self {
-            tolerances,
-            max_step: f64::INFINITY,
-            t: 0.0,
+            control: StepControl::new(CONTROL, tolerances),
             y: DVector::zeros(dimension),
             k: std::array::from_fn(|_| DVector::zeros(dimension)),
             y_stage: DVector::zeros(dimension),
             y_new: DVector::zeros(dimension),
-            step_guess: None,
-            last_rejected: false,
-            start_is_finite: false,
             dense: Dop853Dense::new(dimension),
-            stats: Stats::default(),
         }
     }
 
@@ -341,25 +329,29 @@ impl Dop853 {
     /// # Panics
     /// If `max_step` is not positive.
     pub fn with_max_step(mut self, max_step: f64) -> Self {
-        assert!(
-            max_step > 0.0,
-            "the maximum step must be positive (got {max_step} s)"
-        );
-        self.max_step = max_step;
+        self.control.set_max_step(max_step);
         self
     }
 
     /// (Re)start at (t, y): evaluates f(t, y) (FSAL invalidated: needed after an event changes the state). Keeps the
     /// last step size as the next guess if there was one, else uses Hairer's initial step guess.
     pub fn reset<S: OdeSystem>(&mut self, system: &mut S, t: f64, y: &DVector<f64>) {
-        self.t = t;
         self.y.copy_from(y);
         system.rhs(t, &self.y, &mut self.k[0]);
-        self.stats.rhs_evaluations += 1;
-        self.start_is_finite = t.is_finite() && all_finite(&self.y) && all_finite(&self.k[0]);
-        self.last_rejected = false;
-        if !self.step_guess.is_some_and(|h| h.is_finite() && h > 0.0) {
-            self.step_guess = Some(self.initial_step_guess(system));
+        self.control.stats.rhs_evaluations += 1;
+        let start_is_finite = all_finite(&self.y) && all_finite(&self.k[0]);
+        if self.control.restart(t, start_is_finite) {
+            let (f0, rest) = self.k.split_at_mut(1);
+            let h = hairer_initial_step(
+                &mut self.control,
+                system,
+                8.0,
+                &self.y,
+                &f0[0],
+                &mut self.y_stage,
+                &mut rest[0],
+            );
+            self.control.set_step_guess(h);
         }
     }
 
@@ -377,73 +369,13 @@ impl Dop853 {
         system: &mut S,
         t_max: f64,
     ) -> Result<&mut Dop853Dense, IntegratorError> {
-        let mut h = self
-            .step_guess
-            .expect("Dop853::step needs Dop853::reset first, to set the initial state");
-        assert!(
-            t_max > self.t,
-            "Dop853::step integrates forward: t_max = {t_max} s must be after t = {} s",
-            self.t
-        );
-        if !self.start_is_finite {
-            return Err(IntegratorError::NonFinite { t: self.t });
-        }
-        let mut last_trial_finite = true;
-        loop {
-            h = h.min(self.max_step);
-            // dop853.f: the step is lost once 0.1 h no longer changes t in floating point.
-            if h.is_nan() || h <= 10.0 * f64::EPSILON * self.t.abs() {
-                self.step_guess = Some(h);
-                return Err(if last_trial_finite {
-                    IntegratorError::StepSizeUnderflow { t: self.t, h }
-                } else {
-                    IntegratorError::NonFinite { t: self.t }
-                });
-            }
-            let remaining = t_max - self.t;
-            let lands_on_t_max = remaining <= 1.01 * h && remaining <= self.max_step;
-            if lands_on_t_max {
-                h = remaining;
-            }
-
-            let (err, mut finite) = self.trial(system, h);
-            self.stats.rhs_evaluations += STEP_STAGES - 1;
-            let t_new = if lands_on_t_max { t_max } else { self.t + h };
-            if finite && err <= 1.0 {
-                // Stage 13, f at the new point: the interpolant's slope there and the next step's stage 1 (FSAL).
-                let (_, last) = self.k.split_at_mut(STEP_STAGES);
-                system.rhs(t_new, &self.y_new, &mut last[0]);
-                self.stats.rhs_evaluations += 1;
-                finite = all_finite(&last[0]);
-            }
-            // Optimal step ratio from the error (HNW I, Sect. II.4): h_new = h · SAFETY · err^(−1/8).
-            let error_factor = err.powf(EXPONENT);
-            if finite && err <= 1.0 {
-                let fac = (error_factor / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-                let mut h_new = h / fac;
-                if self.last_rejected {
-                    h_new = h_new.min(h);
-                }
-                self.last_rejected = false;
-                self.step_guess = Some(h_new);
-                self.stats.accepted += 1;
-                self.accept(t_new, h);
-                return Ok(&mut self.dense);
-            }
-            self.stats.rejected += 1;
-            self.last_rejected = true;
-            last_trial_finite = finite;
-            h = if finite {
-                h / (error_factor / SAFETY).min(1.0 / FAC_MIN)
-            } else {
-                h * FAC_MIN
-            };
-        }
+        control::step(self, system, t_max)?;
+        Ok(&mut self.dense)
     }
 
     /// Time of the current state (s).
     pub fn t(&self) -> f64 {
-        self.t
+        self.control.t()
     }
 
     /// Current state, at [`Dop853::t`].
@@ -454,9 +386,15 @@ impl Dop853 {
     /// Work done since [`Dop853::new`], the dense output's extra stages included.
     pub fn stats(&self) -> Stats {
         Stats {
-            rhs_evaluations: self.stats.rhs_evaluations + self.dense.extra_evaluations,
-            ..self.stats
+            rhs_evaluations: self.control.stats.rhs_evaluations + self.dense.extra_evaluations,
+            ..self.control.stats
         }
+    }
+}
+
+impl EmbeddedPair for Dop853 {
+    fn control(&mut self) -> &mut StepControl {
+        &mut self.control
     }
 
     /// Computes stages 2…12 of a step of size h from (t, y) into `k`, and the 8th-order solution into `y_new`.
@@ -466,15 +404,16 @@ impl Dop853 {
     /// each as a sum of squares scaled by atol + rtol · max(|y|, |y_new|):
     /// err = |h| · Σe5² / √(n (Σe5² + 0.01 Σe3²)). Where the step is large this is the 5th-order estimate; for small
     /// h the factor e5 / (0.1 e3) ~ h² makes it fall like h⁸, so that the step size follows the pair's order 8.
-    fn trial<S: OdeSystem>(&mut self, system: &mut S, h: f64) -> (f64, bool) {
+    fn trial<S: OdeSystem>(&mut self, system: &mut S, h: f64) -> Trial {
+        let t = self.control.t();
         for stage in 1..STEP_STAGES {
             let (known, unknown) = self.k.split_at_mut(stage);
             self.y_stage.copy_from(&self.y);
             add_stages(&mut self.y_stage, h, A[stage], known);
-            system.rhs(self.t + C[stage] * h, &self.y_stage, &mut unknown[0]);
+            system.rhs(t + C[stage] * h, &self.y_stage, &mut unknown[0]);
         }
+        self.control.stats.rhs_evaluations += STEP_STAGES - 1;
 
-        let Tolerances { rtol, atol } = self.tolerances;
         let [k1, _, _, _, _, k6, k7, k8, k9, k10, k11, k12, _] = &self.k;
         let (mut sum5, mut sum3) = (0.0, 0.0);
         let mut finite = true;
@@ -494,7 +433,7 @@ impl Dop853 {
             self.y_new[i] = self.y[i] + h * increment;
             let third = increment - BHH[0] * stages[0] - BHH[8] * stages[4] - BHH[11] * stages[7];
             let fifth = weighted(&ER);
-            let scale = atol + rtol * self.y[i].abs().max(self.y_new[i].abs());
+            let scale = self.control.scale(self.y[i], self.y_new[i]);
             sum5 += (fifth / scale).powi(2);
             sum3 += (third / scale).powi(2);
             finite &= self.y_new[i].is_finite();
@@ -502,7 +441,19 @@ impl Dop853 {
         let denominator = sum5 + THIRD_ORDER_WEIGHT * sum3;
         let denominator = if denominator > 0.0 { denominator } else { 1.0 };
         let err = h.abs() * sum5 / (self.y.len() as f64 * denominator).sqrt();
-        (err, finite && err.is_finite())
+        if finite && err.is_finite() {
+            Trial::Error(err)
+        } else {
+            Trial::NonFinite
+        }
+    }
+
+    /// Stage 13, f at the new point: the interpolant's slope there and the next step's stage 1 (FSAL).
+    fn complete<S: OdeSystem>(&mut self, system: &mut S, t_new: f64) -> bool {
+        let (_, last) = self.k.split_at_mut(STEP_STAGES);
+        system.rhs(t_new, &self.y_new, &mut last[0]);
+        self.control.stats.rhs_evaluations += 1;
+        all_finite(&last[0])
     }
 
     /// Moves the accepted step (t → t_new, stages in `k`, new state in `y_new`) into the dense output and makes the
@@ -515,49 +466,7 @@ impl Dop853 {
         std::mem::swap(&mut dense.y0, &mut self.y);
         std::mem::swap(&mut self.y, &mut self.y_new);
         self.k[0].copy_from(&dense.k[STEP_STAGES]);
-        dense.store(self.t, t_new, h, &self.y);
-        self.t = t_new;
-    }
-
-    /// Hairer's starting step for a method of order 8 (HNW I, Sect. II.4, "Starting Step Size"; `dop853.f`
-    /// HINIT): an explicit Euler step of a size set by ‖y‖ / ‖f‖ estimates the second derivative, and the step is
-    /// chosen so that h⁸ · max(‖f‖, ‖y''‖) = 0.01. Costs one evaluation of f; needs k1 = f(t, y).
-    fn initial_step_guess<S: OdeSystem>(&mut self, system: &mut S) -> f64 {
-        let Tolerances { rtol, atol } = self.tolerances;
-        let (mut norm_f_sq, mut norm_y_sq) = (0.0, 0.0);
-        for (&y, &f) in self.y.iter().zip(self.k[0].iter()) {
-            let scale = atol + rtol * y.abs();
-            norm_f_sq += (f / scale).powi(2);
-            norm_y_sq += (y / scale).powi(2);
-        }
-        let euler_step = if norm_f_sq <= 1e-10 || norm_y_sq <= 1e-10 {
-            1e-6
-        } else {
-            0.01 * (norm_y_sq / norm_f_sq).sqrt()
-        }
-        .min(self.max_step);
-
-        self.y_stage.copy_from(&self.y);
-        self.y_stage.axpy(euler_step, &self.k[0], 1.0);
-        let (f0, rest) = self.k.split_at_mut(1);
-        system.rhs(self.t + euler_step, &self.y_stage, &mut rest[0]);
-        self.stats.rhs_evaluations += 1;
-
-        let mut second_derivative_sq = 0.0;
-        for ((&y, &f0), &f1) in self.y.iter().zip(f0[0].iter()).zip(rest[0].iter()) {
-            let scale = atol + rtol * y.abs();
-            second_derivative_sq += ((f1 - f0) / scale).powi(2);
-        }
-        let second_derivative = second_derivative_sq.sqrt() / euler_step;
-        let largest = second_derivative.max(norm_f_sq.sqrt());
-        let from_derivatives = if largest <= 1e-15 {
-            (euler_step * 1e-3).max(1e-6)
-        } else {
-            (0.01 / largest).powf(EXPONENT)
-        };
-        (100.0 * euler_step)
-            .min(from_derivatives)
-            .min(self.max_step)
+        dense.store(self.control.t(), t_new, h, &self.y);
     }
 }
 
@@ -599,10 +508,6 @@ fn add_stages(out: &mut DVector<f64>, h: f64, row: &[(usize, f64)], k: &[DVector
             *o += c * x;
         }
     }
-}
-
-fn all_finite(v: &DVector<f64>) -> bool {
-    v.iter().all(|x| x.is_finite())
 }
 
 /// The dense output of one accepted DOP853 step on [t0, t1].

@@ -5,6 +5,9 @@
 
 use nalgebra::DVector;
 
+use super::control::{
+    self, Control, EmbeddedPair, RatioForm, StepControl, Trial, all_finite, hairer_initial_step,
+};
 use super::{DenseStep, IntegratorError, OdeSystem, Stats, Tolerances};
 
 /// Nodes c of the Dormand–Prince 5(4) pair (HNW I, Table II.5.2).
@@ -51,21 +54,22 @@ const E: [f64; 7] = [
     -1.0 / 40.0,
 ];
 
-/// Safety factor on the optimal step (`dopri5.f` default).
-const SAFETY: f64 = 0.9;
-/// Smallest allowed ratio h_new / h (`dopri5.f` FAC1).
-const FAC_MIN: f64 = 0.2;
-/// Largest allowed ratio h_new / h (`dopri5.f` FAC2).
-const FAC_MAX: f64 = 10.0;
-/// Weight of the previous error in the PI controller: Hairer's "stabilized step size control", which damps the
-/// step-size oscillation of explicit methods at the edge of stability (Hairer & Wanner, *Solving Ordinary
-/// Differential Equations II*, Sect. IV.2; `dopri5.f` BETA).
+/// Weight of the previous error in the PI term: Hairer's "stabilized step size control", which damps the step-size
+/// oscillation of explicit methods at the edge of stability (Hairer & Wanner, *Solving Ordinary Differential
+/// Equations II*, Sect. IV.2; `dopri5.f` BETA).
 const BETA: f64 = 0.04;
-/// Exponent of the current error: 1/5 for the pair's order, less the part taken by the PI term (`dopri5.f` EXPO1).
-const EXPO1: f64 = 0.2 - 0.75 * BETA;
-/// Floor on the remembered error, so that one nearly exact step does not make the next grow without bound
-/// (`dopri5.f` FACOLD); also its value at a (re)start, where there is no history.
-const ERR_OLD_FLOOR: f64 = 1.0e-4;
+
+/// `dopri5.f`'s defaults: safety 0.9, FAC1 = 0.2 and FAC2 = 10 bound h_new / h, and the exponent of the current error
+/// (EXPO1) is 1/5 for the pair's order less the part taken by the PI term.
+const CONTROL: Control = Control {
+    name: "Dopri5",
+    safety: 0.9,
+    fac_min: 0.2,
+    fac_max: 10.0,
+    exponent: 0.2 - 0.75 * BETA,
+    beta: BETA,
+    ratio: RatioForm::Quotient,
+};
 
 /// Dormand–Prince 5(4) with FSAL, PI step-size control (Hairer's DOPRI5 defaults: safety 0.9, facmin 0.2, facmax 10,
 /// beta 0.04), Hairer's initial step guess, and the 4th-order continuous extension (dense output) of Hairer–Wanner.
@@ -74,9 +78,7 @@ const ERR_OLD_FLOOR: f64 = 1.0e-4;
 /// cut the step at the event time, change the state and `reset` there.
 #[derive(Clone, Debug)]
 pub struct Dopri5 {
-    tolerances: Tolerances,
-    max_step: f64,
-    t: f64,
+    control: StepControl,
     y: DVector<f64>,
     /// Stage derivatives k1…k7 of the current trial; between steps k1 = f(t, y), the k7 of the last accepted step.
     k: [DVector<f64>; 7],
@@ -84,16 +86,7 @@ pub struct Dopri5 {
     y_stage: DVector<f64>,
     /// The 5th-order solution of the current trial (the argument of stage 7).
     y_new: DVector<f64>,
-    /// Size of the next trial step; `None` until the first reset.
-    step_guess: Option<f64>,
-    /// Error norm of the last accepted step, the memory of the PI controller.
-    err_old: f64,
-    /// Hairer's rule: right after a rejection the step must not grow, or the controller oscillates.
-    last_rejected: bool,
-    /// Whether t, y and f(t, y) at the last reset were finite; no step size can repair a bad start.
-    start_is_finite: bool,
     dense: DenseStep,
-    stats: Stats,
 }
 
 impl Dopri5 {
@@ -107,25 +100,13 @@ impl Dopri5 {
             dimension > 0,
             "Dopri5 needs a state of at least one component"
         );
-        let Tolerances { rtol, atol } = tolerances;
-        assert!(
-            rtol.is_finite() && atol.is_finite() && rtol >= 0.0 && atol >= 0.0 && rtol + atol > 0.0,
-            "Dopri5 tolerances must be finite, non-negative and not both zero (got rtol = {rtol}, atol = {atol})"
-        );
         Self {
-            tolerances,
-            max_step: f64::INFINITY,
-            t: 0.0,
+            control: StepControl::new(CONTROL, tolerances),
             y: DVector::zeros(dimension),
             k: std::array::from_fn(|_| DVector::zeros(dimension)),
             y_stage: DVector::zeros(dimension),
             y_new: DVector::zeros(dimension),
-            step_guess: None,
-            err_old: ERR_OLD_FLOOR,
-            last_rejected: false,
-            start_is_finite: false,
             dense: DenseStep::new(dimension),
-            stats: Stats::default(),
         }
     }
 
@@ -135,11 +116,7 @@ impl Dopri5 {
     /// # Panics
     /// If `max_step` is not positive.
     pub fn with_max_step(mut self, max_step: f64) -> Self {
-        assert!(
-            max_step > 0.0,
-            "the maximum step must be positive (got {max_step} s)"
-        );
-        self.max_step = max_step;
+        self.control.set_max_step(max_step);
         self
     }
 
@@ -148,15 +125,22 @@ impl Dopri5 {
     ///
     /// The controller's error memory is cleared, since it described the trajectory before the jump.
     pub fn reset<S: OdeSystem>(&mut self, system: &mut S, t: f64, y: &DVector<f64>) {
-        self.t = t;
         self.y.copy_from(y);
         system.rhs(t, &self.y, &mut self.k[0]);
-        self.stats.rhs_evaluations += 1;
-        self.start_is_finite = t.is_finite() && all_finite(&self.y) && all_finite(&self.k[0]);
-        self.err_old = ERR_OLD_FLOOR;
-        self.last_rejected = false;
-        if !self.step_guess.is_some_and(|h| h.is_finite() && h > 0.0) {
-            self.step_guess = Some(self.initial_step_guess(system));
+        self.control.stats.rhs_evaluations += 1;
+        let start_is_finite = all_finite(&self.y) && all_finite(&self.k[0]);
+        if self.control.restart(t, start_is_finite) {
+            let (f0, rest) = self.k.split_at_mut(1);
+            let h = hairer_initial_step(
+                &mut self.control,
+                system,
+                5.0,
+                &self.y,
+                &f0[0],
+                &mut self.y_stage,
+                &mut rest[0],
+            );
+            self.control.set_step_guess(h);
         }
     }
 
@@ -174,76 +158,13 @@ impl Dopri5 {
         system: &mut S,
         t_max: f64,
     ) -> Result<&DenseStep, IntegratorError> {
-        let mut h = self
-            .step_guess
-            .expect("Dopri5::step needs Dopri5::reset first, to set the initial state");
-        assert!(
-            t_max > self.t,
-            "Dopri5::step integrates forward: t_max = {t_max} s must be after t = {} s",
-            self.t
-        );
-        if !self.start_is_finite {
-            return Err(IntegratorError::NonFinite { t: self.t });
-        }
-        let mut last_trial_finite = true;
-        loop {
-            h = h.min(self.max_step);
-            // dopri5.f: the step is lost once 0.1 h no longer changes t in floating point.
-            if h.is_nan() || h <= 10.0 * f64::EPSILON * self.t.abs() {
-                self.step_guess = Some(h);
-                return Err(if last_trial_finite {
-                    IntegratorError::StepSizeUnderflow { t: self.t, h }
-                } else {
-                    IntegratorError::NonFinite { t: self.t }
-                });
-            }
-            // dopri5.f: take the rest when it is within 1 % of a step, rather than leave a sliver for later.
-            let remaining = t_max - self.t;
-            let lands_on_t_max = remaining <= 1.01 * h && remaining <= self.max_step;
-            if lands_on_t_max {
-                h = remaining;
-            }
-
-            let (err, finite) = self.trial(system, h);
-            self.stats.rhs_evaluations += 6;
-            // Optimal step ratio from the error alone (HNW I, Sect. II.4), with the exponent lowered for the PI term.
-            let fac11 = err.powf(EXPO1);
-            if finite && err <= 1.0 {
-                // PI controller (`dopri5.f`): fac is h / h_new, kept in [1 / FAC_MAX, 1 / FAC_MIN].
-                let fac =
-                    (fac11 / self.err_old.powf(BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-                let mut h_new = h / fac;
-                if self.last_rejected {
-                    h_new = h_new.min(h);
-                }
-                self.err_old = err.max(ERR_OLD_FLOOR);
-                self.last_rejected = false;
-                self.step_guess = Some(h_new);
-                self.stats.accepted += 1;
-
-                let t_new = if lands_on_t_max { t_max } else { self.t + h };
-                self.dense
-                    .store(self.t, t_new, h, &self.y, &self.y_new, &self.k);
-                std::mem::swap(&mut self.y, &mut self.y_new);
-                // FSAL: f(t_new, y_new) was stage 7 and is stage 1 of the next step.
-                self.k.swap(0, 6);
-                self.t = t_new;
-                return Ok(&self.dense);
-            }
-            self.stats.rejected += 1;
-            self.last_rejected = true;
-            last_trial_finite = finite;
-            h = if finite {
-                h / (fac11 / SAFETY).min(1.0 / FAC_MIN)
-            } else {
-                h * FAC_MIN
-            };
-        }
+        control::step(self, system, t_max)?;
+        Ok(&self.dense)
     }
 
     /// Time of the current state (s).
     pub fn t(&self) -> f64 {
-        self.t
+        self.control.t()
     }
 
     /// Current state, at [`Dopri5::t`].
@@ -253,13 +174,19 @@ impl Dopri5 {
 
     /// Work done since [`Dopri5::new`].
     pub fn stats(&self) -> Stats {
-        self.stats
+        self.control.stats
+    }
+}
+
+impl EmbeddedPair for Dopri5 {
+    fn control(&mut self) -> &mut StepControl {
+        &mut self.control
     }
 
-    /// Computes stages 2…7 of a step of size h from (t, y) into `k`, and the 5th-order solution into `y_new`.
-    /// Returns the weighted RMS norm of the local error estimate (HNW I, Sect. II.4) and whether the new state
-    /// and the error estimate are finite.
-    fn trial<S: OdeSystem>(&mut self, system: &mut S, h: f64) -> (f64, bool) {
+    /// Computes stages 2…7 of a step of size h from (t, y) into `k`, and the 5th-order solution into `y_new`, with
+    /// the weighted RMS norm of the local error estimate (HNW I, Sect. II.4).
+    fn trial<S: OdeSystem>(&mut self, system: &mut S, h: f64) -> Trial {
+        let t = self.control.t();
         for stage in 1..7 {
             let (known, unknown) = self.k.split_at_mut(stage);
             let argument = if stage == 6 {
@@ -273,10 +200,10 @@ impl Dopri5 {
                     argument.axpy(h * a, k, 1.0);
                 }
             }
-            system.rhs(self.t + C[stage] * h, argument, &mut unknown[0]);
+            system.rhs(t + C[stage] * h, argument, &mut unknown[0]);
         }
+        self.control.stats.rhs_evaluations += 6;
 
-        let Tolerances { rtol, atol } = self.tolerances;
         let [k1, _, k3, k4, k5, k6, k7] = &self.k;
         let mut sum = 0.0;
         let mut finite = true;
@@ -288,59 +215,32 @@ impl Dopri5 {
                     + E[4] * k5[i]
                     + E[5] * k6[i]
                     + E[6] * k7[i]);
-            let scale = atol + rtol * self.y[i].abs().max(self.y_new[i].abs());
+            let scale = self.control.scale(self.y[i], self.y_new[i]);
             sum += (local_error / scale).powi(2);
             finite &= self.y_new[i].is_finite();
         }
         let err = (sum / self.y.len() as f64).sqrt();
-        (err, finite && err.is_finite())
+        if finite && err.is_finite() {
+            Trial::Error(err)
+        } else {
+            Trial::NonFinite
+        }
     }
 
-    /// Hairer's starting step (HNW I, Sect. II.4, "Starting Step Size"; `dopri5.f` HINIT): an explicit Euler step
-    /// of a size set by ‖y‖ / ‖f‖ estimates the second derivative, and the step is chosen so that
-    /// h⁵ · max(‖f‖, ‖y''‖) = 0.01. Costs one evaluation of f; needs k1 = f(t, y).
-    fn initial_step_guess<S: OdeSystem>(&mut self, system: &mut S) -> f64 {
-        let Tolerances { rtol, atol } = self.tolerances;
-        let (mut norm_f_sq, mut norm_y_sq) = (0.0, 0.0);
-        for (&y, &f) in self.y.iter().zip(self.k[0].iter()) {
-            let scale = atol + rtol * y.abs();
-            norm_f_sq += (f / scale).powi(2);
-            norm_y_sq += (y / scale).powi(2);
-        }
-        let euler_step = if norm_f_sq <= 1e-10 || norm_y_sq <= 1e-10 {
-            1e-6
-        } else {
-            0.01 * (norm_y_sq / norm_f_sq).sqrt()
-        }
-        .min(self.max_step);
+    /// Stage 7 was f at the new point already.
+    fn complete<S: OdeSystem>(&mut self, _system: &mut S, _t_new: f64) -> bool {
+        true
+    }
 
-        self.y_stage.copy_from(&self.y);
-        self.y_stage.axpy(euler_step, &self.k[0], 1.0);
-        let (f0, rest) = self.k.split_at_mut(1);
-        system.rhs(self.t + euler_step, &self.y_stage, &mut rest[0]);
-        self.stats.rhs_evaluations += 1;
-
-        let mut second_derivative_sq = 0.0;
-        for ((&y, &f0), &f1) in self.y.iter().zip(f0[0].iter()).zip(rest[0].iter()) {
-            let scale = atol + rtol * y.abs();
-            second_derivative_sq += ((f1 - f0) / scale).powi(2);
-        }
-        let second_derivative = second_derivative_sq.sqrt() / euler_step;
-        let largest = second_derivative.max(norm_f_sq.sqrt());
-        let from_derivatives = if largest <= 1e-15 {
-            (euler_step * 1e-3).max(1e-6)
-        } else {
-            (0.01 / largest).powf(0.2)
-        };
-        (100.0 * euler_step)
-            .min(from_derivatives)
-            .min(self.max_step)
+    fn accept(&mut self, t_new: f64, h: f64) {
+        self.dense
+            .store(self.control.t(), t_new, h, &self.y, &self.y_new, &self.k);
+        std::mem::swap(&mut self.y, &mut self.y_new);
+        // FSAL: f(t_new, y_new) was stage 7 and is stage 1 of the next step.
+        self.k.swap(0, 6);
     }
 }
 
-fn all_finite(v: &DVector<f64>) -> bool {
-    v.iter().all(|x| x.is_finite())
-}
 #[cfg(test)]
 mod tests {
     use super::*;

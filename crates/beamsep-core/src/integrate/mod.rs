@@ -13,6 +13,9 @@
 //! - [`sdirk`]: an L-stable 4th-order SDIRK ([`Sdirk4`]) for the rigid laws at many modes, whose linear stages are
 //!   solved by GMRES preconditioned with the modes' own blocks;
 //! - [`stepper`]: the [`Stepper`] trait the event loop can be generic over;
+//! - `control`: the step-size control DOPRI5, DOP853 and SDIRK4 share (Hairer's accept/reject rule, step ratio and
+//!   PI term, the landing on the end time, the step-size underflow), each method bringing its tableau, stages, error
+//!   estimate and dense output;
 //! - [`dense`]: its continuous extension over one accepted step ([`DenseStep`]), and the [`DenseOutput`] trait that
 //!   event location asks of any integrator's step;
 //! - [`events`]: the first crossing of an event function on a step's dense output, with the graze search.
@@ -20,6 +23,7 @@
 //! This is the hot loop of a run, so nothing here allocates after [`Dopri5::new`]: every work vector is owned by the
 //! integrator or passed in by the caller.
 
+mod control;
 pub mod dense;
 pub mod dop853;
 pub mod dopri5;

@@ -16,6 +16,7 @@
 
 use nalgebra::DVector;
 
+use super::control::{self, Control, EmbeddedPair, RatioForm, StepControl, Trial, all_finite};
 use super::{DenseOutput, IntegratorError, OdeSystem, Stats, Stepper, Tolerances};
 
 /// The largest h·ωᵢ at which a mode is interpolated by the cubic Hermite polynomial ([`HermiteStep`]); above it the
@@ -41,12 +42,18 @@ const B: [f64; STAGES] = [25.0 / 24.0, -49.0 / 48.0, 125.0 / 16.0, -85.0 / 12.0,
 /// Weights of the embedded 3rd-order solution.
 const B_HAT: [f64; STAGES] = [59.0 / 48.0, -17.0 / 96.0, 225.0 / 32.0, -85.0 / 12.0, 0.0];
 
-/// Step-size control (HNW II, Sect. IV.8): h_new = h · SAFETY · err^(−1/4) within [FAC_MIN, FAC_MAX] of h.
-const SAFETY: f64 = 0.9;
-const FAC_MIN: f64 = 0.2;
-const FAC_MAX: f64 = 5.0;
-/// 1/(q + 1) for the embedded order q = 3.
-const EXPONENT: f64 = 0.25;
+/// Step-size control (HNW II, Sect. IV.8): safety 0.9, h_new / h within [0.2, 5], and the exponent 1/(q + 1) for the
+/// embedded order q = 3; no PI term, since an L-stable method has no edge of stability to oscillate at. The ratio is
+/// in HNW II's product form, which this method's runs were measured with (`sdirk4.f` divides, rounding differently).
+const CONTROL: Control = Control {
+    name: "Sdirk4",
+    safety: 0.9,
+    fac_min: 0.2,
+    fac_max: 5.0,
+    exponent: 0.25,
+    beta: 0.0,
+    ratio: RatioForm::Product,
+};
 /// GMRES stops when the residual, in the error norm, is this fraction of the right-hand side's.
 const LINEAR_TOLERANCE: f64 = 1e-12;
 /// The largest Krylov space: far above what the low-rank coupling needs (a few per wheel), so reaching it means the
@@ -79,10 +86,8 @@ pub struct LinearStats {
 /// state and `reset` there, as with [`super::Dop853`].
 #[derive(Clone, Debug)]
 pub struct Sdirk4 {
-    tolerances: Tolerances,
-    max_step: f64,
+    control: StepControl,
     modes: StiffModes,
-    t: f64,
     y: DVector<f64>,
     /// f(t, y).
     f: DVector<f64>,
@@ -94,11 +99,7 @@ pub struct Sdirk4 {
     /// The error scale of each component at the step's start, atol + rtol |yᵢ|.
     scale: DVector<f64>,
     gmres: Gmres,
-    step_guess: Option<f64>,
-    last_rejected: bool,
-    start_is_finite: bool,
     dense: HermiteStep,
-    stats: Stats,
     linear: LinearStats,
 }
 
@@ -113,17 +114,10 @@ impl Sdirk4 {
             "Sdirk4 needs a state of at least one component, and room for its modes"
         );
         assert_eq!(modes.omega_sq.len(), modes.two_zeta_omega.len());
-        let Tolerances { rtol, atol } = tolerances;
-        assert!(
-            rtol.is_finite() && atol.is_finite() && rtol >= 0.0 && atol >= 0.0 && rtol + atol > 0.0,
-            "Sdirk4 tolerances must be finite, non-negative and not both zero (got rtol = {rtol}, atol = {atol})"
-        );
         let zeros = || DVector::zeros(dimension);
         Self {
-            tolerances,
-            max_step: f64::INFINITY,
+            control: StepControl::new(CONTROL, tolerances),
             modes,
-            t: 0.0,
             y: zeros(),
             f: zeros(),
             k: std::array::from_fn(|_| zeros()),
@@ -132,11 +126,7 @@ impl Sdirk4 {
             y_new: zeros(),
             scale: zeros(),
             gmres: Gmres::new(dimension),
-            step_guess: None,
-            last_rejected: false,
-            start_is_finite: false,
             dense: HermiteStep::new(dimension),
-            stats: Stats::default(),
             linear: LinearStats::default(),
         }
     }
@@ -146,11 +136,7 @@ impl Sdirk4 {
     /// # Panics
     /// If `max_step` is not positive.
     pub fn with_max_step(mut self, max_step: f64) -> Self {
-        assert!(
-            max_step > 0.0,
-            "the maximum step must be positive (got {max_step} s)"
-        );
-        self.max_step = max_step;
+        self.control.set_max_step(max_step);
         self
     }
 
@@ -161,14 +147,13 @@ impl Sdirk4 {
 
     /// (Re)start at (t, y), evaluating f(t, y); keeps the last step size as the next guess if there was one.
     pub fn reset<S: OdeSystem>(&mut self, system: &mut S, t: f64, y: &DVector<f64>) {
-        self.t = t;
         self.y.copy_from(y);
         system.rhs(t, &self.y, &mut self.f);
-        self.stats.rhs_evaluations += 1;
-        self.start_is_finite = t.is_finite() && all_finite(&self.y) && all_finite(&self.f);
-        self.last_rejected = false;
-        if !self.step_guess.is_some_and(|h| h.is_finite() && h > 0.0) {
-            self.step_guess = Some(self.initial_step_guess());
+        self.control.stats.rhs_evaluations += 1;
+        let start_is_finite = all_finite(&self.y) && all_finite(&self.f);
+        if self.control.restart(t, start_is_finite) {
+            let h = self.initial_step_guess();
+            self.control.set_step_guess(h);
         }
     }
 
@@ -182,11 +167,11 @@ impl Sdirk4 {
         } else {
             0.01 * d0 / d1
         };
-        h.min(self.max_step)
+        h.min(self.control.max_step())
     }
 
     fn set_scale(&mut self) {
-        let Tolerances { rtol, atol } = self.tolerances;
+        let Tolerances { rtol, atol } = self.control.tolerances();
         for (s, y) in self.scale.iter_mut().zip(self.y.iter()) {
             *s = atol + rtol * y.abs();
         }
@@ -201,94 +186,47 @@ impl Sdirk4 {
         system: &mut S,
         t_max: f64,
     ) -> Result<&mut HermiteStep, IntegratorError> {
-        let mut h = self
-            .step_guess
-            .expect("Sdirk4::step needs Sdirk4::reset first, to set the initial state");
-        assert!(
-            t_max > self.t,
-            "Sdirk4::step integrates forward: t_max = {t_max} s must be after t = {} s",
-            self.t
-        );
-        if !self.start_is_finite {
-            return Err(IntegratorError::NonFinite { t: self.t });
-        }
         self.set_scale();
-        let mut last_trial_finite = true;
-        loop {
-            h = h.min(self.max_step);
-            if h.is_nan() || h <= 10.0 * f64::EPSILON * self.t.abs() {
-                self.step_guess = Some(h);
-                return Err(if last_trial_finite {
-                    IntegratorError::StepSizeUnderflow { t: self.t, h }
-                } else {
-                    IntegratorError::NonFinite { t: self.t }
-                });
-            }
-            let remaining = t_max - self.t;
-            let lands_on_t_max = remaining <= 1.01 * h && remaining <= self.max_step;
-            if lands_on_t_max {
-                h = remaining;
-            }
-            let trial = self.trial(system, h);
-            let t_new = if lands_on_t_max { t_max } else { self.t + h };
-            let (err, mut finite) = trial.unwrap_or((f64::INFINITY, true));
-            if finite && err <= 1.0 {
-                // f at the new point, evaluated last (the event loop reads the system's values there): the interpolant's
-                // slope at t1 and the next step's f(t, y).
-                system.rhs(t_new, &self.y_new, &mut self.f_base);
-                self.stats.rhs_evaluations += 1;
-                finite = all_finite(&self.f_base);
-            }
-            let error_factor = err.powf(EXPONENT);
-            if finite && err <= 1.0 {
-                let fac = (SAFETY / error_factor).clamp(FAC_MIN, FAC_MAX);
-                let mut h_new = h * fac;
-                if self.last_rejected {
-                    h_new = h_new.min(h);
-                }
-                self.last_rejected = false;
-                self.step_guess = Some(h_new);
-                self.stats.accepted += 1;
-                self.dense.store(
-                    self.t,
-                    t_new,
-                    &self.y,
-                    &self.y_new,
-                    &self.f,
-                    &self.f_base,
-                    &self.modes.omega_sq,
-                    self.modes.others_rate,
-                );
-                self.t = t_new;
-                std::mem::swap(&mut self.y, &mut self.y_new);
-                std::mem::swap(&mut self.f, &mut self.f_base);
-                return Ok(&mut self.dense);
-            }
-            self.stats.rejected += 1;
-            self.last_rejected = true;
-            last_trial_finite = finite;
-            h *= if finite && err.is_finite() {
-                (SAFETY / error_factor).clamp(FAC_MIN, 1.0)
-            } else {
-                FAC_MIN
-            };
-        }
+        control::step(self, system, t_max)?;
+        Ok(&mut self.dense)
     }
 
-    /// One trial step of size h from (t, y) into `y_new`: the error estimate in the RMS norm (1 = the tolerance) and
-    /// whether every value was finite; None if a stage's linear system was not solved.
-    fn trial<S: OdeSystem>(&mut self, system: &mut S, h: f64) -> Option<(f64, bool)> {
+    /// Time of the current state (s).
+    pub fn t(&self) -> f64 {
+        self.control.t()
+    }
+
+    /// Current state, at [`Sdirk4::t`].
+    pub fn y(&self) -> &DVector<f64> {
+        &self.y
+    }
+
+    /// Work done since [`Sdirk4::new`]: every evaluation of f, the GMRES products included.
+    pub fn stats(&self) -> Stats {
+        self.control.stats
+    }
+}
+
+impl EmbeddedPair for Sdirk4 {
+    fn control(&mut self) -> &mut StepControl {
+        &mut self.control
+    }
+
+    /// One trial step of size h from (t, y) into `y_new`, with the error estimate in the RMS norm (1 = the
+    /// tolerance); [`Trial::Unsolved`] if a stage's linear system was not solved.
+    fn trial<S: OdeSystem>(&mut self, system: &mut S, h: f64) -> Trial {
         let hg = h * GAMMA;
+        let t = self.control.t();
         for i in 0..STAGES {
             self.base.copy_from(&self.y);
             for (j, &a) in A[i].iter().enumerate().take(i) {
                 self.base.axpy(h * a, &self.k[j], 1.0);
             }
-            let t_i = self.t + C[i] * h;
+            let t_i = t + C[i] * h;
             system.rhs(t_i, &self.base, &mut self.f_base);
-            self.stats.rhs_evaluations += 1;
+            self.control.stats.rhs_evaluations += 1;
             if !all_finite(&self.f_base) {
-                return Some((f64::INFINITY, false));
+                return Trial::NonFinite;
             }
             let stage = StageOperator {
                 t: t_i,
@@ -297,10 +235,13 @@ impl Sdirk4 {
                 f_base: &self.f_base,
                 modes: &self.modes,
             };
-            let iterations =
+            let Some(iterations) =
                 self.gmres
-                    .solve(system, &stage, &self.scale, &self.f_base, &mut self.k[i])?;
-            self.stats.rhs_evaluations += iterations;
+                    .solve(system, &stage, &self.scale, &self.f_base, &mut self.k[i])
+            else {
+                return Trial::Unsolved;
+            };
+            self.control.stats.rhs_evaluations += iterations;
             self.linear.solves += 1;
             self.linear.iterations += iterations;
         }
@@ -311,34 +252,44 @@ impl Sdirk4 {
             self.y_new.axpy(h * B[i], &self.k[i], 1.0);
             self.base.axpy(h * (B[i] - B_HAT[i]), &self.k[i], 1.0);
         }
-        let Tolerances { rtol, atol } = self.tolerances;
         let mut sum = 0.0;
         let (e, y0, y1) = (
             self.base.as_slice(),
             self.y.as_slice(),
             self.y_new.as_slice(),
         );
-        for ((e, y0), y1) in e.iter().zip(y0).zip(y1) {
-            let scale = atol + rtol * y0.abs().max(y1.abs());
-            sum += (e / scale).powi(2);
+        for ((e, &y0), &y1) in e.iter().zip(y0).zip(y1) {
+            sum += (e / self.control.scale(y0, y1)).powi(2);
         }
         let err = (sum / self.y.len() as f64).sqrt();
-        Some((err, err.is_finite() && all_finite(&self.y_new)))
+        if err.is_finite() && all_finite(&self.y_new) {
+            Trial::Error(err)
+        } else {
+            Trial::NonFinite
+        }
     }
 
-    /// Time of the current state (s).
-    pub fn t(&self) -> f64 {
-        self.t
+    /// f at the new point, evaluated last (the event loop reads the system's values there): the interpolant's slope
+    /// at t1 and the next step's f(t, y).
+    fn complete<S: OdeSystem>(&mut self, system: &mut S, t_new: f64) -> bool {
+        system.rhs(t_new, &self.y_new, &mut self.f_base);
+        self.control.stats.rhs_evaluations += 1;
+        all_finite(&self.f_base)
     }
 
-    /// Current state, at [`Sdirk4::t`].
-    pub fn y(&self) -> &DVector<f64> {
-        &self.y
-    }
-
-    /// Work done since [`Sdirk4::new`]: every evaluation of f, the GMRES products included.
-    pub fn stats(&self) -> Stats {
-        self.stats
+    fn accept(&mut self, t_new: f64, _h: f64) {
+        self.dense.store(
+            self.control.t(),
+            t_new,
+            &self.y,
+            &self.y_new,
+            &self.f,
+            &self.f_base,
+            &self.modes.omega_sq,
+            self.modes.others_rate,
+        );
+        std::mem::swap(&mut self.y, &mut self.y_new);
+        std::mem::swap(&mut self.f, &mut self.f_base);
     }
 }
 
@@ -690,10 +641,6 @@ impl DenseOutput for HermiteStep {
             *value = y0 + (theta + a) * d + b * s0 + c * s1;
         }
     }
-}
-
-fn all_finite(v: &DVector<f64>) -> bool {
-    v.as_slice().iter().all(|x| x.is_finite())
 }
 
 fn weighted_rms(v: &DVector<f64>, scale: &DVector<f64>) -> f64 {
