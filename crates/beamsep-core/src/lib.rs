@@ -10,6 +10,7 @@ pub mod hslm;
 pub mod integrate;
 pub mod keys;
 pub mod modes;
+pub mod numeric;
 pub mod output;
 pub mod scenario;
 pub mod schema;

@@ -4,6 +4,7 @@
 use nalgebra::DVector;
 
 use super::DenseOutput;
+use crate::numeric::{golden_section_max, refine_root};
 
 /// Which way an event function must cross zero to count.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -14,31 +15,19 @@ pub enum Crossing {
     Rising,
 }
 
-/// Which end of the bracket survived the last Illinois update.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Kept {
-    Left,
-    Right,
-}
-
 /// The first crossing of g in the given direction inside the step: g must be strictly > 0 (Falling) / < 0 (Rising)
 /// at the left end of a bracket and <= 0 / >= 0 at the right. g is evaluated at t0, at `interior_samples` equally
 /// spaced interior points and at t1 (to catch a crossing that goes down and back up within one step), the first
-/// bracket is refined on the dense output by a safeguarded method (Illinois / Anderson–Björck or Brent) until the
-/// bracket is shorter than `time_tolerance` (s). Returns the event time (the right end of the final bracket, so
+/// bracket is refined on the dense output by a safeguarded regula falsi ([`refine_root`]) until the bracket is
+/// shorter than `time_tolerance` (s). Returns the event time (the right end of the final bracket, so
 /// g(t_event) is on the far side of zero or at it) and writes the state there into `y_event`. `scratch` is a work
 /// vector of the state dimension.
 ///
 /// Requiring g strictly on the near side at the left end means that a restart exactly at an event (g = 0 at t0)
 /// does not find the same event again.
 ///
-/// The refinement is the Illinois variant of regula falsi (Dowell & Jarratt, BIT 11 (1971) 168–174), with two
-/// safeguards. A trial point closer than half the tolerance to an end is moved to half the tolerance from it, as
-/// the root finding of SUNDIALS' CVODE does (Hindmarsh et al., ACM TOMS 31 (2005) 363–396): regula falsi pins the
-/// root from one side only, and this puts the next point across it, so the bracket closes from both sides. And a
-/// bisection is taken whenever two iterations have not halved the bracket, which bounds the work by about three
-/// times that of bisection. A smooth g is located in about four iterations after the sampling. `time_tolerance` is
-/// raised to a few ulps of t when smaller, so that the loop ends.
+/// A smooth g is located in about four iterations after the sampling. `time_tolerance` is raised to a few ulps of t
+/// when smaller, so that the refinement ends.
 pub fn find_crossing<D: DenseOutput + ?Sized>(
     step: &D,
     mut g: impl FnMut(f64, &DVector<f64>) -> f64,
@@ -83,28 +72,14 @@ fn graze(
     if !(lowest > 0.0 && lowest < 0.25 * largest) {
         return None;
     }
-    let (mut a, mut b) = (
+    let around = (
         samples[k.saturating_sub(1)].0,
         samples[(k + 1).min(samples.len() - 1)].0,
     );
-    const RATIO: f64 = 0.618_033_988_749_895;
-    let (mut c, mut d) = (b - RATIO * (b - a), a + RATIO * (b - a));
-    let (mut gc, mut gd) = (g(c), g(d));
-    for _ in 0..GRAZE_ITERATIONS {
-        if gc.min(gd) <= 0.0 {
-            break;
-        }
-        if gc < gd {
-            (b, d, gd) = (d, c, gc);
-            c = b - RATIO * (b - a);
-            gc = g(c);
-        } else {
-            (a, c, gc) = (c, d, gd);
-            d = a + RATIO * (b - a);
-            gd = g(d);
-        }
-    }
-    let (bottom, g_bottom) = if gc <= gd { (c, gc) } else { (d, gd) };
+    // The bottom is the maximum of −g; the search can stop once −g reaches 0.
+    let (bottom, minus_g) =
+        golden_section_max(|t| -g(t), around, GRAZE_ITERATIONS, Some(0.0)).best();
+    let g_bottom = -minus_g;
     if g_bottom > 0.0 {
         return None;
     }
@@ -155,45 +130,10 @@ pub fn find_crossing_with_ends<D: DenseOutput + ?Sized>(
             break;
         }
     }
-    let bracket = bracket.or_else(|| graze(&samples[..=intervals], &mut signed_g));
-    let ((mut left, mut g_left), (mut right, mut g_right)) = bracket?;
+    let bracket = bracket.or_else(|| graze(&samples[..=intervals], &mut signed_g))?;
 
     let tolerance = time_tolerance.max(4.0 * f64::EPSILON * t0.abs().max(t1.abs()));
-    let mut widths_before = [f64::INFINITY; 2];
-    let mut last_kept = None;
-    while right - left > tolerance {
-        let width = right - left;
-        let mut t = if width > 0.5 * widths_before[0] {
-            0.5 * (left + right)
-        } else {
-            // Regula falsi; g_left > 0 >= g_right, so the point lies in (left, right].
-            let t = left + width * g_left / (g_left - g_right);
-            t.max(left + 0.5 * tolerance).min(right - 0.5 * tolerance)
-        };
-        // Rounding in a bracket of a few ulps, or a NaN g, could put the point on an end.
-        if t <= left || t >= right {
-            t = 0.5 * (left + right);
-        }
-        widths_before = [widths_before[1], width];
-
-        let g_t = signed_g(t);
-        if g_t > 0.0 {
-            left = t;
-            g_left = g_t;
-            // Illinois: an end kept twice in a row has its value halved, so the next point moves towards it.
-            if last_kept == Some(Kept::Right) {
-                g_right *= 0.5;
-            }
-            last_kept = Some(Kept::Right);
-        } else {
-            right = t;
-            g_right = g_t;
-            if last_kept == Some(Kept::Left) {
-                g_left *= 0.5;
-            }
-            last_kept = Some(Kept::Left);
-        }
-    }
+    let right = refine_root(&mut signed_g, bracket.0, bracket.1, tolerance);
     step.interpolate(right, y_event);
     Some(right)
 }
