@@ -18,3 +18,4 @@ pub mod simulation;
 pub mod suggest;
 pub mod sweep;
 pub mod track;
+pub mod vehicle;

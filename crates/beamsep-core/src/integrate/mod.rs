@@ -38,7 +38,7 @@ pub use dense::{DenseOutput, DenseStep};
 pub use dop853::{Dop853, Dop853Dense};
 pub use dopri5::Dopri5;
 pub use events::{Crossing, find_crossing, find_crossing_with_ends};
-pub use modal::{Modal, ModalSystem, SprungMass, WheelVehicle};
+pub use modal::{Modal, ModalSystem};
 pub use sdirk::{HermiteStep, LinearStats, Sdirk4, StiffModes};
 pub use stepper::Stepper;
 

@@ -18,8 +18,9 @@ use nalgebra::DVector;
 
 use super::dynamics::Model;
 use crate::contact::Hertz;
-use crate::integrate::{Modal, ModalSystem, SprungMass, Tolerances, WheelVehicle};
+use crate::integrate::{Modal, ModalSystem, Tolerances};
 use crate::scenario::{GRAVITY, SolverMethod};
+use crate::vehicle::{SprungMass, WheelVehicle};
 
 /// What couples a wheel to the beam, for the weakly coupled loads.
 #[derive(Clone, Copy, Debug)]
