@@ -19,6 +19,7 @@ use crate::integrate::{
     Crossing, DenseOutput, Dop853, Dopri5, Sdirk4, Stats, Stepper, StiffModes, Tolerances,
     find_crossing_with_ends,
 };
+use crate::numeric::golden_section_max;
 use crate::scenario::{ContactLaw, Scenario, SolverMethod};
 
 /// Interior points per step at which the event functions are sampled besides the ends, so that a contact force or a
@@ -1273,22 +1274,11 @@ impl<'m, 'o> Simulation<'m, 'o> {
                     continue;
                 }
             }
-            const RATIO: f64 = 0.618_033_988_749_895;
-            let (mut a, mut b) = (time(left), time(right));
-            let (mut c, mut d) = (b - RATIO * (b - a), a + RATIO * (b - a));
-            let (mut gc, mut gd) = (value_at(self, c), value_at(self, d));
-            for _ in 0..EXTREME_ITERATIONS {
-                if gc > gd {
-                    (b, d, gd) = (d, c, gc);
-                    c = b - RATIO * (b - a);
-                    gc = value_at(self, c);
-                } else {
-                    (a, c, gc) = (c, d, gd);
-                    d = a + RATIO * (b - a);
-                    gd = value_at(self, d);
-                }
-            }
-            self.extremes[which] = self.extremes[which].max(v.max(gc).max(gd));
+            let bracket = (time(left), time(right));
+            let found =
+                golden_section_max(|t| value_at(self, t), bracket, EXTREME_ITERATIONS, None);
+            self.extremes[which] =
+                self.extremes[which].max(v.max(found.lower.1).max(found.upper.1));
         }
         self.extreme_samples = samples;
         self.scratch = y;
