@@ -13,7 +13,7 @@ pub struct GoldenSection {
 }
 
 impl GoldenSection {
-    /// The interior point with the larger value; the lower one on a tie or when the upper value is NaN.
+    /// The interior point with the larger value: the lower one on a tie, the upper one if either value is NaN.
     pub fn best(&self) -> (f64, f64) {
         if self.lower.1 >= self.upper.1 {
             self.lower

@@ -28,6 +28,7 @@ pub(super) struct Control {
     /// β, the weight of the previous accepted error in Hairer's "stabilized step size control" (HNW II, Sect. IV.2),
     /// which damps the step-size oscillation of an explicit method at its edge of stability; 0 for none.
     pub beta: f64,
+    /// How the ratio is rounded.
     pub ratio: RatioForm,
 }
 
@@ -335,4 +336,66 @@ pub(super) fn hairer_initial_step<S: OdeSystem>(
 
 pub(super) fn all_finite(v: &DVector<f64>) -> bool {
     v.as_slice().iter().all(|x| x.is_finite())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn controller(ratio: RatioForm, beta: f64) -> StepControl {
+        let control = Control {
+            name: "Test",
+            safety: 0.9,
+            fac_min: 0.2,
+            fac_max: 5.0,
+            exponent: 0.25,
+            beta,
+            ratio,
+        };
+        StepControl::new(
+            control,
+            Tolerances {
+                rtol: 1e-6,
+                atol: 1e-6,
+            },
+        )
+    }
+
+    #[test]
+    fn both_ratio_forms_follow_the_error_within_their_bounds() {
+        for form in [RatioForm::Quotient, RatioForm::Product] {
+            let mut c = controller(form, 0.0);
+            // 0.9 · err^(−1/4) = 2 at err = (0.9 / 2)⁴.
+            let doubling = (0.9_f64 / 2.0).powi(4);
+            assert!((c.next_step(1.0, doubling) - 2.0).abs() < 1e-15, "{form:?}");
+            assert!(
+                (c.next_step(1.0, 1e-30) - 5.0).abs() < 1e-15,
+                "{form:?}: fac_max"
+            );
+            // 0.9 · 16^(−1/4) = 0.45 after a rejection; 0.9 · (1e8)^(−1/4) = 0.009 is held at fac_min.
+            assert!((c.retry_step(1.0, 16.0) - 0.45).abs() < 1e-15, "{form:?}");
+            assert!(
+                (c.retry_step(1.0, 1e8) - 0.2).abs() < 1e-15,
+                "{form:?}: fac_min"
+            );
+            c.last_rejected = true;
+            assert_eq!(
+                c.next_step(1.0, doubling),
+                1.0,
+                "{form:?}: no growth after a rejection"
+            );
+        }
+    }
+
+    #[test]
+    fn the_pi_term_scales_the_next_step_with_the_previous_error_to_the_beta() {
+        let (err, beta) = ((0.9_f64 / 2.0).powi(4), 0.04);
+        let mut c = controller(RatioForm::Quotient, beta);
+        let after_restart = c.next_step(1.0, err);
+        c.err_old = 1.0;
+        let after_an_error_at_the_tolerance = c.next_step(1.0, err);
+        // h_new = h · safety · err^(−α) · err_old^β: err_old from the floor 1e-4 to 1 multiplies it by (1e4)^β.
+        let expected = 1e4_f64.powf(beta);
+        assert!((after_an_error_at_the_tolerance / after_restart - expected).abs() < 1e-12);
+    }
 }
