@@ -11,6 +11,8 @@ use crate::view_section::{View, ViewName};
 use beamsep_core::convergence::{CONVERGED_CHANGE, ConvergenceRow, mode_convergence};
 use beamsep_core::keys;
 use beamsep_core::output;
+use beamsep_core::present::labels::{UnitPrefix, layer_labels};
+use beamsep_core::present::number::as_given;
 use beamsep_core::scenario::{ContactLaw, Scenario, SetValue, Spacing, format_number};
 use beamsep_core::schema;
 use beamsep_core::simulation::{MAX_SAMPLES, Progress, RunOptions, simulate};
@@ -750,14 +752,15 @@ fn warn_of_failed_runs(
     {
         let label = match (&layer.overlay_value, layer.value2, param2) {
             (Some(value), _, _) => format!(" ({value})"),
-            (None, Some(value2), Some(param2)) => format!(" ({param2} = {value2})"),
+            (None, Some(value2), Some(param2)) => format!(" ({param2} = {})", as_given(value2)),
             _ => String::new(),
         };
+        let value = as_given(run.value);
         if let Some(e) = &run.error {
-            eprintln!("warning: {param} = {}{label}: {e}", run.value);
+            eprintln!("warning: {param} = {value}{label}: {e}");
         }
         for w in &run.warnings {
-            eprintln!("warning: {param} = {}{label}: {w}", run.value);
+            eprintln!("warning: {param} = {value}{label}: {w}");
         }
     }
 }
@@ -1294,12 +1297,12 @@ impl Swept {
                 .map(|l| {
                     format!(
                         "{} {}",
-                        crate::labels::axis_title(param2, ""),
+                        beamsep_core::present::labels::label_of(param2),
                         l.value2.map(format_number).unwrap_or_default()
                     )
                 })
                 .collect(),
-            (None, true) => crate::labels::layer_labels(&self.scenario),
+            (None, true) => layer_labels(&self.scenario, UnitPrefix::None),
             (None, false) => vec![String::new()],
         }
     }
@@ -1372,7 +1375,7 @@ fn saved_sweep_figure(path: &Path, args: &PlotArgs) -> anyhow::Result<String> {
     let data = FigureData {
         runs: None,
         sweep: Some(SweepData {
-            labels: crate::labels::layer_labels(&sweep.scenario),
+            labels: layer_labels(&sweep.scenario, UnitPrefix::None),
             param: sweep.param,
             values: sweep.values,
             layers: sweep.layers,

@@ -3,7 +3,6 @@
 pub mod atomic_file;
 pub mod cli;
 pub mod interrupt;
-pub mod labels;
 pub mod plot;
 pub mod presets;
 pub mod tui;

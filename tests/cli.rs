@@ -231,6 +231,39 @@ fn a_negative_mass_by_set_names_the_field_and_the_range() {
     );
 }
 
+/// A number out of all proportion is written short in the error: as it was given (`1e308`), or with three
+/// significant digits when derived from one given (the sprung mass of m_u/m_s = 1e308 at the default total mass of
+/// 70 kg is 70/(1 + 1e308) kg, 7e-307 kg; its shortest exact text, 6.9999999999999996e-307, is not shown).
+#[test]
+fn a_huge_ratio_or_track_point_is_written_short_in_the_error() {
+    let scratch = Scratch::new("cli", "huge-numbers");
+    let output = run(
+        scratch.path(),
+        &["run", "--set", "oscillator.mass_ratio=1e308"],
+    );
+    assert_refused(
+        &output,
+        &[
+            "oscillator.sprung_mass = 7e-307 with oscillator.model = two-mass: must be > 0, from 1e-6 to 1e7 kg",
+        ],
+    );
+    assert!(stderr(&output).len() < 300, "{}", stderr(&output));
+
+    scratch.write("far.csv", "x, r\n0, 0\n1, 0\n2, 0\n3, 0\n1e308, 0\n");
+    let output = run(
+        scratch.path(),
+        &[
+            "run",
+            "--set",
+            "track.profile=file",
+            "--set",
+            "track.file=far.csv",
+        ],
+    );
+    assert_refused(&output, &["far.csv", "1e308"]);
+    assert!(stderr(&output).len() < 300, "{}", stderr(&output));
+}
+
 #[test]
 fn a_set_without_equals_shows_the_form() {
     let scratch = Scratch::new("cli", "set-form");

@@ -1,5 +1,8 @@
-//! Axes with ticks at round values: steps of 1, 2 or 5 times a power of ten, each label the value it stands at,
-//! and a linear map from values to pixels.
+//! A figure's axes: ticks at round values from the one ticker ([`beamsep_core::present::axis`]), each label the value
+//! it stands at with a true minus sign, and a linear map from values to pixels.
+
+use beamsep_core::present::axis::{covering_step, decimals, inside, outside, steps, widened};
+use beamsep_core::present::number::{Scale, write};
 
 /// A tick: its value and its label.
 #[derive(Clone, Debug, PartialEq)]
@@ -17,35 +20,12 @@ pub struct Axis {
     pub ticks: Vec<Tick>,
 }
 
-/// The 1–2–5 steps from below `raw` upward, ten of them (three decades).
-fn steps_from(raw: f64) -> impl Iterator<Item = f64> {
-    let power = 10f64.powf(raw.log10().floor() - 1.0);
-    (0..10).map(move |i| [1.0, 2.0, 5.0][i % 3] * power * 10f64.powi((i / 3) as i32))
-}
-
-/// A finite range of positive width: a point or a non-finite end becomes a range around it.
-fn widened(lo: f64, hi: f64) -> (f64, f64) {
-    if !lo.is_finite() || !hi.is_finite() {
-        return (0.0, 1.0);
-    }
-    let (lo, hi) = (lo.min(hi), lo.max(hi));
-    if hi - lo <= 1e-12 * hi.abs().max(lo.abs()).max(1e-300) {
-        let pad = if hi == 0.0 { 1.0 } else { hi.abs() * 0.1 };
-        (lo - pad, hi + pad)
-    } else {
-        (lo, hi)
-    }
-}
-
 impl Axis {
     /// An axis whose ends are the round ticks just outside `lo..hi`, with at most `max_ticks` ticks (at least 3).
     pub fn covering(lo: f64, hi: f64, max_ticks: usize) -> Axis {
         let (lo, hi) = widened(lo, hi);
-        let max_ticks = max_ticks.max(3);
-        let step = steps_from((hi - lo) / max_ticks as f64)
-            .find(|step| (((hi / step).ceil() - (lo / step).floor()) as usize) < max_ticks)
-            .unwrap_or(hi - lo);
-        let (first, last) = ((lo / step).floor(), (hi / step).ceil());
+        let step = covering_step(lo, hi, (max_ticks.max(3) - 1) as f64);
+        let (first, last) = outside(lo, hi, step);
         Axis::with_ticks(first * step, last * step, step, first as i64..=last as i64)
     }
 
@@ -53,23 +33,23 @@ impl Axis {
     /// two (a range that 1–2–5 steps cannot split into two to `max_ticks` ticks takes the fewest above).
     pub fn within(lo: f64, hi: f64, max_ticks: usize) -> Axis {
         let (lo, hi) = widened(lo, hi);
-        let inside = |step: f64| {
-            let first = (lo / step - 1e-9).ceil();
-            let last = (hi / step + 1e-9).floor();
-            (first, last, (last - first + 1.0).max(0.0) as usize)
+        let max_ticks = max_ticks.max(2);
+        let count = |step: f64| {
+            let (first, last) = inside(lo, hi, step);
+            (last - first + 1).max(0) as usize
         };
-        let steps: Vec<f64> = steps_from((hi - lo) / max_ticks.max(2) as f64).collect();
+        let steps: Vec<f64> = steps(hi - lo).collect();
         let fits = steps
             .iter()
-            .position(|&step| inside(step).2 <= max_ticks.max(2))
+            .position(|&step| count(step) <= max_ticks)
             .unwrap_or(steps.len() - 1);
-        let step = if inside(steps[fits]).2 >= 2 || fits == 0 {
+        let step = if count(steps[fits]) >= 2 || fits == 0 {
             steps[fits]
         } else {
             steps[fits - 1]
         };
-        let (first, last, _) = inside(step);
-        Axis::with_ticks(lo, hi, step, first as i64..=last as i64)
+        let (first, last) = inside(lo, hi, step);
+        Axis::with_ticks(lo, hi, step, first..=last)
     }
 
     fn with_ticks(lo: f64, hi: f64, step: f64, multiples: std::ops::RangeInclusive<i64>) -> Axis {
@@ -98,10 +78,8 @@ impl Axis {
 
 /// A tick value with as many decimals as its step needs, a true minus sign, never "−0".
 pub fn tick_label(value: f64, step: f64) -> String {
-    let decimals = (-step.log10().floor()).max(0.0) as usize;
-    let text = format!("{value:.decimals$}");
+    let text = write(value, decimals(step), Scale::ONE, "");
     match text.strip_prefix('-') {
-        Some(digits) if digits.chars().all(|c| c == '0' || c == '.') => digits.to_string(),
         Some(digits) => format!("\u{2212}{digits}"),
         None => text,
     }

@@ -2,12 +2,11 @@
 //! each run's flight intervals as bars in its row, one colour per layer, the layers side by side within a row so
 //! that where several fly each still shows.
 
+use beamsep_core::present::labels::{axis_title, unit_of};
 use beamsep_core::sweep::SweepLayer;
 
 use super::axis::scaled_unit;
 use super::panel::{Bar, Bars, Key, LegendEntry, PALETTE, Panel, YAxis};
-use crate::labels::axis_title;
-use crate::tui::form::unit_of;
 
 /// A finished sweep: its key, its values, its layers and what to call them.
 pub struct SweepData {

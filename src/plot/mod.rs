@@ -18,8 +18,7 @@ use crate::view_section::{View, ViewName};
 use beamsep_core::simulation::{Run, RunOptions, simulate};
 use beamsep_core::sweep::SweepPlan;
 
-use crate::labels::layer_labels;
-use crate::tui::form::label_of;
+use beamsep_core::present::labels::{UnitPrefix, label_of, layer_labels};
 use map::SweepData;
 use panel::Panel;
 use svg::Svg;
@@ -135,7 +134,7 @@ pub fn compute(scenario: &Scenario, view: &View, views: &[ViewName]) -> anyhow::
             param: plan.param.clone(),
             values: plan.values.clone(),
             layers,
-            labels: layer_labels(scenario),
+            labels: layer_labels(scenario, UnitPrefix::None),
         })
     } else {
         None

@@ -4,6 +4,7 @@
 
 use anyhow::bail;
 
+use beamsep_core::present::labels::{axis_title, unit_of};
 use beamsep_core::simulation::Summary;
 use beamsep_core::sweep::SweepRun;
 
@@ -11,8 +12,6 @@ use super::axis::scaled_unit;
 use super::map::SweepData;
 use super::panel::{Bar, Bars, Curve, Key, LegendEntry, PALETTE, Panel, YAxis};
 use super::svg::Stroke;
-use crate::labels::axis_title;
-use crate::tui::form::unit_of;
 
 /// The units of the summary's fields (SI); a field not listed is drawn without a unit.
 const FIELD_UNITS: [(&str, &str); 9] = [

@@ -9,6 +9,7 @@ use beamsep_core::schema::{self, Key, Kind};
 use beamsep_core::simulation::Model;
 use beamsep_core::sweep::SweepPlan;
 
+pub use beamsep_core::present::labels::{label_of, unit_of};
 pub use beamsep_core::schema::Unit;
 
 use super::line_edit::LineEdit;
@@ -115,16 +116,6 @@ pub fn fields() -> &'static [Field] {
 /// The field that edits `key`, if any.
 pub fn field_of(key: &str) -> Option<&'static Field> {
     fields().iter().find(|f| f.key == key)
-}
-
-/// The label of a key as the schema gives it (an unknown key is shown whole).
-pub fn label_of(key: &str) -> &str {
-    schema::find(key).map_or(key, |k| k.label)
-}
-
-/// The unit of a numeric key, "" for none.
-pub fn unit_of(key: &str) -> &'static str {
-    schema::find(key).map_or("", Key::fixed_unit)
 }
 
 impl Field {

@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 use ratatui::crossterm::event::{KeyCode, KeyEvent, MouseEvent, MouseEventKind};
 
 use beamsep_core::output::SavedSweep;
-use beamsep_core::scenario::{Scenario, SetValue};
+use beamsep_core::present::labels::{UnitPrefix, layer_labels};
+use beamsep_core::scenario::Scenario;
 use beamsep_core::schema::Kind;
 use beamsep_core::sweep::SweepRun;
 
@@ -345,28 +346,10 @@ pub fn check_saved_sweep(scenario: &Scenario, saved: &SavedSweep) -> Result<(), 
     Ok(())
 }
 
-/// The name of each layer of the map's sweep in its legend.
+/// The name of each layer of the map's sweep, as the figures name it (an export's SVG is the figure `beamsep plot`
+/// draws): the overlay's field and unit with each value ("stiffness k 200000 N/m"), or the contact law.
 fn sweep_labels(inputs: &Scenario) -> Vec<String> {
-    let sweep = &inputs.sweep;
-    if sweep.overlay.is_empty() {
-        vec![inputs.contact.law.name().to_string()]
-    } else {
-        // A number alone says little on the legend: name the field and its unit ("stiffness k 200000 N/m").
-        let field = form::field_of(&sweep.overlay).filter(|f| f.kind == form::FieldKind::Number);
-        sweep
-            .overlay_values
-            .iter()
-            .map(|value| match (field, value) {
-                (Some(f), SetValue::Number(_)) => match f.unit {
-                    form::Unit::Fixed(unit) if !unit.is_empty() => {
-                        format!("{} {value} {unit}", f.label)
-                    }
-                    _ => format!("{} {value}", f.label),
-                },
-                _ => value.to_string(),
-            })
-            .collect()
-    }
+    layer_labels(inputs, UnitPrefix::None)
 }
 
 /// Asks every busy job to stop.

@@ -11,6 +11,7 @@ pub mod integrate;
 pub mod keys;
 pub mod modes;
 pub mod output;
+pub mod present;
 pub mod scenario;
 pub mod schema;
 pub mod simulation;

@@ -8,7 +8,9 @@
 use std::fmt;
 
 use crate::modes::Supports;
-use crate::scenario::{ContactLaw, LoadModel, SolverMethod, Spacing, TrackClass, TrackProfile};
+use crate::scenario::{
+    ContactLaw, LoadModel, SolverMethod, Spacing, TrackClass, TrackProfile, format_number,
+};
 
 /// What a key holds, which decides how its text is parsed and how it is edited.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -134,8 +136,8 @@ impl Range {
             ),
             (true, true) => format!(
                 "must be from {} to {}{unit_suffix}",
-                short(self.min),
-                short(self.max)
+                format_number(self.min),
+                format_number(self.max)
             ),
         }
     }
@@ -147,7 +149,7 @@ impl fmt::Display for Range {
         let close = if self.max_inclusive { ']' } else { ')' };
         let end = |x: f64| {
             if x.is_finite() {
-                short(x)
+                format_number(x)
             } else if x > 0.0 {
                 "∞".into()
             } else {
@@ -162,15 +164,6 @@ impl fmt::Display for Range {
 /// plain inside (`1`, `2`, `0.5`), where `1e0` would read worse.
 fn decade(x: f64) -> String {
     if (0.01..1e4).contains(&x) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
-}
-
-/// A number as it reads best in a message: plain from 0.001 to 10⁷, with an exponent outside.
-fn short(x: f64) -> String {
-    if x == 0.0 || (1e-3..1e7).contains(&x.abs()) {
         format!("{x}")
     } else {
         format!("{x:e}")

@@ -440,3 +440,26 @@ fn a_file_profile_must_cover_the_approach_and_exit_slabs_the_run_uses() {
     // 0.01 s at 100 m/s: 1 m past the exit.
     assert!(err.contains("but the run covers 0 to 5.5"), "{err}");
 }
+
+/// A point of a profile file at x = 1e308 is named as it was written, not as the 309 digits of its decimal
+/// expansion: in the row that does not follow it, and in the coverage a file ending there claims.
+#[test]
+fn a_huge_x_in_a_profile_file_is_written_as_given() {
+    use beamsep_core::track::{Coverage, FileProfile};
+    let coverage = Coverage { from: 0.0, to: 2.0 };
+    let err = FileProfile::parse("0, 0\n1, 0\n1e308, 0\n5, 0\n", "far.csv", coverage)
+        .err()
+        .expect("x falls after 1e308")
+        .to_string();
+    assert!(err.contains("x = 5 m does not follow x = 1e308 m"), "{err}");
+    let coverage = Coverage {
+        from: -1.0,
+        to: 2.0,
+    };
+    let err = FileProfile::parse("0, 0\n1, 0\n2, 0\n1e308, 0\n", "far.csv", coverage)
+        .err()
+        .expect("the file starts after the run")
+        .to_string();
+    assert!(err.contains("covers x from 0 to 1e308 m"), "{err}");
+    assert!(err.len() < 300, "{err}");
+}

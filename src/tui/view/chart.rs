@@ -9,9 +9,11 @@ use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Wrap};
 
+use beamsep_core::present::axis::{covering_step, decimals, inside, outside, steps, widened};
+use beamsep_core::present::number::{Scale, plain, quantity, significant, write};
+
 use super::super::app::{Activity, App, Focus, ShownRun};
 use super::super::glyphs::MarkerSet;
-use super::number::{Scale, plain, quantity, significant, write};
 use super::{STALE_NOTE, Theme, dim_area};
 
 /// One curve: its points (x/L, y in the chart's unit) and its slot, which picks its style and, unless `marker` says
@@ -397,33 +399,11 @@ impl Axes {
     }
 }
 
-/// The 1–2–5 steps from fine to coarse for an axis spanning `span`: from a thousandth of it to ten times it.
-pub fn steps(span: f64) -> impl Iterator<Item = f64> {
-    let span = if span.is_finite() && span > 0.0 {
-        span
-    } else {
-        1.0
-    };
-    let first = (span / 1000.0).log10().floor() as i32;
-    (first..first + 5).flat_map(|decade| [1.0, 2.0, 5.0].map(|m| m * 10f64.powi(decade)))
-}
-
-/// The decimals a tick label needs for ticks `step` apart (in the label's scale).
-pub fn decimals(step: f64) -> usize {
-    (0..10)
-        .find(|&d| {
-            let scaled = step * 10f64.powi(d as i32);
-            (scaled - scaled.round()).abs() < 1e-6 * scaled.max(1.0)
-        })
-        .unwrap_or(10)
-}
-
 /// The ticks of `range` (1–2–5 apart, within it) with their columns and labels: the finest step at least
 /// [`X_TICK_COLUMNS`] columns long whose labels, centred on `column(tick)`, do not touch.
 pub fn x_ticks(range: [f64; 2], width: u16, column: &dyn Fn(f64) -> u16) -> Vec<(u16, String)> {
     for step in steps(range[1] - range[0]) {
-        let first = (range[0] / step - 1e-9).ceil() as i64;
-        let last = (range[1] / step + 1e-9).floor() as i64;
+        let (first, last) = inside(range[0], range[1], step);
         if last - first > i64::from(width) {
             continue;
         }
@@ -465,22 +445,12 @@ impl YAxis {
     /// The finest 1–2–5 step whose ticks, over round bounds covering `lo..hi`, are at least [`Y_TICK_ROWS`] apart on
     /// a plot `rows` high. A range that is empty or not finite is widened.
     pub fn fit(lo: f64, hi: f64, rows: u16) -> YAxis {
-        let (mut lo, mut hi) = if lo.is_finite() && hi.is_finite() && lo <= hi {
-            (lo, hi)
-        } else {
-            (0.0, 1.0)
-        };
-        if hi - lo <= 1e-12 * hi.abs().max(lo.abs()).max(1e-300) {
-            let pad = if hi == 0.0 { 1.0 } else { hi.abs() * 0.1 };
-            lo -= pad;
-            hi += pad;
-        }
+        let (lo, hi) = widened(lo, hi);
         let intervals = (f64::from(rows.saturating_sub(1)) / f64::from(Y_TICK_ROWS)).max(1.0);
-        let step = steps(hi - lo)
-            .find(|step| (hi / step).ceil() - (lo / step).floor() <= intervals)
-            .unwrap_or(hi - lo);
+        let step = covering_step(lo, hi, intervals);
+        let (first, last) = outside(lo, hi, step);
         YAxis {
-            bounds: [(lo / step).floor() * step, (hi / step).ceil() * step],
+            bounds: [first * step, last * step],
             step,
         }
     }

@@ -6,11 +6,12 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::GraphType;
 
+use beamsep_core::present::number::{position, quantity};
+
 use super::super::app::{App, ShownRun, WheelChoice};
 use super::chart::{
     self, Curve, Plot, against_xi, extreme, law_label, legend, shown_runs, y_extent,
 };
-use super::number::{position, quantity};
 use super::wheels;
 use super::{Theme, panel};
 

@@ -4,11 +4,12 @@ use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::text::Line;
 
+use beamsep_core::present::number::{position, quantity, quantity_beside};
+
 use super::super::app::App;
 use super::chart::{
     self, Curve, Plot, against_xi, extreme, law_label, legend, shown_runs, y_extent,
 };
-use super::number::{position, quantity, quantity_beside};
 use super::{Theme, panel};
 
 pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {

@@ -11,11 +11,11 @@ use ratatui::widgets::Paragraph;
 use beamsep_core::design::{
     DECK_ACCELERATION_LIMIT_BALLASTED, DECK_ACCELERATION_LIMIT_DIRECT_FASTENING,
 };
+use beamsep_core::present::number::{MISSING, plain, position, quantity, ratio};
 use beamsep_core::simulation::{Event, EventKind, Run, Series};
 
 use super::super::app::{App, WheelChoice};
 use super::chart;
-use super::number::{MISSING, plain, position, quantity, ratio};
 use super::wheels;
 use super::{STALE_NOTE, Theme, dim_area, panel, wrap};
 

@@ -12,15 +12,14 @@ use ratatui::widgets::{Gauge, Paragraph, Wrap};
 
 use beamsep_core::simulation::Interval;
 
-use beamsep_core::scenario::SetValue;
+use beamsep_core::present::axis::{decimals, inside, steps};
+use beamsep_core::present::labels::{UnitPrefix, layer_labels as scenario_layer_labels};
+use beamsep_core::present::number::{Scale, plain, quantity, write};
 
 use super::super::app::{Activity, App, Focus, MapReading, SweepMap, WheelChoice};
-use super::super::form::{FieldKind, Unit, field_of, label_of, unit_of};
+use super::super::form::{label_of, unit_of};
 use super::super::glyphs::LAYER_GLYPHS;
-use super::chart::{
-    Axes, Y_TICK_ROWS, cell, decimals, duration, plot_rows, steps, sweep_origin, x_ticks,
-};
-use super::number::{Scale, plain, quantity, write};
+use super::chart::{Axes, Y_TICK_ROWS, cell, duration, plot_rows, sweep_origin, x_ticks};
 use super::wheels;
 use super::{STALE_NOTE, Theme, dim_area, panel};
 
@@ -74,28 +73,14 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
 /// The label of each layer: its overlay value with the field's label and unit ("m_u/m_s 1.33", "stiffness k
 /// 200 kN/m"), or, without an overlay, the labels the sweep was started with.
 pub fn layer_labels(sweep: &SweepMap) -> Vec<String> {
-    let Some(inputs) = sweep
+    match sweep
         .inputs
         .as_ref()
         .filter(|s| !s.sweep.overlay.is_empty())
-    else {
-        return sweep.labels.clone();
-    };
-    let field = field_of(&inputs.sweep.overlay).filter(|f| matches!(f.kind, FieldKind::Number));
-    inputs
-        .sweep
-        .overlay_values
-        .iter()
-        .map(|value| match (field, value) {
-            (Some(f), SetValue::Number(x)) => match f.unit {
-                Unit::Fixed(unit) if !unit.is_empty() => {
-                    format!("{} {}", f.label, quantity(*x, unit))
-                }
-                _ => format!("{} {}", f.label, plain(*x)),
-            },
-            _ => value.to_string(),
-        })
-        .collect()
+    {
+        Some(inputs) => scenario_layer_labels(inputs, UnitPrefix::Fitted),
+        None => sweep.labels.clone(),
+    }
 }
 
 /// How the layers share a cell of the map: side by side, one column per layer in each x/L step, when the width
@@ -375,8 +360,7 @@ fn y_ticks(values: &[f64], rows: &Rows, scale: Scale) -> Vec<(usize, String)> {
             .unwrap_or(0)
     };
     for step in steps(hi - lo) {
-        let first = (lo / step - 1e-9).ceil() as i64;
-        let last = (hi / step + 1e-9).floor() as i64;
+        let (first, last) = inside(lo, hi, step);
         if (last - first) as usize > rows.rows {
             continue;
         }

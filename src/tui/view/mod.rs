@@ -8,7 +8,6 @@ mod events;
 mod form;
 mod help;
 mod map;
-mod number;
 mod picker;
 mod prompt;
 mod shape;

@@ -8,11 +8,11 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::GraphType;
 
+use beamsep_core::present::number::{position, quantity};
 use beamsep_core::simulation::{Run, Series};
 
 use super::super::app::App;
 use super::chart::{self, Curve, Plot, law_label, legend, shown_runs};
-use super::number::{position, quantity};
 use super::trajectory::track_points;
 use super::wheels;
 use super::{Theme, panel};

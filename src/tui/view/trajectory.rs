@@ -8,11 +8,11 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::GraphType;
 
+use beamsep_core::present::number::{percent, quantity};
 use beamsep_core::simulation::Run;
 
 use super::super::app::{App, ShownRun, WheelChoice};
 use super::chart::{self, Curve, Plot, against_xi, glyph, legend, shown_runs, y_extent};
-use super::number::{percent, quantity};
 use super::wheels::{self, Trace};
 use super::{Theme, panel};
 

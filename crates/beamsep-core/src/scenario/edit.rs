@@ -2,6 +2,7 @@
 //! An edit parses the value by the key's kind in the schema and assigns the field directly: nothing is re-serialised.
 
 use crate::modes::Supports;
+use crate::present::number::as_given;
 use crate::schema::{self, DefaultValue, MASS_RATIO_KEY};
 
 use super::error::{ScenarioError, locate_key};
@@ -309,7 +310,7 @@ impl Scenario {
         if key == MASS_RATIO_KEY {
             return self.assign_mass_ratio(value);
         }
-        let text = || value.to_string();
+        let text = || as_given(value);
         match self.field_mut(key).ok_or_else(|| unknown(key))? {
             FieldMut::Number(x) => *x = value,
             FieldMut::Count(n) => {
@@ -329,7 +330,7 @@ impl Scenario {
         if !spec.range.is_some_and(|r| r.contains(ratio)) {
             return Err(ScenarioError::range(
                 MASS_RATIO_KEY,
-                ratio,
+                as_given(ratio),
                 "must be a finite number >= 0 (m_u/m_s)",
             ));
         }

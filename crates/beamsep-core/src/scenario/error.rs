@@ -1,7 +1,5 @@
 //! What can be wrong with a scenario, and where in a preset's text it stands.
 
-use std::fmt;
-
 /// Everything that can be wrong with a scenario, said so that a person can fix it.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ScenarioError {
@@ -93,10 +91,11 @@ impl ScenarioError {
         }
     }
 
-    pub(crate) fn range(field: &str, value: impl fmt::Display, allowed: impl Into<String>) -> Self {
+    /// `value` is text, written as the user gave it ([`crate::present::number::as_given`] for a number).
+    pub(crate) fn range(field: &str, value: impl Into<String>, allowed: impl Into<String>) -> Self {
         ScenarioError::OutOfRange {
             field: field.into(),
-            value: value.to_string(),
+            value: value.into(),
             allowed: allowed.into(),
         }
     }

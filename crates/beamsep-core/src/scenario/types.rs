@@ -5,6 +5,7 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 
 use crate::modes::Supports;
+use crate::present::number::as_given;
 
 /// Standard gravity (m/s²), docs/model.md "Conventions".
 pub const GRAVITY: f64 = 9.81;
@@ -488,8 +489,8 @@ impl Sweep {
         Err(super::ScenarioError::conflict(
             &[
                 ("sweep.spacing", spacing),
-                ("sweep.from", self.from.to_string()),
-                ("sweep.to", self.to.to_string()),
+                ("sweep.from", as_given(self.from)),
+                ("sweep.to", as_given(self.to)),
             ],
             "a log-spaced sweep needs sweep.from and sweep.to > 0 (--from, --to); for a range that includes 0 or \
              less, use sweep.spacing = \"linear\" (--spacing linear)",

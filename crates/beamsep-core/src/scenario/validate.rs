@@ -6,6 +6,7 @@ use crate::schema::{self, Kind, Range};
 use super::edit::{FieldRef, format_number};
 use super::error::ScenarioError;
 use super::types::{ContactLaw, LoadModel, Scenario, SolverMethod, TrackProfile};
+use crate::present::number::as_given;
 use crate::schema::MAX_WHEELS;
 
 /// `train.offsets`: 1 to [`MAX_WHEELS`] finite numbers, the first 0, each above the one before; the error names the
@@ -78,7 +79,7 @@ impl Scenario {
             if !range.contains(value) {
                 return Err(ScenarioError::conflict(
                     &[
-                        (key, value.to_string()),
+                        (key, as_given(value)),
                         ("oscillator.model", o.model.to_string()),
                     ],
                     range.describe(Kind::Number, spec.fixed_unit()),
@@ -147,8 +148,8 @@ impl Scenario {
         if t.profile == TrackProfile::Random && t.wavelength_min >= t.wavelength_max {
             return Err(ScenarioError::conflict(
                 &[
-                    ("track.wavelength_min", t.wavelength_min.to_string()),
-                    ("track.wavelength_max", t.wavelength_max.to_string()),
+                    ("track.wavelength_min", as_given(t.wavelength_min)),
+                    ("track.wavelength_max", as_given(t.wavelength_max)),
                     profile(),
                 ],
                 "a random profile draws wavelengths from track.wavelength_min up to a longer track.wavelength_max",
@@ -179,8 +180,8 @@ impl Scenario {
                 if o.sprung_mass + o.unsprung_mass <= 0.0 {
                     return Err(ScenarioError::conflict(
                         &[
-                            ("oscillator.unsprung_mass", o.unsprung_mass.to_string()),
-                            ("oscillator.sprung_mass", o.sprung_mass.to_string()),
+                            ("oscillator.unsprung_mass", as_given(o.unsprung_mass)),
+                            ("oscillator.sprung_mass", as_given(o.sprung_mass)),
                             model(),
                         ],
                         "the total mass oscillator.sprung_mass + oscillator.unsprung_mass must be > 0",
@@ -200,7 +201,7 @@ impl Scenario {
                     ("solver.method", self.solver.method.to_string()),
                     ("contact.law", self.contact.law.to_string()),
                     model(),
-                    ("oscillator.unsprung_mass", o.unsprung_mass.to_string()),
+                    ("oscillator.unsprung_mass", as_given(o.unsprung_mass)),
                 ],
                 "solver.method = modal integrates loads whose force does not hold the beam's acceleration: a Hertz \
                  contact, a one-mass sprung oscillator (unsprung_mass = 0) or a moving force; a rigid contact with a \
@@ -226,10 +227,10 @@ impl Scenario {
             if v * v + 2.0 * o.acceleration * travel <= 0.0 {
                 return Err(ScenarioError::conflict(
                     &[
-                        ("oscillator.acceleration", o.acceleration.to_string()),
-                        ("oscillator.speed_kmh", o.speed_kmh.to_string()),
+                        ("oscillator.acceleration", as_given(o.acceleration)),
+                        ("oscillator.speed_kmh", as_given(o.speed_kmh)),
                         ("train.offsets", format!("[…, {}]", format_number(last))),
-                        ("beam.length", length.to_string()),
+                        ("beam.length", as_given(length)),
                     ],
                     format!(
                         "braking this hard stops the train before its last wheel leaves the beam: it needs \
@@ -242,9 +243,9 @@ impl Scenario {
         if v * v + 2.0 * o.acceleration * length <= 0.0 {
             return Err(ScenarioError::conflict(
                 &[
-                    ("oscillator.acceleration", o.acceleration.to_string()),
-                    ("oscillator.speed_kmh", o.speed_kmh.to_string()),
-                    ("beam.length", length.to_string()),
+                    ("oscillator.acceleration", as_given(o.acceleration)),
+                    ("oscillator.speed_kmh", as_given(o.speed_kmh)),
+                    ("beam.length", as_given(length)),
                 ],
                 format!(
                     "braking this hard stops the oscillator before the exit: it needs acceleration > {:.4} m/s²",
@@ -265,11 +266,11 @@ impl Scenario {
             if b.accel_cutoff < f1 {
                 return Err(ScenarioError::conflict(
                     &[
-                        ("beam.accel_cutoff", b.accel_cutoff.to_string()),
+                        ("beam.accel_cutoff", as_given(b.accel_cutoff)),
                         ("beam.supports", b.supports.to_string()),
-                        ("beam.length", b.length.to_string()),
-                        ("beam.flexural_rigidity", b.flexural_rigidity.to_string()),
-                        ("beam.mass_per_length", b.mass_per_length.to_string()),
+                        ("beam.length", as_given(b.length)),
+                        ("beam.flexural_rigidity", as_given(b.flexural_rigidity)),
+                        ("beam.mass_per_length", as_given(b.mass_per_length)),
                     ],
                     format!(
                         "the deck-acceleration cut-off keeps no mode below the first natural frequency f₁ = {f1:.4} Hz: \

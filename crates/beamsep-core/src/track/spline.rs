@@ -10,6 +10,7 @@
 use std::path::Path;
 
 use super::{Coverage, Height, TrackError};
+use crate::present::number::as_given;
 
 /// The fewest points of a file profile.
 pub const MIN_POINTS: usize = 4;
@@ -156,7 +157,8 @@ impl FileProfile {
                 match text.parse::<f64>() {
                     Ok(v) if v.is_finite() => Ok(Some(v)),
                     Ok(v) => Err(error(format!(
-                        "{name} = {v}: every value must be a finite number"
+                        "{name} = {}: every value must be a finite number",
+                        as_given(v)
                     ))),
                     Err(_) => Ok(None),
                 }
@@ -167,7 +169,9 @@ impl FileProfile {
                         && x <= previous
                     {
                         return Err(error(format!(
-                            "x = {x} m does not follow x = {previous} m (line {previous_line}): x must increase"
+                            "x = {} m does not follow x = {} m (line {previous_line}): x must increase",
+                            as_given(x),
+                            as_given(previous)
                         )));
                     }
                     xs.push(x);
@@ -196,9 +200,12 @@ impl FileProfile {
                 origin,
                 None,
                 format!(
-                    "covers x from {first} to {last} m, but the run covers {} to {} m (the approach slab the rear \
-                     wheel starts on, the beam, and the exit slab as far as the lead wheel goes): extend the file",
-                    coverage.from, coverage.to
+                    "covers x from {} to {} m, but the run covers {} to {} m (the approach slab the rear wheel \
+                     starts on, the beam, and the exit slab as far as the lead wheel goes): extend the file",
+                    as_given(first),
+                    as_given(last),
+                    as_given(coverage.from),
+                    as_given(coverage.to)
                 ),
             ));
         }
@@ -231,10 +238,14 @@ impl FileProfile {
                 &self.origin,
                 Some(self.lines[widest]),
                 format!(
-                    "{gap} m from the point before (line {}) is wider than v/(2 f_max) = {limit} m at {speed} m/s with \
-                     the highest mode at {f_max} Hz: the file is too coarse for this speed (sample it finer, or use \
-                     fewer modes)",
-                    self.lines[widest - 1]
+                    "{} m from the point before (line {}) is wider than v/(2 f_max) = {} m at {} m/s with the \
+                     highest mode at {} Hz: the file is too coarse for this speed (sample it finer, or use fewer \
+                     modes)",
+                    as_given(gap),
+                    self.lines[widest - 1],
+                    as_given(limit),
+                    as_given(speed),
+                    as_given(f_max)
                 ),
             ));
         }

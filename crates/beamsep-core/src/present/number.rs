@@ -1,6 +1,9 @@
-//! How the explorer writes a number: significant digits, an SI prefix on the unit where the unit takes one
-//! (`-3.57 mm`, `1.52 kN`, `1 MN/m`), never `-0`, and `—` for a value that is not a number. Readouts, axis ticks and
-//! legends all go through [`write`], so one value reads the same everywhere.
+//! How a number is written for a person: significant digits, an SI prefix on the unit where the unit takes one
+//! (`-3.57 mm`, `1.52 kN`, `1 MN/m`), never `-0`, and `—` for a value that is not a number. The explorer's readouts,
+//! axis ticks and legends, the figures' labels and the numbers in error messages all go through [`write`], so one
+//! value reads the same everywhere.
+
+use crate::scenario::format_number;
 
 /// What a value that is not a number (NaN, ±∞) is shown as.
 pub const MISSING: &str = "—";
@@ -90,6 +93,21 @@ pub fn quantity(value: f64, unit: &str) -> String {
 /// an exponent ("1.2e-7").
 pub fn plain(value: f64) -> String {
     significant(value, "", 3)
+}
+
+/// The longest text a number is written in as given (see [`as_given`]).
+const AS_GIVEN_AT_MOST: usize = 12;
+
+/// A number in an error message: as the user would have typed it (the shortest text that reads back to it: `0.35`,
+/// `1e308`, `63000`) when that is short, and else with three significant digits, as [`plain`] writes it (a value
+/// derived from one given: `7e-305` for a sprung mass of 6.9999999999999996e-305 kg).
+pub fn as_given(value: f64) -> String {
+    let exact = format_number(value);
+    if exact.len() <= AS_GIVEN_AT_MOST || !value.is_finite() {
+        exact
+    } else {
+        plain(value)
+    }
 }
 
 /// `value` with `digits` significant digits (at least 1), trailing zeros dropped, in `unit` with its SI prefix.
@@ -236,6 +254,17 @@ mod tests {
         assert_eq!(plain(f64::NEG_INFINITY), MISSING);
         assert_eq!(percent(f64::NAN), MISSING);
         assert_eq!(write(f64::NAN, 2, Scale::ONE, "m"), MISSING);
+    }
+
+    #[test]
+    fn numbers_as_given_are_short() {
+        assert_eq!(as_given(1e308), "1e308");
+        assert_eq!(as_given(0.35), "0.35");
+        assert_eq!(as_given(63000.0), "63000");
+        assert_eq!(as_given(-2.5e-7), "-2.5e-7");
+        assert_eq!(as_given(70.0 / (1.0 + 1e308)), "7e-307");
+        assert_eq!(as_given(0.1 + 0.2), "0.3");
+        assert_eq!(as_given(f64::NAN), "NaN");
     }
 
     #[test]
