@@ -62,7 +62,9 @@ fn frame_200x60(bencher: Bencher, view: ViewName) {
     }
     bencher.bench_local(|| {
         let Ok(mut terminal) = Terminal::new(TestBackend::new(200, 60));
-        let Ok(_) = terminal.draw(|frame| view::draw(frame, &app));
+        let Ok(_) = terminal.draw(|frame| {
+            view::draw(frame, &app);
+        });
         terminal
     });
 }
@@ -75,7 +77,9 @@ fn ascii_trajectory_200x60(bencher: Bencher) {
     app.config.marker = MarkerSet::Ascii;
     bencher.bench_local(|| {
         let Ok(mut terminal) = Terminal::new(TestBackend::new(200, 60));
-        let Ok(_) = terminal.draw(|frame| view::draw(frame, &app));
+        let Ok(_) = terminal.draw(|frame| {
+            view::draw(frame, &app);
+        });
         terminal
     });
 }
@@ -86,7 +90,9 @@ fn map_4_layers_200x60(bencher: Bencher) {
     let app = FOUR_LAYERS.clone();
     bencher.bench_local(|| {
         let Ok(mut terminal) = Terminal::new(TestBackend::new(200, 60));
-        let Ok(_) = terminal.draw(|frame| view::draw(frame, &app));
+        let Ok(_) = terminal.draw(|frame| {
+            view::draw(frame, &app);
+        });
         terminal
     });
 }
@@ -99,7 +105,9 @@ fn events_folded_200x60(bencher: Bencher) {
     app.form_folded = true;
     bencher.bench_local(|| {
         let Ok(mut terminal) = Terminal::new(TestBackend::new(200, 60));
-        let Ok(_) = terminal.draw(|frame| view::draw(frame, &app));
+        let Ok(_) = terminal.draw(|frame| {
+            view::draw(frame, &app);
+        });
         terminal
     });
 }
@@ -121,7 +129,9 @@ fn pinned_cursor_4_layers_200x60(bencher: Bencher, view: ViewName) {
     app.view.open = view;
     bencher.bench_local(|| {
         let Ok(mut terminal) = Terminal::new(TestBackend::new(200, 60));
-        let Ok(_) = terminal.draw(|frame| view::draw(frame, &app));
+        let Ok(_) = terminal.draw(|frame| {
+            view::draw(frame, &app);
+        });
         terminal
     });
 }

@@ -2,6 +2,7 @@
 
 pub mod atomic_file;
 pub mod cli;
+pub mod export;
 pub mod interrupt;
 pub mod plot;
 pub mod presets;

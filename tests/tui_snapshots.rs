@@ -453,7 +453,9 @@ fn no_color_means_no_colour_and_glyphs_still_tell_the_curves_apart() {
         app.config.color = color;
         let mut terminal = Terminal::new(TestBackend::new(80, 24)).unwrap();
         terminal
-            .draw(|frame| beamsep::tui::view::draw(frame, &app))
+            .draw(|frame| {
+                beamsep::tui::view::draw(frame, &app);
+            })
             .unwrap();
         let buffer = terminal.backend().buffer().clone();
         buffer

@@ -1413,7 +1413,9 @@ fn a_list_field_is_checked_as_it_is_typed() {
     assert_eq!(app.scenario.sweep.overlay_values.len(), 3);
 }
 
+/// A mouse event on the frame the state draws at its frame size: drawn first, as the runtime draws before any input.
 fn mouse(app: &mut App, kind: MouseEventKind, column: u16, row: u16) -> Vec<Command> {
+    beamsep::tui::view::redraw(app);
     update(
         app,
         Message::Mouse(MouseEvent {
@@ -1520,7 +1522,8 @@ fn a_click_on_the_plot_places_the_cursor_there() {
     let frame = render_text(&app, 80, 24);
     let (label_column, label_row) = where_drawn(&app, " 0.8 ");
     let label_column = label_column + 2;
-    let plot = app.plot_area.get().expect("a line chart was drawn");
+    beamsep::tui::view::redraw(&mut app);
+    let plot = app.screen.plot.expect("a line chart was drawn");
     assert!(
         label_row >= plot.y + plot.height,
         "the label row is under the plot:\n{frame}"

@@ -293,39 +293,6 @@ impl AppConfig {
     }
 }
 
-/// Where the last frame drew a line chart's plot: a rectangle kept in one atomic word, so that drawing, which takes
-/// the state by reference, can set it and the state stays `Sync` (a test keeps one in a static).
-#[derive(Debug, Default)]
-pub struct PlotArea(std::sync::atomic::AtomicU64);
-
-impl PlotArea {
-    /// The plot drawn last, None when the last frame drew no line chart.
-    pub fn get(&self) -> Option<ratatui::layout::Rect> {
-        let word = self.0.load(std::sync::atomic::Ordering::Relaxed);
-        let part = |shift: u32| (word >> shift) as u16;
-        let rect = ratatui::layout::Rect::new(part(0), part(16), part(32), part(48));
-        (rect.width > 0 && rect.height > 0).then_some(rect)
-    }
-
-    pub fn set(&self, rect: Option<ratatui::layout::Rect>) {
-        let word = rect.map_or(0, |r| {
-            u64::from(r.x)
-                | u64::from(r.y) << 16
-                | u64::from(r.width) << 32
-                | u64::from(r.height) << 48
-        });
-        self.0.store(word, std::sync::atomic::Ordering::Relaxed);
-    }
-}
-
-impl Clone for PlotArea {
-    fn clone(&self) -> Self {
-        let copy = PlotArea::default();
-        copy.set(self.get());
-        copy
-    }
-}
-
 /// The whole state.
 #[derive(Clone, Debug)]
 pub struct App {
@@ -371,9 +338,9 @@ pub struct App {
     pub notice: Option<Notice>,
     /// The terminal's size (columns, rows) as last drawn: an export writes the frame at this size.
     pub frame_size: (u16, u16),
-    /// Where the last frame drew a line chart's plot (None when it drew none): its columns span [`App::x_range`]
-    /// evenly, so a click there places the cursor. Set while drawing, which takes the state by reference.
-    pub plot_area: PlotArea,
+    /// Where the last frame drew the tabs, the form, the chart and a line chart's plot, as its drawing laid them out;
+    /// the runtime keeps it from each frame, and the mouse finds what was clicked in it.
+    pub screen: super::view::Screen,
     /// Ticks left before an edit starts its runs.
     pub debounce: Option<u8>,
     /// Set when the explorer should end; with a message when it ends on an error.
@@ -409,7 +376,7 @@ impl App {
             overlay: Overlay::None,
             notice: None,
             frame_size: (80, 24),
-            plot_area: PlotArea::default(),
+            screen: super::view::Screen::default(),
             debounce: None,
             quit: false,
             fatal: None,

@@ -71,7 +71,7 @@ pub enum Task {
     /// Write the files of an export (made by `update`) into `dir`, never over an existing file.
     Export {
         dir: PathBuf,
-        export: super::export::Export,
+        export: crate::export::Export,
     },
 }
 

@@ -4,7 +4,6 @@
 //! channel the input thread feeds ([`terminal`], [`runtime`]); every key is in one table ([`keys`]).
 
 pub mod app;
-pub mod export;
 pub mod form;
 pub mod glyphs;
 pub mod keys;

@@ -72,7 +72,9 @@ impl Runtime {
             if dirty && last_draw.is_none_or(|t| t.elapsed() >= FRAME_INTERVAL) {
                 let size = terminal.size()?;
                 self.app.frame_size = (size.width, size.height);
-                terminal.draw(|frame| view::draw(frame, &self.app))?;
+                let mut screen = view::Screen::default();
+                terminal.draw(|frame| screen = view::draw(frame, &self.app))?;
+                self.app.screen = screen;
                 last_draw = Some(Instant::now());
                 dirty = false;
                 if super::fault_injected(super::Fault::UiPanic) {

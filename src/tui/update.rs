@@ -424,7 +424,7 @@ fn on_key(app: &mut App, event: &KeyEvent) -> Vec<Command> {
 
 /// A click selects the field or the tab under it and gives its pane the focus; the wheel scrolls what is under it
 /// (the help, the picker, the form's fields, the events table, the map cursor). Where things are comes from the
-/// frame's own layout at the size last drawn ([`region_at`]).
+/// layout of the frame last drawn ([`region_at`]).
 fn on_mouse(app: &mut App, event: &MouseEvent) -> Vec<Command> {
     let wheel = match event.kind {
         MouseEventKind::ScrollUp => -1,
@@ -437,8 +437,7 @@ fn on_mouse(app: &mut App, event: &MouseEvent) -> Vec<Command> {
         }
         return Vec::new();
     }
-    let (width, height) = app.frame_size;
-    let region = region_at(app, width, height, event.column, event.row);
+    let region = region_at(app, event.column, event.row);
     if wheel != 0 {
         match region {
             Region::Field(_) | Region::Form if app.form.editing.is_none() => {
@@ -460,7 +459,7 @@ fn on_mouse(app: &mut App, event: &MouseEvent) -> Vec<Command> {
         Region::Chart => {
             app.focus = Focus::Chart;
             // On a line chart's plot the click places the cursor at the middle of the column clicked.
-            if let Some(plot) = app.plot_area.get()
+            if let Some(plot) = app.screen.plot
                 && plot.contains((event.column, event.row).into())
                 && !app.events_open
             {
@@ -676,7 +675,7 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
             let (width, height) = app.frame_size;
             return vec![Command::Io(Task::Export {
                 dir: PathBuf::from("."),
-                export: super::export::export(app, width, height),
+                export: crate::export::export(app, width, height),
             })];
         }
         Action::Save | Action::Overwrite => return save(app, action == Action::Overwrite),

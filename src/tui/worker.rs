@@ -151,7 +151,7 @@ pub fn perform(task: Task) -> Message {
             Message::Saved { path, text, result }
         }
         Task::Export { dir, export } => Message::Exported {
-            result: super::export::write(&dir, &export),
+            result: crate::export::write(&dir, &export),
             left_out: export.left_out,
         },
     }

@@ -448,8 +448,7 @@ fn a_huge_x_in_a_profile_file_is_written_as_given() {
     use beamsep_core::track::{Coverage, FileProfile};
     let coverage = Coverage { from: 0.0, to: 2.0 };
     let err = FileProfile::parse("0, 0\n1, 0\n1e308, 0\n5, 0\n", "far.csv", coverage)
-        .err()
-        .expect("x falls after 1e308")
+        .expect_err("x falls after 1e308")
         .to_string();
     assert!(err.contains("x = 5 m does not follow x = 1e308 m"), "{err}");
     let coverage = Coverage {
@@ -457,8 +456,7 @@ fn a_huge_x_in_a_profile_file_is_written_as_given() {
         to: 2.0,
     };
     let err = FileProfile::parse("0, 0\n1, 0\n2, 0\n1e308, 0\n", "far.csv", coverage)
-        .err()
-        .expect("the file starts after the run")
+        .expect_err("the file starts after the run")
         .to_string();
     assert!(err.contains("covers x from 0 to 1e308 m"), "{err}");
     assert!(err.len() < 300, "{err}");

@@ -149,8 +149,9 @@ pub struct Plot {
     pub y_range: (f64, f64),
 }
 
-/// Draws the header lines at the top of `area`, then the chart in the rest.
-pub fn draw(frame: &mut Frame, area: Rect, plot: Plot, app: &App, theme: &Theme) {
+/// Draws the header lines at the top of `area`, then the chart in the rest; returns where the plot is, whose columns
+/// span [`App::x_range`] evenly (None when the area is too small for one).
+pub fn draw(frame: &mut Frame, area: Rect, plot: Plot, app: &App, theme: &Theme) -> Option<Rect> {
     let Plot {
         mut header,
         curves,
@@ -179,7 +180,7 @@ pub fn draw(frame: &mut Frame, area: Rect, plot: Plot, app: &App, theme: &Theme)
         Layout::vertical([Constraint::Length(header.len() as u16), Constraint::Fill(1)])
             .areas(area);
     frame.render_widget(Paragraph::new(header), header_area);
-    draw_plot(
+    let plot_area = draw_plot(
         frame,
         chart_area,
         curves,
@@ -196,9 +197,10 @@ pub fn draw(frame: &mut Frame, area: Rect, plot: Plot, app: &App, theme: &Theme)
         };
         dim_area(frame.buffer_mut(), below_note, theme);
     }
+    plot_area
 }
 
-/// The axes and the curves of a plot in `chart_area`.
+/// The axes and the curves of a plot in `chart_area`; returns where the plot is.
 fn draw_plot(
     frame: &mut Frame,
     chart_area: Rect,
@@ -207,10 +209,8 @@ fn draw_plot(
     cursor: Option<f64>,
     app: &App,
     theme: &Theme,
-) {
-    let Some(rows) = plot_rows(chart_area) else {
-        return;
-    };
+) -> Option<Rect> {
+    let rows = plot_rows(chart_area)?;
     let y = YAxis::fit(y_range.0, y_range.1, rows);
     let scale = Scale::for_magnitude(y.bounds[0].abs().max(y.bounds[1].abs()), y_unit);
     let y_labels: Vec<(f64, String)> = y.labelled(scale);
@@ -219,11 +219,8 @@ fn draw_plot(
         .map(|(_, l)| l.chars().count() as u16)
         .max()
         .unwrap_or(1);
-    let Some(axes) = Axes::layout(chart_area, label_width) else {
-        return;
-    };
+    let axes = Axes::layout(chart_area, label_width)?;
     let plot_area = axes.plot;
-    app.plot_area.set(Some(plot_area));
     let x_range = app.x_range;
     let column = |xi: f64| plot_area.x + cell(fraction(xi, x_range), plot_area.width);
     let row = |v: f64| plot_area.y + cell(1.0 - fraction(v, y.bounds), plot_area.height);
@@ -267,6 +264,7 @@ fn draw_plot(
             }
         }
     }
+    Some(plot_area)
 }
 
 /// The value of a curve at `x`, interpolated between its points (x increasing); None outside them.
@@ -520,8 +518,9 @@ mod tests {
             AppConfig::plain(MarkerSet::Braille),
         );
         let Ok(mut terminal) = Terminal::new(TestBackend::new(width, 40));
-        let drawn =
-            terminal.draw(|frame| draw(frame, frame.area(), plot, &app, &Theme::new(false)));
+        let drawn = terminal.draw(|frame| {
+            draw(frame, frame.area(), plot, &app, &Theme::new(false));
+        });
         assert!(drawn.is_ok());
         terminal.backend().buffer().clone()
     }

@@ -18,7 +18,8 @@ use super::{Theme, panel};
 /// The characters that mark the flight intervals of the run and of the comparison run.
 const FLIGHT_MARKS: [char; 3] = ['=', '~', '-'];
 
-pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
+/// Draws the view; returns where its plot is (None while there is no run to draw).
+pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) -> Option<Rect> {
     let train = app.wheel_count();
     let choice = app.wheel.describe(train);
     let title = if choice.is_empty() {
@@ -29,14 +30,17 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let inner = panel(frame, area, Line::from(title), theme);
     let runs = shown_runs(app);
     if runs.is_empty() {
-        return chart::placeholder(frame, inner, app, theme);
+        {
+            chart::placeholder(frame, inner, app, theme);
+            return None;
+        }
     }
     let plot = match app.wheel {
         WheelChoice::All if train > 1 => all_wheels(&runs, inner.width, theme),
         WheelChoice::All => one_wheel(&runs, 0, inner.width, app, theme),
         WheelChoice::One(k) => one_wheel(&runs, k, inner.width, app, theme),
     };
-    chart::draw(frame, inner, plot, app, theme);
+    chart::draw(frame, inner, plot, app, theme)
 }
 
 /// The y range of force curves with `rows` rows of flight marks under them, 6 % of the span apart, and the y of each

@@ -12,7 +12,8 @@ use super::chart::{
 };
 use super::{Theme, panel};
 
-pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
+/// Draws the view; returns where its plot is (None while there is no run to draw).
+pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) -> Option<Rect> {
     let inner = panel(
         frame,
         area,
@@ -21,7 +22,10 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     );
     let runs = shown_runs(app);
     if runs.is_empty() {
-        return chart::placeholder(frame, inner, app, theme);
+        {
+            chart::placeholder(frame, inner, app, theme);
+            return None;
+        }
     }
     let mut entries = Vec::new();
     let mut curves = Vec::new();
@@ -52,5 +56,5 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         y_quantity: "w under the oscillator".to_string(),
         y_unit: "m",
     };
-    chart::draw(frame, inner, plot, app, theme);
+    chart::draw(frame, inner, plot, app, theme)
 }

@@ -72,21 +72,33 @@ fn highlight_border(buffer: &mut Buffer, area: Rect, theme: &Theme) {
 pub const MIN_WIDTH: u16 = 60;
 pub const MIN_HEIGHT: u16 = 16;
 
-/// Draws the whole frame.
-pub fn draw(frame: &mut Frame, app: &App) {
-    app.plot_area.set(None);
+/// Where one frame drew what a click can land on: laid out once, while drawing, and kept in the state
+/// ([`App::screen`]) for the mouse ([`region_at`]). Empty for a frame too small to draw the main screen.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Screen {
+    pub tabs: Rect,
+    pub form: Rect,
+    pub chart: Rect,
+    /// The plot of a line chart, None when the frame drew none.
+    pub plot: Option<Rect>,
+}
+
+/// Draws the whole frame; returns its layout, for the runtime to keep in [`App::screen`].
+pub fn draw(frame: &mut Frame, app: &App) -> Screen {
     let area = frame.area();
-    if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
+    let screen = if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
         too_small(frame, area);
+        Screen::default()
     } else {
-        main_screen(frame, app, area);
-    }
+        main_screen(frame, app, area)
+    };
     if app.marker().is_ascii() {
         fold_to_ascii(frame.buffer_mut());
     }
+    screen
 }
 
-fn main_screen(frame: &mut Frame, app: &App, area: Rect) {
+fn main_screen(frame: &mut Frame, app: &App, area: Rect) -> Screen {
     let theme = Theme::new(app.config.color);
     let status = status::lines(app, &theme, area.width);
     let [tabs_area, body, status_area, hints_area] = rows(area, status.len());
@@ -95,17 +107,21 @@ fn main_screen(frame: &mut Frame, app: &App, area: Rect) {
     if !form_area.is_empty() {
         form::draw(frame, form_area, app, &theme);
     }
-    if app.events_open {
+    let plot = if app.events_open {
         events::draw(frame, chart_area, app, &theme);
+        None
     } else {
         match app.view() {
             ViewName::Deflection => deflection::draw(frame, chart_area, app, &theme),
             ViewName::Trajectory => trajectory::draw(frame, chart_area, app, &theme),
             ViewName::Contact => contact::draw(frame, chart_area, app, &theme),
-            ViewName::Map => map::draw(frame, chart_area, app, &theme),
+            ViewName::Map => {
+                map::draw(frame, chart_area, app, &theme);
+                None
+            }
             ViewName::Shape => shape::draw(frame, chart_area, app, &theme),
         }
-    }
+    };
     let focused = match app.focus {
         Focus::Form => form_area,
         Focus::Chart => chart_area,
@@ -119,6 +135,12 @@ fn main_screen(frame: &mut Frame, app: &App, area: Rect) {
         Overlay::Picker(picker) => picker::draw(frame, area, picker, app.marker(), &theme),
         Overlay::Save(prompt) => prompt::draw(frame, area, prompt, app.marker(), &theme),
         Overlay::ConfirmQuit => prompt::draw_quit(frame, area, app.marker()),
+    }
+    Screen {
+        tabs: tabs_area,
+        form: form_area,
+        chart: chart_area,
+        plot,
     }
 }
 
@@ -156,24 +178,19 @@ pub enum Region {
     Elsewhere,
 }
 
-/// What lies at column `x`, row `y` of a frame `width` × `height` drawing `app`: the mouse's map of the screen, from
-/// the same layout the frame is drawn with.
-pub fn region_at(app: &App, width: u16, height: u16, x: u16, y: u16) -> Region {
-    let area = Rect::new(0, 0, width, height);
-    if width < MIN_WIDTH || height < MIN_HEIGHT || !area.contains((x, y).into()) {
-        return Region::Elsewhere;
-    }
-    let status = status::lines(app, &Theme::new(false), width);
-    let [tabs_area, body, _, _] = rows(area, status.len());
+/// What lies at column `x`, row `y` of the frame last drawn: the mouse's map of the screen, the layout that frame was
+/// drawn with ([`App::screen`]).
+pub fn region_at(app: &App, x: u16, y: u16) -> Region {
+    let screen = &app.screen;
     let position = (x, y).into();
-    if tabs_area.contains(position) {
-        return tabs::tab_at(x - tabs_area.x).map_or(Region::Elsewhere, Region::Tab);
+    if screen.tabs.contains(position) {
+        return tabs::tab_at(x - screen.tabs.x).map_or(Region::Elsewhere, Region::Tab);
     }
-    let [form_area, chart_area] = panes(app, body);
-    if form_area.contains(position) {
-        return form::field_at(form_area, app, y, width).map_or(Region::Form, Region::Field);
+    if screen.form.contains(position) {
+        return form::field_at(screen.form, app, y, app.frame_size.0)
+            .map_or(Region::Form, Region::Field);
     }
-    if chart_area.contains(position) {
+    if screen.chart.contains(position) {
         return Region::Chart;
     }
     Region::Elsewhere
@@ -197,9 +214,23 @@ fn too_small(frame: &mut Frame, area: Rect) {
 /// One frame of the state at a size, as plain text: what the explorer draws there, row by row (trailing blanks
 /// trimmed).
 pub fn render_text(app: &App, width: u16, height: u16) -> String {
+    render(app, width, height).0
+}
+
+/// One frame of the state at its frame size, drawn as the runtime draws it: its layout kept in the state for the
+/// mouse, its text returned.
+pub fn redraw(app: &mut App) -> String {
+    let (width, height) = app.frame_size;
+    let (text, screen) = render(app, width, height);
+    app.screen = screen;
+    text
+}
+
+fn render(app: &App, width: u16, height: u16) -> (String, Screen) {
     let Ok(mut terminal) = Terminal::new(TestBackend::new(width, height));
-    let Ok(_) = terminal.draw(|frame| draw(frame, app));
-    buffer_text(terminal.backend().buffer())
+    let mut screen = Screen::default();
+    let Ok(_) = terminal.draw(|frame| screen = draw(frame, app));
+    (buffer_text(terminal.backend().buffer()), screen)
 }
 
 /// The text of a buffer, one line per row, a wide character counted once.

@@ -28,7 +28,8 @@ pub fn nearest_sample(series: &Series, t: f64) -> usize {
     closer.min(series.len().saturating_sub(1))
 }
 
-pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
+/// Draws the view; returns where its plot is (None while there is no run to draw).
+pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) -> Option<Rect> {
     let inner = panel(
         frame,
         area,
@@ -37,7 +38,10 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     );
     let runs = shown_runs(app);
     let Some(main) = runs.first().filter(|m| !m.run.series.is_empty()) else {
-        return chart::placeholder(frame, inner, app, theme);
+        {
+            chart::placeholder(frame, inner, app, theme);
+            return None;
+        }
     };
     let marker = app.marker();
     let time = app.view.playback_time;
@@ -192,7 +196,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         y_unit: "m",
         y_range: (low, high + 0.45 * span),
     };
-    chart::draw(frame, inner, plot, app, theme);
+    chart::draw(frame, inner, plot, app, theme)
 }
 
 /// Where the wheels of a train are at sample `k`: on the beam (and which of them fly), still to come, or gone.

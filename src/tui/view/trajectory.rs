@@ -57,7 +57,8 @@ struct Track {
     peak: f64,
 }
 
-pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
+/// Draws the view; returns where its plot is (None while there is no run to draw).
+pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) -> Option<Rect> {
     let train = app.wheel_count();
     let choice = app.wheel.describe(train);
     let runs = shown_runs(app);
@@ -85,7 +86,10 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     };
     let inner = panel(frame, area, Line::from(title), theme);
     if runs.is_empty() {
-        return chart::placeholder(frame, inner, app, theme);
+        {
+            chart::placeholder(frame, inner, app, theme);
+            return None;
+        }
     }
     let track = track.as_ref();
     let plot = match app.wheel {
@@ -93,7 +97,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         WheelChoice::All => one_wheel(&runs, 0, track, inner.width, app, theme),
         WheelChoice::One(k) => one_wheel(&runs, k, track, inner.width, app, theme),
     };
-    chart::draw(frame, inner, plot, app, theme);
+    chart::draw(frame, inner, plot, app, theme)
 }
 
 /// The profile drawn under `curves` (dotted, magnified into view when small), and its legend entry.

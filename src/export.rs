@@ -1,7 +1,8 @@
 //! `e`: the numbers behind what is shown, written into the current directory under a name made of the preset and the
 //! view. The main run as CSV and JSON (the writers of `beamsep run`), the sweep as `beamsep sweep` writes it when the
 //! view is the map, the frame as text and the chart as SVG (the renderer of `beamsep plot`). The contents are made by
-//! `update` from the state; the runtime writes them, never over an existing file.
+//! `update` from the state; the runtime writes them, never over an existing file. It stands beside the explorer and the
+//! figures, over both, so that neither the explorer's screens (`tui`) nor the figures (`plot`) import the other.
 
 use std::path::{Path, PathBuf};
 
@@ -14,8 +15,8 @@ use crate::plot;
 use crate::presets::file_for_name;
 use crate::view_section::ViewName;
 
-use super::app::{App, sweep_inputs};
-use super::view::render_text;
+use crate::tui::app::{App, sweep_inputs};
+use crate::tui::view::render_text;
 
 /// One file of an export: what its name ends with (after the stem) and what it holds.
 #[derive(Clone, Debug, PartialEq, Eq)]
