@@ -3,8 +3,8 @@
 pub mod atomic_file;
 pub mod cli;
 pub mod docgen;
+pub mod export;
 pub mod interrupt;
-pub mod labels;
 pub mod plot;
 pub mod presets;
 pub mod tui;

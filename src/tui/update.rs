@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 use ratatui::crossterm::event::{KeyCode, KeyEvent, MouseEvent, MouseEventKind};
 
 use beamsep_core::output::SavedSweep;
-use beamsep_core::scenario::{Scenario, SetValue};
+use beamsep_core::present::labels::{UnitPrefix, layer_labels};
+use beamsep_core::scenario::Scenario;
 use beamsep_core::schema::Kind;
 use beamsep_core::sweep::SweepRun;
 
@@ -345,28 +346,10 @@ pub fn check_saved_sweep(scenario: &Scenario, saved: &SavedSweep) -> Result<(), 
     Ok(())
 }
 
-/// The name of each layer of the map's sweep in its legend.
+/// The name of each layer of the map's sweep, as the figures name it (an export's SVG is the figure `beamsep plot`
+/// draws): the overlay's field and unit with each value ("stiffness k 200000 N/m"), or the contact law.
 fn sweep_labels(inputs: &Scenario) -> Vec<String> {
-    let sweep = &inputs.sweep;
-    if sweep.overlay.is_empty() {
-        vec![inputs.contact.law.name().to_string()]
-    } else {
-        // A number alone says little on the legend: name the field and its unit ("stiffness k 200000 N/m").
-        let field = form::field_of(&sweep.overlay).filter(|f| f.kind == form::FieldKind::Number);
-        sweep
-            .overlay_values
-            .iter()
-            .map(|value| match (field, value) {
-                (Some(f), SetValue::Number(_)) => match f.unit {
-                    form::Unit::Fixed(unit) if !unit.is_empty() => {
-                        format!("{} {value} {unit}", f.label)
-                    }
-                    _ => format!("{} {value}", f.label),
-                },
-                _ => value.to_string(),
-            })
-            .collect()
-    }
+    layer_labels(inputs, UnitPrefix::None)
 }
 
 /// Asks every busy job to stop.
@@ -441,7 +424,7 @@ fn on_key(app: &mut App, event: &KeyEvent) -> Vec<Command> {
 
 /// A click selects the field or the tab under it and gives its pane the focus; the wheel scrolls what is under it
 /// (the help, the picker, the form's fields, the events table, the map cursor). Where things are comes from the
-/// frame's own layout at the size last drawn ([`region_at`]).
+/// layout of the frame last drawn ([`region_at`]).
 fn on_mouse(app: &mut App, event: &MouseEvent) -> Vec<Command> {
     let wheel = match event.kind {
         MouseEventKind::ScrollUp => -1,
@@ -454,8 +437,7 @@ fn on_mouse(app: &mut App, event: &MouseEvent) -> Vec<Command> {
         }
         return Vec::new();
     }
-    let (width, height) = app.frame_size;
-    let region = region_at(app, width, height, event.column, event.row);
+    let region = region_at(app, event.column, event.row);
     if wheel != 0 {
         match region {
             Region::Field(_) | Region::Form if app.form.editing.is_none() => {
@@ -477,7 +459,7 @@ fn on_mouse(app: &mut App, event: &MouseEvent) -> Vec<Command> {
         Region::Chart => {
             app.focus = Focus::Chart;
             // On a line chart's plot the click places the cursor at the middle of the column clicked.
-            if let Some(plot) = app.plot_area.get()
+            if let Some(plot) = app.screen.plot
                 && plot.contains((event.column, event.row).into())
                 && !app.events_open
             {
@@ -693,7 +675,7 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
             let (width, height) = app.frame_size;
             return vec![Command::Io(Task::Export {
                 dir: PathBuf::from("."),
-                export: super::export::export(app, width, height),
+                export: crate::export::export(app, width, height),
             })];
         }
         Action::Save | Action::Overwrite => return save(app, action == Action::Overwrite),

@@ -12,6 +12,7 @@ pub mod keys;
 pub mod modes;
 pub mod numeric;
 pub mod output;
+pub mod present;
 pub mod scenario;
 pub mod schema;
 pub mod simulation;

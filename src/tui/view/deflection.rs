@@ -4,14 +4,16 @@ use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::text::Line;
 
+use beamsep_core::present::number::{position, quantity, quantity_beside};
+
 use super::super::app::App;
 use super::chart::{
     self, Curve, Plot, against_xi, extreme, law_label, legend, shown_runs, y_extent,
 };
-use super::number::{position, quantity, quantity_beside};
 use super::{Theme, panel};
 
-pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
+/// Draws the view; returns where its plot is (None while there is no run to draw).
+pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) -> Option<Rect> {
     let inner = panel(
         frame,
         area,
@@ -20,7 +22,10 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     );
     let runs = shown_runs(app);
     if runs.is_empty() {
-        return chart::placeholder(frame, inner, app, theme);
+        {
+            chart::placeholder(frame, inner, app, theme);
+            return None;
+        }
     }
     let mut entries = Vec::new();
     let mut curves = Vec::new();
@@ -51,5 +56,5 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
         y_quantity: "w under the oscillator".to_string(),
         y_unit: "m",
     };
-    chart::draw(frame, inner, plot, app, theme);
+    chart::draw(frame, inner, plot, app, theme)
 }
