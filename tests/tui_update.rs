@@ -2025,3 +2025,90 @@ fn the_events_view_judges_the_deck_acceleration_against_the_limits() {
     );
     assert!(deck.ends_with(": within 3.5 and 5"), "{deck}");
 }
+
+/// Loading a preset from the picker over unsaved edits asks first, as `q` does; `n` goes back to the picker, `y`
+/// loads, and `u` then undoes the load: the edited scenario comes back, still unsaved against the preset it was
+/// edited from.
+#[test]
+fn loading_a_preset_over_unsaved_changes_asks_and_u_undoes_the_load() {
+    let scratch = Scratch::new("tui", "load-over-edits");
+    let mut slow = Scenario {
+        name: "slow".into(),
+        ..Scenario::default()
+    };
+    slow.oscillator.speed_kmh = 120.0;
+    std::fs::write(scratch.path().join("slow.toml"), slow.to_toml()).unwrap();
+    let mut app = app_with(Scenario::default());
+    app.config.presets_dir = Some(scratch.path().to_path_buf());
+    start(&mut app);
+    select(&mut app, "beam.modes");
+    press(&mut app, KeyCode::Enter);
+    clear_edit(&mut app);
+    type_text(&mut app, "4");
+    press(&mut app, KeyCode::Enter);
+    assert!(app.unsaved_changes());
+    let edited = app.scenario.clone();
+
+    let open_slow = |app: &mut App| {
+        let commands = press(app, KeyCode::Char('o'));
+        perform_io(app, commands);
+        let Overlay::Picker(picker) = &app.overlay else {
+            panic!("the picker opens")
+        };
+        let at = picker
+            .entries
+            .iter()
+            .position(|e| e.name == "slow")
+            .expect("slow is listed");
+        for _ in 0..at {
+            press(app, KeyCode::Down);
+        }
+        press(app, KeyCode::Enter)
+    };
+    let commands = open_slow(&mut app);
+    assert!(commands.is_empty(), "nothing is loaded yet: {commands:?}");
+    assert!(
+        matches!(app.overlay, Overlay::ConfirmLoad(_)),
+        "{:?}",
+        app.overlay
+    );
+    let frame = render_text(&app, 80, 24);
+    assert!(
+        frame.contains("unsaved changes — load slow anyway? y/n"),
+        "{frame}"
+    );
+    for back in [KeyCode::Char('n'), KeyCode::Esc] {
+        press(&mut app, back);
+        let Overlay::Picker(picker) = &app.overlay else {
+            panic!("{back:?} goes back to the picker: {:?}", app.overlay)
+        };
+        assert_eq!(
+            picker.entries[picker.selected].name, "slow",
+            "still selected"
+        );
+        assert_eq!(app.scenario, edited, "{back:?} keeps the edits");
+        press(&mut app, KeyCode::Enter);
+    }
+    let commands = press(&mut app, KeyCode::Char('y'));
+    perform_io(&mut app, commands);
+    assert_eq!(app.scenario.oscillator.speed_kmh, 120.0, "y loads it");
+    assert!(!app.unsaved_changes());
+
+    press(&mut app, KeyCode::Char('u'));
+    assert_eq!(app.scenario, edited, "u puts the edited scenario back");
+    assert_eq!(
+        app.saved,
+        Scenario::default(),
+        "against the preset it came from"
+    );
+    assert!(app.unsaved_changes(), "still unsaved");
+    let notice = app.notice.clone().expect("told");
+    assert_eq!(notice.text, "undid loading slow");
+    // And the field edit before the load is undone next.
+    press(&mut app, KeyCode::Char('u'));
+    assert_eq!(app.scenario, Scenario::default());
+
+    // Without unsaved changes Enter loads at once, as before.
+    let commands = open_slow(&mut app);
+    assert!(!commands.is_empty(), "loads without asking");
+}

@@ -149,13 +149,24 @@ impl SweepMap {
 /// The most form changes `u` can undo.
 pub const UNDO_DEPTH: usize = 32;
 
-/// A form change that `u` undoes: the field, its text before, and the scenario before (a field's change can change
-/// others with it: a new swept key brings its range).
+/// A change that `u` undoes: the field, its text before, and the scenario before (a field's change can change others
+/// with it: a new swept key brings its range); for a preset loaded over the scenario, the preset it replaced too.
 #[derive(Clone, Debug)]
 pub struct UndoStep {
     pub field: usize,
     pub text: String,
     pub scenario: Scenario,
+    /// Set when the step undoes a preset's load: what the load replaced besides the scenario.
+    pub replaced: Option<Box<ReplacedPreset>>,
+}
+
+/// What loading a preset replaces besides the scenario, for `u` to put back.
+#[derive(Clone, Debug)]
+pub struct ReplacedPreset {
+    pub view: View,
+    pub original: Option<String>,
+    pub saved: Scenario,
+    pub saved_view: View,
 }
 
 /// Which wheels of a train the trajectory, contact and map views draw (`W` cycles all → 1 → … → K → all). With one
@@ -227,7 +238,7 @@ pub struct Notice {
 }
 
 /// The preset picker.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Picker {
     pub entries: Vec<PresetEntry>,
     pub selected: usize,
@@ -264,6 +275,8 @@ pub enum Overlay {
     Save(SavePrompt),
     /// `q` with unsaved changes: quit anyway?
     ConfirmQuit,
+    /// Enter in the picker with unsaved changes: load the selected preset anyway? The picker goes back on `n`.
+    ConfirmLoad(Picker),
 }
 
 /// The explorer's settings from the command line.
@@ -548,6 +561,7 @@ impl App {
             }
             Overlay::Save(_) => vec![Context::Always, Context::SavePath, Context::Typing],
             Overlay::ConfirmQuit => vec![Context::Always, Context::QuitConfirm],
+            Overlay::ConfirmLoad(_) => vec![Context::Always, Context::LoadConfirm],
             Overlay::None if self.form.editing.is_some() => {
                 vec![Context::Always, Context::Edit, Context::Typing]
             }

@@ -32,6 +32,8 @@ pub enum Context {
     SaveConfirm,
     /// Asked whether to quit with unsaved changes.
     QuitConfirm,
+    /// Asked whether to load a preset over unsaved changes.
+    LoadConfirm,
 }
 
 impl Context {
@@ -51,6 +53,7 @@ impl Context {
             Context::SavePath => "Saving a preset",
             Context::SaveConfirm => "Overwrite?",
             Context::QuitConfirm => "Quit with unsaved changes?",
+            Context::LoadConfirm => "Load over unsaved changes?",
         }
     }
 }
@@ -122,6 +125,10 @@ pub enum Action {
     ScrubForward,
     OpenPicker,
     LoadPreset,
+    /// Loads the preset asked about over unsaved changes.
+    LoadAnyway,
+    /// Back to the picker from the question whether to load.
+    BackToPicker,
     OpenSave,
     /// Writes the run, the sweep, the frame and the chart into files.
     Export,
@@ -625,6 +632,24 @@ pub const BINDINGS: &[Binding] = &[
             "stay",
         ),
         "stay",
+    ),
+    hinted(
+        bind(
+            C::LoadConfirm,
+            &[ch('y')],
+            A::LoadAnyway,
+            "load it, replacing the changes (u undoes the load)",
+        ),
+        "load",
+    ),
+    hinted(
+        bind(
+            C::LoadConfirm,
+            &[ch('n'), key(K::Esc)],
+            A::BackToPicker,
+            "back to the picker",
+        ),
+        "back",
     ),
 ];
 

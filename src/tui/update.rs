@@ -16,8 +16,8 @@ use crate::presets::{LoadedPreset, PresetSource, SaveError, preset_document};
 use crate::view_section::ViewName;
 
 use super::app::{
-    Activity, App, FULL_RANGE, Focus, Level, Notice, Overlay, Picker, RunSlot, SavePrompt,
-    ShownRun, SweepMap, UNDO_DEPTH, UndoStep, WheelChoice, run_inputs, sweep_inputs,
+    Activity, App, FULL_RANGE, Focus, Level, Notice, Overlay, Picker, ReplacedPreset, RunSlot,
+    SavePrompt, ShownRun, SweepMap, UNDO_DEPTH, UndoStep, WheelChoice, run_inputs, sweep_inputs,
 };
 use super::form::{self, FieldError, Form};
 use super::keys::{self, Action};
@@ -589,13 +589,22 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
             })];
         }
         Action::LoadPreset => {
-            if let Overlay::Picker(picker) = &app.overlay
-                && let Some(entry) = picker.entries.get(picker.selected)
-            {
-                return vec![Command::Io(Task::LoadPreset {
-                    name: entry.name.clone(),
-                    source: entry.source.clone(),
-                })];
+            if let Overlay::Picker(picker) = &app.overlay {
+                if app.unsaved_changes() {
+                    app.overlay = Overlay::ConfirmLoad(picker.clone());
+                } else {
+                    return load_selected(picker);
+                }
+            }
+        }
+        Action::LoadAnyway => {
+            if let Overlay::ConfirmLoad(picker) = &app.overlay {
+                return load_selected(picker);
+            }
+        }
+        Action::BackToPicker => {
+            if let Overlay::ConfirmLoad(picker) = &mut app.overlay {
+                app.overlay = Overlay::Picker(std::mem::take(picker));
             }
         }
         Action::OpenSave => {
@@ -839,23 +848,43 @@ fn cycle(app: &mut App, forward: bool) {
     }
 }
 
+/// Asks the worker to load the picker's selected preset.
+fn load_selected(picker: &Picker) -> Vec<Command> {
+    picker
+        .entries
+        .get(picker.selected)
+        .map(|entry| {
+            vec![Command::Io(Task::LoadPreset {
+                name: entry.name.clone(),
+                source: entry.source.clone(),
+            })]
+        })
+        .unwrap_or_default()
+}
+
 /// What `u` needs to undo a change of the selected field.
 fn undo_step(app: &App) -> UndoStep {
     UndoStep {
         field: app.form.cursor,
         text: app.form.value().to_string(),
         scenario: app.scenario.clone(),
+        replaced: None,
     }
+}
+
+/// Remembers `step` for `u`, dropping the oldest beyond [`UNDO_DEPTH`].
+fn push_undo(app: &mut App, step: UndoStep) {
+    if app.undo.len() == UNDO_DEPTH {
+        app.undo.remove(0);
+    }
+    app.undo.push(step);
 }
 
 /// After a form field changed: remembers how to undo it (when anything changed), and runs the new scenario.
 fn form_edited(app: &mut App, before: UndoStep) {
     let texts = form::field_texts(&app.scenario, &app.view);
     if texts[before.field] != before.text || app.scenario != before.scenario {
-        if app.undo.len() == UNDO_DEPTH {
-            app.undo.remove(0);
-        }
-        app.undo.push(before);
+        push_undo(app, before);
     }
     scenario_edited(app);
 }
@@ -899,6 +928,28 @@ fn undo(app: &mut App) {
         return;
     };
     let field = &form::fields()[step.field];
+    if let Some(replaced) = step.replaced {
+        // A preset's load: the scenario and the preset it was edited from come back, still unsaved as they were.
+        let loaded = std::mem::replace(&mut app.scenario, step.scenario);
+        let ReplacedPreset {
+            view,
+            original,
+            saved,
+            saved_view,
+        } = *replaced;
+        app.view = view;
+        app.original = original;
+        app.saved = saved;
+        app.saved_view = saved_view;
+        app.form = Form::new(&app.scenario, &app.view);
+        app.form.place(step.field);
+        scenario_edited(app);
+        app.notice = Some(Notice {
+            level: Level::Info,
+            text: format!("undid loading {}", loaded.name),
+        });
+        return;
+    }
     if field.spec.held_by_explorer() {
         // A view setting: only that field goes back (the open view and the playback are not form changes).
         let mut scratch = app.scenario.clone();
@@ -943,10 +994,22 @@ fn load_scenario(app: &mut App, loaded: LoadedPreset, source: PresetSource) -> V
         level: Level::Info,
         text: format!("loaded {}{from}", scenario.name),
     });
-    app.original = Some(text);
-    app.saved = scenario.clone();
-    app.saved_view = view.clone();
-    app.undo.clear();
+    // `u` puts back what the load replaces: the scenario, its view and the preset it was edited from.
+    let replaced = ReplacedPreset {
+        view: app.view.clone(),
+        original: app.original.replace(text),
+        saved: std::mem::replace(&mut app.saved, scenario.clone()),
+        saved_view: std::mem::replace(&mut app.saved_view, view.clone()),
+    };
+    push_undo(
+        app,
+        UndoStep {
+            field: cursor,
+            text: app.form.value().to_string(),
+            scenario: app.scenario.clone(),
+            replaced: Some(Box::new(replaced)),
+        },
+    );
     app.form = Form::new(&scenario, &view);
     app.form.place(cursor);
     app.scenario = scenario;

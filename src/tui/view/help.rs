@@ -13,7 +13,7 @@ use super::super::keys::{BINDINGS, Binding, Context, hint_line};
 use super::{Theme, popup, truncate};
 
 /// The help's sections in order: a heading and the contexts it lists. The main screen's come first.
-const SECTIONS: [(&str, &[Context]); 12] = [
+const SECTIONS: [(&str, &[Context]); 13] = [
     ("Form", &[Context::Form]),
     ("Editing a field", &[Context::Edit]),
     ("Typing", &[Context::Typing]),
@@ -26,6 +26,7 @@ const SECTIONS: [(&str, &[Context]); 12] = [
     ("Saving a preset", &[Context::SavePath]),
     ("Overwrite?", &[Context::SaveConfirm]),
     ("Quit with unsaved changes?", &[Context::QuitConfirm]),
+    ("Load over unsaved changes?", &[Context::LoadConfirm]),
 ];
 
 /// How many of [`SECTIONS`] are the main screen's (the rest are the popups').

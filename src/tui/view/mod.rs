@@ -135,6 +135,7 @@ fn main_screen(frame: &mut Frame, app: &App, area: Rect) -> Screen {
         Overlay::Picker(picker) => picker::draw(frame, area, picker, app.marker(), &theme),
         Overlay::Save(prompt) => prompt::draw(frame, area, prompt, app.marker(), &theme),
         Overlay::ConfirmQuit => prompt::draw_quit(frame, area, app.marker()),
+        Overlay::ConfirmLoad(picker) => prompt::draw_load(frame, area, picker, app.marker()),
     }
     Screen {
         tabs: tabs_area,

@@ -1,13 +1,13 @@
 //! The save prompt: the preset's name (prefilled with the current one) and the file it gives, then, for a file that
 //! exists, the y/n question; a failed save says why (the old file is kept). And the question `q` asks when the
-//! scenario has unsaved changes.
+//! scenario has unsaved changes, and the one the picker asks before a preset replaces them.
 
 use ratatui::Frame;
 use ratatui::layout::{Position, Rect};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Wrap};
 
-use super::super::app::SavePrompt;
+use super::super::app::{Picker, SavePrompt};
 use super::super::glyphs::MarkerSet;
 use super::super::keys::{Context, hint_line};
 use super::{Theme, popup};
@@ -72,6 +72,28 @@ pub fn draw_quit(frame: &mut Frame, area: Rect, marker: MarkerSet) {
     let lines = vec![
         Line::from("unsaved changes — quit anyway? y/n"),
         Line::from("(w saves them as a preset)"),
+    ];
+    frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
+}
+
+/// "unsaved changes — load NAME anyway? y/n", over the picker's selected preset.
+pub fn draw_load(frame: &mut Frame, area: Rect, picker: &Picker, marker: MarkerSet) {
+    let footer = hint_line(&[Context::LoadConfirm], marker);
+    let inner = popup(
+        frame,
+        area,
+        area.width.saturating_sub(4).min(56),
+        5,
+        Line::from(" Load "),
+        Line::from(format!(" {footer} ")),
+    );
+    let name = picker
+        .entries
+        .get(picker.selected)
+        .map_or("the preset", |e| e.name.as_str());
+    let lines = vec![
+        Line::from(format!("unsaved changes — load {name} anyway? y/n")),
+        Line::from("(u undoes the load; w saves them as a preset)"),
     ];
     frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
 }
