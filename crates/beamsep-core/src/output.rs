@@ -41,9 +41,10 @@ impl Provenance<'_> {
 /// Why a result could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
-    #[error("{0}")]
+    /// Transparent: the I/O error's text and its source are this one's, so a chain of causes says them once.
+    #[error(transparent)]
     Io(#[from] std::io::Error),
-    #[error("{0}")]
+    #[error(transparent)]
     Json(#[from] serde_json::Error),
     #[error("refusing to write a non-finite number ({what})")]
     NonFinite { what: String },

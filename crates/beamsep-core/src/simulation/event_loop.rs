@@ -471,9 +471,9 @@ impl<'m, 'o> Simulation<'m, 'o> {
             } else {
                 let mut step = integrator
                     .step(&mut self.dynamics, t_bound)
-                    .map_err(|source| SimError::Integrator {
+                    .map_err(|error| SimError::Integrator {
                         xi: self.xi(t),
-                        source,
+                        error,
                     })?;
                 self.dynamics.step_end(&mut step, &mut self.scratch);
                 self.end.copy_from_slice(&self.dynamics.values);

@@ -112,8 +112,10 @@ pub enum SimError {
     Invalid(#[from] ScenarioError),
     #[error("the run was cancelled")]
     Cancelled,
-    #[error("the integrator failed at x/L = {xi:.4}: {source}")]
-    Integrator { xi: f64, source: IntegratorError },
+    /// The integrator's error is said in this one's text and is not its source, so that a chain of causes (anyhow's
+    /// `{:#}`) says it once.
+    #[error("the integrator failed at x/L = {xi:.4}: {error}")]
+    Integrator { xi: f64, error: IntegratorError },
     #[error("{what} = {requested}: at most {MAX_SAMPLES} samples a run")]
     TooManySamples {
         what: &'static str,
@@ -155,4 +157,37 @@ pub fn simulate(scenario: &Scenario, options: &RunOptions) -> Result<Run, SimErr
         });
     }
     Simulation::new(&model, scenario, options).run()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each error's text and the texts of its sources, joined as anyhow's `{:#}` joins them.
+    fn chain(error: &dyn std::error::Error) -> String {
+        let mut text = error.to_string();
+        let mut source = error.source();
+        while let Some(cause) = source {
+            text.push_str(&format!(": {cause}"));
+            source = cause.source();
+        }
+        text
+    }
+
+    /// The integrator's failure is said once in the chain of causes: "step size underflow at t = 0 s (h = 0 s): …"
+    /// and "the state became non-finite at t = 0 s" had each been said twice.
+    #[test]
+    fn an_integrator_failure_is_said_once() {
+        for error in [
+            IntegratorError::StepSizeUnderflow { t: 0.0, h: 0.0 },
+            IntegratorError::NonFinite { t: 0.0 },
+        ] {
+            let said = error.to_string();
+            let run = SimError::Integrator { xi: 0.0, error };
+            assert_eq!(
+                chain(&run),
+                format!("the integrator failed at x/L = 0.0000: {said}")
+            );
+        }
+    }
 }
