@@ -7,7 +7,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use beamsep_core::scenario::{ContactLaw, ScenarioError, locate_key};
+use beamsep_core::scenario::{ContactLaw, ScenarioError, locate_key, read_preset_toml};
 use beamsep_core::schema::{self, DefaultValue};
 
 /// The explorer's views (keys 1–5), the choices of `view.open`.
@@ -168,8 +168,7 @@ impl View {
     /// of the wrong kind or out of range is refused with `origin`, line and column; the other sections are not
     /// checked here.
     pub fn from_toml(text: &str, origin: &str) -> Result<View, ScenarioError> {
-        let section: ViewOnly = toml::from_str(text)
-            .map_err(|e| ScenarioError::syntax(text, origin, &e, e.message().trim().to_string()))?;
+        let section: ViewOnly = read_preset_toml(text, origin)?;
         check_playback_time(section.view.playback_time).map_err(|e| {
             let (line, column) = locate_key(text, "view.playback_time").unwrap_or((1, 1));
             ScenarioError::InFile {

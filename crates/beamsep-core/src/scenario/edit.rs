@@ -152,28 +152,55 @@ fn parse_number(key: &str, value: &str) -> Result<f64, ScenarioError> {
     }
 }
 
-/// A comma-separated list (brackets and quotes allowed): numbers where they parse, names otherwise.
-fn parse_list(value: &str) -> Vec<SetValue> {
-    value
-        .trim_start_matches('[')
-        .trim_end_matches(']')
+/// The inside of a list as `--set` and the form take it, `[a, b]` or `a, b`: a bracket that opens the list closes it
+/// at its end, and no other bracket stands in it.
+fn list_inside<'v>(key: &str, value: &'v str) -> Result<&'v str, ScenarioError> {
+    let whole = value.trim();
+    let opened = whole.strip_prefix('[');
+    let rest = opened.unwrap_or(whole);
+    let closed = rest.strip_suffix(']');
+    let inside = closed.unwrap_or(rest);
+    let form = "a list is [a, b, …] or a, b, …";
+    let problem = match (opened, closed) {
+        (Some(_), None) => format!("the '[' is not closed: {form}"),
+        (None, Some(_)) => format!("the ']' closes no '[': {form}"),
+        _ if inside.contains(['[', ']']) => format!("a bracket inside the list: {form}"),
+        _ => return Ok(inside),
+    };
+    Err(bad_value(key, value, problem))
+}
+
+/// A comma-separated list (brackets and quotes allowed, each well formed): numbers where they parse, names
+/// otherwise.
+fn parse_list(key: &str, value: &str) -> Result<Vec<SetValue>, ScenarioError> {
+    list_inside(key, value)?
         .split(',')
         .map(str::trim)
         .filter(|s| !s.is_empty())
-        .map(|s| {
-            let s = s.trim_matches('"');
-            s.parse::<f64>()
-                .map_or_else(|_| SetValue::Text(s.into()), SetValue::Number)
+        .enumerate()
+        .map(|(i, item)| {
+            let name = match (item.strip_prefix('"'), item.strip_suffix('"')) {
+                (Some(_), Some(_)) if item.len() >= 2 => &item[1..item.len() - 1],
+                (None, None) => item,
+                _ => {
+                    return Err(bad_value(
+                        key,
+                        value,
+                        format!("entry {i} ({item}) has a quote that is not closed"),
+                    ));
+                }
+            };
+            Ok(name
+                .parse::<f64>()
+                .map_or_else(|_| SetValue::Text(name.into()), SetValue::Number))
         })
         .collect()
 }
 
-/// A comma-separated list of finite numbers (brackets allowed, `[0, 2.5]`); an entry that is not one is named by
-/// its index.
+/// A comma-separated list of finite numbers (brackets allowed, well formed: `[0, 2.5]`); an entry that is not one is
+/// named by its index.
 fn parse_numbers(key: &str, value: &str) -> Result<Vec<f64>, ScenarioError> {
-    let inner = value.trim();
-    let inner = inner.strip_prefix('[').unwrap_or(inner);
-    let inner = inner.strip_suffix(']').unwrap_or(inner);
+    let inner = list_inside(key, value)?;
     if inner.trim().is_empty() {
         return Ok(Vec::new());
     }
@@ -218,14 +245,55 @@ fn with_field_suggestion(message: &str) -> String {
     }
 }
 
+/// Reads a preset's text into `T` (the core's [`Scenario`], or the explorer's view section): parsed once, then every
+/// section of the schema checked to be one table before serde reads it, since serde reads an array as a table's fields
+/// in order (`[[beam]]` would be refused for a wrong value of `beam.supports`, `beam = []` read as the defaults). An
+/// error names `origin` and the line and column.
+pub fn read_preset_toml<T: serde::de::DeserializeOwned>(
+    text: &str,
+    origin: &str,
+) -> Result<T, ScenarioError> {
+    let syntax = |e: toml::de::Error| {
+        ScenarioError::syntax(text, origin, &e, with_field_suggestion(e.message().trim()))
+    };
+    let root = toml::de::DeTable::parse(text).map_err(syntax)?;
+    for (name, value) in root.get_ref() {
+        let section: &str = name.get_ref();
+        if !schema::KEYS.iter().any(|k| k.section() == section) {
+            continue;
+        }
+        let found = match value.get_ref() {
+            toml::de::DeValue::Table(_) => continue,
+            toml::de::DeValue::Array(items)
+                if !items.is_empty() && items.iter().all(|item| item.get_ref().is_table()) =>
+            {
+                format!("an array of tables ([[{section}]])")
+            }
+            toml::de::DeValue::Array(_) => "an array".into(),
+            other => match other.type_str() {
+                kind @ ("integer" | "array") => format!("an {kind}"),
+                kind => format!("a {kind}"),
+            },
+        };
+        return Err(ScenarioError::syntax_at(
+            text,
+            origin,
+            name.span().start,
+            format!(
+                "`{section}` must be a table, [{section}] with its keys on the lines below (or {section}.KEY = \
+                 VALUE), not {found}"
+            ),
+        ));
+    }
+    <T as serde::Deserialize>::deserialize(toml::de::Deserializer::from(root)).map_err(syntax)
+}
+
 impl Scenario {
     /// Reads a preset. `origin` names it in messages (a path, or "built-in preset x"). Unknown keys are refused, and
     /// so is a `[view]` section: the explorer reads that itself and hands the rest here, its view lines blanked so
     /// that positions still point into the file. The result is validated.
     pub fn from_toml(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
-        let scenario: Scenario = toml::from_str(text).map_err(|e| {
-            ScenarioError::syntax(text, origin, &e, with_field_suggestion(e.message().trim()))
-        })?;
+        let scenario: Scenario = read_preset_toml(text, origin)?;
         scenario.validate().map_err(|e| {
             // Point at the first key of the error that the file sets; a rule between keys left at their defaults
             // points at line 1.
@@ -298,7 +366,7 @@ impl Scenario {
                 .set_name(value.trim_matches('"'))
                 .map_err(|reason| bad_value(key, value, reason))?,
             FieldMut::Text(text) => *text = value.trim_matches('"').into(),
-            FieldMut::List(list) => *list = parse_list(value),
+            FieldMut::List(list) => *list = parse_list(key, value)?,
             FieldMut::Numbers(list) => *list = parse_numbers(key, value)?,
         }
         Ok(())
@@ -389,7 +457,10 @@ impl Scenario {
                 .set_name(d)
                 .unwrap_or_else(|e| panic!("the schema default of {}: {e}", key.key)),
             (FieldMut::Text(text), DefaultValue::Text(d)) => *text = d.into(),
-            (FieldMut::List(list), DefaultValue::List(d)) => *list = parse_list(&d.join(",")),
+            (FieldMut::List(list), DefaultValue::List(d)) => {
+                *list = parse_list(key.key, &d.join(","))
+                    .unwrap_or_else(|e| panic!("the schema default of {}: {e}", key.key));
+            }
             (FieldMut::Numbers(list), DefaultValue::Numbers(d)) => *list = d.to_vec(),
             _ => panic!("the schema default of {} is not of its kind", key.key),
         }

@@ -82,9 +82,22 @@ impl ScenarioError {
         error: &toml::de::Error,
         message: String,
     ) -> ScenarioError {
-        let (line, column) = error
-            .span()
-            .map_or((1, 1), |span| line_column(text, span.start));
+        ScenarioError::syntax_at(
+            text,
+            origin,
+            error.span().map_or(0, |span| span.start),
+            message,
+        )
+    }
+
+    /// A reading error of `text` at its byte `offset`, with `message`.
+    pub(crate) fn syntax_at(
+        text: &str,
+        origin: &str,
+        offset: usize,
+        message: String,
+    ) -> ScenarioError {
+        let (line, column) = line_column(text, offset);
         ScenarioError::Syntax {
             origin: origin.into(),
             line,

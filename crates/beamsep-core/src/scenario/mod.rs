@@ -12,7 +12,7 @@ mod error;
 mod types;
 mod validate;
 
-pub use edit::format_number;
+pub use edit::{format_number, read_preset_toml};
 pub use error::{ScenarioError, locate_key};
 pub use types::*;
 pub use validate::MAX_OVERLAY_VALUES;
@@ -571,5 +571,93 @@ mod tests {
             "{err}"
         );
         assert_eq!(s, Scenario::default());
+    }
+
+    /// A section given as an array of tables or as a value is refused at its line, saying it must be a table: serde
+    /// alone read `[[beam]]`'s keys as the fields of `beam` in order ("unknown variant `length`") and `beam = []` as
+    /// the defaults.
+    #[test]
+    fn a_section_that_is_not_a_table_is_refused_at_its_line() {
+        for (text, line, found) in [
+            (
+                "[[beam]]\nlength = 4\n",
+                1,
+                "not an array of tables ([[beam]])",
+            ),
+            (
+                "name = \"x\"\n\n[[beam]]\n",
+                3,
+                "not an array of tables ([[beam]])",
+            ),
+            ("beam = []\n", 1, "not an array"),
+            ("beam = 3\n", 1, "not an integer"),
+            (
+                "[beam]\nlength = 4\n[[train]]\noffsets = [0]\n",
+                3,
+                "not an array of tables ([[train]])",
+            ),
+            (
+                "[[view]]\nopen = \"map\"\n",
+                1,
+                "not an array of tables ([[view]])",
+            ),
+        ] {
+            let err = Scenario::from_toml(text, "s.toml").unwrap_err();
+            let ScenarioError::Syntax {
+                line: at, message, ..
+            } = &err
+            else {
+                panic!("{text:?}: {err:?}");
+            };
+            assert_eq!(*at, line, "{text:?}: {err}");
+            let section = message.split('`').nth(1).unwrap();
+            assert!(
+                message.starts_with(&format!(
+                    "`{section}` must be a table, [{section}] with its keys"
+                )),
+                "{text:?}: {err}"
+            );
+            assert!(message.ends_with(found), "{text:?}: {err}");
+        }
+        let dotted = Scenario::from_toml("beam.length = 4\n", "s.toml").unwrap();
+        assert_eq!(dotted.beam.length, 4.0);
+    }
+
+    /// A list given as text is well formed: a bracket that opens it closes it, no bracket stands inside, a quoted name
+    /// is closed; `[0,1` was read as two wheels.
+    #[test]
+    fn a_list_value_must_be_well_formed() {
+        let mut s = Scenario::default();
+        for (key, value, reason) in [
+            ("train.offsets", "[0,1", "the '[' is not closed"),
+            ("train.offsets", "0, 1]", "the ']' closes no '['"),
+            ("train.offsets", "[0, [1]]", "a bracket inside the list"),
+            ("sweep.overlay_values", "[plastic", "the '[' is not closed"),
+            (
+                "sweep.overlay_values",
+                "\"plastic",
+                "entry 0 (\"plastic) has a quote that is not closed",
+            ),
+        ] {
+            let err = s.set(key, value).unwrap_err();
+            assert_eq!(err.field(), Some(key), "{err}");
+            assert!(
+                err.to_string()
+                    .starts_with(&format!("{key} = '{value}': {reason}")),
+                "{key}={value}: {err}"
+            );
+        }
+        assert_eq!(s, Scenario::default());
+        s.set("train.offsets", "[0, 1]").unwrap();
+        s.set("train.offsets", " 0, 1, 2 ").unwrap();
+        s.set("sweep.overlay_values", "[\"plastic\", velocity-matching]")
+            .unwrap();
+        assert_eq!(
+            s.sweep.overlay_values,
+            [
+                SetValue::Text("plastic".into()),
+                SetValue::Text("velocity-matching".into())
+            ]
+        );
     }
 }
