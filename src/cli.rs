@@ -9,6 +9,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use crate::view_section::{View, ViewName};
 use beamsep_core::convergence::{CONVERGED_CHANGE, ConvergenceRow, mode_convergence};
+use beamsep_core::input::{InputKind, read_text};
 use beamsep_core::keys;
 use beamsep_core::output;
 use beamsep_core::scenario::{ContactLaw, Scenario, SetValue, Spacing, format_number};
@@ -614,7 +615,8 @@ fn explore(args: TuiArgs) -> anyhow::Result<()> {
 /// A sweep saved as JSON (`--sweep FILE`), read and checked, with a warning when another version wrote it.
 fn read_saved_sweep(path: &Path) -> anyhow::Result<output::SavedSweep> {
     let shown = path.display();
-    let text = std::fs::read_to_string(path).with_context(|| format!("--sweep {shown}"))?;
+    let text =
+        read_text(path, InputKind::SavedResult).with_context(|| format!("--sweep {shown}"))?;
     let saved = output::read_sweep_json(&text).with_context(|| format!("--sweep {shown}"))?;
     if saved.version != env!("CARGO_PKG_VERSION") {
         eprintln!(
@@ -865,8 +867,8 @@ fn merge(args: MergeArgs) -> anyhow::Result<()> {
         .parts
         .iter()
         .map(|path| {
-            let text =
-                std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
+            let text = read_text(path, InputKind::SavedResult)
+                .with_context(|| format!("{}", path.display()))?;
             Ok((path.display().to_string(), text))
         })
         .collect::<anyhow::Result<Vec<_>>>()?;

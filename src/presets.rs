@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use toml_edit::{Array, DocumentMut, Item, Table, TableLike, Value};
 
+use beamsep_core::input::{InputKind, read_text};
 use beamsep_core::scenario::{Scenario, ScenarioError};
 
 use crate::view_section::{self, View};
@@ -148,7 +149,7 @@ pub fn load_file(path: &Path) -> Result<Scenario, PresetError> {
 /// [`load_file`], keeping the text.
 pub fn load_file_with_text(path: &Path) -> Result<LoadedPreset, PresetError> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Read {
+    let text = read_text(path, InputKind::Preset).map_err(|e| ScenarioError::Read {
         origin: origin.clone(),
         message: e.to_string(),
     })?;
@@ -297,7 +298,7 @@ pub fn catalog(presets_dir: Option<&Path>) -> Vec<PresetGroup> {
 
 /// Whether a file that does not load was meant as a preset: a line of it opens one of a preset's sections.
 fn looks_like_a_preset(path: &Path) -> bool {
-    let Ok(text) = std::fs::read_to_string(path) else {
+    let Ok(text) = read_text(path, InputKind::Preset) else {
         return false;
     };
     let sections: Vec<String> = beamsep_core::schema::KEYS

@@ -126,6 +126,9 @@ fn value_schema(key: &Key) -> Value {
         }
         Kind::Text | Kind::Path => {
             schema.insert("type".into(), json!("string"));
+            if let Some(max) = key.max_chars {
+                schema.insert("maxLength".into(), json!(max));
+            }
         }
     }
     if let Unit::Fixed(unit) = key.unit

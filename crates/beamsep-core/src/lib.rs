@@ -7,6 +7,7 @@ pub mod contact;
 pub mod convergence;
 pub mod design;
 pub mod hslm;
+pub mod input;
 pub mod integrate;
 pub mod keys;
 pub mod modes;

@@ -241,6 +241,9 @@ pub struct Key {
     /// Some when the key is read only while a choice has one of some values (`track.wavelength` only for a harmonic
     /// profile): the explorer's form shows it only then.
     pub applies_when: Option<Condition>,
+    /// The most characters of a text or a path (every such key has one, so that no text a run copies into its
+    /// output is unbounded).
+    pub max_chars: Option<usize>,
 }
 
 /// A choice key and the values of it under which another key is read.
@@ -394,6 +397,7 @@ const fn key(
         derived: false,
         aliases: &[],
         applies_when: None,
+        max_chars: None,
     }
 }
 
@@ -494,6 +498,7 @@ fn spacing_names() -> Vec<&'static str> {
 pub static KEYS: &[Key] = &[
     Key {
         in_form: false,
+        max_chars: Some(1_000),
         ..key(
             "name",
             "name",
@@ -505,6 +510,7 @@ pub static KEYS: &[Key] = &[
     },
     Key {
         in_form: false,
+        max_chars: Some(10_000),
         ..key(
             "description",
             "description",
@@ -886,14 +892,18 @@ pub static KEYS: &[Key] = &[
         &["random"],
     ),
     for_profiles(
-        key(
-            "track.file",
-            "file",
-            "",
-            Kind::Path,
-            DefaultValue::Text(""),
-            "profile = file (and only then): a CSV of x, r in m, x increasing, at least 4 points, covering the whole run; a relative path is from the working directory",
-        ),
+        Key {
+            // PATH_MAX on Linux: no longer path can be opened.
+            max_chars: Some(4_096),
+            ..key(
+                "track.file",
+                "file",
+                "",
+                Kind::Path,
+                DefaultValue::Text(""),
+                "profile = file (and only then): a CSV of x, r in m, x increasing, at least 4 points, covering the whole run; a relative path is from the working directory",
+            )
+        },
         &["file"],
     ),
     choice(
@@ -1074,6 +1084,20 @@ mod tests {
                 assert_ne!(a.label, b.label, "{} and {}", a.key, b.key);
             }
         }
+    }
+
+    /// Every free text has a bound (and its default lies inside), nothing else has one.
+    #[test]
+    fn every_text_key_has_a_most_length() {
+        for key in KEYS {
+            let text = matches!(key.kind, Kind::Text | Kind::Path);
+            assert_eq!(key.max_chars.is_some(), text, "{}", key.key);
+            if let (Some(max), DefaultValue::Text(default)) = (key.max_chars, key.default) {
+                assert!(default.chars().count() <= max, "{}", key.key);
+            }
+        }
+        assert_eq!(find("name").unwrap().max_chars, Some(1_000));
+        assert_eq!(find("description").unwrap().max_chars, Some(10_000));
     }
 
     #[test]

@@ -660,4 +660,34 @@ mod tests {
             ]
         );
     }
+
+    /// `name` holds at most 1 000 characters, `description` 10 000 (characters, not bytes: 1 000 × 'é' is 2 000
+    /// bytes and passes), from `--set` and from a file alike; the error shows only the text's start.
+    #[test]
+    fn a_text_key_longer_than_its_most_is_refused() {
+        let mut s = Scenario::default();
+        s.set("name", &"é".repeat(1_000)).unwrap();
+        let err = s.set("name", &"é".repeat(1_001)).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            format!(
+                "name = '{}…': 1001 characters: at most 1000",
+                "é".repeat(20)
+            )
+        );
+        s.set("description", &"d".repeat(10_000)).unwrap();
+        let err = s.set("description", &"d".repeat(10_001)).unwrap_err();
+        assert!(
+            err.to_string()
+                .ends_with(": 10001 characters: at most 10000"),
+            "{err}"
+        );
+        let text = format!("name = \"{}\"\n[beam]\nlength = 4\n", "n".repeat(5_000));
+        let err = Scenario::from_toml(&text, "long.toml").unwrap_err();
+        assert!(
+            err.to_string()
+                .starts_with("long.toml:1:1: name = 'nnnnnnnnnnnnnnnnnnnn…': 5000 characters"),
+            "{err}"
+        );
+    }
 }

@@ -43,6 +43,24 @@ fn check_offsets(key: &str, offsets: &[f64]) -> Result<(), ScenarioError> {
     Ok(())
 }
 
+/// A text of at most `max` characters; the error shows only its start (the text may be megabytes long).
+fn check_length(key: &str, text: &str, max: usize) -> Result<(), ScenarioError> {
+    // A character is at least one byte: a text of no more bytes is short enough without counting.
+    if text.len() <= max {
+        return Ok(());
+    }
+    let length = text.chars().count();
+    if length <= max {
+        return Ok(());
+    }
+    let start: String = text.chars().take(20).collect();
+    Err(ScenarioError::range(
+        key,
+        format!("'{start}…'"),
+        format!("{length} characters: at most {max}"),
+    ))
+}
+
 /// The most values a sweep overlay may list.
 pub const MAX_OVERLAY_VALUES: usize = 8;
 
@@ -93,6 +111,11 @@ impl Scenario {
             Some(FieldRef::Numbers(list)) => return check_offsets(key.key, list),
             Some(FieldRef::Number(x)) => *x,
             Some(FieldRef::Count(n)) => *n as f64,
+            Some(FieldRef::Text(text)) if key.kind != Kind::Choice => {
+                return key
+                    .max_chars
+                    .map_or(Ok(()), |max| check_length(key.key, text, max));
+            }
             Some(FieldRef::Text(text)) if key.kind == Kind::Choice => {
                 let names = key.choice_names();
                 if names.contains(&text.as_str()) {

@@ -10,6 +10,7 @@
 use std::path::Path;
 
 use super::{Coverage, Height, TrackError};
+use crate::input::{InputKind, read_text};
 
 /// The fewest points of a file profile.
 pub const MIN_POINTS: usize = 4;
@@ -122,7 +123,7 @@ impl FileProfile {
     /// increasing, every value finite, at least [`MIN_POINTS`] points, covering `coverage`. Each error names the file
     /// and, where it is one row's fault, its line.
     pub fn read(path: &str, coverage: Coverage) -> Result<FileProfile, TrackError> {
-        let text = std::fs::read_to_string(Path::new(path))
+        let text = read_text(Path::new(path), InputKind::TrackProfile)
             .map_err(|e| TrackError::new(path, None, format!("cannot read the profile: {e}")))?;
         FileProfile::parse(&text, path, coverage)
     }
