@@ -88,26 +88,54 @@ impl CubicSpline {
     }
 }
 
-/// The 1-based line of the row that starts at byte `offset` of `text`: the reader's offset may point at blank or
-/// comment lines it skipped before the row, so those are passed over.
-fn line_of(text: &str, offset: u64) -> usize {
-    let mut start = (offset as usize).min(text.len());
-    let mut line = 1 + text.as_bytes()[..start]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count();
-    while let Some(rest) = text.get(start..) {
-        let end = rest.find('\n');
-        let content = rest[..end.unwrap_or(rest.len())].trim();
-        match end {
-            Some(end) if content.is_empty() || content.starts_with('#') => {
-                start += end + 1;
-                line += 1;
-            }
-            _ => break,
+/// The 1-based lines of the rows of a text, found from the byte offsets the CSV reader gives each row, which only
+/// grow: the cursor counts the newlines between one row and the next, so each byte is passed once and reading is
+/// linear in the file's length.
+struct Lines<'t> {
+    text: &'t [u8],
+    /// The byte the cursor stands at, the start of the last row found.
+    offset: usize,
+    /// The line of `offset`.
+    line: usize,
+}
+
+impl<'t> Lines<'t> {
+    fn new(text: &'t str) -> Lines<'t> {
+        Lines {
+            text: text.as_bytes(),
+            offset: 0,
+            line: 1,
         }
     }
-    line
+
+    /// The line of the row the reader's `offset` points at. The reader's offset may point at the empty and comment
+    /// lines it skipped before the row (as the reader does: an empty line, or one whose first byte is `#`), so those
+    /// are passed over.
+    fn of_row(&mut self, offset: u64) -> usize {
+        let target = usize::try_from(offset)
+            .unwrap_or(usize::MAX)
+            .clamp(self.offset, self.text.len());
+        self.pass(target);
+        loop {
+            let rest = &self.text[self.offset..];
+            let skipped = match rest.first() {
+                Some(b'\n' | b'\r') => 1,
+                Some(b'#') => rest
+                    .iter()
+                    .position(|&b| b == b'\n')
+                    .map_or(rest.len(), |end| end + 1),
+                _ => break,
+            };
+            self.pass(self.offset + skipped);
+        }
+        self.line
+    }
+
+    fn pass(&mut self, target: usize) {
+        let passed = &self.text[self.offset..target];
+        self.line += passed.iter().filter(|&&b| b == b'\n').count();
+        self.offset = target;
+    }
 }
 
 /// A profile read from a CSV, with the line of each point for messages.
@@ -137,15 +165,16 @@ impl FileProfile {
             .comment(Some(b'#'))
             .from_reader(text.as_bytes());
         let (mut xs, mut rs, mut lines) = (Vec::new(), Vec::new(), Vec::new());
+        let mut cursor = Lines::new(text);
         for (index, record) in reader.records().enumerate() {
             let record = record.map_err(|e| {
-                let line = e.position().map(|p| line_of(text, p.byte()));
+                let line = e.position().map(|p| cursor.of_row(p.byte()));
                 TrackError::new(origin, line, format!("not a CSV row: {e}"))
             })?;
-            // The line from the record's byte offset (the reader's own line count skips blank lines).
+            // The line from the record's byte offset, past the empty and comment lines the reader skipped before it.
             let line = record
                 .position()
-                .map_or(index + 1, |p| line_of(text, p.byte()));
+                .map_or(index + 1, |p| cursor.of_row(p.byte()));
             let error = |message: String| TrackError::new(origin, Some(line), message);
             if record.len() != 2 {
                 return Err(error(format!(
@@ -403,5 +432,46 @@ mod tests {
             err.to_string().contains("(line 3)") && err.to_string().contains("too coarse"),
             "{err}"
         );
+    }
+
+    /// The cursor gives each row its line past the empty lines (LF or CRLF) and `#` lines before it, from the
+    /// offsets where the reader starts each record; a line of spaces is a row (the reader reads it as one).
+    #[test]
+    fn rows_get_their_lines_past_empty_and_comment_lines() {
+        let text = "x, r\n0,0\n\n\r\n# note\n#\n1,0\n  \n2,0";
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .comment(Some(b'#'))
+            .from_reader(text.as_bytes());
+        let mut cursor = Lines::new(text);
+        let lines: Vec<usize> = reader
+            .records()
+            .map(|r| cursor.of_row(r.unwrap().position().unwrap().byte()))
+            .collect();
+        assert_eq!(lines, [1, 2, 7, 8, 9]);
+    }
+
+    /// A million rows with a comment every thousand read with the right line for each (the last row's line counts
+    /// every comment before it). Counting each row's line from the start of the text instead took minutes for this
+    /// file; the time of reading it is measured by `cargo bench -p beamsep-core --bench track`.
+    #[test]
+    fn a_million_rows_are_read_with_their_lines() {
+        let rows = 1_000_000;
+        let mut text = String::with_capacity(24 * rows);
+        for i in 0..rows {
+            if i % 1000 == 999 {
+                text.push_str("# a comment\n");
+            }
+            text.push_str(&format!("{},{}\n", i as f64 * 1e-3, 0.0));
+        }
+        let cover = Coverage {
+            from: 0.0,
+            to: 999.0,
+        };
+        let profile = FileProfile::parse(&text, "long.csv", cover).unwrap();
+        assert_eq!(profile.lines.len(), rows);
+        assert_eq!(profile.lines[rows - 1], rows + rows / 1000);
+        assert_eq!(profile.lines[999], 1001);
     }
 }
