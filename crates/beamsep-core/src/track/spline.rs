@@ -11,6 +11,7 @@ use std::path::Path;
 
 use super::{Coverage, Height, TrackError};
 use crate::input::{InputKind, read_text};
+use crate::scenario::format_number;
 
 /// The fewest points of a file profile.
 pub const MIN_POINTS: usize = 4;
@@ -138,6 +139,31 @@ impl<'t> Lines<'t> {
     }
 }
 
+/// The amplitude (m) and wavelength (m) of the steepest harmonic profile the schema allows: the largest
+/// `track.amplitude`, the shortest `track.wavelength`.
+fn steepest_harmonic() -> (f64, f64) {
+    let range = |key: &str| {
+        crate::schema::find(key)
+            .and_then(|k| k.range)
+            .expect("the schema gives the track's keys a range")
+    };
+    (range("track.amplitude").max, range("track.wavelength").min)
+}
+
+/// The largest |r| (m), |r′| and |r″| (1/m) of a file profile: those of the steepest harmonic profile the schema
+/// allows, r = a, r′ = 2πa/λ, r″ = a(2π/λ)² ([`steepest_harmonic`]), so that a file describes no surface steeper or
+/// more curved than the built-in profiles can (a bump's slope πa/ℓ and curvature 2π²a/ℓ² stay below these over the
+/// same ranges).
+pub fn surface_limits() -> Height {
+    let (amplitude, wavelength) = steepest_harmonic();
+    let wavenumber = 2.0 * std::f64::consts::PI / wavelength;
+    Height {
+        r: amplitude,
+        slope: amplitude * wavenumber,
+        curvature: amplitude * wavenumber * wavenumber,
+    }
+}
+
 /// A profile read from a CSV, with the line of each point for messages.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FileProfile {
@@ -232,11 +258,96 @@ impl FileProfile {
                 ),
             ));
         }
-        Ok(FileProfile {
+        let profile = FileProfile {
             origin: origin.into(),
             lines,
             spline: CubicSpline::natural(xs, rs),
-        })
+        };
+        profile.check_surface()?;
+        Ok(profile)
+    }
+
+    /// Checks r, r′ and r″ against [`surface_limits`], naming the row where a bound is passed: r at every row first
+    /// (a wild r makes the spline's r′ and r″ wild at the rows around it), then r″ at the rows (r″ is linear between
+    /// two, so its extremes are there) and r′ at the rows and where r″ changes sign between two (the extremes of r′
+    /// between them, named by the nearer row), the furthest beyond its bound named.
+    fn check_surface(&self) -> Result<(), TrackError> {
+        let limits = surface_limits();
+        let (amplitude, wavelength) = steepest_harmonic();
+        let spline = &self.spline;
+        let beyond = |row: usize, message: String| {
+            Err(TrackError::new(
+                &self.origin,
+                Some(self.lines[row]),
+                message,
+            ))
+        };
+        if let Some(i) = spline.y.iter().position(|r| r.abs() > limits.r) {
+            return beyond(
+                i,
+                format!(
+                    "r = {} m: the surface may lie at most {} m above or below the beam's axis (the range of \
+                     track.amplitude)",
+                    format_number(spline.y[i]),
+                    format_number(limits.r)
+                ),
+            );
+        }
+        // The point where r′ or r″ is furthest beyond its bound, as (excess, row, x, r″ rather than r′, value):
+        // where the points jump, not where the spline's ringing from the jump first passes the bound.
+        let mut worst: Option<(f64, usize, f64, bool, f64)> = None;
+        let mut weigh = |row: usize, x: f64, curved: bool, value: f64| {
+            let limit = if curved {
+                limits.curvature
+            } else {
+                limits.slope
+            };
+            let excess = if value.is_finite() {
+                value.abs() / limit
+            } else {
+                f64::INFINITY
+            };
+            if excess > 1.0 && worst.is_none_or(|w| excess > w.0) {
+                worst = Some((excess, row, x, curved, value));
+            }
+        };
+        for (i, &x) in spline.x.iter().enumerate() {
+            let curvature = spline.m[i];
+            weigh(i, x, true, curvature);
+            weigh(i, x, false, spline.at(x).slope);
+            if let (Some(&next_x), Some(&next_m)) = (spline.x.get(i + 1), spline.m.get(i + 1))
+                && curvature * next_m < 0.0
+            {
+                let b = curvature / (curvature - next_m);
+                let x = x + b * (next_x - x);
+                weigh(
+                    if b < 0.5 { i } else { i + 1 },
+                    x,
+                    false,
+                    spline.at(x).slope,
+                );
+            }
+        }
+        let Some((_, row, x, curved, value)) = worst else {
+            return Ok(());
+        };
+        let (name, unit, limit, steepest) = if curved {
+            ("curvature r″", " 1/m", limits.curvature, "most curved")
+        } else {
+            ("slope r′", "", limits.slope, "steepest")
+        };
+        beyond(
+            row,
+            format!(
+                "the spline's {name} = {}{unit} at x = {} m is beyond ±{}{unit}, that of the {steepest} harmonic \
+                 profile (a = {} m, λ = {} m): the points jump too far for their spacing",
+                format_number(value),
+                format_number(x),
+                format_number(limit),
+                format_number(amplitude),
+                format_number(wavelength)
+            ),
+        )
     }
 
     /// r, r′, r″ at x.
@@ -473,5 +584,42 @@ mod tests {
         assert_eq!(profile.lines.len(), rows);
         assert_eq!(profile.lines[rows - 1], rows + rows / 1000);
         assert_eq!(profile.lines[999], 1001);
+    }
+
+    /// The bounds are those of the steepest harmonic profile the schema allows (a = 1 m, λ = 1 mm):
+    /// r = 1 m, r′ = 2π/10⁻³ = 6283.2, r″ = (2π/10⁻³)² = 3.948e7 1/m.
+    #[test]
+    fn the_surface_bounds_are_the_steepest_harmonic_profiles() {
+        let limits = surface_limits();
+        assert_eq!(limits.r, 1.0);
+        assert!((limits.slope - 6283.185307179586).abs() < 1e-9);
+        assert!((limits.curvature - 39478417.60435743).abs() < 1e-4);
+    }
+
+    /// r beyond ±1 m is refused at its row (a row of 1e300 made the integrator fail at the first step); a step of
+    /// 0.5 m over 1 mm (r′ about 500, nowhere near 6283) passes, and the same step over 1 µm is refused for its slope
+    /// (5·10⁵ between rows 2 and 3, named by row 2, the nearer), a spike of 1 mm over rows 1 µm apart for its
+    /// curvature (−3·10⁹ 1/m at its crest, row 3).
+    #[test]
+    fn a_file_surface_beyond_the_schemas_is_refused_at_its_row() {
+        let err = parse("0,0\n1,0\n1.5,1e300\n2,0\n3,0\n").unwrap_err();
+        assert!(
+            err.to_string()
+                .starts_with("dip.csv:3: r = 1e300 m: the surface may lie at most 1 m"),
+            "{err}"
+        );
+        let err = parse("0,0\n1,-1.5\n2,0\n3,0\n").unwrap_err();
+        assert!(
+            err.to_string().starts_with("dip.csv:2: r = -1.5 m"),
+            "{err}"
+        );
+        parse("0,0\n1,1\n2,-1\n3,0\n").unwrap();
+        parse("0,0\n1,0\n1.001,0.5\n2,0.5\n3,0.5\n").unwrap();
+        let err = parse("0,0\n1,0\n1.000001,0.5\n2,0.5\n3,0.5\n").unwrap_err();
+        assert!(err.to_string().contains("slope r′ ="), "{err}");
+        assert!(err.to_string().starts_with("dip.csv:2: "), "{err}");
+        let err = parse("0,0\n1,0\n1.000001,0.001\n1.000002,0\n2,0\n3,0\n").unwrap_err();
+        assert!(err.to_string().contains("curvature r″ ="), "{err}");
+        assert!(err.to_string().starts_with("dip.csv:3: "), "{err}");
     }
 }
