@@ -1262,3 +1262,150 @@ fn a_relative_track_file_is_read_from_the_preset_folder_and_a_set_one_from_the_w
         &[&format!("{}: cannot read the profile", resolved.display())],
     );
 }
+
+// --- Input too large, malformed or beyond the model (issue 20) ---------------------------------------------------
+
+/// A file of `size` bytes that takes no disk (sparse): its length alone must refuse it.
+fn sparse(scratch: &Scratch, name: &str, size: u64) -> String {
+    std::fs::File::create(scratch.path().join(name))
+        .unwrap()
+        .set_len(size)
+        .unwrap();
+    name.to_string()
+}
+
+/// A preset over 16 MiB, a track CSV and a saved sweep over 256 MiB are refused by their length, naming the file, its
+/// size and the limit; a preset that never ends (`/dev/zero`) by a read that stops past the limit.
+#[test]
+fn a_file_larger_than_its_limit_is_refused_with_its_size_and_the_limit() {
+    let scratch = Scratch::new("cli", "too-large");
+    let preset = sparse(&scratch, "huge.toml", 100 << 20);
+    let output = run(scratch.path(), &["run", "--preset", &preset]);
+    assert_refused(
+        &output,
+        &[
+            "error: huge.toml: 100 MiB (104857600 bytes): more than the 16 MiB (16777216 bytes) a preset may hold",
+        ],
+    );
+    let output = run(scratch.path(), &["run", "--preset", "/dev/zero"]);
+    assert_refused(
+        &output,
+        &["error: /dev/zero: it holds more than the 16 MiB (16777216 bytes) a preset may hold"],
+    );
+    let csv = sparse(&scratch, "long.csv", 300 << 20);
+    let output = run(
+        scratch.path(),
+        &[
+            "run",
+            "--set",
+            "track.profile=file",
+            "--set",
+            &format!("track.file={csv}"),
+        ],
+    );
+    assert_refused(
+        &output,
+        &[
+            "long.csv: cannot read the profile: 300 MiB (314572800 bytes): more than the 256 MiB (268435456 bytes) a \
+             track profile may hold",
+        ],
+    );
+    let sweep = sparse(&scratch, "sweep.json", (256 << 20) + 1);
+    let said = "256.0 MiB (268435457 bytes): more than the 256 MiB (268435456 bytes) a saved sweep or run may hold";
+    for args in [
+        vec!["plot", "--sweep", &sweep, "--output", "map.svg"],
+        vec!["render", "--sweep", &sweep],
+        vec!["merge", &sweep, &sweep],
+    ] {
+        let output = run(scratch.path(), &args);
+        assert_refused(&output, &[&format!("{sweep}: {said}")]);
+    }
+    assert_only_files(scratch.path(), &["huge.toml", "long.csv", "sweep.json"]);
+}
+
+/// `name` and `description` have a most length, in characters, from a file and from `--set`; the error names the key,
+/// the length and the limit, and shows only the text's start.
+#[test]
+fn a_text_key_longer_than_its_limit_is_refused() {
+    let scratch = Scratch::new("cli", "long-name");
+    let preset = scratch.write("named.toml", &format!("name = \"{}\"\n", "n".repeat(2_000)));
+    let output = run(scratch.path(), &["run", "--preset", &preset]);
+    assert_refused(
+        &output,
+        &["error: named.toml:1:1: name = 'nnnnnnnnnnnnnnnnnnnn…': 2000 characters: at most 1000"],
+    );
+    let long = format!("description={}", "d".repeat(10_001));
+    let output = run(scratch.path(), &["run", "--set", &long]);
+    assert_refused(
+        &output,
+        &["description = 'dddddddddddddddddddd…': 10001 characters: at most 10000"],
+    );
+}
+
+/// A track CSV's r is bounded as `track.amplitude` is: r = 1e300 is refused at its line (it had made the integrator
+/// fail at t = 0 with its message said twice).
+#[test]
+fn a_track_file_beyond_the_amplitude_range_is_refused_at_its_line() {
+    let scratch = Scratch::new("cli", "wild-track");
+    let mut text = String::from("x, r\n");
+    for i in -200..400 {
+        let r = if i == 50 { "1e300" } else { "0" };
+        text.push_str(&format!("{},{r}\n", f64::from(i) * 0.05));
+    }
+    let csv = scratch.write("wild.csv", &text);
+    let output = run(
+        scratch.path(),
+        &[
+            "run",
+            "--set",
+            "track.profile=file",
+            "--set",
+            &format!("track.file={csv}"),
+        ],
+    );
+    assert_refused(
+        &output,
+        &[
+            "wild.csv:252: r = 1e300 m: the surface may lie at most 1 m above or below the beam's axis",
+        ],
+    );
+}
+
+/// An output that cannot be written says why once ("No space left on device" had been said twice).
+#[cfg(target_os = "linux")]
+#[test]
+fn a_full_disk_is_said_once() {
+    let scratch = Scratch::new("cli", "full");
+    let output = run(scratch.path(), &["run", "--output", "/dev/full", "--force"]);
+    assert_refused(
+        &output,
+        &["error: --output /dev/full: No space left on device"],
+    );
+    assert_eq!(
+        stderr(&output).matches("No space left").count(),
+        1,
+        "{}",
+        stderr(&output)
+    );
+}
+
+/// `[[beam]]` (an array of tables) says that `beam` must be a table, at its line; `--set 'train.offsets=[0,1'` says
+/// the bracket is not closed (it was read as two wheels).
+#[test]
+fn a_section_or_a_list_that_is_not_well_formed_says_so() {
+    let scratch = Scratch::new("cli", "malformed");
+    let preset = scratch.write("array.toml", "name = \"a\"\n[[beam]]\nlength = 4\n");
+    let output = run(scratch.path(), &["run", "--preset", &preset]);
+    assert_refused(
+        &output,
+        &[
+            "error: array.toml:2:3: `beam` must be a table",
+            "not an array of tables ([[beam]])",
+        ],
+    );
+    let output = run(scratch.path(), &["run", "--set", "train.offsets=[0,1"]);
+    assert_refused(
+        &output,
+        &["error: --set train.offsets=[0,1: train.offsets = '[0,1': the '[' is not closed"],
+    );
+}
