@@ -64,7 +64,7 @@ fn too_large(size: Option<u64>, kind: InputKind) -> String {
 /// A size in MiB, to one decimal where it is not whole.
 fn mib(size: u64) -> String {
     let mib = size as f64 / MIB as f64;
-    if size % MIB == 0 {
+    if size.is_multiple_of(MIB) {
         format!("{mib} MiB")
     } else {
         format!("{mib:.1} MiB")
