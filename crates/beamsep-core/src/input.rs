@@ -90,8 +90,10 @@ pub fn read_text(path: &Path, kind: InputKind) -> Result<String, InputError> {
     if bytes.len() as u64 > limit {
         return Err(InputError::TooLarge { size: None, kind });
     }
-    String::from_utf8(bytes)
-        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e).into())
+    String::from_utf8(bytes).map_err(|e| {
+        let message = format!("the file is not UTF-8 text: {}", e.utf8_error());
+        std::io::Error::new(std::io::ErrorKind::InvalidData, message).into()
+    })
 }
 
 #[cfg(test)]
