@@ -48,6 +48,24 @@ fn check_offsets(key: &str, offsets: &[f64]) -> Result<(), ScenarioError> {
 /// 750 spans; a run lasts until the last wheel leaves, so an offset of 10⁸ spans would run for days.
 pub const MAX_TRAIN_SPANS: f64 = 1e5;
 
+/// A text of at most `max` characters; the error shows only its start (the text may be megabytes long).
+fn check_length(key: &str, text: &str, max: usize) -> Result<(), ScenarioError> {
+    // A character is at least one byte: a text of no more bytes is short enough without counting.
+    if text.len() <= max {
+        return Ok(());
+    }
+    let length = text.chars().count();
+    if length <= max {
+        return Ok(());
+    }
+    let start: String = text.chars().take(20).collect();
+    Err(ScenarioError::range(
+        key,
+        format!("'{start}…'"),
+        format!("{length} characters: at most {max}"),
+    ))
+}
+
 /// The most values a sweep overlay may list.
 pub const MAX_OVERLAY_VALUES: usize = 8;
 
@@ -98,6 +116,11 @@ impl Scenario {
             Some(FieldRef::Numbers(list)) => return check_offsets(key.key, list),
             Some(FieldRef::Number(x)) => *x,
             Some(FieldRef::Count(n)) => *n as f64,
+            Some(FieldRef::Text(text)) if key.kind != Kind::Choice => {
+                return key
+                    .max_chars
+                    .map_or(Ok(()), |max| check_length(key.key, text, max));
+            }
             Some(FieldRef::Text(text)) if key.kind == Kind::Choice => {
                 let names = key.choice_names();
                 if names.contains(&text.as_str()) {
@@ -229,14 +252,14 @@ impl Scenario {
         if last > MAX_TRAIN_SPANS * length {
             return Err(ScenarioError::conflict(
                 &[
-                    ("train.offsets", format!("[…, {}]", format_number(last))),
-                    ("beam.length", format_number(length)),
+                    ("train.offsets", format!("[…, {}]", as_given(last))),
+                    ("beam.length", as_given(length)),
                 ],
                 format!(
                     "the last wheel is {} spans behind the lead, more than {}: a run lasts until the last wheel \
                      has crossed the beam",
-                    format_number(last / length),
-                    format_number(MAX_TRAIN_SPANS),
+                    as_given(last / length),
+                    as_given(MAX_TRAIN_SPANS),
                 ),
             ));
         }

@@ -10,6 +10,7 @@
 use std::path::Path;
 
 use super::{Coverage, Height, TrackError};
+use crate::input::{InputKind, read_text};
 use crate::present::number::as_given;
 
 /// The fewest points of a file profile.
@@ -88,26 +89,79 @@ impl CubicSpline {
     }
 }
 
-/// The 1-based line of the row that starts at byte `offset` of `text`: the reader's offset may point at blank or
-/// comment lines it skipped before the row, so those are passed over.
-fn line_of(text: &str, offset: u64) -> usize {
-    let mut start = (offset as usize).min(text.len());
-    let mut line = 1 + text.as_bytes()[..start]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count();
-    while let Some(rest) = text.get(start..) {
-        let end = rest.find('\n');
-        let content = rest[..end.unwrap_or(rest.len())].trim();
-        match end {
-            Some(end) if content.is_empty() || content.starts_with('#') => {
-                start += end + 1;
-                line += 1;
-            }
-            _ => break,
+/// The 1-based lines of the rows of a text, found from the byte offsets the CSV reader gives each row, which only
+/// grow: the cursor counts the newlines between one row and the next, so each byte is passed once and reading is
+/// linear in the file's length.
+struct Lines<'t> {
+    text: &'t [u8],
+    /// The byte the cursor stands at, the start of the last row found.
+    offset: usize,
+    /// The line of `offset`.
+    line: usize,
+}
+
+impl<'t> Lines<'t> {
+    fn new(text: &'t str) -> Lines<'t> {
+        Lines {
+            text: text.as_bytes(),
+            offset: 0,
+            line: 1,
         }
     }
-    line
+
+    /// The line of the row the reader's `offset` points at. The reader's offset may point at the empty and comment
+    /// lines it skipped before the row (as the reader does: an empty line, or one whose first byte is `#`), so those
+    /// are passed over.
+    fn of_row(&mut self, offset: u64) -> usize {
+        let target = usize::try_from(offset)
+            .unwrap_or(usize::MAX)
+            .clamp(self.offset, self.text.len());
+        self.pass(target);
+        loop {
+            let rest = &self.text[self.offset..];
+            let skipped = match rest.first() {
+                Some(b'\n' | b'\r') => 1,
+                Some(b'#') => rest
+                    .iter()
+                    .position(|&b| b == b'\n')
+                    .map_or(rest.len(), |end| end + 1),
+                _ => break,
+            };
+            self.pass(self.offset + skipped);
+        }
+        self.line
+    }
+
+    fn pass(&mut self, target: usize) {
+        let passed = &self.text[self.offset..target];
+        self.line += passed.iter().filter(|&&b| b == b'\n').count();
+        self.offset = target;
+    }
+}
+
+/// The amplitude (m) and wavelength (m) of the steepest harmonic profile the schema allows: the largest
+/// `track.amplitude`, the shortest `track.wavelength`.
+fn steepest_harmonic() -> (f64, f64) {
+    let range = |key: &str| {
+        crate::schema::find(key)
+            .and_then(|k| k.range)
+            .expect("the schema gives the track's keys a range")
+    };
+    (range("track.amplitude").max, range("track.wavelength").min)
+}
+
+/// The largest |r| (m), |r′| and |r″| (1/m) of a file profile: those of the steepest harmonic profile the schema
+/// allows, r = a, r′ = 2πa/λ, r″ = a(2π/λ)² ([`steepest_harmonic`]), so that a file describes no surface steeper or
+/// more curved than the built-in profiles can (a bump's slope πa/ℓ and curvature 2π²a/ℓ² stay below these over the
+/// same ranges).
+pub fn surface_limits() -> Height {
+    let (amplitude, wavelength) = steepest_harmonic();
+    let wavenumber = 2.0 * std::f64::consts::PI / wavelength;
+    Height {
+        r: amplitude,
+        slope: amplitude * wavenumber,
+        curvature: amplitude * wavenumber * wavenumber,
+    }
 }
 
 /// A profile read from a CSV, with the line of each point for messages.
@@ -123,7 +177,7 @@ impl FileProfile {
     /// increasing, every value finite, at least [`MIN_POINTS`] points, covering `coverage`. Each error names the file
     /// and, where it is one row's fault, its line.
     pub fn read(path: &str, coverage: Coverage) -> Result<FileProfile, TrackError> {
-        let text = std::fs::read_to_string(Path::new(path))
+        let text = read_text(Path::new(path), InputKind::TrackProfile)
             .map_err(|e| TrackError::new(path, None, format!("cannot read the profile: {e}")))?;
         FileProfile::parse(&text, path, coverage)
     }
@@ -137,15 +191,16 @@ impl FileProfile {
             .comment(Some(b'#'))
             .from_reader(text.as_bytes());
         let (mut xs, mut rs, mut lines) = (Vec::new(), Vec::new(), Vec::new());
+        let mut cursor = Lines::new(text);
         for (index, record) in reader.records().enumerate() {
             let record = record.map_err(|e| {
-                let line = e.position().map(|p| line_of(text, p.byte()));
+                let line = e.position().map(|p| cursor.of_row(p.byte()));
                 TrackError::new(origin, line, format!("not a CSV row: {e}"))
             })?;
-            // The line from the record's byte offset (the reader's own line count skips blank lines).
+            // The line from the record's byte offset, past the empty and comment lines the reader skipped before it.
             let line = record
                 .position()
-                .map_or(index + 1, |p| line_of(text, p.byte()));
+                .map_or(index + 1, |p| cursor.of_row(p.byte()));
             let error = |message: String| TrackError::new(origin, Some(line), message);
             if record.len() != 2 {
                 return Err(error(format!(
@@ -209,11 +264,96 @@ impl FileProfile {
                 ),
             ));
         }
-        Ok(FileProfile {
+        let profile = FileProfile {
             origin: origin.into(),
             lines,
             spline: CubicSpline::natural(xs, rs),
-        })
+        };
+        profile.check_surface()?;
+        Ok(profile)
+    }
+
+    /// Checks r, r′ and r″ against [`surface_limits`], naming the row where a bound is passed: r at every row first
+    /// (a wild r makes the spline's r′ and r″ wild at the rows around it), then r″ at the rows (r″ is linear between
+    /// two, so its extremes are there) and r′ at the rows and where r″ changes sign between two (the extremes of r′
+    /// between them, named by the nearer row), the furthest beyond its bound named.
+    fn check_surface(&self) -> Result<(), TrackError> {
+        let limits = surface_limits();
+        let (amplitude, wavelength) = steepest_harmonic();
+        let spline = &self.spline;
+        let beyond = |row: usize, message: String| {
+            Err(TrackError::new(
+                &self.origin,
+                Some(self.lines[row]),
+                message,
+            ))
+        };
+        if let Some(i) = spline.y.iter().position(|r| r.abs() > limits.r) {
+            return beyond(
+                i,
+                format!(
+                    "r = {} m: the surface may lie at most {} m above or below the beam's axis (the range of \
+                     track.amplitude)",
+                    as_given(spline.y[i]),
+                    as_given(limits.r)
+                ),
+            );
+        }
+        // The point where r′ or r″ is furthest beyond its bound, as (excess, row, x, r″ rather than r′, value):
+        // where the points jump, not where the spline's ringing from the jump first passes the bound.
+        let mut worst: Option<(f64, usize, f64, bool, f64)> = None;
+        let mut weigh = |row: usize, x: f64, curved: bool, value: f64| {
+            let limit = if curved {
+                limits.curvature
+            } else {
+                limits.slope
+            };
+            let excess = if value.is_finite() {
+                value.abs() / limit
+            } else {
+                f64::INFINITY
+            };
+            if excess > 1.0 && worst.is_none_or(|w| excess > w.0) {
+                worst = Some((excess, row, x, curved, value));
+            }
+        };
+        for (i, &x) in spline.x.iter().enumerate() {
+            let curvature = spline.m[i];
+            weigh(i, x, true, curvature);
+            weigh(i, x, false, spline.at(x).slope);
+            if let (Some(&next_x), Some(&next_m)) = (spline.x.get(i + 1), spline.m.get(i + 1))
+                && curvature * next_m < 0.0
+            {
+                let b = curvature / (curvature - next_m);
+                let x = x + b * (next_x - x);
+                weigh(
+                    if b < 0.5 { i } else { i + 1 },
+                    x,
+                    false,
+                    spline.at(x).slope,
+                );
+            }
+        }
+        let Some((_, row, x, curved, value)) = worst else {
+            return Ok(());
+        };
+        let (name, unit, limit, steepest) = if curved {
+            ("curvature r″", " 1/m", limits.curvature, "most curved")
+        } else {
+            ("slope r′", "", limits.slope, "steepest")
+        };
+        beyond(
+            row,
+            format!(
+                "the spline's {name} = {}{unit} at x = {} m is beyond ±{}{unit}, that of the {steepest} harmonic \
+                 profile (a = {} m, λ = {} m): the points jump too far for their spacing",
+                as_given(value),
+                as_given(x),
+                as_given(limit),
+                as_given(amplitude),
+                as_given(wavelength)
+            ),
+        )
     }
 
     /// r, r′, r″ at x.
@@ -413,5 +553,83 @@ mod tests {
             err.to_string().contains("(line 3)") && err.to_string().contains("too coarse"),
             "{err}"
         );
+    }
+
+    /// The cursor gives each row its line past the empty lines (LF or CRLF) and `#` lines before it, from the
+    /// offsets where the reader starts each record; a line of spaces is a row (the reader reads it as one).
+    #[test]
+    fn rows_get_their_lines_past_empty_and_comment_lines() {
+        let text = "x, r\n0,0\n\n\r\n# note\n#\n1,0\n  \n2,0";
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .comment(Some(b'#'))
+            .from_reader(text.as_bytes());
+        let mut cursor = Lines::new(text);
+        let lines: Vec<usize> = reader
+            .records()
+            .map(|r| cursor.of_row(r.unwrap().position().unwrap().byte()))
+            .collect();
+        assert_eq!(lines, [1, 2, 7, 8, 9]);
+    }
+
+    /// A million rows with a comment every thousand read with the right line for each (the last row's line counts
+    /// every comment before it). Counting each row's line from the start of the text instead took minutes for this
+    /// file; the time of reading it is measured by `cargo bench -p beamsep-core --bench track`.
+    #[test]
+    fn a_million_rows_are_read_with_their_lines() {
+        let rows = 1_000_000;
+        let mut text = String::with_capacity(24 * rows);
+        for i in 0..rows {
+            if i % 1000 == 999 {
+                text.push_str("# a comment\n");
+            }
+            text.push_str(&format!("{},{}\n", i as f64 * 1e-3, 0.0));
+        }
+        let cover = Coverage {
+            from: 0.0,
+            to: 999.0,
+        };
+        let profile = FileProfile::parse(&text, "long.csv", cover).unwrap();
+        assert_eq!(profile.lines.len(), rows);
+        assert_eq!(profile.lines[rows - 1], rows + rows / 1000);
+        assert_eq!(profile.lines[999], 1001);
+    }
+
+    /// The bounds are those of the steepest harmonic profile the schema allows (a = 1 m, λ = 1 mm):
+    /// r = 1 m, r′ = 2π/10⁻³ = 6283.2, r″ = (2π/10⁻³)² = 3.948e7 1/m.
+    #[test]
+    fn the_surface_bounds_are_the_steepest_harmonic_profiles() {
+        let limits = surface_limits();
+        assert_eq!(limits.r, 1.0);
+        assert!((limits.slope - 6283.185307179586).abs() < 1e-9);
+        assert!((limits.curvature - 39478417.60435743).abs() < 1e-4);
+    }
+
+    /// r beyond ±1 m is refused at its row (a row of 1e300 made the integrator fail at the first step); a step of
+    /// 0.5 m over 1 mm (r′ about 500, nowhere near 6283) passes, and the same step over 1 µm is refused for its slope
+    /// (5·10⁵ between rows 2 and 3, named by row 2, the nearer), a spike of 1 mm over rows 1 µm apart for its
+    /// curvature (−3·10⁹ 1/m at its crest, row 3).
+    #[test]
+    fn a_file_surface_beyond_the_schemas_is_refused_at_its_row() {
+        let err = parse("0,0\n1,0\n1.5,1e300\n2,0\n3,0\n").unwrap_err();
+        assert!(
+            err.to_string()
+                .starts_with("dip.csv:3: r = 1e300 m: the surface may lie at most 1 m"),
+            "{err}"
+        );
+        let err = parse("0,0\n1,-1.5\n2,0\n3,0\n").unwrap_err();
+        assert!(
+            err.to_string().starts_with("dip.csv:2: r = -1.5 m"),
+            "{err}"
+        );
+        parse("0,0\n1,1\n2,-1\n3,0\n").unwrap();
+        parse("0,0\n1,0\n1.001,0.5\n2,0.5\n3,0.5\n").unwrap();
+        let err = parse("0,0\n1,0\n1.000001,0.5\n2,0.5\n3,0.5\n").unwrap_err();
+        assert!(err.to_string().contains("slope r′ ="), "{err}");
+        assert!(err.to_string().starts_with("dip.csv:2: "), "{err}");
+        let err = parse("0,0\n1,0\n1.000001,0.001\n1.000002,0\n2,0\n3,0\n").unwrap_err();
+        assert!(err.to_string().contains("curvature r″ ="), "{err}");
+        assert!(err.to_string().starts_with("dip.csv:3: "), "{err}");
     }
 }
