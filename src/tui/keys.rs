@@ -638,7 +638,7 @@ pub const BINDINGS: &[Binding] = &[
             C::LoadConfirm,
             &[ch('y')],
             A::LoadAnyway,
-            "load it, replacing the changes (u undoes the load)",
+            "load it over the changes (u undoes)",
         ),
         "load",
     ),
@@ -767,7 +767,10 @@ mod tests {
             assert!(
                 matches!(
                     binding.action,
-                    Action::CloseOverlay | Action::CancelEdit | Action::KeepFile
+                    Action::CloseOverlay
+                        | Action::CancelEdit
+                        | Action::KeepFile
+                        | Action::BackToPicker
                 ),
                 "{binding:?}"
             );

@@ -205,7 +205,10 @@ fn allowed_text(key: &Key) -> String {
             "1 to {} ascending numbers, the first 0",
             crate::schema::MAX_WHEELS
         ),
-        Kind::Text | Kind::Path => "text".into(),
+        Kind::Text | Kind::Path => key.max_chars.map_or_else(
+            || "text".into(),
+            |max| format!("text, at most {max} characters"),
+        ),
         Kind::Number | Kind::Count => key.range.map_or_else(String::new, |r| r.to_string()),
     }
 }

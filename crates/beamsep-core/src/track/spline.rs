@@ -342,6 +342,20 @@ impl FileProfile {
         } else {
             ("slope r′", "", limits.slope, "steepest")
         };
+        if !value.is_finite() {
+            // The spline's arithmetic overflowed: the points about that row lie too far apart to join.
+            let from = spline.x[row.saturating_sub(1)];
+            let to = spline.x[(row + 1).min(spline.x.len() - 1)];
+            return beyond(
+                row,
+                format!(
+                    "the spline's {name} at x = {} m is not a finite number: the points from x = {} to {} m lie                      too far apart to join",
+                    as_given(x),
+                    as_given(from),
+                    as_given(to)
+                ),
+            );
+        }
         beyond(
             row,
             format!(
@@ -631,5 +645,27 @@ mod tests {
         let err = parse("0,0\n1,0\n1.000001,0.001\n1.000002,0\n2,0\n3,0\n").unwrap_err();
         assert!(err.to_string().contains("curvature r″ ="), "{err}");
         assert!(err.to_string().starts_with("dip.csv:3: "), "{err}");
+    }
+
+    /// Points so far apart that the spline's arithmetic overflows give a message that says so and names them, never
+    /// a NaN as a value.
+    #[test]
+    fn points_too_far_apart_to_join_are_named_not_shown_as_nan() {
+        let err = parse(
+            "0,0
+1,0
+2,0
+3,0
+1e308,0
+",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            err.contains("is not a finite number: the points from x = ")
+                && err.contains("1e308 m lie"),
+            "{err}"
+        );
+        assert!(!err.contains("NaN") && !err.contains("inf"), "{err}");
     }
 }
