@@ -1,0 +1,274 @@
+//! `beamsep plot`: views of a run, or a sweep's map and summaries, as an SVG figure.
+
+use super::sweep::{SweepRangeArgs, sweep_plan, warn_of_failed_runs};
+use super::*;
+
+/// What `plot` draws: a view of the explorer, or a sweep's summaries.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum PlotView {
+    Scenario(ViewName),
+    SweepSummary,
+    SweepMap,
+}
+
+/// The explorer's views and the sweep-summary views by name, listed in the help.
+pub(super) fn plot_view_parser() -> impl clap::builder::TypedValueParser<Value = PlotView> {
+    use clap::builder::TypedValueParser;
+    let names = ViewName::ALL
+        .map(ViewName::name)
+        .into_iter()
+        .chain(["sweep-summary", "sweep-map"]);
+    clap::builder::PossibleValuesParser::new(names).map(|name| match name.as_str() {
+        "sweep-summary" => PlotView::SweepSummary,
+        "sweep-map" => PlotView::SweepMap,
+        view => PlotView::Scenario(view.parse().expect("a possible value is a view's name")),
+    })
+}
+
+#[derive(Args, Debug)]
+pub(super) struct PlotArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// The views to draw; several, comma or space separated, are stacked as panels (default: the paper's layout for
+    /// a figure preset, else the preset's view.open). sweep-summary draws --field against the swept value, a line
+    /// per layer; sweep-map draws a 2-D sweep (--param2) as a map of --field; each is drawn alone.
+    #[arg(long, value_parser = plot_view_parser(), value_delimiter = ',', num_args = 1.., value_name = "VIEW[,VIEW...]")]
+    view: Vec<PlotView>,
+    /// The summary field sweep-summary and sweep-map draw, e.g. summary.min_w_load.
+    #[arg(
+        long,
+        value_name = "summary.FIELD",
+        default_value = "summary.max_contact_force"
+    )]
+    field: String,
+    /// The sweep of the map, sweep-summary and sweep-map views (default: the preset's [sweep]).
+    #[command(flatten)]
+    range: SweepRangeArgs,
+    /// The SVG file to write (never over an existing file without --force).
+    #[arg(long, value_name = "FILE.svg")]
+    output: PathBuf,
+    /// Allow --output to replace an existing file.
+    #[arg(long)]
+    force: bool,
+    /// Width in pixels.
+    #[arg(long, default_value_t = crate::plot::WIDTH,
+          value_parser = clap::value_parser!(u32).range(i64::from(crate::plot::MIN_WIDTH)..=20_000))]
+    width: u32,
+    /// Height in pixels (default: 440 per panel).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(i64::from(crate::plot::MIN_PANEL_HEIGHT)..=20_000))]
+    height: Option<u32>,
+    /// Draw the sweep saved in this file (the JSON of `beamsep sweep`, or of `beamsep merge` for a sharded one)
+    /// instead of running it: the map, sweep-summary or sweep-map view (default: sweep-map for a 2-D sweep, else the
+    /// map). The file's scenario is the figure's, so the flags that would change it are refused with it.
+    #[arg(long, value_name = "SWEEP.json", conflicts_with_all = [
+        "preset", "set", "param", "from", "to", "steps", "spacing", "overlay", "overlay_values", "param2", "from2",
+        "to2",
+    ])]
+    sweep: Option<PathBuf>,
+}
+
+pub(super) fn plot(args: PlotArgs) -> anyhow::Result<()> {
+    use crate::plot;
+    let extension = args.output.extension().and_then(|e| e.to_str());
+    if !extension.is_some_and(|e| e.eq_ignore_ascii_case("svg")) {
+        bail!(
+            "--output {}: figures are written as SVG; name the file FILE.svg (convert to PNG or PDF with e.g. \
+             rsvg-convert or Inkscape)",
+            args.output.display()
+        );
+    }
+    let destination = Destination::open(Some(&args.output), args.force)?;
+    if let Some(path) = &args.sweep {
+        let svg = saved_sweep_figure(path, &args)?;
+        return destination.write(|out| Ok(out.write_all(svg.as_bytes())?));
+    }
+    let (mut scenario, view, _) = args.scenario.scenario_and_text()?;
+    // The preset's description says what it shows; edits change that, and the title says which were made.
+    if !args.scenario.set.is_empty() {
+        let edits = args.scenario.set.join(", ");
+        scenario.description = match scenario.description.as_str() {
+            "" => format!("{}, with {edits}", scenario.name),
+            text => format!("{text}; with {edits}"),
+        };
+    }
+    let sweep_view = args
+        .view
+        .iter()
+        .copied()
+        .find(|v| !matches!(v, PlotView::Scenario(_)));
+    if let Some(sweep) = sweep_view {
+        if args.view.len() > 1 {
+            bail!(
+                "--view: sweep-summary and sweep-map are drawn alone, not as a panel of other views"
+            );
+        }
+        let svg = sweep_figure(scenario, &args, sweep)?;
+        return destination.write(|out| Ok(out.write_all(svg.as_bytes())?));
+    }
+    // The map view draws the sweep the flags describe, as `sweep` runs it.
+    if args.range.is_given() {
+        if args.range.param2.is_some() {
+            bail!("--param2: a 2-D sweep is drawn by --view sweep-map");
+        }
+        scenario = sweep_plan(scenario, &args.range)?.0;
+    }
+    let views: Vec<ViewName> = match args.view.is_empty() {
+        true => plot::default_views(&scenario, &view),
+        false => args
+            .view
+            .iter()
+            .filter_map(|v| match v {
+                PlotView::Scenario(view) => Some(*view),
+                _ => None,
+            })
+            .collect(),
+    };
+    let panels = views.len() as u32;
+    let height = args.height.unwrap_or(plot::PANEL_HEIGHT * panels);
+    if height < plot::MIN_PANEL_HEIGHT * panels {
+        bail!(
+            "--height {height}: {panels} panels need at least {} px",
+            plot::MIN_PANEL_HEIGHT * panels
+        );
+    }
+    let data = plot::compute(&scenario, &view, &views)?;
+    for warning in data.warnings() {
+        eprintln!("warning: {warning}");
+    }
+    let svg = plot::render(&scenario, &views, &data, args.width, height)?;
+    destination.write(|out| Ok(out.write_all(svg.as_bytes())?))
+}
+
+/// The SVG of `plot --view sweep-summary` or `sweep-map`: the sweep the flags describe, run, and its summary field
+/// drawn.
+pub(super) fn sweep_figure(
+    scenario: Scenario,
+    args: &PlotArgs,
+    view: PlotView,
+) -> anyhow::Result<String> {
+    let field = crate::plot::summary::field_name(&args.field)?;
+    if view == PlotView::SweepMap && args.range.param2.is_none() {
+        bail!("--view sweep-map draws a 2-D sweep: give its second key with --param2");
+    }
+    let (swept, plan) = sweep_plan(scenario, &args.range)?;
+    let layers = interrupt::cancellable(|cancel| plan.run(&|_| {}, Some(cancel)))?;
+    warn_of_failed_runs(&plan.param, plan.param2.as_deref(), &layers);
+    let sweep = Swept {
+        scenario: swept,
+        param: plan.param.clone(),
+        param2: plan.param2.clone(),
+        overlay: plan.overlay.is_some(),
+        values: plan.values.clone(),
+        layers,
+    };
+    Ok(summary_figure(sweep, args, view, &field))
+}
+
+/// A finished sweep, run here or read back from its JSON, as its figures need it.
+pub(super) struct Swept {
+    /// The scenario with the `[sweep]` section that ran.
+    scenario: Scenario,
+    param: String,
+    param2: Option<String>,
+    overlay: bool,
+    values: Vec<f64>,
+    layers: Vec<beamsep_core::sweep::SweepLayer>,
+}
+
+impl Swept {
+    /// The layers' names in the legend: the second key's values, the overlay's, or none.
+    pub(super) fn labels(&self) -> Vec<String> {
+        match (&self.param2, self.overlay) {
+            (Some(param2), _) => self
+                .layers
+                .iter()
+                .map(|l| {
+                    format!(
+                        "{} {}",
+                        beamsep_core::present::labels::label_of(param2),
+                        l.value2.map(format_number).unwrap_or_default()
+                    )
+                })
+                .collect(),
+            (None, true) => layer_labels(&self.scenario, UnitPrefix::None),
+            (None, false) => vec![String::new()],
+        }
+    }
+}
+
+/// A sweep's summary field drawn: against the swept value, a line per layer, or as a map of a 2-D sweep.
+pub(super) fn summary_figure(sweep: Swept, args: &PlotArgs, view: PlotView, field: &str) -> String {
+    use crate::plot::{self, map::SweepData, summary};
+    let labels = sweep.labels();
+    let values2: Vec<f64> = sweep.layers.iter().filter_map(|l| l.value2).collect();
+    let title = match sweep.scenario.description.as_str() {
+        "" => format!("{} against {}", args.field, sweep.param),
+        text => format!("{text}: {} against {}", args.field, sweep.param),
+    };
+    let data = SweepData {
+        param: sweep.param,
+        values: sweep.values,
+        layers: sweep.layers,
+        labels,
+    };
+    let panel = match (&sweep.param2, view) {
+        (Some(param2), PlotView::SweepMap) => {
+            summary::map(&data, param2, &values2, field, args.field.clone())
+        }
+        _ => summary::lines(&data, field, args.field.clone()),
+    };
+    let height = args.height.unwrap_or(plot::PANEL_HEIGHT);
+    plot::render_panels(&title, &[panel], args.width, height)
+}
+
+/// `plot --sweep FILE`: the figure of a sweep saved as JSON, drawn as `plot` draws the sweep when it runs it.
+pub(super) fn saved_sweep_figure(path: &Path, args: &PlotArgs) -> anyhow::Result<String> {
+    use crate::plot::{self, FigureData, map::SweepData};
+    let shown = path.display();
+    let saved = read_saved_sweep(path)?;
+    let view = match args.view.as_slice() {
+        [] if saved.param2.is_some() => PlotView::SweepMap,
+        [] => PlotView::Scenario(ViewName::Map),
+        [view] => *view,
+        _ => bail!("--sweep: a saved sweep is drawn as one view, map, sweep-summary or sweep-map"),
+    };
+    match (view, saved.param2.is_some()) {
+        (PlotView::Scenario(ViewName::Map), true) => {
+            bail!("--sweep {shown}: a 2-D sweep is drawn by --view sweep-map or sweep-summary")
+        }
+        (PlotView::SweepMap, false) => bail!(
+            "--sweep {shown}: --view sweep-map draws a 2-D sweep (sweep --param2); this one sweeps {} alone",
+            saved.param
+        ),
+        (PlotView::Scenario(ViewName::Map), false)
+        | (PlotView::SweepMap | PlotView::SweepSummary, _) => {}
+        (PlotView::Scenario(other), _) => bail!(
+            "--sweep {shown}: a saved sweep holds each run's separations and summary, not its series: draw it \
+             with --view map, sweep-summary or sweep-map (the {other} view needs a run: beamsep plot --view {other})"
+        ),
+    }
+    warn_of_failed_runs(&saved.param, saved.param2.as_deref(), &saved.layers);
+    let sweep = Swept {
+        overlay: saved.overlay.is_some(),
+        scenario: saved.scenario,
+        param: saved.param,
+        param2: saved.param2,
+        values: saved.values,
+        layers: saved.layers,
+    };
+    if view != PlotView::Scenario(ViewName::Map) {
+        let field = plot::summary::field_name(&args.field)?;
+        return Ok(summary_figure(sweep, args, view, &field));
+    }
+    let data = FigureData {
+        runs: None,
+        sweep: Some(SweepData {
+            labels: layer_labels(&sweep.scenario, UnitPrefix::None),
+            param: sweep.param,
+            values: sweep.values,
+            layers: sweep.layers,
+        }),
+    };
+    let height = args.height.unwrap_or(plot::PANEL_HEIGHT);
+    plot::render(&sweep.scenario, &[ViewName::Map], &data, args.width, height)
+}

@@ -1,0 +1,177 @@
+//! The commands that describe rather than compute: `keys`, `presets`, `train`, `completions`, `man`.
+
+use super::*;
+
+#[derive(Subcommand, Debug)]
+pub(super) enum TrainCommand {
+    /// The Eurocode high-speed load model HSLM-A1 … A10 (EN 1991-2 Annex E, Table E.1): its axle offsets as a
+    /// `[train]` section, with its coaches and axle load in a comment.
+    Hslm(HslmArgs),
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub(super) enum OffsetsFormat {
+    /// A `[train]` section to append to a preset.
+    Toml,
+    /// One `train.offsets=[…]` assignment, for `--set`.
+    Set,
+}
+
+#[derive(Args, Debug)]
+pub(super) struct HslmArgs {
+    /// The train: A1 to A10 (HSLM-A1 and lower case are accepted too).
+    #[arg(value_name = "TRAIN")]
+    name: String,
+    /// A `[train]` section, or the value of one `--set`.
+    #[arg(long, value_enum, default_value = "toml")]
+    format: OffsetsFormat,
+}
+
+#[derive(Args, Debug)]
+pub(super) struct CompletionsArgs {
+    /// The shell to complete for.
+    #[arg(value_enum)]
+    shell: clap_complete::Shell,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub(super) enum KeysFormat {
+    Text,
+    Json,
+    /// A JSON Schema of the preset format, for TOML editors (Taplo, Even Better TOML).
+    JsonSchema,
+}
+
+#[derive(Args, Debug)]
+pub(super) struct KeysArgs {
+    /// A table for people, the keys as JSON, or a JSON Schema of the preset format.
+    #[arg(long, value_enum, default_value = "text")]
+    format: KeysFormat,
+}
+
+#[derive(Args, Debug)]
+pub(super) struct PresetsArgs {
+    /// Also list the .toml files of this folder, which must exist (the current directory's are always listed).
+    #[arg(long, value_name = "DIR")]
+    dir: Option<PathBuf>,
+}
+
+pub(super) fn print_hslm(args: HslmArgs) -> anyhow::Result<()> {
+    use beamsep_core::hslm::{HSLM_A, HslmTrain};
+    use beamsep_core::scenario::GRAVITY;
+    let Some(train) = HslmTrain::find(&args.name) else {
+        let names: Vec<&str> = HSLM_A.iter().map(|t| t.name).collect();
+        bail!(
+            "'{}' is not an HSLM-A train: expected one of {}",
+            args.name,
+            names.join(", ")
+        );
+    };
+    let offsets: Vec<String> = train
+        .axle_offsets()
+        .iter()
+        .map(|x| format_number(*x))
+        .collect();
+    let list = format!("[{}]", offsets.join(", "));
+    let mut out = std::io::stdout().lock();
+    match args.format {
+        OffsetsFormat::Set => writeln!(out, "train.offsets={list}")?,
+        OffsetsFormat::Toml => {
+            let kn = train.axle_load / 1e3;
+            writeln!(
+                out,
+                "# HSLM-{} (EN 1991-2 Annex E, Table E.1): N = {} intermediate coaches of D = {} m, bogie axle spacing \
+                 d = {} m,\n# P = {kn} kN on each of {} axles over {} m. Every offset is a copy of [oscillator]: P is \
+                 (m_s + m_u) g,\n# i.e. m_s + m_u = {} kg.\n[train]\noffsets = {list}",
+                train.name,
+                train.coaches,
+                format_number(train.coach_length),
+                format_number(train.bogie_axle_spacing),
+                train.axle_count(),
+                format_number(train.length()),
+                format_number((train.axle_load / GRAVITY * 10.0).round() / 10.0),
+            )?
+        }
+    }
+    out.flush()?;
+    Ok(())
+}
+
+pub(super) fn completions(args: CompletionsArgs) -> anyhow::Result<()> {
+    let mut command = <Cli as clap::CommandFactory>::command();
+    let mut out = std::io::stdout().lock();
+    clap_complete::generate(args.shell, &mut command, "beamsep", &mut out);
+    out.flush()?;
+    Ok(())
+}
+
+pub(super) fn man_page() -> anyhow::Result<()> {
+    let command = <Cli as clap::CommandFactory>::command();
+    let mut out = std::io::stdout().lock();
+    clap_mangen::Man::new(command).render(&mut out)?;
+    out.flush()?;
+    Ok(())
+}
+
+pub(super) fn list_keys(args: KeysArgs) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    match args.format {
+        KeysFormat::Text => out.write_all(keys::keys_text().as_bytes())?,
+        KeysFormat::Json => {
+            serde_json::to_writer_pretty(&mut out, &keys::keys_json())?;
+            writeln!(out)?;
+        }
+        KeysFormat::JsonSchema => {
+            serde_json::to_writer_pretty(&mut out, &keys::json_schema())?;
+            writeln!(out)?;
+        }
+    }
+    Ok(())
+}
+
+pub(super) fn list_presets(args: PresetsArgs) -> anyhow::Result<()> {
+    if let Some(dir) = &args.dir
+        && !dir.is_dir()
+    {
+        bail!(
+            "--dir {}: {}",
+            dir.display(),
+            match dir.exists() {
+                true => "not a folder",
+                false => "no such folder",
+            }
+        );
+    }
+    let mut out = std::io::stdout().lock();
+    for group in presets::catalog(args.dir.as_deref()) {
+        let Some(dir) = &group.dir else {
+            writeln!(out, "Built in (--preset NAME):")?;
+            for entry in &group.entries {
+                writeln!(out, "  {:<10} {}", entry.name, entry.description)?;
+            }
+            continue;
+        };
+        if dir.as_os_str() == "." {
+            writeln!(out, "In the current directory (--preset PATH):")?;
+        } else {
+            writeln!(out, "In {} (--preset PATH):", dir.display())?;
+        }
+        if group.entries.is_empty() {
+            writeln!(out, "  (nothing besides the built-in presets)")?;
+        }
+        for entry in &group.entries {
+            let PresetSource::File(path) = &entry.source else {
+                continue;
+            };
+            let name = path.file_name().map_or_else(
+                || path.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            );
+            match &entry.problem {
+                None => writeln!(out, "  {name:<15} {}", entry.description)?,
+                Some(e) => writeln!(out, "  {name:<15} (cannot be read: {e})")?,
+            }
+        }
+    }
+    Ok(())
+}
