@@ -7,16 +7,14 @@
 use std::path::{Path, PathBuf};
 
 use beamsep_core::output::{self, Provenance};
-use beamsep_core::scenario::Scenario;
+use beamsep_core::scenario::{ContactLaw, Scenario};
+use beamsep_core::simulation::Run;
 use beamsep_core::sweep::{SweepLayer, SweepPlan};
 
 use crate::atomic_file::Existing;
 use crate::plot;
 use crate::presets::file_for_name;
 use crate::view_section::ViewName;
-
-use crate::tui::app::{App, sweep_inputs};
-use crate::tui::view::render_text;
 
 /// One file of an export: what its name ends with (after the stem) and what it holds.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -53,24 +51,46 @@ fn provenance(scenario: &Scenario) -> Provenance<'_> {
     }
 }
 
-/// The files of an export of the state as shown; `width` × `height` is the frame's size.
-pub fn export(app: &App, width: u16, height: u16) -> Export {
+/// What the explorer shows, as plain data: what an export writes, gathered by the explorer (`tui::shown`) so that
+/// this module knows nothing of its state.
+pub struct Shown<'a> {
+    /// The scenario as edited: its name and description name the files and head the figure.
+    pub scenario: &'a Scenario,
+    pub view: ViewName,
+    /// The main run: the scenario it ran, the run and its contact law; `None` until one has finished.
+    pub run: Option<(&'a Scenario, &'a Run, ContactLaw)>,
+    /// The comparison run drawn beside it, when on.
+    pub compare: Option<(ContactLaw, &'a Run)>,
+    /// The open map's sweep when the map is open: finished, or why it cannot be written.
+    pub sweep: Option<Result<ShownSweep, String>>,
+    /// The frame as text.
+    pub frame: String,
+}
+
+/// A finished map as `beamsep sweep` has it: its plan, its layers, the scenario swept and the layers' labels.
+pub struct ShownSweep {
+    pub plan: SweepPlan,
+    pub layers: Vec<SweepLayer>,
+    pub scenario: Scenario,
+    pub labels: Vec<String>,
+}
+
+/// The files of an export of what is shown.
+pub fn export(shown: Shown) -> Export {
     let mut files = Vec::new();
     let mut left_out = Vec::new();
     let named = |inputs: &Scenario| Scenario {
-        name: app.scenario.name.clone(),
-        description: app.scenario.description.clone(),
+        name: shown.scenario.name.clone(),
+        description: shown.scenario.description.clone(),
         ..inputs.clone()
     };
-    match &app.main.shown {
-        Some(shown) => {
-            let scenario = named(&shown.inputs);
+    match shown.run {
+        Some((inputs, run, _)) => {
+            let scenario = named(inputs);
             let mut csv = Vec::new();
             let mut json = Vec::new();
-            let written = output::write_run_csv(&shown.run, &provenance(&scenario), &mut csv)
-                .and_then(|()| {
-                    output::write_run_json(&shown.run, &provenance(&scenario), &mut json)
-                });
+            let written = output::write_run_csv(run, &provenance(&scenario), &mut csv)
+                .and_then(|()| output::write_run_json(run, &provenance(&scenario), &mut json));
             match written {
                 Ok(()) => {
                     files.push(ExportFile {
@@ -87,9 +107,9 @@ pub fn export(app: &App, width: u16, height: u16) -> Export {
         }
         None => left_out.push("the run (none has finished)".to_string()),
     }
-    let sweep = (app.view() == ViewName::Map).then(|| sweep_layers(app));
-    match &sweep {
-        Some(Ok((plan, layers, scenario))) => {
+    match &shown.sweep {
+        Some(Ok(sweep)) => {
+            let (plan, layers, scenario) = (&sweep.plan, &sweep.layers, &sweep.scenario);
             let mut csv = Vec::new();
             let mut json = Vec::new();
             let written = output::write_sweep_csv(plan, layers, &provenance(scenario), &mut csv)
@@ -113,13 +133,13 @@ pub fn export(app: &App, width: u16, height: u16) -> Export {
         Some(Err(why)) => left_out.push(format!("the sweep ({why})")),
         None => {}
     }
-    let mut frame = render_text(app, width, height);
+    let mut frame = shown.frame.clone();
     frame.push('\n');
     files.push(ExportFile {
         suffix: ".txt",
         contents: frame.into_bytes(),
     });
-    match svg(app, sweep.as_ref().and_then(|s| s.as_ref().ok())) {
+    match svg(&shown) {
         Ok(svg) => files.push(ExportFile {
             suffix: ".svg",
             contents: svg.into_bytes(),
@@ -127,84 +147,43 @@ pub fn export(app: &App, width: u16, height: u16) -> Export {
         Err(why) => left_out.push(format!("the SVG ({why})")),
     }
     Export {
-        stem: stem(&app.scenario.name, app.view()),
+        stem: stem(&shown.scenario.name, shown.view),
         files,
         left_out,
     }
 }
 
-/// The finished map as `beamsep sweep` has it: its plan, its layers and the scenario swept.
-fn sweep_layers(app: &App) -> Result<(SweepPlan, Vec<SweepLayer>, Scenario), String> {
-    let sweep = &app.sweep;
-    let Some(inputs) = &sweep.inputs else {
-        return Err("none has run".to_string());
-    };
-    if sweep.total() == 0 || sweep.done < sweep.total() {
-        return Err(format!("{} of {} runs done", sweep.done, sweep.total()));
-    }
-    if *inputs != sweep_inputs(&app.scenario) {
-        return Err("it is of the previous scenario".to_string());
-    }
-    let scenario = Scenario {
-        name: app.scenario.name.clone(),
-        description: app.scenario.description.clone(),
-        ..inputs.clone()
-    };
-    let plan = SweepPlan::from_scenario(&scenario).map_err(|e| e.to_string())?;
-    let overlay_values: Vec<Option<String>> = if inputs.sweep.overlay.is_empty() {
-        vec![None]
-    } else {
-        inputs
-            .sweep
-            .overlay_values
-            .iter()
-            .map(|v| Some(v.to_string()))
-            .collect()
-    };
-    let layers = sweep
-        .runs
-        .iter()
-        .zip(overlay_values)
-        .map(|(runs, overlay_value)| SweepLayer {
-            overlay_value,
-            // The explorer's sweeps are 1-D (a swept key and an overlay).
-            value2: None,
-            runs: runs.iter().flatten().cloned().collect(),
-        })
-        .collect();
-    Ok((plan, layers, scenario))
-}
-
 /// The open view as `beamsep plot` draws it, from the runs and the map the explorer holds (nothing is run again).
-fn svg(
-    app: &App,
-    sweep: Option<&(SweepPlan, Vec<SweepLayer>, Scenario)>,
-) -> Result<String, String> {
-    let view = app.view();
+fn svg(shown: &Shown) -> Result<String, String> {
+    let view = shown.view;
     let data = if view == ViewName::Map {
-        let (plan, layers, _) = sweep.ok_or("the map is not finished")?;
+        let sweep = shown
+            .sweep
+            .as_ref()
+            .and_then(|s| s.as_ref().ok())
+            .ok_or("the map is not finished")?;
         plot::FigureData {
             runs: None,
             sweep: Some(plot::map::SweepData {
-                param: plan.param.clone(),
-                values: plan.values.clone(),
-                layers: layers.clone(),
-                labels: app.sweep.labels.clone(),
+                param: sweep.plan.param.clone(),
+                values: sweep.plan.values.clone(),
+                layers: sweep.layers.clone(),
+                labels: sweep.labels.clone(),
             }),
         }
     } else {
-        let main = app.main.shown.as_ref().ok_or("no run has finished")?;
+        let (_, main, main_law) = shown.run.ok_or("no run has finished")?;
         plot::FigureData {
             runs: Some(plot::Runs {
-                main: (*main.run).clone(),
-                main_law: main.law,
-                compare: app.compare_run().map(|c| (c.law, (*c.run).clone())),
+                main: main.clone(),
+                main_law,
+                compare: shown.compare.map(|(law, run)| (law, run.clone())),
             }),
             sweep: None,
         }
     };
     let height = plot::PANEL_HEIGHT;
-    plot::render(&app.scenario, &[view], &data, plot::WIDTH, height).map_err(|e| e.to_string())
+    plot::render(shown.scenario, &[view], &data, plot::WIDTH, height).map_err(|e| e.to_string())
 }
 
 /// Writes the files of an export into `dir` as `STEM.csv`, … or, when any of those exists, `STEM-2.csv`, … (the first

@@ -7,6 +7,7 @@ use std::time::Duration;
 use beamsep_core::scenario::{ContactLaw, Scenario};
 use beamsep_core::simulation::Run;
 use beamsep_core::sweep::SweepRun;
+use ratatui::layout::Rect;
 
 use super::form::Form;
 use super::glyphs::MarkerSet;
@@ -306,6 +307,17 @@ impl AppConfig {
     }
 }
 
+/// Where one frame drew what a click can land on: laid out once, while drawing, and kept in the state
+/// ([`App::screen`]) for the mouse ([`region_at`](super::view::region_at)). Empty for a frame too small to draw the main screen.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Screen {
+    pub tabs: Rect,
+    pub form: Rect,
+    pub chart: Rect,
+    /// The plot of a line chart, None when the frame drew none.
+    pub plot: Option<Rect>,
+}
+
 /// The whole state.
 #[derive(Clone, Debug)]
 pub struct App {
@@ -353,7 +365,7 @@ pub struct App {
     pub frame_size: (u16, u16),
     /// Where the last frame drew the tabs, the form, the chart and a line chart's plot, as its drawing laid them out;
     /// the runtime keeps it from each frame, and the mouse finds what was clicked in it.
-    pub screen: super::view::Screen,
+    pub screen: Screen,
     /// Ticks left before an edit starts its runs.
     pub debounce: Option<u8>,
     /// Set when the explorer should end; with a message when it ends on an error.
@@ -389,7 +401,7 @@ impl App {
             overlay: Overlay::None,
             notice: None,
             frame_size: (80, 24),
-            screen: super::view::Screen::default(),
+            screen: Screen::default(),
             debounce: None,
             quit: false,
             fatal: None,

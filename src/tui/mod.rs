@@ -10,6 +10,7 @@ pub mod keys;
 pub mod line_edit;
 pub mod message;
 pub mod runtime;
+pub mod shown;
 pub mod terminal;
 pub mod update;
 pub mod view;

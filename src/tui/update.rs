@@ -684,7 +684,7 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
             let (width, height) = app.frame_size;
             return vec![Command::Io(Task::Export {
                 dir: PathBuf::from("."),
-                export: crate::export::export(app, width, height),
+                export: crate::export::export(super::shown::shown(app, width, height)),
             })];
         }
         Action::Save | Action::Overwrite => return save(app, action == Action::Overwrite),

@@ -3,6 +3,7 @@
 //!
 //! Nothing here knows of a terminal: the explorer and the command line are thin layers over it.
 
+pub mod choices;
 pub mod contact;
 pub mod convergence;
 pub mod design;
@@ -11,6 +12,7 @@ pub mod input;
 pub mod integrate;
 pub mod keys;
 pub mod modes;
+pub mod number_text;
 pub mod numeric;
 pub mod output;
 pub mod present;

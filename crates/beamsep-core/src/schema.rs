@@ -7,10 +7,9 @@
 
 use std::fmt;
 
+use crate::choices::{ContactLaw, LoadModel, SolverMethod, Spacing, TrackClass, TrackProfile};
 use crate::modes::Supports;
-use crate::scenario::{
-    ContactLaw, LoadModel, SolverMethod, Spacing, TrackClass, TrackProfile, format_number,
-};
+use crate::number_text::format_number;
 
 /// What a key holds, which decides how its text is parsed and how it is edited.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -72,16 +72,7 @@ fn highlight_border(buffer: &mut Buffer, area: Rect, theme: &Theme) {
 pub const MIN_WIDTH: u16 = 60;
 pub const MIN_HEIGHT: u16 = 16;
 
-/// Where one frame drew what a click can land on: laid out once, while drawing, and kept in the state
-/// ([`App::screen`]) for the mouse ([`region_at`]). Empty for a frame too small to draw the main screen.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Screen {
-    pub tabs: Rect,
-    pub form: Rect,
-    pub chart: Rect,
-    /// The plot of a line chart, None when the frame drew none.
-    pub plot: Option<Rect>,
-}
+pub use super::app::Screen;
 
 /// Draws the whole frame; returns its layout, for the runtime to keep in [`App::screen`].
 pub fn draw(frame: &mut Frame, app: &App) -> Screen {

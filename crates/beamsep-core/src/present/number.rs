@@ -3,7 +3,7 @@
 //! axis ticks and legends, the figures' labels and the numbers in error messages all go through [`write`], so one
 //! value reads the same everywhere.
 
-use crate::scenario::format_number;
+use crate::number_text::format_number;
 
 /// What a value that is not a number (NaN, ±∞) is shown as.
 pub const MISSING: &str = "—";

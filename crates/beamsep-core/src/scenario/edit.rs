@@ -6,9 +6,9 @@ use crate::present::number::as_given;
 use crate::schema::{self, DefaultValue, MASS_RATIO_KEY};
 
 use super::error::{ScenarioError, locate_key};
-use super::types::{
-    ContactLaw, LoadModel, Scenario, SetValue, SolverMethod, Spacing, TrackClass, TrackProfile,
-};
+use super::types::{Scenario, SetValue};
+use crate::choices::{ContactLaw, LoadModel, SolverMethod, Spacing, TrackClass, TrackProfile};
+use crate::number_text::format_number;
 
 /// A field that holds one of a few names.
 pub(crate) trait Named {
@@ -218,15 +218,6 @@ fn parse_numbers(key: &str, value: &str) -> Result<Vec<f64>, ScenarioError> {
             )),
         })
         .collect()
-}
-
-/// A number as short as it reads back exactly: plain between 0.001 and 10⁷, with an exponent outside.
-pub fn format_number(x: f64) -> String {
-    if x == 0.0 || (1e-3..1e7).contains(&x.abs()) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
 }
 
 /// TOML's ``unknown field `lenght`, expected one of `supports`, `length`, …`` with `; did you mean 'length'?` added

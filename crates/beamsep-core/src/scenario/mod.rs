@@ -12,7 +12,9 @@ mod error;
 mod types;
 mod validate;
 
-pub use edit::{format_number, read_preset_toml};
+pub use crate::choices::*;
+pub use crate::number_text::format_number;
+pub use edit::read_preset_toml;
 pub use error::{ScenarioError, locate_key};
 pub use types::*;
 pub use validate::MAX_OVERLAY_VALUES;

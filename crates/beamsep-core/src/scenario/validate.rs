@@ -3,9 +3,11 @@
 
 use crate::schema::{self, Kind, Range};
 
-use super::edit::{FieldRef, format_number};
+use super::edit::FieldRef;
 use super::error::ScenarioError;
-use super::types::{ContactLaw, LoadModel, Scenario, SolverMethod, TrackProfile};
+use super::types::Scenario;
+use crate::choices::{ContactLaw, LoadModel, SolverMethod, TrackProfile};
+use crate::number_text::format_number;
 use crate::present::number::as_given;
 use crate::schema::MAX_WHEELS;
 

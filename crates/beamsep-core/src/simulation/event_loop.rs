@@ -8,7 +8,7 @@ use std::time::Instant;
 use nalgebra::DVector;
 
 use super::dynamics::{Dynamics, Layout, Model, Phase, Place, PointValues};
-use super::flight::{FlightEnd, FlightStep, LandingFinder};
+use super::flight::{FlightEnd, FlightStep, LandingFinder, RATE_WEIGHT};
 use super::{
     Event, EventKind, Integrator, Interval, ModalSnapshots, PROGRESS_INTERVAL, PROGRESS_STEP,
     Progress, Run, RunOptions, Series, SimError, Summary, WheelSummary, uniform_time,
@@ -29,12 +29,6 @@ use crate::scenario::{ContactLaw, Scenario, SolverMethod};
 /// be missed unless its sampled minimum comes near zero.
 const EVENT_SAMPLES_NEAR: usize = 3;
 const EVENT_SAMPLES_FAR: usize = 1;
-
-/// The weight (s) of the gap's rate in the landing's event function ([`Simulation::locate_event`]). Any positive weight
-/// keeps the root. With 1 s the function equals gap + tolerance wherever the gap closes faster than |gap + tolerance|
-/// per second, which near an ordinary landing's root (a few atol) is any speed above about 1e-7 m/s, so ordinary
-/// landings are located exactly as by the gap alone; and a weight of at least 1 never rounds a positive rate to zero.
-pub(super) const RATE_WEIGHT: f64 = 1.0;
 
 /// Interior points per step (or part of a step up to an event) at which the summary's extremes are sampled on the
 /// dense output besides its ends; an interior sampled extreme that may beat the run's so far is then refined by a

@@ -13,9 +13,15 @@
 use nalgebra::DVector;
 
 use super::dynamics::Model;
-use super::event_loop::RATE_WEIGHT;
 use crate::integrate::DenseOutput;
 use crate::scenario::GRAVITY;
+
+/// The weight (s) of the gap's rate in the landing's event function (the event loop's `locate_event`, and the closed
+/// form's landing finder here). Any positive weight keeps the root. With 1 s the function equals gap + tolerance
+/// wherever the gap closes faster than |gap + tolerance| per second, which near an ordinary landing's root (a few
+/// atol) is any speed above about 1e-7 m/s, so ordinary landings are located exactly as by the gap alone; and a weight
+/// of at least 1 never rounds a positive rate to zero.
+pub(super) const RATE_WEIGHT: f64 = 1.0;
 
 /// Slots of one wheel block (z, ż, u, u̇) after the modal part of the state.
 const WHEEL_BLOCK: usize = 4;
