@@ -21,8 +21,8 @@ use beamsep::tui::message::{Command, JobKind, Message};
 use beamsep::tui::update::{start, update};
 use beamsep::tui::view::render_text;
 use beamsep::view_section::{View, ViewName};
-use beamsep_core::modes::{ModeShapes, Supports};
-use beamsep_core::scenario::Scenario;
+use beamsep_core::beam::{Basis, ModalBasis};
+use beamsep_core::scenario::{Beam, Scenario};
 use beamsep_core::simulation::{
     Event, EventKind, Integrator, Interval, ModalSnapshots, Run, Series, Summary, WheelSummary,
 };
@@ -126,7 +126,11 @@ fn synthetic_run(amplitude: f64, flight: (f64, f64), impulse: f64) -> Run {
         series,
         summary,
         warnings: Vec::new(),
-        modes: ModeShapes::new(Supports::PinnedPinned, LENGTH, 1),
+        modes: Basis::new(&Beam {
+            length: LENGTH,
+            modes: 1,
+            ..Beam::default()
+        }),
         modal,
         profile: Profile::Level,
         profile_origin: 0.0,

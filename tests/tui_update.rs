@@ -20,6 +20,7 @@ use beamsep::tui::update::{DEBOUNCE_TICKS, start, update};
 use beamsep::tui::view::{help_rows, main_screen_contexts, render_text};
 use beamsep::tui::worker::perform;
 use beamsep::view_section::{View, ViewName};
+use beamsep_core::beam::ModalBasis;
 use beamsep_core::scenario::{ContactLaw, Scenario};
 use beamsep_core::simulation::{RunOptions, simulate};
 

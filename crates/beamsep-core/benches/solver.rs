@@ -9,7 +9,7 @@
 //!
 //! `cargo bench -p beamsep-core --bench solver`
 
-use beamsep_core::modes::Supports;
+use beamsep_core::beam::Supports;
 use beamsep_core::scenario::{Scenario, SolverMethod};
 use beamsep_core::simulation::{RunOptions, simulate};
 use beamsep_core::sweep::SweepPlan;

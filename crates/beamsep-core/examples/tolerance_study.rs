@@ -4,6 +4,7 @@
 
 use std::time::Instant;
 
+use beamsep_core::beam::ModalBasis;
 use beamsep_core::scenario::{Scenario, SolverMethod};
 use beamsep_core::simulation::{Run, RunOptions, simulate};
 

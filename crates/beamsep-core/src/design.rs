@@ -1,13 +1,13 @@
 //! The quantities bridge design codes check (docs/model.md "Design-code quantities"): the deck acceleration filtered to
-//! the modes below a cut-off frequency, the static midspan deflection that the dynamic amplification factor is taken
-//! against, the wheel unloading ratio, and the deck-acceleration limits.
+//! the modes below a cut-off frequency, the static deflection at the beam's output point that the dynamic
+//! amplification factor is taken against, the wheel unloading ratio, and the deck-acceleration limits.
 //!
 //! Nothing here runs a simulation: the event loop hands over the modal state `[q, q̇]` (indices `[0, 2N)` of the
 //! state vector) and the wheels' positions and contact forces, and gets the numbers back.
 
 use std::f64::consts::PI;
 
-use crate::modes::{ModeShapes, Supports};
+use crate::beam::{Basis, ModalBasis};
 
 /// Deck-acceleration limit on ballasted track, m/s² (EN 1990 Annex A2, A2.4.4.2.1(4)P, the recommended value
 /// γ_bt; EN 1991-2 6.4.6.5 refers to it).
@@ -21,17 +21,10 @@ pub const DECK_ACCELERATION_LIMIT_DIRECT_FASTENING: f64 = 5.0;
 /// 1.5 f₁ and f₃).
 pub const CUTOFF_FLOOR_HZ: f64 = 30.0;
 
-/// Natural frequencies fₙ = ωₙ/2π (Hz) of the first `count` modes of a beam (docs/model.md "Modal basis").
-pub fn natural_frequencies(
-    supports: Supports,
-    length: f64,
-    flexural_rigidity: f64,
-    mass_per_length: f64,
-    count: usize,
-) -> Vec<f64> {
-    ModeShapes::new(supports, length, count)
-        .angular_frequencies(flexural_rigidity, mass_per_length)
-        .into_iter()
+/// Natural frequencies fₙ = ωₙ/2π (Hz) of the modes of a beam (docs/model.md "Modal basis").
+pub fn natural_frequencies(beam: &impl ModalBasis) -> Vec<f64> {
+    beam.angular_frequencies()
+        .iter()
         .map(|omega| omega / (2.0 * PI))
         .collect()
 }
@@ -45,41 +38,23 @@ fn reaches(frequency_hz: f64, cutoff_hz: f64) -> bool {
     frequency_hz >= cutoff_hz * (1.0 - CUTOFF_TOLERANCE)
 }
 
-/// The fewest modes (up to [`crate::schema::MAX_MODES`]) whose highest reaches the cut-off `cutoff_hz`, for the
-/// warning of a model that stops below it; `None` if even that many do not.
-pub fn modes_reaching_cutoff(
-    supports: Supports,
-    length: f64,
-    flexural_rigidity: f64,
-    mass_per_length: f64,
-    cutoff_hz: f64,
-) -> Option<usize> {
-    natural_frequencies(
-        supports,
-        length,
-        flexural_rigidity,
-        mass_per_length,
-        crate::schema::MAX_MODES,
-    )
-    .iter()
-    .position(|&f| reaches(f, cutoff_hz))
-    .map(|i| i + 1)
+/// The fewest modes of `beam` (up to [`crate::schema::MAX_MODES`]) whose highest reaches the cut-off `cutoff_hz`,
+/// for the warning of a model that stops below it; `None` if even that many do not.
+pub fn modes_reaching_cutoff(beam: &impl ModalBasis, cutoff_hz: f64) -> Option<usize> {
+    natural_frequencies(&beam.with_count(crate::schema::MAX_MODES))
+        .iter()
+        .position(|&f| reaches(f, cutoff_hz))
+        .map(|i| i + 1)
 }
 
 /// The cut-off frequency (Hz) of the deck acceleration: `requested` when it is > 0 (the key `beam.accel_cutoff`),
-/// else the code's rule, the greater of 30 Hz, 1.5 f₁ and f₃ (EN 1990 Annex A2, A2.4.4.2.1). f₁ and f₃ are the
-/// beam's own, whatever the number of modes N of the model.
-pub fn acceleration_cutoff(
-    requested: f64,
-    supports: Supports,
-    length: f64,
-    flexural_rigidity: f64,
-    mass_per_length: f64,
-) -> f64 {
+/// else the code's rule, the greater of 30 Hz, 1.5 f₁ and f₃ (EN 1990 Annex A2, A2.4.4.2.1). f₁ and f₃ are
+/// `beam`'s own, whatever the number of modes N of the model.
+pub fn acceleration_cutoff(requested: f64, beam: &impl ModalBasis) -> f64 {
     if requested > 0.0 {
         return requested;
     }
-    let f = natural_frequencies(supports, length, flexural_rigidity, mass_per_length, 3);
+    let f = natural_frequencies(&beam.with_count(3));
     CUTOFF_FLOOR_HZ.max(1.5 * f[0]).max(f[2])
 }
 
@@ -93,14 +68,14 @@ pub struct DeckAcceleration {
     modes: usize,
     cutoff_hz: f64,
     /// Shapes of the kept modes only (the first `kept` modes of the beam), None when no mode is kept.
-    kept_shapes: Option<ModeShapes>,
+    kept_shapes: Option<Basis>,
     /// The search grid of the kept modes, made at the first [`DeckAcceleration::last_max_over_beam`] (a sweep's runs,
     /// without series, never need it).
     kept_grid: Option<BeamGrid>,
     /// ωₙ (rad/s) of the kept modes.
     omega: Vec<f64>,
-    /// ψₙ(L/2) of the kept modes.
-    midspan: Vec<f64>,
+    /// ψₙ at the beam's output point, of the kept modes.
+    output_shapes: Vec<f64>,
     damping_ratio: f64,
     /// ρAL (kg), the modal mass.
     modal_mass: f64,
@@ -114,25 +89,22 @@ pub struct DeckAcceleration {
 }
 
 impl DeckAcceleration {
-    /// The filter for a model of `shapes.count()` modes with angular frequencies `omega` (rad/s, ascending, as
-    /// [`ModeShapes::angular_frequencies`] gives them), keeping the modes with ωₙ/2π ≤ `cutoff_hz`.
+    /// The filter for a model of the modes of `shapes`, keeping those with ωₙ/2π ≤ `cutoff_hz`.
     pub fn new(
-        shapes: &ModeShapes,
-        omega: &[f64],
+        shapes: &Basis,
         cutoff_hz: f64,
         damping_ratio: f64,
         mass_per_length: f64,
     ) -> DeckAcceleration {
-        assert_eq!(omega.len(), shapes.count(), "one frequency per mode");
+        let omega = shapes.angular_frequencies();
         let kept = omega
             .iter()
             .take_while(|&&w| w / (2.0 * PI) <= cutoff_hz)
             .count();
-        let kept_shapes =
-            (kept > 0).then(|| ModeShapes::new(shapes.supports(), shapes.length(), kept));
-        let mut midspan = vec![0.0; kept];
+        let kept_shapes = (kept > 0).then(|| shapes.with_count(kept));
+        let mut output_shapes = vec![0.0; kept];
         if let Some(s) = &kept_shapes {
-            s.values(0.5 * shapes.length(), &mut midspan);
+            s.values(shapes.output_point(), &mut output_shapes);
         }
         DeckAcceleration {
             modes: shapes.count(),
@@ -140,7 +112,7 @@ impl DeckAcceleration {
             kept_grid: None,
             kept_shapes,
             omega: omega[..kept].to_vec(),
-            midspan,
+            output_shapes,
             damping_ratio,
             modal_mass: mass_per_length * shapes.length(),
             covers_cutoff: kept < shapes.count()
@@ -168,9 +140,9 @@ impl DeckAcceleration {
         self.covers_cutoff
     }
 
-    /// ψₙ(L/2) of the kept modes.
-    pub fn midspan_shapes(&self) -> &[f64] {
-        &self.midspan
+    /// ψₙ at the beam's output point, of the kept modes.
+    pub fn output_point_shapes(&self) -> &[f64] {
+        &self.output_shapes
     }
 
     /// q̈ₙ of the kept modes: q̈ₙ = −ωₙ²qₙ − 2ζωₙq̇ₙ − Σ_k ψₙ(x_k) f_k/(ρAL) (docs/model.md "Modal basis"), from the
@@ -216,14 +188,14 @@ impl DeckAcceleration {
         &self.modal_acceleration
     }
 
-    /// The filtered midspan acceleration a(L/2) = Σ_kept ψₙ(L/2) q̈ₙ (m/s², upward positive).
-    pub fn midspan(&mut self, state: &[f64], positions: &[f64], forces: &[f64]) -> f64 {
-        self.midspan_with(state, positions, forces, |_| None)
+    /// The filtered acceleration at the beam's output point x₀, a(x₀) = Σ_kept ψₙ(x₀) q̈ₙ (m/s², upward positive).
+    pub fn at_output_point(&mut self, state: &[f64], positions: &[f64], forces: &[f64]) -> f64 {
+        self.at_output_point_with(state, positions, forces, |_| None)
     }
 
-    /// [`DeckAcceleration::midspan`] with the shapes at the wheels given as in
+    /// [`DeckAcceleration::at_output_point`] with the shapes at the wheels given as in
     /// [`DeckAcceleration::modal_accelerations`].
-    pub fn midspan_with<'a>(
+    pub fn at_output_point_with<'a>(
         &mut self,
         state: &[f64],
         positions: &[f64],
@@ -231,7 +203,7 @@ impl DeckAcceleration {
         shapes_at: impl Fn(usize) -> Option<&'a [f64]>,
     ) -> f64 {
         self.modal_accelerations(state, positions, forces, shapes_at);
-        self.midspan
+        self.output_shapes
             .iter()
             .zip(&self.modal_acceleration)
             .map(|(psi, a)| psi * a)
@@ -239,7 +211,7 @@ impl DeckAcceleration {
     }
 
     /// The largest |a(x)| over the beam and where it is (x in m, |a| in m/s², located by [`BeamGrid::max`]), for the
-    /// modal accelerations of the last [`DeckAcceleration::midspan`] (or `modal_accelerations`) call; None when
+    /// modal accelerations of the last [`DeckAcceleration::at_output_point`] (or `modal_accelerations`) call; None when
     /// [`BeamGrid::below`] shows that |a| stays under `floor` everywhere (then the search is not made: it would have
     /// found less than `floor`). With no mode kept, a = 0.
     pub fn last_max_over_beam(&mut self, floor: f64) -> Option<(f64, f64)> {
@@ -259,7 +231,7 @@ impl DeckAcceleration {
 /// not 4N + 2 evaluations: at every sample of a series this was most of a run's cost.
 #[derive(Clone, Debug)]
 pub struct BeamGrid {
-    shapes: ModeShapes,
+    shapes: Basis,
     /// ψₙ at grid point j in `table[n * stride + j]`: mode by mode, so that the sums over the modes at every point
     /// are formed side by side; each row padded with zeros to `stride`, a whole number of [`GRID_BLOCK`]s.
     table: Vec<f64>,
@@ -268,8 +240,8 @@ pub struct BeamGrid {
     sums: Vec<f64>,
     /// Scratch for ψₙ at a grid point or the vertex.
     psi: Vec<f64>,
-    /// Cₙ ≥ |ψₙ(x)| everywhere on the beam and at every grid point as tabulated: the larger of
-    /// [`ModeShapes::derivative_bounds`]' Bₙ and the table's largest |ψₙ|.
+    /// Cₙ ≥ |ψₙ(x)| everywhere on the beam and at every grid point as tabulated: the larger of the amplitude of
+    /// [`ModalBasis::shape_bounds`] and the table's largest |ψₙ|.
     bounds: Vec<f64>,
 }
 
@@ -281,7 +253,7 @@ const GRID_BLOCK: usize = 8;
 const BOUND_MARGIN: f64 = 1e-9;
 
 impl BeamGrid {
-    pub fn new(shapes: &ModeShapes) -> BeamGrid {
+    pub fn new(shapes: &Basis) -> BeamGrid {
         let count = shapes.count();
         let points = 4 * count + 1;
         let h = shapes.length() / (4 * count) as f64;
@@ -295,10 +267,10 @@ impl BeamGrid {
             }
         }
         let bounds = shapes
-            .derivative_bounds()
+            .shape_bounds()
             .iter()
             .zip(table.chunks_exact(stride))
-            .map(|(&b, shape)| shape.iter().fold(b, |most, p| most.max(p.abs())))
+            .map(|(b, shape)| shape.iter().fold(b.amplitude, |most, p| most.max(p.abs())))
             .collect();
         BeamGrid {
             shapes: shapes.clone(),
@@ -381,68 +353,15 @@ impl BeamGrid {
     }
 }
 
-/// The static midspan deflection (m, magnitude) of the beam under a point load `load` (N) at midspan, in closed
-/// form for each support (docs/model.md "Static deflection"): the denominator of the dynamic amplification factor.
-pub fn static_midspan_deflection(
-    supports: Supports,
-    length: f64,
-    flexural_rigidity: f64,
-    load: f64,
-) -> f64 {
-    let pl3 = load * length.powi(3) / flexural_rigidity;
-    match supports {
-        // Simply supported: PL³/48EI.
-        Supports::PinnedPinned => pl3 / 48.0,
-        // Propped cantilever (clamped at the entry): the prop carries 5P/16, leaving PL³/24EI − 25PL³/768EI.
-        Supports::FixedPinned => 7.0 * pl3 / 768.0,
-        // Cantilever clamped at the entry, load at L/2: P(L/2)³/3EI.
-        Supports::FixedFree => pl3 / 24.0,
-        // Clamped at both ends: PL³/192EI.
-        Supports::FixedFixed => pl3 / 192.0,
-    }
-}
-
-/// The static midspan deflection (m per N of load, magnitude) under a unit point load at `x` (m from the entry; 0
-/// off the beam). By Maxwell's reciprocity it is the deflection at `x` under a unit load at midspan, a piecewise
-/// cubic in closed form for each support (docs/model.md "Static deflection"); the tests check it against the static
-/// modal sum Σₙ ψₙ(L/2) ψₙ(x)/(ρAL ωₙ²).
-pub fn midspan_influence(supports: Supports, length: f64, flexural_rigidity: f64, x: f64) -> f64 {
-    if !(0.0..=length).contains(&x) {
-        return 0.0;
-    }
-    let (l, ei) = (length, flexural_rigidity);
-    // A cantilever clamped at the entry under a unit load at c: its deflection at x.
-    let cantilever = |x: f64, c: f64| {
-        if x <= c {
-            x * x * (3.0 * c - x) / (6.0 * ei)
-        } else {
-            c * c * (3.0 * x - c) / (6.0 * ei)
-        }
-    };
-    let a = x.min(l - x);
-    match supports {
-        Supports::PinnedPinned => a * (3.0 * l * l - 4.0 * a * a) / (48.0 * ei),
-        Supports::FixedFixed => a * a * (3.0 * l - 4.0 * a) / (48.0 * ei),
-        Supports::FixedFree => cantilever(x, 0.5 * l),
-        // The prop at L carries 5/16 of a midspan load: the cantilever's deflection under the load less the prop's.
-        Supports::FixedPinned => cantilever(x, 0.5 * l) - 5.0 / 16.0 * cantilever(x, l),
-    }
-}
-
-/// The largest static midspan deflection (m, magnitude) as a train of equal point loads `load` (N), `offsets` (m)
-/// behind its lead, crawls over the beam: the greatest over the lead's position s of
-/// Σ_k load · [`midspan_influence`](s − offset_k), the static response the dynamic one is compared with (EN 1991-2
-/// 6.4.6.5 compares the same quantity under the same train). One load on a symmetric beam takes it at midspan
-/// ([`static_midspan_deflection`]); a cantilever takes it with the load at its tip, a long train with several axles
-/// on the span. The positions are searched on a grid of L/256 where some load is on the beam (so a long train costs no
-/// more than its loads) and the best refined by golden section to 1e-12 L.
-pub fn static_midspan_deflection_of_train(
-    supports: Supports,
-    length: f64,
-    flexural_rigidity: f64,
-    load: f64,
-    offsets: &[f64],
-) -> f64 {
+/// The largest static deflection (m, magnitude) at the beam's output point as a train of equal point loads `load`
+/// (N), `offsets` (m) behind its lead, crawls over the beam: the greatest over the lead's position s of
+/// Σ_k load · [`ModalBasis::static_influence`](s − offset_k), the static response the dynamic one is compared with
+/// (EN 1991-2 6.4.6.5 compares the same quantity under the same train). One load on a symmetric beam takes it at
+/// midspan; a cantilever takes it with the load at its tip, a long train with several axles on the span. The
+/// positions are searched on a grid of L/256 where some load is on the beam (so a long train costs no more than its
+/// loads) and the best refined by golden section to 1e-12 L.
+pub fn static_deflection_of_train(beam: &impl ModalBasis, load: f64, offsets: &[f64]) -> f64 {
+    let length = beam.length();
     // The offsets ascend (validated), so the wheels on the beam at s, those with s − offset in [0, L], are a run of
     // them; the others add 0.
     let at = |s: f64| -> f64 {
@@ -450,7 +369,7 @@ pub fn static_midspan_deflection_of_train(
         let end = offsets.partition_point(|&o| o <= s);
         offsets[first..end.max(first)]
             .iter()
-            .map(|o| midspan_influence(supports, length, flexural_rigidity, s - o))
+            .map(|o| beam.static_influence(s - o))
             .sum::<f64>()
             * load
     };
@@ -497,11 +416,11 @@ pub fn static_midspan_deflection_of_train(
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// The dynamic amplification factor: the largest |w(L/2, t)| of the run over the largest static midspan deflection
-/// under the same train crawling over the beam, [`static_midspan_deflection_of_train`] (docs/model.md
-/// "Static deflection and the dynamic amplification factor").
-pub fn dynamic_amplification(max_abs_midspan_deflection: f64, static_deflection: f64) -> f64 {
-    max_abs_midspan_deflection / static_deflection
+/// The dynamic amplification factor: the largest |w(x₀, t)| of the run at the beam's output point x₀ over the
+/// largest static deflection there under the same train crawling over the beam, [`static_deflection_of_train`]
+/// (docs/model.md "Static deflection and the dynamic amplification factor").
+pub fn dynamic_amplification(max_abs_output_deflection: f64, static_deflection: f64) -> f64 {
+    max_abs_output_deflection / static_deflection
 }
 
 /// The unloading ratio of a wheel: its least contact force over its static wheel load (m_s + m_u) g. 1 for a load
@@ -513,48 +432,53 @@ pub fn unloading_ratio(min_contact_force: f64, static_wheel_load: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::beam::{Supports, UniformSpan};
 
     const L: f64 = 4.5;
     const EI: f64 = 63_000.0;
     const RHO_A: f64 = 20.245;
 
+    /// The paper's beam (EI scaled by `stiffer`) on `supports` with `count` modes.
+    fn beam(supports: Supports, stiffer: f64, count: usize) -> Basis {
+        Basis::Uniform(UniformSpan::new(supports, L, stiffer * EI, RHO_A, count))
+    }
+
     #[test]
     fn the_cutoff_rule_takes_the_greatest_of_its_three_terms() {
         // The paper's beam: f₁ = 4.327 Hz simply supported (PHYSICS.md), f₃ = 9 f₁ = 38.9 Hz > 30 Hz > 1.5 f₁.
         let f1 = 4.327;
-        let cutoff = acceleration_cutoff(0.0, Supports::PinnedPinned, L, EI, RHO_A);
+        let cutoff = acceleration_cutoff(0.0, &beam(Supports::PinnedPinned, 1.0, 1));
         assert!((cutoff - 9.0 * f1).abs() < 0.01, "{cutoff}");
         // A cantilever: f₃/f₁ = (β₃L/β₁L)² = (7.85476/1.87510)² = 17.548, so f₃ = 27.1 Hz < 30 Hz: the floor decides.
-        let f = natural_frequencies(Supports::FixedFree, L, EI, RHO_A, 3);
+        let f = natural_frequencies(&beam(Supports::FixedFree, 1.0, 3));
         assert!((f[2] / f[0] - (7.85475744f64 / 1.87510407).powi(2)).abs() < 1e-6);
         assert!((f[0] - 1.542).abs() < 1e-3 && f[2] < CUTOFF_FLOOR_HZ);
-        let cantilever = acceleration_cutoff(0.0, Supports::FixedFree, L, EI, RHO_A);
+        let cantilever = acceleration_cutoff(0.0, &beam(Supports::FixedFree, 1.0, 40));
         assert_eq!(cantilever, CUTOFF_FLOOR_HZ);
         // On a uniform single span f₃/f₁ is at least 5.4 (fixed-fixed), so 1.5 f₁ never decides; a stiff short
         // span puts f₃ far above 30 Hz.
-        let stiff = acceleration_cutoff(0.0, Supports::FixedFixed, L, 100.0 * EI, RHO_A);
-        let g = natural_frequencies(Supports::FixedFixed, L, 100.0 * EI, RHO_A, 3);
+        let stiff = acceleration_cutoff(0.0, &beam(Supports::FixedFixed, 100.0, 2));
+        let g = natural_frequencies(&beam(Supports::FixedFixed, 100.0, 3));
         assert_eq!(stiff, g[2]);
         assert!(g[2] / g[0] > 5.4 && g[2] > CUTOFF_FLOOR_HZ);
         assert_eq!(
-            acceleration_cutoff(12.5, Supports::PinnedPinned, L, EI, RHO_A),
+            acceleration_cutoff(12.5, &beam(Supports::PinnedPinned, 1.0, 1)),
             12.5
         );
     }
 
     #[test]
     fn the_filter_keeps_the_modes_up_to_the_cutoff() {
-        let shapes = ModeShapes::new(Supports::PinnedPinned, L, 10);
-        let omega = shapes.angular_frequencies(EI, RHO_A);
+        let shapes = beam(Supports::PinnedPinned, 1.0, 10);
         // fₙ = n² f₁ = 4.33, 17.3, 38.9, 69.2 Hz: a 40 Hz cut-off keeps three.
-        let filter = DeckAcceleration::new(&shapes, &omega, 40.0, 0.0, RHO_A);
+        let filter = DeckAcceleration::new(&shapes, 40.0, 0.0, RHO_A);
         assert_eq!(filter.kept(), 3);
         assert!(filter.covers_cutoff());
         let s2 = std::f64::consts::SQRT_2;
-        for (got, want) in filter.midspan_shapes().iter().zip([s2, 0.0, -s2]) {
+        for (got, want) in filter.output_point_shapes().iter().zip([s2, 0.0, -s2]) {
             assert!((got - want).abs() < 1e-12, "{got} vs {want}");
         }
-        let all = DeckAcceleration::new(&shapes, &omega, 1e6, 0.0, RHO_A);
+        let all = DeckAcceleration::new(&shapes, 1e6, 0.0, RHO_A);
         assert_eq!(all.kept(), 10);
         assert!(!all.covers_cutoff());
     }
@@ -562,13 +486,13 @@ mod tests {
     #[test]
     fn the_midspan_acceleration_is_the_modal_equation_summed() {
         // Three modes with a state and one wheel; q̈ₙ written out by hand from the modal equation.
-        let shapes = ModeShapes::new(Supports::PinnedPinned, L, 3);
-        let omega = shapes.angular_frequencies(EI, RHO_A);
+        let shapes = beam(Supports::PinnedPinned, 1.0, 3);
+        let omega = shapes.angular_frequencies();
         let zeta = 0.02;
-        let mut filter = DeckAcceleration::new(&shapes, &omega, 1e6, zeta, RHO_A);
+        let mut filter = DeckAcceleration::new(&shapes, 1e6, zeta, RHO_A);
         let state = [1e-3, -2e-4, 5e-5, 0.01, 0.02, -0.03];
         let (x, f) = (1.3, 700.0);
-        let got = filter.midspan(&state, &[x], &[f]);
+        let got = filter.at_output_point(&state, &[x], &[f]);
         let mut want = 0.0;
         for n in 0..3 {
             let k = (n + 1) as f64 * PI / L;
@@ -581,9 +505,9 @@ mod tests {
         }
         assert!((got - want).abs() <= 1e-12 * want.abs(), "{got} vs {want}");
         // Two wheels are the sum of each; a wheel off the beam loads nothing.
-        let both = filter.midspan(&state, &[x, 3.0, -1.0], &[f, 400.0, 1e6]);
-        let second = filter.midspan(&state, &[3.0], &[400.0]);
-        let free = filter.midspan(&state, &[], &[]);
+        let both = filter.at_output_point(&state, &[x, 3.0, -1.0], &[f, 400.0, 1e6]);
+        let second = filter.at_output_point(&state, &[3.0], &[400.0]);
+        let free = filter.at_output_point(&state, &[], &[]);
         assert!((both - (got + second - free)).abs() <= 1e-12 * both.abs());
     }
 
@@ -595,14 +519,13 @@ mod tests {
         let load = 1000.0;
         let scale = load / (RHO_A * L);
         for count in [5, 10, 20, 40] {
-            let shapes = ModeShapes::new(Supports::PinnedPinned, L, count);
-            let omega = shapes.angular_frequencies(EI, RHO_A);
+            let shapes = beam(Supports::PinnedPinned, 1.0, count);
             let rest = vec![0.0; 2 * count];
-            let mut filtered = DeckAcceleration::new(&shapes, &omega, 40.0, 0.0, RHO_A);
-            let a = filtered.midspan(&rest, &[L / 2.0], &[load]);
+            let mut filtered = DeckAcceleration::new(&shapes, 40.0, 0.0, RHO_A);
+            let a = filtered.at_output_point(&rest, &[L / 2.0], &[load]);
             assert!((a + 4.0 * scale).abs() <= 1e-9 * scale, "N = {count}: {a}");
-            let mut unfiltered = DeckAcceleration::new(&shapes, &omega, 1e9, 0.0, RHO_A);
-            let a = unfiltered.midspan(&rest, &[L / 2.0], &[load]);
+            let mut unfiltered = DeckAcceleration::new(&shapes, 1e9, 0.0, RHO_A);
+            let a = unfiltered.at_output_point(&rest, &[L / 2.0], &[load]);
             let odd = count.div_ceil(2) as f64;
             assert!(
                 (a + 2.0 * odd * scale).abs() <= 1e-9 * odd * scale,
@@ -615,7 +538,7 @@ mod tests {
     #[test]
     fn the_maximum_over_the_beam_matches_a_dense_search() {
         for supports in Supports::ALL {
-            let shapes = ModeShapes::new(supports, L, 4);
+            let shapes = beam(supports, 1.0, 4);
             let mut grid = BeamGrid::new(&shapes);
             for coefficients in [[1.0, -0.7, 0.45, 0.2], [-0.1, 0.3, 1.0, -0.6]] {
                 let (x, peak) = grid.max(&coefficients);
@@ -644,7 +567,7 @@ mod tests {
     #[test]
     fn the_grid_bound_is_never_below_the_maximum() {
         for supports in Supports::ALL {
-            let shapes = ModeShapes::new(supports, L, 6);
+            let shapes = beam(supports, 1.0, 6);
             let grid = BeamGrid::new(&shapes);
             let mut psi = [0.0; 6];
             let mut sets = vec![
@@ -692,16 +615,16 @@ mod tests {
         }
     }
 
-    /// The influence line's closed forms against the static modal sum Σₙ ψₙ(L/2) ψₙ(x)/(ρAL ωₙ²) (an independent
-    /// solution of the same statics) at points on both halves, for every support; and the train's largest static
-    /// deflection for one load: at midspan on the symmetric beams, at the tip of the cantilever (5PL³/48EI), and for
-    /// the propped cantilever the largest of the modal sum on a grid of 20 001 positions.
+    /// The train's largest static deflection for one load: at midspan on the symmetric beams (PL³/48EI simply
+    /// supported, PL³/192EI clamped), at the tip of the cantilever (5PL³/48EI), and for the propped cantilever the
+    /// largest of the static modal sum Σₙ ψₙ(L/2) ψₙ(x)/(ρAL ωₙ²) (an independent solution of the same statics) on a
+    /// grid of 20 001 positions.
     #[test]
-    fn the_midspan_influence_line_matches_the_modal_sum() {
-        let count = 200;
+    fn one_load_deflects_the_beam_most_where_the_textbooks_say() {
+        let (count, load) = (200, 1000.0);
+        let pl3 = load * L.powi(3) / EI;
         for supports in Supports::ALL {
-            let shapes = ModeShapes::new(supports, L, count);
-            let omega = shapes.angular_frequencies(EI, RHO_A);
+            let shapes = beam(supports, 1.0, count);
             let mut mid = vec![0.0; count];
             shapes.values(L / 2.0, &mut mid);
             let mut psi = vec![0.0; count];
@@ -709,38 +632,26 @@ mod tests {
                 shapes.values(x, &mut psi);
                 mid.iter()
                     .zip(&psi)
-                    .zip(&omega)
+                    .zip(shapes.angular_frequencies())
                     .map(|((m, p), w)| m * p / (RHO_A * L * w * w))
                     .sum::<f64>()
             };
-            let scale = midspan_influence(supports, L, EI, L / 2.0);
-            for xi in [0.0, 0.1, 0.3, 0.5, 0.62, 0.77, 0.95, 1.0] {
-                let closed = midspan_influence(supports, L, EI, xi * L);
-                let sum = modal(xi * L);
-                assert!(
-                    (closed - sum).abs() < 1e-6 * scale,
-                    "{supports} at x/L {xi}: {closed} vs {sum}"
-                );
-            }
-            let one = static_midspan_deflection_of_train(supports, L, EI, 1000.0, &[0.0]);
+            let one = static_deflection_of_train(&shapes, load, &[0.0]);
             let expected = match supports {
-                Supports::PinnedPinned | Supports::FixedFixed => {
-                    static_midspan_deflection(supports, L, EI, 1000.0)
-                }
-                Supports::FixedFree => 5.0 * 1000.0 * L.powi(3) / (48.0 * EI),
+                Supports::PinnedPinned => pl3 / 48.0,
+                Supports::FixedFixed => pl3 / 192.0,
+                Supports::FixedFree => 5.0 * pl3 / 48.0,
                 Supports::FixedPinned => {
                     (0..=20_000)
                         .map(|i| modal(i as f64 * L / 20_000.0))
                         .fold(0.0, f64::max)
-                        * 1000.0
+                        * load
                 }
             };
             assert!(
                 (one / expected - 1.0).abs() < 1e-6,
                 "{supports}: {one} vs {expected}"
             );
-            assert!(midspan_influence(supports, L, EI, -0.1) == 0.0);
-            assert!(midspan_influence(supports, L, EI, L + 0.1) == 0.0);
         }
     }
 
@@ -751,14 +662,15 @@ mod tests {
     #[test]
     fn loads_one_span_apart_or_more_deflect_the_beam_as_one() {
         for supports in Supports::ALL {
-            let one = static_midspan_deflection_of_train(supports, L, EI, 1000.0, &[0.0]);
+            let shapes = beam(supports, 1.0, 1);
+            let one = static_deflection_of_train(&shapes, 1000.0, &[0.0]);
             for offsets in [
                 vec![0.0, 2.0 * L],
                 vec![0.0, 1.5 * L, 3.0 * L],
                 vec![0.0, 1e5 * L],
                 vec![0.0, 5e4 * L, 1e5 * L],
             ] {
-                let train = static_midspan_deflection_of_train(supports, L, EI, 1000.0, &offsets);
+                let train = static_deflection_of_train(&shapes, 1000.0, &offsets);
                 assert!(
                     (train / one - 1.0).abs() < 1e-12,
                     "{supports} {offsets:?}: {train} vs {one}"
@@ -766,41 +678,11 @@ mod tests {
             }
             // Two loads a span apart, each at midspan of its own passage: still one load at a time but for the
             // instant both stand on the supports, where they deflect nothing.
-            let two = static_midspan_deflection_of_train(supports, L, EI, 1000.0, &[0.0, L]);
+            let two = static_deflection_of_train(&shapes, 1000.0, &[0.0, L]);
             assert!(
                 (two / one - 1.0).abs() < 1e-12,
                 "{supports}: {two} vs {one}"
             );
         }
-    }
-
-    #[test]
-    fn static_deflections_match_the_modal_sum() {
-        // w(L/2) = Σ ψₙ(L/2)² P/(ρAL ωₙ²): the static modal solution, converging like N⁻³ (terms fall like n⁻⁴).
-        let load = 1000.0;
-        for supports in Supports::ALL {
-            let closed = static_midspan_deflection(supports, L, EI, load);
-            let mut errors = Vec::new();
-            for count in [25, 50, 100, 200] {
-                let shapes = ModeShapes::new(supports, L, count);
-                let omega = shapes.angular_frequencies(EI, RHO_A);
-                let mut psi = vec![0.0; count];
-                shapes.values(L / 2.0, &mut psi);
-                let modal: f64 = psi
-                    .iter()
-                    .zip(&omega)
-                    .map(|(p, w)| p * p * load / (RHO_A * L * w * w))
-                    .sum();
-                errors.push((modal - closed).abs() / closed);
-            }
-            assert!(errors[3] < 1e-6, "{supports}: {errors:?}");
-            assert!(
-                errors.windows(2).all(|e| e[1] < e[0] || e[1] < 1e-12),
-                "{supports}: {errors:?}"
-            );
-        }
-        // PHYSICS.md: 0.0207 m under the paper's 70 kg at midspan of the simply supported beam.
-        let paper = static_midspan_deflection(Supports::PinnedPinned, L, EI, 70.0 * 9.81);
-        assert!((paper - 0.0207).abs() < 5e-5, "{paper}");
     }
 }

@@ -3,13 +3,13 @@
 //!
 //! Nothing here knows of a terminal: the explorer and the command line are thin layers over it.
 
+pub mod beam;
 pub mod contact;
 pub mod convergence;
 pub mod design;
 pub mod hslm;
 pub mod integrate;
 pub mod keys;
-pub mod modes;
 pub mod output;
 pub mod scenario;
 pub mod schema;

@@ -7,7 +7,7 @@
 
 use std::fmt;
 
-use crate::modes::Supports;
+use crate::beam::Supports;
 use crate::scenario::{ContactLaw, LoadModel, SolverMethod, Spacing, TrackClass, TrackProfile};
 
 /// What a key holds, which decides how its text is parsed and how it is edited.

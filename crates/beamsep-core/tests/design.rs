@@ -2,7 +2,7 @@
 //! filtered deck acceleration against the second time derivative of the midspan deflection, the dynamic amplification
 //! factor against the static closed form at a crawling speed, and a train's static deflection against superposition.
 
-use beamsep_core::modes::Supports;
+use beamsep_core::beam::Supports;
 use beamsep_core::scenario::{LoadModel, Scenario};
 use beamsep_core::simulation::{Run, RunOptions, simulate};
 

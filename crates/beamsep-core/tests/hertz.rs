@@ -1,6 +1,7 @@
 //! The Hertz contact law against independent answers (docs/model.md "Hertz contact"): the rigid bilateral response it
 //! must approach as the contact stiffens and at very low speed, and the rules of its events.
 
+use beamsep_core::beam::ModalBasis;
 use beamsep_core::scenario::{ContactLaw, LoadModel, Scenario, SolverMethod};
 use beamsep_core::simulation::{EventKind, Run, RunOptions, simulate};
 
@@ -549,7 +550,7 @@ fn the_hertz_static_limit_holds_under_each_of_two_wheels() {
 /// tolerances).
 mod one_mass_sprung {
     use super::*;
-    use beamsep_core::modes::Supports;
+    use beamsep_core::beam::Supports;
     use proptest::prelude::*;
 
     fn scenario() -> impl Strategy<Value = Scenario> {

@@ -15,7 +15,7 @@
 #[macro_use]
 mod figures;
 
-use beamsep_core::modes::ModeShapes;
+use beamsep_core::beam::{Basis, ModalBasis};
 use beamsep_core::scenario::Scenario;
 use beamsep_core::simulation::EventKind;
 use beamsep_core::sweep::{SweepLayer, SweepRun};
@@ -113,7 +113,7 @@ fn fig03_the_impact_changes_nothing_before_the_landing_and_makes_the_beam_veloci
     }
 
     let beam = &scenario.beam;
-    let shapes = ModeShapes::new(beam.supports, beam.length, beam.modes);
+    let shapes = Basis::new(beam);
     let mut psi = vec![0.0; beam.modes];
     shapes.values(landed.xi * beam.length, &mut psi);
     let impulse = landed.impulse.expect("a landing carries its impulse");

@@ -9,7 +9,7 @@
 //! `solver.max_steps` low: a case that would be long stops at the bound, which is itself a property under test.
 //! `PROPTEST_CASES=500 cargo test --test properties` explores further.
 
-use beamsep_core::modes::Supports;
+use beamsep_core::beam::Supports;
 use beamsep_core::output;
 use beamsep_core::scenario::{
     ContactLaw, GRAVITY, LoadModel, Scenario, ScenarioError, SolverMethod,

@@ -2,7 +2,7 @@
 //! superposition of moving forces, the modal equations' free solution after the last wheel has left, and a train
 //! whose second wheel enters only after the first has left.
 
-use beamsep_core::modes::Supports;
+use beamsep_core::beam::{ModalBasis, Supports};
 use beamsep_core::output::{Provenance, write_run_csv, write_run_json};
 use beamsep_core::scenario::{ContactLaw, LoadModel, Scenario, SolverMethod};
 use beamsep_core::simulation::{EventKind, Model, Run, RunOptions, SimError, simulate};
@@ -95,9 +95,7 @@ fn the_beam_vibrates_freely_after_the_exit() {
         let run = run_with(&s, 0, samples);
         assert!(run.complete && !run.events.is_empty(), "{:?}", run.warnings);
         assert_eq!(*run.modal.t.last().unwrap(), run.t_end);
-        let omega = run
-            .modes
-            .angular_frequencies(s.beam.flexural_rigidity, s.beam.mass_per_length);
+        let omega = run.modes.angular_frequencies();
         let after: Vec<usize> = (1..samples - 1)
             .filter(|&i| run.modal.t[i - 1] > exit)
             .collect();

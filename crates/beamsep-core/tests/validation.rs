@@ -1,6 +1,6 @@
 //! The solver against published answers and closed forms (docs/model.md "Validation").
 
-use beamsep_core::modes::Supports;
+use beamsep_core::beam::Supports;
 use beamsep_core::scenario::{ContactLaw, GRAVITY, LoadModel, Scenario};
 use beamsep_core::simulation::{EventKind, Run, RunOptions, simulate};
 

@@ -8,6 +8,7 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::GraphType;
 
+use beamsep_core::beam::ModalBasis;
 use beamsep_core::simulation::Run;
 
 use super::super::app::{App, ShownRun, WheelChoice};

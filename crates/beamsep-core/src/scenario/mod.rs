@@ -60,7 +60,7 @@ impl Scenario {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::modes::Supports;
+    use crate::beam::Supports;
 
     #[test]
     fn a_misspelt_key_in_a_preset_gets_the_nearest_field() {

@@ -4,7 +4,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::modes::Supports;
+use crate::beam::Supports;
 
 /// Standard gravity (m/s²), docs/model.md "Conventions".
 pub const GRAVITY: f64 = 9.81;

@@ -273,13 +273,7 @@ impl Scenario {
 
         let b = &self.beam;
         if b.accel_cutoff > 0.0 {
-            let f1 = crate::design::natural_frequencies(
-                b.supports,
-                b.length,
-                b.flexural_rigidity,
-                b.mass_per_length,
-                1,
-            )[0];
+            let f1 = crate::design::natural_frequencies(&crate::beam::Basis::with_modes(b, 1))[0];
             if b.accel_cutoff < f1 {
                 return Err(ScenarioError::conflict(
                     &[

@@ -4,9 +4,9 @@
 
 use nalgebra::{Cholesky, DMatrix, DVector};
 
+use crate::beam::{Basis, ModalBasis};
 use crate::contact::Hertz;
 use crate::integrate::{DenseOutput, OdeSystem};
-use crate::modes::ModeShapes;
 use crate::scenario::{ContactLaw, GRAVITY, LoadModel, Scenario, ScenarioError, TrackProfile};
 use crate::track::{Coverage, Profile};
 
@@ -30,7 +30,7 @@ pub(super) enum Place {
 /// The physical model, in SI units, built once from a validated scenario.
 #[derive(Clone, Debug)]
 pub struct Model {
-    pub(super) modes: ModeShapes,
+    pub(super) modes: Basis,
     /// ωₙ² (1/s²).
     pub(super) omega_sq: Vec<f64>,
     /// 2ζωₙ (1/s).
@@ -130,8 +130,8 @@ impl Model {
         scenario.validate()?;
         let b = &scenario.beam;
         let o = &scenario.oscillator;
-        let modes = ModeShapes::new(b.supports, b.length, b.modes);
-        let omega = modes.angular_frequencies(b.flexural_rigidity, b.mass_per_length);
+        let modes = Basis::new(b);
+        let omega = modes.angular_frequencies().to_vec();
         let track_error = |e: crate::track::TrackError| ScenarioError::Read {
             origin: e
                 .line

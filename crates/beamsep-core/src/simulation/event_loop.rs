@@ -13,6 +13,7 @@ use super::{
     Event, EventKind, Integrator, Interval, ModalSnapshots, PROGRESS_INTERVAL, PROGRESS_STEP,
     Progress, Run, RunOptions, Series, SimError, Summary, WheelSummary, uniform_time,
 };
+use crate::beam::ModalBasis;
 use crate::contact::Impact;
 use crate::design::{self, BeamGrid, DeckAcceleration};
 use crate::integrate::{
@@ -130,6 +131,7 @@ pub(super) struct Simulation<'m, 'o> {
     max_steps: usize,
     method: SolverMethod,
     tolerances: Tolerances,
+    /// ψₙ at the beam's output point, where the series' `w_midspan` and `a_midspan` are taken.
     psi_midspan: Vec<f64>,
     /// The deck acceleration filtered to the modes below the cut-off (docs/model.md, "Deck acceleration").
     deck: DeckAcceleration,
@@ -185,7 +187,9 @@ impl<'m, 'o> Simulation<'m, 'o> {
         let wheels = layout.wheels;
         let t_end = model.end_time();
         let mut psi_midspan = vec![0.0; layout.n];
-        model.modes.values(0.5 * model.length, &mut psi_midspan);
+        model
+            .modes
+            .values(model.modes.output_point(), &mut psi_midspan);
         let omega_max = model.omega_sq.last().map_or(0.0, |w2| w2.sqrt());
         // The finder's gap is u − w of the state's first wheel block, with no running surface r(x).
         let closed_form_flight = scenario.solver.method == SolverMethod::Auto
@@ -196,30 +200,10 @@ impl<'m, 'o> Simulation<'m, 'o> {
             && matches!(model.profile, crate::track::Profile::Level);
         let mut warnings = Vec::new();
         let b = &scenario.beam;
-        let cutoff = design::acceleration_cutoff(
-            b.accel_cutoff,
-            b.supports,
-            b.length,
-            b.flexural_rigidity,
-            b.mass_per_length,
-        );
-        let omega: Vec<f64> = model.omega_sq.iter().map(|w2| w2.sqrt()).collect();
-        let deck = DeckAcceleration::new(
-            &model.modes,
-            &omega,
-            cutoff,
-            b.damping_ratio,
-            b.mass_per_length,
-        );
+        let cutoff = design::acceleration_cutoff(b.accel_cutoff, &model.modes);
+        let deck = DeckAcceleration::new(&model.modes, cutoff, b.damping_ratio, b.mass_per_length);
         if !deck.covers_cutoff() {
-            let needed = design::modes_reaching_cutoff(
-                b.supports,
-                b.length,
-                b.flexural_rigidity,
-                b.mass_per_length,
-                cutoff,
-            )
-            .map_or_else(
+            let needed = design::modes_reaching_cutoff(&model.modes, cutoff).map_or_else(
                 || format!("not even {} modes reach it", crate::schema::MAX_MODES),
                 |n| format!("beam.modes = {n} reaches it"),
             );
@@ -227,7 +211,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 "beam.modes = {} reaches only {:.1} Hz, below the deck-acceleration cut-off {cutoff:.1} Hz: the \
                  filtered acceleration a_midspan sums every mode and may still change with more modes; {needed}",
                 layout.n,
-                omega.last().map_or(0.0, |w| w / (2.0 * std::f64::consts::PI)),
+                omega_max / (2.0 * std::f64::consts::PI),
             ));
         }
         if model.constant_force.is_some() && scenario.contact.law != ContactLaw::Bilateral {
@@ -284,10 +268,8 @@ impl<'m, 'o> Simulation<'m, 'o> {
             deck_forces: vec![0.0; wheels],
             beam_w_max: 0.0,
             beam_a_max: 0.0,
-            static_w_midspan: design::static_midspan_deflection_of_train(
-                b.supports,
-                b.length,
-                b.flexural_rigidity,
+            static_w_midspan: design::static_deflection_of_train(
+                &model.modes,
                 model.static_load(),
                 &scenario.train.offsets,
             ),
@@ -1344,7 +1326,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
     fn deck_acceleration(&mut self, t: f64, y: &DVector<f64>) -> f64 {
         self.fill_deck_loads(t);
         let n = self.layout.n;
-        self.deck.midspan(
+        self.deck.at_output_point(
             &y.as_slice()[..2 * n],
             &self.deck_positions,
             &self.deck_forces,
@@ -1357,7 +1339,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
         self.fill_deck_loads(t);
         let n = self.layout.n;
         let dynamics = &self.dynamics;
-        self.deck.midspan_with(
+        self.deck.at_output_point_with(
             &y.as_slice()[..2 * n],
             &self.deck_positions,
             &self.deck_forces,
@@ -1397,7 +1379,7 @@ impl<'m, 'o> Simulation<'m, 'o> {
         midspan
     }
 
-    /// The deflection at midspan (m) of a state.
+    /// The deflection at the beam's output point (m) of a state: the series' `w_midspan`.
     fn midspan_deflection(&self, y: &DVector<f64>) -> f64 {
         let l = self.layout;
         (0..l.n).map(|i| self.psi_midspan[i] * y[l.q(i)]).sum()
@@ -1810,7 +1792,7 @@ mod tests {
     #[test]
     fn a_gap_error_just_after_separation_is_not_a_landing() {
         let mut s = Scenario::default();
-        s.beam.supports = crate::modes::Supports::FixedFree;
+        s.beam.supports = crate::beam::Supports::FixedFree;
         s.beam.length = 0.093_614_000_186_187_4;
         s.beam.flexural_rigidity = 1.0;
         s.beam.mass_per_length = 277_785.721_080_571_9;

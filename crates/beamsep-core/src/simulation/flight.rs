@@ -14,6 +14,7 @@ use nalgebra::DVector;
 
 use super::dynamics::Model;
 use super::event_loop::RATE_WEIGHT;
+use crate::beam::ModalBasis;
 use crate::integrate::DenseOutput;
 use crate::scenario::GRAVITY;
 
@@ -256,7 +257,7 @@ impl FreeMotion {
 pub(super) struct LandingFinder<'m> {
     model: &'m Model,
     pub(super) motion: FreeMotion,
-    /// Bₙ of [`crate::modes::ModeShapes::derivative_bounds`], βₙ (1/m), ωₙ (rad/s).
+    /// Bₙ and βₙ (1/m) of [`ModalBasis::shape_bounds`], ωₙ (rad/s).
     shape_bounds: Vec<f64>,
     beta: Vec<f64>,
     omega: Vec<f64>,
@@ -277,12 +278,12 @@ impl<'m> LandingFinder<'m> {
     /// `time_tolerance` (s) the width to which the landing is bracketed (`solver.event_tolerance`).
     pub(super) fn new(model: &'m Model, gap_tolerance: f64, time_tolerance: f64) -> Self {
         let n = model.modes.count();
-        let length = model.modes.length();
+        let bounds = model.modes.shape_bounds();
         LandingFinder {
             model,
             motion: FreeMotion::new(model),
-            shape_bounds: model.modes.derivative_bounds(),
-            beta: model.modes.beta_l().iter().map(|bl| bl / length).collect(),
+            shape_bounds: bounds.iter().map(|b| b.amplitude).collect(),
+            beta: bounds.iter().map(|b| b.wavenumber).collect(),
             omega: model.omega_sq.iter().map(|w2| w2.sqrt()).collect(),
             psi: vec![0.0; n],
             dpsi: vec![0.0; n],

@@ -243,6 +243,7 @@ mod tests {
     use nalgebra::DVector;
 
     use super::*;
+    use crate::beam::ModalBasis;
     use crate::integrate::{DenseOutput, Stepper};
     use crate::scenario::{ContactLaw, Scenario};
     use crate::simulation::dynamics::Dynamics;

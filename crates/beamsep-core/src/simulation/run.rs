@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::modes::ModeShapes;
+use crate::beam::{Basis, ModalBasis};
 use crate::scenario::SolverMethod;
 use crate::track::Profile;
 
@@ -260,7 +260,7 @@ pub struct Run {
     pub summary: Summary,
     pub warnings: Vec<String>,
     #[serde(skip)]
-    pub modes: ModeShapes,
+    pub modes: Basis,
     /// The modal coordinates at the instants [`RunOptions::modal_samples`](super::RunOptions) asked for.
     #[serde(skip)]
     pub modal: ModalSnapshots,
@@ -341,6 +341,7 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    use crate::beam::ModalBasis;
     use crate::scenario::{ContactLaw, Scenario};
     use crate::simulation::{RunOptions, simulate};
 

@@ -1,4 +1,6 @@
-//! Normal modes of a uniform Euler–Bernoulli beam: the basis of w(x,t) = Σₙ qₙ(t) ψₙ(x) (docs/model.md "Modal basis").
+//! The uniform single span, the first [`ModalBasis`]: the normal modes of a uniform Euler–Bernoulli beam on end
+//! supports (docs/model.md "Modal basis"), its point of interest at midspan and the closed-form influence lines of
+//! midspan (docs/model.md "Static deflection").
 //!
 //! Every shape is kept in one form, ψ(a) = g e^(a−βL) + h e^(−a) + s sin a + c cos a with a = βx, because
 //! - derivatives only permute and negate the four terms, so ψ, ψ′, ψ″ (and ψ‴) come from the same four numbers;
@@ -6,112 +8,63 @@
 //!   and g is computed without the cancellation of cosh a − σ sinh a (docs/model.md "Clamped shapes without cancellation");
 //! - pinned-pinned is the special case g = h = c = 0, s = √2.
 //!
-//! [`ModeShapes::evaluate`] sits in the integrator's hot loop, so it calls exp and sin/cos a fixed handful of
+//! [`UniformSpan::evaluate`] sits in the integrator's hot loop, so it calls exp and sin/cos a fixed handful of
 //! times, not once per mode. The roots approach their asymptotes (n + const)π exponentially fast, and
 //! consecutive asymptotes differ by π: from the second to fourth mode on (the first for pinned-pinned),
 //! e^(a−βL), e^(−a), sin a, cos a of mode n + 1 are those of the asymptote of mode n times those of πx/L
 //! (a complex rotation and two products), corrected by a short Taylor series in the small remaining detuning.
 
 use std::f64::consts::{FRAC_PI_4, PI, SQRT_2};
-use std::fmt;
-use std::str::FromStr;
 
-use serde::{Deserialize, Serialize};
+use super::{ModalBasis, ShapeBound, Support, SupportKind, Supports};
 
-/// Beam supports, entry end first.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum Supports {
-    /// Pinned at both ends (simply supported), the paper's main case.
-    #[default]
-    #[serde(alias = "simply-supported")]
-    PinnedPinned,
-    /// Clamped at the entry, pinned at the exit.
-    FixedPinned,
-    /// Cantilever: clamped at the entry, free at the exit.
-    FixedFree,
-    /// Clamped at both ends.
-    FixedFixed,
-}
-
-impl Supports {
-    pub const ALL: [Supports; 4] = [
-        Supports::PinnedPinned,
-        Supports::FixedPinned,
-        Supports::FixedFree,
-        Supports::FixedFixed,
-    ];
-
-    /// The name used in presets, on the command line and in output files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Supports::PinnedPinned => "pinned-pinned",
-            Supports::FixedPinned => "fixed-pinned",
-            Supports::FixedFree => "fixed-free",
-            Supports::FixedFixed => "fixed-fixed",
-        }
-    }
-
-    /// The large-n asymptote of βₙL, where the characteristic function of [`characteristic`] is within
-    /// about 2e^(−βL) of a zero of its trigonometric part.
-    fn asymptote(self, n: usize) -> f64 {
-        let n = n as f64;
-        match self {
-            Supports::PinnedPinned => n * PI,
-            Supports::FixedPinned => (n + 0.25) * PI,
-            Supports::FixedFree => (n - 0.5) * PI,
-            Supports::FixedFixed => (n + 0.5) * PI,
-        }
+/// The large-n asymptote of βₙL, where the characteristic function of [`characteristic`] is within about
+/// 2e^(−βL) of a zero of its trigonometric part.
+fn asymptote(supports: Supports, n: usize) -> f64 {
+    let n = n as f64;
+    match supports {
+        Supports::PinnedPinned => n * PI,
+        Supports::FixedPinned => (n + 0.25) * PI,
+        Supports::FixedFree => (n - 0.5) * PI,
+        Supports::FixedFixed => (n + 0.5) * PI,
     }
 }
 
-impl fmt::Display for Supports {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Supports {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        if s == "simply-supported" {
-            return Ok(Supports::PinnedPinned);
-        }
-        Supports::ALL
-            .into_iter()
-            .find(|supports| supports.name() == s)
-            .ok_or_else(|| {
-                let names: Vec<&str> = Supports::ALL.iter().map(|supports| supports.name()).collect();
-                format!(
-                    "unknown supports `{s}`: expected one of {} (or simply-supported for pinned-pinned)",
-                    names.join(", ")
-                )
-            })
-    }
-}
-
-/// Independent rotation chains of the pinned-pinned fast path of [`ModeShapes::evaluate`].
+/// Independent rotation chains of the pinned-pinned fast path of [`UniformSpan::evaluate`].
 const LANES: usize = 4;
 
 /// Modes whose βL lies within this of its asymptote are reached by recurrence. The Taylor series of
 /// [`Phasor::detuning`] then err by at most t⁴/24 ≈ 4e−18 relative, below double precision.
 const DETUNING_LIMIT: f64 = 1e-4;
 
-/// The first `count` normal modes of a uniform Euler–Bernoulli beam, normalised so that ∫₀ᴸ ψₙ² dx = L.
+/// A uniform Euler–Bernoulli beam on one span between end supports: its first `count` normal modes, normalised so
+/// that ∫₀ᴸ ψₙ² dx = L, and the point of interest at midspan.
 #[derive(Clone, Debug)]
-pub struct ModeShapes {
+pub struct UniformSpan {
     supports: Supports,
     length: f64,
+    /// EI (N m²), for the static influence line.
+    flexural_rigidity: f64,
+    /// ρA (kg/m), kept to make the same beam with another mode count.
+    mass_per_length: f64,
     beta_l: Vec<f64>,
+    /// ωₙ (rad/s).
+    omega: Vec<f64>,
     modes: Vec<ModeConstants>,
     /// Index of the first mode reached by recurrence; the ones before it are evaluated directly.
     first_recurrent: usize,
 }
 
-impl ModeShapes {
-    /// Panics never; count >= 1 and length > 0 are guaranteed by the caller (validated scenario).
-    pub fn new(supports: Supports, length: f64, count: usize) -> Self {
+impl UniformSpan {
+    /// Panics never; count >= 1 and length, EI (N m²), ρA (kg/m) > 0 are guaranteed by the caller (validated
+    /// scenario).
+    pub fn new(
+        supports: Supports,
+        length: f64,
+        flexural_rigidity: f64,
+        mass_per_length: f64,
+        count: usize,
+    ) -> Self {
         debug_assert!(count >= 1, "at least one mode");
         debug_assert!(length > 0.0, "beam length must be positive");
         let beta_l: Vec<f64> = (1..=count)
@@ -120,89 +73,35 @@ impl ModeShapes {
         let modes: Vec<ModeConstants> = beta_l
             .iter()
             .enumerate()
-            .map(|(i, &bl)| ModeConstants::new(supports, bl, supports.asymptote(i + 1), length))
+            .map(|(i, &bl)| ModeConstants::new(supports, bl, asymptote(supports, i + 1), length))
             .collect();
         // The detuning shrinks like e^(−βL), so once below the limit it stays there.
         let first_recurrent = modes
             .iter()
             .position(|mode| (mode.detuning * length).abs() <= DETUNING_LIMIT)
             .unwrap_or(count);
-        ModeShapes {
+        // ωₙ = (βₙL)² √(EI/(ρA L⁴)) (docs/model.md "Modal basis").
+        let scale = (flexural_rigidity / mass_per_length).sqrt() / (length * length);
+        UniformSpan {
             supports,
             length,
+            flexural_rigidity,
+            mass_per_length,
+            omega: beta_l.iter().map(|bl| bl * bl * scale).collect(),
             beta_l,
             modes,
             first_recurrent,
         }
     }
 
-    pub fn supports(&self) -> Supports {
+    /// The end conditions.
+    pub fn end_supports(&self) -> Supports {
         self.supports
-    }
-
-    /// Beam length L (m).
-    pub fn length(&self) -> f64 {
-        self.length
-    }
-
-    pub fn count(&self) -> usize {
-        self.beta_l.len()
     }
 
     /// βₙL for n = 1..count (dimensionless roots of the characteristic equation).
     pub fn beta_l(&self) -> &[f64] {
         &self.beta_l
-    }
-
-    /// ωₙ = (βₙL)² √(EI/(ρA L⁴)) in rad/s (docs/model.md "Modal basis"), from EI (N m²) and ρA (kg/m).
-    pub fn angular_frequencies(&self, flexural_rigidity: f64, mass_per_length: f64) -> Vec<f64> {
-        let scale = (flexural_rigidity / mass_per_length).sqrt() / (self.length * self.length);
-        self.beta_l.iter().map(|bl| bl * bl * scale).collect()
-    }
-
-    /// ψₙ(x), ψₙ′(x) (1/m), ψₙ″(x) (1/m²) for all modes at x ∈ [0, L]; each slice has len count().
-    pub fn evaluate(&self, x: f64, psi: &mut [f64], dpsi: &mut [f64], ddpsi: &mut [f64]) {
-        let n = self.count();
-        assert!(
-            psi.len() == n && dpsi.len() == n && ddpsi.len() == n,
-            "slices must have count() entries"
-        );
-        if self.supports == Supports::PinnedPinned {
-            // √2 sin(nπx/L) and its derivatives: the hot path of most runs.
-            self.for_each_pinned_pinned_mode(x, |i, beta, sin, cos| {
-                psi[i] = SQRT_2 * sin;
-                dpsi[i] = SQRT_2 * beta * cos;
-                ddpsi[i] = -SQRT_2 * beta * beta * sin;
-            });
-            return;
-        }
-        self.for_each_mode(x, |i, beta, t| {
-            psi[i] = t.value();
-            dpsi[i] = beta * t.first_derivative();
-            ddpsi[i] = beta * beta * t.second_derivative();
-        });
-    }
-
-    /// Bₙ for every mode such that |ψₙ⁽ᵏ⁾(x)| ≤ βₙᵏ Bₙ for k = 0, 1, 2 and every x ∈ [0, L]: the shape is
-    /// g e^(a−βL) + h e^(−a) + s sin a + c cos a with a = βx, both exponentials at most 1 on the beam, each derivative
-    /// a factor β, so Bₙ = |g| + |h| + √(s² + c²) (√2 for pinned-pinned). The closed-form flight's landing finder
-    /// bounds the beam's motion under the moving point with it. A relative 1e-12 covers the rounding of the
-    /// recurrence that evaluates the higher modes.
-    pub fn derivative_bounds(&self) -> Vec<f64> {
-        self.modes
-            .iter()
-            .map(|m| (m.growing.abs() + m.decaying.abs() + m.sine.hypot(m.cosine)) * (1.0 + 1e-12))
-            .collect()
-    }
-
-    /// ψₙ(x) only (cheaper).
-    pub fn values(&self, x: f64, psi: &mut [f64]) {
-        assert_eq!(psi.len(), self.count(), "slice must have count() entries");
-        if self.supports == Supports::PinnedPinned {
-            self.for_each_pinned_pinned_mode(x, |i, _, sin, _| psi[i] = SQRT_2 * sin);
-            return;
-        }
-        self.for_each_mode(x, |i, _, t| psi[i] = t.value());
     }
 
     /// Calls `visit(index, βₙ, sin βₙx, cos βₙx)` for every pinned-pinned mode, by rotating (sin, cos) of πx/L. The
@@ -266,10 +165,121 @@ impl ModeShapes {
     }
 }
 
+impl ModalBasis for UniformSpan {
+    fn count(&self) -> usize {
+        self.beta_l.len()
+    }
+
+    fn length(&self) -> f64 {
+        self.length
+    }
+
+    fn angular_frequencies(&self) -> &[f64] {
+        &self.omega
+    }
+
+    fn evaluate(&self, x: f64, psi: &mut [f64], dpsi: &mut [f64], ddpsi: &mut [f64]) {
+        let n = self.count();
+        assert!(
+            psi.len() == n && dpsi.len() == n && ddpsi.len() == n,
+            "slices must have count() entries"
+        );
+        if self.supports == Supports::PinnedPinned {
+            // √2 sin(nπx/L) and its derivatives: the hot path of most runs.
+            self.for_each_pinned_pinned_mode(x, |i, beta, sin, cos| {
+                psi[i] = SQRT_2 * sin;
+                dpsi[i] = SQRT_2 * beta * cos;
+                ddpsi[i] = -SQRT_2 * beta * beta * sin;
+            });
+            return;
+        }
+        self.for_each_mode(x, |i, beta, t| {
+            psi[i] = t.value();
+            dpsi[i] = beta * t.first_derivative();
+            ddpsi[i] = beta * beta * t.second_derivative();
+        });
+    }
+
+    fn values(&self, x: f64, psi: &mut [f64]) {
+        assert_eq!(psi.len(), self.count(), "slice must have count() entries");
+        if self.supports == Supports::PinnedPinned {
+            self.for_each_pinned_pinned_mode(x, |i, _, sin, _| psi[i] = SQRT_2 * sin);
+            return;
+        }
+        self.for_each_mode(x, |i, _, t| psi[i] = t.value());
+    }
+
+    /// The shape is g e^(a−βL) + h e^(−a) + s sin a + c cos a with a = βx, both exponentials at most 1 on the beam,
+    /// each derivative a factor β: the amplitude |g| + |h| + √(s² + c²) (√2 for pinned-pinned) at wavenumber β. A
+    /// relative 1e-12 covers the rounding of the recurrence that evaluates the higher modes.
+    fn shape_bounds(&self) -> Vec<ShapeBound> {
+        self.modes
+            .iter()
+            .map(|m| ShapeBound {
+                amplitude: (m.growing.abs() + m.decaying.abs() + m.sine.hypot(m.cosine))
+                    * (1.0 + 1e-12),
+                wavenumber: m.beta,
+            })
+            .collect()
+    }
+
+    /// Midspan, L/2.
+    fn output_point(&self) -> f64 {
+        0.5 * self.length
+    }
+
+    /// By Maxwell's reciprocity the deflection at `x` under a unit load at midspan, a piecewise cubic in closed form
+    /// for each support (docs/model.md "Static deflection"); the tests check it against the static modal sum
+    /// Σₙ ψₙ(L/2) ψₙ(x)/(ρAL ωₙ²).
+    fn static_influence(&self, x: f64) -> f64 {
+        if !(0.0..=self.length).contains(&x) {
+            return 0.0;
+        }
+        let (l, ei) = (self.length, self.flexural_rigidity);
+        // A cantilever clamped at the entry under a unit load at c: its deflection at x.
+        let cantilever = |x: f64, c: f64| {
+            if x <= c {
+                x * x * (3.0 * c - x) / (6.0 * ei)
+            } else {
+                c * c * (3.0 * x - c) / (6.0 * ei)
+            }
+        };
+        let a = x.min(l - x);
+        match self.supports {
+            Supports::PinnedPinned => a * (3.0 * l * l - 4.0 * a * a) / (48.0 * ei),
+            Supports::FixedFixed => a * a * (3.0 * l - 4.0 * a) / (48.0 * ei),
+            Supports::FixedFree => cantilever(x, 0.5 * l),
+            // The prop at L carries 5/16 of a midspan load: the cantilever's deflection under the load less the prop's.
+            Supports::FixedPinned => cantilever(x, 0.5 * l) - 5.0 / 16.0 * cantilever(x, l),
+        }
+    }
+
+    fn supports(&self) -> Vec<Support> {
+        let at = |x: f64, kind: SupportKind| Support { x, kind };
+        let (pinned, clamped) = (SupportKind::Pinned, SupportKind::Clamped);
+        match self.supports {
+            Supports::PinnedPinned => vec![at(0.0, pinned), at(self.length, pinned)],
+            Supports::FixedPinned => vec![at(0.0, clamped), at(self.length, pinned)],
+            Supports::FixedFree => vec![at(0.0, clamped)],
+            Supports::FixedFixed => vec![at(0.0, clamped), at(self.length, clamped)],
+        }
+    }
+
+    fn with_count(&self, count: usize) -> UniformSpan {
+        UniformSpan::new(
+            self.supports,
+            self.length,
+            self.flexural_rigidity,
+            self.mass_per_length,
+            count,
+        )
+    }
+}
+
 /// βL of mode n (counting from 1): Newton's method from the asymptote, kept inside a bracket of ±π/4 around it,
 /// which holds exactly one root and a sign change for every n and every support.
 fn characteristic_root(supports: Supports, n: usize) -> f64 {
-    let asymptote = supports.asymptote(n);
+    let asymptote = asymptote(supports, n);
     let (mut lo, mut hi) = (asymptote - FRAC_PI_4, asymptote + FRAC_PI_4);
     let lo_is_negative = characteristic(supports, lo).0 < 0.0;
     let mut bl = asymptote;
@@ -470,29 +480,31 @@ mod tests {
     use super::*;
 
     const L: f64 = 4.5;
+    const EI: f64 = 63_000.0;
+    const RHO_A: f64 = 20.245;
 
     /// ψ, ψ′, ψ″ of all modes at x, as owned vectors.
-    fn shapes_at(shapes: &ModeShapes, x: f64) -> [Vec<f64>; 3] {
+    fn shapes_at(shapes: &UniformSpan, x: f64) -> [Vec<f64>; 3] {
         let n = shapes.count();
         let (mut psi, mut dpsi, mut ddpsi) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         shapes.evaluate(x, &mut psi, &mut dpsi, &mut ddpsi);
         [psi, dpsi, ddpsi]
     }
 
-    fn third_at(shapes: &ModeShapes, x: f64) -> Vec<f64> {
+    fn third_at(shapes: &UniformSpan, x: f64) -> Vec<f64> {
         let mut out = vec![0.0; shapes.count()];
         shapes.third_derivatives(x, &mut out);
         out
     }
 
     /// ψ and its first three derivatives of every mode at x: derivative k is `all_derivatives(..)[k]`.
-    fn all_derivatives(shapes: &ModeShapes, x: f64) -> [Vec<f64>; 4] {
+    fn all_derivatives(shapes: &UniformSpan, x: f64) -> [Vec<f64>; 4] {
         let [psi, dpsi, ddpsi] = shapes_at(shapes, x);
         [psi, dpsi, ddpsi, third_at(shapes, x)]
     }
 
-    /// The bounds of [`ModeShapes::derivative_bounds`] hold for ψ, ψ′/β and ψ″/β² on a fine grid for all supports, and
-    /// are not loose: each is reached to at least half somewhere on the grid (a bound of 1e3 would pass the first check).
+    /// The bounds of [`UniformSpan::shape_bounds`] hold for ψ, ψ′/β and ψ″/β² on a fine grid for all supports, β the
+    /// mode's own βₙL/L, and are not loose: each is reached to at least half somewhere on the grid (a bound of 1e3 would pass the first check).
     #[test]
     fn derivative_bounds_hold_and_are_close() {
         for supports in [
@@ -501,8 +513,12 @@ mod tests {
             Supports::FixedFree,
             Supports::FixedFixed,
         ] {
-            let shapes = ModeShapes::new(supports, L, 60);
-            let bounds = shapes.derivative_bounds();
+            let shapes = UniformSpan::new(supports, L, EI, RHO_A, 60);
+            let shape_bounds = shapes.shape_bounds();
+            for (bound, bl) in shape_bounds.iter().zip(shapes.beta_l()) {
+                assert_eq!(bound.wavenumber, bl / L);
+            }
+            let bounds: Vec<f64> = shape_bounds.iter().map(|b| b.amplitude).collect();
             let mut reached = vec![0.0_f64; 60];
             for k in 0..=4000 {
                 let x = L * f64::from(k) / 4000.0;
@@ -527,30 +543,6 @@ mod tests {
     }
 
     #[test]
-    fn supports_names_round_trip_and_accept_simply_supported() {
-        for supports in Supports::ALL {
-            assert_eq!(supports.to_string().parse::<Supports>(), Ok(supports));
-            let json = serde_json::to_string(&supports).unwrap();
-            assert_eq!(json, format!("\"{}\"", supports.name()));
-            assert_eq!(serde_json::from_str::<Supports>(&json).unwrap(), supports);
-        }
-        assert_eq!(
-            "simply-supported".parse::<Supports>(),
-            Ok(Supports::PinnedPinned)
-        );
-        assert_eq!(
-            serde_json::from_str::<Supports>("\"simply-supported\"").unwrap(),
-            Supports::PinnedPinned
-        );
-        let err = "clamped".parse::<Supports>().unwrap_err();
-        assert!(err.contains("clamped"), "{err}");
-        for supports in Supports::ALL {
-            assert!(err.contains(supports.name()), "{err}");
-        }
-        assert_eq!(Supports::default(), Supports::PinnedPinned);
-    }
-
-    #[test]
     fn roots_match_the_physics_table() {
         let table = [
             (Supports::PinnedPinned, [PI, 2.0 * PI, 3.0 * PI]),
@@ -559,7 +551,7 @@ mod tests {
             (Supports::FixedFixed, [4.73004074, 7.85320462, 10.99560784]),
         ];
         for (supports, expected) in table {
-            let shapes = ModeShapes::new(supports, L, 3);
+            let shapes = UniformSpan::new(supports, L, EI, RHO_A, 3);
             for (got, want) in shapes.beta_l().iter().zip(expected) {
                 assert!((got - want).abs() < 1e-8, "{supports}: {got} vs {want}");
             }
@@ -571,7 +563,7 @@ mod tests {
     #[test]
     fn roots_are_accurate_to_a_few_ulps_for_400_modes() {
         for supports in Supports::ALL {
-            let shapes = ModeShapes::new(supports, L, 400);
+            let shapes = UniformSpan::new(supports, L, EI, RHO_A, 400);
             for (i, &bl) in shapes.beta_l().iter().enumerate() {
                 let below = characteristic(supports, bl * (1.0 - 4.0 * f64::EPSILON)).0;
                 let above = characteristic(supports, bl * (1.0 + 4.0 * f64::EPSILON)).0;
@@ -586,9 +578,9 @@ mod tests {
             }
         }
         // The characteristic equations in their textbook form, where cosh βL is still small.
-        let ff = ModeShapes::new(Supports::FixedFree, L, 3);
-        let fx = ModeShapes::new(Supports::FixedFixed, L, 3);
-        let fp = ModeShapes::new(Supports::FixedPinned, L, 3);
+        let ff = UniformSpan::new(Supports::FixedFree, L, EI, RHO_A, 3);
+        let fx = UniformSpan::new(Supports::FixedFixed, L, EI, RHO_A, 3);
+        let fp = UniformSpan::new(Supports::FixedPinned, L, EI, RHO_A, 3);
         for i in 0..3 {
             let b = ff.beta_l()[i];
             assert!((b.cos() * b.cosh() + 1.0).abs() < 1e-12 * b.cosh());
@@ -601,9 +593,8 @@ mod tests {
 
     #[test]
     fn frequencies_match_the_paper_beam() {
-        let (ei, rho_a) = (63_000.0, 20.245);
         let hz = |supports| {
-            ModeShapes::new(supports, L, 1).angular_frequencies(ei, rho_a)[0] / (2.0 * PI)
+            UniformSpan::new(supports, L, EI, RHO_A, 1).angular_frequencies()[0] / (2.0 * PI)
         };
         assert!((hz(Supports::PinnedPinned) - 4.327).abs() < 5e-4);
         assert!((hz(Supports::FixedPinned) - 6.760).abs() < 5e-4);
@@ -612,11 +603,10 @@ mod tests {
 
     #[test]
     fn simply_supported_frequencies_are_n_squared_pi_squared() {
-        let (ei, rho_a) = (63_000.0, 20.245);
-        let omega = ModeShapes::new(Supports::PinnedPinned, L, 50).angular_frequencies(ei, rho_a);
-        for (i, w) in omega.iter().enumerate() {
+        let shapes = UniformSpan::new(Supports::PinnedPinned, L, EI, RHO_A, 50);
+        for (i, w) in shapes.angular_frequencies().iter().enumerate() {
             let k = (i + 1) as f64 * PI / L;
-            let expected = k * k * (ei / rho_a).sqrt();
+            let expected = k * k * (EI / RHO_A).sqrt();
             assert!(
                 (w - expected).abs() < 1e-12 * expected,
                 "mode {}: {w} vs {expected}",
@@ -673,7 +663,7 @@ mod tests {
         let rule = gauss_legendre(10);
         let h = L / PANELS as f64;
         for supports in Supports::ALL {
-            let shapes = ModeShapes::new(supports, L, MODES);
+            let shapes = UniformSpan::new(supports, L, EI, RHO_A, MODES);
             let mut gram = vec![0.0; MODES * MODES];
             let mut psi = vec![0.0; MODES];
             for panel in 0..PANELS {
@@ -731,7 +721,7 @@ mod tests {
             (Supports::FixedFixed, End::Clamped, End::Clamped),
         ];
         for (supports, entry, exit) in ends {
-            let shapes = ModeShapes::new(supports, L, 100);
+            let shapes = UniformSpan::new(supports, L, EI, RHO_A, 100);
             for (x, end) in [(0.0, entry), (L, exit)] {
                 let derivatives = all_derivatives(&shapes, x);
                 for k in end.vanishing() {
@@ -752,7 +742,7 @@ mod tests {
     #[test]
     fn derivatives_match_finite_differences() {
         for supports in Supports::ALL {
-            let shapes = ModeShapes::new(supports, L, 60);
+            let shapes = UniformSpan::new(supports, L, EI, RHO_A, 60);
             for fraction in [0.03, 0.1, 0.37, 0.5, 0.81, 0.97] {
                 let x = fraction * L;
                 let at_x = all_derivatives(&shapes, x);
@@ -780,7 +770,7 @@ mod tests {
     #[test]
     fn shapes_satisfy_the_beam_equation() {
         for supports in Supports::ALL {
-            let shapes = ModeShapes::new(supports, L, 60);
+            let shapes = UniformSpan::new(supports, L, EI, RHO_A, 60);
             for fraction in [0.05, 0.3, 0.5, 0.77, 0.95] {
                 let x = fraction * L;
                 let [psi, ..] = shapes_at(&shapes, x);
@@ -808,7 +798,7 @@ mod tests {
             Supports::FixedFree,
             Supports::FixedFixed,
         ] {
-            let shapes = ModeShapes::new(supports, L, 4);
+            let shapes = UniformSpan::new(supports, L, EI, RHO_A, 4);
             for (i, &bl) in shapes.beta_l().iter().enumerate() {
                 let sigma = match supports {
                     Supports::FixedPinned => 1.0 / bl.tanh(),
@@ -848,7 +838,7 @@ mod tests {
     #[test]
     fn recurrence_matches_direct_evaluation_for_400_modes() {
         for supports in Supports::ALL {
-            let shapes = ModeShapes::new(supports, L, 400);
+            let shapes = UniformSpan::new(supports, L, EI, RHO_A, 400);
             for fraction in [0.0, 0.001, 0.2, 1.0 / 3.0, 0.5, 0.9, 0.999, 1.0] {
                 let x = fraction * L;
                 let [psi, dpsi, ddpsi] = shapes_at(&shapes, x);
@@ -902,7 +892,7 @@ mod tests {
         // The recurrence (four rotation chains) against the direct formula to 1e-12 of each derivative's scale βᵏ,
         // over 200 modes at 1001 points and a few irrational ones. The direct side rounds its own phase nπx/L (up to
         // about 7e-14 at mode 200), so this is within an order of magnitude of what the comparison can resolve.
-        let shapes = ModeShapes::new(Supports::PinnedPinned, L, 200);
+        let shapes = UniformSpan::new(Supports::PinnedPinned, L, EI, RHO_A, 200);
         let points = (0..=1000).map(|j| f64::from(j) / 1000.0).chain([
             1.0 / 3.0,
             0.5f64.sqrt(),
@@ -928,7 +918,7 @@ mod tests {
     #[test]
     fn values_agree_with_evaluate() {
         for supports in Supports::ALL {
-            let shapes = ModeShapes::new(supports, L, 30);
+            let shapes = UniformSpan::new(supports, L, EI, RHO_A, 30);
             let mut psi = vec![0.0; 30];
             shapes.values(1.7, &mut psi);
             assert_eq!(psi, shapes_at(&shapes, 1.7)[0]);
@@ -941,9 +931,9 @@ mod tests {
     #[test]
     fn four_hundred_modes_are_finite_and_bounded() {
         for supports in Supports::ALL {
-            let shapes = ModeShapes::new(supports, L, 400);
+            let shapes = UniformSpan::new(supports, L, EI, RHO_A, 400);
             assert_eq!(shapes.count(), 400);
-            assert_eq!(shapes.supports(), supports);
+            assert_eq!(shapes.end_supports(), supports);
             assert_eq!(shapes.length(), L);
             for x in [0.0, L / 3.0, L] {
                 let derivatives = shapes_at(&shapes, x);
@@ -961,6 +951,106 @@ mod tests {
                             i + 1
                         );
                     }
+                }
+            }
+        }
+    }
+
+    /// The static modal sum Σₙ ψₙ(L/2) ψₙ(x)/(ρAL ωₙ²) over `count` modes: the deflection at midspan under a unit
+    /// load at x, an independent solution of the statics the closed forms solve.
+    fn modal_influence(shapes: &UniformSpan, x: f64) -> f64 {
+        let count = shapes.count();
+        let (mut mid, mut psi) = (vec![0.0; count], vec![0.0; count]);
+        shapes.values(L / 2.0, &mut mid);
+        shapes.values(x, &mut psi);
+        mid.iter()
+            .zip(&psi)
+            .zip(shapes.angular_frequencies())
+            .map(|((m, p), w)| m * p / (RHO_A * L * w * w))
+            .sum()
+    }
+
+    /// The influence line's closed forms against the static modal sum at points on both halves, for every support.
+    #[test]
+    fn the_influence_line_matches_the_modal_sum() {
+        for supports in Supports::ALL {
+            let shapes = UniformSpan::new(supports, L, EI, RHO_A, 200);
+            assert_eq!(shapes.output_point(), L / 2.0);
+            let scale = shapes.static_influence(L / 2.0);
+            for xi in [0.0, 0.1, 0.3, 0.5, 0.62, 0.77, 0.95, 1.0] {
+                let closed = shapes.static_influence(xi * L);
+                let sum = modal_influence(&shapes, xi * L);
+                assert!(
+                    (closed - sum).abs() < 1e-6 * scale,
+                    "{supports} at x/L {xi}: {closed} vs {sum}"
+                );
+            }
+            assert!(shapes.static_influence(-0.1) == 0.0);
+            assert!(shapes.static_influence(L + 0.1) == 0.0);
+        }
+    }
+
+    /// The deflection under a load at midspan: the textbook PL³/48EI (simply supported), 7PL³/768EI (propped
+    /// cantilever), PL³/24EI (cantilever), PL³/192EI (clamped), and the static modal sum, which converges to it like
+    /// N⁻³ (its terms fall like n⁻⁴).
+    #[test]
+    fn the_midspan_load_deflects_the_midspan_as_the_textbooks_say() {
+        let load = 1000.0;
+        let pl3 = load * L.powi(3) / EI;
+        for (supports, textbook) in [
+            (Supports::PinnedPinned, pl3 / 48.0),
+            (Supports::FixedPinned, 7.0 * pl3 / 768.0),
+            (Supports::FixedFree, pl3 / 24.0),
+            (Supports::FixedFixed, pl3 / 192.0),
+        ] {
+            let closed =
+                load * UniformSpan::new(supports, L, EI, RHO_A, 1).static_influence(L / 2.0);
+            assert!(
+                (closed - textbook).abs() < 1e-14 * textbook,
+                "{supports}: {closed} vs {textbook}"
+            );
+            let errors: Vec<f64> = [25, 50, 100, 200]
+                .into_iter()
+                .map(|count| {
+                    let shapes = UniformSpan::new(supports, L, EI, RHO_A, count);
+                    (load * modal_influence(&shapes, L / 2.0) - closed).abs() / closed
+                })
+                .collect();
+            assert!(errors[3] < 1e-6, "{supports}: {errors:?}");
+            assert!(
+                errors.windows(2).all(|e| e[1] < e[0] || e[1] < 1e-12),
+                "{supports}: {errors:?}"
+            );
+        }
+        // PHYSICS.md: 0.0207 m under the paper's 70 kg at midspan of the simply supported beam.
+        let paper = 70.0
+            * 9.81
+            * UniformSpan::new(Supports::PinnedPinned, L, EI, RHO_A, 1).static_influence(L / 2.0);
+        assert!((paper - 0.0207).abs() < 5e-5, "{paper}");
+    }
+
+    /// The supports stand where the end conditions hold them: a pinned end lets the shapes turn (ψ′ ≠ 0), a clamped
+    /// one does not, and a free end (the cantilever's exit) is no support.
+    #[test]
+    fn the_supports_are_the_held_ends() {
+        for supports in Supports::ALL {
+            let shapes = UniformSpan::new(supports, L, EI, RHO_A, 3);
+            let drawn = shapes.supports();
+            let ends: Vec<f64> = drawn.iter().map(|s| s.x).collect();
+            let expected_ends: &[f64] = if supports == Supports::FixedFree {
+                &[0.0]
+            } else {
+                &[0.0, L]
+            };
+            assert_eq!(ends, expected_ends, "{supports}");
+            for support in drawn {
+                let [psi, dpsi, _] = shapes_at(&shapes, support.x);
+                assert!(psi.iter().all(|p| p.abs() < 1e-9), "{supports}: {psi:?}");
+                let turns = dpsi.iter().all(|d| d.abs() > 1e-3);
+                let held = dpsi.iter().all(|d| d.abs() < 1e-9);
+                match support.kind {
+                    SupportKind::Pinned => assert!(turns, "{supports}: {dpsi:?}"),
+                    SupportKind::Clamped => assert!(held, "{supports}: {dpsi:?}"),
                 }
             }
         }

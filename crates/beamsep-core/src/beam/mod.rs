@@ -1,0 +1,287 @@
+//! The beam as the simulation, the design quantities, the output and the views see it: a modal basis
+//! w(x,t) = Σₙ qₙ(t) ψₙ(x) (docs/model.md "Modal basis"), with its frequencies, its point of interest (the output
+//! point, where the series' w and a and the static deflection of the dynamic amplification factor are taken) and
+//! its supports. [`ModalBasis`] is what every implementation gives; [`Basis`] holds the one a scenario describes.
+//! Each implementation keeps its own closed forms: nothing outside its file knows them.
+
+pub mod uniform;
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+
+use crate::scenario;
+pub use uniform::UniformSpan;
+
+/// A beam's normal modes and what is derived from them. The shapes are normalised so that ∫₀ᴸ ψₙ² dx = L, which
+/// makes ρAL the modal mass of every mode; x is measured from the entry, and the loads act on [0, L].
+pub trait ModalBasis {
+    /// The number of modes N.
+    fn count(&self) -> usize;
+
+    /// The length L (m) the loads cross, from the entry at x = 0 to the exit.
+    fn length(&self) -> f64;
+
+    /// ωₙ (rad/s) for n = 1..N, ascending.
+    fn angular_frequencies(&self) -> &[f64];
+
+    /// ψₙ(x), ψₙ′(x) (1/m), ψₙ″(x) (1/m²) for all modes at x ∈ [0, L]; each slice has len [`ModalBasis::count`].
+    /// The integrator's hot loop calls it at every evaluation of the equations.
+    fn evaluate(&self, x: f64, psi: &mut [f64], dpsi: &mut [f64], ddpsi: &mut [f64]);
+
+    /// ψₙ(x) only, at least as cheap as [`ModalBasis::evaluate`] and equal to its ψ to the last bit.
+    fn values(&self, x: f64, psi: &mut [f64]);
+
+    /// For every mode a bound of its shape and derivatives over the whole beam ([`ShapeBound`]): the beam-wide
+    /// maxima skip a search it shows to be futile, and the closed-form flight's landing finder bounds the beam's
+    /// motion under the moving point with it.
+    fn shape_bounds(&self) -> Vec<ShapeBound>;
+
+    /// The point of interest x (m): where the series' deflection and filtered acceleration are sampled, their
+    /// extremes located, and the static deflection of the dynamic amplification factor taken.
+    fn output_point(&self) -> f64;
+
+    /// The static deflection at [`ModalBasis::output_point`] (m per N, downward positive) under a unit point load
+    /// at `x` (m from the entry); 0 for a load off the beam.
+    fn static_influence(&self, x: f64) -> f64;
+
+    /// The supports, entry first, with where they are (m from the entry), for drawing. A free end is none.
+    fn supports(&self) -> Vec<Support>;
+
+    /// The same beam with `count` modes: its modes are this one's first `count` to the last bit where there are as
+    /// many, so that a sum over the lowest modes does not depend on which basis evaluates it.
+    fn with_count(&self, count: usize) -> Self
+    where
+        Self: Sized;
+}
+
+/// |ψₙ⁽ᵏ⁾(x)| ≤ `wavenumber`ᵏ · `amplitude` for k = 0, 1, 2 and every x on the beam.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShapeBound {
+    pub amplitude: f64,
+    /// 1/m.
+    pub wavenumber: f64,
+}
+
+/// How a support holds the beam.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SupportKind {
+    /// No deflection, free rotation.
+    Pinned,
+    /// No deflection, no rotation.
+    Clamped,
+}
+
+/// One support of the beam.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Support {
+    /// m from the entry.
+    pub x: f64,
+    pub kind: SupportKind,
+}
+
+/// The beam of a scenario, one variant per implementation of [`ModalBasis`]: static dispatch, since the hot loop
+/// evaluates the shapes at every step.
+#[derive(Clone, Debug)]
+pub enum Basis {
+    /// A uniform single span on end supports.
+    Uniform(UniformSpan),
+}
+
+impl Basis {
+    /// The beam `[beam]` describes, with its `beam.modes` modes (a validated scenario's).
+    pub fn new(beam: &scenario::Beam) -> Basis {
+        Basis::with_modes(beam, beam.modes)
+    }
+
+    /// The beam `[beam]` describes, with `count` modes.
+    pub fn with_modes(beam: &scenario::Beam, count: usize) -> Basis {
+        Basis::Uniform(UniformSpan::new(
+            beam.supports,
+            beam.length,
+            beam.flexural_rigidity,
+            beam.mass_per_length,
+            count,
+        ))
+    }
+}
+
+impl ModalBasis for Basis {
+    fn count(&self) -> usize {
+        match self {
+            Basis::Uniform(beam) => beam.count(),
+        }
+    }
+
+    fn length(&self) -> f64 {
+        match self {
+            Basis::Uniform(beam) => beam.length(),
+        }
+    }
+
+    fn angular_frequencies(&self) -> &[f64] {
+        match self {
+            Basis::Uniform(beam) => beam.angular_frequencies(),
+        }
+    }
+
+    #[inline]
+    fn evaluate(&self, x: f64, psi: &mut [f64], dpsi: &mut [f64], ddpsi: &mut [f64]) {
+        match self {
+            Basis::Uniform(beam) => beam.evaluate(x, psi, dpsi, ddpsi),
+        }
+    }
+
+    #[inline]
+    fn values(&self, x: f64, psi: &mut [f64]) {
+        match self {
+            Basis::Uniform(beam) => beam.values(x, psi),
+        }
+    }
+
+    fn shape_bounds(&self) -> Vec<ShapeBound> {
+        match self {
+            Basis::Uniform(beam) => beam.shape_bounds(),
+        }
+    }
+
+    fn output_point(&self) -> f64 {
+        match self {
+            Basis::Uniform(beam) => beam.output_point(),
+        }
+    }
+
+    fn static_influence(&self, x: f64) -> f64 {
+        match self {
+            Basis::Uniform(beam) => beam.static_influence(x),
+        }
+    }
+
+    fn supports(&self) -> Vec<Support> {
+        match self {
+            Basis::Uniform(beam) => beam.supports(),
+        }
+    }
+
+    fn with_count(&self, count: usize) -> Basis {
+        match self {
+            Basis::Uniform(beam) => Basis::Uniform(beam.with_count(count)),
+        }
+    }
+}
+
+/// Beam supports, entry end first: the end conditions `beam.supports` names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Supports {
+    /// Pinned at both ends (simply supported), the paper's main case.
+    #[default]
+    #[serde(alias = "simply-supported")]
+    PinnedPinned,
+    /// Clamped at the entry, pinned at the exit.
+    FixedPinned,
+    /// Cantilever: clamped at the entry, free at the exit.
+    FixedFree,
+    /// Clamped at both ends.
+    FixedFixed,
+}
+
+impl Supports {
+    pub const ALL: [Supports; 4] = [
+        Supports::PinnedPinned,
+        Supports::FixedPinned,
+        Supports::FixedFree,
+        Supports::FixedFixed,
+    ];
+
+    /// The name used in presets, on the command line and in output files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Supports::PinnedPinned => "pinned-pinned",
+            Supports::FixedPinned => "fixed-pinned",
+            Supports::FixedFree => "fixed-free",
+            Supports::FixedFixed => "fixed-fixed",
+        }
+    }
+}
+
+impl fmt::Display for Supports {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Supports {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        if s == "simply-supported" {
+            return Ok(Supports::PinnedPinned);
+        }
+        Supports::ALL
+            .into_iter()
+            .find(|supports| supports.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<&str> = Supports::ALL.iter().map(|supports| supports.name()).collect();
+                format!(
+                    "unknown supports `{s}`: expected one of {} (or simply-supported for pinned-pinned)",
+                    names.join(", ")
+                )
+            })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn supports_names_round_trip_and_accept_simply_supported() {
+        for supports in Supports::ALL {
+            assert_eq!(supports.to_string().parse::<Supports>(), Ok(supports));
+            let json = serde_json::to_string(&supports).unwrap();
+            assert_eq!(json, format!("\"{}\"", supports.name()));
+            assert_eq!(serde_json::from_str::<Supports>(&json).unwrap(), supports);
+        }
+        assert_eq!(
+            "simply-supported".parse::<Supports>(),
+            Ok(Supports::PinnedPinned)
+        );
+        assert_eq!(
+            serde_json::from_str::<Supports>("\"simply-supported\"").unwrap(),
+            Supports::PinnedPinned
+        );
+        let err = "clamped".parse::<Supports>().unwrap_err();
+        assert!(err.contains("clamped"), "{err}");
+        for supports in Supports::ALL {
+            assert!(err.contains(supports.name()), "{err}");
+        }
+        assert_eq!(Supports::default(), Supports::PinnedPinned);
+    }
+
+    /// The scenario's beam becomes the basis it describes, and `with_count` changes the mode count only.
+    #[test]
+    fn the_scenario_beam_gives_its_basis() {
+        let mut beam = scenario::Scenario::default().beam;
+        beam.supports = Supports::FixedFree;
+        beam.modes = 7;
+        let basis = Basis::new(&beam);
+        assert_eq!(basis.count(), 7);
+        assert_eq!(basis.length(), beam.length);
+        assert_eq!(basis.output_point(), 0.5 * beam.length);
+        let fewer = basis.with_count(3);
+        assert_eq!(fewer.count(), 3);
+        assert_eq!(
+            fewer.angular_frequencies(),
+            &basis.angular_frequencies()[..3]
+        );
+        assert_eq!(
+            basis.supports(),
+            [Support {
+                x: 0.0,
+                kind: SupportKind::Clamped
+            }]
+        );
+    }
+}
