@@ -506,7 +506,7 @@ mod tests {
     /// The bounds of [`UniformSpan::shape_bounds`] hold for ψ, ψ′/β and ψ″/β² on a fine grid for all supports, β the
     /// mode's own βₙL/L, and are not loose: each is reached to at least half somewhere on the grid (a bound of 1e3 would pass the first check).
     #[test]
-    fn derivative_bounds_hold_and_are_close() {
+    fn shape_bounds_hold_and_are_close() {
         for supports in [
             Supports::PinnedPinned,
             Supports::FixedPinned,
