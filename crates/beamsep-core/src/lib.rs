@@ -3,6 +3,7 @@
 //!
 //! Nothing here knows of a terminal: the explorer and the command line are thin layers over it.
 
+pub mod beam;
 pub mod choices;
 pub mod contact;
 pub mod convergence;
@@ -11,7 +12,6 @@ pub mod hslm;
 pub mod input;
 pub mod integrate;
 pub mod keys;
-pub mod modes;
 pub mod number_text;
 pub mod numeric;
 pub mod output;

@@ -7,8 +7,8 @@
 
 use std::fmt;
 
+use crate::beam::Supports;
 use crate::choices::{ContactLaw, LoadModel, SolverMethod, Spacing, TrackClass, TrackProfile};
-use crate::modes::Supports;
 use crate::number_text::format_number;
 
 /// What a key holds, which decides how its text is parsed and how it is edited.

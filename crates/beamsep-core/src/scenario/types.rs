@@ -4,8 +4,8 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use crate::beam::Supports;
 use crate::choices::{ContactLaw, LoadModel, SolverMethod, Spacing, TrackClass, TrackProfile};
-use crate::modes::Supports;
 use crate::present::number::as_given;
 
 /// Standard gravity (m/s²), docs/model.md "Conventions".
