@@ -7,7 +7,7 @@
 
 use std::fmt;
 
-use crate::beam::Supports;
+use crate::choices::Supports;
 use crate::choices::{ContactLaw, LoadModel, SolverMethod, Spacing, TrackClass, TrackProfile};
 use crate::number_text::format_number;
 

@@ -6,11 +6,6 @@
 
 pub mod uniform;
 
-use std::fmt;
-use std::str::FromStr;
-
-use serde::{Deserialize, Serialize};
-
 use crate::scenario;
 pub use uniform::UniformSpan;
 
@@ -171,66 +166,7 @@ impl ModalBasis for Basis {
     }
 }
 
-/// Beam supports, entry end first: the end conditions `beam.supports` names.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum Supports {
-    /// Pinned at both ends (simply supported), the paper's main case.
-    #[default]
-    #[serde(alias = "simply-supported")]
-    PinnedPinned,
-    /// Clamped at the entry, pinned at the exit.
-    FixedPinned,
-    /// Cantilever: clamped at the entry, free at the exit.
-    FixedFree,
-    /// Clamped at both ends.
-    FixedFixed,
-}
-
-impl Supports {
-    pub const ALL: [Supports; 4] = [
-        Supports::PinnedPinned,
-        Supports::FixedPinned,
-        Supports::FixedFree,
-        Supports::FixedFixed,
-    ];
-
-    /// The name used in presets, on the command line and in output files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Supports::PinnedPinned => "pinned-pinned",
-            Supports::FixedPinned => "fixed-pinned",
-            Supports::FixedFree => "fixed-free",
-            Supports::FixedFixed => "fixed-fixed",
-        }
-    }
-}
-
-impl fmt::Display for Supports {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Supports {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        if s == "simply-supported" {
-            return Ok(Supports::PinnedPinned);
-        }
-        Supports::ALL
-            .into_iter()
-            .find(|supports| supports.name() == s)
-            .ok_or_else(|| {
-                let names: Vec<&str> = Supports::ALL.iter().map(|supports| supports.name()).collect();
-                format!(
-                    "unknown supports `{s}`: expected one of {} (or simply-supported for pinned-pinned)",
-                    names.join(", ")
-                )
-            })
-    }
-}
+pub use crate::choices::Supports;
 
 #[cfg(test)]
 mod tests {

@@ -1,7 +1,7 @@
 //! Reading and writing a preset's text, and editing one dotted key at a time (`--set`, the explorer's form, sweeps).
 //! An edit parses the value by the key's kind in the schema and assigns the field directly: nothing is re-serialised.
 
-use crate::beam::Supports;
+use crate::choices::Supports;
 use crate::present::number::as_given;
 use crate::schema::{self, DefaultValue, MASS_RATIO_KEY};
 
