@@ -216,10 +216,10 @@ fn cycle(graph: &BTreeMap<Module, BTreeSet<Module>>) -> Option<Vec<Module>> {
     }
     let mut marks = BTreeMap::new();
     for node in graph.keys() {
-        if !marks.contains_key(node) {
-            if let Some(found) = visit(node, graph, &mut marks, &mut Vec::new()) {
-                return Some(found);
-            }
+        if !marks.contains_key(node)
+            && let Some(found) = visit(node, graph, &mut marks, &mut Vec::new())
+        {
+            return Some(found);
         }
     }
     None
