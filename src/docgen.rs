@@ -105,9 +105,9 @@ pub fn cli_reference() -> String {
     text
 }
 
-/// The table of preset keys, generated from the schema (`beamsep_core::keys::markdown_table`).
+/// The table of preset keys, generated from the schema (`beamsep_core::key_reference::markdown_table`).
 pub fn keys_table() -> String {
-    format!("\n\n{}\n", beamsep_core::keys::markdown_table())
+    format!("\n\n{}\n", beamsep_core::key_reference::markdown_table())
 }
 
 /// The table of the explorer's keys, generated from its bindings (`crate::tui::view::keys_markdown_table`).

@@ -10,7 +10,7 @@ use std::process::Command;
 
 use beamsep::docgen;
 use beamsep::presets;
-use beamsep_core::keys;
+use beamsep_core::key_reference;
 
 #[test]
 fn key_table_matches_the_schema() {
@@ -83,7 +83,7 @@ fn compiled() -> (boon::Schemas, boon::SchemaIndex) {
     let mut schemas = boon::Schemas::new();
     let mut compiler = boon::Compiler::new();
     compiler
-        .add_resource("beamsep-preset.json", keys::json_schema())
+        .add_resource("beamsep-preset.json", key_reference::json_schema())
         .expect("the schema is JSON");
     let index = compiler
         .compile("beamsep-preset.json", &mut schemas)

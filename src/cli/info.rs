@@ -116,13 +116,13 @@ pub(super) fn man_page() -> anyhow::Result<()> {
 pub(super) fn list_keys(args: KeysArgs) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
     match args.format {
-        KeysFormat::Text => out.write_all(keys::keys_text().as_bytes())?,
+        KeysFormat::Text => out.write_all(key_reference::keys_text().as_bytes())?,
         KeysFormat::Json => {
-            serde_json::to_writer_pretty(&mut out, &keys::keys_json())?;
+            serde_json::to_writer_pretty(&mut out, &key_reference::keys_json())?;
             writeln!(out)?;
         }
         KeysFormat::JsonSchema => {
-            serde_json::to_writer_pretty(&mut out, &keys::json_schema())?;
+            serde_json::to_writer_pretty(&mut out, &key_reference::json_schema())?;
             writeln!(out)?;
         }
     }

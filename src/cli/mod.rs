@@ -17,7 +17,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use crate::view_section::{View, ViewName};
 use beamsep_core::convergence::{CONVERGED_CHANGE, ConvergenceRow, mode_convergence};
 use beamsep_core::input::{InputKind, read_text};
-use beamsep_core::keys;
+use beamsep_core::key_reference;
 use beamsep_core::output;
 use beamsep_core::present::labels::{UnitPrefix, layer_labels};
 use beamsep_core::present::number::as_given;

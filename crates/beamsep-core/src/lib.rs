@@ -11,7 +11,7 @@ pub mod design;
 pub mod hslm;
 pub mod input;
 pub mod integrate;
-pub mod keys;
+pub mod key_reference;
 pub mod number_text;
 pub mod numeric;
 pub mod output;
