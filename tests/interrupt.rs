@@ -132,6 +132,15 @@ fn assert_kept(dir: &Scratch, stderr: &str, signal: &str, name: &str, old: &[u8]
     assert_eq!(std::fs::read(dir.path().join(name)).unwrap(), old);
 }
 
+/// The one line on stderr says nothing was written to `name`, and nothing was: the folder holds only `left`.
+fn assert_wrote_nothing(dir: &Scratch, stderr: &str, signal: &str, name: &str, left: &[&str]) {
+    assert_eq!(
+        stderr.trim_end(),
+        format!("interrupted by {signal}: nothing written to {name}")
+    );
+    assert_eq!(dir.names(), left, "no temporary file left");
+}
+
 #[test]
 fn ctrl_c_during_a_sweep_keeps_the_existing_output_and_leaves_no_temporary_file() {
     let dir = Scratch::new("interrupt", "sweep-int");
@@ -149,11 +158,7 @@ fn sigterm_during_a_sweep_writes_nothing() {
     let args = [LONG_SWEEP, &["--output", "map.csv"]].concat();
     let (status, stderr) = interrupt(&dir, &args, libc::SIGTERM);
     assert_ended_by(status, libc::SIGTERM, &stderr);
-    assert_eq!(
-        stderr.trim_end(),
-        "interrupted by SIGTERM: nothing written to map.csv"
-    );
-    assert!(dir.names().is_empty(), "{:?}", dir.names());
+    assert_wrote_nothing(&dir, &stderr, "SIGTERM", "map.csv", &[]);
 }
 
 /// One long run (120 modes at 8 km/h) stops through the core's cancel flag, as a sweep does.
@@ -190,11 +195,7 @@ fn sigterm_during_the_run_of_the_longest_train_writes_nothing() {
     ];
     let (status, stderr) = interrupt(&dir, &args, libc::SIGTERM);
     assert_ended_by(status, libc::SIGTERM, &stderr);
-    assert_eq!(
-        stderr.trim_end(),
-        "interrupted by SIGTERM: nothing written to run.json"
-    );
-    assert!(dir.names().is_empty(), "{:?}", dir.names());
+    assert_wrote_nothing(&dir, &stderr, "SIGTERM", "run.json", &[]);
 }
 
 /// A track profile of a million rows (36 MB): the signal comes while it is read or, once read, while the run
@@ -227,11 +228,7 @@ fn sigterm_while_a_large_track_profile_is_read_writes_nothing() {
     ];
     let (status, stderr) = interrupt(&dir, &args, libc::SIGTERM);
     assert_ended_by(status, libc::SIGTERM, &stderr);
-    assert_eq!(
-        stderr.trim_end(),
-        "interrupted by SIGTERM: nothing written to run.json"
-    );
-    assert_eq!(dir.names(), ["r.csv"], "no temporary file left");
+    assert_wrote_nothing(&dir, &stderr, "SIGTERM", "run.json", &["r.csv"]);
 }
 
 /// While a large output is being written (a million samples, about 160 MB of CSV, seconds of writing): the signal's
@@ -288,11 +285,7 @@ fn sigterm_during_a_convergence_study_removes_its_temporary_file() {
     ];
     let (status, stderr) = interrupt(&dir, &args, libc::SIGTERM);
     assert_ended_by(status, libc::SIGTERM, &stderr);
-    assert_eq!(
-        stderr.trim_end(),
-        "interrupted by SIGTERM: nothing written to modes.json"
-    );
-    assert!(dir.names().is_empty(), "{:?}", dir.names());
+    assert_wrote_nothing(&dir, &stderr, "SIGTERM", "modes.json", &[]);
 }
 
 /// A signal the process started with ignored stays ignored (`nohup`, a shell's background job): here SIGINT is
@@ -317,11 +310,7 @@ fn an_ignored_signal_stays_ignored() {
     send(pid(&child), libc::SIGTERM);
     let (status, stderr) = wait_for_end(child);
     assert_ended_by(status, libc::SIGTERM, &stderr);
-    assert_eq!(
-        stderr.trim_end(),
-        "interrupted by SIGTERM: nothing written to map.json"
-    );
-    assert!(dir.names().is_empty(), "{:?}", dir.names());
+    assert_wrote_nothing(&dir, &stderr, "SIGTERM", "map.json", &[]);
 }
 
 /// Ctrl-C at a terminal reaches the whole foreground process group: a shell loop running the command stops with it
@@ -376,11 +365,7 @@ fn ctrl_c_deep_in_a_sweep_stops_its_runs() {
     send(pid(&child), libc::SIGINT);
     let (status, stderr) = wait_for_end(child);
     assert_ended_by(status, libc::SIGINT, &stderr);
-    assert_eq!(
-        stderr.trim_end(),
-        "interrupted by SIGINT: nothing written to map.json"
-    );
-    assert!(dir.names().is_empty(), "{:?}", dir.names());
+    assert_wrote_nothing(&dir, &stderr, "SIGINT", "map.json", &[]);
 }
 
 /// Waits until the child has spent a second of CPU time (deep in its work, far more than reading the scenario takes);
