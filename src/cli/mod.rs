@@ -291,6 +291,19 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
+/// A progress bar of `length` steps drawn by `template` on stderr, when stderr is a terminal (a script's log gets
+/// none).
+fn progress_bar(length: u64, template: &str) -> Option<indicatif::ProgressBar> {
+    std::io::stderr().is_terminal().then(|| {
+        let bar = indicatif::ProgressBar::new(length);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(template)
+                .expect("the progress template is valid"),
+        );
+        bar
+    })
+}
+
 /// A sweep saved as JSON (`--sweep FILE`), read and checked, with a warning when another version wrote it.
 fn read_saved_sweep(path: &Path) -> anyhow::Result<output::SavedSweep> {
     let shown = path.display();

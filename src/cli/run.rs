@@ -18,16 +18,10 @@ pub(super) fn run(args: RunArgs) -> anyhow::Result<()> {
     let (format, destination) = args.output.open()?;
     // On a terminal, a bar of the run's time reached (t / t_end: x/L for one wheel at constant speed and no
     // after_exit) with the time left; in thousandths, so that a 1 % report moves it.
-    let bar = std::io::stderr().is_terminal().then(|| {
-        let bar = indicatif::ProgressBar::new(1000);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:40} {msg} of the run, {elapsed} elapsed, ~{eta} left",
-            )
-            .expect("the progress template is valid"),
-        );
-        bar
-    });
+    let bar = progress_bar(
+        1000,
+        "{bar:40} {msg} of the run, {elapsed} elapsed, ~{eta} left",
+    );
     let report = |xi: f64| {
         if let Some(bar) = &bar {
             bar.set_position((xi * 1000.0).round() as u64);

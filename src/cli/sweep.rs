@@ -92,16 +92,10 @@ pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     if args.shard.is_some() && format != Format::Json {
         bail!("--shard writes JSON parts for `beamsep merge`: leave out --format csv");
     }
-    let bar = std::io::stderr().is_terminal().then(|| {
-        let bar = indicatif::ProgressBar::new(plan.part_run_count(args.shard) as u64);
-        bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left",
-            )
-            .expect("the progress template is valid"),
-        );
-        bar
-    });
+    let bar = progress_bar(
+        plan.part_run_count(args.shard) as u64,
+        "{bar:40} {pos}/{len} runs, {elapsed} elapsed, ~{eta} left",
+    );
     let progress = |_: SweepProgress| {
         if let Some(bar) = &bar {
             bar.inc(1);
