@@ -10,6 +10,7 @@ use std::process::Command;
 use beamsep::plot::{self, default_views};
 use beamsep::presets;
 use beamsep::view_section::{View, ViewName};
+use beamsep_core::present::number::quantity;
 use beamsep_core::scenario::Scenario;
 
 /// A built-in preset (its scenario and view settings), edited by `sets`.
@@ -519,4 +520,174 @@ fn a_saved_sweep_refuses_what_it_cannot_draw_with_the_reason() {
             "{args:?} wrote a file"
         );
     }
+}
+
+fn legend_labels<'a>(node: &roxmltree::Node<'a, 'a>) -> Vec<&'a str> {
+    node.descendants()
+        .filter(|n| n.has_tag_name("text") && n.attribute("class") == Some("legend-label"))
+        .filter_map(|n| n.text())
+        .collect()
+}
+
+/// The contact legend states each run's peak as its summary has it (the dense output's extreme, which the events
+/// and `beamsep run` report), not the largest of the samples drawn.
+#[test]
+fn the_contact_legend_states_the_summarys_peak() {
+    let bump = scenario("track-bump", &[]);
+    let data = plot::compute(&bump.0, &bump.1, &[ViewName::Contact]).unwrap();
+    let text = plot::render(&bump.0, &[ViewName::Contact], &data, 800, 440).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let labels = legend_labels(&doc.root());
+    let runs = data.runs.as_ref().unwrap();
+    let (law, compare) = runs.compare.as_ref().expect("track-bump compares two laws");
+    for (run, name) in [
+        (
+            &runs.main,
+            format!("contact force, {}", runs.main_law.name()),
+        ),
+        (
+            compare,
+            format!("contact force, {} (comparison)", law.name()),
+        ),
+    ] {
+        let peak = quantity(run.summary.max_contact_force, "N");
+        let expected = format!("{name}, max {peak}");
+        assert!(
+            labels.contains(&expected.as_str()),
+            "{expected} in {labels:?}"
+        );
+    }
+    // The samples miss the peak: the legend would read otherwise if it took their largest.
+    let sampled = runs
+        .main
+        .series
+        .contact_force
+        .iter()
+        .fold(0.0, |m: f64, &f| m.max(f));
+    assert_ne!(
+        quantity(sampled, "N"),
+        quantity(runs.main.summary.max_contact_force, "N")
+    );
+}
+
+/// A train's charts draw each wheel against its own x/L and shade each wheel's flights apart, both named by wheel:
+/// no band of the lead wheel lies where only the rear one flies.
+#[test]
+fn a_trains_charts_draw_and_shade_each_wheel_apart() {
+    let two = scenario("two-axle", &[("view.compare", "false")]);
+    let views = [ViewName::Trajectory, ViewName::Contact];
+    let data = plot::compute(&two.0, &two.1, &views).unwrap();
+    let text = plot::render(&two.0, &views, &data, 800, 880).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let run = &data.runs.as_ref().unwrap().main;
+    let panels = with_class(&doc, "g", "panel");
+    assert_eq!(panels.len(), 2);
+    for ((panel, frame), curves) in panels.iter().zip(frames(&doc)).zip([
+        &["u unsprung mass", "w beam under it"][..],
+        &["contact force"][..],
+    ]) {
+        let labels = legend_labels(panel);
+        for wheel in 1..=2 {
+            for curve in curves {
+                let name = format!("{curve}, wheel {wheel}, plastic");
+                assert!(
+                    labels.iter().any(|l| l.starts_with(&name)),
+                    "{name} in {labels:?}"
+                );
+            }
+        }
+        let series = panel
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("series"))
+            .count();
+        assert_eq!(series, 2 * curves.len());
+        let bands: Vec<_> = panel
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("flights"))
+            .collect();
+        assert_eq!(bands.len(), 2, "a group of flights per wheel");
+        let (left, _, right, _) = frame;
+        for (wheel, group) in bands.iter().enumerate() {
+            let flights: Vec<_> = run
+                .separations
+                .iter()
+                .filter(|s| s.wheel == wheel)
+                .collect();
+            let label = format!(
+                "in flight, wheel {}, plastic ({} interval{})",
+                wheel + 1,
+                flights.len(),
+                if flights.len() == 1 { "" } else { "s" }
+            );
+            assert!(labels.contains(&label.as_str()), "{label} in {labels:?}");
+            let rects: Vec<_> = group
+                .children()
+                .filter(|n| n.has_tag_name("rect"))
+                .collect();
+            assert_eq!(rects.len(), flights.len());
+            for (rect, flight) in rects.iter().zip(flights) {
+                let expected = left + flight.xi_start * (right - left);
+                assert!((number(rect, "x") - expected).abs() <= 0.15);
+            }
+        }
+    }
+}
+
+/// On a track profile the trajectory's curve is the running surface w + r, named so, and the profile r(x) is drawn
+/// under it: track-bump's 5 mm crest at midspan is the trace's highest point.
+#[test]
+fn on_a_track_profile_the_trajectory_names_the_running_surface_and_draws_r() {
+    let bump = scenario("track-bump", &[("view.compare", "false")]);
+    let text = svg(&bump, &[ViewName::Trajectory]);
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let labels = legend_labels(&doc.root());
+    assert!(
+        labels.contains(&"w + r running surface under it, plastic"),
+        "{labels:?}"
+    );
+    assert!(labels.contains(&"track r(x)"), "{labels:?}");
+    assert!(
+        !labels.iter().any(|l| l.starts_with("w beam")),
+        "{labels:?}"
+    );
+    let title = with_class(&doc, "text", "panel-title")[0].text();
+    assert_eq!(
+        title,
+        Some("Unsprung mass u and the running surface w + r under it")
+    );
+    let track = with_class(&doc, "g", "series")
+        .into_iter()
+        .find(|g| {
+            g.children()
+                .any(|n| n.has_tag_name("title") && n.text() == Some("track r(x)"))
+        })
+        .expect("the profile is drawn");
+    let points: Vec<(f64, f64)> = track
+        .descendants()
+        .find(|n| n.has_tag_name("polyline"))
+        .and_then(|p| p.attribute("points"))
+        .expect("a polyline")
+        .split(' ')
+        .map(|p| {
+            let (x, y) = p.split_once(',').unwrap();
+            (x.parse().unwrap(), y.parse().unwrap())
+        })
+        .collect();
+    let crest = points
+        .iter()
+        .copied()
+        .fold((0.0, f64::INFINITY), |a, p| if p.1 < a.1 { p } else { a });
+    let (left, _, right, _) = frames(&doc)[0];
+    assert!(
+        (crest.0 - (left + right) / 2.0).abs() < 2.0,
+        "crest at {crest:?}"
+    );
+    // 5 mm up from the level track: the crest's pixel is 5 tick units above the 0 tick.
+    let ticks: Vec<(f64, f64)> = check_ticks(&with_class(&doc, "text", "tick-y"), "y");
+    let per_mm = (ticks[1].1 - ticks[0].1) / (ticks[1].0 - ticks[0].0);
+    let zero = ticks[0].1 - ticks[0].0 * per_mm;
+    assert!(
+        ((crest.1 - zero) / per_mm - 5.0).abs() < 0.1,
+        "crest at {crest:?}"
+    );
 }

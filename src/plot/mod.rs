@@ -142,11 +142,14 @@ pub fn compute(scenario: &Scenario, view: &View, views: &[ViewName]) -> anyhow::
     Ok(FigureData { runs, sweep })
 }
 
-/// A view's panel title.
-fn view_title(view: ViewName, scenario: &Scenario) -> String {
+/// A view's panel title; `level` says whether the track is level (else the trajectory's w is the surface w + r).
+fn view_title(view: ViewName, scenario: &Scenario, level: bool) -> String {
     match view {
         ViewName::Deflection => "Beam deflection under the oscillator".to_string(),
-        ViewName::Trajectory => "Unsprung mass u and the beam w under it".to_string(),
+        ViewName::Trajectory if level => "Unsprung mass u and the beam w under it".to_string(),
+        ViewName::Trajectory => {
+            "Unsprung mass u and the running surface w + r under it".to_string()
+        }
         ViewName::Contact => "Contact force".to_string(),
         ViewName::Map => format!(
             "Separation regions: {} against x/L",
@@ -166,7 +169,11 @@ fn panels(
         .iter()
         .enumerate()
         .map(|(i, &view)| {
-            let mut title = view_title(view, scenario);
+            let level = data
+                .runs
+                .as_ref()
+                .is_none_or(|runs| runs.main.track_is_level());
+            let mut title = view_title(view, scenario, level);
             if views.len() > 1 {
                 title = format!("({}) {title}", char::from(b'a' + i as u8));
             }

@@ -10,9 +10,10 @@ pub const PALETTE: [&str; 8] = [
 ];
 /// The comparison run's dash pattern (px).
 pub const DASH: &str = "7 4";
-/// The shading of the main run's flights.
+/// The shading of the main run's flights: grey for one wheel, each wheel's colour lighter for a train.
 const FLIGHT_FILL: &str = "#000000";
 const FLIGHT_OPACITY: f64 = 0.09;
+const WHEEL_FLIGHT_OPACITY: f64 = 0.14;
 
 const FONT: f64 = 12.0;
 const TITLE_FONT: f64 = 13.0;
@@ -73,19 +74,46 @@ pub struct Panel {
     pub y_title: String,
     pub x_range: (f64, f64),
     pub y_axis: YAxis,
-    /// x intervals shaded over the whole height (the main run's flights).
-    pub shaded: Vec<(f64, f64)>,
+    /// x intervals shaded over the whole height (the main run's flights), a group per wheel.
+    pub shaded: Vec<Shading>,
     pub bars: Vec<Bars>,
     pub curves: Vec<Curve>,
     pub dots: Vec<Dot>,
     pub legend: Vec<LegendEntry>,
 }
 
-/// The shading's legend entry.
-pub fn flight_key(label: String) -> LegendEntry {
-    LegendEntry {
-        key: Key::Swatch(FLIGHT_FILL, FLIGHT_OPACITY * 2.0),
-        label,
+/// Intervals of x shaded in one fill (one wheel's flights).
+pub struct Shading {
+    pub fill: &'static str,
+    pub opacity: f64,
+    pub intervals: Vec<(f64, f64)>,
+}
+
+impl Shading {
+    /// The flights of a single wheel, in grey.
+    pub fn flights(intervals: Vec<(f64, f64)>) -> Shading {
+        Shading {
+            fill: FLIGHT_FILL,
+            opacity: FLIGHT_OPACITY,
+            intervals,
+        }
+    }
+
+    /// The flights of one wheel of a train, in its colour.
+    pub fn wheel_flights(color: &'static str, intervals: Vec<(f64, f64)>) -> Shading {
+        Shading {
+            fill: color,
+            opacity: WHEEL_FLIGHT_OPACITY,
+            intervals,
+        }
+    }
+
+    /// The shading's legend entry.
+    pub fn key(&self, label: String) -> LegendEntry {
+        LegendEntry {
+            key: Key::Swatch(self.fill, self.opacity * 2.0),
+            label,
+        }
     }
 }
 
@@ -277,14 +305,14 @@ impl Panel {
         svg.close();
 
         svg.open_clipped("plot", id, (left, top), (right, bottom));
-        if !self.shaded.is_empty() {
+        for shading in self.shaded.iter().filter(|s| !s.intervals.is_empty()) {
             svg.open("flights");
-            for &(a, b) in &self.shaded {
+            for &(a, b) in &shading.intervals {
                 svg.rect(
                     (x_px(a), top),
                     (x_px(b), bottom),
-                    FLIGHT_FILL,
-                    FLIGHT_OPACITY,
+                    shading.fill,
+                    shading.opacity,
                 );
             }
             svg.close();
