@@ -691,3 +691,72 @@ fn on_a_track_profile_the_trajectory_names_the_running_surface_and_draws_r() {
         "crest at {crest:?}"
     );
 }
+
+/// A 2-D sweep over a log-spaced key (the stiffness, log by default) draws it on a logarithmic axis, its ticks at
+/// decades placed evenly, and each row of cells fills its band: the rows stack from the frame's bottom to its top,
+/// equally high. README's example, fewer runs.
+#[test]
+fn a_log_spaced_key_gets_a_log_axis_and_full_rows() {
+    let scratch = Scratch::new("plot", "log-map");
+    let output = beamsep(
+        &scratch,
+        &[
+            "plot",
+            "--view",
+            "sweep-map",
+            "--param",
+            "oscillator.speed_kmh",
+            "--steps",
+            "3",
+            "--param2",
+            "oscillator.stiffness",
+            "--from2",
+            "10000",
+            "--to2",
+            "1000000",
+            "--steps2",
+            "5",
+            "--field",
+            "summary.min_w_load",
+            "--output",
+            "min-w.svg",
+        ],
+    );
+    assert!(output.status.success(), "{output:?}");
+    let text = std::fs::read_to_string(scratch.path().join("min-w.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let (_, top, _, bottom) = frames(&doc)[0];
+    let ticks: Vec<(f64, f64)> = with_class(&doc, "text", "tick-y")
+        .iter()
+        .map(|t| (tick_value(t), number(t, "y")))
+        .collect();
+    // 10 to 1000 kN/m: the decades, a decade apart on the page as much as the next.
+    assert_eq!(
+        ticks.iter().map(|t| t.0).collect::<Vec<_>>(),
+        [10.0, 100.0, 1000.0]
+    );
+    let decade = ticks[0].1 - ticks[1].1;
+    assert!(
+        (ticks[1].1 - ticks[2].1 - decade).abs() <= 0.15,
+        "{ticks:?}"
+    );
+    // Five rows, each a fifth of the frame, meeting.
+    let mut rows: Vec<(f64, f64)> = with_class(&doc, "g", "layer")
+        .iter()
+        .flat_map(|g| g.children().filter(|n| n.has_tag_name("rect")))
+        .map(|r| (number(&r, "y"), number(&r, "height")))
+        .collect();
+    rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+    rows.dedup_by(|a, b| (a.0 - b.0).abs() < 0.5);
+    assert_eq!(rows.len(), 5, "{rows:?}");
+    let height = (bottom - top) / 5.0;
+    for (i, &(y, h)) in rows.iter().enumerate() {
+        assert!((h - height).abs() <= 0.3, "row {i}: {h} px, not {height}");
+        assert!(
+            (y - (top + i as f64 * height)).abs() <= 0.3,
+            "row {i} at {y}"
+        );
+    }
+    // Each row's middle is its stiffness: the bottom row's at 10 kN/m, the decade tick.
+    assert!((rows[4].0 + rows[4].1 / 2.0 - ticks[0].1).abs() <= 0.3);
+}

@@ -1,8 +1,10 @@
 //! A figure's axes: ticks at round values from the one ticker ([`beamsep_core::present::axis`]), each label the value
-//! it stands at with a true minus sign, and a linear map from values to pixels.
+//! it stands at with a true minus sign, and a linear or logarithmic map from values to pixels.
 
-use beamsep_core::present::axis::{covering_step, decimals, inside, outside, steps, widened};
-use beamsep_core::present::number::{Scale, write};
+use beamsep_core::present::axis::{
+    covering_step, decimals, inside, log_ticks, outside, steps, widened,
+};
+use beamsep_core::present::number::{Scale, plain, write};
 
 /// A tick: its value and its label.
 #[derive(Clone, Debug, PartialEq)]
@@ -11,13 +13,14 @@ pub struct Tick {
     pub label: String,
 }
 
-/// An axis: the values at its two ends and its ticks.
+/// An axis: the values at its two ends and its ticks, linear or logarithmic.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Axis {
     pub lo: f64,
     pub hi: f64,
     pub step: f64,
     pub ticks: Vec<Tick>,
+    pub log: bool,
 }
 
 impl Axis {
@@ -67,13 +70,110 @@ impl Axis {
             hi,
             step,
             ticks,
+            log: false,
+        }
+    }
+
+    /// A logarithmic axis from `lo` to `hi` (both > 0) exactly, with ticks at decades, or at 1, 2 and 5 times them
+    /// ([`log_ticks`]); a range that is not positive gets a linear axis.
+    pub fn log_within(lo: f64, hi: f64, max_ticks: usize) -> Axis {
+        let ticks = log_ticks(lo, hi, max_ticks);
+        if ticks.is_empty() {
+            return Axis::within(lo, hi, max_ticks);
+        }
+        Axis {
+            lo: lo.min(hi),
+            hi: lo.max(hi),
+            step: f64::NAN,
+            ticks: ticks
+                .into_iter()
+                .map(|value| Tick {
+                    value,
+                    label: plain(value),
+                })
+                .collect(),
+            log: true,
         }
     }
 
     /// The pixel of `value` on an axis drawn from `px_lo` (at `lo`) to `px_hi` (at `hi`).
     pub fn to_px(&self, value: f64, px_lo: f64, px_hi: f64) -> f64 {
-        px_lo + (value - self.lo) / (self.hi - self.lo) * (px_hi - px_lo)
+        let share = if self.log {
+            (value / self.lo).ln() / (self.hi / self.lo).ln()
+        } else {
+            (value - self.lo) / (self.hi - self.lo)
+        };
+        px_lo + share * (px_hi - px_lo)
     }
+}
+
+/// The band each of a sweep's evenly spaced values fills along its axis: from halfway to the value before to
+/// halfway to the one after (halfway in the logarithm on a logarithmic axis), the ends as far out as the neighbouring
+/// half-step, so that the cells of a map meet on either spacing; a lone value is given ± 5 % of it (± 0.5 around 0).
+pub fn bands(values: &[f64], log: bool) -> Vec<(f64, f64)> {
+    let (to, from): (fn(f64) -> f64, fn(f64) -> f64) = if log {
+        (f64::ln, f64::exp)
+    } else {
+        (|v| v, |v| v)
+    };
+    let t: Vec<f64> = values.iter().map(|&v| to(v)).collect();
+    let n = t.len();
+    match n {
+        0 => Vec::new(),
+        1 => {
+            let pad = if values[0] == 0.0 {
+                0.5
+            } else {
+                values[0].abs() * 0.05
+            };
+            vec![(values[0] - pad, values[0] + pad)]
+        }
+        _ => (0..n)
+            .map(|i| {
+                let before = match i {
+                    0 => t[0] - (t[1] - t[0]) / 2.0,
+                    _ => (t[i - 1] + t[i]) / 2.0,
+                };
+                let after = match i {
+                    _ if i == n - 1 => t[i] + (t[i] - t[i - 1]) / 2.0,
+                    _ => (t[i] + t[i + 1]) / 2.0,
+                };
+                (from(before), from(after))
+            })
+            .collect(),
+    }
+}
+
+/// The band of `value`, one of `values` whose bands are `bands`.
+pub fn band_of(values: &[f64], bands: &[(f64, f64)], value: f64) -> Option<(f64, f64)> {
+    values
+        .iter()
+        .position(|&v| v == value)
+        .and_then(|i| bands.get(i).copied())
+}
+
+/// Part `part` of `count` equal parts of a band, equal as drawn (in the logarithm on a logarithmic axis).
+pub fn band_part(band: (f64, f64), part: usize, count: usize, log: bool) -> (f64, f64) {
+    let at = |share: f64| {
+        if log {
+            band.0 * (band.1 / band.0).powf(share)
+        } else {
+            band.0 + (band.1 - band.0) * share
+        }
+    };
+    let count = count.max(1) as f64;
+    (at(part as f64 / count), at((part + 1) as f64 / count))
+}
+
+/// The least and greatest of some bands' ends ((0, 1) for none).
+pub fn extent(bands: &[(f64, f64)]) -> (f64, f64) {
+    let (lo, hi) = bands
+        .iter()
+        .flat_map(|&(a, b)| [a, b])
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    if lo <= hi { (lo, hi) } else { (0.0, 1.0) }
 }
 
 /// A tick value with as many decimals as its step needs, a true minus sign, never "−0".
@@ -161,6 +261,22 @@ mod tests {
         assert!(axis.lo < 0.0 && axis.hi > 0.0);
         let axis = Axis::covering(f64::NAN, 1.0, 5);
         assert_eq!((axis.lo, axis.hi), (0.0, 1.0));
+    }
+
+    #[test]
+    fn log_axes_place_decades_evenly_and_bands_meet() {
+        let axis = Axis::log_within(1e4, 1e6, 6);
+        assert_eq!(labels(&axis), ["10000", "100000", "1e6"]);
+        assert!((axis.to_px(1e5, 0.0, 100.0) - 50.0).abs() < 1e-9);
+        let values: Vec<f64> = (0..5).map(|i| 10f64.powi(i)).collect();
+        let bands = bands(&values, true);
+        for pair in bands.windows(2) {
+            assert!((pair[0].1 - pair[1].0).abs() < 1e-9 * pair[1].0);
+        }
+        assert!((bands[0].0 - 10f64.powf(-0.5)).abs() < 1e-12);
+        assert!((bands[1].0 * bands[1].1 - 100.0).abs() < 1e-9);
+        let linear = super::bands(&[10.0, 20.0, 30.0], false);
+        assert_eq!(linear, [(5.0, 15.0), (15.0, 25.0), (25.0, 35.0)]);
     }
 
     #[test]

@@ -162,6 +162,7 @@ fn chart(
         x_title: X_TITLE.to_string(),
         y_title,
         x_range: (0.0, 1.0),
+        x_log: false,
         y_axis,
         shaded,
         bars: Vec::new(),

@@ -5,7 +5,9 @@
 use beamsep_core::present::labels::{axis_title, unit_of};
 use beamsep_core::sweep::SweepLayer;
 
-use super::axis::scaled_unit;
+use beamsep_core::present::axis::is_log_spaced;
+
+use super::axis::{band_of, band_part, bands, extent, scaled_unit};
 use super::panel::{Bar, Bars, Key, LegendEntry, PALETTE, Panel, YAxis};
 
 /// A finished sweep: its key, its values, its layers and what to call them.
@@ -16,19 +18,12 @@ pub struct SweepData {
     pub labels: Vec<String>,
 }
 
-/// The height of a row: the spacing of the values (uniform in a sweep), or a tenth of the value for a single one.
-fn row_height(values: &[f64]) -> f64 {
-    match values {
-        [first, second, ..] => (second - first).abs(),
-        [only] if *only != 0.0 => only.abs() * 0.1,
-        _ => 1.0,
-    }
-}
-
 pub fn map(sweep: &SweepData, title: String) -> Panel {
     let largest = sweep.values.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
     let (unit, scale) = scaled_unit(unit_of(&sweep.param), largest);
-    let height = row_height(&sweep.values) * scale;
+    let log = is_log_spaced(&sweep.values);
+    let scaled: Vec<f64> = sweep.values.iter().map(|v| v * scale).collect();
+    let rows = bands(&scaled, log);
     let layer_count = sweep.layers.len().max(1);
     let mut bars = Vec::new();
     let mut legend = Vec::new();
@@ -43,11 +38,13 @@ pub fn map(sweep: &SweepData, title: String) -> Panel {
         let mut layer_bars = Vec::new();
         for run in &layer.runs {
             failed += usize::from(run.error.is_some());
-            let low = run.value * scale - height / 2.0 + height * l as f64 / layer_count as f64;
-            let high = low + height / layer_count as f64;
+            let Some(row) = band_of(&sweep.values, &rows, run.value) else {
+                continue;
+            };
+            let y = band_part(row, l, layer_count, log);
             layer_bars.extend(run.separations.iter().map(|s| Bar {
                 x: (s.xi_start, s.xi_end),
-                y: (low, high),
+                y,
             }));
         }
         legend.push(LegendEntry {
@@ -66,19 +63,18 @@ pub fn map(sweep: &SweepData, title: String) -> Panel {
             label: format!("{failed} run(s) failed: their rows are empty"),
         });
     }
-    let (lo, hi) = sweep
-        .values
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-            (lo.min(v * scale), hi.max(v * scale))
-        });
-    let (lo, hi) = if lo <= hi { (lo, hi) } else { (0.0, 1.0) };
+    let (lo, hi) = extent(&rows);
     Panel {
         title,
         x_title: "position of the oscillator x/L".to_string(),
         y_title: axis_title(&sweep.param, &unit),
         x_range: (0.0, 1.0),
-        y_axis: YAxis::Exact(lo - height / 2.0, hi + height / 2.0),
+        x_log: false,
+        y_axis: if log {
+            YAxis::Log(lo, hi)
+        } else {
+            YAxis::Exact(lo, hi)
+        },
         shaded: Vec::new(),
         bars,
         curves: Vec::new(),

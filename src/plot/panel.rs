@@ -66,6 +66,8 @@ pub enum YAxis {
     Covering(Option<(f64, f64)>),
     /// Exactly this range, round ticks inside (a map's rows).
     Exact(f64, f64),
+    /// Exactly this range on a logarithmic axis (the rows of a log-spaced sweep).
+    Log(f64, f64),
 }
 
 pub struct Panel {
@@ -73,6 +75,8 @@ pub struct Panel {
     pub x_title: String,
     pub y_title: String,
     pub x_range: (f64, f64),
+    /// Whether the x axis is logarithmic (a log-spaced sweep's values across).
+    pub x_log: bool,
     pub y_axis: YAxis,
     /// x intervals shaded over the whole height (the main run's flights), a group per wheel.
     pub shaded: Vec<Shading>,
@@ -215,6 +219,7 @@ impl Panel {
     fn y_axis(&self, max_ticks: usize) -> Axis {
         match self.y_axis {
             YAxis::Exact(lo, hi) => Axis::within(lo, hi, max_ticks),
+            YAxis::Log(lo, hi) => Axis::log_within(lo, hi, max_ticks),
             YAxis::Covering(extra) => {
                 let ys = self
                     .curves
@@ -276,11 +281,12 @@ impl Panel {
             x0 + width - RIGHT,
             (y0 + height - BOTTOM).max(top + 10.0),
         );
-        let x_axis = Axis::within(
-            self.x_range.0,
-            self.x_range.1,
-            ((plot_width / 60.0) as usize).clamp(3, 11),
-        );
+        let x_ticks = ((plot_width / 60.0) as usize).clamp(3, 11);
+        let x_axis = if self.x_log {
+            Axis::log_within(self.x_range.0, self.x_range.1, x_ticks)
+        } else {
+            Axis::within(self.x_range.0, self.x_range.1, x_ticks)
+        };
         let y_axis = self.y_axis((((bottom - top) / 36.0) as usize).clamp(3, 10));
         let x_px = |x: f64| x_axis.to_px(x, left, right);
         let y_px = |y: f64| y_axis.to_px(y, bottom, top);

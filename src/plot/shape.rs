@@ -105,6 +105,7 @@ pub fn shape(runs: &Runs, title: String) -> Panel {
         x_title: "position along the beam x/L".to_string(),
         y_title: "deflection w (mm)".to_string(),
         x_range: (0.0, 1.0),
+        x_log: false,
         y_axis: YAxis::Covering(None),
         shaded: Vec::new(),
         bars: Vec::new(),

@@ -8,7 +8,9 @@ use beamsep_core::present::labels::{axis_title, unit_of};
 use beamsep_core::simulation::Summary;
 use beamsep_core::sweep::SweepRun;
 
-use super::axis::scaled_unit;
+use beamsep_core::present::axis::is_log_spaced;
+
+use super::axis::{band_of, bands, extent, scaled_unit};
 use super::map::SweepData;
 use super::panel::{Bar, Bars, Curve, Key, LegendEntry, PALETTE, Panel, YAxis};
 use super::svg::Stroke;
@@ -137,6 +139,7 @@ pub fn lines(sweep: &SweepData, field: &str, title: String) -> Panel {
         } else {
             (lo - 0.5, hi + 0.5)
         },
+        x_log: is_log_spaced(&sweep.values),
         y_axis: YAxis::Covering(None),
         shaded: Vec::new(),
         bars: Vec::new(),
@@ -162,17 +165,17 @@ pub fn map(sweep: &SweepData, param2: &str, values2: &[f64], field: &str, title:
     let (x_unit, x_scale) = scaled_unit(unit_of(&sweep.param), largest);
     let largest2 = values2.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
     let (y_unit, y_scale) = scaled_unit(unit_of(param2), largest2);
-    let width = spacing(&sweep.values) * x_scale;
-    let height = spacing(values2) * y_scale;
+    // Each cell fills its band of either key: halfway to its neighbours, in the logarithm for a log-spaced key.
+    let (x_log, y_log) = (is_log_spaced(&sweep.values), is_log_spaced(values2));
+    let xs: Vec<f64> = sweep.values.iter().map(|v| v * x_scale).collect();
+    let ys: Vec<f64> = values2.iter().map(|v| v * y_scale).collect();
+    let (columns, rows) = (bands(&xs, x_log), bands(&ys, y_log));
     let mut bins: Vec<Vec<Bar>> = RAMP.iter().map(|_| Vec::new()).collect();
-    for (layer, &value2) in sweep.layers.iter().zip(values2) {
+    for (layer, &row) in sweep.layers.iter().zip(&rows) {
         for run in &layer.runs {
-            if let Some(v) = value_of(run, field) {
-                let (x, y) = (run.value * x_scale, value2 * y_scale);
-                bins[bin(v)].push(Bar {
-                    x: (x - width / 2.0, x + width / 2.0),
-                    y: (y - height / 2.0, y + height / 2.0),
-                });
+            let column = band_of(&sweep.values, &columns, run.value);
+            if let (Some(v), Some(column)) = (value_of(run, field), column) {
+                bins[bin(v)].push(Bar { x: column, y: row });
             }
         }
     }
@@ -210,14 +213,18 @@ pub fn map(sweep: &SweepData, param2: &str, values2: &[f64], field: &str, title:
             bars,
         })
         .collect();
-    let (x_lo, x_hi) = range(sweep.values.iter().map(|v| v * x_scale));
-    let (y_lo, y_hi) = range(values2.iter().map(|v| v * y_scale));
+    let (y_lo, y_hi) = extent(&rows);
     Panel {
         title,
         x_title: axis_title(&sweep.param, &x_unit),
         y_title: axis_title(param2, &y_unit),
-        x_range: (x_lo - width / 2.0, x_hi + width / 2.0),
-        y_axis: YAxis::Exact(y_lo - height / 2.0, y_hi + height / 2.0),
+        x_range: extent(&columns),
+        x_log,
+        y_axis: if y_log {
+            YAxis::Log(y_lo, y_hi)
+        } else {
+            YAxis::Exact(y_lo, y_hi)
+        },
         shaded: Vec::new(),
         bars,
         curves: Vec::new(),
@@ -232,15 +239,6 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
         (lo.min(v), hi.max(v))
     });
     if lo <= hi { (lo, hi) } else { (0.0, 1.0) }
-}
-
-/// The spacing of evenly spaced values, or a tenth of a single one (1 for a lone zero).
-fn spacing(values: &[f64]) -> f64 {
-    match values {
-        [first, second, ..] => (second - first).abs(),
-        [only] if *only != 0.0 => only.abs() * 0.1,
-        _ => 1.0,
-    }
 }
 
 #[cfg(test)]
