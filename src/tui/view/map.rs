@@ -12,7 +12,7 @@ use ratatui::widgets::{Gauge, Paragraph, Wrap};
 
 use beamsep_core::simulation::Interval;
 
-use beamsep_core::present::axis::{decimals, inside, steps};
+use beamsep_core::present::axis::{decimals, inside, is_log_spaced, log_ticks, steps};
 use beamsep_core::present::labels::{UnitPrefix, layer_labels as scenario_layer_labels};
 use beamsep_core::present::number::{Scale, plain, quantity, write};
 
@@ -342,9 +342,10 @@ impl Rows {
     }
 }
 
-/// The y ticks of the map: round values (1–2–5 apart) within the swept range, each on the row that shows the swept
-/// value nearest to it, the finest step that keeps labels [`Y_TICK_ROWS`] rows apart; labels in `scale`. One value
-/// alone is labelled as it is.
+/// The y ticks of the map: round values within the swept range, each on the row that shows the swept value nearest
+/// to it, labels in `scale`, at least [`Y_TICK_ROWS`] rows apart: 1–2–5 apart, the finest step that keeps them so, or
+/// for log-spaced values decades (or 1, 2 and 5 times them), nearest in the logarithm. One value alone is labelled as
+/// it is.
 fn y_ticks(values: &[f64], rows: &Rows, scale: Scale) -> Vec<(usize, String)> {
     let (lo, hi) = values
         .iter()
@@ -354,24 +355,49 @@ fn y_ticks(values: &[f64], rows: &Rows, scale: Scale) -> Vec<(usize, String)> {
     if hi <= lo || !(hi - lo).is_finite() {
         return vec![(0, plain(scale.apply(values[0])))];
     }
+    let log = is_log_spaced(values);
+    let distance = |a: f64, b: f64| {
+        if log {
+            (a / b).ln().abs()
+        } else {
+            (a - b).abs()
+        }
+    };
     let nearest = |v: f64| {
         (0..values.len())
-            .min_by(|&a, &b| (values[a] - v).abs().total_cmp(&(values[b] - v).abs()))
+            .min_by(|&a, &b| distance(values[a], v).total_cmp(&distance(values[b], v)))
             .unwrap_or(0)
     };
+    let placed = |ticks: &[f64]| -> Vec<(usize, f64)> {
+        ticks
+            .iter()
+            .map(|&v| (rows.of_index(nearest(v)), v))
+            .collect()
+    };
+    let apart = |ticks: &[(usize, f64)]| {
+        ticks
+            .windows(2)
+            .all(|pair| pair[1].0 >= pair[0].0 + usize::from(Y_TICK_ROWS))
+    };
+    if log {
+        let most = rows.rows / usize::from(Y_TICK_ROWS) + 1;
+        return (2..=most.max(2))
+            .rev()
+            .map(|max| placed(&log_ticks(lo, hi, max)))
+            .find(|ticks| apart(ticks))
+            .unwrap_or_default()
+            .into_iter()
+            .map(|(r, v)| (r, plain(scale.apply(v))))
+            .collect();
+    }
     for step in steps(hi - lo) {
         let (first, last) = inside(lo, hi, step);
         if (last - first) as usize > rows.rows {
             continue;
         }
-        let ticks: Vec<(usize, f64)> = (first..=last)
-            .map(|i| i as f64 * step)
-            .map(|v| (rows.of_index(nearest(v)), v))
-            .collect();
-        let apart = ticks
-            .windows(2)
-            .all(|pair| pair[1].0 >= pair[0].0 + usize::from(Y_TICK_ROWS));
-        if apart {
+        let multiples: Vec<f64> = (first..=last).map(|i| i as f64 * step).collect();
+        let ticks = placed(&multiples);
+        if apart(&ticks) {
             let places = decimals(scale.apply(step));
             return ticks
                 .into_iter()
@@ -616,5 +642,26 @@ mod tests {
         assert_eq!(scale.unit("N/m"), "MN/m");
         check(&stiffness, 20, scale, &["0.2", "0.4", "0.6", "0.8", "1.0"]);
         check(&[250.0], 10, Scale::ONE, &["250"]);
+    }
+
+    #[test]
+    fn a_log_spaced_sweep_is_ticked_at_decades() {
+        let stiffness: Vec<f64> = (0..20)
+            .map(|i| 1e4 * 100f64.powf(i as f64 / 19.0))
+            .collect();
+        let scale = Scale::for_magnitude(1e6, "N/m");
+        let rows = Rows {
+            rows: 20,
+            values: stiffness.len(),
+        };
+        let ticks = y_ticks(&stiffness, &rows, scale);
+        let labels: Vec<&str> = ticks.iter().map(|(_, l)| l.as_str()).collect();
+        assert_eq!(labels, ["0.01", "0.1", "1"]);
+        // The decades are on the first, middle and last rows (100 kN/m lies halfway between rows 9 and 10).
+        let at: Vec<usize> = ticks.iter().map(|t| t.0).collect();
+        assert!(
+            at[0] == 0 && (9..=10).contains(&at[1]) && at[2] == 19,
+            "{at:?}"
+        );
     }
 }
