@@ -75,18 +75,22 @@ pub struct ShownSweep {
     pub labels: Vec<String>,
 }
 
+/// The scenario a run or the sweep ran, under the name and description of the scenario shown.
+fn named(shown: &Shown, inputs: &Scenario) -> Scenario {
+    Scenario {
+        name: shown.scenario.name.clone(),
+        description: shown.scenario.description.clone(),
+        ..inputs.clone()
+    }
+}
+
 /// The files of an export of what is shown.
 pub fn export(shown: Shown) -> Export {
     let mut files = Vec::new();
     let mut left_out = Vec::new();
-    let named = |inputs: &Scenario| Scenario {
-        name: shown.scenario.name.clone(),
-        description: shown.scenario.description.clone(),
-        ..inputs.clone()
-    };
     match shown.run {
         Some((inputs, run, _)) => {
-            let scenario = named(inputs);
+            let scenario = named(&shown, inputs);
             let mut csv = Vec::new();
             let mut json = Vec::new();
             let written = output::write_run_csv(run, &provenance(&scenario), &mut csv)
@@ -153,15 +157,33 @@ pub fn export(shown: Shown) -> Export {
     }
 }
 
-/// The open view as `beamsep plot` draws it, from the runs and the map the explorer holds (nothing is run again).
+/// The title of a figure of `ran`, the scenario as it ran: its preset's description when it is the built-in preset of
+/// its name as it stands, else the scenario as it ran ([`plot::scenario_title`]) with the `swept` keys left open.
+fn title(ran: &Scenario, swept: &[&str], compare: Option<ContactLaw>) -> String {
+    let preset = crate::presets::load_built_in(&ran.name).map(|loaded| loaded.scenario);
+    let as_preset = preset.is_some_and(|preset| *ran == preset);
+    if as_preset && !ran.description.is_empty() {
+        ran.description.clone()
+    } else {
+        plot::scenario_title(ran, swept, compare)
+    }
+}
+
+/// The open view as `beamsep plot` draws it, from the runs and the map the explorer holds (nothing is run again),
+/// titled by what ran.
 fn svg(shown: &Shown) -> Result<String, String> {
     let view = shown.view;
+    let mut scenario = shown.scenario.clone();
     let data = if view == ViewName::Map {
         let sweep = shown
             .sweep
             .as_ref()
             .and_then(|s| s.as_ref().ok())
             .ok_or("the map is not finished")?;
+        let swept: Vec<&str> = std::iter::once(sweep.plan.param.as_str())
+            .chain(sweep.plan.overlay.as_deref())
+            .collect();
+        scenario.description = title(&named(shown, &sweep.scenario), &swept, None);
         plot::FigureData {
             runs: None,
             sweep: Some(plot::map::SweepData {
@@ -172,7 +194,9 @@ fn svg(shown: &Shown) -> Result<String, String> {
             }),
         }
     } else {
-        let (_, main, main_law) = shown.run.ok_or("no run has finished")?;
+        let (ran, main, main_law) = shown.run.ok_or("no run has finished")?;
+        let compare = shown.compare.map(|(law, _)| law);
+        scenario.description = title(&named(shown, ran), &[], compare);
         plot::FigureData {
             runs: Some(plot::Runs {
                 main: main.clone(),
@@ -183,7 +207,7 @@ fn svg(shown: &Shown) -> Result<String, String> {
         }
     };
     let height = plot::PANEL_HEIGHT;
-    plot::render(shown.scenario, &[view], &data, plot::WIDTH, height).map_err(|e| e.to_string())
+    plot::render(&scenario, &[view], &data, plot::WIDTH, height).map_err(|e| e.to_string())
 }
 
 /// Writes the files of an export into `dir` as `STEM.csv`, … or, when any of those exists, `STEM-2.csv`, … (the first

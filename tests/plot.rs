@@ -760,3 +760,102 @@ fn a_log_spaced_key_gets_a_log_axis_and_full_rows() {
     // Each row's middle is its stiffness: the bottom row's at 10 kN/m, the decade tick.
     assert!((rows[4].0 + rows[4].1 / 2.0 - ticks[0].1).abs() <= 0.3);
 }
+
+/// The figure's title (its lines joined).
+fn figure_title(text: &str) -> String {
+    let doc = roxmltree::Document::parse(text).expect("the SVG is well-formed XML");
+    with_class(&doc, "text", "figure-title")
+        .iter()
+        .filter_map(|n| n.text())
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// A title states the scenario as it ran: an edit of the speed is the speed in the title (not the preset's 360 km/h
+/// with the edit after it), a sweep over the speed pins none, and --title replaces it. An unedited preset keeps its
+/// description.
+#[test]
+fn titles_state_what_ran() {
+    let scratch = Scratch::new("plot", "titles");
+    let title_of = |args: &[&str]| {
+        let output = beamsep(
+            &scratch,
+            &[args, &["--output", "t.svg", "--force"]].concat(),
+        );
+        assert!(output.status.success(), "{args:?}: {output:?}");
+        figure_title(&std::fs::read_to_string(scratch.path().join("t.svg")).unwrap())
+    };
+    let fig05 = presets::load("fig05").unwrap();
+    let preset = ["plot", "--preset", "fig05", "--view", "contact"];
+    assert_eq!(title_of(&preset), fig05.description);
+    let edited = title_of(&[&preset[..], &["--set", "oscillator.speed_kmh=260"]].concat());
+    assert!(
+        edited.contains("260 km/h") && !edited.contains("360"),
+        "{edited}"
+    );
+    assert!(edited.contains("plastic vs velocity-matching"), "{edited}");
+    let map = title_of(&[
+        "plot",
+        "--preset",
+        "fig05",
+        "--view",
+        "sweep-map",
+        "--steps",
+        "2",
+        "--param2",
+        "oscillator.stiffness",
+        "--steps2",
+        "2",
+    ]);
+    assert!(
+        !map.contains("km/h") && map.contains("speed swept"),
+        "{map}"
+    );
+    let given = title_of(&[&preset[..], &["--title", "My figure"]].concat());
+    assert_eq!(given, "My figure");
+}
+
+/// The explorer's `e` titles its SVG by what ran after edits (300 km/h, Hertz, a track profile), not by the preset's
+/// description of 360 km/h and plastic impact.
+#[test]
+fn the_explorers_export_titles_what_ran() {
+    use beamsep::export::{Shown, export};
+    use beamsep_core::simulation::{RunOptions, simulate};
+    let shown_title = |scenario: &Scenario| {
+        let options = RunOptions {
+            samples: 201,
+            ..RunOptions::default()
+        };
+        let run = simulate(scenario, &options).expect("the run succeeds");
+        let files = export(Shown {
+            scenario,
+            view: ViewName::Contact,
+            run: Some((scenario, &run, scenario.contact.law)),
+            compare: None,
+            sweep: None,
+            frame: String::new(),
+        })
+        .files;
+        let svg = files.iter().find(|f| f.suffix == ".svg").expect("an SVG");
+        figure_title(std::str::from_utf8(&svg.contents).unwrap())
+    };
+    let (fig05, _) = scenario("fig05", &[]);
+    assert_eq!(shown_title(&fig05), fig05.description);
+    let (edited, _) = scenario(
+        "fig05",
+        &[
+            ("oscillator.speed_kmh", "300"),
+            ("contact.law", "hertz"),
+            ("track.profile", "bump"),
+        ],
+    );
+    let title = shown_title(&edited);
+    assert!(title.starts_with("fig05: "), "{title}");
+    for fact in ["300 km/h", "hertz", "bump track"] {
+        assert!(title.contains(fact), "{fact} in {title}");
+    }
+    assert!(
+        !title.contains("360") && !title.contains("plastic"),
+        "{title}"
+    );
+}

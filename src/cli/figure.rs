@@ -50,6 +50,10 @@ pub(super) struct PlotArgs {
     /// Allow --output to replace an existing file.
     #[arg(long)]
     force: bool,
+    /// The figure's title (default: the preset's description when the scenario is the preset's as it stands, else
+    /// the scenario as it ran: its beam, speed, contact law and track, the swept keys said to be swept).
+    #[arg(long, value_name = "TEXT")]
+    title: Option<String>,
     /// Width in pixels.
     #[arg(long, default_value_t = crate::plot::WIDTH,
           value_parser = clap::value_parser!(u32).range(i64::from(crate::plot::MIN_WIDTH)..=20_000))]
@@ -83,14 +87,6 @@ pub(super) fn plot(args: PlotArgs) -> anyhow::Result<()> {
         return destination.write(|out| Ok(out.write_all(svg.as_bytes())?));
     }
     let (mut scenario, view, _) = args.scenario.scenario_and_text()?;
-    // The preset's description says what it shows; edits change that, and the title says which were made.
-    if !args.scenario.set.is_empty() {
-        let edits = args.scenario.set.join(", ");
-        scenario.description = match scenario.description.as_str() {
-            "" => format!("{}, with {edits}", scenario.name),
-            text => format!("{text}; with {edits}"),
-        };
-    }
     let sweep_view = args
         .view
         .iter()
@@ -131,12 +127,48 @@ pub(super) fn plot(args: PlotArgs) -> anyhow::Result<()> {
             plot::MIN_PANEL_HEIGHT * panels
         );
     }
+    // The preset's description says what it shows: edits and a sweep of the flags' change that.
+    let description_holds = args.scenario.set.is_empty() && !args.range.is_given();
+    let swept = match views.contains(&ViewName::Map) {
+        true => swept_keys(&scenario, None),
+        false => Vec::new(),
+    };
+    let compare = view.compare.then_some(view.compare_law);
+    scenario.description = heading(&args, &scenario, description_holds, &swept, compare);
     let data = plot::compute(&scenario, &view, &views)?;
     for warning in data.warnings() {
         eprintln!("warning: {warning}");
     }
     let svg = plot::render(&scenario, &views, &data, args.width, height)?;
     destination.write(|out| Ok(out.write_all(svg.as_bytes())?))
+}
+
+/// The keys a sweep of `scenario` varies: its `[sweep]` key, the second key of a 2-D sweep, its overlay.
+fn swept_keys(scenario: &Scenario, param2: Option<&str>) -> Vec<String> {
+    let sweep = &scenario.sweep;
+    std::iter::once(sweep.param.clone())
+        .chain(param2.map(str::to_string))
+        .chain((!sweep.overlay.is_empty()).then(|| sweep.overlay.clone()))
+        .collect()
+}
+
+/// The figure's title: --title, else the preset's description where it holds (`description_holds`, and the preset
+/// has one), else the scenario as it ran with the `swept` keys left open.
+fn heading(
+    args: &PlotArgs,
+    scenario: &Scenario,
+    description_holds: bool,
+    swept: &[String],
+    compare: Option<ContactLaw>,
+) -> String {
+    if let Some(title) = &args.title {
+        return title.clone();
+    }
+    if description_holds && !scenario.description.is_empty() {
+        return scenario.description.clone();
+    }
+    let swept: Vec<&str> = swept.iter().map(String::as_str).collect();
+    crate::plot::scenario_title(scenario, &swept, compare)
 }
 
 /// The SVG of `plot --view sweep-summary` or `sweep-map`: the sweep the flags describe, run, and its summary field
@@ -201,9 +233,16 @@ pub(super) fn summary_figure(sweep: Swept, args: &PlotArgs, view: PlotView, fiel
     use crate::plot::{self, map::SweepData, summary};
     let labels = sweep.labels();
     let values2: Vec<f64> = sweep.layers.iter().filter_map(|l| l.value2).collect();
-    let title = match sweep.scenario.description.as_str() {
-        "" => format!("{} against {}", args.field, sweep.param),
-        text => format!("{text}: {} against {}", args.field, sweep.param),
+    // A sweep varies what a description may pin: the title states the scenario as it ran.
+    let swept = swept_keys(&sweep.scenario, sweep.param2.as_deref());
+    let title = match &args.title {
+        Some(title) => title.clone(),
+        None => format!(
+            "{}: {} against {}",
+            heading(args, &sweep.scenario, false, &swept, None),
+            args.field,
+            sweep.param
+        ),
     };
     let data = SweepData {
         param: sweep.param,
@@ -248,9 +287,13 @@ pub(super) fn saved_sweep_figure(path: &Path, args: &PlotArgs) -> anyhow::Result
         ),
     }
     warn_of_failed_runs(&saved.param, saved.param2.as_deref(), &saved.layers);
+    let mut scenario = saved.scenario;
+    // What a saved sweep's preset described may have been edited before it ran: the title states what ran.
+    let swept = swept_keys(&scenario, saved.param2.as_deref());
+    scenario.description = heading(args, &scenario, false, &swept, None);
     let sweep = Swept {
         overlay: saved.overlay.is_some(),
-        scenario: saved.scenario,
+        scenario,
         param: saved.param,
         param2: saved.param2,
         values: saved.values,

@@ -12,7 +12,8 @@ pub mod svg;
 
 use anyhow::Context;
 
-use beamsep_core::scenario::{ContactLaw, Scenario};
+use beamsep_core::present::number::plain;
+use beamsep_core::scenario::{ContactLaw, Scenario, TrackProfile};
 
 use crate::view_section::{View, ViewName};
 use beamsep_core::simulation::{Run, RunOptions, simulate};
@@ -211,6 +212,40 @@ fn figure_title(scenario: &Scenario, data: &FigureData) -> String {
     title
 }
 
+/// The scenario as it ran, for a figure's title when the preset's description no longer holds (after edits, or for
+/// a sweep over a key the description pins): its name, the beam, the speed and the contact law unless swept, the
+/// comparison law, the track profile, and the keys `swept` (each said to be swept, none pinned to one value).
+pub fn scenario_title(scenario: &Scenario, swept: &[&str], compare: Option<ContactLaw>) -> String {
+    let mut parts = vec![format!(
+        "{} beam {} m",
+        scenario.beam.supports,
+        plain(scenario.beam.length)
+    )];
+    if !swept.contains(&"oscillator.speed_kmh") {
+        parts.push(format!("{} km/h", plain(scenario.oscillator.speed_kmh)));
+    }
+    if !swept.contains(&"contact.law") {
+        let law = scenario.contact.law;
+        parts.push(match compare.filter(|&other| other != law) {
+            Some(other) => format!("{law} vs {other}"),
+            None => law.to_string(),
+        });
+    }
+    match scenario.track.profile {
+        TrackProfile::None => {}
+        TrackProfile::File => parts.push(format!("track {}", scenario.track.file)),
+        profile => parts.push(format!("{profile} track")),
+    }
+    for key in swept {
+        parts.push(format!("{} swept", label_of(key)));
+    }
+    let facts = parts.join(", ");
+    match scenario.name.as_str() {
+        "" => facts,
+        name => format!("{name}: {facts}"),
+    }
+}
+
 /// Words in lines of at most `width` characters (a longer word has a line of its own).
 fn wrap(text: &str, width: usize) -> Vec<String> {
     let mut lines: Vec<String> = Vec::new();
@@ -279,6 +314,26 @@ pub fn render_panels(title: &str, panels: &[Panel], width: u32, height: u32) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_title_states_what_ran_and_leaves_the_swept_keys_open() {
+        let mut scenario = Scenario::default();
+        scenario.name = "fig05".to_string();
+        scenario.oscillator.speed_kmh = 300.0;
+        scenario.contact.law = ContactLaw::Hertz;
+        scenario.track.profile = TrackProfile::File;
+        scenario.track.file = "rails.csv".to_string();
+        let title = scenario_title(&scenario, &[], Some(ContactLaw::VelocityMatching));
+        assert!(title.starts_with("fig05: "), "{title}");
+        for fact in ["300 km/h", "hertz vs velocity-matching", "track rails.csv"] {
+            assert!(title.contains(fact), "{fact} in {title}");
+        }
+        let swept = scenario_title(&scenario, &["oscillator.speed_kmh"], None);
+        assert!(
+            !swept.contains("km/h") && swept.contains("speed swept"),
+            "{swept}"
+        );
+    }
 
     #[test]
     fn long_titles_wrap_at_words() {
