@@ -236,7 +236,7 @@ pub fn figures() -> Vec<(String, String)> {
                 &views,
                 &data,
                 crate::plot::WIDTH,
-                crate::plot::PANEL_HEIGHT * views.len() as u32,
+                crate::plot::PANEL_HEIGHT * crate::plot::panel_rows(&preset.scenario, &views),
             )
             .expect("a figure preset's figure renders");
             (format!("{}.svg", preset.name), svg)

@@ -206,7 +206,7 @@ fn svg(shown: &Shown) -> Result<String, String> {
             sweep: None,
         }
     };
-    let height = plot::PANEL_HEIGHT;
+    let height = plot::PANEL_HEIGHT * plot::panel_rows(&scenario, &[view]);
     plot::render(&scenario, &[view], &data, plot::WIDTH, height).map_err(|e| e.to_string())
 }
 

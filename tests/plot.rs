@@ -859,3 +859,44 @@ fn the_explorers_export_titles_what_ran() {
         "{title}"
     );
 }
+
+/// A map of more than two layers (fig10's four mass ratios) is drawn as small multiples, as the paper draws it: a
+/// panel per layer in two columns, each titled and keyed with its layer alone and holding that layer's flights.
+#[test]
+fn a_map_of_four_layers_is_a_panel_per_layer() {
+    let fig10 = scenario("fig10", &[("sweep.steps", "3")]);
+    let views = [ViewName::Map];
+    assert_eq!(plot::panel_rows(&fig10.0, &views), 2);
+    let data = plot::compute(&fig10.0, &fig10.1, &views).unwrap();
+    let text = plot::render(&fig10.0, &views, &data, 800, 880).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let panels = with_class(&doc, "g", "panel");
+    let labels = ["m_u/m_s 0.4", "m_u/m_s 0.75", "m_u/m_s 1.33", "m_u/m_s 2.5"];
+    assert_eq!(panels.len(), labels.len());
+    let sweep = data.sweep.as_ref().unwrap();
+    let frames = frames(&doc);
+    for (i, ((panel, label), layer)) in panels.iter().zip(labels).zip(&sweep.layers).enumerate() {
+        assert_eq!(legend_labels(panel), [label]);
+        let title = panel
+            .descendants()
+            .find(|n| n.attribute("class") == Some("panel-title"))
+            .and_then(|n| n.text())
+            .unwrap();
+        let letter = char::from(b'a' + i as u8);
+        assert_eq!(title, format!("({letter}) {label}"));
+        let groups: Vec<_> = panel
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("layer"))
+            .collect();
+        assert_eq!(groups.len(), 1);
+        let bars = groups[0]
+            .children()
+            .filter(|n| n.has_tag_name("rect"))
+            .count();
+        let flights: usize = layer.runs.iter().map(|r| r.separations.len()).sum();
+        assert_eq!(bars, flights, "{label}");
+    }
+    // Two columns: the second panel beside the first, the third under it.
+    assert!(frames[1].0 > frames[0].2 && (frames[1].1 - frames[0].1).abs() < 0.5);
+    assert!(frames[2].1 > frames[0].3 && (frames[2].0 - frames[0].0).abs() < 0.5);
+}

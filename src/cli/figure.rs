@@ -119,7 +119,7 @@ pub(super) fn plot(args: PlotArgs) -> anyhow::Result<()> {
             })
             .collect(),
     };
-    let panels = views.len() as u32;
+    let panels = plot::panel_rows(&scenario, &views);
     let height = args.height.unwrap_or(plot::PANEL_HEIGHT * panels);
     if height < plot::MIN_PANEL_HEIGHT * panels {
         bail!(
@@ -257,7 +257,7 @@ pub(super) fn summary_figure(sweep: Swept, args: &PlotArgs, view: PlotView, fiel
         _ => summary::lines(&data, field, args.field.clone()),
     };
     let height = args.height.unwrap_or(plot::PANEL_HEIGHT);
-    plot::render_panels(&title, &[panel], args.width, height)
+    plot::render_panels(&title, &[panel], 1, args.width, height)
 }
 
 /// `plot --sweep FILE`: the figure of a sweep saved as JSON, drawn as `plot` draws the sweep when it runs it.
@@ -312,6 +312,7 @@ pub(super) fn saved_sweep_figure(path: &Path, args: &PlotArgs) -> anyhow::Result
             layers: sweep.layers,
         }),
     };
-    let height = args.height.unwrap_or(plot::PANEL_HEIGHT);
+    let rows = plot::panel_rows(&sweep.scenario, &[ViewName::Map]);
+    let height = args.height.unwrap_or(plot::PANEL_HEIGHT * rows);
     plot::render(&sweep.scenario, &[ViewName::Map], &data, args.width, height)
 }

@@ -1,6 +1,7 @@
 //! The separation-region map of a sweep (the paper's Figs. 8–11): x/L of the oscillator across, the swept value up,
-//! each run's flight intervals as bars in its row, one colour per layer, the layers side by side within a row so
-//! that where several fly each still shows.
+//! each run's flight intervals as bars in its row, one colour per layer. Two layers share a panel, side by side
+//! within a row so that where both fly each still shows; more are drawn as small multiples, a panel per layer (as
+//! the paper draws Fig. 10's four mass ratios), since four interleaved in a row cannot be read.
 
 use beamsep_core::present::labels::{axis_title, unit_of};
 use beamsep_core::sweep::SweepLayer;
@@ -18,17 +19,37 @@ pub struct SweepData {
     pub labels: Vec<String>,
 }
 
-pub fn map(sweep: &SweepData, title: String) -> Panel {
+/// The most layers one panel shows; a sweep of more gets a panel per layer.
+pub const LAYERS_PER_PANEL: usize = 2;
+
+/// The panels of the map: one titled `title` for up to [`LAYERS_PER_PANEL`] layers, else one per layer, titled with
+/// its layer's label alone (the figure's title and the axes say the rest, and a half-width panel has no room for it).
+pub fn maps(sweep: &SweepData, title: String) -> Vec<Panel> {
+    let layers = sweep.layers.len();
+    if layers <= LAYERS_PER_PANEL {
+        return vec![map(sweep, &(0..layers).collect::<Vec<_>>(), title)];
+    }
+    (0..layers)
+        .map(|l| {
+            let label = sweep.labels.get(l).cloned().unwrap_or_default();
+            map(sweep, &[l], label)
+        })
+        .collect()
+}
+
+/// The map of the layers `shown` (indices into the sweep's), each in its own colour.
+fn map(sweep: &SweepData, shown: &[usize], title: String) -> Panel {
     let largest = sweep.values.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
     let (unit, scale) = scaled_unit(unit_of(&sweep.param), largest);
     let log = is_log_spaced(&sweep.values);
     let scaled: Vec<f64> = sweep.values.iter().map(|v| v * scale).collect();
     let rows = bands(&scaled, log);
-    let layer_count = sweep.layers.len().max(1);
+    let layer_count = shown.len().max(1);
     let mut bars = Vec::new();
     let mut legend = Vec::new();
     let mut failed = 0;
-    for (l, layer) in sweep.layers.iter().enumerate() {
+    for (part, &l) in shown.iter().enumerate() {
+        let layer = &sweep.layers[l];
         let color = PALETTE[l % PALETTE.len()];
         let name = sweep
             .labels
@@ -41,7 +62,7 @@ pub fn map(sweep: &SweepData, title: String) -> Panel {
             let Some(row) = band_of(&sweep.values, &rows, run.value) else {
                 continue;
             };
-            let y = band_part(row, l, layer_count, log);
+            let y = band_part(row, part, layer_count, log);
             layer_bars.extend(run.separations.iter().map(|s| Bar {
                 x: (s.xi_start, s.xi_end),
                 y,

@@ -160,43 +160,69 @@ fn view_title(view: ViewName, scenario: &Scenario, level: bool) -> String {
     }
 }
 
-/// The panels of the figure, from data computed for these views.
+/// The panels of the figure, from data computed for these views, lettered (a), (b), … when there are several.
 fn panels(
     scenario: &Scenario,
     views: &[ViewName],
     data: &FigureData,
 ) -> anyhow::Result<Vec<Panel>> {
+    let level = data
+        .runs
+        .as_ref()
+        .is_none_or(|runs| runs.main.track_is_level());
+    let runs = || {
+        data.runs
+            .as_ref()
+            .context("the runs were not computed for this view")
+    };
+    let mut panels = Vec::new();
+    for &view in views {
+        let title = view_title(view, scenario, level);
+        match view {
+            ViewName::Deflection => panels.push(line::deflection(runs()?, title)),
+            ViewName::Trajectory => panels.push(line::trajectory(runs()?, title)),
+            ViewName::Contact => panels.push(line::contact(runs()?, title)),
+            ViewName::Shape => panels.push(shape::shape(runs()?, title)),
+            ViewName::Map => panels.extend(map::maps(
+                data.sweep
+                    .as_ref()
+                    .context("the sweep was not computed for the map")?,
+                title,
+            )),
+        }
+    }
+    if panels.len() > 1 {
+        for (i, panel) in panels.iter_mut().enumerate() {
+            panel.title = format!("({}) {}", char::from(b'a' + (i % 26) as u8), panel.title);
+        }
+    }
+    Ok(panels)
+}
+
+/// The panels a figure of these views has: one a view, and the map one per layer when its sweep has more than
+/// [`map::LAYERS_PER_PANEL`] layers.
+pub fn panel_count(scenario: &Scenario, views: &[ViewName]) -> usize {
+    let layers = layer_labels(scenario, UnitPrefix::None).len();
     views
         .iter()
-        .enumerate()
-        .map(|(i, &view)| {
-            let level = data
-                .runs
-                .as_ref()
-                .is_none_or(|runs| runs.main.track_is_level());
-            let mut title = view_title(view, scenario, level);
-            if views.len() > 1 {
-                title = format!("({}) {title}", char::from(b'a' + i as u8));
-            }
-            let runs = || {
-                data.runs
-                    .as_ref()
-                    .context("the runs were not computed for this view")
-            };
-            Ok(match view {
-                ViewName::Deflection => line::deflection(runs()?, title),
-                ViewName::Trajectory => line::trajectory(runs()?, title),
-                ViewName::Contact => line::contact(runs()?, title),
-                ViewName::Shape => shape::shape(runs()?, title),
-                ViewName::Map => map::map(
-                    data.sweep
-                        .as_ref()
-                        .context("the sweep was not computed for the map")?,
-                    title,
-                ),
-            })
+        .map(|&view| match view {
+            ViewName::Map if layers > map::LAYERS_PER_PANEL => layers,
+            _ => 1,
         })
-        .collect()
+        .sum()
+}
+
+/// The columns the panels are laid out in: two for a map drawn alone as small multiples, else one (stacked).
+fn columns(scenario: &Scenario, views: &[ViewName]) -> usize {
+    match (views, panel_count(scenario, views)) {
+        ([ViewName::Map], count) if count > 1 => 2,
+        _ => 1,
+    }
+}
+
+/// The rows of panels a figure of these views has: what its default height is counted in.
+pub fn panel_rows(scenario: &Scenario, views: &[ViewName]) -> u32 {
+    panel_count(scenario, views).div_ceil(columns(scenario, views)) as u32
 }
 
 /// The figure's title: what the preset says it shows, with its name; a note when a run stopped at a bound.
@@ -273,13 +299,20 @@ pub fn render(
     Ok(render_panels(
         &figure_title(scenario, data),
         &panels,
+        columns(scenario, views),
         width,
         height,
     ))
 }
 
-/// Panels stacked under a title, as an SVG document of `width` × `height` px.
-pub fn render_panels(title: &str, panels: &[Panel], width: u32, height: u32) -> String {
+/// Panels under a title in rows of `columns`, as an SVG document of `width` × `height` px.
+pub fn render_panels(
+    title: &str,
+    panels: &[Panel],
+    columns: usize,
+    width: u32,
+    height: u32,
+) -> String {
     let (width, height) = (f64::from(width), f64::from(height));
     let mut svg = Svg::new(width, height);
     // The title in as many lines as it needs.
@@ -297,13 +330,22 @@ pub fn render_panels(title: &str, panels: &[Panel], width: u32, height: u32) -> 
         );
     }
     let title_height = TITLE_HEIGHT + (title_lines.len().max(1) - 1) as f64 * TITLE_LINE;
-    let panel_height = (height - title_height) / panels.len().max(1) as f64;
+    let columns = columns.max(1);
+    let rows = panels.len().div_ceil(columns).max(1);
+    let (panel_width, panel_height) = (
+        width / columns as f64,
+        (height - title_height) / rows as f64,
+    );
     for (i, panel) in panels.iter().enumerate() {
+        let (row, column) = (i / columns, i % columns);
         svg.open("panel");
         panel.draw(
             &mut svg,
-            (0.0, title_height + i as f64 * panel_height),
-            (width, panel_height),
+            (
+                column as f64 * panel_width,
+                title_height + row as f64 * panel_height,
+            ),
+            (panel_width, panel_height),
             &format!("plot-area-{}", i + 1),
         );
         svg.close();
