@@ -111,11 +111,8 @@ impl Axis {
 /// halfway to the one after (halfway in the logarithm on a logarithmic axis), the ends as far out as the neighbouring
 /// half-step, so that the cells of a map meet on either spacing; a lone value is given ± 5 % of it (± 0.5 around 0).
 pub fn bands(values: &[f64], log: bool) -> Vec<(f64, f64)> {
-    let (to, from): (fn(f64) -> f64, fn(f64) -> f64) = if log {
-        (f64::ln, f64::exp)
-    } else {
-        (|v| v, |v| v)
-    };
+    let to = |v: f64| if log { v.ln() } else { v };
+    let from = |t: f64| if log { t.exp() } else { t };
     let t: Vec<f64> = values.iter().map(|&v| to(v)).collect();
     let n = t.len();
     match n {

@@ -18,12 +18,15 @@ enum Field {
     ContactForce,
 }
 
+/// A wheel's extreme in its summary, and its unit (SI).
+type SummaryMax = (fn(&WheelSummary) -> Option<f64>, &'static str);
+
 /// One quantity a chart draws: its name, which samples, and the summary's extreme of it the legend states (SI
 /// units), if any.
 struct Quantity {
     name: &'static str,
     field: Field,
-    summary_max: Option<(fn(&WheelSummary) -> Option<f64>, &'static str)>,
+    summary_max: Option<SummaryMax>,
 }
 
 const X_TITLE: &str = "position of the oscillator x/L";

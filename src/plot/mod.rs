@@ -359,8 +359,10 @@ mod tests {
 
     #[test]
     fn a_title_states_what_ran_and_leaves_the_swept_keys_open() {
-        let mut scenario = Scenario::default();
-        scenario.name = "fig05".to_string();
+        let mut scenario = Scenario {
+            name: "fig05".to_string(),
+            ..Scenario::default()
+        };
         scenario.oscillator.speed_kmh = 300.0;
         scenario.contact.law = ContactLaw::Hertz;
         scenario.track.profile = TrackProfile::File;
