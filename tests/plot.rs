@@ -10,6 +10,7 @@ use std::process::Command;
 use beamsep::plot::{self, default_views};
 use beamsep::presets;
 use beamsep::view_section::{View, ViewName};
+use beamsep_core::present::number::quantity;
 use beamsep_core::scenario::Scenario;
 
 /// A built-in preset (its scenario and view settings), edited by `sets`.
@@ -519,4 +520,383 @@ fn a_saved_sweep_refuses_what_it_cannot_draw_with_the_reason() {
             "{args:?} wrote a file"
         );
     }
+}
+
+fn legend_labels<'a>(node: &roxmltree::Node<'a, 'a>) -> Vec<&'a str> {
+    node.descendants()
+        .filter(|n| n.has_tag_name("text") && n.attribute("class") == Some("legend-label"))
+        .filter_map(|n| n.text())
+        .collect()
+}
+
+/// The contact legend states each run's peak as its summary has it (the dense output's extreme, which the events
+/// and `beamsep run` report), not the largest of the samples drawn.
+#[test]
+fn the_contact_legend_states_the_summarys_peak() {
+    let bump = scenario("track-bump", &[]);
+    let data = plot::compute(&bump.0, &bump.1, &[ViewName::Contact]).unwrap();
+    let text = plot::render(&bump.0, &[ViewName::Contact], &data, 800, 440).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let labels = legend_labels(&doc.root());
+    let runs = data.runs.as_ref().unwrap();
+    let (law, compare) = runs.compare.as_ref().expect("track-bump compares two laws");
+    for (run, name) in [
+        (
+            &runs.main,
+            format!("contact force, {}", runs.main_law.name()),
+        ),
+        (
+            compare,
+            format!("contact force, {} (comparison)", law.name()),
+        ),
+    ] {
+        let peak = quantity(run.summary.max_contact_force, "N");
+        let expected = format!("{name}, max {peak}");
+        assert!(
+            labels.contains(&expected.as_str()),
+            "{expected} in {labels:?}"
+        );
+    }
+    // The samples miss the peak: the legend would read otherwise if it took their largest.
+    let sampled = runs
+        .main
+        .series
+        .contact_force
+        .iter()
+        .fold(0.0, |m: f64, &f| m.max(f));
+    assert_ne!(
+        quantity(sampled, "N"),
+        quantity(runs.main.summary.max_contact_force, "N")
+    );
+}
+
+/// A train's charts draw each wheel against its own x/L and shade each wheel's flights apart, both named by wheel:
+/// no band of the lead wheel lies where only the rear one flies.
+#[test]
+fn a_trains_charts_draw_and_shade_each_wheel_apart() {
+    let two = scenario("two-axle", &[("view.compare", "false")]);
+    let views = [ViewName::Trajectory, ViewName::Contact];
+    let data = plot::compute(&two.0, &two.1, &views).unwrap();
+    let text = plot::render(&two.0, &views, &data, 800, 880).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let run = &data.runs.as_ref().unwrap().main;
+    let panels = with_class(&doc, "g", "panel");
+    assert_eq!(panels.len(), 2);
+    for ((panel, frame), curves) in panels.iter().zip(frames(&doc)).zip([
+        &["u unsprung mass", "w beam under it"][..],
+        &["contact force"][..],
+    ]) {
+        let labels = legend_labels(panel);
+        for wheel in 1..=2 {
+            for curve in curves {
+                let name = format!("{curve}, wheel {wheel}, plastic");
+                assert!(
+                    labels.iter().any(|l| l.starts_with(&name)),
+                    "{name} in {labels:?}"
+                );
+            }
+        }
+        let series = panel
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("series"))
+            .count();
+        assert_eq!(series, 2 * curves.len());
+        let bands: Vec<_> = panel
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("flights"))
+            .collect();
+        assert_eq!(bands.len(), 2, "a group of flights per wheel");
+        let (left, _, right, _) = frame;
+        for (wheel, group) in bands.iter().enumerate() {
+            let flights: Vec<_> = run
+                .separations
+                .iter()
+                .filter(|s| s.wheel == wheel)
+                .collect();
+            let label = format!(
+                "in flight, wheel {}, plastic ({} interval{})",
+                wheel + 1,
+                flights.len(),
+                if flights.len() == 1 { "" } else { "s" }
+            );
+            assert!(labels.contains(&label.as_str()), "{label} in {labels:?}");
+            let rects: Vec<_> = group
+                .children()
+                .filter(|n| n.has_tag_name("rect"))
+                .collect();
+            assert_eq!(rects.len(), flights.len());
+            for (rect, flight) in rects.iter().zip(flights) {
+                let expected = left + flight.xi_start * (right - left);
+                assert!((number(rect, "x") - expected).abs() <= 0.15);
+            }
+        }
+    }
+}
+
+/// On a track profile the trajectory's curve is the running surface w + r, named so, and the profile r(x) is drawn
+/// under it: track-bump's 5 mm crest at midspan is the trace's highest point.
+#[test]
+fn on_a_track_profile_the_trajectory_names_the_running_surface_and_draws_r() {
+    let bump = scenario("track-bump", &[("view.compare", "false")]);
+    let text = svg(&bump, &[ViewName::Trajectory]);
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let labels = legend_labels(&doc.root());
+    assert!(
+        labels.contains(&"w + r running surface under it, plastic"),
+        "{labels:?}"
+    );
+    assert!(labels.contains(&"track r(x)"), "{labels:?}");
+    assert!(
+        !labels.iter().any(|l| l.starts_with("w beam")),
+        "{labels:?}"
+    );
+    let title = with_class(&doc, "text", "panel-title")[0].text();
+    assert_eq!(
+        title,
+        Some("Unsprung mass u and the running surface w + r under it")
+    );
+    let track = with_class(&doc, "g", "series")
+        .into_iter()
+        .find(|g| {
+            g.children()
+                .any(|n| n.has_tag_name("title") && n.text() == Some("track r(x)"))
+        })
+        .expect("the profile is drawn");
+    let points: Vec<(f64, f64)> = track
+        .descendants()
+        .find(|n| n.has_tag_name("polyline"))
+        .and_then(|p| p.attribute("points"))
+        .expect("a polyline")
+        .split(' ')
+        .map(|p| {
+            let (x, y) = p.split_once(',').unwrap();
+            (x.parse().unwrap(), y.parse().unwrap())
+        })
+        .collect();
+    let crest = points
+        .iter()
+        .copied()
+        .fold((0.0, f64::INFINITY), |a, p| if p.1 < a.1 { p } else { a });
+    let (left, _, right, _) = frames(&doc)[0];
+    assert!(
+        (crest.0 - (left + right) / 2.0).abs() < 2.0,
+        "crest at {crest:?}"
+    );
+    // 5 mm up from the level track: the crest's pixel is 5 tick units above the 0 tick.
+    let ticks: Vec<(f64, f64)> = check_ticks(&with_class(&doc, "text", "tick-y"), "y");
+    let per_mm = (ticks[1].1 - ticks[0].1) / (ticks[1].0 - ticks[0].0);
+    let zero = ticks[0].1 - ticks[0].0 * per_mm;
+    assert!(
+        ((crest.1 - zero) / per_mm - 5.0).abs() < 0.1,
+        "crest at {crest:?}"
+    );
+}
+
+/// A 2-D sweep over a log-spaced key (the stiffness, log by default) draws it on a logarithmic axis, its ticks at
+/// decades placed evenly, and each row of cells fills its band: the rows stack from the frame's bottom to its top,
+/// equally high. README's example, fewer runs.
+#[test]
+fn a_log_spaced_key_gets_a_log_axis_and_full_rows() {
+    let scratch = Scratch::new("plot", "log-map");
+    let output = beamsep(
+        &scratch,
+        &[
+            "plot",
+            "--view",
+            "sweep-map",
+            "--param",
+            "oscillator.speed_kmh",
+            "--steps",
+            "3",
+            "--param2",
+            "oscillator.stiffness",
+            "--from2",
+            "10000",
+            "--to2",
+            "1000000",
+            "--steps2",
+            "5",
+            "--field",
+            "summary.min_w_load",
+            "--output",
+            "min-w.svg",
+        ],
+    );
+    assert!(output.status.success(), "{output:?}");
+    let text = std::fs::read_to_string(scratch.path().join("min-w.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let (_, top, _, bottom) = frames(&doc)[0];
+    let ticks: Vec<(f64, f64)> = with_class(&doc, "text", "tick-y")
+        .iter()
+        .map(|t| (tick_value(t), number(t, "y")))
+        .collect();
+    // 10 to 1000 kN/m: the decades, a decade apart on the page as much as the next.
+    assert_eq!(
+        ticks.iter().map(|t| t.0).collect::<Vec<_>>(),
+        [10.0, 100.0, 1000.0]
+    );
+    let decade = ticks[0].1 - ticks[1].1;
+    assert!(
+        (ticks[1].1 - ticks[2].1 - decade).abs() <= 0.15,
+        "{ticks:?}"
+    );
+    // Five rows, each a fifth of the frame, meeting.
+    let mut rows: Vec<(f64, f64)> = with_class(&doc, "g", "layer")
+        .iter()
+        .flat_map(|g| g.children().filter(|n| n.has_tag_name("rect")))
+        .map(|r| (number(&r, "y"), number(&r, "height")))
+        .collect();
+    rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+    rows.dedup_by(|a, b| (a.0 - b.0).abs() < 0.5);
+    assert_eq!(rows.len(), 5, "{rows:?}");
+    let height = (bottom - top) / 5.0;
+    for (i, &(y, h)) in rows.iter().enumerate() {
+        assert!((h - height).abs() <= 0.3, "row {i}: {h} px, not {height}");
+        assert!(
+            (y - (top + i as f64 * height)).abs() <= 0.3,
+            "row {i} at {y}"
+        );
+    }
+    // Each row's middle is its stiffness: the bottom row's at 10 kN/m, the decade tick.
+    assert!((rows[4].0 + rows[4].1 / 2.0 - ticks[0].1).abs() <= 0.3);
+}
+
+/// The figure's title (its lines joined).
+fn figure_title(text: &str) -> String {
+    let doc = roxmltree::Document::parse(text).expect("the SVG is well-formed XML");
+    with_class(&doc, "text", "figure-title")
+        .iter()
+        .filter_map(|n| n.text())
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// A title states the scenario as it ran: an edit of the speed is the speed in the title (not the preset's 360 km/h
+/// with the edit after it), a sweep over the speed pins none, and --title replaces it. An unedited preset keeps its
+/// description.
+#[test]
+fn titles_state_what_ran() {
+    let scratch = Scratch::new("plot", "titles");
+    let title_of = |args: &[&str]| {
+        let output = beamsep(
+            &scratch,
+            &[args, &["--output", "t.svg", "--force"]].concat(),
+        );
+        assert!(output.status.success(), "{args:?}: {output:?}");
+        figure_title(&std::fs::read_to_string(scratch.path().join("t.svg")).unwrap())
+    };
+    let fig05 = presets::load("fig05").unwrap();
+    let preset = ["plot", "--preset", "fig05", "--view", "contact"];
+    assert_eq!(title_of(&preset), fig05.description);
+    let edited = title_of(&[&preset[..], &["--set", "oscillator.speed_kmh=260"]].concat());
+    assert!(
+        edited.contains("260 km/h") && !edited.contains("360"),
+        "{edited}"
+    );
+    assert!(edited.contains("plastic vs velocity-matching"), "{edited}");
+    let map = title_of(&[
+        "plot",
+        "--preset",
+        "fig05",
+        "--view",
+        "sweep-map",
+        "--steps",
+        "2",
+        "--param2",
+        "oscillator.stiffness",
+        "--steps2",
+        "2",
+    ]);
+    assert!(
+        !map.contains("km/h") && map.contains("speed swept"),
+        "{map}"
+    );
+    let given = title_of(&[&preset[..], &["--title", "My figure"]].concat());
+    assert_eq!(given, "My figure");
+}
+
+/// The explorer's `e` titles its SVG by what ran after edits (300 km/h, Hertz, a track profile), not by the preset's
+/// description of 360 km/h and plastic impact.
+#[test]
+fn the_explorers_export_titles_what_ran() {
+    use beamsep::export::{Shown, export};
+    use beamsep_core::simulation::{RunOptions, simulate};
+    let shown_title = |scenario: &Scenario| {
+        let options = RunOptions {
+            samples: 201,
+            ..RunOptions::default()
+        };
+        let run = simulate(scenario, &options).expect("the run succeeds");
+        let files = export(Shown {
+            scenario,
+            view: ViewName::Contact,
+            run: Some((scenario, &run, scenario.contact.law)),
+            compare: None,
+            sweep: None,
+            frame: String::new(),
+        })
+        .files;
+        let svg = files.iter().find(|f| f.suffix == ".svg").expect("an SVG");
+        figure_title(std::str::from_utf8(&svg.contents).unwrap())
+    };
+    let (fig05, _) = scenario("fig05", &[]);
+    assert_eq!(shown_title(&fig05), fig05.description);
+    let (edited, _) = scenario(
+        "fig05",
+        &[
+            ("oscillator.speed_kmh", "300"),
+            ("contact.law", "hertz"),
+            ("track.profile", "bump"),
+        ],
+    );
+    let title = shown_title(&edited);
+    assert!(title.starts_with("fig05: "), "{title}");
+    for fact in ["300 km/h", "hertz", "bump track"] {
+        assert!(title.contains(fact), "{fact} in {title}");
+    }
+    assert!(
+        !title.contains("360") && !title.contains("plastic"),
+        "{title}"
+    );
+}
+
+/// A map of more than two layers (fig10's four mass ratios) is drawn as small multiples, as the paper draws it: a
+/// panel per layer in two columns, each titled and keyed with its layer alone and holding that layer's flights.
+#[test]
+fn a_map_of_four_layers_is_a_panel_per_layer() {
+    let fig10 = scenario("fig10", &[("sweep.steps", "3")]);
+    let views = [ViewName::Map];
+    assert_eq!(plot::panel_rows(&fig10.0, &views), 2);
+    let data = plot::compute(&fig10.0, &fig10.1, &views).unwrap();
+    let text = plot::render(&fig10.0, &views, &data, 800, 880).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let panels = with_class(&doc, "g", "panel");
+    let labels = ["m_u/m_s 0.4", "m_u/m_s 0.75", "m_u/m_s 1.33", "m_u/m_s 2.5"];
+    assert_eq!(panels.len(), labels.len());
+    let sweep = data.sweep.as_ref().unwrap();
+    let frames = frames(&doc);
+    for (i, ((panel, label), layer)) in panels.iter().zip(labels).zip(&sweep.layers).enumerate() {
+        assert_eq!(legend_labels(panel), [label]);
+        let title = panel
+            .descendants()
+            .find(|n| n.attribute("class") == Some("panel-title"))
+            .and_then(|n| n.text())
+            .unwrap();
+        let letter = char::from(b'a' + i as u8);
+        assert_eq!(title, format!("({letter}) {label}"));
+        let groups: Vec<_> = panel
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("layer"))
+            .collect();
+        assert_eq!(groups.len(), 1);
+        let bars = groups[0]
+            .children()
+            .filter(|n| n.has_tag_name("rect"))
+            .count();
+        let flights: usize = layer.runs.iter().map(|r| r.separations.len()).sum();
+        assert_eq!(bars, flights, "{label}");
+    }
+    // Two columns: the second panel beside the first, the third under it.
+    assert!(frames[1].0 > frames[0].2 && (frames[1].1 - frames[0].1).abs() < 0.5);
+    assert!(frames[2].1 > frames[0].3 && (frames[2].0 - frames[0].0).abs() < 0.5);
 }

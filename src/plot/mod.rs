@@ -12,7 +12,8 @@ pub mod svg;
 
 use anyhow::Context;
 
-use beamsep_core::scenario::{ContactLaw, Scenario};
+use beamsep_core::present::number::plain;
+use beamsep_core::scenario::{ContactLaw, Scenario, TrackProfile};
 
 use crate::view_section::{View, ViewName};
 use beamsep_core::simulation::{Run, RunOptions, simulate};
@@ -142,11 +143,14 @@ pub fn compute(scenario: &Scenario, view: &View, views: &[ViewName]) -> anyhow::
     Ok(FigureData { runs, sweep })
 }
 
-/// A view's panel title.
-fn view_title(view: ViewName, scenario: &Scenario) -> String {
+/// A view's panel title; `level` says whether the track is level (else the trajectory's w is the surface w + r).
+fn view_title(view: ViewName, scenario: &Scenario, level: bool) -> String {
     match view {
         ViewName::Deflection => "Beam deflection under the oscillator".to_string(),
-        ViewName::Trajectory => "Unsprung mass u and the beam w under it".to_string(),
+        ViewName::Trajectory if level => "Unsprung mass u and the beam w under it".to_string(),
+        ViewName::Trajectory => {
+            "Unsprung mass u and the running surface w + r under it".to_string()
+        }
         ViewName::Contact => "Contact force".to_string(),
         ViewName::Map => format!(
             "Separation regions: {} against x/L",
@@ -156,39 +160,69 @@ fn view_title(view: ViewName, scenario: &Scenario) -> String {
     }
 }
 
-/// The panels of the figure, from data computed for these views.
+/// The panels of the figure, from data computed for these views, lettered (a), (b), … when there are several.
 fn panels(
     scenario: &Scenario,
     views: &[ViewName],
     data: &FigureData,
 ) -> anyhow::Result<Vec<Panel>> {
+    let level = data
+        .runs
+        .as_ref()
+        .is_none_or(|runs| runs.main.track_is_level());
+    let runs = || {
+        data.runs
+            .as_ref()
+            .context("the runs were not computed for this view")
+    };
+    let mut panels = Vec::new();
+    for &view in views {
+        let title = view_title(view, scenario, level);
+        match view {
+            ViewName::Deflection => panels.push(line::deflection(runs()?, title)),
+            ViewName::Trajectory => panels.push(line::trajectory(runs()?, title)),
+            ViewName::Contact => panels.push(line::contact(runs()?, title)),
+            ViewName::Shape => panels.push(shape::shape(runs()?, title)),
+            ViewName::Map => panels.extend(map::maps(
+                data.sweep
+                    .as_ref()
+                    .context("the sweep was not computed for the map")?,
+                title,
+            )),
+        }
+    }
+    if panels.len() > 1 {
+        for (i, panel) in panels.iter_mut().enumerate() {
+            panel.title = format!("({}) {}", char::from(b'a' + (i % 26) as u8), panel.title);
+        }
+    }
+    Ok(panels)
+}
+
+/// The panels a figure of these views has: one a view, and the map one per layer when its sweep has more than
+/// [`map::LAYERS_PER_PANEL`] layers.
+pub fn panel_count(scenario: &Scenario, views: &[ViewName]) -> usize {
+    let layers = layer_labels(scenario, UnitPrefix::None).len();
     views
         .iter()
-        .enumerate()
-        .map(|(i, &view)| {
-            let mut title = view_title(view, scenario);
-            if views.len() > 1 {
-                title = format!("({}) {title}", char::from(b'a' + i as u8));
-            }
-            let runs = || {
-                data.runs
-                    .as_ref()
-                    .context("the runs were not computed for this view")
-            };
-            Ok(match view {
-                ViewName::Deflection => line::deflection(runs()?, title),
-                ViewName::Trajectory => line::trajectory(runs()?, title),
-                ViewName::Contact => line::contact(runs()?, title),
-                ViewName::Shape => shape::shape(runs()?, title),
-                ViewName::Map => map::map(
-                    data.sweep
-                        .as_ref()
-                        .context("the sweep was not computed for the map")?,
-                    title,
-                ),
-            })
+        .map(|&view| match view {
+            ViewName::Map if layers > map::LAYERS_PER_PANEL => layers,
+            _ => 1,
         })
-        .collect()
+        .sum()
+}
+
+/// The columns the panels are laid out in: two for a map drawn alone as small multiples, else one (stacked).
+fn columns(scenario: &Scenario, views: &[ViewName]) -> usize {
+    match (views, panel_count(scenario, views)) {
+        ([ViewName::Map], count) if count > 1 => 2,
+        _ => 1,
+    }
+}
+
+/// The rows of panels a figure of these views has: what its default height is counted in.
+pub fn panel_rows(scenario: &Scenario, views: &[ViewName]) -> u32 {
+    panel_count(scenario, views).div_ceil(columns(scenario, views)) as u32
 }
 
 /// The figure's title: what the preset says it shows, with its name; a note when a run stopped at a bound.
@@ -202,6 +236,40 @@ fn figure_title(scenario: &Scenario, data: &FigureData) -> String {
         title.push_str(" (the run stopped at a bound before the exit)");
     }
     title
+}
+
+/// The scenario as it ran, for a figure's title when the preset's description no longer holds (after edits, or for
+/// a sweep over a key the description pins): its name, the beam, the speed and the contact law unless swept, the
+/// comparison law, the track profile, and the keys `swept` (each said to be swept, none pinned to one value).
+pub fn scenario_title(scenario: &Scenario, swept: &[&str], compare: Option<ContactLaw>) -> String {
+    let mut parts = vec![format!(
+        "{} beam {} m",
+        scenario.beam.supports,
+        plain(scenario.beam.length)
+    )];
+    if !swept.contains(&"oscillator.speed_kmh") {
+        parts.push(format!("{} km/h", plain(scenario.oscillator.speed_kmh)));
+    }
+    if !swept.contains(&"contact.law") {
+        let law = scenario.contact.law;
+        parts.push(match compare.filter(|&other| other != law) {
+            Some(other) => format!("{law} vs {other}"),
+            None => law.to_string(),
+        });
+    }
+    match scenario.track.profile {
+        TrackProfile::None => {}
+        TrackProfile::File => parts.push(format!("track {}", scenario.track.file)),
+        profile => parts.push(format!("{profile} track")),
+    }
+    for key in swept {
+        parts.push(format!("{} swept", label_of(key)));
+    }
+    let facts = parts.join(", ");
+    match scenario.name.as_str() {
+        "" => facts,
+        name => format!("{name}: {facts}"),
+    }
 }
 
 /// Words in lines of at most `width` characters (a longer word has a line of its own).
@@ -231,13 +299,20 @@ pub fn render(
     Ok(render_panels(
         &figure_title(scenario, data),
         &panels,
+        columns(scenario, views),
         width,
         height,
     ))
 }
 
-/// Panels stacked under a title, as an SVG document of `width` × `height` px.
-pub fn render_panels(title: &str, panels: &[Panel], width: u32, height: u32) -> String {
+/// Panels under a title in rows of `columns`, as an SVG document of `width` × `height` px.
+pub fn render_panels(
+    title: &str,
+    panels: &[Panel],
+    columns: usize,
+    width: u32,
+    height: u32,
+) -> String {
     let (width, height) = (f64::from(width), f64::from(height));
     let mut svg = Svg::new(width, height);
     // The title in as many lines as it needs.
@@ -255,13 +330,22 @@ pub fn render_panels(title: &str, panels: &[Panel], width: u32, height: u32) -> 
         );
     }
     let title_height = TITLE_HEIGHT + (title_lines.len().max(1) - 1) as f64 * TITLE_LINE;
-    let panel_height = (height - title_height) / panels.len().max(1) as f64;
+    let columns = columns.max(1);
+    let rows = panels.len().div_ceil(columns).max(1);
+    let (panel_width, panel_height) = (
+        width / columns as f64,
+        (height - title_height) / rows as f64,
+    );
     for (i, panel) in panels.iter().enumerate() {
+        let (row, column) = (i / columns, i % columns);
         svg.open("panel");
         panel.draw(
             &mut svg,
-            (0.0, title_height + i as f64 * panel_height),
-            (width, panel_height),
+            (
+                column as f64 * panel_width,
+                title_height + row as f64 * panel_height,
+            ),
+            (panel_width, panel_height),
             &format!("plot-area-{}", i + 1),
         );
         svg.close();
@@ -272,6 +356,28 @@ pub fn render_panels(title: &str, panels: &[Panel], width: u32, height: u32) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_title_states_what_ran_and_leaves_the_swept_keys_open() {
+        let mut scenario = Scenario {
+            name: "fig05".to_string(),
+            ..Scenario::default()
+        };
+        scenario.oscillator.speed_kmh = 300.0;
+        scenario.contact.law = ContactLaw::Hertz;
+        scenario.track.profile = TrackProfile::File;
+        scenario.track.file = "rails.csv".to_string();
+        let title = scenario_title(&scenario, &[], Some(ContactLaw::VelocityMatching));
+        assert!(title.starts_with("fig05: "), "{title}");
+        for fact in ["300 km/h", "hertz vs velocity-matching", "track rails.csv"] {
+            assert!(title.contains(fact), "{fact} in {title}");
+        }
+        let swept = scenario_title(&scenario, &["oscillator.speed_kmh"], None);
+        assert!(
+            !swept.contains("km/h") && swept.contains("speed swept"),
+            "{swept}"
+        );
+    }
 
     #[test]
     fn long_titles_wrap_at_words() {
