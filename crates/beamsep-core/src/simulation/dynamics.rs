@@ -528,6 +528,18 @@ impl<'m> Dynamics<'m> {
         &self.psi[k * n..(k + 1) * n]
     }
 
+    /// x/L of wheel k at t: clamped to the beam while it is on it, else where it is on the ground (below 0 before its
+    /// entry, above 1 after its exit).
+    pub(super) fn wheel_xi(&self, k: usize, t: f64) -> f64 {
+        let m = self.model;
+        let x = m.wheel_travel(k, t);
+        let x = match self.places[k] {
+            Place::OnBeam => x.clamp(0.0, m.length),
+            _ => x,
+        };
+        x / m.length
+    }
+
     /// Whether wheel k is held by a rigid contact on the surface under it, the beam's (u = w + r) or a slab's
     /// (u = r), so that its u slots are not integrated.
     pub(super) fn rigidly_held(&self, k: usize) -> bool {

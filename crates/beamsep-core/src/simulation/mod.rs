@@ -8,18 +8,34 @@
 //!
 //! - [`run`]: what a run returns ([`Run`], [`Series`], [`Summary`], [`Event`], [`Interval`], [`Integrator`]);
 //! - [`dynamics`]: the equations of motion of each phase ([`Model`], the contact force in closed form);
-//! - [`event_loop`]: the loop that steps, locates events, switches phases and samples the series.
+//! - [`policy`]: which stepper `solver.method` (and `auto`) takes, the caps on its step, and the closed-form flight's
+//!   choice;
+//! - [`event_loop`]: the phase loop that steps, hands each event and transition over, and assembles the summary;
+//! - [`event_functions`]: each wheel's event function and the location of the first event in a step;
+//! - [`transition`]: the events due at an instant, separations, entries and exits, and the flight intervals;
+//! - [`landing`]: a landing's impulses by the contact law, with the other wheels held (the K×K solve);
+//! - [`record`]: the series and the modal snapshots at uniform instants;
+//! - [`extremes`]: the summary's extremes, refined on the dense output;
+//! - [`deck`]: the deck quantities: midspan deflection and filtered acceleration, the beam-wide maxima, the DAF;
+//! - [`flight`]: the rigid laws' flight in closed form; [`modal_adapter`]: the model seen by the exact modal stepper.
 
 use std::sync::atomic::AtomicBool;
 
 use crate::integrate::IntegratorError;
 use crate::scenario::{Scenario, ScenarioError};
 
+mod deck;
 mod dynamics;
+mod event_functions;
 mod event_loop;
+mod extremes;
 mod flight;
+mod landing;
 mod modal_adapter;
+mod policy;
+mod record;
 mod run;
+mod transition;
 
 pub use dynamics::Model;
 pub use run::{
@@ -187,6 +203,28 @@ mod tests {
             assert_eq!(
                 chain(&run),
                 format!("the integrator failed at x/L = 0.0000: {said}")
+            );
+        }
+    }
+
+    #[test]
+    fn more_samples_than_the_maximum_are_refused() {
+        for (samples, modal_samples, what) in [
+            (MAX_SAMPLES + 1, 0, "samples"),
+            (10, MAX_SAMPLES + 1, "modal_samples"),
+        ] {
+            let options = RunOptions {
+                samples,
+                modal_samples,
+                ..RunOptions::default()
+            };
+            let error = simulate(&Scenario::default(), &options).unwrap_err();
+            assert_eq!(
+                error.to_string(),
+                format!(
+                    "{what} = {}: at most 1000000 samples a run",
+                    MAX_SAMPLES + 1
+                )
             );
         }
     }

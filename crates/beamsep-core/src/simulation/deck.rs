@@ -1,0 +1,156 @@
+//! The deck quantities of a run: the deflection and the filtered acceleration at the beam's output point (the series'
+//! `w_midspan` and `a_midspan`), the beam-wide maxima looked for at the series samples, and the static deflection of
+//! the dynamic amplification factor (docs/model.md "Deck acceleration", "Where the maxima are").
+
+use nalgebra::DVector;
+
+use super::dynamics::{Dynamics, Layout, Model, Place};
+use super::policy::highest_omega;
+use super::run::Summary;
+use crate::beam::{Basis, ModalBasis};
+use crate::design::{self, BeamGrid, DeckAcceleration};
+use crate::scenario::Scenario;
+
+/// The deck quantities and the state they keep over a run.
+pub(super) struct Deck {
+    layout: Layout,
+    /// ψₙ at the beam's output point, where the series' `w_midspan` and `a_midspan` are taken.
+    psi_midspan: Vec<f64>,
+    /// The deck acceleration filtered to the modes below the cut-off (docs/model.md, "Deck acceleration").
+    filter: DeckAcceleration,
+    /// Scratch: each wheel's position (m) and the force it presses the beam with (N), 0 off the beam, for `filter`.
+    positions: Vec<f64>,
+    forces: Vec<f64>,
+    /// The search grid of the beam-wide deflection maximum, made at the first sample that needs it.
+    beam_grid: Option<BeamGrid>,
+    /// The largest |w| and filtered |a| over the whole beam at the series samples (m, m/s²).
+    beam_w_max: f64,
+    beam_a_max: f64,
+    /// The largest static midspan deflection as the train crawls over the beam (m), the DAF's denominator.
+    static_w_midspan: f64,
+}
+
+impl Deck {
+    /// The deck quantities of the model; a warning into `warnings` if the modes do not reach the acceleration's
+    /// cut-off.
+    pub(super) fn new(model: &Model, scenario: &Scenario, warnings: &mut Vec<String>) -> Deck {
+        let layout = model.layout();
+        let mut psi_midspan = vec![0.0; layout.n];
+        model
+            .modes
+            .values(model.modes.output_point(), &mut psi_midspan);
+        let omega_max = highest_omega(model);
+        let b = &scenario.beam;
+        let cutoff = design::acceleration_cutoff(b.accel_cutoff, &model.modes);
+        let filter =
+            DeckAcceleration::new(&model.modes, cutoff, b.damping_ratio, b.mass_per_length);
+        if !filter.covers_cutoff() {
+            let needed = design::modes_reaching_cutoff(&model.modes, cutoff).map_or_else(
+                || format!("not even {} modes reach it", crate::schema::MAX_MODES),
+                |n| format!("beam.modes = {n} reaches it"),
+            );
+            warnings.push(format!(
+                "beam.modes = {} reaches only {:.1} Hz, below the deck-acceleration cut-off {cutoff:.1} Hz: the \
+                 filtered acceleration a_midspan sums every mode and may still change with more modes; {needed}",
+                layout.n,
+                omega_max / (2.0 * std::f64::consts::PI),
+            ));
+        }
+        Deck {
+            layout,
+            psi_midspan,
+            filter,
+            positions: vec![0.0; layout.wheels],
+            forces: vec![0.0; layout.wheels],
+            beam_grid: None,
+            beam_w_max: 0.0,
+            beam_a_max: 0.0,
+            static_w_midspan: design::static_deflection_of_train(
+                &model.modes,
+                model.static_load(),
+                &scenario.train.offsets,
+            ),
+        }
+    }
+
+    /// The deflection at the beam's output point (m) of a state: the series' `w_midspan`.
+    pub(super) fn midspan_deflection(&self, y: &DVector<f64>) -> f64 {
+        let l = self.layout;
+        (0..l.n).map(|i| self.psi_midspan[i] * y[l.q(i)]).sum()
+    }
+
+    /// The filtered midspan acceleration (m/s²) at a state whose values `dynamics` holds; fills `positions` and
+    /// `forces` with the wheels' positions and the forces they press the beam with (0 off the beam or in flight).
+    pub(super) fn acceleration(&mut self, dynamics: &Dynamics, t: f64, y: &DVector<f64>) -> f64 {
+        self.fill_loads(dynamics, t);
+        let n = self.layout.n;
+        self.filter
+            .at_output_point(&y.as_slice()[..2 * n], &self.positions, &self.forces)
+    }
+
+    /// [`Deck::acceleration`] just after `dynamics` was evaluated at (t, y): the shapes at the wheels on the beam are
+    /// the ones that evaluation took at the same positions, not evaluated again.
+    pub(super) fn fresh_acceleration(
+        &mut self,
+        dynamics: &Dynamics,
+        t: f64,
+        y: &DVector<f64>,
+    ) -> f64 {
+        self.fill_loads(dynamics, t);
+        let n = self.layout.n;
+        self.filter.at_output_point_with(
+            &y.as_slice()[..2 * n],
+            &self.positions,
+            &self.forces,
+            |k| (dynamics.places[k] == Place::OnBeam).then(|| dynamics.psi(k)),
+        )
+    }
+
+    /// The wheels' positions and the forces they press the beam with, into `positions` and `forces`.
+    fn fill_loads(&mut self, dynamics: &Dynamics, t: f64) {
+        let model = dynamics.model;
+        for k in 0..self.layout.wheels {
+            let on_beam = dynamics.places[k] == Place::OnBeam;
+            self.positions[k] = model.wheel_travel(k, t).clamp(0.0, model.length);
+            self.forces[k] = if on_beam {
+                dynamics.values[k].force
+            } else {
+                0.0
+            };
+        }
+    }
+
+    /// Looks for the beam-wide maxima at a series sample whose deck acceleration was just taken
+    /// ([`Deck::fresh_acceleration`]: its modal accelerations are the ones searched), with modal coordinates `q`. The
+    /// summary takes the larger of each beam-wide maximum and its midspan extreme ([`Deck::summarize`]), so a sample
+    /// whose bound stays under both running values (`w_midspan` and `a_midspan`, the midspan extremes so far) cannot
+    /// change it and is not searched.
+    pub(super) fn observe_beam(
+        &mut self,
+        modes: &Basis,
+        q: &[f64],
+        w_midspan: f64,
+        a_midspan: f64,
+    ) {
+        let a_floor = self.beam_a_max.max(a_midspan);
+        if let Some((_, a_beam)) = self.filter.last_max_over_beam(a_floor) {
+            self.beam_a_max = self.beam_a_max.max(a_beam);
+        }
+        let grid = self.beam_grid.get_or_insert_with(|| BeamGrid::new(modes));
+        if !grid.below(q, self.beam_w_max.max(w_midspan)) {
+            let (_, w_beam) = grid.max(q);
+            self.beam_w_max = self.beam_w_max.max(w_beam);
+        }
+    }
+
+    /// The summary's deck quantities, after its midspan extremes are in it: the beam-wide maxima, the cut-off, the
+    /// static deflection and the dynamic amplification.
+    pub(super) fn summarize(&self, summary: &mut Summary) {
+        summary.max_abs_w_beam = self.beam_w_max.max(summary.max_abs_w_midspan);
+        summary.max_abs_a_beam = self.beam_a_max.max(summary.max_abs_a_midspan);
+        summary.accel_cutoff = self.filter.cutoff_hz();
+        summary.static_w_midspan = self.static_w_midspan;
+        summary.dynamic_amplification =
+            design::dynamic_amplification(summary.max_abs_w_midspan, summary.static_w_midspan);
+    }
+}
