@@ -4,7 +4,8 @@
 
 use nalgebra::DVector;
 
-use super::dynamics::{Dynamics, Layout, Model, Place};
+use super::dynamics::{Dynamics, Place};
+use super::model::{Layout, Model};
 use super::policy::highest_omega;
 use super::run::Summary;
 use crate::beam::{Basis, ModalBasis};

@@ -10,11 +10,12 @@ use std::time::Instant;
 use nalgebra::DVector;
 
 use super::deck::Deck;
-use super::dynamics::{Dynamics, Layout, Model, Phase, Place, PointValues};
+use super::dynamics::{Dynamics, Phase, Place, PointValues};
 use super::event_functions::EventFunctions;
 use super::extremes::Extremes;
 use super::flight::{FlightEnd, FlightStep, LandingFinder};
 use super::landing::ImpulseScratch;
+use super::model::{Layout, Model};
 use super::policy::{self, Stepping};
 use super::record::Recorder;
 use super::transition::Schedule;

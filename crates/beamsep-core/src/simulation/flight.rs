@@ -12,7 +12,7 @@
 
 use nalgebra::DVector;
 
-use super::dynamics::Model;
+use super::model::Model;
 use crate::beam::ModalBasis;
 use crate::integrate::DenseOutput;
 use crate::scenario::GRAVITY;
@@ -559,7 +559,8 @@ mod tests {
     use super::*;
     use crate::integrate::{Crossing, Dopri5, OdeSystem, Tolerances, find_crossing};
     use crate::scenario::{LoadModel, Scenario};
-    use crate::simulation::dynamics::{Dynamics, Layout, Phase};
+    use crate::simulation::dynamics::{Dynamics, Phase};
+    use crate::simulation::model::Layout;
 
     const TIGHT: Tolerances = Tolerances {
         rtol: 1e-12,

@@ -244,7 +244,8 @@ mod tests {
 
     use super::*;
     use crate::scenario::{GRAVITY, Scenario};
-    use crate::simulation::dynamics::{Model, Phase};
+    use crate::simulation::dynamics::Phase;
+    use crate::simulation::model::Model;
     use crate::simulation::{RunOptions, simulate};
 
     /// A plastic landing (Eq. 18): the impulse balances the unsprung mass's and the beam's modal momenta,

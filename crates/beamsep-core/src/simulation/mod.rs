@@ -7,7 +7,9 @@
 //! in flight, and with a Hertz contact, all of its block evolves.
 //!
 //! - [`run`]: what a run returns ([`Run`], [`Series`], [`Summary`], [`Event`], [`Interval`], [`Integrator`]);
-//! - [`dynamics`]: the equations of motion of each phase ([`Model`], the contact force in closed form);
+//! - [`model`]: the physical model built from a scenario ([`Model`]): kinematics, layout, the sums under a wheel;
+//! - [`dynamics`]: the equations of motion of each phase, the contact forces (one wheel in closed form, several by a
+//!   K×K solve);
 //! - [`policy`]: which stepper `solver.method` (and `auto`) takes, the caps on its step, and the closed-form flight's
 //!   choice;
 //! - [`event_loop`]: the phase loop that steps, hands each event and transition over, and assembles the summary;
@@ -32,12 +34,13 @@ mod extremes;
 mod flight;
 mod landing;
 mod modal_adapter;
+mod model;
 mod policy;
 mod record;
 mod run;
 mod transition;
 
-pub use dynamics::Model;
+pub use model::Model;
 pub use run::{
     Event, EventKind, Integrator, Interval, ModalSnapshots, Run, Series, Summary, WheelSeries,
     WheelSummary,

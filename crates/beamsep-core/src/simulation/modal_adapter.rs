@@ -16,7 +16,7 @@
 
 use nalgebra::DVector;
 
-use super::dynamics::Model;
+use super::model::Model;
 use crate::contact::Hertz;
 use crate::integrate::{Modal, ModalSystem, Tolerances};
 use crate::scenario::{GRAVITY, SolverMethod};

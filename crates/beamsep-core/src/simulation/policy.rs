@@ -2,8 +2,8 @@
 //! on its step, and whether the flights are solved in closed form (docs/model.md "Closed-form flight",
 //! docs/performance.md).
 
-use super::dynamics::Model;
 use super::modal_adapter::{self, ModalModel};
+use super::model::Model;
 use super::run::Integrator;
 use crate::integrate::{Dop853, Dopri5, Modal, Sdirk4, StiffModes, Tolerances};
 use crate::scenario::{Scenario, SolverMethod};

@@ -2,8 +2,9 @@
 
 use nalgebra::DVector;
 
-use super::dynamics::{Layout, Phase};
+use super::dynamics::Phase;
 use super::event_loop::Simulation;
+use super::model::Layout;
 use super::run::{ModalSnapshots, Series};
 use super::{RunOptions, uniform_time};
 use crate::integrate::DenseOutput;

@@ -4,9 +4,10 @@
 
 use nalgebra::DVector;
 
-use super::dynamics::{Model, Phase, Place};
+use super::dynamics::{Phase, Place};
 use super::event_functions::EventFunctions;
 use super::event_loop::Simulation;
+use super::model::Model;
 use super::run::{Event, EventKind, Interval};
 use crate::scenario::ContactLaw;
 
