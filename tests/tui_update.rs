@@ -1595,6 +1595,41 @@ fn f_folds_the_form_away_and_it_stays_folded() {
     assert!(!app.form_folded);
 }
 
+/// Folded, the form takes no keys: Enter and digits typed after `f` neither open an edit nor change the field that was
+/// selected; the chart has the focus, Tab keeps it there, and unfolding gives the form its keys back.
+#[test]
+fn a_folded_form_takes_no_keys() {
+    let mut app = app_with(Scenario::default());
+    start(&mut app);
+    select(&mut app, "oscillator.speed_kmh");
+    press(&mut app, KeyCode::Char('f'));
+    for code in [
+        KeyCode::Enter,
+        KeyCode::Char('1'),
+        KeyCode::Char('2'),
+        KeyCode::Char('3'),
+        KeyCode::Enter,
+    ] {
+        press(&mut app, code);
+    }
+    assert!(app.form.editing.is_none(), "no edit opened behind the fold");
+    assert_eq!(app.scenario.oscillator.speed_kmh, 360.0);
+    assert_eq!(app.focus, Focus::Chart);
+    press(&mut app, KeyCode::Tab);
+    assert_eq!(app.focus, Focus::Chart, "Tab does not give a folded form the focus");
+    assert!(
+        app.notice
+            .as_ref()
+            .is_some_and(|n| n.text.contains("f unfolds")),
+        "{:?}",
+        app.notice
+    );
+    press(&mut app, KeyCode::Char('f'));
+    assert_eq!(app.focus, Focus::Form);
+    press(&mut app, KeyCode::Enter);
+    assert_eq!(app.form.editing.as_ref().map(|e| e.text()), Some("360"));
+}
+
 #[test]
 fn the_events_table_scrolls_with_the_chart_focused() {
     let mut scenario = Scenario::default();

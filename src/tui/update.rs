@@ -544,7 +544,15 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
             let step = if action == Action::NextView { 1 } else { n - 1 };
             return show_tab(app, (index + step) % n);
         }
-        Action::FoldForm => app.form_folded = !app.form_folded,
+        Action::FoldForm => {
+            // Folded, the form takes no keys: the chart, the one pane on screen, has the focus until the form unfolds.
+            app.form_folded = !app.form_folded;
+            app.focus = if app.form_folded {
+                Focus::Chart
+            } else {
+                Focus::Form
+            };
+        }
         Action::CycleWheel => {
             let wheels = app.wheel_count();
             if wheels > 1 {
@@ -613,6 +621,12 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
                 dir: app.config.save_dir().to_path_buf(),
                 confirm_overwrite: false,
                 error: None,
+            });
+        }
+        Action::ToggleFocus if app.form_folded => {
+            app.notice = Some(Notice {
+                level: Level::Info,
+                text: "the form is folded: f unfolds it".to_string(),
             });
         }
         Action::ToggleFocus => {
