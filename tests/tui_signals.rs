@@ -457,11 +457,31 @@ fn an_ignored_sighup_stays_ignored() {
 #[cfg(target_os = "linux")]
 #[test]
 fn sigtstp_gives_the_terminal_back_until_continued() {
-    let dir = Scratch::new("tui-signals", "tstp");
+    stops_with_the_terminal_given_back_until_continued("tstp", |explorer| {
+        explorer.send(libc::SIGTSTP)
+    });
+}
+
+/// Ctrl-Z typed (in raw mode a key, which the terminal does not turn into a signal) stops the explorer as a SIGTSTP
+/// does: the terminal given back, and taken again on SIGCONT.
+#[cfg(target_os = "linux")]
+#[test]
+fn ctrl_z_gives_the_terminal_back_until_continued() {
+    stops_with_the_terminal_given_back_until_continued("ctrl-z", |explorer| {
+        explorer.type_keys(b"\x1a")
+    });
+}
+
+/// The explorer, sent into the background by `stop`, has given the terminal back (alternate screen left, cursor
+/// shown, mouse reports off, raw mode off) by the time it stopped; continued, it takes the terminal again, draws a
+/// whole frame and still answers (`q` quits it).
+#[cfg(target_os = "linux")]
+fn stops_with_the_terminal_given_back_until_continued(name: &str, stop: impl FnOnce(&Explorer)) {
+    let dir = Scratch::new("tui-signals", name);
     let mut explorer = Explorer::start(&dir, &mut beamsep(LONG_RUN));
     explorer.wait_for_first_frame();
     let before = explorer.written().len();
-    explorer.send(libc::SIGTSTP);
+    stop(&explorer);
     explorer.wait_until("stopped", |state| state == 'T');
     // Written before it stopped; read from the terminal a moment later.
     let start = Instant::now();

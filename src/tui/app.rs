@@ -370,6 +370,9 @@ pub struct App {
     pub debounce: Option<u8>,
     /// Set when the explorer should end; with a message when it ends on an error.
     pub quit: bool,
+    /// Set by Ctrl-Z (in raw mode a key, not a signal): the runtime gives the terminal back and stops the process as
+    /// a SIGTSTP does, then clears it.
+    pub suspend: bool,
     pub fatal: Option<String>,
     generations: u64,
 }
@@ -404,6 +407,7 @@ impl App {
             screen: Screen::default(),
             debounce: None,
             quit: false,
+            suspend: false,
             fatal: None,
             generations: 0,
         }

@@ -65,6 +65,8 @@ pub enum Action {
     Quit,
     /// Quits without asking.
     QuitNow,
+    /// Gives the terminal back and stops the explorer, as Ctrl-Z stops a program in a shell (`fg` continues it).
+    Suspend,
     OpenHelp,
     CloseOverlay,
     Up,
@@ -478,6 +480,7 @@ pub const BINDINGS: &[Binding] = &[
         "quit",
     ),
     bind(C::Always, &[ctrl('c')], A::QuitNow, "quit without asking"),
+    bind(C::Always, &[ctrl('z')], A::Suspend, "suspend (fg resumes)"),
     paired(
         hinted(
             bind(

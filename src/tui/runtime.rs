@@ -62,7 +62,7 @@ impl Runtime {
     }
 
     /// Draws and handles messages until the state says to quit or a signal came (SIGTERM, SIGHUP, SIGINT: see
-    /// [`crate::interrupt::explorer`]); follows a stop and a continue (SIGTSTP, SIGCONT) in between.
+    /// [`crate::interrupt::explorer`]); follows a stop and a continue (SIGTSTP, SIGCONT, Ctrl-Z) in between.
     pub fn run(&mut self, session: &mut Session) -> anyhow::Result<()> {
         let mut dirty = true;
         let mut last_draw: Option<Instant> = None;
@@ -87,6 +87,9 @@ impl Runtime {
             let tick = matches!(message, Message::Tick);
             let started = self.dispatch(message);
             dirty |= !tick || started || self.app.playing;
+            if std::mem::take(&mut self.app.suspend) {
+                session.suspend()?;
+            }
         }
         Ok(())
     }

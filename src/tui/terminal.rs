@@ -39,7 +39,7 @@ pub struct Session {
 }
 
 /// SIGTSTP and SIGCONT, seen by the event loop through [`Session::follow_job_control`]. In raw mode Ctrl-Z is a key, so
-/// a SIGTSTP comes from outside (`kill -TSTP`); left to its default action it would stop the process with the terminal
+/// a SIGTSTP comes from outside (`kill -TSTP`) or is raised for that key ([`Session::suspend`]); left to its default action it would stop the process with the terminal
 /// in raw mode on the alternate screen, the mouse reported, under the shell that takes it back.
 #[cfg(unix)]
 struct JobControl {
@@ -145,6 +145,15 @@ impl Session {
             }
         }
         Ok(false)
+    }
+
+    /// Ctrl-Z, which in raw mode is a key: raises SIGTSTP, so that the stop is the one [`Session::follow_job_control`]
+    /// makes of a SIGTSTP from outside (the terminal given back, taken again on SIGCONT), or nothing where SIGTSTP
+    /// was ignored when the process started (no job control to continue it).
+    pub fn suspend(&mut self) -> io::Result<()> {
+        #[cfg(unix)]
+        signal_hook::low_level::raise(signal_hook::consts::SIGTSTP)?;
+        self.follow_job_control().map(drop)
     }
 }
 

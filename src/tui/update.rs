@@ -492,6 +492,7 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
             app.quit = true;
             return cancel_all(app);
         }
+        Action::Suspend => app.suspend = true,
         Action::OpenHelp => app.overlay = Overlay::Help { scroll: 0 },
         Action::CloseOverlay => app.overlay = Overlay::None,
         Action::Up => move_by(app, -1),
