@@ -330,6 +330,51 @@ fn the_chart_cursor_zoomed() {
     assert_snapshot!("cursor_deflection_100x30", render_text(&app, 100, 30));
 }
 
+/// The y axis's tick labels of a frame's chart, top to bottom: the number left of each `┤`.
+fn y_ticks(frame: &str) -> Vec<f64> {
+    frame
+        .lines()
+        .filter_map(|line| {
+            let (before, _) = line.split_once('┤')?;
+            before.rsplit([' ', '│']).next()?.parse().ok()
+        })
+        .collect()
+}
+
+/// Zoomed on x/L 0.25–0.75 the deflection axis covers what is shown: w = −a·sin²(πx/L) of the synthetic runs lies
+/// between −a and −a/2 there (a = 2.5 mm and 2.3 mm), so the axis drops zero and spans less than the whole beam's
+/// −2.5…0 mm.
+#[test]
+fn a_zoom_rescales_the_y_axis_to_what_it_shows() {
+    let mut app = in_view(ViewName::Deflection);
+    let whole = y_ticks(&render_text(&app, 100, 30));
+    assert_eq!(whole.first().copied(), Some(0.0), "{whole:?}");
+    app.x_range = [0.25, 0.75];
+    let zoomed = y_ticks(&render_text(&app, 100, 30));
+    let (top, bottom) = (zoomed[0], zoomed[zoomed.len() - 1]);
+    assert!(top < 0.0 && top >= -1.15, "{zoomed:?}");
+    assert!((-3.0..=-2.5).contains(&bottom), "{zoomed:?}");
+}
+
+/// Under the unilateral laws (plastic and velocity matching, the synthetic runs' laws) the contact force is never
+/// below zero: the axis starts at zero, with only the flight marks' rows under it; zoomed on x/L 0.25–0.5, where the
+/// force 687 N + 120 N/mm·a·sin(4πx/L) falls from 687 N to 387 N and back (a = 2.5 mm), it covers that and not the
+/// beam's 0…1 kN.
+#[test]
+fn the_contact_axis_covers_the_force_and_not_below_zero() {
+    let mut app = in_view(ViewName::Contact);
+    let ticks = y_ticks(&render_text(&app, 80, 24));
+    assert_eq!(ticks.last().copied(), Some(0.0), "{ticks:?}");
+    app.x_range = [0.25, 0.5];
+    let frame = render_text(&app, 80, 24);
+    let ticks = y_ticks(&frame);
+    assert!(frame.contains("contact force (N)"), "{frame}");
+    let (top, bottom) = (ticks[0], ticks[ticks.len() - 1]);
+    // 387…687 N, rounded out to the ticks.
+    assert!((687.0..=800.0).contains(&top), "{ticks:?}");
+    assert!((300.0..=387.0).contains(&bottom), "{ticks:?}");
+}
+
 #[test]
 fn ascii_marker_set() {
     let mut app = in_view(ViewName::Trajectory);

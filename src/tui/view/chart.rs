@@ -90,16 +90,31 @@ pub fn against_xi(xi: &[f64], values: &[f64]) -> Vec<(f64, f64)> {
     xi.iter().copied().zip(values.iter().copied()).collect()
 }
 
-/// The smallest and largest y of some curves, or None when they have no point.
-pub fn y_extent<'a>(curves: impl IntoIterator<Item = &'a Curve>) -> Option<(f64, f64)> {
+/// The smallest and largest y of some curves over the x/L range `x_range` (the zoom: a point counts when a segment
+/// of its curve reaches into the range), or None when no point does.
+pub fn y_extent<'a>(
+    curves: impl IntoIterator<Item = &'a Curve>,
+    x_range: [f64; 2],
+) -> Option<(f64, f64)> {
     curves
         .into_iter()
-        .flat_map(|c| c.points.iter().map(|p| p.1))
+        .flat_map(|c| shown_values(&c.points, x_range))
         .filter(|y| y.is_finite())
         .fold(None, |range, y| match range {
             None => Some((y, y)),
             Some((lo, hi)) => Some((f64::min(lo, y), f64::max(hi, y))),
         })
+}
+
+/// The y of the points of a curve that the x/L range `[low, high]` shows: those inside it, and the ends of the
+/// segments that cross its edges.
+fn shown_values(points: &[(f64, f64)], [low, high]: [f64; 2]) -> impl Iterator<Item = f64> + '_ {
+    let reaches = move |a: f64, b: f64| a.min(b) <= high && a.max(b) >= low;
+    points.iter().enumerate().filter_map(move |(i, &(x, y))| {
+        let before = i.checked_sub(1).map(|j| points[j].0).unwrap_or(x);
+        let after = points.get(i + 1).map_or(x, |p| p.0);
+        (reaches(before, x) || reaches(x, after)).then_some(y)
+    })
 }
 
 /// How far past an end of the beam (in x/L) a sample still counts as on it: the rounding of x/L = v t / L at the exit.
@@ -146,7 +161,11 @@ pub struct Plot {
     /// The y axis's quantity, e.g. "w under the oscillator", and its SI unit, e.g. "m".
     pub y_quantity: String,
     pub y_unit: &'static str,
+    /// The y range of the curves, which the axis's ticks cover.
     pub y_range: (f64, f64),
+    /// Where the plot reaches down to below `y_range`, without ticks: room for marks drawn under the curves (the
+    /// contact view's flights).
+    pub y_floor: Option<f64>,
 }
 
 /// Draws the header lines at the top of `area`, then the chart in the rest; returns where the plot is, whose columns
@@ -158,6 +177,7 @@ pub fn draw(frame: &mut Frame, area: Rect, plot: Plot, app: &App, theme: &Theme)
         y_quantity,
         y_unit,
         y_range,
+        y_floor,
     } = plot;
     if app.pinned.is_some() {
         let differences = app.pin_differences();
@@ -184,7 +204,7 @@ pub fn draw(frame: &mut Frame, area: Rect, plot: Plot, app: &App, theme: &Theme)
         frame,
         chart_area,
         curves,
-        (y_quantity, y_unit, y_range),
+        (y_quantity, y_unit, y_range, y_floor),
         cursor,
         app,
         theme,
@@ -205,13 +225,16 @@ fn draw_plot(
     frame: &mut Frame,
     chart_area: Rect,
     curves: Vec<Curve>,
-    (y_quantity, y_unit, y_range): (String, &'static str, (f64, f64)),
+    (y_quantity, y_unit, y_range, y_floor): (String, &'static str, (f64, f64), Option<f64>),
     cursor: Option<f64>,
     app: &App,
     theme: &Theme,
 ) -> Option<Rect> {
     let rows = plot_rows(chart_area)?;
-    let y = YAxis::fit(y_range.0, y_range.1, rows);
+    let mut y = YAxis::fit(y_range.0, y_range.1, rows);
+    if let Some(floor) = y_floor {
+        y.bounds[0] = y.bounds[0].min(floor);
+    }
     let scale = Scale::for_magnitude(y.bounds[0].abs().max(y.bounds[1].abs()), y_unit);
     let y_labels: Vec<(f64, String)> = y.labelled(scale);
     let label_width = y_labels
@@ -453,13 +476,15 @@ impl YAxis {
         }
     }
 
-    /// The ticks from bound to bound with their labels in `scale`.
+    /// The ticks from bound to bound (the multiples of the step between them) with their labels in `scale`.
     pub fn labelled(&self, scale: Scale) -> Vec<(f64, String)> {
-        let count = ((self.bounds[1] - self.bounds[0]) / self.step).round() as usize;
+        // The bounds are multiples of the step, but for a floor set below them ([`Plot::y_floor`]).
+        let first = (self.bounds[0] / self.step - 1e-9).ceil() as i64;
+        let last = (self.bounds[1] / self.step + 1e-9).floor() as i64;
         let places = decimals(scale.apply(self.step));
-        (0..=count)
+        (first..=last)
             .map(|i| {
-                let value = self.bounds[0] + i as f64 * self.step;
+                let value = i as f64 * self.step;
                 (value, write(scale.apply(value), places, scale, ""))
             })
             .collect()
@@ -581,6 +606,7 @@ mod tests {
             y_quantity: "w".to_string(),
             y_unit: "m",
             y_range: (-3.94e-3, 0.12e-3),
+            y_floor: None,
         }
     }
 

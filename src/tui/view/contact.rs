@@ -8,7 +8,7 @@ use ratatui::widgets::GraphType;
 
 use beamsep_core::present::number::{position, quantity};
 
-use super::super::app::{App, ShownRun, WheelChoice};
+use super::super::app::{App, FULL_RANGE, ShownRun, WheelChoice};
 use super::chart::{
     self, Curve, Plot, against_xi, extreme, law_label, legend, shown_runs, y_extent,
 };
@@ -36,21 +36,26 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) -> Option<R
         }
     }
     let plot = match app.wheel {
-        WheelChoice::All if train > 1 => all_wheels(&runs, inner.width, theme),
+        WheelChoice::All if train > 1 => all_wheels(&runs, inner.width, app.x_range, theme),
         WheelChoice::All => one_wheel(&runs, 0, inner.width, app, theme),
         WheelChoice::One(k) => one_wheel(&runs, k, inner.width, app, theme),
     };
     chart::draw(frame, inner, plot, app, theme)
 }
 
-/// The y range of force curves with `rows` rows of flight marks under them, 6 % of the span apart, and the y of each
-/// row.
-fn with_mark_rows(curves: &[Curve], rows: usize) -> ((f64, f64), Vec<f64>) {
-    let (low, high) = y_extent(curves).unwrap_or((0.0, 1.0));
-    let (low, high) = (low.min(0.0), high.max(0.0));
+/// The y range of force curves over the x/L range shown, the floor under it for `rows` rows of flight marks, 6 % of
+/// the range apart, and the y of each row. Over the whole beam the range includes zero (how far the force is from
+/// letting go); zoomed, it covers what is shown.
+fn with_mark_rows(curves: &[Curve], rows: usize, x_range: [f64; 2]) -> ((f64, f64), f64, Vec<f64>) {
+    let (low, high) = y_extent(curves, x_range).unwrap_or((0.0, 1.0));
+    let (low, high) = if x_range == FULL_RANGE {
+        (low.min(0.0), high.max(0.0))
+    } else {
+        (low, high)
+    };
     let span = (high - low).max(f64::MIN_POSITIVE);
     let ys = (1..=rows).map(|r| low - span * 0.06 * r as f64).collect();
-    ((low - span * 0.06 * rows as f64, high), ys)
+    ((low, high), low - span * 0.06 * (rows as f64 + 0.5), ys)
 }
 
 /// Wheel `k` of every run drawn, its flights marked under the curves, a row per run.
@@ -93,7 +98,7 @@ fn one_wheel(runs: &[&ShownRun], k: usize, width: u16, app: &App, theme: &Theme)
         );
         drawn.push((slot, *shown));
     }
-    let (y_range, rows) = with_mark_rows(&curves, runs.len());
+    let (y_range, floor, rows) = with_mark_rows(&curves, runs.len(), app.x_range);
     for (slot, shown) in drawn {
         for flight in wheels::flights(&shown.run, k) {
             let points = vec![(flight.xi_start, rows[slot]), (flight.xi_end, rows[slot])];
@@ -103,6 +108,7 @@ fn one_wheel(runs: &[&ShownRun], k: usize, width: u16, app: &App, theme: &Theme)
     Plot {
         header: legend(entries, width),
         y_range,
+        y_floor: Some(floor),
         curves,
         y_quantity: "contact force".to_string(),
         y_unit: "N",
@@ -111,7 +117,7 @@ fn one_wheel(runs: &[&ShownRun], k: usize, width: u16, app: &App, theme: &Theme)
 
 /// Every wheel of the main run against its own x/L, each force and its flights drawn with the wheel's number (the
 /// flights on one row under the curves).
-fn all_wheels(runs: &[&ShownRun], width: u16, theme: &Theme) -> Plot {
+fn all_wheels(runs: &[&ShownRun], width: u16, x_range: [f64; 2], theme: &Theme) -> Plot {
     let main = runs[0];
     let run = &main.run;
     let train = wheels::count(run);
@@ -149,7 +155,7 @@ fn all_wheels(runs: &[&ShownRun], width: u16, theme: &Theme) -> Plot {
         width,
         theme,
     );
-    let (y_range, rows) = with_mark_rows(&curves, 1);
+    let (y_range, floor, rows) = with_mark_rows(&curves, 1, x_range);
     for k in 0..train {
         for flight in wheels::flights(run, k) {
             let points = vec![(flight.xi_start, rows[0]), (flight.xi_end, rows[0])];
@@ -159,6 +165,7 @@ fn all_wheels(runs: &[&ShownRun], width: u16, theme: &Theme) -> Plot {
     Plot {
         header,
         y_range,
+        y_floor: Some(floor),
         curves,
         y_quantity: "contact force".to_string(),
         y_unit: "N",

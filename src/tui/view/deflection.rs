@@ -51,7 +51,8 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) -> Option<R
     }
     let plot = Plot {
         header: legend(entries, inner.width),
-        y_range: y_extent(&curves).unwrap_or((-1.0, 1.0)),
+        y_range: y_extent(&curves, app.x_range).unwrap_or((-1.0, 1.0)),
+        y_floor: None,
         curves,
         y_quantity: "w under the oscillator".to_string(),
         y_unit: "m",

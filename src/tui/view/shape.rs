@@ -195,6 +195,7 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) -> Option<R
         y_quantity: "w".to_string(),
         y_unit: "m",
         y_range: (low, high + 0.45 * span),
+        y_floor: None,
     };
     chart::draw(frame, inner, plot, app, theme)
 }

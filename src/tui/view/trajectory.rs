@@ -109,7 +109,7 @@ fn track_layer(
     theme: &Theme,
 ) -> (Vec<Span<'static>>, String) {
     let slot = curves.len();
-    let (low, high) = y_extent(&*curves).unwrap_or((0.0, 0.0));
+    let (low, high) = y_extent(&*curves, app.x_range).unwrap_or((0.0, 0.0));
     let factor = magnification(track.peak, high - low);
     let scaled = if factor > 1.0 {
         format!(" ×{factor}")
@@ -192,7 +192,8 @@ fn one_wheel(
     }
     Plot {
         header: legend(entries, width),
-        y_range: y_extent(&curves).unwrap_or((-1.0, 1.0)),
+        y_range: y_extent(&curves, app.x_range).unwrap_or((-1.0, 1.0)),
+        y_floor: None,
         curves,
         y_quantity: "u, w".to_string(),
         y_unit: "m",
@@ -264,7 +265,8 @@ fn all_wheels(
     }
     Plot {
         header,
-        y_range: y_extent(&curves).unwrap_or((-1.0, 1.0)),
+        y_range: y_extent(&curves, app.x_range).unwrap_or((-1.0, 1.0)),
+        y_floor: None,
         curves,
         y_quantity: "u, w".to_string(),
         y_unit: "m",
