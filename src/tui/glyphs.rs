@@ -177,6 +177,17 @@ fn ascii_look_alike(symbol: &str) -> &'static str {
         '³' => "3",
         'ζ' => "z",
         'ρ' => "r",
+        // The micro prefix as SI writes it where µ is missing ("650 um"); the other Greek letters and subscripts of
+        // the form's labels by their Latin look-alikes.
+        'µ' | 'μ' => "u",
+        'α' => "a",
+        'δ' => "d",
+        'λ' | 'ℓ' => "l",
+        'π' => "p",
+        '₀' => "0",
+        '₁' => "1",
+        '₂' => "2",
+        '₃' => "3",
         '×' => "x",
         '≈' => "~",
         '✓' => "+",
@@ -238,5 +249,13 @@ mod tests {
         assert!(buffer.content.iter().all(|cell| cell.symbol().is_ascii()));
         assert_eq!(buffer.content[0].symbol(), "+");
         assert_eq!(buffer.content[1].symbol(), "-");
+    }
+
+    #[test]
+    fn micro_folds_to_u() {
+        let mut buffer = Buffer::with_lines(["max gap 650 µm, 3 μs; wavelength λ, x₀"]);
+        fold_to_ascii(&mut buffer);
+        let text: String = buffer.content.iter().map(|cell| cell.symbol()).collect();
+        assert_eq!(text, "max gap 650 um, 3 us; wavelength l, x0");
     }
 }
