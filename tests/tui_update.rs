@@ -1256,9 +1256,32 @@ fn the_hint_line_keeps_open_and_save_at_80_columns() {
     let app = app_with(Scenario::default());
     let frame = render_text(&app, 80, 24);
     let hints = frame.lines().last().unwrap();
-    for hint in ["o open", "w save", "? help", "q quit", "c vs", "x stop"] {
+    for hint in [
+        "↑↓ move",
+        "Enter edit",
+        "o open",
+        "w save",
+        "? help",
+        "q quit",
+        "c compare",
+        "x stop",
+    ] {
         assert!(hints.contains(hint), "{hint} in {hints:?}");
     }
+}
+
+/// With the chart focused the hints name its keys, the cursor and the zoom, and none of the form's: its arrows then
+/// move the cursor, so the form's "↑↓ move" would say what they do not do.
+#[test]
+fn the_hint_line_names_the_cursor_and_the_zoom_with_the_chart_focused() {
+    let mut app = app_with(Scenario::default());
+    press(&mut app, KeyCode::Tab);
+    let frame = render_text(&app, 80, 24);
+    let hints = frame.lines().last().unwrap();
+    for hint in ["←→ cursor", "+- zoom", "c compare", "? help", "q quit"] {
+        assert!(hints.contains(hint), "{hint} in {hints:?}");
+    }
+    assert!(!hints.contains("move") && !hints.contains("edit"), "{hints:?}");
 }
 
 fn press_ctrl(app: &mut App, c: char) -> Vec<Command> {
@@ -1712,6 +1735,54 @@ fn home_and_end_in_the_picker() {
     };
     assert_eq!(picker.selected, 0);
     assert_eq!(app.form.field().key, "beam.supports", "the form stays put");
+}
+
+/// Typing in the picker narrows it to the presets whose name holds the text (any case): "FIG1" leaves fig10 … fig13
+/// and not fig05; Enter loads the first match; Backspace widens again; a text nothing matches says so and loads
+/// nothing.
+#[test]
+fn typing_in_the_picker_narrows_it() {
+    let mut app = app_with(Scenario::default());
+    let entries: Vec<_> = beamsep::presets::built_in()
+        .into_iter()
+        .map(|p| beamsep::tui::message::PresetEntry {
+            name: p.name,
+            description: p.description,
+            source: p.source,
+            problem: None,
+        })
+        .collect();
+    let all = entries.len();
+    update(&mut app, Message::PresetsListed(entries));
+    press(&mut app, KeyCode::Down);
+    type_text(&mut app, "FIG1");
+    let Overlay::Picker(picker) = &app.overlay else {
+        panic!("the picker is open")
+    };
+    let names: Vec<&str> = picker.shown().iter().map(|e| e.name.as_str()).collect();
+    assert!(!names.is_empty() && names.iter().all(|n| n.starts_with("fig1")), "{names:?}");
+    assert!(!names.contains(&"fig05"));
+    assert_eq!(picker.selected, 0, "the first match is selected");
+    let first = names[0].to_string();
+    let frame = render_text(&app, 80, 24);
+    assert!(frame.contains("Presets: FIG1") && !frame.contains("fig05"), "{frame}");
+    let commands = press(&mut app, KeyCode::Enter);
+    assert!(
+        matches!(&commands[..], [Command::Io(Task::LoadPreset { name, .. })] if *name == first),
+        "{commands:?}"
+    );
+    for _ in 0..4 {
+        press(&mut app, KeyCode::Backspace);
+    }
+    let Overlay::Picker(picker) = &app.overlay else {
+        panic!("the picker is open")
+    };
+    assert_eq!(picker.shown().len(), all);
+    type_text(&mut app, "zzz");
+    assert!(press(&mut app, KeyCode::Enter).is_empty(), "no match, nothing loads");
+    assert!(render_text(&app, 80, 24).contains("no preset's name holds zzz"));
+    press(&mut app, KeyCode::Esc);
+    assert_eq!(app.overlay, Overlay::None);
 }
 
 /// The keys of the form's Track group as the cursor walks down it from the profile.

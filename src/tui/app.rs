@@ -238,11 +238,30 @@ pub struct Notice {
     pub text: String,
 }
 
-/// The preset picker.
+/// The preset picker: typing narrows the list to the presets whose name holds what was typed.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Picker {
     pub entries: Vec<PresetEntry>,
+    /// The index of the selected one among those [`Picker::shown`].
     pub selected: usize,
+    /// What was typed to narrow the list (any case).
+    pub filter: LineEdit,
+}
+
+impl Picker {
+    /// The entries whose name holds the filter, ignoring case, in the list's order.
+    pub fn shown(&self) -> Vec<&PresetEntry> {
+        let filter = self.filter.text().to_lowercase();
+        self.entries
+            .iter()
+            .filter(|entry| entry.name.to_lowercase().contains(&filter))
+            .collect()
+    }
+
+    /// The entry selected, None when nothing matches the filter.
+    pub fn chosen(&self) -> Option<&PresetEntry> {
+        self.shown().get(self.selected).copied()
+    }
 }
 
 /// The save prompt: the preset's name being typed (the file name follows from it), then, if the file exists, the
@@ -571,7 +590,7 @@ impl App {
     pub fn contexts(&self) -> Vec<Context> {
         match &self.overlay {
             Overlay::Help { .. } => vec![Context::Always, Context::Help],
-            Overlay::Picker(_) => vec![Context::Always, Context::Picker],
+            Overlay::Picker(_) => vec![Context::Always, Context::Picker, Context::Typing],
             Overlay::Save(prompt) if prompt.confirm_overwrite => {
                 vec![Context::Always, Context::SaveConfirm]
             }

@@ -262,7 +262,7 @@ pub const BINDINGS: &[Binding] = &[
     paired(
         hinted(
             bind(C::Form, &[key(K::Up), ch('k')], A::Up, "previous field"),
-            "go",
+            "move",
         ),
         "previous / next field",
     ),
@@ -310,16 +310,14 @@ pub const BINDINGS: &[Binding] = &[
         A::CyclePrevious,
         "previous choice",
     ),
+    // No hint: the tabs show their digits.
     Binding {
         keys_label: Some("1-6"),
-        ..hinted(
-            bind(
-                C::Views,
-                &[ch('1'), ch('2'), ch('3'), ch('4'), ch('5'), ch('6')],
-                A::ShowView,
-                "the view of that tab",
-            ),
-            "view",
+        ..bind(
+            C::Views,
+            &[ch('1'), ch('2'), ch('3'), ch('4'), ch('5'), ch('6')],
+            A::ShowView,
+            "the view of that tab",
         )
     },
     paired(
@@ -335,11 +333,14 @@ pub const BINDINGS: &[Binding] = &[
     ),
     bind(C::Views, &[ch('f')], A::FoldForm, "fold the form / unfold"),
     paired(
-        bind(
-            C::Chart,
-            &[key(K::Left), ch('h')],
-            A::CursorBack,
-            "cursor left along x/L",
+        hinted(
+            bind(
+                C::Chart,
+                &[key(K::Left), ch('h')],
+                A::CursorBack,
+                "cursor left along x/L",
+            ),
+            "cursor",
         ),
         "cursor along x/L",
     ),
@@ -385,11 +386,14 @@ pub const BINDINGS: &[Binding] = &[
     ),
     bind(C::Chart, &[key(K::End)], A::RowLast, "to the last row"),
     paired(
-        bind(
-            C::Chart,
-            &[ch('+'), ch('=')],
-            A::ZoomIn,
-            "zoom in on x/L around the cursor",
+        hinted(
+            bind(
+                C::Chart,
+                &[ch('+'), ch('=')],
+                A::ZoomIn,
+                "zoom in on x/L around the cursor",
+            ),
+            "zoom",
         ),
         "zoom in / out on x/L",
     ),
@@ -402,7 +406,7 @@ pub const BINDINGS: &[Binding] = &[
             A::ToggleCompare,
             "comparison run on/off",
         ),
-        "vs",
+        "compare",
     ),
     bind(C::Views, &[ch('p')], A::Pin, "pin a reference / unpin"),
     bind(
@@ -558,12 +562,12 @@ pub const BINDINGS: &[Binding] = &[
     ),
     paired(
         hinted(
-            bind(C::Picker, &[key(K::Up), ch('k')], A::Up, "previous preset"),
+            bind(C::Picker, &[key(K::Up)], A::Up, "previous preset"),
             "preset",
         ),
         "previous / next preset",
     ),
-    bind(C::Picker, &[key(K::Down), ch('j')], A::Down, "next preset"),
+    bind(C::Picker, &[key(K::Down)], A::Down, "next preset"),
     paired(
         bind(C::Picker, &[key(K::Home)], A::First, "first preset"),
         "first / last preset",
@@ -581,7 +585,7 @@ pub const BINDINGS: &[Binding] = &[
     hinted(
         bind(
             C::Picker,
-            &[key(K::Esc), ch('q')],
+            &[key(K::Esc)],
             A::CloseOverlay,
             "close the picker",
         ),
@@ -687,12 +691,31 @@ impl Binding {
     }
 }
 
-/// The hints of the bottom line for the active contexts: (key, word) pairs in table order.
+/// The hints of the bottom line for the active contexts: (key, word) pairs in table order. A binding paired with the
+/// next one, which has no hint of its own, shows both first keys ("↑↓ move", "Up/Down move").
 pub fn hints(contexts: &[Context], marker: MarkerSet) -> Vec<(String, &'static str)> {
     contexts
         .iter()
-        .flat_map(|context| BINDINGS.iter().filter(move |b| b.context == *context))
-        .filter_map(|b| b.hint.map(|hint| (b.hint_key(marker), hint)))
+        .flat_map(|context| {
+            BINDINGS
+                .iter()
+                .enumerate()
+                .filter(move |(_, b)| b.context == *context)
+        })
+        .filter_map(|(i, b)| {
+            let hint = b.hint?;
+            let mut key = b.hint_key(marker);
+            if b.paired.is_some()
+                && let Some(next) = BINDINGS.get(i + 1).filter(|next| next.hint.is_none())
+            {
+                // Arrows side by side ("↑↓"); key names apart ("Up/Down").
+                if marker.is_ascii() {
+                    key.push('/');
+                }
+                key.push_str(&next.hint_key(marker));
+            }
+            Some((key, hint))
+        })
         .collect()
 }
 

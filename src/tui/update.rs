@@ -162,7 +162,7 @@ pub fn update(app: &mut App, message: Message) -> Vec<Command> {
         Message::PresetsListed(entries) => {
             app.overlay = Overlay::Picker(Picker {
                 entries,
-                selected: 0,
+                ..Picker::default()
             });
             Vec::new()
         }
@@ -473,9 +473,14 @@ fn on_mouse(app: &mut App, event: &MouseEvent) -> Vec<Command> {
     Vec::new()
 }
 
-/// The text being typed, if any: a form field's or the preset's name in the save prompt.
+/// The text being typed, if any: a form field's, the preset's name in the save prompt, or the picker's filter (whose
+/// list then selects its first match).
 fn line_edit(app: &mut App) -> Option<&mut LineEdit> {
     match &mut app.overlay {
+        Overlay::Picker(picker) => {
+            picker.selected = 0;
+            Some(&mut picker.filter)
+        }
         Overlay::Save(prompt) if !prompt.confirm_overwrite => {
             prompt.error = None;
             Some(&mut prompt.name)
@@ -759,7 +764,7 @@ fn move_by(app: &mut App, delta: isize) {
             *scroll = scroll.saturating_add_signed(delta).min(most);
         }
         Overlay::Picker(picker) => {
-            let last = picker.entries.len().saturating_sub(1);
+            let last = picker.shown().len().saturating_sub(1);
             picker.selected = picker.selected.saturating_add_signed(delta).min(last);
         }
         _ => app.form.select_by(delta),
@@ -866,8 +871,7 @@ fn cycle(app: &mut App, forward: bool) {
 /// Asks the worker to load the picker's selected preset.
 fn load_selected(picker: &Picker) -> Vec<Command> {
     picker
-        .entries
-        .get(picker.selected)
+        .chosen()
         .map(|entry| {
             vec![Command::Io(Task::LoadPreset {
                 name: entry.name.clone(),

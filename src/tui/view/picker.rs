@@ -1,5 +1,6 @@
 //! The preset picker: the presets built into the binary, then the files of the presets folder and of the current
-//! directory (one that does not load says why), each with where it is, the selected one marked `›`.
+//! directory (one that does not load says why), each with where it is, the selected one marked `›`; narrowed to the
+//! names holding what was typed.
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
@@ -15,32 +16,35 @@ use super::{Theme, popup, truncate};
 
 pub fn draw(frame: &mut Frame, area: Rect, picker: &Picker, marker: MarkerSet, theme: &Theme) {
     let footer = hint_line(&[Context::Picker], marker);
-    let height = (picker.entries.len() as u16).saturating_add(2).max(3);
+    let shown = picker.shown();
+    let height = (shown.len() as u16).saturating_add(2).max(3);
+    let title = match picker.filter.text() {
+        "" => " Presets (type to narrow) ".to_string(),
+        filter => format!(" Presets: {filter} "),
+    };
     let inner = popup(
         frame,
         area,
         area.width.saturating_sub(4).min(100),
         height.min(area.height.saturating_sub(2)),
-        Line::from(" Presets "),
+        Line::from(title),
         Line::from(format!(" {footer} ")),
     );
     let width = usize::from(inner.width);
-    let name_width = picker
-        .entries
+    let name_width = shown
         .iter()
         .map(|e| e.name.chars().count())
         .max()
         .unwrap_or(0)
         .min(24);
-    let origins: Vec<String> = picker.entries.iter().map(|e| origin(&e.source)).collect();
+    let origins: Vec<String> = shown.iter().map(|e| origin(&e.source)).collect();
     let origin_width = origins
         .iter()
         .map(|o| o.chars().count())
         .max()
         .unwrap_or(0)
         .min(16);
-    let lines: Vec<Line<'static>> = picker
-        .entries
+    let lines: Vec<Line<'static>> = shown
         .iter()
         .zip(&origins)
         .enumerate()
@@ -66,8 +70,13 @@ pub fn draw(frame: &mut Frame, area: Rect, picker: &Picker, marker: MarkerSet, t
         .collect();
     let rows = usize::from(inner.height);
     let offset = (picker.selected + 1).saturating_sub(rows);
-    if lines.is_empty() {
+    if lines.is_empty() && picker.entries.is_empty() {
         frame.render_widget(Paragraph::new("no presets"), inner);
+    } else if lines.is_empty() {
+        frame.render_widget(
+            Paragraph::new(format!("no preset's name holds {}", picker.filter.text())),
+            inner,
+        );
     } else {
         frame.render_widget(Paragraph::new(lines).scroll((offset as u16, 0)), inner);
     }

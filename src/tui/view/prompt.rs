@@ -88,8 +88,7 @@ pub fn draw_load(frame: &mut Frame, area: Rect, picker: &Picker, marker: MarkerS
         Line::from(format!(" {footer} ")),
     );
     let name = picker
-        .entries
-        .get(picker.selected)
+        .chosen()
         .map_or("the preset", |e| e.name.as_str());
     let lines = vec![
         Line::from(format!("unsaved changes — load {name} anyway? y/n")),
