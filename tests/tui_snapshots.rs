@@ -319,6 +319,37 @@ fn a_pinned_reference_run() {
     assert_snapshot!("pinned_deflection_100x30", render_text(&app, 100, 30));
 }
 
+/// With the run, the comparison run and a pinned run the trajectory view draws six curves (u and w of each), and
+/// under NO_COLOR only the glyphs tell them apart: each legend entry's two glyphs are its own, in every marker set.
+#[test]
+fn a_pinned_run_has_glyphs_of_its_own() {
+    for marker in [MarkerSet::Braille, MarkerSet::Ascii] {
+        let mut app = in_view(ViewName::Trajectory);
+        app.config = config(marker);
+        app.pinned = app.main.shown.clone().map(|mut shown| {
+            shown.pinned = true;
+            shown
+        });
+        let frame = render_text(&app, 160, 48);
+        // "⣿ u  • w  plastic": the glyph before " u" and the one before " w" of each run's entry.
+        let glyphs: Vec<String> = frame
+            .lines()
+            .filter_map(|line| {
+                let (before_u, rest) = line.split_once(" u  ")?;
+                let (before_w, _) = rest.split_once(" w")?;
+                let u = before_u.chars().last()?;
+                let w = before_w.chars().last()?;
+                Some(format!("{u}{w}"))
+            })
+            .collect();
+        assert_eq!(glyphs.len(), 3, "{marker:?}: three runs in the legend\n{frame}");
+        let mut each: Vec<char> = glyphs.iter().flat_map(|g| g.chars()).collect();
+        each.sort_unstable();
+        each.dedup();
+        assert_eq!(each.len(), 6, "{marker:?}: {glyphs:?}");
+    }
+}
+
 /// The chart has the focus (its border is highlighted in colour), zoomed on x/L 0.25–0.75, with the cursor at 0.6
 /// reading off both runs.
 #[test]

@@ -49,9 +49,10 @@ impl MarkerSet {
     }
 
     /// The glyph of curve number `slot` of a chart: the set's fine marker for the first, then characters that differ
-    /// in shape (a chart has at most four curves).
+    /// in shape: six in all, one per curve of the most a chart draws (u and w of the run, the comparison run and the
+    /// pinned run).
     pub fn curve(self, slot: usize) -> Glyph {
-        const UNICODE: [Glyph; 3] = [
+        const UNICODE: [Glyph; 5] = [
             Glyph {
                 marker: Marker::Dot,
                 sample: "•",
@@ -64,8 +65,16 @@ impl MarkerSet {
                 marker: Marker::Custom('x'),
                 sample: "x",
             },
+            Glyph {
+                marker: Marker::Custom('o'),
+                sample: "o",
+            },
+            Glyph {
+                marker: Marker::Custom('@'),
+                sample: "@",
+            },
         ];
-        const ASCII: [Glyph; 3] = [
+        const ASCII: [Glyph; 5] = [
             Glyph {
                 marker: Marker::Custom('o'),
                 sample: "o",
@@ -77,6 +86,14 @@ impl MarkerSet {
             Glyph {
                 marker: Marker::Custom('x'),
                 sample: "x",
+            },
+            Glyph {
+                marker: Marker::Custom('@'),
+                sample: "@",
+            },
+            Glyph {
+                marker: Marker::Custom('$'),
+                sample: "$",
             },
         ];
         match (self, slot) {
@@ -234,11 +251,11 @@ mod tests {
     #[test]
     fn every_curve_has_its_own_glyph() {
         for marker in MarkerSet::ALL {
-            let samples: Vec<&str> = (0..4).map(|slot| marker.curve(slot).sample).collect();
+            let samples: Vec<&str> = (0..6).map(|slot| marker.curve(slot).sample).collect();
             let mut unique = samples.clone();
             unique.sort();
             unique.dedup();
-            assert_eq!(unique.len(), 4, "{marker}: {samples:?}");
+            assert_eq!(unique.len(), 6, "{marker}: {samples:?}");
         }
     }
 
