@@ -350,6 +350,53 @@ fn a_pinned_run_has_glyphs_of_its_own() {
     }
 }
 
+/// A run with one event: the status line says "1 event", not "1 events".
+#[test]
+fn one_event_is_counted_in_the_singular() {
+    let mut app = in_view(ViewName::Deflection);
+    if let Some(shown) = app.main.shown.as_mut() {
+        shown.run.events.truncate(1);
+    }
+    let frame = render_text(&app, 80, 24);
+    assert!(frame.contains("250 steps of dop853, 1 event"), "{frame}");
+    assert!(!frame.contains("1 events"), "{frame}");
+}
+
+/// A deflection whose greatest value is rounding noise (3e-19 m beside a least of -2.5 mm) is written 0 in the unit of
+/// the least, not "302 zm".
+#[test]
+fn noise_beside_a_deflection_reads_zero() {
+    let mut app = in_view(ViewName::Deflection);
+    if let Some(shown) = app.main.shown.as_mut() {
+        shown.run.series.w_load[1] = 3.02e-19;
+    }
+    let frame = render_text(&app, 120, 40);
+    assert!(frame.contains("max 0 mm"), "{frame}");
+    assert!(!frame.contains("zm"), "{frame}");
+}
+
+/// An impulse of four significant characters and a two-letter unit ("35.9 mN s") fits its column: the row ends where
+/// the heading ends, as the row without an impulse does.
+#[test]
+fn a_long_impulse_keeps_the_events_table_in_its_columns() {
+    let mut app = in_view(ViewName::Deflection);
+    if let Some(shown) = app.main.shown.as_mut() {
+        shown.run.events[1].impulse = Some(0.0359);
+    }
+    update(&mut app, key(KeyCode::Char('6')));
+    let frame = render_text(&app, 120, 40);
+    let end = |needle: &str| {
+        let line = frame
+            .lines()
+            .find(|l| l.contains(needle))
+            .unwrap_or_else(|| panic!("{needle} in\n{frame}"));
+        let inside = line.rsplit_once('│').map_or(line, |(row, _)| row);
+        inside.trim_end().chars().count()
+    };
+    assert_eq!(end("35.9 mN s"), end("impulse"), "{frame}");
+    assert_eq!(end("separation"), end("impulse"), "{frame}");
+}
+
 /// The chart has the focus (its border is highlighted in colour), zoomed on x/L 0.25–0.75, with the cursor at 0.6
 /// reading off both runs.
 #[test]

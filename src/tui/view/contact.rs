@@ -13,7 +13,7 @@ use super::chart::{
     self, Curve, Plot, against_xi, extreme, law_label, legend, shown_runs, y_extent,
 };
 use super::wheels;
-use super::{Theme, panel};
+use super::{Theme, panel, plural};
 
 /// The characters that mark the flight intervals of the run and of the comparison run.
 const FLIGHT_MARKS: [char; 3] = ['=', '~', '-'];
@@ -85,9 +85,9 @@ fn one_wheel(runs: &[&ShownRun], k: usize, width: u16, app: &App, theme: &Theme)
         }
         let flights = wheels::flights(&shown.run, k).count();
         if flights > 0 {
-            let plural = if flights == 1 { "" } else { "s" };
             readout.push_str(&format!(
-                ", {flights} flight{plural} ({})",
+                ", {flights} flight{} ({})",
+                plural(flights),
                 FLIGHT_MARKS[slot]
             ));
         }

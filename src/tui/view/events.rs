@@ -73,7 +73,8 @@ fn kind_name(kind: EventKind, short: bool) -> &'static str {
     }
 }
 
-/// A column: its title, its width and whether it is right-aligned.
+/// A column: its title, its width (the widest cell it holds: "35.9 mN s" for the impulse) and whether it is
+/// right-aligned.
 struct Column {
     title: &'static str,
     width: usize,
@@ -94,7 +95,7 @@ fn columns(short: bool, train: bool) -> Vec<Column> {
             column("t", 7, true),
             column("x/L", 5, true),
             column("kind", if short { 6 } else { 12 }, false),
-            column("impulse", 8, true),
+            column("impulse", 9, true),
             column("before", 7, true),
             column("after", 7, true),
         ])

@@ -21,7 +21,7 @@ use super::super::form::{label_of, unit_of};
 use super::super::glyphs::LAYER_GLYPHS;
 use super::chart::{Axes, Y_TICK_ROWS, cell, duration, plot_rows, sweep_origin, x_ticks};
 use super::wheels;
-use super::{STALE_NOTE, Theme, dim_area, panel};
+use super::{STALE_NOTE, Theme, dim_area, panel, plural};
 
 pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let sweep = &app.sweep;
@@ -138,8 +138,11 @@ fn read_off(app: &App, reading: &MapReading, theme: &Theme, width: u16) -> Vec<L
     for (&layer, wheels_flying) in reading.flying.iter().zip(&reading.flying_wheels) {
         let label = labels.get(layer).cloned().unwrap_or_default();
         let which = if train {
-            let plural = if wheels_flying.len() == 1 { "" } else { "s" };
-            format!(" (wheel{plural} {})", wheels::numbers(wheels_flying))
+            format!(
+                " (wheel{} {})",
+                plural(wheels_flying.len()),
+                wheels::numbers(wheels_flying)
+            )
         } else {
             String::new()
         };

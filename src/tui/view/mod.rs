@@ -412,3 +412,8 @@ mod tests {
         assert_eq!(truncate("plastic", 8), "plastic");
     }
 }
+
+/// The plural ending of a count's noun: "1 event", "2 events".
+pub fn plural(n: usize) -> &'static str {
+    if n == 1 { "" } else { "s" }
+}

@@ -11,7 +11,7 @@ use crate::view_section::ViewName;
 use super::super::app::{Activity, App, Level, RunSlot};
 use super::super::keys;
 use super::chart::{duration, sweep_origin};
-use super::{Theme, form, truncate, wrap};
+use super::{Theme, form, plural, truncate, wrap};
 
 /// The most lines problems take under the status line.
 const PROBLEM_LINES: usize = 3;
@@ -118,10 +118,11 @@ fn run_segment(name: &str, slot: &RunSlot, detail: bool) -> String {
             let stopped = if run.complete { "" } else { ", stopped early" };
             if detail {
                 format!(
-                    "{took}, {} steps of {}, {} events{stopped}",
+                    "{took}, {} steps of {}, {} event{}{stopped}",
                     run.summary.steps,
                     run.summary.integrator,
-                    run.events.len()
+                    run.events.len(),
+                    plural(run.events.len())
                 )
             } else {
                 format!("{took}{stopped}")

@@ -15,7 +15,7 @@ use beamsep_core::simulation::Run;
 use super::super::app::{App, ShownRun, WheelChoice};
 use super::chart::{self, Curve, Plot, against_xi, glyph, legend, shown_runs, y_extent};
 use super::wheels::{self, Trace};
-use super::{Theme, panel};
+use super::{Theme, panel, plural};
 
 /// The points over which the legend finds the profile's largest |r|.
 const PEAK_POINTS: usize = 2001;
@@ -271,10 +271,6 @@ fn all_wheels(
         y_quantity: "u, w".to_string(),
         y_unit: "m",
     }
-}
-
-fn plural(n: usize) -> &'static str {
-    if n == 1 { "" } else { "s" }
 }
 
 #[cfg(test)]

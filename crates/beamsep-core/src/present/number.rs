@@ -144,10 +144,14 @@ pub fn significant(value: f64, unit: &str, digits: usize) -> String {
     }
 }
 
-/// `value` as [`quantity`] writes it, except that a zero takes the prefix `beside` is written with ("max 0 mm" next to
-/// "min -2.5 mm", not a bare "0 m").
+/// Below this share of the value beside it a value is numerical noise, and is written as zero.
+const NOISE_FLOOR: f64 = 1e-9;
+
+/// `value` as [`quantity`] writes it, except that a zero, or a value below [`NOISE_FLOOR`] of `beside` (the solver's
+/// rounding, which would read "max 302 zm"), is written 0 with the prefix `beside` is written with ("max 0 mm" next
+/// to "min -2.5 mm", not a bare "0 m").
 pub fn quantity_beside(value: f64, unit: &str, beside: f64) -> String {
-    if value == 0.0 && beside.is_finite() && beside != 0.0 {
+    if value.abs() <= NOISE_FLOOR * beside.abs() && beside.is_finite() && beside != 0.0 {
         let scale = Scale::for_magnitude(round_significant(beside, 3), unit);
         format!("0 {}", scale.unit(unit))
     } else {
@@ -203,6 +207,9 @@ mod tests {
         assert_eq!(quantity_beside(-0.0, "m", -2.5e-3), "0 mm");
         assert_eq!(quantity_beside(0.0, "m", 0.0), "0 m");
         assert_eq!(quantity_beside(1.2e-3, "m", -2.5e-3), "1.2 mm");
+        assert_eq!(quantity_beside(3.02e-19, "m", -2.5e-3), "0 mm", "noise");
+        assert_eq!(quantity_beside(-3.02e-19, "m", -2.5e-3), "0 mm", "noise");
+        assert_eq!(quantity_beside(2e-6, "m", -2.5e-3), "2 µm", "a real value, small beside");
     }
 
     #[test]
