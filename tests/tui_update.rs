@@ -604,6 +604,21 @@ fn esc_on_the_main_screen_does_not_quit() {
     assert_eq!(app.overlay, Overlay::None);
 }
 
+/// In a terminal too small for the main screen, `q` with unsaved changes asks in the notice that stands for the
+/// screen: its popup would not be drawn, and `y` would quit on a question never seen.
+#[test]
+fn q_in_a_too_small_terminal_asks_where_it_can_be_seen() {
+    let mut app = app_with(Scenario::default());
+    start(&mut app);
+    edit_field(&mut app, "oscillator.speed_kmh", "300");
+    press(&mut app, KeyCode::Char('q'));
+    assert_eq!(app.overlay, Overlay::ConfirmQuit);
+    let frame = render_text(&app, 40, 10);
+    assert!(frame.contains("quit anyway? y/n"), "{frame}");
+    press(&mut app, KeyCode::Char('n'));
+    assert!(render_text(&app, 40, 10).contains("too small"));
+}
+
 #[test]
 fn q_asks_first_when_a_preset_value_changed() {
     let mut app = app_with(Scenario::default());

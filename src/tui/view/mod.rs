@@ -78,7 +78,7 @@ pub use super::app::Screen;
 pub fn draw(frame: &mut Frame, app: &App) -> Screen {
     let area = frame.area();
     let screen = if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
-        too_small(frame, area);
+        too_small(frame, area, app);
         Screen::default()
     } else {
         main_screen(frame, app, area)
@@ -188,12 +188,18 @@ pub fn region_at(app: &App, x: u16, y: u16) -> Region {
     Region::Elsewhere
 }
 
-fn too_small(frame: &mut Frame, area: Rect) {
-    let text = format!(
-        "The terminal is {}x{}: too small. The explorer needs at least {MIN_WIDTH}x{MIN_HEIGHT}. Enlarge it, or press q \
-         to quit.",
-        area.width, area.height
-    );
+/// The notice of a terminal too small for the main screen. `q` there may ask about unsaved changes, and then the
+/// question is the notice (its popup would not fit).
+fn too_small(frame: &mut Frame, area: Rect, app: &App) {
+    let text = if app.overlay == Overlay::ConfirmQuit {
+        prompt::QUIT_QUESTION.to_string()
+    } else {
+        format!(
+            "The terminal is {}x{}: too small. The explorer needs at least {MIN_WIDTH}x{MIN_HEIGHT}. Enlarge it, or \
+             press q to quit.",
+            area.width, area.height
+        )
+    };
     let rows = wrap(&text, area.width.into()).len() as u16;
     let top = area.height.saturating_sub(rows) / 2;
     let notice = Rect::new(area.x, area.y + top, area.width, area.height - top);

@@ -70,7 +70,7 @@ pub fn draw_quit(frame: &mut Frame, area: Rect, marker: MarkerSet) {
         Line::from(format!(" {footer} ")),
     );
     let lines = vec![
-        Line::from("unsaved changes — quit anyway? y/n"),
+        Line::from(QUIT_QUESTION),
         Line::from("(w saves them as a preset)"),
     ];
     frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
@@ -96,3 +96,6 @@ pub fn draw_load(frame: &mut Frame, area: Rect, picker: &Picker, marker: MarkerS
     ];
     frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
 }
+
+/// What `q` asks with unsaved changes.
+pub const QUIT_QUESTION: &str = "unsaved changes — quit anyway? y/n";
