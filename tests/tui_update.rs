@@ -619,6 +619,24 @@ fn q_in_a_too_small_terminal_asks_where_it_can_be_seen() {
     assert!(render_text(&app, 40, 10).contains("too small"));
 }
 
+/// Esc typed just before a key comes as Alt+key (a terminal sends Alt+key as the two): it is read as the Esc, then
+/// the key. Typing into the speed, Esc and `j` quickly drop the edit and move to the next field.
+#[test]
+fn esc_then_a_key_read_as_alt_is_the_esc_and_the_key() {
+    let mut app = app_with(Scenario::default());
+    start(&mut app);
+    select(&mut app, "oscillator.speed_kmh");
+    press(&mut app, KeyCode::Enter);
+    type_text(&mut app, "42");
+    update(
+        &mut app,
+        Message::Key(KeyEvent::new(KeyCode::Char('j'), KeyModifiers::ALT)),
+    );
+    assert!(app.form.editing.is_none(), "Esc dropped the edit");
+    assert_eq!(app.scenario.oscillator.speed_kmh, 360.0);
+    assert_ne!(app.form.field().key, "oscillator.speed_kmh", "j moved on");
+}
+
 #[test]
 fn q_asks_first_when_a_preset_value_changed() {
     let mut app = app_with(Scenario::default());

@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use ratatui::crossterm::event::{KeyCode, KeyEvent, MouseEvent, MouseEventKind};
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers, MouseEvent, MouseEventKind};
 
 use beamsep_core::output::SavedSweep;
 use beamsep_core::present::labels::{UnitPrefix, layer_labels};
@@ -408,6 +408,14 @@ fn seek(app: &mut App, fraction: f64) {
 }
 
 fn on_key(app: &mut App, event: &KeyEvent) -> Vec<Command> {
+    // A terminal sends Alt+key as Esc and the key, so an Esc typed just before a key reads as Alt+key. No binding
+    // takes Alt: it is the Esc, then the key.
+    if event.modifiers.contains(KeyModifiers::ALT) {
+        let mut commands = on_key(app, &KeyEvent::new(KeyCode::Esc, KeyModifiers::NONE));
+        let key = KeyEvent::new(event.code, event.modifiers - KeyModifiers::ALT);
+        commands.extend(on_key(app, &key));
+        return commands;
+    }
     match keys::lookup(&app.contexts(), event) {
         Some(binding) => act(app, binding.action, event),
         None => {
