@@ -1986,8 +1986,16 @@ fn a_file_profile_that_does_not_load_is_refused_in_place_with_its_line() {
 
     press(&mut app, KeyCode::Right);
     type_text(&mut app, &good.display().to_string());
+    assert!(
+        render_text(&app, 120, 40).contains("Esc keeps random"),
+        "the status says how to answer"
+    );
     press(&mut app, KeyCode::Enter);
     assert!(app.form.error.is_none(), "{:?}", app.form.error);
+    assert!(
+        !render_text(&app, 120, 40).contains("Esc keeps"),
+        "once the file loads the status no longer asks for it"
+    );
     assert_eq!(app.scenario.track.profile, TrackProfile::File);
     assert_eq!(app.scenario.track.file, good.display().to_string());
     let jobs: Vec<SolverJob> = solver_jobs(&ticks(&mut app, DEBOUNCE_TICKS + 1))

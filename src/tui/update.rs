@@ -524,6 +524,7 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
         Action::CancelEdit => {
             app.form.editing = None;
             app.form.error = None;
+            app.notice = None;
             // A file profile asked for and not given goes back to the profile the scenario has.
             app.form.refresh(&app.scenario, &app.view);
         }
@@ -840,6 +841,8 @@ fn commit(app: &mut App) {
     match field.set(&mut app.scenario, &mut app.view, edit.text()) {
         Ok(()) => {
             app.form.editing = None;
+            // What the edit was asked for with ("type the path … Esc keeps random") is answered now.
+            app.notice = None;
             form_edited(app, before);
         }
         Err(error) => {
