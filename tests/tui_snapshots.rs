@@ -342,7 +342,11 @@ fn a_pinned_run_has_glyphs_of_its_own() {
                 Some(format!("{u}{w}"))
             })
             .collect();
-        assert_eq!(glyphs.len(), 3, "{marker:?}: three runs in the legend\n{frame}");
+        assert_eq!(
+            glyphs.len(),
+            3,
+            "{marker:?}: three runs in the legend\n{frame}"
+        );
         let mut each: Vec<char> = glyphs.iter().flat_map(|g| g.chars()).collect();
         each.sort_unstable();
         each.dedup();
@@ -430,7 +434,7 @@ fn a_zoom_rescales_the_y_axis_to_what_it_shows() {
     app.x_range = [0.25, 0.75];
     let zoomed = y_ticks(&render_text(&app, 100, 30));
     let (top, bottom) = (zoomed[0], zoomed[zoomed.len() - 1]);
-    assert!(top < 0.0 && top >= -1.15, "{zoomed:?}");
+    assert!((-1.15..0.0).contains(&top), "{zoomed:?}");
     assert!((-3.0..=-2.5).contains(&bottom), "{zoomed:?}");
 }
 

@@ -1314,7 +1314,10 @@ fn the_hint_line_names_the_cursor_and_the_zoom_with_the_chart_focused() {
     for hint in ["←→ cursor", "+- zoom", "c compare", "? help", "q quit"] {
         assert!(hints.contains(hint), "{hint} in {hints:?}");
     }
-    assert!(!hints.contains("move") && !hints.contains("edit"), "{hints:?}");
+    assert!(
+        !hints.contains("move") && !hints.contains("edit"),
+        "{hints:?}"
+    );
 }
 
 fn press_ctrl(app: &mut App, c: char) -> Vec<Command> {
@@ -1672,7 +1675,11 @@ fn a_folded_form_takes_no_keys() {
     assert_eq!(app.scenario.oscillator.speed_kmh, 360.0);
     assert_eq!(app.focus, Focus::Chart);
     press(&mut app, KeyCode::Tab);
-    assert_eq!(app.focus, Focus::Chart, "Tab does not give a folded form the focus");
+    assert_eq!(
+        app.focus,
+        Focus::Chart,
+        "Tab does not give a folded form the focus"
+    );
     assert!(
         app.notice
             .as_ref()
@@ -1793,12 +1800,18 @@ fn typing_in_the_picker_narrows_it() {
         panic!("the picker is open")
     };
     let names: Vec<&str> = picker.shown().iter().map(|e| e.name.as_str()).collect();
-    assert!(!names.is_empty() && names.iter().all(|n| n.starts_with("fig1")), "{names:?}");
+    assert!(
+        !names.is_empty() && names.iter().all(|n| n.starts_with("fig1")),
+        "{names:?}"
+    );
     assert!(!names.contains(&"fig05"));
     assert_eq!(picker.selected, 0, "the first match is selected");
     let first = names[0].to_string();
     let frame = render_text(&app, 80, 24);
-    assert!(frame.contains("Presets: FIG1") && !frame.contains("fig05"), "{frame}");
+    assert!(
+        frame.contains("Presets: FIG1") && !frame.contains("fig05"),
+        "{frame}"
+    );
     let commands = press(&mut app, KeyCode::Enter);
     assert!(
         matches!(&commands[..], [Command::Io(Task::LoadPreset { name, .. })] if *name == first),
@@ -1812,7 +1825,10 @@ fn typing_in_the_picker_narrows_it() {
     };
     assert_eq!(picker.shown().len(), all);
     type_text(&mut app, "zzz");
-    assert!(press(&mut app, KeyCode::Enter).is_empty(), "no match, nothing loads");
+    assert!(
+        press(&mut app, KeyCode::Enter).is_empty(),
+        "no match, nothing loads"
+    );
     assert!(render_text(&app, 80, 24).contains("no preset's name holds zzz"));
     press(&mut app, KeyCode::Esc);
     assert_eq!(app.overlay, Overlay::None);

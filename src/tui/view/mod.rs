@@ -398,6 +398,11 @@ pub fn truncate(text: &str, width: usize) -> String {
     }
 }
 
+/// The plural ending of a count's noun: "1 event", "2 events".
+pub fn plural(n: usize) -> &'static str {
+    if n == 1 { "" } else { "s" }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -417,9 +422,4 @@ mod tests {
         assert_eq!(truncate("velocity-matching", 8), "velocit…");
         assert_eq!(truncate("plastic", 8), "plastic");
     }
-}
-
-/// The plural ending of a count's noun: "1 event", "2 events".
-pub fn plural(n: usize) -> &'static str {
-    if n == 1 { "" } else { "s" }
 }

@@ -87,9 +87,7 @@ pub fn draw_load(frame: &mut Frame, area: Rect, picker: &Picker, marker: MarkerS
         Line::from(" Load "),
         Line::from(format!(" {footer} ")),
     );
-    let name = picker
-        .chosen()
-        .map_or("the preset", |e| e.name.as_str());
+    let name = picker.chosen().map_or("the preset", |e| e.name.as_str());
     let lines = vec![
         Line::from(format!("unsaved changes — load {name} anyway? y/n")),
         Line::from("(u undoes the load; w saves them as a preset)"),

@@ -209,7 +209,11 @@ mod tests {
         assert_eq!(quantity_beside(1.2e-3, "m", -2.5e-3), "1.2 mm");
         assert_eq!(quantity_beside(3.02e-19, "m", -2.5e-3), "0 mm", "noise");
         assert_eq!(quantity_beside(-3.02e-19, "m", -2.5e-3), "0 mm", "noise");
-        assert_eq!(quantity_beside(2e-6, "m", -2.5e-3), "2 µm", "a real value, small beside");
+        assert_eq!(
+            quantity_beside(2e-6, "m", -2.5e-3),
+            "2 µm",
+            "a real value, small beside"
+        );
     }
 
     #[test]
