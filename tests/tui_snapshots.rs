@@ -319,6 +319,88 @@ fn a_pinned_reference_run() {
     assert_snapshot!("pinned_deflection_100x30", render_text(&app, 100, 30));
 }
 
+/// With the run, the comparison run and a pinned run the trajectory view draws six curves (u and w of each), and
+/// under NO_COLOR only the glyphs tell them apart: each legend entry's two glyphs are its own, in every marker set.
+#[test]
+fn a_pinned_run_has_glyphs_of_its_own() {
+    for marker in [MarkerSet::Braille, MarkerSet::Ascii] {
+        let mut app = in_view(ViewName::Trajectory);
+        app.config = config(marker);
+        app.pinned = app.main.shown.clone().map(|mut shown| {
+            shown.pinned = true;
+            shown
+        });
+        let frame = render_text(&app, 160, 48);
+        // "⣿ u  • w  plastic": the glyph before " u" and the one before " w" of each run's entry.
+        let glyphs: Vec<String> = frame
+            .lines()
+            .filter_map(|line| {
+                let (before_u, rest) = line.split_once(" u  ")?;
+                let (before_w, _) = rest.split_once(" w")?;
+                let u = before_u.chars().last()?;
+                let w = before_w.chars().last()?;
+                Some(format!("{u}{w}"))
+            })
+            .collect();
+        assert_eq!(
+            glyphs.len(),
+            3,
+            "{marker:?}: three runs in the legend\n{frame}"
+        );
+        let mut each: Vec<char> = glyphs.iter().flat_map(|g| g.chars()).collect();
+        each.sort_unstable();
+        each.dedup();
+        assert_eq!(each.len(), 6, "{marker:?}: {glyphs:?}");
+    }
+}
+
+/// A run with one event: the status line says "1 event", not "1 events".
+#[test]
+fn one_event_is_counted_in_the_singular() {
+    let mut app = in_view(ViewName::Deflection);
+    if let Some(shown) = app.main.shown.as_mut() {
+        shown.run.events.truncate(1);
+    }
+    let frame = render_text(&app, 80, 24);
+    assert!(frame.contains("250 steps of dop853, 1 event"), "{frame}");
+    assert!(!frame.contains("1 events"), "{frame}");
+}
+
+/// A deflection whose greatest value is rounding noise (3e-19 m beside a least of -2.5 mm) is written 0 in the unit of
+/// the least, not "302 zm".
+#[test]
+fn noise_beside_a_deflection_reads_zero() {
+    let mut app = in_view(ViewName::Deflection);
+    if let Some(shown) = app.main.shown.as_mut() {
+        shown.run.series.w_load[1] = 3.02e-19;
+    }
+    let frame = render_text(&app, 120, 40);
+    assert!(frame.contains("max 0 mm"), "{frame}");
+    assert!(!frame.contains("zm"), "{frame}");
+}
+
+/// An impulse of four significant characters and a two-letter unit ("35.9 mN s") fits its column: the row ends where
+/// the heading ends, as the row without an impulse does.
+#[test]
+fn a_long_impulse_keeps_the_events_table_in_its_columns() {
+    let mut app = in_view(ViewName::Deflection);
+    if let Some(shown) = app.main.shown.as_mut() {
+        shown.run.events[1].impulse = Some(0.0359);
+    }
+    update(&mut app, key(KeyCode::Char('6')));
+    let frame = render_text(&app, 120, 40);
+    let end = |needle: &str| {
+        let line = frame
+            .lines()
+            .find(|l| l.contains(needle))
+            .unwrap_or_else(|| panic!("{needle} in\n{frame}"));
+        let inside = line.rsplit_once('│').map_or(line, |(row, _)| row);
+        inside.trim_end().chars().count()
+    };
+    assert_eq!(end("35.9 mN s"), end("impulse"), "{frame}");
+    assert_eq!(end("separation"), end("impulse"), "{frame}");
+}
+
 /// The chart has the focus (its border is highlighted in colour), zoomed on x/L 0.25–0.75, with the cursor at 0.6
 /// reading off both runs.
 #[test]
@@ -328,6 +410,51 @@ fn the_chart_cursor_zoomed() {
     app.cursor = 0.6;
     app.x_range = [0.25, 0.75];
     assert_snapshot!("cursor_deflection_100x30", render_text(&app, 100, 30));
+}
+
+/// The y axis's tick labels of a frame's chart, top to bottom: the number left of each `┤`.
+fn y_ticks(frame: &str) -> Vec<f64> {
+    frame
+        .lines()
+        .filter_map(|line| {
+            let (before, _) = line.split_once('┤')?;
+            before.rsplit([' ', '│']).next()?.parse().ok()
+        })
+        .collect()
+}
+
+/// Zoomed on x/L 0.25–0.75 the deflection axis covers what is shown: w = −a·sin²(πx/L) of the synthetic runs lies
+/// between −a and −a/2 there (a = 2.5 mm and 2.3 mm), so the axis drops zero and spans less than the whole beam's
+/// −2.5…0 mm.
+#[test]
+fn a_zoom_rescales_the_y_axis_to_what_it_shows() {
+    let mut app = in_view(ViewName::Deflection);
+    let whole = y_ticks(&render_text(&app, 100, 30));
+    assert_eq!(whole.first().copied(), Some(0.0), "{whole:?}");
+    app.x_range = [0.25, 0.75];
+    let zoomed = y_ticks(&render_text(&app, 100, 30));
+    let (top, bottom) = (zoomed[0], zoomed[zoomed.len() - 1]);
+    assert!((-1.15..0.0).contains(&top), "{zoomed:?}");
+    assert!((-3.0..=-2.5).contains(&bottom), "{zoomed:?}");
+}
+
+/// Under the unilateral laws (plastic and velocity matching, the synthetic runs' laws) the contact force is never
+/// below zero: the axis starts at zero, with only the flight marks' rows under it; zoomed on x/L 0.25–0.5, where the
+/// force 687 N + 120 N/mm·a·sin(4πx/L) falls from 687 N to 387 N and back (a = 2.5 mm), it covers that and not the
+/// beam's 0…1 kN.
+#[test]
+fn the_contact_axis_covers_the_force_and_not_below_zero() {
+    let mut app = in_view(ViewName::Contact);
+    let ticks = y_ticks(&render_text(&app, 80, 24));
+    assert_eq!(ticks.last().copied(), Some(0.0), "{ticks:?}");
+    app.x_range = [0.25, 0.5];
+    let frame = render_text(&app, 80, 24);
+    let ticks = y_ticks(&frame);
+    assert!(frame.contains("contact force (N)"), "{frame}");
+    let (top, bottom) = (ticks[0], ticks[ticks.len() - 1]);
+    // 387…687 N, rounded out to the ticks.
+    assert!((687.0..=800.0).contains(&top), "{ticks:?}");
+    assert!((300.0..=387.0).contains(&bottom), "{ticks:?}");
 }
 
 #[test]

@@ -604,6 +604,39 @@ fn esc_on_the_main_screen_does_not_quit() {
     assert_eq!(app.overlay, Overlay::None);
 }
 
+/// In a terminal too small for the main screen, `q` with unsaved changes asks in the notice that stands for the
+/// screen: its popup would not be drawn, and `y` would quit on a question never seen.
+#[test]
+fn q_in_a_too_small_terminal_asks_where_it_can_be_seen() {
+    let mut app = app_with(Scenario::default());
+    start(&mut app);
+    edit_field(&mut app, "oscillator.speed_kmh", "300");
+    press(&mut app, KeyCode::Char('q'));
+    assert_eq!(app.overlay, Overlay::ConfirmQuit);
+    let frame = render_text(&app, 40, 10);
+    assert!(frame.contains("quit anyway? y/n"), "{frame}");
+    press(&mut app, KeyCode::Char('n'));
+    assert!(render_text(&app, 40, 10).contains("too small"));
+}
+
+/// Esc typed just before a key comes as Alt+key (a terminal sends Alt+key as the two): it is read as the Esc, then
+/// the key. Typing into the speed, Esc and `j` quickly drop the edit and move to the next field.
+#[test]
+fn esc_then_a_key_read_as_alt_is_the_esc_and_the_key() {
+    let mut app = app_with(Scenario::default());
+    start(&mut app);
+    select(&mut app, "oscillator.speed_kmh");
+    press(&mut app, KeyCode::Enter);
+    type_text(&mut app, "42");
+    update(
+        &mut app,
+        Message::Key(KeyEvent::new(KeyCode::Char('j'), KeyModifiers::ALT)),
+    );
+    assert!(app.form.editing.is_none(), "Esc dropped the edit");
+    assert_eq!(app.scenario.oscillator.speed_kmh, 360.0);
+    assert_ne!(app.form.field().key, "oscillator.speed_kmh", "j moved on");
+}
+
 #[test]
 fn q_asks_first_when_a_preset_value_changed() {
     let mut app = app_with(Scenario::default());
@@ -1256,9 +1289,35 @@ fn the_hint_line_keeps_open_and_save_at_80_columns() {
     let app = app_with(Scenario::default());
     let frame = render_text(&app, 80, 24);
     let hints = frame.lines().last().unwrap();
-    for hint in ["o open", "w save", "? help", "q quit", "c vs", "x stop"] {
+    for hint in [
+        "↑↓ move",
+        "Enter edit",
+        "o open",
+        "w save",
+        "? help",
+        "q quit",
+        "c compare",
+        "x stop",
+    ] {
         assert!(hints.contains(hint), "{hint} in {hints:?}");
     }
+}
+
+/// With the chart focused the hints name its keys, the cursor and the zoom, and none of the form's: its arrows then
+/// move the cursor, so the form's "↑↓ move" would say what they do not do.
+#[test]
+fn the_hint_line_names_the_cursor_and_the_zoom_with_the_chart_focused() {
+    let mut app = app_with(Scenario::default());
+    press(&mut app, KeyCode::Tab);
+    let frame = render_text(&app, 80, 24);
+    let hints = frame.lines().last().unwrap();
+    for hint in ["←→ cursor", "+- zoom", "c compare", "? help", "q quit"] {
+        assert!(hints.contains(hint), "{hint} in {hints:?}");
+    }
+    assert!(
+        !hints.contains("move") && !hints.contains("edit"),
+        "{hints:?}"
+    );
 }
 
 fn press_ctrl(app: &mut App, c: char) -> Vec<Command> {
@@ -1595,6 +1654,45 @@ fn f_folds_the_form_away_and_it_stays_folded() {
     assert!(!app.form_folded);
 }
 
+/// Folded, the form takes no keys: Enter and digits typed after `f` neither open an edit nor change the field that was
+/// selected; the chart has the focus, Tab keeps it there, and unfolding gives the form its keys back.
+#[test]
+fn a_folded_form_takes_no_keys() {
+    let mut app = app_with(Scenario::default());
+    start(&mut app);
+    select(&mut app, "oscillator.speed_kmh");
+    press(&mut app, KeyCode::Char('f'));
+    for code in [
+        KeyCode::Enter,
+        KeyCode::Char('1'),
+        KeyCode::Char('2'),
+        KeyCode::Char('3'),
+        KeyCode::Enter,
+    ] {
+        press(&mut app, code);
+    }
+    assert!(app.form.editing.is_none(), "no edit opened behind the fold");
+    assert_eq!(app.scenario.oscillator.speed_kmh, 360.0);
+    assert_eq!(app.focus, Focus::Chart);
+    press(&mut app, KeyCode::Tab);
+    assert_eq!(
+        app.focus,
+        Focus::Chart,
+        "Tab does not give a folded form the focus"
+    );
+    assert!(
+        app.notice
+            .as_ref()
+            .is_some_and(|n| n.text.contains("f unfolds")),
+        "{:?}",
+        app.notice
+    );
+    press(&mut app, KeyCode::Char('f'));
+    assert_eq!(app.focus, Focus::Form);
+    press(&mut app, KeyCode::Enter);
+    assert_eq!(app.form.editing.as_ref().map(|e| e.text()), Some("360"));
+}
+
 #[test]
 fn the_events_table_scrolls_with_the_chart_focused() {
     let mut scenario = Scenario::default();
@@ -1677,6 +1775,63 @@ fn home_and_end_in_the_picker() {
     };
     assert_eq!(picker.selected, 0);
     assert_eq!(app.form.field().key, "beam.supports", "the form stays put");
+}
+
+/// Typing in the picker narrows it to the presets whose name holds the text (any case): "FIG1" leaves fig10 … fig13
+/// and not fig05; Enter loads the first match; Backspace widens again; a text nothing matches says so and loads
+/// nothing.
+#[test]
+fn typing_in_the_picker_narrows_it() {
+    let mut app = app_with(Scenario::default());
+    let entries: Vec<_> = beamsep::presets::built_in()
+        .into_iter()
+        .map(|p| beamsep::tui::message::PresetEntry {
+            name: p.name,
+            description: p.description,
+            source: p.source,
+            problem: None,
+        })
+        .collect();
+    let all = entries.len();
+    update(&mut app, Message::PresetsListed(entries));
+    press(&mut app, KeyCode::Down);
+    type_text(&mut app, "FIG1");
+    let Overlay::Picker(picker) = &app.overlay else {
+        panic!("the picker is open")
+    };
+    let names: Vec<&str> = picker.shown().iter().map(|e| e.name.as_str()).collect();
+    assert!(
+        !names.is_empty() && names.iter().all(|n| n.starts_with("fig1")),
+        "{names:?}"
+    );
+    assert!(!names.contains(&"fig05"));
+    assert_eq!(picker.selected, 0, "the first match is selected");
+    let first = names[0].to_string();
+    let frame = render_text(&app, 80, 24);
+    assert!(
+        frame.contains("Presets: FIG1") && !frame.contains("fig05"),
+        "{frame}"
+    );
+    let commands = press(&mut app, KeyCode::Enter);
+    assert!(
+        matches!(&commands[..], [Command::Io(Task::LoadPreset { name, .. })] if *name == first),
+        "{commands:?}"
+    );
+    for _ in 0..4 {
+        press(&mut app, KeyCode::Backspace);
+    }
+    let Overlay::Picker(picker) = &app.overlay else {
+        panic!("the picker is open")
+    };
+    assert_eq!(picker.shown().len(), all);
+    type_text(&mut app, "zzz");
+    assert!(
+        press(&mut app, KeyCode::Enter).is_empty(),
+        "no match, nothing loads"
+    );
+    assert!(render_text(&app, 80, 24).contains("no preset's name holds zzz"));
+    press(&mut app, KeyCode::Esc);
+    assert_eq!(app.overlay, Overlay::None);
 }
 
 /// The keys of the form's Track group as the cursor walks down it from the profile.
@@ -1847,8 +2002,16 @@ fn a_file_profile_that_does_not_load_is_refused_in_place_with_its_line() {
 
     press(&mut app, KeyCode::Right);
     type_text(&mut app, &good.display().to_string());
+    assert!(
+        render_text(&app, 120, 40).contains("Esc keeps random"),
+        "the status says how to answer"
+    );
     press(&mut app, KeyCode::Enter);
     assert!(app.form.error.is_none(), "{:?}", app.form.error);
+    assert!(
+        !render_text(&app, 120, 40).contains("Esc keeps"),
+        "once the file loads the status no longer asks for it"
+    );
     assert_eq!(app.scenario.track.profile, TrackProfile::File);
     assert_eq!(app.scenario.track.file, good.display().to_string());
     let jobs: Vec<SolverJob> = solver_jobs(&ticks(&mut app, DEBOUNCE_TICKS + 1))

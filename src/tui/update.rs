@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use ratatui::crossterm::event::{KeyCode, KeyEvent, MouseEvent, MouseEventKind};
+use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers, MouseEvent, MouseEventKind};
 
 use beamsep_core::output::SavedSweep;
 use beamsep_core::present::labels::{UnitPrefix, layer_labels};
@@ -162,7 +162,7 @@ pub fn update(app: &mut App, message: Message) -> Vec<Command> {
         Message::PresetsListed(entries) => {
             app.overlay = Overlay::Picker(Picker {
                 entries,
-                selected: 0,
+                ..Picker::default()
             });
             Vec::new()
         }
@@ -408,6 +408,14 @@ fn seek(app: &mut App, fraction: f64) {
 }
 
 fn on_key(app: &mut App, event: &KeyEvent) -> Vec<Command> {
+    // A terminal sends Alt+key as Esc and the key, so an Esc typed just before a key reads as Alt+key. No binding
+    // takes Alt: it is the Esc, then the key.
+    if event.modifiers.contains(KeyModifiers::ALT) {
+        let mut commands = on_key(app, &KeyEvent::new(KeyCode::Esc, KeyModifiers::NONE));
+        let key = KeyEvent::new(event.code, event.modifiers - KeyModifiers::ALT);
+        commands.extend(on_key(app, &key));
+        return commands;
+    }
     match keys::lookup(&app.contexts(), event) {
         Some(binding) => act(app, binding.action, event),
         None => {
@@ -473,9 +481,14 @@ fn on_mouse(app: &mut App, event: &MouseEvent) -> Vec<Command> {
     Vec::new()
 }
 
-/// The text being typed, if any: a form field's or the preset's name in the save prompt.
+/// The text being typed, if any: a form field's, the preset's name in the save prompt, or the picker's filter (whose
+/// list then selects its first match).
 fn line_edit(app: &mut App) -> Option<&mut LineEdit> {
     match &mut app.overlay {
+        Overlay::Picker(picker) => {
+            picker.selected = 0;
+            Some(&mut picker.filter)
+        }
         Overlay::Save(prompt) if !prompt.confirm_overwrite => {
             prompt.error = None;
             Some(&mut prompt.name)
@@ -492,6 +505,7 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
             app.quit = true;
             return cancel_all(app);
         }
+        Action::Suspend => app.suspend = true,
         Action::OpenHelp => app.overlay = Overlay::Help { scroll: 0 },
         Action::CloseOverlay => app.overlay = Overlay::None,
         Action::Up => move_by(app, -1),
@@ -510,6 +524,7 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
         Action::CancelEdit => {
             app.form.editing = None;
             app.form.error = None;
+            app.notice = None;
             // A file profile asked for and not given goes back to the profile the scenario has.
             app.form.refresh(&app.scenario, &app.view);
         }
@@ -544,7 +559,15 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
             let step = if action == Action::NextView { 1 } else { n - 1 };
             return show_tab(app, (index + step) % n);
         }
-        Action::FoldForm => app.form_folded = !app.form_folded,
+        Action::FoldForm => {
+            // Folded, the form takes no keys: the chart, the one pane on screen, has the focus until the form unfolds.
+            app.form_folded = !app.form_folded;
+            app.focus = if app.form_folded {
+                Focus::Chart
+            } else {
+                Focus::Form
+            };
+        }
         Action::CycleWheel => {
             let wheels = app.wheel_count();
             if wheels > 1 {
@@ -613,6 +636,12 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
                 dir: app.config.save_dir().to_path_buf(),
                 confirm_overwrite: false,
                 error: None,
+            });
+        }
+        Action::ToggleFocus if app.form_folded => {
+            app.notice = Some(Notice {
+                level: Level::Info,
+                text: "the form is folded: f unfolds it".to_string(),
             });
         }
         Action::ToggleFocus => {
@@ -744,7 +773,7 @@ fn move_by(app: &mut App, delta: isize) {
             *scroll = scroll.saturating_add_signed(delta).min(most);
         }
         Overlay::Picker(picker) => {
-            let last = picker.entries.len().saturating_sub(1);
+            let last = picker.shown().len().saturating_sub(1);
             picker.selected = picker.selected.saturating_add_signed(delta).min(last);
         }
         _ => app.form.select_by(delta),
@@ -812,6 +841,8 @@ fn commit(app: &mut App) {
     match field.set(&mut app.scenario, &mut app.view, edit.text()) {
         Ok(()) => {
             app.form.editing = None;
+            // What the edit was asked for with ("type the path … Esc keeps random") is answered now.
+            app.notice = None;
             form_edited(app, before);
         }
         Err(error) => {
@@ -851,8 +882,7 @@ fn cycle(app: &mut App, forward: bool) {
 /// Asks the worker to load the picker's selected preset.
 fn load_selected(picker: &Picker) -> Vec<Command> {
     picker
-        .entries
-        .get(picker.selected)
+        .chosen()
         .map(|entry| {
             vec![Command::Io(Task::LoadPreset {
                 name: entry.name.clone(),

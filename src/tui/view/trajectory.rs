@@ -15,7 +15,7 @@ use beamsep_core::simulation::Run;
 use super::super::app::{App, ShownRun, WheelChoice};
 use super::chart::{self, Curve, Plot, against_xi, glyph, legend, shown_runs, y_extent};
 use super::wheels::{self, Trace};
-use super::{Theme, panel};
+use super::{Theme, panel, plural};
 
 /// The points over which the legend finds the profile's largest |r|.
 const PEAK_POINTS: usize = 2001;
@@ -109,7 +109,7 @@ fn track_layer(
     theme: &Theme,
 ) -> (Vec<Span<'static>>, String) {
     let slot = curves.len();
-    let (low, high) = y_extent(&*curves).unwrap_or((0.0, 0.0));
+    let (low, high) = y_extent(&*curves, app.x_range).unwrap_or((0.0, 0.0));
     let factor = magnification(track.peak, high - low);
     let scaled = if factor > 1.0 {
         format!(" ×{factor}")
@@ -192,7 +192,8 @@ fn one_wheel(
     }
     Plot {
         header: legend(entries, width),
-        y_range: y_extent(&curves).unwrap_or((-1.0, 1.0)),
+        y_range: y_extent(&curves, app.x_range).unwrap_or((-1.0, 1.0)),
+        y_floor: None,
         curves,
         y_quantity: "u, w".to_string(),
         y_unit: "m",
@@ -264,15 +265,12 @@ fn all_wheels(
     }
     Plot {
         header,
-        y_range: y_extent(&curves).unwrap_or((-1.0, 1.0)),
+        y_range: y_extent(&curves, app.x_range).unwrap_or((-1.0, 1.0)),
+        y_floor: None,
         curves,
         y_quantity: "u, w".to_string(),
         y_unit: "m",
     }
-}
-
-fn plural(n: usize) -> &'static str {
-    if n == 1 { "" } else { "s" }
 }
 
 #[cfg(test)]
