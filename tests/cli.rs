@@ -827,6 +827,8 @@ fn sweep_json_has_the_documented_shape() {
             "350",
             "--steps",
             "3",
+            "--overlay",
+            "",
         ],
     );
     assert!(output.status.success(), "{}", stderr(&output));

@@ -614,3 +614,41 @@ fn a_saved_sweep_draws_the_explorers_map_as_the_sweep_run_there() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The default preset sweeps oscillator.speed_kmh with contact.law overlaid (velocity-matching, plastic); naming its
+/// own key with --param keeps that overlay (issue 24 item 17), another key drops it.
+#[test]
+fn naming_the_presets_own_key_keeps_its_overlay() {
+    let dir = scratch("own-key-overlay");
+    let sweep = |param: &str| -> serde_json::Value {
+        let json = ok(beamsep(
+            &dir,
+            &[
+                "sweep",
+                "--set",
+                "beam.modes=2",
+                "--param",
+                param,
+                "--from",
+                "100",
+                "--to",
+                "200",
+                "--steps",
+                "2",
+            ],
+        ));
+        serde_json::from_slice(&json).unwrap()
+    };
+    let own = sweep("oscillator.speed_kmh");
+    assert_eq!(own["scenario"]["sweep"]["overlay"], "contact.law");
+    let layers: Vec<&str> = own["layers"]
+        .as_array()
+        .expect("an overlaid sweep has layers")
+        .iter()
+        .map(|l| l["overlay_value"].as_str().unwrap())
+        .collect();
+    assert_eq!(layers, ["velocity-matching", "plastic"]);
+
+    let other = sweep("oscillator.stiffness");
+    assert_eq!(other["scenario"]["sweep"]["overlay"], "");
+}
