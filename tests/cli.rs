@@ -902,7 +902,14 @@ fn sweep_refuses_a_bad_parameter_with_the_field() {
         scratch.path(),
         &["sweep", "--param", "beam.supports", "--steps", "2"],
     );
-    assert_refused(&output, &["unknown key 'beam.supports'"]);
+    // A key that exists but is not swept is said to be so, not unknown (issue 24 item 19).
+    assert_refused(
+        &output,
+        &[
+            "beam.supports cannot be swept",
+            "sweepable keys: beam.length, beam.flexural_rigidity,",
+        ],
+    );
 }
 
 /// The swept values of a `sweep --format json` on stdout.

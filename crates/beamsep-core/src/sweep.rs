@@ -117,7 +117,7 @@ impl SweepPlan {
         overlay: Option<(&str, &[SetValue])>,
     ) -> Result<SweepPlan, ScenarioError> {
         if !schema::find(param).is_some_and(|k| k.sweepable) {
-            return Err(not_sweepable(param));
+            return Err(ScenarioError::not_sweepable(param));
         }
         let layers = match overlay {
             None => vec![Layer {
@@ -160,7 +160,7 @@ impl SweepPlan {
         (param2, values2): (&str, &[f64]),
     ) -> Result<SweepPlan, ScenarioError> {
         if !schema::find(param2).is_some_and(|k| k.sweepable) {
-            return Err(not_sweepable(param2));
+            return Err(ScenarioError::not_sweepable(param2));
         }
         if param2 == param {
             return Err(ScenarioError::BadValue {
@@ -194,7 +194,7 @@ impl SweepPlan {
     /// The plan if every value of the swept key is valid in every layer.
     fn checked(self) -> Result<SweepPlan, ScenarioError> {
         if !schema::find(&self.param).is_some_and(|k| k.sweepable) {
-            return Err(not_sweepable(&self.param));
+            return Err(ScenarioError::not_sweepable(&self.param));
         }
         for layer in &self.layers {
             for &value in &self.values {
@@ -309,17 +309,6 @@ impl SweepPlan {
     }
 }
 
-/// The error for a key that cannot be swept, listing those that can.
-fn not_sweepable(key: &str) -> ScenarioError {
-    ScenarioError::UnknownKey {
-        key: key.into(),
-        known: schema::sweepable()
-            .map(|k| k.key)
-            .collect::<Vec<_>>()
-            .join(", "),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -330,7 +319,9 @@ mod tests {
         let err = SweepPlan::new(&base, "oscillator.speed_kmh", &[100.0, 0.0], None).unwrap_err();
         assert_eq!(err.field(), Some("oscillator.speed_kmh"));
         let err = SweepPlan::new(&base, "beam.supports", &[1.0], None).unwrap_err();
-        assert!(matches!(err, ScenarioError::UnknownKey { .. }));
+        assert!(matches!(err, ScenarioError::NotSweepable { .. }), "{err}");
+        let err = SweepPlan::new(&base, "beam.suports", &[1.0], None).unwrap_err();
+        assert!(matches!(err, ScenarioError::UnknownKey { .. }), "{err}");
     }
 
     #[test]

@@ -23,6 +23,9 @@ pub enum ScenarioError {
     /// `known` is the comma-separated list of the keys allowed there.
     #[error("unknown key '{key}'{}", unknown_key_hint(.key, .known))]
     UnknownKey { key: String, known: String },
+    /// A key that exists but cannot be swept (a choice, a count such as the seed); `sweepable` lists those that can.
+    #[error("{key} cannot be swept: it is not one of the numeric keys a sweep varies; sweepable keys: {sweepable}")]
+    NotSweepable { key: String, sweepable: String },
     #[error("{key} = '{value}': {reason}")]
     BadValue {
         key: String,
@@ -113,6 +116,25 @@ impl ScenarioError {
         }
     }
 
+    /// The error for a key that cannot be swept, listing those that can: an unknown key with the nearest known one,
+    /// a key that exists (`beam.supports`) said to be one that is not swept.
+    pub fn not_sweepable(key: &str) -> Self {
+        let sweepable = crate::schema::sweepable()
+            .map(|k| k.key)
+            .collect::<Vec<_>>()
+            .join(", ");
+        match crate::schema::find(key) {
+            Some(_) => ScenarioError::NotSweepable {
+                key: key.into(),
+                sweepable,
+            },
+            None => ScenarioError::UnknownKey {
+                key: key.into(),
+                known: sweepable,
+            },
+        }
+    }
+
     /// A broken rule between the keys of `settings` (key, value), the first being the one the rule is about.
     pub(crate) fn conflict(settings: &[(&str, String)], reason: impl Into<String>) -> Self {
         ScenarioError::Conflict {
@@ -131,7 +153,9 @@ impl ScenarioError {
     /// Every dotted key the error involves: one for a bad value, all of them for a rule between keys.
     pub fn fields(&self) -> Vec<&str> {
         match self {
-            ScenarioError::UnknownKey { key, .. } | ScenarioError::BadValue { key, .. } => {
+            ScenarioError::UnknownKey { key, .. }
+            | ScenarioError::NotSweepable { key, .. }
+            | ScenarioError::BadValue { key, .. } => {
                 vec![key]
             }
             ScenarioError::OutOfRange { field, .. } => vec![field],

@@ -32,16 +32,9 @@ impl Scenario {
     /// Makes `key` the swept key with its own default sweep range and spacing from the schema (never another key's). A key
     /// with no default range is refused: its range must be given (`sweep.from`, `sweep.to`; `--from`, `--to`).
     pub fn set_sweep_param(&mut self, key: &str) -> Result<(), ScenarioError> {
-        let spec =
-            schema::find(key)
-                .filter(|k| k.sweepable)
-                .ok_or_else(|| ScenarioError::UnknownKey {
-                    key: key.into(),
-                    known: schema::sweepable()
-                        .map(|k| k.key)
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                })?;
+        let spec = schema::find(key)
+            .filter(|k| k.sweepable)
+            .ok_or_else(|| ScenarioError::not_sweepable(key))?;
         let (from, to) = spec.sweep_range.ok_or_else(|| ScenarioError::BadValue {
             key: "sweep.param".into(),
             value: key.into(),
