@@ -149,7 +149,7 @@ fn a_negative_mass_in_a_preset_names_its_place_the_field_and_the_range() {
         &output,
         &[
             "error: negative.toml:2:1: oscillator.sprung_mass = -50",
-            "must be > 0, from 1e-6 to 1e7 kg",
+            "must be from 1e-6 to 1e7 kg",
         ],
     );
 }
@@ -164,13 +164,13 @@ fn zero_speed_names_the_field_and_the_range() {
         &output,
         &[
             "--set oscillator.speed_kmh=0: ",
-            "oscillator.speed_kmh = 0: must be > 0, from 1e-3 to 1e5 km/h",
+            "oscillator.speed_kmh = 0: must be from 1e-3 to 1e5 km/h",
         ],
     );
 }
 
-/// A huge value is echoed as the user would write it (`1e20`, not twenty digits), and a range whose ends are plain
-/// numbers says them plainly.
+/// A huge value is echoed as the user would write it (`1e20`, not twenty digits), a range whose ends are plain
+/// numbers says them plainly, and a value above the range is not told "must be > 0" (issue 24 item 19).
 #[test]
 fn an_out_of_range_value_and_its_range_read_as_numbers() {
     let scratch = Scratch::new("cli", "huge-value");
@@ -186,7 +186,7 @@ fn an_out_of_range_value_and_its_range_read_as_numbers() {
     );
     assert_refused(
         &output,
-        &["contact.stiffness = 1e20: must be > 0, from 1e5 to 1e13 N/m^n"],
+        &["contact.stiffness = 1e20: must be from 1e5 to 1e13 N/m^n"],
     );
     let output = run(
         scratch.path(),
@@ -198,7 +198,7 @@ fn an_out_of_range_value_and_its_range_read_as_numbers() {
             "contact.exponent=3",
         ],
     );
-    assert_refused(&output, &["contact.exponent = 3: must be > 0, from 1 to 2"]);
+    assert_refused(&output, &["contact.exponent = 3: must be from 1 to 2"]);
 }
 
 #[test]
@@ -226,7 +226,7 @@ fn a_negative_mass_by_set_names_the_field_and_the_range() {
     assert_refused(
         &output,
         &[
-            "oscillator.sprung_mass = -50 with oscillator.model = two-mass: must be > 0, from 1e-6 to 1e7 kg",
+            "oscillator.sprung_mass = -50 with oscillator.model = two-mass: must be from 1e-6 to 1e7 kg",
         ],
     );
 }
@@ -244,7 +244,7 @@ fn a_huge_ratio_or_track_point_is_written_short_in_the_error() {
     assert_refused(
         &output,
         &[
-            "oscillator.sprung_mass = 7e-307 with oscillator.model = two-mass: must be > 0, from 1e-6 to 1e7 kg",
+            "oscillator.sprung_mass = 7e-307 with oscillator.model = two-mass: must be from 1e-6 to 1e7 kg",
         ],
     );
     assert!(stderr(&output).len() < 300, "{}", stderr(&output));
@@ -897,7 +897,10 @@ fn sweep_refuses_a_bad_parameter_with_the_field() {
             "2",
         ],
     );
-    assert_refused(&output, &["oscillator.speed_kmh = 0: must be > 0"]);
+    assert_refused(
+        &output,
+        &["oscillator.speed_kmh = 0: must be from 1e-3 to 1e5 km/h"],
+    );
     let output = run(
         scratch.path(),
         &["sweep", "--param", "beam.supports", "--steps", "2"],

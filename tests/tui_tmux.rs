@@ -254,7 +254,7 @@ fn the_explorer_in_a_real_terminal_at_80x24() {
 
     // A refused value keeps the old one and says why.
     tmux.keys(&["Enter", "BSpace", "-", "2", "Enter"]);
-    tmux.wait_for("the reason", |s| s.contains("! must be > 0"));
+    tmux.wait_for("the reason", |s| s.contains("! must be from 1e-3"));
     tmux.keys(&["Escape"]);
     tmux.wait_for("the edit dropped", |s| {
         !s.contains("! must be") && s.contains(" 5 m")

@@ -100,7 +100,8 @@ impl Range {
         x.is_finite() && above && below
     }
 
-    /// What an error says is allowed, e.g. "must be > 0, from 1e-3 to 1e4 m".
+    /// What an error says is allowed, e.g. "must be from 1e-3 to 1e4 m": the same words for a value below the range
+    /// and one above it (a "> 0" would mislead about a value that is too large).
     pub fn describe(&self, kind: Kind, unit: &str) -> String {
         let unit_suffix = if unit.is_empty() {
             String::new()
@@ -129,7 +130,7 @@ impl Range {
                 format!("must be a whole number from {} to {}", self.min, self.max)
             }
             (true, true) if self.min > 0.0 => format!(
-                "must be > 0, from {} to {}{unit_suffix}",
+                "must be from {} to {}{unit_suffix}",
                 decade(self.min),
                 decade(self.max)
             ),
@@ -1157,12 +1158,12 @@ mod tests {
         assert!(Range::FINITE.contains(-1e300));
         assert_eq!(
             r.describe(Kind::Number, "m"),
-            "must be > 0, from 1e-3 to 1e4 m"
+            "must be from 1e-3 to 1e4 m"
         );
         // The Hertz exponent's range: its ends read as numbers, not as `1e0 to 2e0`.
         assert_eq!(
             Range::closed(1.0, 2.0).describe(Kind::Number, ""),
-            "must be > 0, from 1 to 2"
+            "must be from 1 to 2"
         );
         assert_eq!(Range::at_least(0.0).to_string(), "[0, ∞)");
         let open = Range {
