@@ -171,12 +171,26 @@ fn list_inside<'v>(key: &str, value: &'v str) -> Result<&'v str, ScenarioError> 
     Err(bad_value(key, value, problem))
 }
 
-/// A comma-separated list (brackets and quotes allowed, each well formed): numbers where they parse, names
-/// otherwise.
-fn parse_list(key: &str, value: &str) -> Result<Vec<SetValue>, ScenarioError> {
-    list_inside(key, value)?
+/// The entries of a list's inside, separated by commas or spaces alike (`0, 2.5`, `0 2.5`, as `--overlay-values`
+/// takes them); an empty entry between two commas is kept as "", for the caller to refuse or skip.
+fn list_items(inside: &str) -> Vec<&str> {
+    inside
         .split(',')
-        .map(str::trim)
+        .flat_map(|piece| {
+            let words: Vec<&str> = piece.split_whitespace().collect();
+            match words.is_empty() {
+                true => vec![""],
+                false => words,
+            }
+        })
+        .collect()
+}
+
+/// A list of entries separated by commas or spaces (brackets and quotes allowed, each well formed): numbers where
+/// they parse, names otherwise.
+fn parse_list(key: &str, value: &str) -> Result<Vec<SetValue>, ScenarioError> {
+    list_items(list_inside(key, value)?)
+        .into_iter()
         .filter(|s| !s.is_empty())
         .enumerate()
         .map(|(i, item)| {
@@ -198,16 +212,15 @@ fn parse_list(key: &str, value: &str) -> Result<Vec<SetValue>, ScenarioError> {
         .collect()
 }
 
-/// A comma-separated list of finite numbers (brackets allowed, well formed: `[0, 2.5]`); an entry that is not one is
-/// named by its index.
+/// A list of finite numbers separated by commas or spaces (brackets allowed, well formed: `[0, 2.5]`, `0 2.5`); an
+/// entry that is not one is named by its index.
 fn parse_numbers(key: &str, value: &str) -> Result<Vec<f64>, ScenarioError> {
     let inner = list_inside(key, value)?;
     if inner.trim().is_empty() {
         return Ok(Vec::new());
     }
-    inner
-        .split(',')
-        .map(str::trim)
+    list_items(inner)
+        .into_iter()
         .enumerate()
         .map(|(i, item)| match item.parse::<f64>() {
             Ok(x) if x.is_finite() => Ok(x),

@@ -504,6 +504,11 @@ mod tests {
         assert_eq!(s.text("train.offsets").unwrap(), "0, 2.5");
         s.set("train.offsets", "0, 2.5, 17.5").unwrap();
         assert_eq!(s.train.offsets, vec![0.0, 2.5, 17.5]);
+        // Spaces separate entries as commas do, in the form and in --set (issue 24 item 19).
+        s.set("train.offsets", "0 3 18").unwrap();
+        assert_eq!(s.train.offsets, vec![0.0, 3.0, 18.0]);
+        s.set("train.offsets", "[0 2.5, 20]").unwrap();
+        assert_eq!(s.train.offsets, vec![0.0, 2.5, 20.0]);
         let back = Scenario::from_toml(&s.to_toml(), "t").unwrap();
         assert_eq!(back, s);
         let file = Scenario::from_toml("[train]\noffsets = [0, 3]\n", "t.toml").unwrap();
@@ -533,6 +538,10 @@ mod tests {
             (
                 "[0, x]",
                 "train.offsets = '[0, x]': entry 1 ('x') is not a finite number",
+            ),
+            (
+                "[0,, 2]",
+                "train.offsets = '[0,, 2]': entry 1 ('') is not a finite number",
             ),
             (
                 "[0, inf]",
