@@ -131,12 +131,18 @@ fn a_wrong_type_in_a_preset_gives_its_place_and_the_type() {
     let output = run(scratch.path(), &["run", "--preset", &name]);
     assert_refused(
         &output,
-        &["error: wrong.toml:2:13: ", "invalid type", "expected f64"],
+        &["error: wrong.toml:2:13: ", "invalid type", "expected a number"],
     );
+    // The type in words, not Rust's name for it (issue 24 item 19).
+    assert!(!stderr(&output).contains("f64"), "{}", stderr(&output));
 
     let name = scratch.write("fraction.toml", "[beam]\nmodes = 2.5\n");
     let output = run(scratch.path(), &["run", "--preset", &name]);
-    assert_refused(&output, &["error: fraction.toml:2:9: "]);
+    assert_refused(
+        &output,
+        &["error: fraction.toml:2:9: ", "expected a whole number >= 0"],
+    );
+    assert!(!stderr(&output).contains("usize"), "{}", stderr(&output));
 }
 
 /// A value out of range in a file names the file, the line and column of the key, the field and the range.

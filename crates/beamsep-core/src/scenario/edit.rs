@@ -233,11 +233,37 @@ fn parse_numbers(key: &str, value: &str) -> Result<Vec<f64>, ScenarioError> {
         .collect()
 }
 
+/// The types serde names by their Rust names in "expected f64", said in words a person reads.
+const TYPE_WORDS: [(&str, &str); 7] = [
+    ("f64", "a number"),
+    ("usize", "a whole number >= 0"),
+    ("u64", "a whole number >= 0"),
+    ("u32", "a whole number >= 0"),
+    ("u16", "a whole number >= 0"),
+    ("u8", "a whole number >= 0"),
+    ("a sequence", "a list [a, b, …]"),
+];
+
+/// A message of serde with a Rust type name at its end (`invalid type: string "fast", expected f64`) said in words
+/// (`…, expected a number`); any other message as it is.
+fn with_plain_type(message: &str) -> String {
+    TYPE_WORDS
+        .iter()
+        .find_map(|(rust, words)| {
+            message
+                .strip_suffix(rust)
+                .and_then(|rest| rest.strip_suffix("expected "))
+                .map(|rest| format!("{rest}expected {words}"))
+        })
+        .unwrap_or_else(|| message.to_string())
+}
+
 /// TOML's ``unknown field `lenght`, expected one of `supports`, `length`, …`` with `; did you mean 'length'?` added
-/// when one of the expected fields is near; any other message as it is.
+/// when one of the expected fields is near; a Rust type name in words ([`with_plain_type`]); any other message as it
+/// is.
 fn with_field_suggestion(message: &str) -> String {
     let Some(rest) = message.strip_prefix("unknown field `") else {
-        return message.to_string();
+        return with_plain_type(message);
     };
     let Some((field, expected)) = rest.split_once('`') else {
         return message.to_string();
