@@ -86,6 +86,21 @@ impl AtomicFile {
             .filter(|d| !d.as_os_str().is_empty())
             .unwrap_or(Path::new("."))
             .to_path_buf();
+        // Said of the folder, not of the temporary file that could not be made in it.
+        if !dir.is_dir() {
+            let shown = dir.display();
+            let (kind, message) = match dir.exists() {
+                true => (
+                    std::io::ErrorKind::NotADirectory,
+                    format!("{shown} is not a folder"),
+                ),
+                false => (
+                    std::io::ErrorKind::NotFound,
+                    format!("the folder {shown} does not exist"),
+                ),
+            };
+            return Err(std::io::Error::new(kind, message).into());
+        }
         let mut builder = tempfile::Builder::new();
         builder.prefix(".beamsep-").suffix(".tmp");
         // A new file gets the permissions `File::create` would give it (0666 less the umask), not tempfile's private

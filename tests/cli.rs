@@ -717,12 +717,21 @@ fn output_into_a_missing_folder_is_an_error() {
     );
     assert_refused(
         &output,
-        &[
-            "--output no/such/folder/out.json",
-            "No such file or directory",
-        ],
+        &["--output no/such/folder/out.json: the folder no/such/folder does not exist"],
     );
+    // The folder is named, not the temporary file that could not be made in it (issue 24 item 19).
+    assert!(!stderr(&output).contains(".tmp"), "{}", stderr(&output));
     assert_only_files(scratch.path(), &[]);
+
+    scratch.write("plain", "a file");
+    let output = run(
+        scratch.path(),
+        &["run", "--samples", "10", "--output", "plain/out.json"],
+    );
+    assert_refused(
+        &output,
+        &["--output plain/out.json: plain is not a folder"],
+    );
 }
 
 /// A directory where the file should go cannot be replaced, even with --force; it is left as it was and no temporary
@@ -1175,7 +1184,7 @@ fn a_failed_save_keeps_the_old_file_and_says_why() {
     )
     .unwrap_err();
     assert!(
-        err.to_string().contains("No such file or directory"),
+        err.to_string().contains("the folder ") && err.to_string().contains("does not exist"),
         "{err}"
     );
 }
