@@ -930,6 +930,44 @@ fn sweep_refuses_a_bad_parameter_with_the_field() {
     );
 }
 
+/// A sweep whose first value is above its last is refused, by `--set` as by the flags (issue 24 item 19).
+#[test]
+fn a_sweep_from_above_its_end_is_refused() {
+    let scratch = Scratch::new("cli", "sweep-order");
+    let output = run(scratch.path(), &["run", "--set", "sweep.from=500"]);
+    assert_refused(
+        &output,
+        &[
+            "--set sweep.from=500",
+            "sweep.from = 500 with sweep.to = 400: the first value is above the last",
+        ],
+    );
+    let output = run(
+        scratch.path(),
+        &["sweep", "--from", "300", "--to", "200", "--steps", "2"],
+    );
+    assert_refused(
+        &output,
+        &["sweep.from = 300 with sweep.to = 200: the first value is above the last"],
+    );
+    let output = run(
+        scratch.path(),
+        &[
+            "sweep",
+            "--param2",
+            "oscillator.stiffness",
+            "--from2",
+            "2e5",
+            "--to2",
+            "1e4",
+        ],
+    );
+    assert_refused(
+        &output,
+        &["--param2 oscillator.stiffness (--from2, --to2): sweep.from = 200000 with sweep.to = 10000"],
+    );
+}
+
 /// The swept values of a `sweep --format json` on stdout.
 fn swept_values(output: &Output) -> Vec<f64> {
     assert!(output.status.success(), "{}", stderr(output));

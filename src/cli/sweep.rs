@@ -195,6 +195,7 @@ pub(super) fn sweep_plan(
         bail!("--steps must be at least 1");
     }
     spec.spacing = args.spacing.unwrap_or(spec.spacing);
+    spec.check_order()?;
     spec.check_spacing()?;
     spec.spacing = spec.spacing_used();
     match &args.overlay {
@@ -236,6 +237,9 @@ pub(super) fn sweep_plan(
                 spacing: Spacing::Auto,
                 ..spec.clone()
             };
+            second
+                .check_order()
+                .with_context(|| format!("--param2 {param2} (--from2, --to2)"))?;
             second
                 .check_spacing()
                 .with_context(|| format!("--param2 {param2} (spaced as its key's default)"))?;

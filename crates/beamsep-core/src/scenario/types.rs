@@ -198,6 +198,21 @@ impl Sweep {
         }
     }
 
+    /// A sweep runs up from `from` to `to`: a `from` above `to` is refused rather than swept backwards or read as a
+    /// typo's range.
+    pub fn check_order(&self) -> Result<(), super::ScenarioError> {
+        if self.from <= self.to {
+            return Ok(());
+        }
+        Err(super::ScenarioError::conflict(
+            &[
+                ("sweep.from", as_given(self.from)),
+                ("sweep.to", as_given(self.to)),
+            ],
+            "the first value is above the last: a sweep runs from sweep.from up to sweep.to (--from, --to)",
+        ))
+    }
+
     /// A log-spaced sweep needs `from` and `to` > 0.
     pub fn check_spacing(&self) -> Result<(), super::ScenarioError> {
         if self.spacing_used() != Spacing::Log || (self.from > 0.0 && self.to > 0.0) {

@@ -319,6 +319,7 @@ impl Scenario {
         self.check_track()?;
 
         let w = &self.sweep;
+        w.check_order()?;
         w.check_spacing()?;
         if !w.overlay.is_empty() {
             if w.overlay == w.param {
