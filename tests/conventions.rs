@@ -214,3 +214,20 @@ fn a_misspelt_view_or_marker_gets_the_valid_ones() {
     );
     assert!(message.contains("[possible values: braille, halfblock, ascii]"));
 }
+
+/// clap prints a flag's default itself (`[default: 5]`): a help text that says it too says it twice (issue 24 item 19).
+#[test]
+fn no_help_says_its_default_twice() {
+    let command = Cli::command();
+    for sub in command.get_subcommands() {
+        for arg in sub.get_arguments() {
+            let help = arg.get_help().map(ToString::to_string).unwrap_or_default();
+            assert!(
+                arg.get_default_values().is_empty() || !help.contains("(default: "),
+                "beamsep {} --{}: {help}",
+                sub.get_name(),
+                arg.get_id()
+            );
+        }
+    }
+}

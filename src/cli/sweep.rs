@@ -53,7 +53,7 @@ pub(super) struct SweepRangeArgs {
     /// Last value of --param2 (default: the key's default sweep range).
     #[arg(long, allow_negative_numbers = true, requires = "param2")]
     to2: Option<f64>,
-    /// Number of values of --param2, spaced as its key's default (default: 5).
+    /// Number of values of --param2, spaced as its key's default.
     #[arg(long, requires = "param2", default_value_t = 5)]
     steps2: usize,
 }
