@@ -1102,6 +1102,18 @@ fn presets_lists_the_built_in_ones() {
         text.starts_with("Built in (--preset NAME):\n  default "),
         "{text}"
     );
+    // Every description starts in the same column, track-random's too (issue 24 item 19).
+    let columns: Vec<usize> = presets::built_in()
+        .iter()
+        .map(|preset| {
+            let line = text
+                .lines()
+                .find(|l| l.trim_start().starts_with(&format!("{} ", preset.name)))
+                .unwrap();
+            line.find(&preset.description).unwrap()
+        })
+        .collect();
+    assert!(columns.iter().all(|c| *c == columns[0]), "{text}");
 }
 
 #[test]

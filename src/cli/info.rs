@@ -146,8 +146,14 @@ pub(super) fn list_presets(args: PresetsArgs) -> anyhow::Result<()> {
     for group in presets::catalog(args.dir.as_deref()) {
         let Some(dir) = &group.dir else {
             writeln!(out, "Built in (--preset NAME):")?;
+            // The descriptions start in one column, after the longest name.
+            let width = (group.entries.iter())
+                .map(|e| e.name.chars().count())
+                .max()
+                .unwrap_or_default();
             for entry in &group.entries {
-                writeln!(out, "  {:<10} {}", entry.name, entry.description)?;
+                let name = &entry.name;
+                writeln!(out, "  {name:<width$} {}", entry.description)?;
             }
             continue;
         };
