@@ -173,6 +173,11 @@ fn a_missing_presets_folder_and_a_frame_below_the_minimum_are_refused() {
         refusal(&beamsep(&dir, &["presets", "--dir", "no/such/folder"])),
         "error: --dir no/such/folder: no such folder"
     );
+    // The explorer's folder is checked when it starts, not at the first save (issue 24 item 19).
+    assert_eq!(
+        refusal(&beamsep(&dir, &["tui", "--presets-dir", "no/such/folder"])),
+        "error: --presets-dir no/such/folder: no such folder"
+    );
     assert_eq!(
         refusal(&beamsep(&dir, &["render", "--width", "59"])),
         "error: --width 59 --height 24: a frame needs at least 60 columns and 16 rows"
@@ -229,5 +234,21 @@ fn no_help_says_its_default_twice() {
                 arg.get_id()
             );
         }
+    }
+}
+
+/// Without a terminal the explorer refuses, saying what to use instead, and writes nothing to standard output (no
+/// escape codes into a file or a pipe; issue 24 item 19).
+#[test]
+fn the_explorer_without_a_terminal_refuses_and_writes_nothing() {
+    let dir = scratch("no-terminal");
+    for args in [&["tui"][..], &[], &["--preset", "fig05"]] {
+        let message = refusal(&beamsep(&dir, args));
+        assert_eq!(
+            message,
+            "error: the explorer needs a terminal, and standard output is not one: for a script, `beamsep run`, \
+             `sweep` or `render` write text",
+            "beamsep {args:?}"
+        );
     }
 }

@@ -45,6 +45,9 @@ pub(super) struct RenderArgs {
 }
 
 pub(super) fn explore(args: TuiArgs) -> anyhow::Result<()> {
+    if let Some(dir) = &args.presets_dir {
+        existing_folder("--presets-dir", dir)?;
+    }
     let (scenario, mut view, original, saved_sweep) = match &args.sweep {
         Some(path) => {
             let (scenario, view, saved) = saved_sweep_scenario(path)?;
@@ -57,6 +60,13 @@ pub(super) fn explore(args: TuiArgs) -> anyhow::Result<()> {
     };
     if let Some(open) = args.view {
         view.open = open;
+    }
+    // The explorer draws on standard output: into a file or a pipe it would write only escape codes.
+    if !std::io::stdout().is_terminal() {
+        bail!(
+            "the explorer needs a terminal, and standard output is not one: for a script, `beamsep run`, `sweep` or \
+             `render` write text"
+        );
     }
     tui::run_explorer(
         scenario,

@@ -130,17 +130,8 @@ pub(super) fn list_keys(args: KeysArgs) -> anyhow::Result<()> {
 }
 
 pub(super) fn list_presets(args: PresetsArgs) -> anyhow::Result<()> {
-    if let Some(dir) = &args.dir
-        && !dir.is_dir()
-    {
-        bail!(
-            "--dir {}: {}",
-            dir.display(),
-            match dir.exists() {
-                true => "not a folder",
-                false => "no such folder",
-            }
-        );
+    if let Some(dir) = &args.dir {
+        existing_folder("--dir", dir)?;
     }
     let mut out = std::io::stdout().lock();
     for group in presets::catalog(args.dir.as_deref()) {

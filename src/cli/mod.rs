@@ -205,6 +205,21 @@ fn marker_parser() -> impl clap::builder::TypedValueParser<Value = MarkerSet> {
     })
 }
 
+/// A folder a flag names, checked to exist when the command starts rather than when it is first used.
+fn existing_folder(flag: &str, dir: &Path) -> anyhow::Result<()> {
+    if dir.is_dir() {
+        return Ok(());
+    }
+    bail!(
+        "{flag} {}: {}",
+        dir.display(),
+        match dir.exists() {
+            true => "not a folder",
+            false => "no such folder",
+        }
+    )
+}
+
 /// The format the name of an `--output` file gives (`.json`, `.csv`), if any.
 fn format_of_extension<F: ValueEnum>(output: Option<&Path>) -> Option<F> {
     let extension = output?.extension()?.to_str()?;
