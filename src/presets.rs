@@ -108,6 +108,11 @@ pub fn load_with_text(spec: &str) -> Result<LoadedPreset, PresetError> {
         if let Some(loaded) = load_built_in(name) {
             return Ok(loaded);
         }
+        // `--preset mine` for the file mine.toml, as `presets` lists it.
+        let with_extension = PathBuf::from(format!("{spec}.toml"));
+        if !spec.ends_with(".toml") && with_extension.is_file() {
+            return load_file_with_text(&with_extension);
+        }
         if path.components().count() == 1 {
             return Err(no_such_preset(spec, name));
         }

@@ -73,6 +73,23 @@ fn a_missing_preset_names_the_path() {
     );
 }
 
+/// A file of the current folder is found by its name without `.toml`, as `presets` lists it (issue 24 item 19); a
+/// built-in preset of that name comes first.
+#[test]
+fn a_preset_file_is_found_without_its_extension() {
+    let scratch = Scratch::new("cli", "no-extension");
+    scratch.write("mine.toml", "name = \"mine\"\n[beam]\nmodes = 2\n");
+    scratch.write("fig05.toml", "name = \"not the built-in\"\n");
+    let output = run(scratch.path(), &["run", "--preset", "mine", "--samples", "2"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let doc: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(doc["scenario"]["name"], "mine");
+    assert_eq!(doc["scenario"]["beam"]["modes"], 2);
+    let output = run(scratch.path(), &["run", "--preset", "fig05", "--samples", "2"]);
+    let doc: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(doc["scenario"]["name"], "fig05");
+}
+
 /// As root `chmod 000` does not stop a read, so a directory stands in for an unreadable file.
 #[test]
 fn an_unreadable_preset_names_the_path_and_the_reason() {

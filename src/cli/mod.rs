@@ -93,7 +93,8 @@ enum Command {
 /// The scenario: a preset and edits of it.
 #[derive(Args, Debug, Default)]
 struct ScenarioArgs {
-    /// A preset file (TOML), or the name of a built-in preset (see `beamsep presets`).
+    /// A preset file (TOML, its .toml may be left out), or the name of a built-in preset (see `beamsep presets`),
+    /// which comes first.
     #[arg(long, value_name = "FILE")]
     preset: Option<String>,
     /// Set one dotted key of the preset, e.g. --set oscillator.speed_kmh=260 (repeatable).
