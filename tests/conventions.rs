@@ -252,3 +252,35 @@ fn the_explorer_without_a_terminal_refuses_and_writes_nothing() {
         );
     }
 }
+
+/// `-p`, `-s` and `-o` are `--preset`, `--set` and `--output`, and `--output -` is standard output, not a file named
+/// "-" (issue 24 item 18).
+#[test]
+fn short_flags_and_a_dash_for_standard_output() {
+    let dir = scratch("short-flags");
+    let long = stdout(&beamsep(
+        &dir,
+        &[
+            "run",
+            "--preset",
+            "fig05",
+            "--set",
+            "beam.modes=3",
+            "--samples",
+            "3",
+        ],
+    ));
+    let short = stdout(&beamsep(
+        &dir,
+        &["run", "-p", "fig05", "-s", "beam.modes=3", "--samples", "3", "-o", "-"],
+    ));
+    assert_eq!(short, long);
+    assert!(long.starts_with('{') && long.contains("\"name\": \"fig05\""));
+    let svg = stdout(&beamsep(
+        &dir,
+        &["plot", "-s", "beam.modes=3", "--output", "-"],
+    ));
+    assert!(svg.starts_with("<svg") || svg.starts_with("<?xml"), "{svg}");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "no file named -");
+    let _ = std::fs::remove_dir_all(&dir);
+}

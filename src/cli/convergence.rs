@@ -23,8 +23,9 @@ pub(super) struct ConvergenceArgs {
     /// The same as --format json (kept for older scripts).
     #[arg(long, hide = true, conflicts_with = "format")]
     json: bool,
-    /// Write to this file instead of standard output (never over an existing file without --force).
-    #[arg(long, value_name = "FILE")]
+    /// Write to this file instead of standard output ("-": standard output), never over an existing file without
+    /// --force.
+    #[arg(short, long, value_name = "FILE")]
     output: Option<PathBuf>,
     /// Allow --output to replace an existing file.
     #[arg(long)]

@@ -44,8 +44,8 @@ pub(super) struct PlotArgs {
     /// The sweep of the map, sweep-summary and sweep-map views (default: the preset's [sweep]).
     #[command(flatten)]
     range: SweepRangeArgs,
-    /// The SVG file to write (never over an existing file without --force).
-    #[arg(long, value_name = "FILE.svg")]
+    /// The SVG file to write ("-": standard output), never over an existing file without --force.
+    #[arg(short, long, value_name = "FILE.svg")]
     output: PathBuf,
     /// Allow --output to replace an existing file.
     #[arg(long)]
@@ -70,7 +70,7 @@ pub(super) struct PlotArgs {
 pub(super) fn plot(args: PlotArgs) -> anyhow::Result<()> {
     use crate::plot;
     let extension = args.output.extension().and_then(|e| e.to_str());
-    if !extension.is_some_and(|e| e.eq_ignore_ascii_case("svg")) {
+    if !is_stdout(&args.output) && !extension.is_some_and(|e| e.eq_ignore_ascii_case("svg")) {
         bail!(
             "--output {}: figures are written as SVG; name the file FILE.svg (convert to PNG or PDF with e.g. \
              rsvg-convert or Inkscape)",

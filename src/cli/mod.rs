@@ -95,10 +95,10 @@ enum Command {
 struct ScenarioArgs {
     /// A preset file (TOML, its .toml may be left out), or the name of a built-in preset (see `beamsep presets`),
     /// which comes first.
-    #[arg(long, value_name = "FILE")]
+    #[arg(short, long, value_name = "FILE")]
     preset: Option<String>,
     /// Set one dotted key of the preset, e.g. --set oscillator.speed_kmh=260 (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
+    #[arg(short, long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
 }
 
@@ -167,8 +167,9 @@ struct OutputArgs {
     /// The output format (default: the --output file's extension, .json or .csv, else json).
     #[arg(long, value_enum)]
     format: Option<Format>,
-    /// Write to this file instead of standard output (never over an existing file without --force).
-    #[arg(long, value_name = "FILE")]
+    /// Write to this file instead of standard output ("-": standard output), never over an existing file without
+    /// --force.
+    #[arg(short, long, value_name = "FILE")]
     output: Option<PathBuf>,
     /// Allow --output to replace an existing file.
     #[arg(long)]
@@ -342,6 +343,11 @@ impl OutputArgs {
     }
 }
 
+/// Whether an `--output` names standard output: `-`, as for most programs that write a file.
+fn is_stdout(output: &Path) -> bool {
+    output.as_os_str() == "-"
+}
+
 /// Where a result goes: standard output, or the file of `--output`, made (as a temporary file beside it) before the
 /// work, so that a folder that cannot be written or a file that exists (without --force) stops the command at once
 /// rather than after a sweep. The file is written atomically: a failure or an interrupt never leaves half of it, and
@@ -353,7 +359,7 @@ enum Destination {
 
 impl Destination {
     fn open(output: Option<&Path>, force: bool) -> anyhow::Result<Destination> {
-        let Some(path) = output else {
+        let Some(path) = output.filter(|path| !is_stdout(path)) else {
             return Ok(Destination::Stdout);
         };
         let existing = if force {

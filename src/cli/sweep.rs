@@ -77,8 +77,9 @@ pub(super) struct MergeArgs {
     /// The JSON parts `sweep --shard I/N` wrote, in any order.
     #[arg(value_name = "PART.json", required = true)]
     parts: Vec<PathBuf>,
-    /// Write to this file instead of standard output (never over an existing file without --force).
-    #[arg(long, value_name = "FILE")]
+    /// Write to this file instead of standard output ("-": standard output), never over an existing file without
+    /// --force.
+    #[arg(short, long, value_name = "FILE")]
     output: Option<PathBuf>,
     /// Allow --output to replace an existing file.
     #[arg(long)]
