@@ -284,3 +284,20 @@ fn short_flags_and_a_dash_for_standard_output() {
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "no file named -");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A misspelt command gets the nearest by edit distance, as misspelt keys and presets do: `rn` is `run`, not `render`
+/// (issue 24 item 19).
+#[test]
+fn a_misspelt_command_gets_the_nearest() {
+    let dir = std::env::temp_dir();
+    for (typed, nearest) in [("rn", "'run'"), ("swep", "'sweep'"), ("rendr", "'render'")] {
+        let output = beamsep(&dir, &[typed]);
+        let message = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{message}");
+        assert!(
+            message.contains(&format!("unrecognized subcommand '{typed}'"))
+                && message.contains(&format!("a similar subcommand exists: {nearest}\n")),
+            "{message}"
+        );
+    }
+}

@@ -257,7 +257,7 @@ fn format_name(format: impl ValueEnum) -> String {
 
 /// Parses the arguments, runs the command and turns any error into a message on stderr and a non-zero exit.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = Cli::try_parse().unwrap_or_else(|e| with_nearest_command(e).exit());
     let result = execute(cli);
     interrupt::end_if_interrupted();
     match result {
@@ -269,6 +269,29 @@ pub fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// An unknown command with the nearest commands by edit distance as its tip (`rn`: `run`), the one measure the other
+/// "did you mean"s use; clap's own similarity would offer `render`.
+fn with_nearest_command(mut error: clap::Error) -> clap::Error {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    let Some(ContextValue::String(typed)) = (error.kind() == ErrorKind::InvalidSubcommand)
+        .then(|| error.get(ContextKind::InvalidSubcommand))
+        .flatten()
+    else {
+        return error;
+    };
+    let command = <Cli as clap::CommandFactory>::command();
+    let names = command.get_subcommands().map(clap::Command::get_name);
+    let near: Vec<String> = beamsep_core::suggest::nearest(typed, names)
+        .into_iter()
+        .map(String::from)
+        .collect();
+    match near.is_empty() {
+        true => error.remove(ContextKind::SuggestedSubcommand),
+        false => error.insert(ContextKind::SuggestedSubcommand, ContextValue::Strings(near)),
+    };
+    error
 }
 
 /// A reader that closed the pipe (`beamsep run | head`) has all it wants: that ends quietly.
