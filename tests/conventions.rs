@@ -72,6 +72,32 @@ fn the_manual_page_is_roff_with_every_command() {
             "{command}"
         );
     }
+    // The explorer's keys, from its key table.
+    assert!(page.contains(".SH \"EXPLORER KEYS\""), "{page}");
+    assert!(page.contains("\\fBq\\fR"), "the quit key: {page}");
+}
+
+/// Every page beamsep(1) points to exists: `beamsep man COMMAND` is beamsep-COMMAND(1), with every flag of the
+/// command (issue 24 item 18).
+#[test]
+fn every_command_has_its_manual_page() {
+    let dir = std::env::temp_dir();
+    for sub in Cli::command().get_subcommands() {
+        let name = sub.get_name();
+        let page = stdout(&beamsep(&dir, &["man", name]));
+        assert!(
+            page.contains(&format!(".TH beamsep-{name} 1")),
+            "{name}: {}",
+            &page[..page.len().min(200)]
+        );
+        let shown = sub.get_arguments().filter(|a| !a.is_hide_set());
+        for arg in shown.filter_map(clap::Arg::get_long) {
+            let roff = format!("\\-\\-{}", arg.replace('-', "\\-"));
+            assert!(page.contains(&roff), "beamsep-{name}(1) lacks --{arg}");
+        }
+    }
+    let refused = refusal(&beamsep(&dir, &["man", "rn"]));
+    assert!(refused.contains("'rn' is not a command of beamsep; did you mean 'run'?"), "{refused}");
 }
 
 /// Every flag of every command says what it does; a `--help` with a bare flag name fails this test.

@@ -105,12 +105,62 @@ pub(super) fn completions(args: CompletionsArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-pub(super) fn man_page() -> anyhow::Result<()> {
-    let command = <Cli as clap::CommandFactory>::command();
+#[derive(Args, Debug)]
+pub(super) struct ManArgs {
+    /// The command whose page to print, beamsep-COMMAND(1), as beamsep(1) names them (default: beamsep(1) itself).
+    #[arg(value_name = "COMMAND")]
+    command: Option<String>,
+}
+
+pub(super) fn man_page(args: ManArgs) -> anyhow::Result<()> {
+    let mut command = <Cli as clap::CommandFactory>::command().disable_help_subcommand(true);
+    // Building names each command as its page does (beamsep-run) and completes its arguments.
+    command.build();
+    let page = match &args.command {
+        None => command,
+        Some(name) => {
+            let names: Vec<&str> = command.get_subcommands().map(clap::Command::get_name).collect();
+            let Some(sub) = command.find_subcommand(name) else {
+                let hint = beamsep_core::suggest::did_you_mean(name, names.iter().copied())
+                    .map(|h| format!("{h} "))
+                    .unwrap_or_default();
+                bail!("'{name}' is not a command of beamsep; {hint}the commands: {}", names.join(", "));
+            };
+            sub.clone()
+        }
+    };
+    let explorer = args.command.as_deref().is_none_or(|name| name == "tui");
     let mut out = std::io::stdout().lock();
-    clap_mangen::Man::new(command).render(&mut out)?;
+    clap_mangen::Man::new(page)
+        .source(format!("beamsep {}", env!("CARGO_PKG_VERSION")))
+        .render(&mut out)?;
+    if explorer {
+        out.write_all(explorer_keys_roff().as_bytes())?;
+    }
     out.flush()?;
     Ok(())
+}
+
+/// The explorer's keys as a section of a manual page, from the key table its bindings and `?` help use: a heading
+/// per part of the explorer, then each key (ASCII names) and what it does.
+fn explorer_keys_roff() -> String {
+    use clap_mangen::roff::{Roff, bold, roman};
+    use tui::keys::BINDINGS;
+    let mut roff = Roff::new();
+    roff.control("SH", ["EXPLORER KEYS"]);
+    let mut contexts = Vec::new();
+    for binding in BINDINGS {
+        if !contexts.contains(&binding.context) {
+            contexts.push(binding.context);
+        }
+    }
+    for context in contexts {
+        roff.control("SS", [context.title()]);
+        for (keys, help) in tui::view::help_rows(context, MarkerSet::Ascii) {
+            roff.control("TP", []).text([bold(keys)]).text([roman(help)]);
+        }
+    }
+    roff.to_roff()
 }
 
 pub(super) fn list_keys(args: KeysArgs) -> anyhow::Result<()> {

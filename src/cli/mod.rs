@@ -30,7 +30,7 @@ use convergence::{ConvergenceArgs, convergence};
 use explore::{RenderArgs, TuiArgs, explore, render};
 use figure::{PlotArgs, plot};
 use info::{
-    CompletionsArgs, KeysArgs, PresetsArgs, TrainCommand, completions, list_keys, list_presets,
+    CompletionsArgs, KeysArgs, ManArgs, PresetsArgs, TrainCommand, completions, list_keys, list_presets,
     man_page, print_hslm,
 };
 use run::{RunArgs, run};
@@ -86,8 +86,9 @@ enum Command {
     Train(TrainCommand),
     /// Print a shell completion script (see docs/guide.md for where each shell reads it).
     Completions(CompletionsArgs),
-    /// Print the manual page (roff), e.g. `beamsep man > ~/.local/share/man/man1/beamsep.1`.
-    Man,
+    /// Print a manual page (roff): beamsep(1) with the explorer's keys, or beamsep-COMMAND(1), e.g.
+    /// `beamsep man run > ~/.local/share/man/man1/beamsep-run.1`.
+    Man(ManArgs),
 }
 
 /// The scenario: a preset and edits of it.
@@ -327,7 +328,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Keys(args) => list_keys(args),
         Command::Train(TrainCommand::Hslm(args)) => print_hslm(args),
         Command::Completions(args) => completions(args),
-        Command::Man => man_page(),
+        Command::Man(args) => man_page(args),
     }
 }
 
