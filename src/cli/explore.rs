@@ -152,7 +152,38 @@ mod tests {
         assert!(cli.command.is_none());
         assert_eq!(cli.explore.scenario.preset.as_deref(), Some("fig05"));
         assert_eq!(cli.explore.view, Some(ViewName::Map));
-        // The explorer's options belong before no command, not before another one.
-        assert!(Cli::try_parse_from(["beamsep", "--preset", "fig05", "run"]).is_err());
+        // The explorer's other options belong before no command, not before another one.
+        assert!(Cli::try_parse_from(["beamsep", "--view", "map", "run"]).is_err());
+    }
+
+    /// The scenario's flags before a command are that command's (issue 24 item 18).
+    #[test]
+    fn the_scenario_before_a_command_is_the_commands() {
+        let moved = |args: &[&str]| -> Vec<String> {
+            let args = args.iter().map(std::ffi::OsString::from).collect();
+            super::super::scenario_flags_after_command(args)
+                .into_iter()
+                .map(|a| a.into_string().unwrap())
+                .collect()
+        };
+        assert_eq!(
+            moved(&["beamsep", "--preset", "fig05", "-s", "beam.modes=3", "run", "--samples", "5"]),
+            ["beamsep", "run", "--preset", "fig05", "-s", "beam.modes=3", "--samples", "5"]
+        );
+        assert_eq!(
+            moved(&["beamsep", "-pfig05", "--set=beam.modes=3", "sweep"]),
+            ["beamsep", "sweep", "-pfig05", "--set=beam.modes=3"]
+        );
+        // The explorer's own options, a command without a scenario, and no command at all are left as they are.
+        for args in [
+            &["beamsep", "--preset", "fig05", "--view", "map"][..],
+            &["beamsep", "--preset", "fig05", "keys"],
+            &["beamsep", "--preset", "fig05"],
+            &["beamsep", "run", "--preset", "fig05"],
+        ] {
+            assert_eq!(moved(args), args);
+        }
+        let cli = Cli::try_parse_from(moved(&["beamsep", "-p", "fig05", "run"])).unwrap();
+        assert!(matches!(cli.command, Some(Command::Run(_))));
     }
 }

@@ -258,7 +258,8 @@ fn format_name(format: impl ValueEnum) -> String {
 
 /// Parses the arguments, runs the command and turns any error into a message on stderr and a non-zero exit.
 pub fn main() -> ExitCode {
-    let cli = Cli::try_parse().unwrap_or_else(|e| with_nearest_command(e).exit());
+    let args = scenario_flags_after_command(std::env::args_os().collect());
+    let cli = Cli::try_parse_from(args).unwrap_or_else(|e| with_nearest_command(e).exit());
     let result = execute(cli);
     interrupt::end_if_interrupted();
     match result {
@@ -269,6 +270,49 @@ pub fn main() -> ExitCode {
             let _ = writeln!(std::io::stderr(), "error: {e:#}");
             ExitCode::FAILURE
         }
+    }
+}
+
+/// `beamsep --preset fig05 run` as `beamsep run --preset fig05`: the scenario's flags (`--preset`, `--set`, `-p`,
+/// `-s`) given before a command that takes them are moved after it. Anything else is left for clap to parse or
+/// refuse.
+fn scenario_flags_after_command(args: Vec<std::ffi::OsString>) -> Vec<std::ffi::OsString> {
+    let command = <Cli as clap::CommandFactory>::command();
+    let takes_a_scenario = |name: &str| {
+        command
+            .find_subcommand(name)
+            .is_some_and(|sub| sub.get_arguments().any(|a| a.get_id() == "preset"))
+    };
+    let scenario_flags: Vec<&clap::Arg> = command
+        .get_arguments()
+        .filter(|a| a.get_id() == "preset" || a.get_id() == "set")
+        .collect();
+    // How many words a leading flag takes: 2 for `--preset X`, 1 for `--preset=X` or `-pX`, None for another word.
+    let flag_words = |word: &str| {
+        scenario_flags.iter().find_map(|arg| {
+            let long = arg.get_long().map(|l| format!("--{l}"));
+            let short = arg.get_short().map(|s| format!("-{s}"));
+            [long, short].into_iter().flatten().find_map(|flag| {
+                match word.strip_prefix(flag.as_str()) {
+                    Some("") => Some(2),
+                    Some(rest) if rest.starts_with('=') || !flag.starts_with("--") => Some(1),
+                    _ => None,
+                }
+            })
+        })
+    };
+    let mut at = 1;
+    while let Some(words) = args.get(at).and_then(|w| w.to_str()).and_then(flag_words) {
+        at += words;
+    }
+    match args.get(at).and_then(|w| w.to_str()) {
+        Some(name) if at > 1 && at < args.len() && takes_a_scenario(name) => {
+            let mut moved = vec![args[0].clone(), args[at].clone()];
+            moved.extend_from_slice(&args[1..at]);
+            moved.extend_from_slice(&args[at + 1..]);
+            moved
+        }
+        _ => args,
     }
 }
 
