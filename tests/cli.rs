@@ -80,12 +80,18 @@ fn a_preset_file_is_found_without_its_extension() {
     let scratch = Scratch::new("cli", "no-extension");
     scratch.write("mine.toml", "name = \"mine\"\n[beam]\nmodes = 2\n");
     scratch.write("fig05.toml", "name = \"not the built-in\"\n");
-    let output = run(scratch.path(), &["run", "--preset", "mine", "--samples", "2"]);
+    let output = run(
+        scratch.path(),
+        &["run", "--preset", "mine", "--samples", "2"],
+    );
     assert!(output.status.success(), "{}", stderr(&output));
     let doc: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
     assert_eq!(doc["scenario"]["name"], "mine");
     assert_eq!(doc["scenario"]["beam"]["modes"], 2);
-    let output = run(scratch.path(), &["run", "--preset", "fig05", "--samples", "2"]);
+    let output = run(
+        scratch.path(),
+        &["run", "--preset", "fig05", "--samples", "2"],
+    );
     let doc: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
     assert_eq!(doc["scenario"]["name"], "fig05");
 }
@@ -148,7 +154,11 @@ fn a_wrong_type_in_a_preset_gives_its_place_and_the_type() {
     let output = run(scratch.path(), &["run", "--preset", &name]);
     assert_refused(
         &output,
-        &["error: wrong.toml:2:13: ", "invalid type", "expected a number"],
+        &[
+            "error: wrong.toml:2:13: ",
+            "invalid type",
+            "expected a number",
+        ],
     );
     // The type in words, not Rust's name for it (issue 24 item 19).
     assert!(!stderr(&output).contains("f64"), "{}", stderr(&output));
@@ -745,10 +755,7 @@ fn output_into_a_missing_folder_is_an_error() {
         scratch.path(),
         &["run", "--samples", "10", "--output", "plain/out.json"],
     );
-    assert_refused(
-        &output,
-        &["--output plain/out.json: plain is not a folder"],
-    );
+    assert_refused(&output, &["--output plain/out.json: plain is not a folder"]);
 }
 
 /// A directory where the file should go cannot be replaced, even with --force; it is left as it was and no temporary
@@ -981,7 +988,9 @@ fn a_sweep_from_above_its_end_is_refused() {
     );
     assert_refused(
         &output,
-        &["--param2 oscillator.stiffness (--from2, --to2): sweep.from = 200000 with sweep.to = 10000"],
+        &[
+            "--param2 oscillator.stiffness (--from2, --to2): sweep.from = 200000 with sweep.to = 10000",
+        ],
     );
 }
 

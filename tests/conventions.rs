@@ -97,7 +97,10 @@ fn every_command_has_its_manual_page() {
         }
     }
     let refused = refusal(&beamsep(&dir, &["man", "rn"]));
-    assert!(refused.contains("'rn' is not a command of beamsep; did you mean 'run'?"), "{refused}");
+    assert!(
+        refused.contains("'rn' is not a command of beamsep; did you mean 'run'?"),
+        "{refused}"
+    );
 }
 
 /// Every flag of every command says what it does; a `--help` with a bare flag name fails this test.
@@ -298,7 +301,17 @@ fn short_flags_and_a_dash_for_standard_output() {
     ));
     let short = stdout(&beamsep(
         &dir,
-        &["run", "-p", "fig05", "-s", "beam.modes=3", "--samples", "3", "-o", "-"],
+        &[
+            "run",
+            "-p",
+            "fig05",
+            "-s",
+            "beam.modes=3",
+            "--samples",
+            "3",
+            "-o",
+            "-",
+        ],
     ));
     assert_eq!(short, long);
     assert!(long.starts_with('{') && long.contains("\"name\": \"fig05\""));
@@ -307,7 +320,11 @@ fn short_flags_and_a_dash_for_standard_output() {
         &["plot", "-s", "beam.modes=3", "--output", "-"],
     ));
     assert!(svg.starts_with("<svg") || svg.starts_with("<?xml"), "{svg}");
-    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "no file named -");
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "no file named -"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

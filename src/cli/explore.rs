@@ -167,8 +167,26 @@ mod tests {
                 .collect()
         };
         assert_eq!(
-            moved(&["beamsep", "--preset", "fig05", "-s", "beam.modes=3", "run", "--samples", "5"]),
-            ["beamsep", "run", "--preset", "fig05", "-s", "beam.modes=3", "--samples", "5"]
+            moved(&[
+                "beamsep",
+                "--preset",
+                "fig05",
+                "-s",
+                "beam.modes=3",
+                "run",
+                "--samples",
+                "5"
+            ]),
+            [
+                "beamsep",
+                "run",
+                "--preset",
+                "fig05",
+                "-s",
+                "beam.modes=3",
+                "--samples",
+                "5"
+            ]
         );
         assert_eq!(
             moved(&["beamsep", "-pfig05", "--set=beam.modes=3", "sweep"]),

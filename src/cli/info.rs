@@ -119,12 +119,18 @@ pub(super) fn man_page(args: ManArgs) -> anyhow::Result<()> {
     let page = match &args.command {
         None => command,
         Some(name) => {
-            let names: Vec<&str> = command.get_subcommands().map(clap::Command::get_name).collect();
+            let names: Vec<&str> = command
+                .get_subcommands()
+                .map(clap::Command::get_name)
+                .collect();
             let Some(sub) = command.find_subcommand(name) else {
                 let hint = beamsep_core::suggest::did_you_mean(name, names.iter().copied())
                     .map(|h| format!("{h} "))
                     .unwrap_or_default();
-                bail!("'{name}' is not a command of beamsep; {hint}the commands: {}", names.join(", "));
+                bail!(
+                    "'{name}' is not a command of beamsep; {hint}the commands: {}",
+                    names.join(", ")
+                );
             };
             sub.clone()
         }
@@ -157,7 +163,9 @@ fn explorer_keys_roff() -> String {
     for context in contexts {
         roff.control("SS", [context.title()]);
         for (keys, help) in tui::view::help_rows(context, MarkerSet::Ascii) {
-            roff.control("TP", []).text([bold(keys)]).text([roman(help)]);
+            roff.control("TP", [])
+                .text([bold(keys)])
+                .text([roman(help)]);
         }
     }
     roff.to_roff()

@@ -30,8 +30,8 @@ use convergence::{ConvergenceArgs, convergence};
 use explore::{RenderArgs, TuiArgs, explore, render};
 use figure::{PlotArgs, plot};
 use info::{
-    CompletionsArgs, KeysArgs, ManArgs, PresetsArgs, TrainCommand, completions, list_keys, list_presets,
-    man_page, print_hslm,
+    CompletionsArgs, KeysArgs, ManArgs, PresetsArgs, TrainCommand, completions, list_keys,
+    list_presets, man_page, print_hslm,
 };
 use run::{RunArgs, run};
 use sweep::{MergeArgs, SweepArgs, merge, sweep};
@@ -334,7 +334,10 @@ fn with_nearest_command(mut error: clap::Error) -> clap::Error {
         .collect();
     match near.is_empty() {
         true => error.remove(ContextKind::SuggestedSubcommand),
-        false => error.insert(ContextKind::SuggestedSubcommand, ContextValue::Strings(near)),
+        false => error.insert(
+            ContextKind::SuggestedSubcommand,
+            ContextValue::Strings(near),
+        ),
     };
     error
 }

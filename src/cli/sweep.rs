@@ -216,7 +216,10 @@ pub(super) fn sweep_plan(
         None if !args.overlay_values.is_empty() => bail!("--overlay-values needs --overlay KEY"),
         // A sweep of another key than the preset's own has no overlay unless it asks for one; the preset's own key
         // named again keeps the preset's overlay, as --overlay's help says.
-        None if args.param.as_ref().is_some_and(|p| *p != scenario.sweep.param)
+        None if args
+            .param
+            .as_ref()
+            .is_some_and(|p| *p != scenario.sweep.param)
             || args.param2.is_some() =>
         {
             spec.overlay.clear()

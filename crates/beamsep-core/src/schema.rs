@@ -1156,10 +1156,7 @@ mod tests {
         assert!(r.contains(1e-3) && r.contains(1e4) && !r.contains(1e4 * 1.0001));
         assert!(!Range::FINITE.contains(f64::NAN) && !Range::FINITE.contains(f64::INFINITY));
         assert!(Range::FINITE.contains(-1e300));
-        assert_eq!(
-            r.describe(Kind::Number, "m"),
-            "must be from 1e-3 to 1e4 m"
-        );
+        assert_eq!(r.describe(Kind::Number, "m"), "must be from 1e-3 to 1e4 m");
         // The Hertz exponent's range: its ends read as numbers, not as `1e0 to 2e0`.
         assert_eq!(
             Range::closed(1.0, 2.0).describe(Kind::Number, ""),

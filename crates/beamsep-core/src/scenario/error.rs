@@ -24,7 +24,9 @@ pub enum ScenarioError {
     #[error("unknown key '{key}'{}", unknown_key_hint(.key, .known))]
     UnknownKey { key: String, known: String },
     /// A key that exists but cannot be swept (a choice, a count such as the seed); `sweepable` lists those that can.
-    #[error("{key} cannot be swept: it is not one of the numeric keys a sweep varies; sweepable keys: {sweepable}")]
+    #[error(
+        "{key} cannot be swept: it is not one of the numeric keys a sweep varies; sweepable keys: {sweepable}"
+    )]
     NotSweepable { key: String, sweepable: String },
     #[error("{key} = '{value}': {reason}")]
     BadValue {
