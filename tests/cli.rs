@@ -73,6 +73,29 @@ fn a_missing_preset_names_the_path() {
     );
 }
 
+/// A file of the current folder is found by its name without `.toml`, as `presets` lists it (issue 24 item 19); a
+/// built-in preset of that name comes first.
+#[test]
+fn a_preset_file_is_found_without_its_extension() {
+    let scratch = Scratch::new("cli", "no-extension");
+    scratch.write("mine.toml", "name = \"mine\"\n[beam]\nmodes = 2\n");
+    scratch.write("fig05.toml", "name = \"not the built-in\"\n");
+    let output = run(
+        scratch.path(),
+        &["run", "--preset", "mine", "--samples", "2"],
+    );
+    assert!(output.status.success(), "{}", stderr(&output));
+    let doc: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(doc["scenario"]["name"], "mine");
+    assert_eq!(doc["scenario"]["beam"]["modes"], 2);
+    let output = run(
+        scratch.path(),
+        &["run", "--preset", "fig05", "--samples", "2"],
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(doc["scenario"]["name"], "fig05");
+}
+
 /// As root `chmod 000` does not stop a read, so a directory stands in for an unreadable file.
 #[test]
 fn an_unreadable_preset_names_the_path_and_the_reason() {
@@ -131,12 +154,22 @@ fn a_wrong_type_in_a_preset_gives_its_place_and_the_type() {
     let output = run(scratch.path(), &["run", "--preset", &name]);
     assert_refused(
         &output,
-        &["error: wrong.toml:2:13: ", "invalid type", "expected f64"],
+        &[
+            "error: wrong.toml:2:13: ",
+            "invalid type",
+            "expected a number",
+        ],
     );
+    // The type in words, not Rust's name for it (issue 24 item 19).
+    assert!(!stderr(&output).contains("f64"), "{}", stderr(&output));
 
     let name = scratch.write("fraction.toml", "[beam]\nmodes = 2.5\n");
     let output = run(scratch.path(), &["run", "--preset", &name]);
-    assert_refused(&output, &["error: fraction.toml:2:9: "]);
+    assert_refused(
+        &output,
+        &["error: fraction.toml:2:9: ", "expected a whole number >= 0"],
+    );
+    assert!(!stderr(&output).contains("usize"), "{}", stderr(&output));
 }
 
 /// A value out of range in a file names the file, the line and column of the key, the field and the range.
@@ -149,7 +182,7 @@ fn a_negative_mass_in_a_preset_names_its_place_the_field_and_the_range() {
         &output,
         &[
             "error: negative.toml:2:1: oscillator.sprung_mass = -50",
-            "must be > 0, from 1e-6 to 1e7 kg",
+            "must be from 1e-6 to 1e7 kg",
         ],
     );
 }
@@ -164,13 +197,13 @@ fn zero_speed_names_the_field_and_the_range() {
         &output,
         &[
             "--set oscillator.speed_kmh=0: ",
-            "oscillator.speed_kmh = 0: must be > 0, from 1e-3 to 1e5 km/h",
+            "oscillator.speed_kmh = 0: must be from 1e-3 to 1e5 km/h",
         ],
     );
 }
 
-/// A huge value is echoed as the user would write it (`1e20`, not twenty digits), and a range whose ends are plain
-/// numbers says them plainly.
+/// A huge value is echoed as the user would write it (`1e20`, not twenty digits), a range whose ends are plain
+/// numbers says them plainly, and a value above the range is not told "must be > 0" (issue 24 item 19).
 #[test]
 fn an_out_of_range_value_and_its_range_read_as_numbers() {
     let scratch = Scratch::new("cli", "huge-value");
@@ -186,7 +219,7 @@ fn an_out_of_range_value_and_its_range_read_as_numbers() {
     );
     assert_refused(
         &output,
-        &["contact.stiffness = 1e20: must be > 0, from 1e5 to 1e13 N/m^n"],
+        &["contact.stiffness = 1e20: must be from 1e5 to 1e13 N/m^n"],
     );
     let output = run(
         scratch.path(),
@@ -198,7 +231,7 @@ fn an_out_of_range_value_and_its_range_read_as_numbers() {
             "contact.exponent=3",
         ],
     );
-    assert_refused(&output, &["contact.exponent = 3: must be > 0, from 1 to 2"]);
+    assert_refused(&output, &["contact.exponent = 3: must be from 1 to 2"]);
 }
 
 #[test]
@@ -226,7 +259,7 @@ fn a_negative_mass_by_set_names_the_field_and_the_range() {
     assert_refused(
         &output,
         &[
-            "oscillator.sprung_mass = -50 with oscillator.model = two-mass: must be > 0, from 1e-6 to 1e7 kg",
+            "oscillator.sprung_mass = -50 with oscillator.model = two-mass: must be from 1e-6 to 1e7 kg",
         ],
     );
 }
@@ -244,7 +277,7 @@ fn a_huge_ratio_or_track_point_is_written_short_in_the_error() {
     assert_refused(
         &output,
         &[
-            "oscillator.sprung_mass = 7e-307 with oscillator.model = two-mass: must be > 0, from 1e-6 to 1e7 kg",
+            "oscillator.sprung_mass = 7e-307 with oscillator.model = two-mass: must be from 1e-6 to 1e7 kg",
         ],
     );
     assert!(stderr(&output).len() < 300, "{}", stderr(&output));
@@ -711,12 +744,18 @@ fn output_into_a_missing_folder_is_an_error() {
     );
     assert_refused(
         &output,
-        &[
-            "--output no/such/folder/out.json",
-            "No such file or directory",
-        ],
+        &["--output no/such/folder/out.json: the folder no/such/folder does not exist"],
     );
+    // The folder is named, not the temporary file that could not be made in it (issue 24 item 19).
+    assert!(!stderr(&output).contains(".tmp"), "{}", stderr(&output));
     assert_only_files(scratch.path(), &[]);
+
+    scratch.write("plain", "a file");
+    let output = run(
+        scratch.path(),
+        &["run", "--samples", "10", "--output", "plain/out.json"],
+    );
+    assert_refused(&output, &["--output plain/out.json: plain is not a folder"]);
 }
 
 /// A directory where the file should go cannot be replaced, even with --force; it is left as it was and no temporary
@@ -827,6 +866,8 @@ fn sweep_json_has_the_documented_shape() {
             "350",
             "--steps",
             "3",
+            "--overlay",
+            "",
         ],
     );
     assert!(output.status.success(), "{}", stderr(&output));
@@ -895,12 +936,62 @@ fn sweep_refuses_a_bad_parameter_with_the_field() {
             "2",
         ],
     );
-    assert_refused(&output, &["oscillator.speed_kmh = 0: must be > 0"]);
+    assert_refused(
+        &output,
+        &["oscillator.speed_kmh = 0: must be from 1e-3 to 1e5 km/h"],
+    );
     let output = run(
         scratch.path(),
         &["sweep", "--param", "beam.supports", "--steps", "2"],
     );
-    assert_refused(&output, &["unknown key 'beam.supports'"]);
+    // A key that exists but is not swept is said to be so, not unknown (issue 24 item 19).
+    assert_refused(
+        &output,
+        &[
+            "beam.supports cannot be swept",
+            "sweepable keys: beam.length, beam.flexural_rigidity,",
+        ],
+    );
+}
+
+/// A sweep whose first value is above its last is refused, by `--set` as by the flags (issue 24 item 19).
+#[test]
+fn a_sweep_from_above_its_end_is_refused() {
+    let scratch = Scratch::new("cli", "sweep-order");
+    let output = run(scratch.path(), &["run", "--set", "sweep.from=500"]);
+    assert_refused(
+        &output,
+        &[
+            "--set sweep.from=500",
+            "sweep.from = 500 with sweep.to = 400: the first value is above the last",
+        ],
+    );
+    let output = run(
+        scratch.path(),
+        &["sweep", "--from", "300", "--to", "200", "--steps", "2"],
+    );
+    assert_refused(
+        &output,
+        &["sweep.from = 300 with sweep.to = 200: the first value is above the last"],
+    );
+    let output = run(
+        scratch.path(),
+        &[
+            "sweep",
+            "--param2",
+            "oscillator.stiffness",
+            "--from2",
+            "2e5",
+            "--to2",
+            "1e4",
+        ],
+    );
+    assert_refused(
+        &output,
+        &[
+            "--param2 oscillator.stiffness (--from2, --to2): sweep.from = 200000 with sweep.to = 10000",
+        ],
+    );
 }
 
 /// The swept values of a `sweep --format json` on stdout.
@@ -1037,6 +1128,18 @@ fn presets_lists_the_built_in_ones() {
         text.starts_with("Built in (--preset NAME):\n  default "),
         "{text}"
     );
+    // Every description starts in the same column, track-random's too (issue 24 item 19).
+    let columns: Vec<usize> = presets::built_in()
+        .iter()
+        .map(|preset| {
+            let line = text
+                .lines()
+                .find(|l| l.trim_start().starts_with(&format!("{} ", preset.name)))
+                .unwrap();
+            line.find(&preset.description).unwrap()
+        })
+        .collect();
+    assert!(columns.iter().all(|c| *c == columns[0]), "{text}");
 }
 
 #[test]
@@ -1157,7 +1260,7 @@ fn a_failed_save_keeps_the_old_file_and_says_why() {
     )
     .unwrap_err();
     assert!(
-        err.to_string().contains("No such file or directory"),
+        err.to_string().contains("the folder ") && err.to_string().contains("does not exist"),
         "{err}"
     );
 }

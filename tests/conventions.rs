@@ -72,6 +72,35 @@ fn the_manual_page_is_roff_with_every_command() {
             "{command}"
         );
     }
+    // The explorer's keys, from its key table.
+    assert!(page.contains(".SH \"EXPLORER KEYS\""), "{page}");
+    assert!(page.contains("\\fBq\\fR"), "the quit key: {page}");
+}
+
+/// Every page beamsep(1) points to exists: `beamsep man COMMAND` is beamsep-COMMAND(1), with every flag of the
+/// command (issue 24 item 18).
+#[test]
+fn every_command_has_its_manual_page() {
+    let dir = std::env::temp_dir();
+    for sub in Cli::command().get_subcommands() {
+        let name = sub.get_name();
+        let page = stdout(&beamsep(&dir, &["man", name]));
+        assert!(
+            page.contains(&format!(".TH beamsep-{name} 1")),
+            "{name}: {}",
+            &page[..page.len().min(200)]
+        );
+        let shown = sub.get_arguments().filter(|a| !a.is_hide_set());
+        for arg in shown.filter_map(clap::Arg::get_long) {
+            let roff = format!("\\-\\-{}", arg.replace('-', "\\-"));
+            assert!(page.contains(&roff), "beamsep-{name}(1) lacks --{arg}");
+        }
+    }
+    let refused = refusal(&beamsep(&dir, &["man", "rn"]));
+    assert!(
+        refused.contains("'rn' is not a command of beamsep; did you mean 'run'?"),
+        "{refused}"
+    );
 }
 
 /// Every flag of every command says what it does; a `--help` with a bare flag name fails this test.
@@ -173,6 +202,11 @@ fn a_missing_presets_folder_and_a_frame_below_the_minimum_are_refused() {
         refusal(&beamsep(&dir, &["presets", "--dir", "no/such/folder"])),
         "error: --dir no/such/folder: no such folder"
     );
+    // The explorer's folder is checked when it starts, not at the first save (issue 24 item 19).
+    assert_eq!(
+        refusal(&beamsep(&dir, &["tui", "--presets-dir", "no/such/folder"])),
+        "error: --presets-dir no/such/folder: no such folder"
+    );
     assert_eq!(
         refusal(&beamsep(&dir, &["render", "--width", "59"])),
         "error: --width 59 --height 24: a frame needs at least 60 columns and 16 rows"
@@ -213,4 +247,100 @@ fn a_misspelt_view_or_marker_gets_the_valid_ones() {
         "{message}"
     );
     assert!(message.contains("[possible values: braille, halfblock, ascii]"));
+}
+
+/// clap prints a flag's default itself (`[default: 5]`): a help text that says it too says it twice (issue 24 item 19).
+#[test]
+fn no_help_says_its_default_twice() {
+    let command = Cli::command();
+    for sub in command.get_subcommands() {
+        for arg in sub.get_arguments() {
+            let help = arg.get_help().map(ToString::to_string).unwrap_or_default();
+            assert!(
+                arg.get_default_values().is_empty() || !help.contains("(default: "),
+                "beamsep {} --{}: {help}",
+                sub.get_name(),
+                arg.get_id()
+            );
+        }
+    }
+}
+
+/// Without a terminal the explorer refuses, saying what to use instead, and writes nothing to standard output (no
+/// escape codes into a file or a pipe; issue 24 item 19).
+#[test]
+fn the_explorer_without_a_terminal_refuses_and_writes_nothing() {
+    let dir = scratch("no-terminal");
+    for args in [&["tui"][..], &[], &["--preset", "fig05"]] {
+        let message = refusal(&beamsep(&dir, args));
+        assert_eq!(
+            message,
+            "error: the explorer needs a terminal, and standard output is not one: for a script, `beamsep run`, \
+             `sweep` or `render` write text",
+            "beamsep {args:?}"
+        );
+    }
+}
+
+/// `-p`, `-s` and `-o` are `--preset`, `--set` and `--output`, and `--output -` is standard output, not a file named
+/// "-" (issue 24 item 18).
+#[test]
+fn short_flags_and_a_dash_for_standard_output() {
+    let dir = scratch("short-flags");
+    let long = stdout(&beamsep(
+        &dir,
+        &[
+            "run",
+            "--preset",
+            "fig05",
+            "--set",
+            "beam.modes=3",
+            "--samples",
+            "3",
+        ],
+    ));
+    let short = stdout(&beamsep(
+        &dir,
+        &[
+            "run",
+            "-p",
+            "fig05",
+            "-s",
+            "beam.modes=3",
+            "--samples",
+            "3",
+            "-o",
+            "-",
+        ],
+    ));
+    assert_eq!(short, long);
+    assert!(long.starts_with('{') && long.contains("\"name\": \"fig05\""));
+    let svg = stdout(&beamsep(
+        &dir,
+        &["plot", "-s", "beam.modes=3", "--output", "-"],
+    ));
+    assert!(svg.starts_with("<svg") || svg.starts_with("<?xml"), "{svg}");
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "no file named -"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A misspelt command gets the nearest by edit distance, as misspelt keys and presets do: `rn` is `run`, not `render`
+/// (issue 24 item 19).
+#[test]
+fn a_misspelt_command_gets_the_nearest() {
+    let dir = std::env::temp_dir();
+    for (typed, nearest) in [("rn", "'run'"), ("swep", "'sweep'"), ("rendr", "'render'")] {
+        let output = beamsep(&dir, &[typed]);
+        let message = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{message}");
+        assert!(
+            message.contains(&format!("unrecognized subcommand '{typed}'"))
+                && message.contains(&format!("a similar subcommand exists: {nearest}\n")),
+            "{message}"
+        );
+    }
 }

@@ -30,8 +30,8 @@ use convergence::{ConvergenceArgs, convergence};
 use explore::{RenderArgs, TuiArgs, explore, render};
 use figure::{PlotArgs, plot};
 use info::{
-    CompletionsArgs, KeysArgs, PresetsArgs, TrainCommand, completions, list_keys, list_presets,
-    man_page, print_hslm,
+    CompletionsArgs, KeysArgs, ManArgs, PresetsArgs, TrainCommand, completions, list_keys,
+    list_presets, man_page, print_hslm,
 };
 use run::{RunArgs, run};
 use sweep::{MergeArgs, SweepArgs, merge, sweep};
@@ -86,18 +86,20 @@ enum Command {
     Train(TrainCommand),
     /// Print a shell completion script (see docs/guide.md for where each shell reads it).
     Completions(CompletionsArgs),
-    /// Print the manual page (roff), e.g. `beamsep man > ~/.local/share/man/man1/beamsep.1`.
-    Man,
+    /// Print a manual page (roff): beamsep(1) with the explorer's keys, or beamsep-COMMAND(1), e.g.
+    /// `beamsep man run > ~/.local/share/man/man1/beamsep-run.1`.
+    Man(ManArgs),
 }
 
 /// The scenario: a preset and edits of it.
 #[derive(Args, Debug, Default)]
 struct ScenarioArgs {
-    /// A preset file (TOML), or the name of a built-in preset (see `beamsep presets`).
-    #[arg(long, value_name = "FILE")]
+    /// A preset file (TOML, its .toml may be left out), or the name of a built-in preset (see `beamsep presets`),
+    /// which comes first.
+    #[arg(short, long, value_name = "FILE")]
     preset: Option<String>,
     /// Set one dotted key of the preset, e.g. --set oscillator.speed_kmh=260 (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
+    #[arg(short, long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
 }
 
@@ -166,8 +168,9 @@ struct OutputArgs {
     /// The output format (default: the --output file's extension, .json or .csv, else json).
     #[arg(long, value_enum)]
     format: Option<Format>,
-    /// Write to this file instead of standard output (never over an existing file without --force).
-    #[arg(long, value_name = "FILE")]
+    /// Write to this file instead of standard output ("-": standard output), never over an existing file without
+    /// --force.
+    #[arg(short, long, value_name = "FILE")]
     output: Option<PathBuf>,
     /// Allow --output to replace an existing file.
     #[arg(long)]
@@ -205,6 +208,21 @@ fn marker_parser() -> impl clap::builder::TypedValueParser<Value = MarkerSet> {
     })
 }
 
+/// A folder a flag names, checked to exist when the command starts rather than when it is first used.
+fn existing_folder(flag: &str, dir: &Path) -> anyhow::Result<()> {
+    if dir.is_dir() {
+        return Ok(());
+    }
+    bail!(
+        "{flag} {}: {}",
+        dir.display(),
+        match dir.exists() {
+            true => "not a folder",
+            false => "no such folder",
+        }
+    )
+}
+
 /// The format the name of an `--output` file gives (`.json`, `.csv`), if any.
 fn format_of_extension<F: ValueEnum>(output: Option<&Path>) -> Option<F> {
     let extension = output?.extension()?.to_str()?;
@@ -240,7 +258,8 @@ fn format_name(format: impl ValueEnum) -> String {
 
 /// Parses the arguments, runs the command and turns any error into a message on stderr and a non-zero exit.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let args = scenario_flags_after_command(std::env::args_os().collect());
+    let cli = Cli::try_parse_from(args).unwrap_or_else(|e| with_nearest_command(e).exit());
     let result = execute(cli);
     interrupt::end_if_interrupted();
     match result {
@@ -252,6 +271,75 @@ pub fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// `beamsep --preset fig05 run` as `beamsep run --preset fig05`: the scenario's flags (`--preset`, `--set`, `-p`,
+/// `-s`) given before a command that takes them are moved after it. Anything else is left for clap to parse or
+/// refuse.
+fn scenario_flags_after_command(args: Vec<std::ffi::OsString>) -> Vec<std::ffi::OsString> {
+    let command = <Cli as clap::CommandFactory>::command();
+    let takes_a_scenario = |name: &str| {
+        command
+            .find_subcommand(name)
+            .is_some_and(|sub| sub.get_arguments().any(|a| a.get_id() == "preset"))
+    };
+    let scenario_flags: Vec<&clap::Arg> = command
+        .get_arguments()
+        .filter(|a| a.get_id() == "preset" || a.get_id() == "set")
+        .collect();
+    // How many words a leading flag takes: 2 for `--preset X`, 1 for `--preset=X` or `-pX`, None for another word.
+    let flag_words = |word: &str| {
+        scenario_flags.iter().find_map(|arg| {
+            let long = arg.get_long().map(|l| format!("--{l}"));
+            let short = arg.get_short().map(|s| format!("-{s}"));
+            [long, short].into_iter().flatten().find_map(|flag| {
+                match word.strip_prefix(flag.as_str()) {
+                    Some("") => Some(2),
+                    Some(rest) if rest.starts_with('=') || !flag.starts_with("--") => Some(1),
+                    _ => None,
+                }
+            })
+        })
+    };
+    let mut at = 1;
+    while let Some(words) = args.get(at).and_then(|w| w.to_str()).and_then(flag_words) {
+        at += words;
+    }
+    match args.get(at).and_then(|w| w.to_str()) {
+        Some(name) if at > 1 && at < args.len() && takes_a_scenario(name) => {
+            let mut moved = vec![args[0].clone(), args[at].clone()];
+            moved.extend_from_slice(&args[1..at]);
+            moved.extend_from_slice(&args[at + 1..]);
+            moved
+        }
+        _ => args,
+    }
+}
+
+/// An unknown command with the nearest commands by edit distance as its tip (`rn`: `run`), the one measure the other
+/// "did you mean"s use; clap's own similarity would offer `render`.
+fn with_nearest_command(mut error: clap::Error) -> clap::Error {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    let Some(ContextValue::String(typed)) = (error.kind() == ErrorKind::InvalidSubcommand)
+        .then(|| error.get(ContextKind::InvalidSubcommand))
+        .flatten()
+    else {
+        return error;
+    };
+    let command = <Cli as clap::CommandFactory>::command();
+    let names = command.get_subcommands().map(clap::Command::get_name);
+    let near: Vec<String> = beamsep_core::suggest::nearest(typed, names)
+        .into_iter()
+        .map(String::from)
+        .collect();
+    match near.is_empty() {
+        true => error.remove(ContextKind::SuggestedSubcommand),
+        false => error.insert(
+            ContextKind::SuggestedSubcommand,
+            ContextValue::Strings(near),
+        ),
+    };
+    error
 }
 
 /// A reader that closed the pipe (`beamsep run | head`) has all it wants: that ends quietly.
@@ -287,7 +375,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Keys(args) => list_keys(args),
         Command::Train(TrainCommand::Hslm(args)) => print_hslm(args),
         Command::Completions(args) => completions(args),
-        Command::Man => man_page(),
+        Command::Man(args) => man_page(args),
     }
 }
 
@@ -339,6 +427,11 @@ impl OutputArgs {
     }
 }
 
+/// Whether an `--output` names standard output: `-`, as for most programs that write a file.
+fn is_stdout(output: &Path) -> bool {
+    output.as_os_str() == "-"
+}
+
 /// Where a result goes: standard output, or the file of `--output`, made (as a temporary file beside it) before the
 /// work, so that a folder that cannot be written or a file that exists (without --force) stops the command at once
 /// rather than after a sweep. The file is written atomically: a failure or an interrupt never leaves half of it, and
@@ -350,7 +443,7 @@ enum Destination {
 
 impl Destination {
     fn open(output: Option<&Path>, force: bool) -> anyhow::Result<Destination> {
-        let Some(path) = output else {
+        let Some(path) = output.filter(|path| !is_stdout(path)) else {
             return Ok(Destination::Stdout);
         };
         let existing = if force {

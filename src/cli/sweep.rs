@@ -53,7 +53,7 @@ pub(super) struct SweepRangeArgs {
     /// Last value of --param2 (default: the key's default sweep range).
     #[arg(long, allow_negative_numbers = true, requires = "param2")]
     to2: Option<f64>,
-    /// Number of values of --param2, spaced as its key's default (default: 5).
+    /// Number of values of --param2, spaced as its key's default.
     #[arg(long, requires = "param2", default_value_t = 5)]
     steps2: usize,
 }
@@ -77,8 +77,9 @@ pub(super) struct MergeArgs {
     /// The JSON parts `sweep --shard I/N` wrote, in any order.
     #[arg(value_name = "PART.json", required = true)]
     parts: Vec<PathBuf>,
-    /// Write to this file instead of standard output (never over an existing file without --force).
-    #[arg(long, value_name = "FILE")]
+    /// Write to this file instead of standard output ("-": standard output), never over an existing file without
+    /// --force.
+    #[arg(short, long, value_name = "FILE")]
     output: Option<PathBuf>,
     /// Allow --output to replace an existing file.
     #[arg(long)]
@@ -189,6 +190,7 @@ pub(super) fn sweep_plan(
         bail!("--steps must be at least 1");
     }
     spec.spacing = args.spacing.unwrap_or(spec.spacing);
+    spec.check_order()?;
     spec.check_spacing()?;
     spec.spacing = spec.spacing_used();
     match &args.overlay {
@@ -206,8 +208,16 @@ pub(super) fn sweep_plan(
             }
         }
         None if !args.overlay_values.is_empty() => bail!("--overlay-values needs --overlay KEY"),
-        // A sweep named on the command line has no overlay unless it asks for one.
-        None if args.param.is_some() || args.param2.is_some() => spec.overlay.clear(),
+        // A sweep of another key than the preset's own has no overlay unless it asks for one; the preset's own key
+        // named again keeps the preset's overlay, as --overlay's help says.
+        None if args
+            .param
+            .as_ref()
+            .is_some_and(|p| *p != scenario.sweep.param)
+            || args.param2.is_some() =>
+        {
+            spec.overlay.clear()
+        }
         None => {}
     }
     let plan = match &args.param2 {
@@ -225,6 +235,9 @@ pub(super) fn sweep_plan(
                 spacing: Spacing::Auto,
                 ..spec.clone()
             };
+            second
+                .check_order()
+                .with_context(|| format!("--param2 {param2} (--from2, --to2)"))?;
             second
                 .check_spacing()
                 .with_context(|| format!("--param2 {param2} (spaced as its key's default)"))?;

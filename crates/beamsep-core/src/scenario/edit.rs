@@ -171,12 +171,26 @@ fn list_inside<'v>(key: &str, value: &'v str) -> Result<&'v str, ScenarioError> 
     Err(bad_value(key, value, problem))
 }
 
-/// A comma-separated list (brackets and quotes allowed, each well formed): numbers where they parse, names
-/// otherwise.
-fn parse_list(key: &str, value: &str) -> Result<Vec<SetValue>, ScenarioError> {
-    list_inside(key, value)?
+/// The entries of a list's inside, separated by commas or spaces alike (`0, 2.5`, `0 2.5`, as `--overlay-values`
+/// takes them); an empty entry between two commas is kept as "", for the caller to refuse or skip.
+fn list_items(inside: &str) -> Vec<&str> {
+    inside
         .split(',')
-        .map(str::trim)
+        .flat_map(|piece| {
+            let words: Vec<&str> = piece.split_whitespace().collect();
+            match words.is_empty() {
+                true => vec![""],
+                false => words,
+            }
+        })
+        .collect()
+}
+
+/// A list of entries separated by commas or spaces (brackets and quotes allowed, each well formed): numbers where
+/// they parse, names otherwise.
+fn parse_list(key: &str, value: &str) -> Result<Vec<SetValue>, ScenarioError> {
+    list_items(list_inside(key, value)?)
+        .into_iter()
         .filter(|s| !s.is_empty())
         .enumerate()
         .map(|(i, item)| {
@@ -198,16 +212,15 @@ fn parse_list(key: &str, value: &str) -> Result<Vec<SetValue>, ScenarioError> {
         .collect()
 }
 
-/// A comma-separated list of finite numbers (brackets allowed, well formed: `[0, 2.5]`); an entry that is not one is
-/// named by its index.
+/// A list of finite numbers separated by commas or spaces (brackets allowed, well formed: `[0, 2.5]`, `0 2.5`); an
+/// entry that is not one is named by its index.
 fn parse_numbers(key: &str, value: &str) -> Result<Vec<f64>, ScenarioError> {
     let inner = list_inside(key, value)?;
     if inner.trim().is_empty() {
         return Ok(Vec::new());
     }
-    inner
-        .split(',')
-        .map(str::trim)
+    list_items(inner)
+        .into_iter()
         .enumerate()
         .map(|(i, item)| match item.parse::<f64>() {
             Ok(x) if x.is_finite() => Ok(x),
@@ -220,11 +233,37 @@ fn parse_numbers(key: &str, value: &str) -> Result<Vec<f64>, ScenarioError> {
         .collect()
 }
 
+/// The types serde names by their Rust names in "expected f64", said in words a person reads.
+const TYPE_WORDS: [(&str, &str); 7] = [
+    ("f64", "a number"),
+    ("usize", "a whole number >= 0"),
+    ("u64", "a whole number >= 0"),
+    ("u32", "a whole number >= 0"),
+    ("u16", "a whole number >= 0"),
+    ("u8", "a whole number >= 0"),
+    ("a sequence", "a list [a, b, …]"),
+];
+
+/// A message of serde with a Rust type name at its end (`invalid type: string "fast", expected f64`) said in words
+/// (`…, expected a number`); any other message as it is.
+fn with_plain_type(message: &str) -> String {
+    TYPE_WORDS
+        .iter()
+        .find_map(|(rust, words)| {
+            message
+                .strip_suffix(rust)
+                .and_then(|rest| rest.strip_suffix("expected "))
+                .map(|rest| format!("{rest}expected {words}"))
+        })
+        .unwrap_or_else(|| message.to_string())
+}
+
 /// TOML's ``unknown field `lenght`, expected one of `supports`, `length`, …`` with `; did you mean 'length'?` added
-/// when one of the expected fields is near; any other message as it is.
+/// when one of the expected fields is near; a Rust type name in words ([`with_plain_type`]); any other message as it
+/// is.
 fn with_field_suggestion(message: &str) -> String {
     let Some(rest) = message.strip_prefix("unknown field `") else {
-        return message.to_string();
+        return with_plain_type(message);
     };
     let Some((field, expected)) = rest.split_once('`') else {
         return message.to_string();

@@ -32,16 +32,9 @@ impl Scenario {
     /// Makes `key` the swept key with its own default sweep range and spacing from the schema (never another key's). A key
     /// with no default range is refused: its range must be given (`sweep.from`, `sweep.to`; `--from`, `--to`).
     pub fn set_sweep_param(&mut self, key: &str) -> Result<(), ScenarioError> {
-        let spec =
-            schema::find(key)
-                .filter(|k| k.sweepable)
-                .ok_or_else(|| ScenarioError::UnknownKey {
-                    key: key.into(),
-                    known: schema::sweepable()
-                        .map(|k| k.key)
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                })?;
+        let spec = schema::find(key)
+            .filter(|k| k.sweepable)
+            .ok_or_else(|| ScenarioError::not_sweepable(key))?;
         let (from, to) = spec.sweep_range.ok_or_else(|| ScenarioError::BadValue {
             key: "sweep.param".into(),
             value: key.into(),
@@ -511,6 +504,11 @@ mod tests {
         assert_eq!(s.text("train.offsets").unwrap(), "0, 2.5");
         s.set("train.offsets", "0, 2.5, 17.5").unwrap();
         assert_eq!(s.train.offsets, vec![0.0, 2.5, 17.5]);
+        // Spaces separate entries as commas do, in the form and in --set (issue 24 item 19).
+        s.set("train.offsets", "0 3 18").unwrap();
+        assert_eq!(s.train.offsets, vec![0.0, 3.0, 18.0]);
+        s.set("train.offsets", "[0 2.5, 20]").unwrap();
+        assert_eq!(s.train.offsets, vec![0.0, 2.5, 20.0]);
         let back = Scenario::from_toml(&s.to_toml(), "t").unwrap();
         assert_eq!(back, s);
         let file = Scenario::from_toml("[train]\noffsets = [0, 3]\n", "t.toml").unwrap();
@@ -540,6 +538,10 @@ mod tests {
             (
                 "[0, x]",
                 "train.offsets = '[0, x]': entry 1 ('x') is not a finite number",
+            ),
+            (
+                "[0,, 2]",
+                "train.offsets = '[0,, 2]': entry 1 ('') is not a finite number",
             ),
             (
                 "[0, inf]",
