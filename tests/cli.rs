@@ -4,31 +4,19 @@
 //!
 //! Tests run as root in CI, where `chmod 000` does not stop a read: an unreadable preset is given as a directory.
 
+#[path = "common/binary.rs"]
+mod binary;
 #[path = "common/scratch.rs"]
 mod scratch;
+use binary::{beamsep, run_beamsep, stderr};
 use scratch::Scratch;
 
 use std::io::Read;
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
+use std::process::{Output, Stdio};
 
 use beamsep::presets;
 use beamsep_core::scenario::Scenario;
-
-/// The binary, run in `dir` (so that relative paths and the default `presets` folder are the scratch folder's).
-fn beamsep(dir: &Path) -> Command {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_beamsep"));
-    command.current_dir(dir).env_remove("RUST_BACKTRACE");
-    command
-}
-
-fn run(dir: &Path, args: &[&str]) -> Output {
-    beamsep(dir).args(args).output().expect("the binary starts")
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
-}
 
 /// The command failed with exit status 1 and one line of message starting `error: ` and containing every fact.
 fn assert_refused(output: &Output, facts: &[&str]) {
@@ -63,7 +51,7 @@ fn assert_refused(output: &Output, facts: &[&str]) {
 #[test]
 fn a_missing_preset_names_the_path() {
     let scratch = Scratch::new("cli", "missing");
-    let output = run(scratch.path(), &["run", "--preset", "no-such-preset.toml"]);
+    let output = run_beamsep(scratch.path(), &["run", "--preset", "no-such-preset.toml"]);
     assert_refused(
         &output,
         &[
@@ -80,7 +68,7 @@ fn a_preset_file_is_found_without_its_extension() {
     let scratch = Scratch::new("cli", "no-extension");
     scratch.write("mine.toml", "name = \"mine\"\n[beam]\nmodes = 2\n");
     scratch.write("fig05.toml", "name = \"not the built-in\"\n");
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &["run", "--preset", "mine", "--samples", "2"],
     );
@@ -88,7 +76,7 @@ fn a_preset_file_is_found_without_its_extension() {
     let doc: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
     assert_eq!(doc["scenario"]["name"], "mine");
     assert_eq!(doc["scenario"]["beam"]["modes"], 2);
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &["run", "--preset", "fig05", "--samples", "2"],
     );
@@ -101,7 +89,7 @@ fn a_preset_file_is_found_without_its_extension() {
 fn an_unreadable_preset_names_the_path_and_the_reason() {
     let scratch = Scratch::new("cli", "unreadable");
     std::fs::create_dir(scratch.path().join("folder.toml")).unwrap();
-    let output = run(scratch.path(), &["run", "--preset", "folder.toml"]);
+    let output = run_beamsep(scratch.path(), &["run", "--preset", "folder.toml"]);
     assert_refused(&output, &["error: folder.toml: ", "Is a directory"]);
 }
 
@@ -110,7 +98,7 @@ fn an_empty_preset_says_it_is_empty() {
     let scratch = Scratch::new("cli", "empty");
     for (name, text) in [("empty.toml", ""), ("blank.toml", "  \n\n\t\n")] {
         scratch.write(name, text);
-        let output = run(scratch.path(), &["run", "--preset", name]);
+        let output = run_beamsep(scratch.path(), &["run", "--preset", name]);
         assert_refused(&output, &[&format!("error: {name}: the file is empty")]);
     }
 }
@@ -119,16 +107,16 @@ fn an_empty_preset_says_it_is_empty() {
 fn a_corrupt_preset_gives_path_line_and_column() {
     let scratch = Scratch::new("cli", "corrupt");
     let name = scratch.write("corrupt.toml", "name = \"x\"\n[beam]\nlength = = 4\n");
-    let output = run(scratch.path(), &["run", "--preset", &name]);
+    let output = run_beamsep(scratch.path(), &["run", "--preset", &name]);
     assert_refused(&output, &["error: corrupt.toml:3:10: ", "extra `=`"]);
 
     let name = scratch.write("unclosed.toml", "[beam\nlength = 4\n");
-    let output = run(scratch.path(), &["run", "--preset", &name]);
+    let output = run_beamsep(scratch.path(), &["run", "--preset", &name]);
     assert_refused(&output, &["error: unclosed.toml:1:"]);
 
     // Bytes that are not UTF-8: the reader says so, with the path.
     std::fs::write(scratch.path().join("binary.toml"), [0xff, 0xfe, 0x00, 0x9f]).unwrap();
-    let output = run(scratch.path(), &["run", "--preset", "binary.toml"]);
+    let output = run_beamsep(scratch.path(), &["run", "--preset", "binary.toml"]);
     assert_refused(&output, &["error: binary.toml: ", "UTF-8"]);
 }
 
@@ -136,7 +124,7 @@ fn a_corrupt_preset_gives_path_line_and_column() {
 fn an_unknown_key_in_a_preset_gives_its_place_and_the_known_ones() {
     let scratch = Scratch::new("cli", "unknown-key");
     let name = scratch.write("typo.toml", "[beam]\nlength = 4.5\nlenght = 3\n");
-    let output = run(scratch.path(), &["run", "--preset", &name]);
+    let output = run_beamsep(scratch.path(), &["run", "--preset", &name]);
     assert_refused(
         &output,
         &[
@@ -151,7 +139,7 @@ fn an_unknown_key_in_a_preset_gives_its_place_and_the_known_ones() {
 fn a_wrong_type_in_a_preset_gives_its_place_and_the_type() {
     let scratch = Scratch::new("cli", "wrong-type");
     let name = scratch.write("wrong.toml", "[oscillator]\nspeed_kmh = \"fast\"\n");
-    let output = run(scratch.path(), &["run", "--preset", &name]);
+    let output = run_beamsep(scratch.path(), &["run", "--preset", &name]);
     assert_refused(
         &output,
         &[
@@ -164,7 +152,7 @@ fn a_wrong_type_in_a_preset_gives_its_place_and_the_type() {
     assert!(!stderr(&output).contains("f64"), "{}", stderr(&output));
 
     let name = scratch.write("fraction.toml", "[beam]\nmodes = 2.5\n");
-    let output = run(scratch.path(), &["run", "--preset", &name]);
+    let output = run_beamsep(scratch.path(), &["run", "--preset", &name]);
     assert_refused(
         &output,
         &["error: fraction.toml:2:9: ", "expected a whole number >= 0"],
@@ -177,7 +165,7 @@ fn a_wrong_type_in_a_preset_gives_its_place_and_the_type() {
 fn a_negative_mass_in_a_preset_names_its_place_the_field_and_the_range() {
     let scratch = Scratch::new("cli", "negative-mass");
     let name = scratch.write("negative.toml", "[oscillator]\nsprung_mass = -50\n");
-    let output = run(scratch.path(), &["run", "--preset", &name]);
+    let output = run_beamsep(scratch.path(), &["run", "--preset", &name]);
     assert_refused(
         &output,
         &[
@@ -192,7 +180,7 @@ fn a_negative_mass_in_a_preset_names_its_place_the_field_and_the_range() {
 #[test]
 fn zero_speed_names_the_field_and_the_range() {
     let scratch = Scratch::new("cli", "zero-speed");
-    let output = run(scratch.path(), &["run", "--set", "oscillator.speed_kmh=0"]);
+    let output = run_beamsep(scratch.path(), &["run", "--set", "oscillator.speed_kmh=0"]);
     assert_refused(
         &output,
         &[
@@ -207,7 +195,7 @@ fn zero_speed_names_the_field_and_the_range() {
 #[test]
 fn an_out_of_range_value_and_its_range_read_as_numbers() {
     let scratch = Scratch::new("cli", "huge-value");
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &[
             "run",
@@ -221,7 +209,7 @@ fn an_out_of_range_value_and_its_range_read_as_numbers() {
         &output,
         &["contact.stiffness = 1e20: must be from 1e5 to 1e13 N/m^n"],
     );
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &[
             "run",
@@ -237,7 +225,7 @@ fn an_out_of_range_value_and_its_range_read_as_numbers() {
 #[test]
 fn zero_modes_names_the_field_and_the_range() {
     let scratch = Scratch::new("cli", "zero-modes");
-    let output = run(scratch.path(), &["run", "--set", "beam.modes=0"]);
+    let output = run_beamsep(scratch.path(), &["run", "--set", "beam.modes=0"]);
     assert_refused(
         &output,
         &[
@@ -245,14 +233,14 @@ fn zero_modes_names_the_field_and_the_range() {
             "beam.modes = 0: must be a whole number from 1 to 400",
         ],
     );
-    let output = run(scratch.path(), &["run", "--set", "beam.modes=ten"]);
+    let output = run_beamsep(scratch.path(), &["run", "--set", "beam.modes=ten"]);
     assert_refused(&output, &["beam.modes = 'ten': expected a whole number"]);
 }
 
 #[test]
 fn a_negative_mass_by_set_names_the_field_and_the_range() {
     let scratch = Scratch::new("cli", "negative-set");
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &["run", "--set", "oscillator.sprung_mass=-50"],
     );
@@ -270,7 +258,7 @@ fn a_negative_mass_by_set_names_the_field_and_the_range() {
 #[test]
 fn a_huge_ratio_or_track_point_is_written_short_in_the_error() {
     let scratch = Scratch::new("cli", "huge-numbers");
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &["run", "--set", "oscillator.mass_ratio=1e308"],
     );
@@ -283,7 +271,7 @@ fn a_huge_ratio_or_track_point_is_written_short_in_the_error() {
     assert!(stderr(&output).len() < 300, "{}", stderr(&output));
 
     scratch.write("far.csv", "x, r\n0, 0\n1, 0\n2, 0\n3, 0\n1e308, 0\n");
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &[
             "run",
@@ -300,7 +288,7 @@ fn a_huge_ratio_or_track_point_is_written_short_in_the_error() {
 #[test]
 fn a_set_without_equals_shows_the_form() {
     let scratch = Scratch::new("cli", "set-form");
-    let output = run(scratch.path(), &["run", "--set", "beam.modes"]);
+    let output = run_beamsep(scratch.path(), &["run", "--set", "beam.modes"]);
     assert_refused(
         &output,
         &["--set beam.modes: expected KEY=VALUE, e.g. --set oscillator.speed_kmh=260"],
@@ -310,13 +298,13 @@ fn a_set_without_equals_shows_the_form() {
 #[test]
 fn an_unknown_set_key_gets_the_nearest_known_one() {
     let scratch = Scratch::new("cli", "set-key");
-    let output = run(scratch.path(), &["run", "--set", "beam.lenght=3"]);
+    let output = run_beamsep(scratch.path(), &["run", "--set", "beam.lenght=3"]);
     assert_refused(
         &output,
         &["--set beam.lenght=3: unknown key 'beam.lenght'; did you mean 'beam.length'?"],
     );
     // Far from every key: all of them are listed instead.
-    let output = run(scratch.path(), &["run", "--set", "zzz=3"]);
+    let output = run_beamsep(scratch.path(), &["run", "--set", "zzz=3"]);
     assert_refused(
         &output,
         &["--set zzz=3: unknown key 'zzz'; known keys: name, description, beam.supports, "],
@@ -326,7 +314,7 @@ fn an_unknown_set_key_gets_the_nearest_known_one() {
 #[test]
 fn a_misspelt_preset_or_choice_gets_the_nearest_valid_ones() {
     let scratch = Scratch::new("cli", "suggest");
-    let output = run(scratch.path(), &["run", "--preset", "fig5"]);
+    let output = run_beamsep(scratch.path(), &["run", "--preset", "fig5"]);
     assert_refused(
         &output,
         &[
@@ -334,7 +322,7 @@ fn a_misspelt_preset_or_choice_gets_the_nearest_valid_ones() {
             "did you mean 'fig05'? built-in presets: default, fig03a, ",
         ],
     );
-    let output = run(scratch.path(), &["run", "--set", "contact.law=plastik"]);
+    let output = run_beamsep(scratch.path(), &["run", "--set", "contact.law=plastik"]);
     assert_refused(
         &output,
         &[
@@ -342,7 +330,7 @@ fn a_misspelt_preset_or_choice_gets_the_nearest_valid_ones() {
              did you mean 'plastic'?",
         ],
     );
-    let output = run(scratch.path(), &["sweep", "--param", "oscillator.sped_kmh"]);
+    let output = run_beamsep(scratch.path(), &["sweep", "--param", "oscillator.sped_kmh"]);
     assert_refused(
         &output,
         &["unknown key 'oscillator.sped_kmh'; did you mean 'oscillator.speed_kmh'?"],
@@ -354,7 +342,7 @@ fn a_misspelt_preset_or_choice_gets_the_nearest_valid_ones() {
 #[test]
 fn run_json_has_the_documented_keys_and_one_value_per_sample() {
     let scratch = Scratch::new("cli", "json");
-    let output = run(scratch.path(), &["run", "--samples", "50"]);
+    let output = run_beamsep(scratch.path(), &["run", "--samples", "50"]);
     assert!(output.status.success(), "{}", stderr(&output));
     assert!(stderr(&output).is_empty(), "{}", stderr(&output));
     let doc: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON on stdout");
@@ -432,7 +420,7 @@ fn comments_and_table(text: &str) -> (String, Vec<&str>) {
 #[test]
 fn run_csv_has_provenance_comments_a_header_and_one_row_per_sample() {
     let scratch = Scratch::new("cli", "csv");
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &[
             "run",
@@ -488,7 +476,7 @@ fn run_json_scenario_saved_as_a_preset_reruns_to_the_same_result() {
         "--set",
         "beam.supports=fixed-pinned",
     ];
-    let first = run(
+    let first = run_beamsep(
         scratch.path(),
         &[&["run", "--samples", "30"], &settings[..]].concat(),
     );
@@ -500,7 +488,7 @@ fn run_json_scenario_saved_as_a_preset_reruns_to_the_same_result() {
         "saved.toml",
         &toml::to_string(&doc["scenario"]).expect("the scenario is a TOML table"),
     );
-    let again = run(
+    let again = run_beamsep(
         scratch.path(),
         &["run", "--samples", "30", "--preset", &preset],
     );
@@ -517,7 +505,7 @@ fn run_json_scenario_saved_as_a_preset_reruns_to_the_same_result() {
 #[test]
 fn convergence_json_carries_the_scenario_and_the_rows() {
     let scratch = Scratch::new("cli", "convergence");
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &[
             "convergence",
@@ -562,7 +550,7 @@ fn convergence_json_carries_the_scenario_and_the_rows() {
 #[test]
 fn convergence_text_ends_with_a_verdict() {
     let scratch = Scratch::new("cli", "convergence-text");
-    let output = run(scratch.path(), &["convergence", "--modes", "10,40"]);
+    let output = run_beamsep(scratch.path(), &["convergence", "--modes", "10,40"]);
     assert!(output.status.success(), "{}", stderr(&output));
     let text = String::from_utf8(output.stdout).unwrap();
     assert!(text.contains("10→40"), "{text}");
@@ -582,7 +570,7 @@ fn convergence_and_run_csv_say_which_integrator_ran_at_each_mode_count() {
     let scratch = Scratch::new("cli", "convergence-integrator");
     let hertz = ["--set", "contact.law=hertz"];
     let convergence = |format: &str| {
-        let output = run(
+        let output = run_beamsep(
             scratch.path(),
             &[
                 &["convergence", "--modes", "39,40", "--format", format],
@@ -620,7 +608,7 @@ fn convergence_and_run_csv_say_which_integrator_ran_at_each_mode_count() {
         "{csv}"
     );
 
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &[
             &["run", "--format", "csv", "--samples", "2"][..],
@@ -639,7 +627,7 @@ fn convergence_and_run_csv_say_which_integrator_ran_at_each_mode_count() {
 #[test]
 fn run_csv_has_every_sample_at_any_speed() {
     let scratch = Scratch::new("cli", "csv-rounding");
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &[
             "run",
@@ -659,7 +647,7 @@ fn run_csv_has_every_sample_at_any_speed() {
 fn too_many_samples_are_refused_with_the_maximum() {
     let scratch = Scratch::new("cli", "samples");
     for samples in ["1000001", "1", "many"] {
-        let output = run(scratch.path(), &["run", "--samples", samples]);
+        let output = run_beamsep(scratch.path(), &["run", "--samples", samples]);
         assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
         assert!(output.stdout.is_empty());
         let message = stderr(&output);
@@ -668,7 +656,7 @@ fn too_many_samples_are_refused_with_the_maximum() {
             "{message}"
         );
     }
-    let output = run(scratch.path(), &["run", "--samples", "1000001"]);
+    let output = run_beamsep(scratch.path(), &["run", "--samples", "1000001"]);
     assert!(stderr(&output).contains("held in memory"));
 }
 
@@ -677,7 +665,7 @@ fn too_many_samples_are_refused_with_the_maximum() {
 #[test]
 fn a_run_stopped_by_a_bound_warns_and_says_it_is_incomplete() {
     let scratch = Scratch::new("cli", "bound");
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &["run", "--samples", "20", "--set", "solver.max_steps=10"],
     );
@@ -703,7 +691,7 @@ fn a_run_stopped_by_a_bound_warns_and_says_it_is_incomplete() {
 fn output_refuses_an_existing_file_without_force_and_keeps_it() {
     let scratch = Scratch::new("cli", "output-exists");
     let name = scratch.write("result.json", "keep me\n");
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &["run", "--samples", "10", "--output", &name],
     );
@@ -716,7 +704,7 @@ fn output_refuses_an_existing_file_without_force_and_keeps_it() {
         "keep me\n"
     );
 
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &["run", "--samples", "10", "--output", &name, "--force"],
     );
@@ -732,7 +720,7 @@ fn output_refuses_an_existing_file_without_force_and_keeps_it() {
 #[test]
 fn output_into_a_missing_folder_is_an_error() {
     let scratch = Scratch::new("cli", "output-missing-dir");
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &[
             "run",
@@ -751,7 +739,7 @@ fn output_into_a_missing_folder_is_an_error() {
     assert_only_files(scratch.path(), &[]);
 
     scratch.write("plain", "a file");
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &["run", "--samples", "10", "--output", "plain/out.json"],
     );
@@ -765,7 +753,7 @@ fn output_over_a_directory_is_an_error_that_leaves_nothing_behind() {
     let scratch = Scratch::new("cli", "output-dir");
     std::fs::create_dir(scratch.path().join("taken")).unwrap();
     std::fs::write(scratch.path().join("taken").join("inside"), "x").unwrap();
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &["run", "--samples", "10", "--output", "taken", "--force"],
     );
@@ -791,13 +779,13 @@ fn sweep_output_is_written_whole_or_not_at_all() {
         "--to",
         "350",
     ];
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &[&args[..], &["--steps", "3", "--output", "map.json"]].concat(),
     );
     assert!(output.status.success(), "{}", stderr(&output));
     assert_only_files(scratch.path(), &["map.json"]);
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &[&args[..], &["--steps", "3", "--output", "map.json"]].concat(),
     );
@@ -852,7 +840,7 @@ fn run_csv_into_a_closed_pipe_ends_quietly() {
 #[test]
 fn sweep_json_has_the_documented_shape() {
     let scratch = Scratch::new("cli", "sweep");
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &[
             "sweep",
@@ -913,7 +901,7 @@ fn sweep_json_has_the_documented_shape() {
         )
     );
     let preset = scratch.write("swept.toml", &toml::to_string(&doc["scenario"]).unwrap());
-    let again = run(scratch.path(), &["sweep", "--preset", &preset]);
+    let again = run_beamsep(scratch.path(), &["sweep", "--preset", &preset]);
     assert!(again.status.success(), "{}", stderr(&again));
     let doc_again: serde_json::Value = serde_json::from_slice(&again.stdout).unwrap();
     assert_eq!(doc_again, doc);
@@ -922,7 +910,7 @@ fn sweep_json_has_the_documented_shape() {
 #[test]
 fn sweep_refuses_a_bad_parameter_with_the_field() {
     let scratch = Scratch::new("cli", "sweep-bad");
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &[
             "sweep",
@@ -940,7 +928,7 @@ fn sweep_refuses_a_bad_parameter_with_the_field() {
         &output,
         &["oscillator.speed_kmh = 0: must be from 1e-3 to 1e5 km/h"],
     );
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &["sweep", "--param", "beam.supports", "--steps", "2"],
     );
@@ -958,7 +946,7 @@ fn sweep_refuses_a_bad_parameter_with_the_field() {
 #[test]
 fn a_sweep_from_above_its_end_is_refused() {
     let scratch = Scratch::new("cli", "sweep-order");
-    let output = run(scratch.path(), &["run", "--set", "sweep.from=500"]);
+    let output = run_beamsep(scratch.path(), &["run", "--set", "sweep.from=500"]);
     assert_refused(
         &output,
         &[
@@ -966,7 +954,7 @@ fn a_sweep_from_above_its_end_is_refused() {
             "sweep.from = 500 with sweep.to = 400: the first value is above the last",
         ],
     );
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &["sweep", "--from", "300", "--to", "200", "--steps", "2"],
     );
@@ -974,7 +962,7 @@ fn a_sweep_from_above_its_end_is_refused() {
         &output,
         &["sweep.from = 300 with sweep.to = 200: the first value is above the last"],
     );
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &[
             "sweep",
@@ -1025,18 +1013,18 @@ fn a_sweep_of_another_key_uses_its_own_default_range() {
     // The paper's Fig. 11 sweeps k from 10 to 1000 kN/m; the preset's from/to (km/h) belong to its speed sweep.
     // (Linear here, to read the range; a stiffness is log-spaced by default, which tests/sweep_cli.rs checks.)
     assert_eq!(
-        swept_values(&run(scratch.path(), &args)),
+        swept_values(&run_beamsep(scratch.path(), &args)),
         vec![1e4, 505_000.0, 1e6]
     );
     // One end given: the other from the key's range.
     let mut with_from = args.to_vec();
     with_from.extend(["--from", "2e4"]);
     assert_eq!(
-        swept_values(&run(scratch.path(), &with_from)),
+        swept_values(&run_beamsep(scratch.path(), &with_from)),
         vec![2e4, 510_000.0, 1e6]
     );
     // The preset's own sweep.param keeps the preset's from/to.
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &[
             "sweep",
@@ -1058,7 +1046,7 @@ fn a_sweep_of_another_key_uses_its_own_default_range() {
 #[test]
 fn a_sweep_of_a_key_without_a_default_range_asks_for_one() {
     let scratch = Scratch::new("cli", "sweep-norange");
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &["sweep", "--param", "beam.modes", "--steps", "3"],
     );
@@ -1073,14 +1061,14 @@ fn the_order_of_set_does_not_matter() {
     let common = ["run", "--samples", "5", "--set", "beam.modes=3"];
     let forward: Vec<&str> = common.iter().chain(&one).chain(&two).copied().collect();
     let backward: Vec<&str> = common.iter().chain(&two).chain(&one).copied().collect();
-    let a = run(scratch.path(), &forward);
-    let b = run(scratch.path(), &backward);
+    let a = run_beamsep(scratch.path(), &forward);
+    let b = run_beamsep(scratch.path(), &backward);
     assert!(a.status.success(), "{}", stderr(&a));
     assert!(b.status.success(), "{}", stderr(&b));
     assert_eq!(a.stdout, b.stdout, "the same scenario either way");
 
     // A rule between keys names every key and the --set that gave them.
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &["run", "--set", "oscillator.unsprung_mass=0"],
     );
@@ -1093,7 +1081,7 @@ fn the_order_of_set_does_not_matter() {
         ],
     );
     // A value that does not parse fails at once, naming its --set.
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &[
             "run",
@@ -1112,7 +1100,7 @@ fn the_order_of_set_does_not_matter() {
 #[test]
 fn presets_lists_the_built_in_ones() {
     let scratch = Scratch::new("cli", "presets");
-    let output = run(scratch.path(), &["presets"]);
+    let output = run_beamsep(scratch.path(), &["presets"]);
     assert!(output.status.success(), "{}", stderr(&output));
     let text = String::from_utf8(output.stdout).unwrap();
     for preset in presets::built_in() {
@@ -1156,7 +1144,7 @@ fn presets_lists_a_broken_file_with_its_error() {
         "description = \"my own\"\n",
     )
     .unwrap();
-    let output = run(scratch.path(), &["presets", "--dir", "mine"]);
+    let output = run_beamsep(scratch.path(), &["presets", "--dir", "mine"]);
     assert!(output.status.success(), "{}", stderr(&output));
     let text = String::from_utf8(output.stdout).unwrap();
     assert!(
@@ -1179,7 +1167,7 @@ fn presets_lists_the_current_directory_each_preset_once() {
     scratch.write("fig05.toml", presets::built_in_text("fig05").unwrap());
     scratch.write("Cargo.toml", "[package]\nname = \"x\"\n");
     scratch.write("broken.toml", "[beam]\nlength = = 4\n");
-    let output = run(scratch.path(), &["presets"]);
+    let output = run_beamsep(scratch.path(), &["presets"]);
     assert!(output.status.success(), "{}", stderr(&output));
     let text = String::from_utf8(output.stdout).unwrap();
     let (built_in, here) = text
@@ -1198,7 +1186,7 @@ fn presets_lists_the_current_directory_each_preset_once() {
     );
 
     // The same folder given as --dir is listed once, and as the folder asked for: every file that does not load.
-    let output = run(scratch.path(), &["presets", "--dir", "."]);
+    let output = run_beamsep(scratch.path(), &["presets", "--dir", "."]);
     let text = String::from_utf8(output.stdout).unwrap();
     assert_eq!(text.matches("In ").count(), 1, "{text}");
     assert!(
@@ -1270,7 +1258,7 @@ fn train_hslm_prints_a_train_section_that_parses_to_the_generator_offsets() {
     use beamsep_core::hslm::HslmTrain;
     let scratch = tempfile::tempdir().unwrap();
     for name in ["A1", "a4", "HSLM-A10"] {
-        let output = run(scratch.path(), &["train", "hslm", name]);
+        let output = run_beamsep(scratch.path(), &["train", "hslm", name]);
         assert!(output.status.success(), "{}", stderr(&output));
         let text = String::from_utf8(output.stdout).unwrap();
         let table: toml::Table = text.parse().expect("TOML");
@@ -1285,14 +1273,14 @@ fn train_hslm_prints_a_train_section_that_parses_to_the_generator_offsets() {
             HslmTrain::find(name).unwrap().axle_offsets(),
             "{name}"
         );
-        let set = run(scratch.path(), &["train", "hslm", name, "--format", "set"]);
+        let set = run_beamsep(scratch.path(), &["train", "hslm", name, "--format", "set"]);
         let set = String::from_utf8(set.stdout).unwrap();
         let (key, list) = set.trim().split_once('=').unwrap();
         assert_eq!(key, "train.offsets");
         let parsed: toml::Table = format!("x = {list}").parse().unwrap();
         assert_eq!(parsed["x"], table["train"]["offsets"]);
     }
-    let output = run(scratch.path(), &["train", "hslm", "A11"]);
+    let output = run_beamsep(scratch.path(), &["train", "hslm", "A11"]);
     assert!(!output.status.success());
     assert!(stderr(&output).contains("A1, A2"), "{}", stderr(&output));
 }
@@ -1328,16 +1316,16 @@ fn a_relative_track_file_is_read_from_the_preset_folder_and_a_set_one_from_the_w
         let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
         json["summary"].clone()
     };
-    let from_preset = run(
+    let from_preset = run_beamsep(
         scratch.path(),
         &["run", "--preset", "study/rough.toml", "--samples", "2"],
     );
     // The same preset from inside its folder, and the file by --set from the scratch folder and by absolute path.
-    let inside = run(
+    let inside = run_beamsep(
         &scratch.path().join("study"),
         &["run", "--preset", "rough.toml", "--samples", "2"],
     );
-    let by_set = run(
+    let by_set = run_beamsep(
         scratch.path(),
         &[
             "run",
@@ -1350,7 +1338,7 @@ fn a_relative_track_file_is_read_from_the_preset_folder_and_a_set_one_from_the_w
         ],
     );
     let absolute = scratch.path().join("study/rough.csv");
-    let by_absolute = run(
+    let by_absolute = run_beamsep(
         &std::env::temp_dir(),
         &[
             "run",
@@ -1365,7 +1353,7 @@ fn a_relative_track_file_is_read_from_the_preset_folder_and_a_set_one_from_the_w
     let reference = summary(&by_absolute);
     assert_ne!(
         reference["max_contact_force"],
-        summary(&run(scratch.path(), &["run", "--samples", "2"]))["max_contact_force"],
+        summary(&run_beamsep(scratch.path(), &["run", "--samples", "2"]))["max_contact_force"],
         "the profile changes the run"
     );
     for output in [&from_preset, &inside, &by_set] {
@@ -1376,14 +1364,14 @@ fn a_relative_track_file_is_read_from_the_preset_folder_and_a_set_one_from_the_w
         "study/missing.toml",
         "[track]\nprofile = \"file\"\nfile = \"gone.csv\"\n",
     );
-    let output = run(scratch.path(), &["run", "--preset", "study/missing.toml"]);
+    let output = run_beamsep(scratch.path(), &["run", "--preset", "study/missing.toml"]);
     let resolved = scratch.path().join("study").join("gone.csv");
     assert_refused(
         &output,
         &[&format!("{}: cannot read the profile", resolved.display())],
     );
     // By --set, from the working directory: run in study/, the same missing file.
-    let output = run(
+    let output = run_beamsep(
         &scratch.path().join("study"),
         &[
             "run",
@@ -1416,20 +1404,20 @@ fn sparse(scratch: &Scratch, name: &str, size: u64) -> String {
 fn a_file_larger_than_its_limit_is_refused_with_its_size_and_the_limit() {
     let scratch = Scratch::new("cli", "too-large");
     let preset = sparse(&scratch, "huge.toml", 100 << 20);
-    let output = run(scratch.path(), &["run", "--preset", &preset]);
+    let output = run_beamsep(scratch.path(), &["run", "--preset", &preset]);
     assert_refused(
         &output,
         &[
             "error: huge.toml: 100 MiB (104857600 bytes): more than the 16 MiB (16777216 bytes) a preset may hold",
         ],
     );
-    let output = run(scratch.path(), &["run", "--preset", "/dev/zero"]);
+    let output = run_beamsep(scratch.path(), &["run", "--preset", "/dev/zero"]);
     assert_refused(
         &output,
         &["error: /dev/zero: it holds more than the 16 MiB (16777216 bytes) a preset may hold"],
     );
     let csv = sparse(&scratch, "long.csv", 300 << 20);
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &[
             "run",
@@ -1453,7 +1441,7 @@ fn a_file_larger_than_its_limit_is_refused_with_its_size_and_the_limit() {
         vec!["render", "--sweep", &sweep],
         vec!["merge", &sweep, &sweep],
     ] {
-        let output = run(scratch.path(), &args);
+        let output = run_beamsep(scratch.path(), &args);
         assert_refused(&output, &[&format!("{sweep}: {said}")]);
     }
     assert_only_files(scratch.path(), &["huge.toml", "long.csv", "sweep.json"]);
@@ -1465,13 +1453,13 @@ fn a_file_larger_than_its_limit_is_refused_with_its_size_and_the_limit() {
 fn a_text_key_longer_than_its_limit_is_refused() {
     let scratch = Scratch::new("cli", "long-name");
     let preset = scratch.write("named.toml", &format!("name = \"{}\"\n", "n".repeat(2_000)));
-    let output = run(scratch.path(), &["run", "--preset", &preset]);
+    let output = run_beamsep(scratch.path(), &["run", "--preset", &preset]);
     assert_refused(
         &output,
         &["error: named.toml:1:1: name = 'nnnnnnnnnnnnnnnnnnnn…': 2000 characters: at most 1000"],
     );
     let long = format!("description={}", "d".repeat(10_001));
-    let output = run(scratch.path(), &["run", "--set", &long]);
+    let output = run_beamsep(scratch.path(), &["run", "--set", &long]);
     assert_refused(
         &output,
         &["description = 'dddddddddddddddddddd…': 10001 characters: at most 10000"],
@@ -1489,7 +1477,7 @@ fn a_track_file_beyond_the_amplitude_range_is_refused_at_its_line() {
         text.push_str(&format!("{},{r}\n", f64::from(i) * 0.05));
     }
     let csv = scratch.write("wild.csv", &text);
-    let output = run(
+    let output = run_beamsep(
         scratch.path(),
         &[
             "run",
@@ -1512,7 +1500,7 @@ fn a_track_file_beyond_the_amplitude_range_is_refused_at_its_line() {
 #[test]
 fn a_full_disk_is_said_once() {
     let scratch = Scratch::new("cli", "full");
-    let output = run(scratch.path(), &["run", "--output", "/dev/full", "--force"]);
+    let output = run_beamsep(scratch.path(), &["run", "--output", "/dev/full", "--force"]);
     assert_refused(
         &output,
         &["error: --output /dev/full: No space left on device"],
@@ -1531,7 +1519,7 @@ fn a_full_disk_is_said_once() {
 fn a_section_or_a_list_that_is_not_well_formed_says_so() {
     let scratch = Scratch::new("cli", "malformed");
     let preset = scratch.write("array.toml", "name = \"a\"\n[[beam]]\nlength = 4\n");
-    let output = run(scratch.path(), &["run", "--preset", &preset]);
+    let output = run_beamsep(scratch.path(), &["run", "--preset", &preset]);
     assert_refused(
         &output,
         &[
@@ -1539,7 +1527,7 @@ fn a_section_or_a_list_that_is_not_well_formed_says_so() {
             "not an array of tables ([[beam]])",
         ],
     );
-    let output = run(scratch.path(), &["run", "--set", "train.offsets=[0,1"]);
+    let output = run_beamsep(scratch.path(), &["run", "--set", "train.offsets=[0,1"]);
     assert_refused(
         &output,
         &["error: --set train.offsets=[0,1: train.offsets = '[0,1': the '[' is not closed"],

@@ -1,26 +1,17 @@
 //! The command line's conventions (issue 13 item 4): completions and a manual page from clap, one `--format` with
 //! the `--output` extension deciding, list flags in both spellings, help text on every flag, clear refusals.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+#[path = "common/binary.rs"]
+mod binary;
+#[path = "common/scratch.rs"]
+mod scratch;
+use binary::run_beamsep;
+use scratch::Scratch;
+
+use std::process::Output;
 
 use beamsep::cli::Cli;
 use clap::CommandFactory;
-
-fn beamsep(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_beamsep"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("the binary starts")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("beamsep-conv-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 fn stdout(output: &Output) -> String {
     assert!(
@@ -50,20 +41,20 @@ fn completions_are_generated_for_each_shell() {
         ("fish", "complete -c beamsep"),
         ("powershell", "Register-ArgumentCompleter"),
     ] {
-        let script = stdout(&beamsep(&dir, &["completions", shell]));
+        let script = stdout(&run_beamsep(&dir, &["completions", shell]));
         assert!(script.contains(marker), "{shell}: no {marker:?}");
         for command in ["run", "sweep", "convergence", "completions"] {
             assert!(script.contains(command), "{shell}: no {command}");
         }
     }
-    let refused = beamsep(&dir, &["completions", "tcsh"]);
+    let refused = run_beamsep(&dir, &["completions", "tcsh"]);
     assert!(!refused.status.success());
     assert!(String::from_utf8_lossy(&refused.stderr).contains("[possible values: bash,"));
 }
 
 #[test]
 fn the_manual_page_is_roff_with_every_command() {
-    let page = stdout(&beamsep(&std::env::temp_dir(), &["man"]));
+    let page = stdout(&run_beamsep(&std::env::temp_dir(), &["man"]));
     assert!(page.starts_with(".ie \\n(.g .ds Aq"), "{}", &page[..80]);
     assert!(page.contains(".TH beamsep 1"));
     for command in ["run", "sweep", "merge", "plot", "man"] {
@@ -84,7 +75,7 @@ fn every_command_has_its_manual_page() {
     let dir = std::env::temp_dir();
     for sub in Cli::command().get_subcommands() {
         let name = sub.get_name();
-        let page = stdout(&beamsep(&dir, &["man", name]));
+        let page = stdout(&run_beamsep(&dir, &["man", name]));
         assert!(
             page.contains(&format!(".TH beamsep-{name} 1")),
             "{name}: {}",
@@ -96,7 +87,7 @@ fn every_command_has_its_manual_page() {
             assert!(page.contains(&roff), "beamsep-{name}(1) lacks --{arg}");
         }
     }
-    let refused = refusal(&beamsep(&dir, &["man", "rn"]));
+    let refused = refusal(&run_beamsep(&dir, &["man", "rn"]));
     assert!(
         refused.contains("'rn' is not a command of beamsep; did you mean 'run'?"),
         "{refused}"
@@ -127,11 +118,11 @@ fn every_flag_has_help_text() {
 fn a_list_flag_takes_commas_or_spaces_alike() {
     let dir = std::env::temp_dir();
     let fast = ["--set", "oscillator.speed_kmh=200", "--format", "csv"];
-    let commas = stdout(&beamsep(
+    let commas = stdout(&run_beamsep(
         &dir,
         &[&["convergence", "--modes", "4,6"][..], &fast[..]].concat(),
     ));
-    let spaces = stdout(&beamsep(
+    let spaces = stdout(&run_beamsep(
         &dir,
         &[&["convergence", "--modes", "4", "6"][..], &fast[..]].concat(),
     ));
@@ -143,10 +134,11 @@ fn a_list_flag_takes_commas_or_spaces_alike() {
 
 #[test]
 fn the_output_extension_decides_the_format_and_a_contradiction_is_refused() {
-    let dir = scratch("extension");
+    let scratch = Scratch::new("conv", "extension");
+    let dir = scratch.path();
     let quick = ["--set", "beam.modes=4", "--samples", "3"];
-    let ran = beamsep(
-        &dir,
+    let ran = run_beamsep(
+        dir,
         &[&["run", "--output", "r.csv"][..], &quick[..]].concat(),
     );
     stdout(&ran);
@@ -154,8 +146,8 @@ fn the_output_extension_decides_the_format_and_a_contradiction_is_refused() {
     assert!(csv.starts_with("# # beamsep "));
     assert!(csv.contains("\nt,xi,w_load,u,z,contact_force,w_midspan,a_midspan,in_contact\n"));
 
-    let message = refusal(&beamsep(
-        &dir,
+    let message = refusal(&run_beamsep(
+        dir,
         &[
             &["run", "--output", "s.csv", "--format", "json"][..],
             &quick[..],
@@ -170,21 +162,24 @@ fn the_output_extension_decides_the_format_and_a_contradiction_is_refused() {
 
     // Convergence has the same flag, text by default, and the old --json still works.
     let modes = ["--modes", "4", "--set", "oscillator.speed_kmh=200"];
-    let text = stdout(&beamsep(&dir, &[&["convergence"][..], &modes[..]].concat()));
+    let text = stdout(&run_beamsep(
+        dir,
+        &[&["convergence"][..], &modes[..]].concat(),
+    ));
     assert!(text.starts_with("modes  "), "{text}");
-    let json = stdout(&beamsep(
-        &dir,
+    let json = stdout(&run_beamsep(
+        dir,
         &[&["convergence", "--json"][..], &modes[..]].concat(),
     ));
-    let formatted = stdout(&beamsep(
-        &dir,
+    let formatted = stdout(&run_beamsep(
+        dir,
         &[&["convergence", "--format", "json"][..], &modes[..]].concat(),
     ));
     assert_eq!(json, formatted);
     let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert_eq!(doc["rows"][0]["modes"], 4);
-    stdout(&beamsep(
-        &dir,
+    stdout(&run_beamsep(
+        dir,
         &[&["convergence", "--output", "c.csv"][..], &modes[..]].concat(),
     ));
     let csv = std::fs::read_to_string(dir.join("c.csv")).unwrap();
@@ -192,27 +187,30 @@ fn the_output_extension_decides_the_format_and_a_contradiction_is_refused() {
         csv.contains("\nmodes,first_xi_start,first_xi_end,"),
         "{csv}"
     );
-    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(dir);
 }
 
 #[test]
 fn a_missing_presets_folder_and_a_frame_below_the_minimum_are_refused() {
     let dir = std::env::temp_dir();
     assert_eq!(
-        refusal(&beamsep(&dir, &["presets", "--dir", "no/such/folder"])),
+        refusal(&run_beamsep(&dir, &["presets", "--dir", "no/such/folder"])),
         "error: --dir no/such/folder: no such folder"
     );
     // The explorer's folder is checked when it starts, not at the first save (issue 24 item 19).
     assert_eq!(
-        refusal(&beamsep(&dir, &["tui", "--presets-dir", "no/such/folder"])),
+        refusal(&run_beamsep(
+            &dir,
+            &["tui", "--presets-dir", "no/such/folder"]
+        )),
         "error: --presets-dir no/such/folder: no such folder"
     );
     assert_eq!(
-        refusal(&beamsep(&dir, &["render", "--width", "59"])),
+        refusal(&run_beamsep(&dir, &["render", "--width", "59"])),
         "error: --width 59 --height 24: a frame needs at least 60 columns and 16 rows"
     );
     // At the minimum the frame is drawn, with as many lines as rows.
-    let frame = stdout(&beamsep(
+    let frame = stdout(&run_beamsep(
         &dir,
         &[
             "render",
@@ -230,7 +228,7 @@ fn a_missing_presets_folder_and_a_frame_below_the_minimum_are_refused() {
 #[test]
 fn a_misspelt_view_or_marker_gets_the_valid_ones() {
     let dir = std::env::temp_dir();
-    let output = beamsep(&dir, &["render", "--view", "shap"]);
+    let output = run_beamsep(&dir, &["render", "--view", "shap"]);
     let message = String::from_utf8_lossy(&output.stderr);
     assert!(
         message.contains("invalid value 'shap' for '--view <VIEW>'"),
@@ -240,7 +238,7 @@ fn a_misspelt_view_or_marker_gets_the_valid_ones() {
         message.contains("a similar value exists: 'shape'"),
         "{message}"
     );
-    let output = beamsep(&dir, &["render", "--marker", "brail"]);
+    let output = run_beamsep(&dir, &["render", "--marker", "brail"]);
     let message = String::from_utf8_lossy(&output.stderr);
     assert!(
         message.contains("a similar value exists: 'braille'"),
@@ -270,9 +268,10 @@ fn no_help_says_its_default_twice() {
 /// escape codes into a file or a pipe; issue 24 item 19).
 #[test]
 fn the_explorer_without_a_terminal_refuses_and_writes_nothing() {
-    let dir = scratch("no-terminal");
+    let scratch = Scratch::new("conv", "no-terminal");
+    let dir = scratch.path();
     for args in [&["tui"][..], &[], &["--preset", "fig05"]] {
-        let message = refusal(&beamsep(&dir, args));
+        let message = refusal(&run_beamsep(dir, args));
         assert_eq!(
             message,
             "error: the explorer needs a terminal, and standard output is not one: for a script, `beamsep run`, \
@@ -286,9 +285,10 @@ fn the_explorer_without_a_terminal_refuses_and_writes_nothing() {
 /// "-" (issue 24 item 18).
 #[test]
 fn short_flags_and_a_dash_for_standard_output() {
-    let dir = scratch("short-flags");
-    let long = stdout(&beamsep(
-        &dir,
+    let scratch = Scratch::new("conv", "short-flags");
+    let dir = scratch.path();
+    let long = stdout(&run_beamsep(
+        dir,
         &[
             "run",
             "--preset",
@@ -299,8 +299,8 @@ fn short_flags_and_a_dash_for_standard_output() {
             "3",
         ],
     ));
-    let short = stdout(&beamsep(
-        &dir,
+    let short = stdout(&run_beamsep(
+        dir,
         &[
             "run",
             "-p",
@@ -315,17 +315,17 @@ fn short_flags_and_a_dash_for_standard_output() {
     ));
     assert_eq!(short, long);
     assert!(long.starts_with('{') && long.contains("\"name\": \"fig05\""));
-    let svg = stdout(&beamsep(
-        &dir,
+    let svg = stdout(&run_beamsep(
+        dir,
         &["plot", "-s", "beam.modes=3", "--output", "-"],
     ));
     assert!(svg.starts_with("<svg") || svg.starts_with("<?xml"), "{svg}");
     assert_eq!(
-        std::fs::read_dir(&dir).unwrap().count(),
+        std::fs::read_dir(dir).unwrap().count(),
         0,
         "no file named -"
     );
-    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(dir);
 }
 
 /// A misspelt command gets the nearest by edit distance, as misspelt keys and presets do: `rn` is `run`, not `render`
@@ -334,7 +334,7 @@ fn short_flags_and_a_dash_for_standard_output() {
 fn a_misspelt_command_gets_the_nearest() {
     let dir = std::env::temp_dir();
     for (typed, nearest) in [("rn", "'run'"), ("swep", "'sweep'"), ("rendr", "'render'")] {
-        let output = beamsep(&dir, &[typed]);
+        let output = run_beamsep(&dir, &[typed]);
         let message = String::from_utf8_lossy(&output.stderr);
         assert_eq!(output.status.code(), Some(2), "{message}");
         assert!(

@@ -6,6 +6,8 @@
 //! then watches for signals and is computing), so no test depends on a fixed sleep.
 #![cfg(unix)]
 
+#[path = "common/binary.rs"]
+mod binary;
 #[path = "common/scratch.rs"]
 mod scratch;
 use scratch::Scratch;
@@ -33,11 +35,10 @@ const LONG_SWEEP: &[&str] = &[
     "beam.modes=40",
 ];
 
+/// The binary in `dir`, its message read from standard error.
 fn beamsep(dir: &Path) -> Command {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_beamsep"));
+    let mut command = binary::beamsep(dir);
     command
-        .current_dir(dir)
-        .env_remove("RUST_BACKTRACE")
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(Stdio::piped());

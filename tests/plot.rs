@@ -1,11 +1,12 @@
 //! `beamsep plot`: the SVG is well-formed XML, has one series per curve of each run, axis titles with units, and tick
 //! labels at round values placed where their values lie; the command refuses to overwrite and names bad views.
 
+#[path = "common/binary.rs"]
+mod binary;
 #[path = "common/scratch.rs"]
 mod scratch;
+use binary::run_beamsep;
 use scratch::Scratch;
-
-use std::process::Command;
 
 use beamsep::plot::{self, default_views};
 use beamsep::presets;
@@ -311,24 +312,16 @@ fn the_map_draws_every_flight_of_every_layer() {
     check_ticks(&ticks, "y");
 }
 
-fn beamsep(dir: &Scratch, args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_beamsep"))
-        .current_dir(dir.path())
-        .args(args)
-        .output()
-        .expect("the binary starts")
-}
-
 #[test]
 fn plot_writes_a_figure_and_never_over_a_file_without_force() {
     let scratch = Scratch::new("plot", "overwrite");
     let args = ["plot", "--preset", "fig07", "--output", "fig.svg"];
-    let first = beamsep(&scratch, &args);
+    let first = run_beamsep(scratch.path(), &args);
     assert!(first.status.success(), "{first:?}");
     let written = std::fs::read_to_string(scratch.path().join("fig.svg")).unwrap();
     assert!(roxmltree::Document::parse(&written).is_ok());
     std::fs::write(scratch.path().join("fig.svg"), "mine").unwrap();
-    let again = beamsep(&scratch, &args);
+    let again = run_beamsep(scratch.path(), &args);
     assert!(!again.status.success());
     let stderr = String::from_utf8_lossy(&again.stderr);
     assert!(
@@ -339,7 +332,7 @@ fn plot_writes_a_figure_and_never_over_a_file_without_force() {
         std::fs::read_to_string(scratch.path().join("fig.svg")).unwrap(),
         "mine"
     );
-    let forced = beamsep(&scratch, &[&args[..], &["--force"]].concat());
+    let forced = run_beamsep(scratch.path(), &[&args[..], &["--force"]].concat());
     assert!(forced.status.success(), "{forced:?}");
     assert_eq!(
         std::fs::read_to_string(scratch.path().join("fig.svg")).unwrap(),
@@ -380,7 +373,7 @@ fn plot_refuses_bad_views_sizes_and_formats_with_the_reason() {
             "invalid value '100' for '--width",
         ),
     ] {
-        let output = beamsep(&scratch, args);
+        let output = run_beamsep(scratch.path(), args);
         assert!(!output.status.success(), "{args:?}");
         let stderr = String::from_utf8_lossy(&output.stderr);
         assert!(stderr.contains(expected), "{args:?}: {stderr}");
@@ -395,7 +388,7 @@ fn plot_refuses_bad_views_sizes_and_formats_with_the_reason() {
 fn a_saved_sweep_draws_what_the_sweep_run_here_draws() {
     let scratch = Scratch::new("plot", "saved-sweep");
     let ok = |args: &[&str]| {
-        let output = beamsep(&scratch, args);
+        let output = run_beamsep(scratch.path(), args);
         assert!(output.status.success(), "{args:?}: {output:?}");
     };
     let read = |name: &str| std::fs::read_to_string(scratch.path().join(name)).unwrap();
@@ -471,7 +464,7 @@ fn a_saved_sweep_draws_what_the_sweep_run_here_draws() {
 #[test]
 fn a_saved_sweep_refuses_what_it_cannot_draw_with_the_reason() {
     let scratch = Scratch::new("plot", "saved-sweep-refusals");
-    let run = |args: &[&str]| beamsep(&scratch, args);
+    let run = |args: &[&str]| run_beamsep(scratch.path(), args);
     let setup = [
         &["sweep", "--steps", "2", "--output", "one.json"][..],
         &[
@@ -698,8 +691,8 @@ fn on_a_track_profile_the_trajectory_names_the_running_surface_and_draws_r() {
 #[test]
 fn a_log_spaced_key_gets_a_log_axis_and_full_rows() {
     let scratch = Scratch::new("plot", "log-map");
-    let output = beamsep(
-        &scratch,
+    let output = run_beamsep(
+        scratch.path(),
         &[
             "plot",
             "--view",
@@ -778,8 +771,8 @@ fn figure_title(text: &str) -> String {
 fn titles_state_what_ran() {
     let scratch = Scratch::new("plot", "titles");
     let title_of = |args: &[&str]| {
-        let output = beamsep(
-            &scratch,
+        let output = run_beamsep(
+            scratch.path(),
             &[args, &["--output", "t.svg", "--force"]].concat(),
         );
         assert!(output.status.success(), "{args:?}: {output:?}");

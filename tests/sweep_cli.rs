@@ -1,16 +1,14 @@
 //! Sweeps for papers (issue 13 items 2 and 3): every run carries its summary and `complete` flag, CSV marks
 //! incomplete runs, a sweep can be 2-D, and `sweep --shard I/N` parts merge into the unsharded document byte for byte.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+#[path = "common/binary.rs"]
+mod binary;
+#[path = "common/scratch.rs"]
+mod scratch;
+use binary::run_beamsep;
+use scratch::Scratch;
 
-fn beamsep(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_beamsep"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("the binary starts")
-}
+use std::process::Output;
 
 fn ok(output: Output) -> Vec<u8> {
     assert!(
@@ -19,13 +17,6 @@ fn ok(output: Output) -> Vec<u8> {
         String::from_utf8_lossy(&output.stderr)
     );
     output.stdout
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("beamsep-sweep-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
 }
 
 /// A small sweep: few modes, both a separating law and one that never separates.
@@ -42,15 +33,16 @@ const SWEEP: [&str; 8] = [
 
 #[test]
 fn shards_merge_into_the_unsharded_document_byte_for_byte() {
-    let dir = scratch("shards");
-    let whole = ok(beamsep(&dir, &SWEEP));
+    let scratch = Scratch::new("sweep", "shards");
+    let dir = scratch.path();
+    let whole = ok(run_beamsep(dir, &SWEEP));
     // 10 runs in 3 interleaved parts of 4, 3 and 3 runs: each part holds every third run.
     let mut parts = Vec::new();
     for i in 1..=3 {
         let name = format!("part{i}.json");
         let shard = format!("{i}/3");
-        ok(beamsep(
-            &dir,
+        ok(run_beamsep(
+            dir,
             &[&SWEEP[..], &["--shard", &shard, "--output", &name]].concat(),
         ));
         let part: serde_json::Value =
@@ -66,25 +58,28 @@ fn shards_merge_into_the_unsharded_document_byte_for_byte() {
         parts.push(name);
     }
     // In any order.
-    let merged = ok(beamsep(&dir, &["merge", &parts[2], &parts[0], &parts[1]]));
+    let merged = ok(run_beamsep(
+        dir,
+        &["merge", &parts[2], &parts[0], &parts[1]],
+    ));
     assert_eq!(
         String::from_utf8(merged).unwrap(),
         String::from_utf8(whole).unwrap()
     );
 
-    let missing = beamsep(&dir, &["merge", &parts[0], &parts[2]]);
+    let missing = run_beamsep(dir, &["merge", &parts[0], &parts[2]]);
     assert_eq!(
         String::from_utf8_lossy(&missing.stderr).trim_end(),
         "error: parts missing: 2/3"
     );
     // The same part twice is named as such, not as the part it displaced.
-    let twice = beamsep(&dir, &["merge", &parts[0], &parts[1], &parts[0]]);
+    let twice = run_beamsep(dir, &["merge", &parts[0], &parts[1], &parts[0]]);
     assert_eq!(
         String::from_utf8_lossy(&twice.stderr).trim_end(),
         format!("error: {0} and {0} are both part 1/3", parts[0])
     );
-    ok(beamsep(
-        &dir,
+    ok(run_beamsep(
+        dir,
         &[
             "sweep",
             "--set",
@@ -97,7 +92,7 @@ fn shards_merge_into_the_unsharded_document_byte_for_byte() {
             "other.json",
         ],
     ));
-    let other = beamsep(&dir, &["merge", &parts[0], "other.json", &parts[2]]);
+    let other = run_beamsep(dir, &["merge", &parts[0], "other.json", &parts[2]]);
     assert!(
         String::from_utf8_lossy(&other.stderr).contains(
             "other.json: another sweep than part1.json: the version, scenario or swept keys differ"
@@ -105,18 +100,18 @@ fn shards_merge_into_the_unsharded_document_byte_for_byte() {
         "{}",
         String::from_utf8_lossy(&other.stderr)
     );
-    let whole_as_part = beamsep(&dir, &["merge", "other.json", &parts[0]]);
+    let whole_as_part = run_beamsep(dir, &["merge", "other.json", &parts[0]]);
     assert!(!whole_as_part.status.success());
-    let refused = beamsep(&dir, &["sweep", "--shard", "4/3"]);
+    let refused = run_beamsep(dir, &["sweep", "--shard", "4/3"]);
     assert!(String::from_utf8_lossy(&refused.stderr).contains("expected I/N with I from 1 to N"));
-    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(dir);
 }
 
 #[test]
 fn every_sweep_run_carries_the_summary_of_run_and_its_complete_flag() {
     let dir = std::env::temp_dir();
-    let doc: serde_json::Value = serde_json::from_slice(&ok(beamsep(&dir, &SWEEP))).unwrap();
-    let run: serde_json::Value = serde_json::from_slice(&ok(beamsep(
+    let doc: serde_json::Value = serde_json::from_slice(&ok(run_beamsep(&dir, &SWEEP))).unwrap();
+    let run: serde_json::Value = serde_json::from_slice(&ok(run_beamsep(
         &dir,
         &["run", "--set", "beam.modes=4", "--samples", "2"],
     )))
@@ -135,7 +130,7 @@ fn every_sweep_run_carries_the_summary_of_run_and_its_complete_flag() {
         }
     }
     // The sweep's run at the default scenario's speed is the run itself: the same peak force.
-    let same = ok(beamsep(
+    let same = ok(run_beamsep(
         &dir,
         &[
             "sweep",
@@ -152,7 +147,7 @@ fn every_sweep_run_carries_the_summary_of_run_and_its_complete_flag() {
         ],
     ));
     let same: serde_json::Value = serde_json::from_slice(&same).unwrap();
-    let at_200: serde_json::Value = serde_json::from_slice(&ok(beamsep(
+    let at_200: serde_json::Value = serde_json::from_slice(&ok(run_beamsep(
         &dir,
         &[
             "run",
@@ -174,7 +169,7 @@ fn every_sweep_run_carries_the_summary_of_run_and_its_complete_flag() {
 #[test]
 fn sweep_csv_has_a_row_per_run_with_complete_and_the_summary() {
     let dir = std::env::temp_dir();
-    let csv = String::from_utf8(ok(beamsep(
+    let csv = String::from_utf8(ok(run_beamsep(
         &dir,
         &[&SWEEP[..], &["--format", "csv"]].concat(),
     )))
@@ -220,7 +215,7 @@ fn sweep_csv_has_a_row_per_run_with_complete_and_the_summary() {
 #[test]
 fn a_two_dimensional_sweep_has_a_layer_per_value_of_the_second_key() {
     let dir = std::env::temp_dir();
-    let doc = ok(beamsep(
+    let doc = ok(run_beamsep(
         &dir,
         &[
             "sweep",
@@ -265,7 +260,7 @@ fn a_two_dimensional_sweep_has_a_layer_per_value_of_the_second_key() {
             .iter()
             .all(|l| l["runs"].as_array().unwrap().len() == 3)
     );
-    let refused = beamsep(&dir, &["sweep", "--param2", "oscillator.speed_kmh"]);
+    let refused = run_beamsep(&dir, &["sweep", "--param2", "oscillator.speed_kmh"]);
     assert!(
         String::from_utf8_lossy(&refused.stderr).contains("must be another key than the first"),
         "{}",
@@ -284,9 +279,10 @@ fn texts_of(svg: &str, class: &str) -> Vec<String> {
 
 #[test]
 fn sweep_summary_and_sweep_map_figures_have_a_series_per_layer_and_axes_with_units() {
-    let dir = scratch("plots");
-    ok(beamsep(
-        &dir,
+    let scratch = Scratch::new("sweep", "plots");
+    let dir = scratch.path();
+    ok(run_beamsep(
+        dir,
         &[
             "plot",
             "--view",
@@ -317,8 +313,8 @@ fn sweep_summary_and_sweep_map_figures_have_a_series_per_layer_and_axes_with_uni
         ["plastic", "velocity-matching"]
     );
 
-    ok(beamsep(
-        &dir,
+    ok(run_beamsep(
+        dir,
         &[
             "plot",
             "--view",
@@ -355,8 +351,8 @@ fn sweep_summary_and_sweep_map_figures_have_a_series_per_layer_and_axes_with_uni
         .count();
     assert_eq!(cells, 12);
     // The map view draws the sweep the same flags describe, not the preset's.
-    ok(beamsep(
-        &dir,
+    ok(run_beamsep(
+        dir,
         &[
             "plot",
             "--view",
@@ -376,9 +372,9 @@ fn sweep_summary_and_sweep_map_figures_have_a_series_per_layer_and_axes_with_uni
         texts_of(&svg, "axis-title"),
         ["position of the oscillator x/L", "stiffness k (kN/m)"]
     );
-    let refused = beamsep(&dir, &["plot", "--view", "sweep-map", "--output", "x.svg"]);
+    let refused = run_beamsep(dir, &["plot", "--view", "sweep-map", "--output", "x.svg"]);
     assert!(String::from_utf8_lossy(&refused.stderr).contains("give its second key with --param2"));
-    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(dir);
 }
 
 #[test]
@@ -393,7 +389,7 @@ fn a_log_sweep_spaces_its_values_by_ratio_and_records_the_spacing() {
             "oscillator.stiffness",
         ];
         args.extend_from_slice(extra);
-        beamsep(&dir, &args)
+        run_beamsep(&dir, &args)
     };
     // A stiffness is log-spaced by default; --spacing linear overrides it; the document's scenario says which.
     for (extra, spacing, values) in [
@@ -463,9 +459,10 @@ fn separations_by_value(json: &[u8]) -> Vec<(f64, usize)> {
 /// it at the preset's 5 mm.
 #[test]
 fn a_sweep_over_the_bump_amplitude_separates_at_the_presets_and_not_at_a_tiny_one() {
-    let dir = scratch("bump-amplitude");
-    let json = ok(beamsep(
-        &dir,
+    let scratch = Scratch::new("sweep", "bump-amplitude");
+    let dir = scratch.path();
+    let json = ok(run_beamsep(
+        dir,
         &[
             "sweep",
             "--preset",
@@ -493,13 +490,14 @@ fn a_sweep_over_the_bump_amplitude_separates_at_the_presets_and_not_at_a_tiny_on
 /// The sweep's last amplitude without a separation and its first with one bracket the onset; both lie within 3 %.
 #[test]
 fn the_bump_amplitude_at_which_a_moving_mass_lifts_off_is_the_closed_forms() {
-    let dir = scratch("bump-onset");
+    let scratch = Scratch::new("sweep", "bump-onset");
+    let dir = scratch.path();
     let (g, length, speed) = (9.81, 1.0, 10.0);
     let expected = 2.0 * g * (length / (2.0 * std::f64::consts::PI * speed)).powi(2);
     let from = format!("{}", 0.9 * expected);
     let to = format!("{}", 1.1 * expected);
-    let json = ok(beamsep(
-        &dir,
+    let json = ok(run_beamsep(
+        dir,
         &[
             "sweep",
             "--preset",
@@ -560,14 +558,15 @@ fn the_bump_amplitude_at_which_a_moving_mass_lifts_off_is_the_closed_forms() {
 /// which file it came from. A 2-D sweep has no map there and is refused with where to draw it.
 #[test]
 fn a_saved_sweep_draws_the_explorers_map_as_the_sweep_run_there() {
-    let dir = scratch("saved-map");
-    ok(beamsep(
-        &dir,
+    let scratch = Scratch::new("sweep", "saved-map");
+    let dir = scratch.path();
+    ok(run_beamsep(
+        dir,
         &["sweep", "--preset", "fig08", "--output", "fig08.json"],
     ));
     let frame = |args: &[&str]| {
-        let text = String::from_utf8(ok(beamsep(
-            &dir,
+        let text = String::from_utf8(ok(run_beamsep(
+            dir,
             &[&["render", "--width", "100", "--height", "30"][..], args].concat(),
         )))
         .unwrap();
@@ -589,8 +588,8 @@ fn a_saved_sweep_draws_the_explorers_map_as_the_sweep_run_there() {
         "the map's note and the status line: {differing:?}"
     );
 
-    ok(beamsep(
-        &dir,
+    ok(run_beamsep(
+        dir,
         &[
             "sweep",
             "--steps",
@@ -603,7 +602,7 @@ fn a_saved_sweep_draws_the_explorers_map_as_the_sweep_run_there() {
             "grid.json",
         ],
     ));
-    let output = beamsep(&dir, &["render", "--sweep", "grid.json"]);
+    let output = run_beamsep(dir, &["render", "--sweep", "grid.json"]);
     assert!(!output.status.success());
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(
@@ -612,17 +611,18 @@ fn a_saved_sweep_draws_the_explorers_map_as_the_sweep_run_there() {
         ),
         "{stderr}"
     );
-    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(dir);
 }
 
 /// The default preset sweeps oscillator.speed_kmh with contact.law overlaid (velocity-matching, plastic); naming its
 /// own key with --param keeps that overlay (issue 24 item 17), another key drops it.
 #[test]
 fn naming_the_presets_own_key_keeps_its_overlay() {
-    let dir = scratch("own-key-overlay");
+    let scratch = Scratch::new("sweep", "own-key-overlay");
+    let dir = scratch.path();
     let sweep = |param: &str| -> serde_json::Value {
-        let json = ok(beamsep(
-            &dir,
+        let json = ok(run_beamsep(
+            dir,
             &[
                 "sweep",
                 "--set",

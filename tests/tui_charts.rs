@@ -2,16 +2,18 @@
 //! sweep built here by hand, so that they show the layout and not the solver: at 80×24 the layers share a cell (a
 //! layer's glyph, or the count of layers in flight), at 160×48 they stand side by side in each x/L step.
 
+#[path = "common/keyboard.rs"]
+mod keyboard;
+use keyboard::press;
+
 use std::time::Duration;
 
 use insta::assert_snapshot;
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use ratatui::crossterm::event::KeyCode;
 
 use beamsep::presets;
 use beamsep::tui::MarkerSet;
 use beamsep::tui::app::{Activity, App, AppConfig, Focus, SweepMap};
-use beamsep::tui::message::Message;
-use beamsep::tui::update::update;
 use beamsep::tui::view::render_text;
 use beamsep::view_section::ViewName;
 use beamsep_core::simulation::Interval;
@@ -112,10 +114,6 @@ fn four_layers_stand_side_by_side_at_160x48() {
     // Where all four fly, their glyphs follow each other in a step.
     assert!(text.contains("ox+*"), "{text}");
     assert_snapshot!("fig10_map_4_layers_160x48", text);
-}
-
-fn press(app: &mut App, code: KeyCode) {
-    update(app, Message::Key(KeyEvent::new(code, KeyModifiers::NONE)));
 }
 
 /// With the chart focused, ↑/↓ move the map cursor over the swept values and ←/→ along x/L; it reads off the speed,

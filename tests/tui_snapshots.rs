@@ -6,6 +6,10 @@
 //! forms for the series, one flight, fixed step counts and times. A better integrator changes none of them; a change
 //! of the `Run` or `Series` types is fixed in that one function. Real runs are drawn by the gallery (tests/gallery.rs).
 
+#[path = "common/keyboard.rs"]
+mod keyboard;
+use keyboard::{key, type_text};
+
 mod common;
 
 use std::path::PathBuf;
@@ -13,7 +17,7 @@ use std::sync::OnceLock;
 use std::time::Duration;
 
 use insta::assert_snapshot;
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use ratatui::crossterm::event::KeyCode;
 
 use beamsep::tui::MarkerSet;
 use beamsep::tui::app::{App, AppConfig};
@@ -238,16 +242,6 @@ fn in_view(view: ViewName) -> App {
     app
 }
 
-fn key(code: KeyCode) -> Message {
-    Message::Key(KeyEvent::new(code, KeyModifiers::NONE))
-}
-
-fn keys(app: &mut App, text: &str) {
-    for c in text.chars() {
-        update(app, key(KeyCode::Char(c)));
-    }
-}
-
 #[test]
 fn every_view_at_80x24_and_120x40() {
     for view in ViewName::ALL {
@@ -264,7 +258,7 @@ fn every_view_at_80x24_and_120x40() {
 #[test]
 fn help_overlay() {
     let mut app = in_view(ViewName::Trajectory);
-    keys(&mut app, "?");
+    type_text(&mut app, "?");
     assert_snapshot!("help_80x24", render_text(&app, 80, 24));
     assert_snapshot!("help_120x40", render_text(&app, 120, 40));
 }
@@ -273,13 +267,13 @@ fn help_overlay() {
 fn a_refused_value_shows_its_reason_beside_the_field() {
     let mut app = in_view(ViewName::Deflection);
     while app.form.field().key != "oscillator.sprung_mass" {
-        keys(&mut app, "j");
+        type_text(&mut app, "j");
     }
     update(&mut app, key(KeyCode::Enter));
     for _ in 0..4 {
         update(&mut app, key(KeyCode::Backspace));
     }
-    keys(&mut app, "-5");
+    type_text(&mut app, "-5");
     update(&mut app, key(KeyCode::Enter));
     assert_snapshot!("form_error_80x24", render_text(&app, 80, 24));
 }
@@ -558,7 +552,7 @@ fn the_picker_and_the_save_prompts() {
     update(&mut app, Message::PresetsListed(entries));
     assert_snapshot!("picker_80x24", render_text(&app, 80, 24));
     update(&mut app, key(KeyCode::Esc));
-    keys(&mut app, "w");
+    type_text(&mut app, "w");
     assert_snapshot!("save_prompt_80x24", render_text(&app, 80, 24));
     update(
         &mut app,
@@ -622,7 +616,7 @@ fn no_size_makes_a_frame_panic() {
     }
     let mut editing = in_view(ViewName::Map);
     update(&mut editing, key(KeyCode::Enter));
-    keys(
+    type_text(
         &mut editing,
         "a value far too long to fit in the form panel of any terminal",
     );
@@ -810,7 +804,7 @@ fn the_form_track_group_of_a_bump_and_of_a_random_profile() {
         scenario.set("track.profile", profile).unwrap();
         let mut app = App::new(scenario, View::default(), config(MarkerSet::Braille));
         while app.form.field().key != "track.profile" {
-            keys(&mut app, "j");
+            type_text(&mut app, "j");
         }
         assert_snapshot!(name, render_text(&app, 80, 24));
     }

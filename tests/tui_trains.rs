@@ -3,16 +3,18 @@
 //! test. The frames are pinned as insta snapshots, drawn from real runs like the gallery's (they change with the
 //! physics; regenerate and review them then). The form's `[train]` list is edited, refused and undone here too.
 
+#[path = "common/keyboard.rs"]
+mod keyboard;
+use keyboard::{press, type_text};
+
 use std::time::Duration;
 
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use ratatui::crossterm::event::KeyCode;
 
 use beamsep::presets;
 use beamsep::tui::MarkerSet;
 use beamsep::tui::app::{App, AppConfig, WheelChoice};
-use beamsep::tui::message::Message;
 use beamsep::tui::runtime::settle;
-use beamsep::tui::update::update;
 use beamsep::tui::view::render_text;
 use beamsep::view_section::{View, ViewName};
 use beamsep_core::scenario::Scenario;
@@ -40,16 +42,6 @@ fn settled_with(name: &str, settings: &[(&str, &str)]) -> App {
         shown.elapsed = Duration::from_millis(12);
     }
     app
-}
-
-fn press(app: &mut App, code: KeyCode) {
-    update(app, Message::Key(KeyEvent::new(code, KeyModifiers::NONE)));
-}
-
-fn type_text(app: &mut App, text: &str) {
-    for c in text.chars() {
-        press(app, KeyCode::Char(c));
-    }
 }
 
 fn show(app: &mut App, view: ViewName) {

@@ -1,6 +1,10 @@
 //! The explorer's update logic, driven by messages as the runtime would send them: key sequences that edit, commit
 //! and refuse values, switch views, start and cancel sweeps; stale and failed results; presets loaded and saved.
 
+#[path = "common/keyboard.rs"]
+mod keyboard;
+use keyboard::{press, press_ctrl, type_text};
+
 #[path = "common/scratch.rs"]
 mod scratch;
 use scratch::Scratch;
@@ -30,16 +34,6 @@ fn app_with(scenario: Scenario) -> App {
         View::default(),
         AppConfig::plain(MarkerSet::Braille),
     )
-}
-
-fn press(app: &mut App, code: KeyCode) -> Vec<Command> {
-    update(app, Message::Key(KeyEvent::new(code, KeyModifiers::NONE)))
-}
-
-fn type_text(app: &mut App, text: &str) {
-    for c in text.chars() {
-        press(app, KeyCode::Char(c));
-    }
 }
 
 /// Moves the form's cursor down to a field.
@@ -1318,13 +1312,6 @@ fn the_hint_line_names_the_cursor_and_the_zoom_with_the_chart_focused() {
         !hints.contains("move") && !hints.contains("edit"),
         "{hints:?}"
     );
-}
-
-fn press_ctrl(app: &mut App, c: char) -> Vec<Command> {
-    update(
-        app,
-        Message::Key(KeyEvent::new(KeyCode::Char(c), KeyModifiers::CONTROL)),
-    )
 }
 
 fn editing_text(app: &App) -> Option<&str> {
