@@ -14,11 +14,11 @@ use super::dynamics::{Dynamics, Phase, Place, PointValues};
 use super::event_functions::EventFunctions;
 use super::extremes::Extremes;
 use super::flight::{FlightEnd, FlightStep, LandingFinder};
-use super::landing::ImpulseScratch;
+use super::impulse::ImpulseScratch;
 use super::model::{Layout, Model};
 use super::policy::{self, Stepping};
-use super::record::Recorder;
-use super::transition::Schedule;
+use super::recorder::Recorder;
+use super::schedule::Schedule;
 use super::{
     EventKind, ModalSnapshots, PROGRESS_INTERVAL, PROGRESS_STEP, Progress, Run, RunOptions, Series,
     SimError, Summary, WheelSummary,

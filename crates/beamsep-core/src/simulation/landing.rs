@@ -11,21 +11,6 @@ use super::run::EventKind;
 use crate::contact::Impact;
 use crate::scenario::ContactLaw;
 
-/// Scratch of a landing's impulses: the wheels in the system and their right-hand sides.
-pub(super) struct ImpulseScratch {
-    wheels: Vec<usize>,
-    values: Vec<f64>,
-}
-
-impl ImpulseScratch {
-    pub(super) fn new(wheels: usize) -> ImpulseScratch {
-        ImpulseScratch {
-            wheels: Vec::with_capacity(wheels),
-            values: Vec::with_capacity(wheels),
-        }
-    }
-}
-
 impl Simulation<'_, '_> {
     /// The wheels of `landing` (in flight, gap closed) land at t by the contact law (docs/model.md "Landing laws" and
     /// "Trains").

@@ -13,10 +13,16 @@
 //! - [`policy`]: which stepper `solver.method` (and `auto`) takes, the caps on its step, and the closed-form flight's
 //!   choice;
 //! - [`event_loop`]: the phase loop that steps, hands each event and transition over, and assembles the summary;
-//! - [`event_functions`]: each wheel's event function and the location of the first event in a step;
-//! - [`transition`]: the events due at an instant, separations, entries and exits, and the flight intervals;
-//! - [`landing`]: a landing's impulses by the contact law, with the other wheels held (the K×K solve);
-//! - [`record`]: the series and the modal snapshots at uniform instants;
+//! - [`event_functions`]: each wheel's event function; [`event_location`]: the first event in a step;
+//! - [`schedule`]: the wheels' entries and exits in time order; [`transition`]: the events due at an instant,
+//!   separations, entries and exits, and the flight intervals;
+//! - [`landing`]: a landing's impulses by the contact law, with the other wheels held (the K×K solve), in the
+//!   [`impulse`] scratch;
+//! - [`recorder`]: the series and the modal snapshots kept; [`record`]: taking them at uniform instants;
+//!
+//! The parts the loop holds ([`event_functions`], [`schedule`], [`impulse`], [`recorder`], [`extremes`], [`deck`])
+//! never name [`event_loop`]'s `Simulation`; the files that add its steps (`impl Simulation` in [`event_location`],
+//! [`transition`], [`landing`], [`record`]) do, so no module imports one that imports it back.
 //! - [`extremes`]: the summary's extremes, refined on the dense output;
 //! - [`deck`]: the deck quantities: midspan deflection and filtered acceleration, the beam-wide maxima, the DAF;
 //! - [`flight`]: the rigid laws' flight in closed form; [`modal_adapter`]: the model seen by the exact modal stepper.
@@ -29,15 +35,19 @@ use crate::scenario::{Scenario, ScenarioError};
 mod deck;
 mod dynamics;
 mod event_functions;
+mod event_location;
 mod event_loop;
 mod extremes;
 mod flight;
+mod impulse;
 mod landing;
 mod modal_adapter;
 mod model;
 mod policy;
 mod record;
+mod recorder;
 mod run;
+mod schedule;
 mod transition;
 
 pub use model::Model;
