@@ -200,6 +200,40 @@ fn choice_fields_cycle_with_the_arrows() {
     );
 }
 
+/// A digit typed on a selected number field starts its edit with that digit, as in a spreadsheet, instead of switching
+/// the view under the user's hands (issue 24 item 13); on a choice field, and from the chart, digits still switch views.
+#[test]
+fn a_digit_on_a_number_field_edits_it_and_on_a_choice_shows_a_view() {
+    let mut app = app_with(Scenario::default());
+    start(&mut app);
+    select(&mut app, "oscillator.speed_kmh");
+    let before = app.view();
+    type_text(&mut app, "123");
+    assert_eq!(app.view(), before, "no view switched");
+    assert_eq!(app.form.editing.as_ref().map(|e| e.text()), Some("123"));
+    press(&mut app, KeyCode::Enter);
+    assert_eq!(app.scenario.oscillator.speed_kmh, 123.0);
+
+    // A negative number starts with its sign.
+    select(&mut app, "oscillator.acceleration");
+    press(&mut app, KeyCode::Char('-'));
+    assert_eq!(app.form.editing.as_ref().map(|e| e.text()), Some("-"));
+    press(&mut app, KeyCode::Esc);
+    assert!(app.form.editing.is_none());
+
+    select(&mut app, "contact.law");
+    press(&mut app, KeyCode::Char('3'));
+    assert!(app.form.editing.is_none());
+    assert_eq!(app.view(), ViewName::Contact);
+
+    select(&mut app, "oscillator.speed_kmh");
+    press(&mut app, KeyCode::Tab);
+    assert_eq!(app.focus, Focus::Chart);
+    press(&mut app, KeyCode::Char('1'));
+    assert!(app.form.editing.is_none());
+    assert_eq!(app.view(), ViewName::Deflection);
+}
+
 #[test]
 fn views_switch_by_number_and_bracket() {
     let mut app = app_with(Scenario::default());

@@ -94,6 +94,9 @@ pub enum Action {
     Undo,
     /// Keys 1–6: the view is the digit's (6, the events table).
     ShowView,
+    /// A digit or `-` on a field typed into (a number, a list, a name): opens its edit with that key typed over the
+    /// value, as a spreadsheet's cell does (issue 24 item 13). On a choice field a digit shows that view.
+    TypeIntoField,
     /// Folds the form away (the chart takes the whole width), or back.
     FoldForm,
     NextView,
@@ -310,6 +313,28 @@ pub const BINDINGS: &[Binding] = &[
         A::CyclePrevious,
         "previous choice",
     ),
+    // Before the views' digits: in the form a digit goes to the field.
+    Binding {
+        keys_label: Some("0-9 -"),
+        ..bind(
+            C::Form,
+            &[
+                ch('0'),
+                ch('1'),
+                ch('2'),
+                ch('3'),
+                ch('4'),
+                ch('5'),
+                ch('6'),
+                ch('7'),
+                ch('8'),
+                ch('9'),
+                ch('-'),
+            ],
+            A::TypeIntoField,
+            "start typing a value",
+        )
+    },
     // No hint: the tabs show their digits.
     Binding {
         keys_label: Some("1-6"),

@@ -19,7 +19,7 @@ use super::app::{
     Activity, App, FULL_RANGE, Focus, Level, Notice, Overlay, Picker, ReplacedPreset, RunSlot,
     SavePrompt, ShownRun, SweepMap, UNDO_DEPTH, UndoStep, WheelChoice, run_inputs, sweep_inputs,
 };
-use super::form::{self, FieldError, Form};
+use super::form::{self, FieldError, FieldKind, Form};
 use super::keys::{self, Action};
 use super::line_edit::LineEdit;
 use super::message::{Command, JobError, JobKind, Message, SolverJob, Task};
@@ -538,7 +538,16 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
         Action::DeleteForward => edit_with(app, LineEdit::delete_forward),
         Action::DeleteToStart => edit_with(app, LineEdit::delete_to_start),
         Action::DeleteWord => edit_with(app, LineEdit::delete_word_back),
-        Action::ShowView => {
+        Action::TypeIntoField if app.form.field().kind != FieldKind::Choice => {
+            if let KeyCode::Char(c) = event.code {
+                let mut edit = LineEdit::selected(app.form.value());
+                edit.insert(c);
+                app.form.editing = Some(edit);
+                app.form.error = None;
+                check_list(app);
+            }
+        }
+        Action::ShowView | Action::TypeIntoField => {
             if let KeyCode::Char(digit) = event.code
                 && let Some(tab) = digit.to_digit(10)
             {
