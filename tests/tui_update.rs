@@ -1871,6 +1871,64 @@ fn track_keys(app: &mut App) -> Vec<&'static str> {
     keys
 }
 
+/// The keys of the form's Contact group as the cursor walks down it from the law.
+fn contact_keys(app: &mut App) -> Vec<&'static str> {
+    select(app, "contact.law");
+    let mut keys = vec![app.form.field().key];
+    loop {
+        press(app, KeyCode::Char('j'));
+        let key = app.form.field().key;
+        if !key.starts_with("contact.") || keys.contains(&key) {
+            break;
+        }
+        keys.push(key);
+    }
+    keys
+}
+
+/// The Hertz contact's k_H, exponent and damping are shown only while the run or the comparison run is Hertz, as the
+/// Track group shows only its profile's keys (issue 24 item 16); a rigid law's form had shown them.
+#[test]
+fn the_hertz_keys_show_only_under_a_hertz_law() {
+    let rigid = ["contact.law", "contact.restitution", "contact.stick_speed"];
+    let hertz = [
+        "contact.law",
+        "contact.restitution",
+        "contact.stick_speed",
+        "contact.stiffness",
+        "contact.exponent",
+        "contact.damping",
+    ];
+    let mut app = app_with(Scenario::default());
+    assert_eq!(app.scenario.contact.law, ContactLaw::Plastic);
+    assert_eq!(contact_keys(&mut app), rigid);
+    assert!(!render_text(&app, 120, 40).contains("contact k_H"));
+
+    let mut scenario = Scenario::default();
+    scenario.contact.law = ContactLaw::Hertz;
+    let mut app = app_with(scenario);
+    assert_eq!(contact_keys(&mut app), hertz);
+    assert!(render_text(&app, 120, 40).contains("contact k_H"));
+    // Cycling the law away from Hertz hides them, and the cursor stays on the law.
+    select(&mut app, "contact.law");
+    press(&mut app, KeyCode::Left);
+    assert_ne!(app.scenario.contact.law, ContactLaw::Hertz);
+    assert_eq!(app.form.field().key, "contact.law");
+    assert_eq!(contact_keys(&mut app), rigid);
+
+    // A Hertz comparison run reads them too.
+    let mut app = app_with(Scenario::default());
+    select(&mut app, "view.compare_law");
+    for _ in 0..10 {
+        if app.form.value() == "hertz" {
+            break;
+        }
+        press(&mut app, KeyCode::Right);
+    }
+    assert_eq!(app.form.value(), "hertz");
+    assert_eq!(contact_keys(&mut app), hertz);
+}
+
 #[test]
 fn choosing_a_track_profile_shows_only_the_keys_it_reads() {
     use beamsep_core::scenario::TrackProfile;

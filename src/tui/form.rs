@@ -335,7 +335,8 @@ impl Form {
         self.settle();
     }
 
-    /// Moves the cursor off a hidden field: to the choice it depends on (`track.profile` for the profile's keys),
+    /// Moves the cursor off a hidden field: to the choice it depends on (`track.profile` for the profile's keys,
+    /// `contact.law` for the Hertz keys),
     /// else to the nearest shown field above.
     fn settle(&mut self) {
         if self.shown(self.cursor) {
@@ -345,7 +346,7 @@ impl Form {
         let depends_on = fields()[self.cursor]
             .spec
             .applies_when
-            .and_then(|condition| fields().iter().position(|f| f.key == condition.key))
+            .and_then(|condition| fields().iter().position(|f| f.key == condition.keys[0]))
             .filter(|&i| self.shown(i));
         let above = shown.iter().rev().find(|&&i| i < self.cursor).copied();
         self.cursor = depends_on.or(above).or(shown.first().copied()).unwrap_or(0);

@@ -239,10 +239,11 @@ pub struct Key {
     pub max_chars: Option<usize>,
 }
 
-/// A choice key and the values of it under which another key is read.
+/// Choice keys and the values of them under which another key is read: while any of `keys` has one of `values`. The
+/// first key is above the key it conditions in the table (the choice the form's cursor moves to when it hides).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Condition {
-    pub key: &'static str,
+    pub keys: &'static [&'static str],
     pub values: &'static [&'static str],
 }
 
@@ -287,7 +288,9 @@ impl Key {
     /// writes them): always, or while its [`Key::applies_when`] holds.
     pub fn applies(&self, text_of: impl Fn(&str) -> Option<String>) -> bool {
         self.applies_when.is_none_or(|condition| {
-            text_of(condition.key).is_some_and(|value| condition.values.contains(&value.as_str()))
+            condition.keys.iter().any(|&key| {
+                text_of(key).is_some_and(|value| condition.values.contains(&value.as_str()))
+            })
         })
     }
 
@@ -398,8 +401,20 @@ const fn key(
 const fn for_profiles(key: Key, profiles: &'static [&'static str]) -> Key {
     Key {
         applies_when: Some(Condition {
-            key: "track.profile",
+            keys: &["track.profile"],
             values: profiles,
+        }),
+        ..key
+    }
+}
+
+/// The key, read only by the Hertz contact: shown in the explorer's form while `contact.law` or the comparison run's
+/// `view.compare_law` is `hertz` (issue 24 item 16).
+const fn for_hertz(key: Key) -> Key {
+    Key {
+        applies_when: Some(Condition {
+            keys: &["contact.law", "view.compare_law"],
+            values: &["hertz"],
         }),
         ..key
     }
@@ -727,7 +742,7 @@ pub static KEYS: &[Key] = &[
         Range::closed(1e-9, 1e3),
         "A landing slower than this sticks instead of bouncing; a wheel held on the beam at another wheel's landing leaves only faster than this",
     )),
-    log_sweeps(sweeps(
+    for_hertz(log_sweeps(sweeps(
         number(
             "contact.stiffness",
             "contact k_H",
@@ -738,8 +753,8 @@ pub static KEYS: &[Key] = &[
         ),
         1e10,
         2e11,
-    )),
-    sweeps(
+    ))),
+    for_hertz(sweeps(
         number(
             "contact.exponent",
             "exponent n",
@@ -750,8 +765,8 @@ pub static KEYS: &[Key] = &[
         ),
         1.0,
         2.0,
-    ),
-    sweeps(
+    )),
+    for_hertz(sweeps(
         number(
             "contact.damping",
             "contact α",
@@ -762,7 +777,7 @@ pub static KEYS: &[Key] = &[
         ),
         0.0,
         10.0,
-    ),
+    )),
     choice(
         "track.profile",
         "profile",
@@ -1111,19 +1126,24 @@ mod tests {
             let Some(condition) = key.applies_when else {
                 continue;
             };
-            let on = KEYS[..i]
-                .iter()
-                .find(|k| k.key == condition.key)
-                .unwrap_or_else(|| panic!("{}: {} is not above it", key.key, condition.key));
-            assert_eq!(on.kind, Kind::Choice, "{}", key.key);
-            let names = on.choice_names();
-            for value in condition.values {
-                assert!(
-                    names.contains(value),
-                    "{}: {value} is no {}",
-                    key.key,
-                    on.key
-                );
+            let first = condition.keys[0];
+            assert!(
+                KEYS[..i].iter().any(|k| k.key == first),
+                "{}: {first} is not above it",
+                key.key
+            );
+            for &name in condition.keys {
+                let on = find(name).unwrap_or_else(|| panic!("{}: no key {name}", key.key));
+                assert_eq!(on.kind, Kind::Choice, "{}", key.key);
+                let names = on.choice_names();
+                for value in condition.values {
+                    assert!(
+                        names.contains(value),
+                        "{}: {value} is no {}",
+                        key.key,
+                        on.key
+                    );
+                }
             }
         }
         // Each profile reads the keys its formula names (docs/guide.md "Track profiles").
