@@ -2355,3 +2355,35 @@ fn loading_a_preset_over_unsaved_changes_asks_and_u_undoes_the_load() {
     let commands = open_slow(&mut app);
     assert!(!commands.is_empty(), "loads without asking");
 }
+
+/// The contact view's legend states the run's peak force as the summary has it (located on the dense output, as the
+/// events table and `beamsep run` report it), not the largest sample: track-bump's legend had said 3.47 kN where the
+/// summary said 3.53 kN (issue 24 item 7). With 11 samples the largest sample is far from the peak.
+#[test]
+fn the_contact_legend_states_the_summarys_peak_force() {
+    use beamsep_core::present::number::quantity;
+    let preset = beamsep::presets::built_in()
+        .into_iter()
+        .find(|p| p.name == "track-bump")
+        .expect("track-bump is built in");
+    let mut view = preset.view;
+    view.open = ViewName::Contact;
+    view.compare = false;
+    let mut app = App::new(preset.scenario, view, AppConfig::plain(MarkerSet::Braille));
+    let job = solver_jobs(&start(&mut app))[0].clone();
+    update(&mut app, finished(&job));
+    let run = &app.main.shown.as_ref().expect("a run shown").run;
+    let located = run.summary.wheels[0].max_contact_force.expect("a peak");
+    assert_eq!(located, run.summary.max_contact_force);
+    let sampled = run
+        .series
+        .contact_force
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
+    let (shown, sample) = (quantity(located, "N"), quantity(sampled, "N"));
+    assert_ne!(shown, sample, "11 samples miss the peak");
+    let frame = render_text(&app, 120, 40);
+    assert!(frame.contains(&format!("max {shown}")), "{frame}");
+    assert!(!frame.contains(&format!("max {sample}")), "{frame}");
+}

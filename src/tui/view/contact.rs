@@ -58,6 +58,33 @@ fn with_mark_rows(curves: &[Curve], rows: usize, x_range: [f64; 2]) -> ((f64, f6
     ((low, high), low - span * 0.06 * (rows as f64 + 0.5), ys)
 }
 
+/// Wheel k's largest (or least) contact force as the run's summary has it, located on the dense output as the events
+/// table and `beamsep run` report it, and where along x/L the samples put it; the samples' own extreme where the
+/// summary has none (a run that ended before the wheel reached the beam). A sample maximum had read 3.47 kN where
+/// the summary said 3.53 kN (issue 24 item 7).
+fn peak(
+    run: &beamsep_core::simulation::Run,
+    k: usize,
+    xi: &[f64],
+    force: &[f64],
+    greatest: bool,
+) -> Option<(f64, f64)> {
+    let sampled = extreme(xi, force, greatest)?;
+    let wheel = run.summary.wheels.get(k);
+    let located = wheel.and_then(|w| {
+        if greatest {
+            w.max_contact_force
+        } else {
+            w.min_contact_force
+        }
+    });
+    Some(
+        located
+            .filter(|f| f.is_finite())
+            .map_or(sampled, |f| (f, sampled.1)),
+    )
+}
+
 /// Wheel `k` of every run drawn, its flights marked under the curves, a row per run.
 fn one_wheel(runs: &[&ShownRun], k: usize, width: u16, app: &App, theme: &Theme) -> Plot {
     let mut entries = Vec::new();
@@ -69,13 +96,16 @@ fn one_wheel(runs: &[&ShownRun], k: usize, width: u16, app: &App, theme: &Theme)
             entries.push((label, format!("has no wheel {}", k + 1)));
             continue;
         };
-        let mut readout = match extreme(trace.xi, trace.contact_force, true) {
+        let mut readout = match peak(&shown.run, k, trace.xi, trace.contact_force, true) {
             Some((high, at)) => format!("max {} at x/L {}", quantity(high, "N"), position(at, 2)),
             None => "no samples".to_string(),
         };
-        // Only the bilateral law pulls: a negative minimum is where a unilateral contact would have let go.
-        if let Some((low, at)) =
-            extreme(trace.xi, trace.contact_force, false).filter(|(low, _)| *low < 0.0)
+        // Only the bilateral law pulls: a negative minimum is where a unilateral contact would have let go. The
+        // samples say whether it pulls (a unilateral law's located minimum is a hair below zero at each separation,
+        // the force's rate times the event tolerance), the summary how far.
+        if let Some((low, at)) = extreme(trace.xi, trace.contact_force, false)
+            .filter(|(low, _)| *low < 0.0)
+            .and_then(|_| peak(&shown.run, k, trace.xi, trace.contact_force, false))
         {
             readout.push_str(&format!(
                 ", min {} at {}",
@@ -140,7 +170,7 @@ fn all_wheels(runs: &[&ShownRun], width: u16, x_range: [f64; 2], theme: &Theme) 
         );
         label.push(Span::raw(" "));
         label.push(Span::styled(mark.to_string(), theme.curve(k)));
-        let peak = extreme(trace.xi, trace.contact_force, true)
+        let peak = peak(run, k, trace.xi, trace.contact_force, true)
             .map_or_else(|| "—".to_string(), |(high, _)| quantity(high, "N"));
         let flights = wheels::flights(run, k).count();
         peaks.push(format!("{mark} {peak}, {flights}"));
