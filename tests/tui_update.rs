@@ -2387,3 +2387,45 @@ fn the_contact_legend_states_the_summarys_peak_force() {
     assert!(frame.contains(&format!("max {shown}")), "{frame}");
     assert!(!frame.contains(&format!("max {sample}")), "{frame}");
 }
+
+/// A profile file typed relative to the working directory is kept as its absolute path, as `--set track.file=…` is
+/// (docs/guide.md "Track profiles"), so the run's scenario and an export name the file from anywhere (issue 24 item 19:
+/// the exported scenario had kept the relative path).
+#[test]
+fn a_relative_track_file_typed_in_the_form_is_kept_absolute() {
+    use beamsep_core::scenario::TrackProfile;
+    // In the working directory, so that the path typed is relative to it; removed when dropped.
+    let dir = tempfile::Builder::new()
+        .prefix("beamsep-tui-relative-track-")
+        .tempdir_in(".")
+        .expect("a folder in the working directory");
+    let rows: String = (0..=450)
+        .map(|i| format!("{}, 0\n", f64::from(i) * 0.01))
+        .collect();
+    std::fs::write(dir.path().join("level.csv"), rows).unwrap();
+    let relative = Path::new(dir.path().file_name().unwrap()).join("level.csv");
+    assert!(relative.is_relative());
+
+    let mut scenario = Scenario::default();
+    scenario.track.profile = TrackProfile::Random;
+    let mut app = app_with(scenario);
+    select(&mut app, "track.profile");
+    press(&mut app, KeyCode::Right);
+    assert_eq!(app.form.field().key, "track.file");
+    type_text(&mut app, &relative.display().to_string());
+    press(&mut app, KeyCode::Enter);
+    assert!(app.form.error.is_none(), "{:?}", app.form.error);
+    assert_eq!(app.scenario.track.profile, TrackProfile::File);
+    let kept = PathBuf::from(&app.scenario.track.file);
+    assert!(kept.is_absolute(), "{}", kept.display());
+    assert_eq!(
+        kept.canonicalize().unwrap(),
+        relative.canonicalize().unwrap(),
+        "the same file"
+    );
+    let jobs = solver_jobs(&ticks(&mut app, DEBOUNCE_TICKS + 1))
+        .into_iter()
+        .map(|j| j.scenario.track.file.clone())
+        .collect::<Vec<_>>();
+    assert!(!jobs.is_empty() && jobs.iter().all(|f| Path::new(f).is_absolute()));
+}

@@ -850,6 +850,11 @@ fn commit(app: &mut App) {
     match field.set(&mut app.scenario, &mut app.view, edit.text()) {
         Ok(()) => {
             app.form.editing = None;
+            // A profile file typed relative to the working directory is kept as its absolute path, as `--set
+            // track.file=…` is: the run's scenario, an export and a save then name the same file from anywhere.
+            if key == "track.file" {
+                crate::presets::resolve_track_file(&mut app.scenario, Path::new(""));
+            }
             // What the edit was asked for with ("type the path … Esc keeps random") is answered now.
             app.notice = None;
             form_edited(app, before);
