@@ -439,10 +439,15 @@ fn run_csv_has_provenance_comments_a_header_and_one_row_per_sample() {
         "{text}"
     );
     let (comments, lines) = comments_and_table(&text);
-    // The last comment says which integrator ran (the default's, as in its JSON).
+    // The last comments say which integrator ran (the default's, as in its JSON), then each column's unit, in the
+    // header's order.
+    let last: Vec<&str> = comments.lines().rev().take(2).collect();
     assert_eq!(
-        comments.lines().last(),
-        Some("# integrator dop853 (flights in closed form)"),
+        last,
+        [
+            "# units: s,1,m,m,m,N,m,m/s²,0/1",
+            "# integrator dop853 (flights in closed form)"
+        ],
         "{comments}"
     );
     let mut expected = Scenario::default();
@@ -619,7 +624,8 @@ fn convergence_and_run_csv_say_which_integrator_ran_at_each_mode_count() {
     );
     assert!(output.status.success(), "{}", stderr(&output));
     let (comments, _) = comments_and_table(std::str::from_utf8(&output.stdout).unwrap());
-    assert_eq!(comments.lines().last(), Some("# integrator modal"));
+    // The integrator's line, then the units' line above the header.
+    assert_eq!(comments.lines().rev().nth(1), Some("# integrator modal"));
 }
 
 /// Where t_end·i/(n − 1) at i = n − 1 rounds above t_end, the last row (at the exit) was missing: 265 km/h with the

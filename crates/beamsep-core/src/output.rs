@@ -210,6 +210,47 @@ fn integrator_comment(summary: &Summary) -> String {
     format!("# # integrator {}{flights}", summary.integrator)
 }
 
+/// The unit of a CSV column (SI; `1` for a dimensionless number, `0/1` for a flag, `count`, `name`): a series or
+/// summary column by its name (a wheel's `wheelK_…` by what follows), a swept key by the schema's unit (`1` for a
+/// number without one, `name` for a choice); "" for a column it does not know.
+fn column_unit(name: &str) -> &'static str {
+    let base = name
+        .strip_prefix("wheel")
+        .and_then(|rest| rest.split_once('_'))
+        .filter(|(k, _)| !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit()))
+        .map_or(name, |(_, column)| column);
+    match base {
+        "t" | "t_start" | "t_end" => "s",
+        "xi"
+        | "xi_start"
+        | "xi_end"
+        | "first_xi_start"
+        | "first_xi_end"
+        | "dynamic_amplification" => "1",
+        "w_load" | "u" | "z" | "w_midspan" | "min_w_load" | "max_abs_w_midspan"
+        | "max_abs_w_beam" | "static_w_midspan" => "m",
+        "a_midspan" | "max_abs_a_midspan" | "max_abs_a_beam" => "m/s²",
+        "contact_force" | "max_contact_force" | "min_contact_force" => "N",
+        "first_impulse" => "N s",
+        "accel_cutoff" => "Hz",
+        "in_contact" | "complete" | "closed_form_flights" => "0/1",
+        "separation_count" | "steps" | "rhs_evaluations" | "modes" => "count",
+        "integrator" => "name",
+        key => crate::schema::find(key).map_or("", |k| match (k.kind, k.fixed_unit()) {
+            (crate::schema::Kind::Choice | crate::schema::Kind::Bool, _) => "name",
+            (_, "") => "1",
+            (_, unit) => unit,
+        }),
+    }
+}
+
+/// The comment line just above a CSV table's header: `# # units: ` and each column's unit ([`column_unit`]), comma
+/// separated in the header's order, so that a script can read it as a row and a person can read it as a legend.
+fn units_comment(columns: &[String]) -> String {
+    let units: Vec<&str> = columns.iter().map(|c| column_unit(c)).collect();
+    format!("# # units: {}", units.join(","))
+}
+
 /// The series of one run as CSV, one row per sample, with a header, after the provenance comments and the
 /// integrator's line ([`integrator_comment`]): `t, xi, w_load, u, z, contact_force, w_midspan, a_midspan, in_contact`
 /// (the lead wheel's; a_midspan the filtered deck acceleration), then with several wheels [`WHEEL_COLUMNS`] for each wheel in turn, named `wheel0_xi`,
@@ -223,8 +264,8 @@ pub fn write_run_csv(
     check_finite(run)?;
     provenance.write_csv_comments(&mut out)?;
     writeln!(out, "{}", integrator_comment(&run.summary))?;
-    let mut table = CsvTable::new(out);
-    for name in [
+    let s = &run.series;
+    let mut columns: Vec<String> = [
         "t",
         "xi",
         "w_load",
@@ -234,14 +275,16 @@ pub fn write_run_csv(
         "w_midspan",
         "a_midspan",
         "in_contact",
-    ] {
-        table.text(name);
-    }
-    let s = &run.series;
+    ]
+    .map(String::from)
+    .to_vec();
     for k in 0..s.wheels.len() {
-        for name in WHEEL_COLUMNS {
-            table.text(&format!("wheel{k}_{name}"));
-        }
+        columns.extend(WHEEL_COLUMNS.map(|name| format!("wheel{k}_{name}")));
+    }
+    writeln!(out, "{}", units_comment(&columns))?;
+    let mut table = CsvTable::new(out);
+    for name in &columns {
+        table.text(name);
     }
     table.end_row()?;
     for i in 0..s.len() {
@@ -343,20 +386,18 @@ pub fn write_sweep_csv(
     mut out: impl Write,
 ) -> Result<(), OutputError> {
     provenance.write_csv_comments(&mut out)?;
-    let mut table = CsvTable::new(out);
     let summary_keys: Vec<String> = summary_cells(&Summary::default())
         .into_iter()
         .map(|(key, _)| key)
         .collect();
-    table.text(&plan.param);
-    for key in plan.overlay.iter().chain(&plan.param2) {
-        table.text(key);
-    }
-    for name in ["complete", "xi_start", "xi_end", "t_start", "t_end"] {
+    let mut columns = vec![plan.param.clone()];
+    columns.extend(plan.overlay.iter().chain(&plan.param2).cloned());
+    columns.extend(["complete", "xi_start", "xi_end", "t_start", "t_end"].map(String::from));
+    columns.extend(summary_keys.iter().cloned());
+    writeln!(out, "{}", units_comment(&columns))?;
+    let mut table = CsvTable::new(out);
+    for name in &columns {
         table.text(name);
-    }
-    for key in &summary_keys {
-        table.text(key);
     }
     table.end_row()?;
     for layer in layers {
@@ -434,8 +475,7 @@ pub fn write_convergence_csv(
     mut out: impl Write,
 ) -> Result<(), OutputError> {
     provenance.write_csv_comments(&mut out)?;
-    let mut table = CsvTable::new(out);
-    for name in [
+    let columns = [
         "modes",
         "first_xi_start",
         "first_xi_end",
@@ -446,7 +486,11 @@ pub fn write_convergence_csv(
         "steps",
         "complete",
         "integrator",
-    ] {
+    ]
+    .map(String::from);
+    writeln!(out, "{}", units_comment(&columns))?;
+    let mut table = CsvTable::new(out);
+    for name in &columns {
         table.text(name);
     }
     table.end_row()?;
@@ -1076,6 +1120,40 @@ mod tests {
     }
 
     /// Rows with awkward text come out as the `csv` crate's writer (RFC 4180 quoting) writes them.
+    /// Every column a CSV table can have gets a unit: each summary field (so a field added to the summary without one
+    /// fails here), each series and wheel column, a swept number, a dimensionless key and a choice.
+    #[test]
+    fn every_csv_column_has_a_unit() {
+        for (key, _) in summary_cells(&Summary::default()) {
+            assert_ne!(column_unit(&key), "", "summary.{key}");
+        }
+        let series = [
+            "t",
+            "xi",
+            "w_load",
+            "u",
+            "z",
+            "contact_force",
+            "w_midspan",
+            "a_midspan",
+            "in_contact",
+        ];
+        for name in series.iter().copied().chain(WHEEL_COLUMNS) {
+            assert_ne!(column_unit(name), "", "{name}");
+        }
+        assert_eq!(column_unit("t"), "s");
+        assert_eq!(column_unit("wheel12_contact_force"), "N");
+        assert_eq!(column_unit("wheel0_in_contact"), "0/1");
+        assert_eq!(column_unit("max_abs_a_midspan"), "m/s²");
+        assert_eq!(column_unit("oscillator.speed_kmh"), "km/h");
+        assert_eq!(column_unit("beam.length"), "m");
+        assert_eq!(column_unit("oscillator.mass_ratio"), "1");
+        assert_eq!(column_unit("contact.law"), "name");
+        assert_eq!(column_unit("no_such_column"), "");
+        let columns: Vec<String> = ["t", "xi", "in_contact"].map(String::from).to_vec();
+        assert_eq!(units_comment(&columns), "# # units: s,1,0/1");
+    }
+
     #[test]
     fn the_table_quotes_text_as_the_csv_crate_does() {
         let rows: [&[&str]; 4] = [
