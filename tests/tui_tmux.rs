@@ -323,7 +323,8 @@ fn the_explorer_in_a_real_terminal_at_80x24() {
         "the edited length is saved:\n{saved}"
     );
 
-    tmux.keys(&["4"]);
+    // From the chart, 4 opens the map (on the form's length field it would start typing a length).
+    tmux.keys(&["Tab", "4"]);
     tmux.wait_for("the map's sweep", |s| {
         s.contains("Separation map") && s.contains("runs")
     });

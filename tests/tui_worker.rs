@@ -56,9 +56,10 @@ fn input_is_handled_while_a_400_speed_sweep_runs() {
             key('j'),
             (|app: &App| app.form.field().key == "beam.length") as fn(&App) -> bool,
         ),
-        (key('1'), |app| app.view() == ViewName::Deflection),
+        // On a number field a digit would start its edit: the brackets step the views.
+        (key('['), |app| app.view() == ViewName::Contact),
         (key('c'), |app| app.view.compare),
-        (key('4'), |app| app.view() == ViewName::Map),
+        (key(']'), |app| app.view() == ViewName::Map),
     ] {
         runtime.dispatch(message);
         assert!(check(&runtime.app));
@@ -87,7 +88,8 @@ fn a_slow_run_stays_responsive_and_can_be_cancelled() {
     scenario.oscillator.speed_kmh = 1.0;
     let mut runtime = runtime(scenario, view);
     assert_eq!(runtime.app.main.activity, Activity::Running);
-    for c in "jjj2]".chars() {
+    // Down to ρA, then the next view after the trajectory (a digit on a number field would start its edit).
+    for c in "jjj]".chars() {
         runtime.dispatch(key(c));
     }
     assert_eq!(runtime.app.form.field().key, "beam.mass_per_length");
