@@ -1,6 +1,6 @@
 //! `e`: the numbers behind what is shown, written into the current directory under a name made of the preset and the
-//! view. The main run as CSV and JSON (the writers of `beamsep run`), the sweep as `beamsep sweep` writes it when the
-//! view is the map, the frame as text and the chart as SVG (the renderer of `beamsep plot`). The contents are made by
+//! view. The main run as CSV and JSON (the writers of `beamsep run`) and the comparison and pinned runs beside it, or
+//! in the map view the sweep as `beamsep sweep` writes it (the main run then `-run`), the frame as text and the chart as SVG (the renderer of `beamsep plot`). The contents are made by
 //! `update` from the state; the runtime writes them, never over an existing file. It stands beside the explorer and the
 //! figures, over both, so that neither the explorer's screens (`tui`) nor the figures (`plot`) import the other.
 
@@ -19,7 +19,8 @@ use crate::view_section::ViewName;
 /// One file of an export: what its name ends with (after the stem) and what it holds.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ExportFile {
-    /// `.csv`, `.json`, `-sweep.csv`, `-sweep.json`, `.txt` or `.svg`.
+    /// `.csv`, `.json` (the main run's, or the map's in the map view), `-run`, `-compare` or `-pinned` and `.csv` or
+    /// `.json`, `.txt` or `.svg`.
     pub suffix: &'static str,
     pub contents: Vec<u8>,
 }
@@ -59,9 +60,11 @@ pub struct Shown<'a> {
     pub view: ViewName,
     /// The main run: the scenario it ran, the run and its contact law; `None` until one has finished.
     pub run: Option<(&'a Scenario, &'a Run, ContactLaw)>,
-    /// The comparison run drawn beside it, when on.
-    pub compare: Option<(ContactLaw, &'a Run)>,
-    /// The open map's sweep when the map is open: finished, or why it cannot be written.
+    /// The comparison run drawn beside it, when on: the scenario it ran, its law and the run.
+    pub compare: Option<(&'a Scenario, ContactLaw, &'a Run)>,
+    /// The run pinned as a reference (`p`), when one is: the scenario it ran and the run.
+    pub pinned: Option<(&'a Scenario, &'a Run)>,
+    /// The open map's sweep when the map is open (and only then): finished, or why it cannot be written.
     pub sweep: Option<Result<ShownSweep, String>>,
     /// The frame as text.
     pub frame: String,
@@ -84,33 +87,44 @@ fn named(shown: &Shown, inputs: &Scenario) -> Scenario {
     }
 }
 
-/// The files of an export of what is shown.
+/// A run's CSV and JSON (the writers of `beamsep run`), under `suffix` (`""`, `-compare`, `-pinned`, `-run`), of
+/// `inputs` (the scenario it ran) under the shown scenario's name; or why they were left out.
+fn run_files(
+    shown: &Shown,
+    what: &str,
+    suffix: (&'static str, &'static str),
+    inputs: &Scenario,
+    run: &Run,
+    files: &mut Vec<ExportFile>,
+    left_out: &mut Vec<String>,
+) {
+    let scenario = named(shown, inputs);
+    let mut csv = Vec::new();
+    let mut json = Vec::new();
+    let written = output::write_run_csv(run, &provenance(&scenario), &mut csv)
+        .and_then(|()| output::write_run_json(run, &provenance(&scenario), &mut json));
+    match written {
+        Ok(()) => {
+            files.push(ExportFile {
+                suffix: suffix.0,
+                contents: csv,
+            });
+            files.push(ExportFile {
+                suffix: suffix.1,
+                contents: json,
+            });
+        }
+        Err(e) => left_out.push(format!("{what}: {e}")),
+    }
+}
+
+/// The files of an export of what is shown: the data of what the view draws under the plain stem (the map's sweep in
+/// the map view, else the main run), then the other runs drawn (`-compare`, `-pinned`; the main run is `-run` in the
+/// map view), the frame and the chart.
 pub fn export(shown: Shown) -> Export {
     let mut files = Vec::new();
     let mut left_out = Vec::new();
-    match shown.run {
-        Some((inputs, run, _)) => {
-            let scenario = named(&shown, inputs);
-            let mut csv = Vec::new();
-            let mut json = Vec::new();
-            let written = output::write_run_csv(run, &provenance(&scenario), &mut csv)
-                .and_then(|()| output::write_run_json(run, &provenance(&scenario), &mut json));
-            match written {
-                Ok(()) => {
-                    files.push(ExportFile {
-                        suffix: ".csv",
-                        contents: csv,
-                    });
-                    files.push(ExportFile {
-                        suffix: ".json",
-                        contents: json,
-                    });
-                }
-                Err(e) => left_out.push(format!("the run: {e}")),
-            }
-        }
-        None => left_out.push("the run (none has finished)".to_string()),
-    }
+    let map = shown.view == ViewName::Map;
     match &shown.sweep {
         Some(Ok(sweep)) => {
             let (plan, layers, scenario) = (&sweep.plan, &sweep.layers, &sweep.scenario);
@@ -123,11 +137,11 @@ pub fn export(shown: Shown) -> Export {
             match written {
                 Ok(()) => {
                     files.push(ExportFile {
-                        suffix: "-sweep.csv",
+                        suffix: ".csv",
                         contents: csv,
                     });
                     files.push(ExportFile {
-                        suffix: "-sweep.json",
+                        suffix: ".json",
                         contents: json,
                     });
                 }
@@ -136,6 +150,37 @@ pub fn export(shown: Shown) -> Export {
         }
         Some(Err(why)) => left_out.push(format!("the sweep ({why})")),
         None => {}
+    }
+    match shown.run {
+        Some((inputs, run, _)) => {
+            let suffix = if map {
+                ("-run.csv", "-run.json")
+            } else {
+                (".csv", ".json")
+            };
+            run_files(
+                &shown,
+                "the run",
+                suffix,
+                inputs,
+                run,
+                &mut files,
+                &mut left_out,
+            );
+        }
+        None => left_out.push("the run (none has finished)".to_string()),
+    }
+    if !map {
+        if let Some((inputs, _, run)) = shown.compare {
+            let suffix = ("-compare.csv", "-compare.json");
+            let what = "the comparison run";
+            run_files(&shown, what, suffix, inputs, run, &mut files, &mut left_out);
+        }
+        if let Some((inputs, run)) = shown.pinned {
+            let suffix = ("-pinned.csv", "-pinned.json");
+            let what = "the pinned run";
+            run_files(&shown, what, suffix, inputs, run, &mut files, &mut left_out);
+        }
     }
     let mut frame = shown.frame.clone();
     frame.push('\n');
@@ -195,13 +240,13 @@ fn svg(shown: &Shown) -> Result<String, String> {
         }
     } else {
         let (ran, main, main_law) = shown.run.ok_or("no run has finished")?;
-        let compare = shown.compare.map(|(law, _)| law);
+        let compare = shown.compare.map(|(_, law, _)| law);
         scenario.description = title(&named(shown, ran), &[], compare);
         plot::FigureData {
             runs: Some(plot::Runs {
                 main: main.clone(),
                 main_law,
-                compare: shown.compare.map(|(law, run)| (law, run.clone())),
+                compare: shown.compare.map(|(_, law, run)| (law, run.clone())),
             }),
             sweep: None,
         }

@@ -825,6 +825,7 @@ fn the_explorers_export_titles_what_ran() {
             view: ViewName::Contact,
             run: Some((scenario, &run, scenario.contact.law)),
             compare: None,
+            pinned: None,
             sweep: None,
             frame: String::new(),
         })

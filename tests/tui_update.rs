@@ -1162,16 +1162,83 @@ fn the_map_exports_its_sweep_as_beamsep_sweep_writes_it_once_finished() {
     else {
         panic!("no export");
     };
-    let sweep_json = export
-        .files
-        .iter()
-        .find(|f| f.suffix == "-sweep.json")
-        .expect("the sweep is exported");
+    // The map's own files hold the map (the sweep as `beamsep sweep` writes it; fig10-map.csv had held the main run's
+    // series); the main run would be `-run` beside them, and none has finished here.
+    let suffixes: Vec<&str> = export.files.iter().map(|f| f.suffix).collect();
+    assert_eq!(suffixes, [".csv", ".json", ".txt", ".svg"]);
+    assert_eq!(export.left_out, ["the run (none has finished)"]);
+    let sweep_json = &export.files[1];
     let json: serde_json::Value = serde_json::from_slice(&sweep_json.contents).unwrap();
     assert_eq!(json["param"], "oscillator.speed_kmh");
     assert_eq!(json["layers"].as_array().unwrap().len(), 2);
     assert_eq!(json["scenario"]["sweep"]["steps"], 2);
-    assert!(export.files.iter().any(|f| f.suffix == "-sweep.csv"));
+    let csv = String::from_utf8(export.files[0].contents.clone()).unwrap();
+    let header = csv.lines().find(|l| !l.starts_with('#')).unwrap();
+    assert!(header.starts_with("oscillator.speed_kmh,"), "{header}");
+}
+
+/// The comparison run and a pinned run are exported as data beside the main run (`-compare`, `-pinned`), each the
+/// document `beamsep run` writes for the scenario it ran (issue 24 item 18: they could not be exported).
+#[test]
+fn e_exports_the_comparison_and_the_pinned_runs_beside_the_main_run() {
+    let mut app = app_with(Scenario::default());
+    let jobs: Vec<SolverJob> = solver_jobs(&start(&mut app)).into_iter().cloned().collect();
+    assert_eq!(jobs.len(), 2, "the run and the comparison run");
+    for job in &jobs {
+        update(&mut app, finished(job));
+    }
+    press(&mut app, KeyCode::Tab);
+    press(&mut app, KeyCode::Char('p'));
+    assert!(app.pinned.is_some(), "p pins the run shown");
+    let Some(Command::Io(Task::Export { export, .. })) =
+        press(&mut app, KeyCode::Char('e')).into_iter().next()
+    else {
+        panic!("no export");
+    };
+    let suffixes: Vec<&str> = export.files.iter().map(|f| f.suffix).collect();
+    assert_eq!(
+        suffixes,
+        [
+            ".csv",
+            ".json",
+            "-compare.csv",
+            "-compare.json",
+            "-pinned.csv",
+            "-pinned.json",
+            ".txt",
+            ".svg"
+        ]
+    );
+    let law = |i: usize| {
+        let json: serde_json::Value = serde_json::from_slice(&export.files[i].contents).unwrap();
+        json["scenario"]["contact"]["law"]
+            .as_str()
+            .unwrap()
+            .to_string()
+    };
+    assert_eq!(law(1), "plastic");
+    assert_eq!(law(3), "velocity-matching", "the comparison run's own law");
+    assert_eq!(
+        law(5),
+        "plastic",
+        "the pinned run is the main run as pinned"
+    );
+
+    // In the map view the plain stem is the map's; the main run is `-run`, and the map unfinished is left out.
+    press(&mut app, KeyCode::Char('4'));
+    let Some(Command::Io(Task::Export { export, .. })) =
+        press(&mut app, KeyCode::Char('e')).into_iter().next()
+    else {
+        panic!("no export");
+    };
+    let suffixes: Vec<&str> = export.files.iter().map(|f| f.suffix).collect();
+    // No SVG of a map not yet drawn.
+    assert_eq!(suffixes, ["-run.csv", "-run.json", ".txt"]);
+    assert!(
+        export.left_out.iter().any(|w| w.starts_with("the sweep (")),
+        "{:?}",
+        export.left_out
+    );
 }
 
 /// The messages a sweep job's worker would send: each run's progress, then the end.

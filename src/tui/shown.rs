@@ -15,7 +15,8 @@ pub fn shown(app: &App, width: u16, height: u16) -> Shown<'_> {
         scenario: &app.scenario,
         view: app.view(),
         run: app.main.shown.as_ref().map(|s| (&s.inputs, &*s.run, s.law)),
-        compare: app.compare_run().map(|c| (c.law, &*c.run)),
+        compare: app.compare_run().map(|c| (&c.inputs, c.law, &*c.run)),
+        pinned: app.pinned.as_ref().map(|p| (&p.inputs, &*p.run)),
         sweep: (app.view() == ViewName::Map).then(|| finished_sweep(app)),
         frame: render_text(app, width, height),
     }
