@@ -18,6 +18,7 @@
 //!   estimate and dense output;
 //! - [`dense`]: its continuous extension over one accepted step ([`DenseStep`]), and the [`DenseOutput`] trait that
 //!   event location asks of any integrator's step;
+//! - [`free`]: one free damped oscillator propagated exactly ([`FreeOscillator`]), for the flights in closed form;
 //! - [`events`]: the first crossing of an event function on a step's dense output, with the graze search.
 //!
 //! This is the hot loop of a run, so nothing here allocates after [`Dopri5::new`]: every work vector is owned by the
@@ -28,6 +29,7 @@ pub mod dense;
 pub mod dop853;
 pub mod dopri5;
 pub mod events;
+pub mod free;
 pub mod modal;
 pub mod sdirk;
 pub mod stepper;
@@ -38,6 +40,7 @@ pub use dense::{DenseOutput, DenseStep};
 pub use dop853::{Dop853, Dop853Dense};
 pub use dopri5::Dopri5;
 pub use events::{Crossing, find_crossing, find_crossing_with_ends};
+pub use free::FreeOscillator;
 pub use modal::{Modal, ModalSystem};
 pub use sdirk::{HermiteStep, LinearStats, Sdirk4, StiffModes};
 pub use stepper::Stepper;

@@ -66,10 +66,11 @@ impl Deck {
             beam_grid: None,
             beam_w_max: 0.0,
             beam_a_max: 0.0,
+            // Every wheel of a train carries the lead wheel's load: its vehicles are alike.
             static_w_midspan: design::static_deflection_of_train(
                 &model.modes,
-                model.static_load(),
-                &scenario.train.offsets,
+                model.static_load(0),
+                &model.offsets,
             ),
         }
     }

@@ -7,7 +7,7 @@ use nalgebra::{Cholesky, DMatrix, DVector};
 use super::model::{Model, PointSums};
 use crate::beam::ModalBasis;
 use crate::integrate::{DenseOutput, OdeSystem};
-use crate::scenario::GRAVITY;
+use crate::vehicle::ContactMotion;
 
 /// Whether a wheel touches what it rides on (the beam, or the slab off it) or flies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -40,16 +40,18 @@ pub(super) struct PointValues {
     pub(super) gap_rate: f64,
 }
 
-/// Solves (I + μG) x = b for the wheels of `set` (indices into the wheels), G_jk = Ψ_j·Ψ_k with each wheel's Ψ a row
-/// of `psi` (N values a wheel): the contact forces of several wheels in rigid contact, or the impulses of a landing
-/// with others held (docs/model.md "Trains"). `b` holds the right-hand sides in its first |set| entries and gets the
-/// solution. The matrix is symmetric positive definite (its eigenvalues are at least 1), so Cholesky; one matrix is
-/// kept a size, allocated at its first use. Returns false if the factorisation failed (a non-finite state).
+/// Solves (I + D G) x = b for the wheels of `set` (indices into the wheels), G_jk = Ψ_j·Ψ_k with each wheel's Ψ a row
+/// of `psi` (N values a wheel) and D the diagonal of each wheel's μ = m/(ρAL), m its contact mass: the contact forces
+/// of several wheels in rigid contact, or the impulses of a landing with others held (docs/model.md "Trains"). `b`
+/// holds the right-hand sides in its first |set| entries and gets the solution. Where every wheel of the set has one
+/// μ the matrix I + μG is symmetric positive definite (its eigenvalues are at least 1); otherwise each row is divided
+/// by its μ, D⁻¹ + G, which is. So Cholesky; one matrix is kept a size, allocated at its first use. Returns false if
+/// the factorisation failed (a non-finite state).
 pub(super) fn solve_coupled(
     matrices: &mut [DMatrix<f64>],
     psi: &[f64],
     n: usize,
-    mu: f64,
+    mu: &[f64],
     set: &[usize],
     b: &mut DVector<f64>,
 ) -> bool {
@@ -59,14 +61,25 @@ pub(super) fn solve_coupled(
         *slot = DMatrix::zeros(m, m);
     }
     let mut a = std::mem::replace(slot, DMatrix::zeros(0, 0));
+    let common = mu[set[0]];
+    let uniform = set.iter().all(|&k| mu[k] == common);
     for (r, &j) in set.iter().enumerate() {
         let pj = &psi[j * n..(j + 1) * n];
         for (c, &k) in set.iter().enumerate().take(r + 1) {
             let pk = &psi[k * n..(k + 1) * n];
             let g: f64 = pj.iter().zip(pk).map(|(a, b)| a * b).sum();
-            let value = mu * g + if r == c { 1.0 } else { 0.0 };
+            let value = if uniform {
+                common * g + if r == c { 1.0 } else { 0.0 }
+            } else {
+                g + if r == c { 1.0 / mu[j] } else { 0.0 }
+            };
             a[(r, c)] = value;
             a[(c, r)] = value;
+        }
+    }
+    if !uniform {
+        for (r, &j) in set.iter().enumerate() {
+            b[r] /= mu[j];
         }
     }
     match Cholesky::new(a) {
@@ -92,10 +105,14 @@ pub(super) struct Dynamics<'m> {
     pub(super) sums: Vec<PointSums>,
     pub(super) values: Vec<PointValues>,
     pub(super) values_t: f64,
+    /// Each wheel's μ = m/(ρAL), its contact mass over the beam's modal mass.
+    mu: Vec<f64>,
     /// Scratch of the coupled solve: the wheels in it, the right-hand sides, one matrix a size.
     set: Vec<usize>,
     rhs: DVector<f64>,
     matrices: Vec<DMatrix<f64>>,
+    /// Scratch of one vehicle's right-hand side: how each of its wheels moves.
+    motions: Vec<ContactMotion>,
 }
 
 impl<'m> Dynamics<'m> {
@@ -114,9 +131,16 @@ impl<'m> Dynamics<'m> {
             sums: vec![PointSums::default(); k],
             values: vec![PointValues::default(); k],
             values_t: f64::NAN,
+            mu: model
+                .train
+                .contacts()
+                .iter()
+                .map(|c| c.mass / model.beam_mass)
+                .collect(),
             set: Vec::with_capacity(k),
             rhs: DVector::zeros(k),
             matrices: vec![DMatrix::zeros(0, 0); k],
+            motions: Vec::with_capacity(k),
         }
     }
 
@@ -143,7 +167,7 @@ impl<'m> Dynamics<'m> {
     pub(super) fn rigidly_held(&self, k: usize) -> bool {
         self.phases[k] == Phase::Contact
             && self.model.hertz.is_none()
-            && self.model.constant_force.is_none()
+            && self.model.train.contact(k).prescribed_force.is_none()
             && !self.rests_off_beam(k)
     }
 
@@ -154,7 +178,8 @@ impl<'m> Dynamics<'m> {
     /// rides its slab's surface by its contact law.
     pub(super) fn rests_off_beam(&self, k: usize) -> bool {
         let m = self.model;
-        self.places[k] != Place::OnBeam && (m.constant_force.is_some() || m.profile.is_level())
+        self.places[k] != Place::OnBeam
+            && (m.train.contact(k).prescribed_force.is_some() || m.profile.is_level())
     }
 
     /// Every wheel's sums and values at (t, y), into `sums` and `values`.
@@ -187,8 +212,9 @@ impl<'m> Dynamics<'m> {
                 m.slab_sums(t, m.wheel_travel(k, t))
             };
             self.sums[k] = s;
-            let free = (y[l.u(k)] - s.w, y[l.ud(k)] - s.w_dot);
-            self.values[k] = if let Some(force) = m.constant_force {
+            let contact = m.train.contact(k);
+            let free = (y[contact.slot] - s.w, y[contact.slot + 1] - s.w_dot);
+            self.values[k] = if let Some(force) = contact.prescribed_force {
                 PointValues {
                     w: s.w,
                     force,
@@ -235,13 +261,12 @@ impl<'m> Dynamics<'m> {
     /// (I + μG) f = b with G_jk = Ψ_j·Ψ_k, since each wheel's force moves the beam under every other.
     fn rigid_forces(&mut self, y: &DVector<f64>) {
         let m = self.model;
-        let mu = m.unsprung_mass / m.beam_mass;
         match self.set.len() {
             0 => {}
             1 => {
                 let k = self.set[0];
                 let s = &self.sums[k];
-                self.values[k].force = m.rigid_numerator(y, k, s) / (1.0 + mu * s.psi_sq);
+                self.values[k].force = m.rigid_numerator(y, k, s) / (1.0 + self.mu[k] * s.psi_sq);
             }
             count => {
                 for (r, &k) in self.set.iter().enumerate() {
@@ -251,7 +276,7 @@ impl<'m> Dynamics<'m> {
                     &mut self.matrices,
                     &self.psi,
                     m.modes.count(),
-                    mu,
+                    &self.mu,
                     &self.set,
                     &mut self.rhs,
                 );
@@ -304,9 +329,8 @@ impl<'m> Dynamics<'m> {
     /// shapes; one wheel by the closed form. Returns false if the factorisation failed.
     pub(super) fn solve_for(&mut self, wheels: &[usize], values: &mut [f64]) -> bool {
         let m = self.model;
-        let mu = m.unsprung_mass / m.beam_mass;
         if let [k] = wheels {
-            values[0] /= 1.0 + mu * self.sums[*k].psi_sq;
+            values[0] /= 1.0 + self.mu[*k] * self.sums[*k].psi_sq;
             return true;
         }
         self.set.clear();
@@ -318,7 +342,7 @@ impl<'m> Dynamics<'m> {
             &mut self.matrices,
             &self.psi,
             m.modes.count(),
-            mu,
+            &self.mu,
             &self.set,
             &mut self.rhs,
         );
@@ -355,40 +379,43 @@ impl OdeSystem for Dynamics<'_> {
                 *a -= psi * load;
             }
         }
-        for k in 0..l.wheels {
-            // A rigid contact ties u to the surface under the wheel (beam or slab); a wheel resting off the beam is held
-            // at its level; in flight or with a Hertz contact the unsprung mass is free.
-            let free_mass =
-                !self.rests_off_beam(k) && (self.phases[k] == Phase::Flight || m.hertz.is_some());
-            let (u, u_dot) = if self.rigidly_held(k) {
-                (self.sums[k].w, self.sums[k].w_dot)
-            } else if free_mass {
-                (y[l.u(k)], y[l.ud(k)])
-            } else {
-                (y[l.u(k)], 0.0)
-            };
-            let suspension = m.suspension_force(y, k, u, u_dot);
-            // m_s z̈ = −k(z − u) − c(ż − u̇) − m_s g (Eq. 2).
-            dydt[l.z(k)] = y[l.zd(k)];
-            dydt[l.zd(k)] = if m.has_sprung_mass() {
-                -suspension / m.sprung_mass - GRAVITY
-            } else {
-                0.0
-            };
-            if free_mass {
-                // m_u ü = f + k(z − u) + c(ż − u̇) − m_u g: in flight f = 0 (Eq. 10), with a Hertz contact
-                // f = k_H δⁿ(1 + αδ̇).
-                let contact = if m.hertz.is_some() {
-                    self.values[k].force
+        // Each vehicle moves by its own equations ([`crate::vehicle::Vehicle::rates`]), told how each of its wheels
+        // moves: a rigid contact ties the wheel's mass to the surface under it (beam or slab); a wheel resting off
+        // the beam is held at its level; in flight or with a Hertz contact the mass is free.
+        let train = &m.train;
+        for v in 0..train.vehicles() {
+            self.motions.clear();
+            for k in train.contacts_of(v) {
+                let slot = train.contact(k).slot;
+                let free_mass = !self.rests_off_beam(k)
+                    && (self.phases[k] == Phase::Flight || m.hertz.is_some());
+                self.motions.push(if self.rigidly_held(k) {
+                    ContactMotion::Held {
+                        u: self.sums[k].w,
+                        u_dot: self.sums[k].w_dot,
+                    }
+                } else if free_mass {
+                    // In flight f = 0 (Eq. 10), with a Hertz contact f = k_H δⁿ(1 + αδ̇).
+                    ContactMotion::Free {
+                        force: if m.hertz.is_some() {
+                            self.values[k].force
+                        } else {
+                            0.0
+                        },
+                    }
                 } else {
-                    0.0
-                };
-                dydt[l.u(k)] = y[l.ud(k)];
-                dydt[l.ud(k)] = (contact + suspension) / m.unsprung_mass - GRAVITY;
-            } else {
-                dydt[l.u(k)] = 0.0;
-                dydt[l.ud(k)] = 0.0;
+                    ContactMotion::Held {
+                        u: y[slot],
+                        u_dot: 0.0,
+                    }
+                });
             }
+            let slots = train.slots(v);
+            train.vehicle(v).rates(
+                &y.as_slice()[slots.clone()],
+                &self.motions,
+                &mut dydt.as_mut_slice()[slots],
+            );
         }
     }
 }
@@ -396,7 +423,7 @@ impl OdeSystem for Dynamics<'_> {
 mod tests {
     use super::*;
     use crate::integrate::{Dopri5, Tolerances};
-    use crate::scenario::{ContactLaw, LoadModel, Scenario};
+    use crate::scenario::{ContactLaw, GRAVITY, LoadModel, Scenario};
 
     fn undamped_paper_case() -> Scenario {
         let mut s = Scenario::default();
@@ -690,10 +717,10 @@ mod tests {
                 .sum();
             let s = dynamics.sums[k];
             let suspension = m.suspension_force(&y, k, s.w, s.w_dot);
-            let mass = (force + suspension) / m.unsprung_mass - GRAVITY;
+            let mass = (force + suspension) / m.train.contact(k).mass - GRAVITY;
             worst = worst.max((mass - beam).abs());
             // Wheel k's force as if it were alone on the beam.
-            let mu = m.unsprung_mass / m.beam_mass;
+            let mu = m.train.contact(k).mass / m.beam_mass;
             let alone = m.rigid_numerator(&y, k, &s) / (1.0 + mu * s.psi_sq);
             alone_worst = alone_worst.max((alone - force).abs());
         }
@@ -716,7 +743,7 @@ mod tests {
         dynamics.places = vec![Place::OnBeam; 3];
         dynamics.evaluate(t, &y);
         let n = m.modes.count();
-        let mu = m.unsprung_mass / m.beam_mass;
+        let mu = m.train.contact(0).mass / m.beam_mass;
         let mut matrices = vec![DMatrix::zeros(0, 0); 3];
         for k in 0..3 {
             let s = dynamics.sums[k];
@@ -727,7 +754,7 @@ mod tests {
                 &mut matrices,
                 &dynamics.psi,
                 n,
-                mu,
+                &[mu; 3],
                 &[k],
                 &mut rhs
             ));
@@ -739,6 +766,44 @@ mod tests {
         }
         // The factor is kept for the next solve of that size.
         assert_eq!(matrices[0].nrows(), 1);
+    }
+
+    /// Wheels of different contact masses (a train of unlike vehicles): the solve of (I + DG) x = b, D the diagonal of
+    /// their μ, against the residual of that unsymmetric system itself, formed directly; and with one μ for all, the
+    /// two forms agree.
+    #[test]
+    fn the_coupled_solve_takes_each_wheels_own_mass() {
+        let (m, t, y) = three_wheels_on_the_beam(ContactLaw::Plastic);
+        let mut dynamics = Dynamics::new(&m);
+        dynamics.places = vec![Place::OnBeam; 3];
+        dynamics.evaluate(t, &y);
+        let n = m.modes.count();
+        let psi = &dynamics.psi;
+        let g =
+            |j: usize, k: usize| -> f64 { (0..n).map(|i| psi[j * n + i] * psi[k * n + i]).sum() };
+        let b = [3.0, -1.0, 2.5];
+        let mut matrices = vec![DMatrix::zeros(0, 0); 3];
+        for mu in [[0.2, 0.9, 0.05], [0.4; 3]] {
+            let mut x = DVector::from_vec(b.to_vec());
+            assert!(solve_coupled(
+                &mut matrices,
+                psi,
+                n,
+                &mu,
+                &[0, 1, 2],
+                &mut x
+            ));
+            for r in 0..3 {
+                let row: f64 = (0..3)
+                    .map(|c| (if r == c { 1.0 } else { 0.0 } + mu[r] * g(r, c)) * x[c])
+                    .sum();
+                assert!(
+                    (row - b[r]).abs() < 1e-12,
+                    "μ {mu:?}, row {r}: {row} vs {}",
+                    b[r]
+                );
+            }
+        }
     }
 
     /// A wheel off the beam does not load it, and a wheel waiting on the approach stays in static equilibrium.
@@ -764,6 +829,6 @@ mod tests {
         for slot in [l.z(1), l.zd(1), l.u(1), l.ud(1)] {
             assert!(a[slot].abs() < 1e-12, "slot {slot}: {}", a[slot]);
         }
-        assert!((m.ground_force(&y, 1) / m.weight() - 1.0).abs() < 1e-12);
+        assert!((m.ground_force(&y, 1) / m.static_load(1) - 1.0).abs() < 1e-12);
     }
 }

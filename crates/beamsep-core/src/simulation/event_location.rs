@@ -40,7 +40,7 @@ impl Simulation<'_, '_> {
         let near = (0..wheels).any(|k| {
             may_have_event(&self.dynamics, k)
                 && (self.dynamics.phases[k] == Phase::Flight
-                    || self.start[k].force.min(self.end[k].force) < 0.5 * self.model.weight())
+                    || self.start[k].force.min(self.end[k].force) < 0.5 * self.model.static_load(k))
         });
         let interior_samples = if near {
             EVENT_SAMPLES_NEAR

@@ -78,7 +78,12 @@ impl<'m, 'o> Simulation<'m, 'o> {
         let closed_form_flight = policy::closed_form_flight(scenario, model);
         let mut warnings = Vec::new();
         let deck = Deck::new(model, scenario, &mut warnings);
-        if model.constant_force.is_some() && scenario.contact.law != ContactLaw::Bilateral {
+        let prescribed = model
+            .train
+            .contacts()
+            .iter()
+            .any(|c| c.prescribed_force.is_some());
+        if prescribed && scenario.contact.law != ContactLaw::Bilateral {
             warnings.push(format!(
                 "a moving force never separates: contact.law = {} is not used",
                 scenario.contact.law
@@ -128,15 +133,16 @@ impl<'m, 'o> Simulation<'m, 'o> {
             open: vec![None; wheels],
             phase_events: 0,
             impulses: ImpulseScratch::new(wheels),
-            closed_form: closed_form_flight.then(|| ClosedForm {
-                finder: LandingFinder::new(
-                    model,
-                    scenario.solver.atol,
-                    scenario.solver.event_tolerance,
-                ),
-                handed_over: false,
-                piece: policy::dop853_max_step(t_end, policy::highest_omega(model)),
-            }),
+            closed_form: closed_form_flight
+                .then(|| {
+                    LandingFinder::new(model, scenario.solver.atol, scenario.solver.event_tolerance)
+                })
+                .flatten()
+                .map(|finder| ClosedForm {
+                    finder,
+                    handed_over: false,
+                    piece: policy::dop853_max_step(t_end, policy::highest_omega(model)),
+                }),
         }
     }
 
@@ -401,9 +407,9 @@ impl<'m, 'o> Simulation<'m, 'o> {
             }
         }
         let wheels = self.layout.wheels;
-        let weight = self.model.static_load();
         let per_wheel: Vec<WheelSummary> = (0..wheels)
             .map(|k| {
+                let weight = self.model.static_load(k);
                 let (max, min) = self.extremes.contact_force_range(k);
                 let flights = self.run.separations.iter().filter(|s| s.wheel == k);
                 let impulses = self

@@ -3,19 +3,21 @@
 //! state at any time follows exactly from the state at the separation, and the landing is found on the exact gap
 //! with a certified step instead of by integrating.
 //!
-//! - [`FreeOscillator`]: one free damped oscillator, exact in every regime (ζ = 0, under-, critically, over-damped);
-//! - [`FreeMotion`]: the whole state's free motion, the modal part and the wheel block(s) of the state layout;
+//! - [`FreeMotion`]: the whole state's free motion, the modal part by [`FreeOscillator`] (exact in every regime) and
+//!   each vehicle's slots by its own closed form ([`crate::vehicle::Vehicle::free_flight`]);
 //! - [`LandingFinder`]: the first instant the gap reaches −tolerance, with the guarantee stated on
 //!   [`LandingFinder::first_landing`];
 //! - [`FlightStep`]: a piece of the flight as a [`DenseOutput`] whose interpolation is exact, so that the event loop
 //!   samples the series and the extremes of a flight as it does an integrator's step.
 
+use std::ops::Range;
+
 use nalgebra::DVector;
 
 use super::model::Model;
 use crate::beam::ModalBasis;
-use crate::integrate::DenseOutput;
-use crate::scenario::GRAVITY;
+use crate::integrate::{DenseOutput, FreeOscillator};
+use crate::vehicle::FreeFlight;
 
 /// The weight (s) of the gap's rate in the landing's event function (the event loop's `locate_event`, and the closed
 /// form's landing finder here). Any positive weight keeps the root. With 1 s the function equals gap + tolerance
@@ -23,9 +25,6 @@ use crate::scenario::GRAVITY;
 /// atol) is any speed above about 1e-7 m/s, so ordinary landings are located exactly as by the gap alone; and a weight
 /// of at least 1 never rounds a positive rate to zero.
 pub(super) const RATE_WEIGHT: f64 = 1.0;
-
-/// Slots of one wheel block (z, ż, u, u̇) after the modal part of the state.
-const WHEEL_BLOCK: usize = 4;
 
 /// The most gap evaluations one landing search spends before it hands the flight back to the integrator. An ordinary
 /// landing takes ten to a few hundred; only a gap that hugs −tolerance for long (many short proven steps) needs more.
@@ -43,226 +42,55 @@ pub(super) enum FlightEnd {
     Undecided(f64),
 }
 
-/// One free damped oscillator q̈ + 2σq̇ + ω²q = 0 (σ = ζω ≥ 0), propagated exactly.
-///
-/// With p = e^(σt) q the equation is p̈ = (σ² − ω²) p, so q = e^(−σt)[q₀C + (q̇₀ + σq₀)S] and
-/// q̇ = e^(−σt)[q̇₀C − (ω²q₀ + σq̇₀)S], where C = cos ω_d t, S = sin(ω_d t)/ω_d (under-damped, ω_d² = ω² − σ²),
-/// C = 1, S = t (critical), C = cosh κt, S = sinh(κt)/κ (over-damped, κ² = σ² − ω²).
-#[derive(Clone, Copy, Debug)]
-pub(super) struct FreeOscillator {
-    omega_sq: f64,
-    sigma: f64,
-    regime: Regime,
-}
-
-#[derive(Clone, Copy, Debug)]
-enum Regime {
-    Under {
-        omega_d: f64,
-    },
-    Critical,
-    /// `slow` = σ − κ = ω²/(σ + κ), formed without cancellation.
-    Over {
-        kappa: f64,
-        slow: f64,
-    },
-}
-
-impl FreeOscillator {
-    /// From ω² (1/s²) and 2σ = 2ζω (1/s).
-    pub(super) fn new(omega_sq: f64, two_sigma: f64) -> Self {
-        let sigma = 0.5 * two_sigma;
-        let detuning = omega_sq - sigma * sigma;
-        let regime = if detuning > 0.0 {
-            Regime::Under {
-                omega_d: detuning.sqrt(),
-            }
-        } else if detuning == 0.0 {
-            Regime::Critical
-        } else {
-            let kappa = (-detuning).sqrt();
-            Regime::Over {
-                kappa,
-                slow: omega_sq / (sigma + kappa),
-            }
-        };
-        FreeOscillator {
-            omega_sq,
-            sigma,
-            regime,
-        }
-    }
-
-    /// (e^(−σt)C, e^(−σt)S) at t ≥ 0; the over-damped pair as two decaying exponentials once κt ≥ 1, where cosh and
-    /// sinh alone would overflow long before their product with e^(−σt) does.
-    fn decayed_basis(&self, t: f64) -> (f64, f64) {
-        match self.regime {
-            Regime::Under { omega_d } => {
-                // The paper's beam is undamped: no exponential to evaluate then.
-                let decay = if self.sigma == 0.0 {
-                    1.0
-                } else {
-                    (-self.sigma * t).exp()
-                };
-                let (sin, cos) = (omega_d * t).sin_cos();
-                (decay * cos, decay * sin / omega_d)
-            }
-            Regime::Critical => {
-                let decay = (-self.sigma * t).exp();
-                (decay, decay * t)
-            }
-            Regime::Over { kappa, slow } => {
-                if kappa * t < 1.0 {
-                    let decay = (-self.sigma * t).exp();
-                    (
-                        decay * (kappa * t).cosh(),
-                        decay * (kappa * t).sinh() / kappa,
-                    )
-                } else {
-                    let (a, b) = ((-slow * t).exp(), (-(self.sigma + kappa) * t).exp());
-                    (0.5 * (a + b), 0.5 * (a - b) / kappa)
-                }
-            }
-        }
-    }
-
-    /// (q, q̇) a time t ≥ 0 after (q₀, q̇₀).
-    pub(super) fn propagate(&self, q0: f64, v0: f64, t: f64) -> (f64, f64) {
-        let (c, s) = self.decayed_basis(t);
-        (
-            q0 * c + (v0 + self.sigma * q0) * s,
-            v0 * c - (self.omega_sq * q0 + self.sigma * v0) * s,
-        )
-    }
-
-    /// √(q̇² + ω²q²) = √(2E) for unit mass. E never grows (dE/dt = −2σq̇² ≤ 0), so at every later time
-    /// |q| ≤ R/ω, |q̇| ≤ R and |q̈| = |ω²q + 2σq̇| ≤ R(ω + 2σ).
-    fn energy_radius(&self, q: f64, v: f64) -> f64 {
-        (v * v + self.omega_sq * q * q).sqrt()
-    }
-
-    /// The bound of |q̈| at every later time from the energy radius R: R(ω + 2σ).
-    fn acceleration_bound(&self, radius: f64) -> f64 {
-        radius * (self.omega_sq.sqrt() + 2.0 * self.sigma)
-    }
-}
-
-/// The free motion of the whole state in flight: every mode, and the oscillator's two masses under gravity.
-///
-/// The two masses' centre of mass falls freely, Z̈ = −g, and their relative coordinate r = z − u is a free damped
-/// oscillator, μr̈ = −kr − cṙ with μ = m_s m_u/(m_s + m_u) (gravity cancels from it); then z = Z + (m_u/M) r and
-/// u = Z − (m_s/M) r. A moving mass (m_s = 0) falls freely and its z slot keeps its rate, as its right-hand side says.
-/// A moving force or a massless unsprung mass never flies.
-#[derive(Clone, Debug)]
+/// The free motion of the whole state in flight: every mode, and each vehicle with all its wheels off the beam.
+#[derive(Debug)]
 pub(super) struct FreeMotion {
     modes: Vec<FreeOscillator>,
-    /// None for a moving mass.
-    relative: Option<FreeOscillator>,
-    sprung_mass: f64,
-    unsprung_mass: f64,
+    /// Each vehicle's flight in closed form, and its slots of the state.
+    vehicles: Vec<(Box<dyn FreeFlight>, Range<usize>)>,
 }
 
 impl FreeMotion {
-    pub(super) fn new(model: &Model) -> Self {
+    /// None if a vehicle's flight has no closed form.
+    pub(super) fn new(model: &Model) -> Option<Self> {
         let modes = model
             .omega_sq
             .iter()
             .zip(&model.two_zeta_omega)
             .map(|(&omega_sq, &two_zeta_omega)| FreeOscillator::new(omega_sq, two_zeta_omega))
             .collect();
-        let (m_s, m_u) = (model.sprung_mass, model.unsprung_mass);
-        let relative = model.has_sprung_mass().then(|| {
-            let reduced = m_s * m_u / (m_s + m_u);
-            FreeOscillator::new(model.stiffness / reduced, model.damping / reduced)
-        });
-        FreeMotion {
-            modes,
-            relative,
-            sprung_mass: m_s,
-            unsprung_mass: m_u,
-        }
+        let train = &model.train;
+        let vehicles = (0..train.vehicles())
+            .map(|v| Some((train.vehicle(v).free_flight()?, train.slots(v))))
+            .collect::<Option<_>>()?;
+        Some(FreeMotion { modes, vehicles })
     }
 
     fn mode_count(&self) -> usize {
         self.modes.len()
     }
 
-    /// The state a time dt ≥ 0 after `y0`, exactly, into `out` (both of the state dimension: the modal part
-    /// [q, q̇] and one wheel block (z, ż, u, u̇) after it per wheel).
+    /// The state a time dt ≥ 0 after `y0`, exactly, into `out` (both of the state dimension).
     pub(super) fn propagate(&self, y0: &DVector<f64>, dt: f64, out: &mut DVector<f64>) {
         let n = self.mode_count();
         let (from, to) = (y0.as_slice(), out.as_mut_slice());
         for (i, mode) in self.modes.iter().enumerate() {
             (to[i], to[n + i]) = mode.propagate(from[i], from[n + i], dt);
         }
-        for (wheel, block) in from[2 * n..]
-            .chunks_exact(WHEEL_BLOCK)
-            .zip(to[2 * n..].chunks_exact_mut(WHEEL_BLOCK))
-        {
-            block.copy_from_slice(&self.propagate_wheel(wheel, dt));
-        }
-    }
-
-    /// One wheel block (z, ż, u, u̇) a time t after `from`.
-    fn propagate_wheel(&self, from: &[f64], t: f64) -> [f64; WHEEL_BLOCK] {
-        let [z, zd, u, ud] = [from[0], from[1], from[2], from[3]];
-        let fall = |x: f64, v: f64| (x + v * t - 0.5 * GRAVITY * t * t, v - GRAVITY * t);
-        match self.relative {
-            None => {
-                let (u, ud) = fall(u, ud);
-                [z + zd * t, zd, u, ud]
-            }
-            Some(relative) => {
-                let (m_s, m_u) = (self.sprung_mass, self.unsprung_mass);
-                let total = m_s + m_u;
-                let (centre, centre_rate) =
-                    fall((m_s * z + m_u * u) / total, (m_s * zd + m_u * ud) / total);
-                let (r, rd) = relative.propagate(z - u, zd - ud, t);
-                [
-                    centre + m_u / total * r,
-                    centre_rate + m_u / total * rd,
-                    centre - m_s / total * r,
-                    centre_rate - m_s / total * rd,
-                ]
-            }
-        }
-    }
-
-    /// Two ways of bounding the unsprung mass's motion from the wheel block now, for every later time, each as
-    /// (u₀, u̇₀, c, a): u(t + s) ≥ u₀ + u̇₀s − ½cs² − a. Followed whole, u itself with c = g + (m_s/M)|r̈|max, a = 0;
-    /// or the centre of mass Z with c = g and a = (m_s/M)|r|max, since u = Z − (m_s/M)r: the better one while the
-    /// relative vibration is fast (a light unsprung mass under a heavy body). |r| and |r̈| are bounded by the
-    /// relative oscillator's energy ([`FreeOscillator::energy_radius`]). A moving mass has only the first, with c = g.
-    fn unsprung_bounds(&self, block: &[f64]) -> [[f64; 4]; 2] {
-        let [z, zd, u, ud] = [block[0], block[1], block[2], block[3]];
-        match self.relative {
-            None => [[u, ud, GRAVITY, 0.0]; 2],
-            Some(relative) => {
-                let total = self.sprung_mass + self.unsprung_mass;
-                let share = self.sprung_mass / total;
-                let radius = relative.energy_radius(z - u, zd - ud);
-                let centre = (self.sprung_mass * z + self.unsprung_mass * u) / total;
-                let centre_rate = (self.sprung_mass * zd + self.unsprung_mass * ud) / total;
-                let amplitude = share * radius / relative.omega_sq.sqrt();
-                [
-                    [
-                        u,
-                        ud,
-                        GRAVITY + share * relative.acceleration_bound(radius),
-                        0.0,
-                    ],
-                    [centre, centre_rate, GRAVITY, amplitude],
-                ]
-            }
+        for (flight, slots) in &self.vehicles {
+            flight.propagate(&from[slots.clone()], dt, &mut to[slots.clone()]);
         }
     }
 }
 
 /// Finds the landing of a flight on the exact gap g(t) = u(t) − w(x(t), t), with a step that provably cannot pass
-/// over g = −tolerance (one wheel: the state's first wheel block).
+/// over g = −tolerance (one wheel, the train's first).
 pub(super) struct LandingFinder<'m> {
     model: &'m Model,
     pub(super) motion: FreeMotion,
+    /// The wheel's slots: its mass's displacement (its velocity next), and its vehicle's.
+    u_slot: usize,
+    vehicle_slots: Range<usize>,
     /// Bₙ and βₙ (1/m) of [`ModalBasis::shape_bounds`], ωₙ (rad/s).
     shape_bounds: Vec<f64>,
     beta: Vec<f64>,
@@ -282,24 +110,27 @@ pub(super) struct LandingFinder<'m> {
 impl<'m> LandingFinder<'m> {
     /// `gap_tolerance` (m) is the depth below zero that is a landing (the event loop's `solver.atol`),
     /// `time_tolerance` (s) the width to which the landing is bracketed (`solver.event_tolerance`).
-    pub(super) fn new(model: &'m Model, gap_tolerance: f64, time_tolerance: f64) -> Self {
+    /// None if the vehicle's flight has no closed form.
+    pub(super) fn new(model: &'m Model, gap_tolerance: f64, time_tolerance: f64) -> Option<Self> {
         let n = model.modes.count();
         let bounds = model.modes.shape_bounds();
-        LandingFinder {
+        Some(LandingFinder {
             model,
-            motion: FreeMotion::new(model),
+            motion: FreeMotion::new(model)?,
+            u_slot: model.train.u(0),
+            vehicle_slots: model.train.slots(model.train.contact(0).vehicle),
             shape_bounds: bounds.iter().map(|b| b.amplitude).collect(),
             beta: bounds.iter().map(|b| b.wavenumber).collect(),
             omega: model.omega_sq.iter().map(|w2| w2.sqrt()).collect(),
             psi: vec![0.0; n],
             dpsi: vec![0.0; n],
             ddpsi: vec![0.0; n],
-            state: DVector::zeros(2 * n + WHEEL_BLOCK),
+            state: DVector::zeros(model.layout().dimension()),
             gap_tolerance,
             time_tolerance,
             evaluations: 0,
             max_evaluations: MAX_EVALUATIONS,
-        }
+        })
     }
 
     fn mode_count(&self) -> usize {
@@ -332,7 +163,7 @@ impl<'m> LandingFinder<'m> {
             w += self.psi[i] * y[i];
             w_dot += self.psi[i] * y[n + i] + xd * self.dpsi[i] * y[i];
         }
-        (y[2 * n + 2] - w, y[2 * n + 3] - w_dot)
+        (y[self.u_slot] - w, y[self.u_slot + 1] - w_dot)
     }
 
     /// The longest s such that g + tolerance > 0 on [t, t + s) is proven, from the state and shapes at t (as left by
@@ -345,9 +176,9 @@ impl<'m> LandingFinder<'m> {
     /// - C_K = −(least ü) + Σ_{n<K} Mₙ bounds −f̈_K, with Mₙ = Bₙ Rₙ [ωₙ + 2σₙ + 2Vβₙ + (V²βₙ² + |ẍ|βₙ)/ωₙ]
     ///   bounding |d²(ψₙ(x)qₙ)/dt²| = |ψₙq̈ₙ + 2ẋψₙ′q̇ₙ + ẋ²ψₙ″qₙ + ẍψₙ′qₙ| for |ẋ| ≤ V on [t, t_max].
     ///
-    /// The unsprung mass enters either whole or by its centre of mass and vibration amplitude
-    /// ([`FreeMotion::unsprung_bounds`]). Each choice gives a parabola whose first root past t is landing-free; the
-    /// largest over K = 0..N and both choices is taken. The high
+    /// The wheel's mass enters by the vehicle's bounds on its motion ([`FreeFlight::contact_bounds`]: for the
+    /// two-mass oscillator either whole or by its centre of mass and vibration amplitude). Each choice gives a
+    /// parabola whose first root past t is landing-free; the largest over K = 0..N and both choices is taken. The high
     /// modes, whose curvature bound grows like ωₙ, then cost only their small amplitude while the gap is wide, and
     /// the full Taylor bound (K = N) takes over as the gap closes, where its step tends to gap/rate (the step of
     /// Newton's method from the safe side: the remaining distance to a transversal landing shrinks quadratically).
@@ -355,8 +186,7 @@ impl<'m> LandingFinder<'m> {
         let model = self.model;
         let n = self.mode_count();
         let y = self.state.as_slice();
-        let wheel = &y[2 * n..2 * n + WHEEL_BLOCK];
-        let u = wheel[2];
+        let u = y[self.u_slot];
         let xd = model.velocity(t);
         let v_max = xd.abs().max(model.velocity(t_max).abs());
         let xdd = model.acceleration.abs();
@@ -379,15 +209,21 @@ impl<'m> LandingFinder<'m> {
         let (mut w, mut w_dot, mut curvature) = (0.0, 0.0, 0.0);
         let mut taylor_amplitude = 0.0;
         let mut best = 0.0_f64;
-        let unsprung = self.motion.unsprung_bounds(wheel);
+        let contact = self.model.train.contact(0);
+        let flight = &self.motion.vehicles[contact.vehicle].0;
+        let unsprung = flight.contact_bounds(&y[self.vehicle_slots.clone()], contact.index);
         for k in 0..=n {
-            for [u0, u0_dot, u_curvature, u_amplitude] in unsprung {
-                let a = u0 - w + self.gap_tolerance
+            for bound in unsprung {
+                let a = bound.position - w + self.gap_tolerance
                     - (total_amplitude - taylor_amplitude)
-                    - u_amplitude
+                    - bound.amplitude
                     - rounding;
                 if a > 0.0 {
-                    best = best.max(first_root(a, u0_dot - w_dot, curvature + u_curvature));
+                    best = best.max(first_root(
+                        a,
+                        bound.rate - w_dot,
+                        curvature + bound.curvature,
+                    ));
                 }
             }
             if k == n {
@@ -395,7 +231,7 @@ impl<'m> LandingFinder<'m> {
             }
             let r = radius(k);
             let (beta, omega) = (self.beta[k], self.omega[k]);
-            let sigma = self.motion.modes[k].sigma;
+            let sigma = self.motion.modes[k].sigma();
             w += self.psi[k] * y[k];
             w_dot += self.psi[k] * y[n + k] + xd * self.dpsi[k] * y[k];
             curvature += self.shape_bounds[k]
@@ -558,27 +394,14 @@ impl DenseOutput for FlightStep<'_> {
 mod tests {
     use super::*;
     use crate::integrate::{Crossing, Dopri5, OdeSystem, Tolerances, find_crossing};
+    use crate::scenario::GRAVITY;
     use crate::scenario::{LoadModel, Scenario};
     use crate::simulation::dynamics::{Dynamics, Phase};
-    use crate::simulation::model::Layout;
 
     const TIGHT: Tolerances = Tolerances {
         rtol: 1e-12,
         atol: 1e-16,
     };
-
-    /// q̈ + 2σq̇ + ω²q = 0 integrated, the independent answer for [`FreeOscillator`].
-    struct Damped {
-        omega_sq: f64,
-        two_sigma: f64,
-    }
-
-    impl OdeSystem for Damped {
-        fn rhs(&mut self, _t: f64, y: &DVector<f64>, dydt: &mut DVector<f64>) {
-            dydt[0] = y[1];
-            dydt[1] = -self.omega_sq * y[0] - self.two_sigma * y[1];
-        }
-    }
 
     fn integrate<S: OdeSystem>(
         system: &mut S,
@@ -594,46 +417,6 @@ mod tests {
         solver.y().clone()
     }
 
-    /// Every regime of the free damped oscillator against DOPRI5 at rtol 1e-12 over many periods (or decay times):
-    /// undamped, light, near-critical from both sides, critical exactly (ω² = σ² = 4), over-damped, far over-damped
-    /// (where cosh κt alone would overflow: κt reaches 3000).
-    #[test]
-    fn free_oscillator_matches_integration_in_every_regime() {
-        for (omega_sq, two_sigma, t) in [
-            (4.0, 0.0, 60.0),
-            (4.0, 0.4, 20.0),
-            (4.0, 4.0 - 1e-9, 10.0),
-            (4.0, 4.0, 10.0),
-            (4.0, 4.0 + 1e-9, 10.0),
-            (4.0, 12.0, 10.0),
-            (1e-4, 600.0, 10.0),
-        ] {
-            let oscillator = FreeOscillator::new(omega_sq, two_sigma);
-            let (q0, v0): (f64, f64) = (0.3, -1.7);
-            let y0 = DVector::from_vec(vec![q0, v0]);
-            let mut system = Damped {
-                omega_sq,
-                two_sigma,
-            };
-            let scale = q0.abs().max(v0.abs() / omega_sq.sqrt());
-            for fraction in [0.1, 0.37, 1.0] {
-                let expected = integrate(&mut system, 0.0, &y0, fraction * t);
-                let (q, v) = oscillator.propagate(q0, v0, fraction * t);
-                assert!(
-                    (q - expected[0]).abs() <= 1e-9 * scale,
-                    "ω² {omega_sq}, 2σ {two_sigma}, t {}: q {q} vs {}",
-                    fraction * t,
-                    expected[0]
-                );
-                assert!(
-                    (v - expected[1]).abs() <= 1e-9 * scale * omega_sq.sqrt().max(two_sigma),
-                    "ω² {omega_sq}, 2σ {two_sigma}: q̇ {v} vs {}",
-                    expected[1]
-                );
-            }
-        }
-    }
-
     fn scenario(model: LoadModel, damped: bool) -> Scenario {
         let mut s = Scenario::default();
         s.oscillator.model = model;
@@ -642,12 +425,10 @@ mod tests {
         s
     }
 
-    /// A flight state: the beam vibrating in all its modes, the unsprung mass above it and the sprung mass moving.
-    fn flight_state(model: &Model, height: f64, fall_speed: f64) -> DVector<f64> {
-        let l = Layout {
-            n: model.modes.count(),
-            wheels: 1,
-        };
+    /// A flight state: the beam vibrating in all its modes, the unsprung mass above it and the sprung mass (if
+    /// `sprung`) moving.
+    fn flight_state(model: &Model, sprung: bool, height: f64, fall_speed: f64) -> DVector<f64> {
+        let l = model.layout();
         let mut y = DVector::zeros(l.dimension());
         for i in 0..l.n {
             let n = (i + 1) as f64;
@@ -656,7 +437,7 @@ mod tests {
         }
         y[l.u(0)] = height;
         y[l.ud(0)] = -fall_speed;
-        if model.has_sprung_mass() {
+        if sprung {
             y[l.z(0)] = height - 0.03;
             y[l.z(0) + 1] = 0.1;
         }
@@ -672,18 +453,15 @@ mod tests {
             for damped in [false, true] {
                 let s = scenario(model_kind, damped);
                 let model = Model::new(&s).unwrap();
-                let motion = FreeMotion::new(&model);
+                let motion = FreeMotion::new(&model).unwrap();
                 let mut dynamics = Dynamics::new(&model);
                 dynamics.phases[0] = Phase::Flight;
-                let y0 = flight_state(&model, 0.01, 0.3);
+                let y0 = flight_state(&model, model_kind == LoadModel::TwoMass, 0.01, 0.3);
                 let (t0, t1) = (0.002, 0.042);
                 let expected = integrate(&mut dynamics, t0, &y0, t1);
                 let mut exact = DVector::zeros(y0.len());
                 motion.propagate(&y0, t1 - t0, &mut exact);
-                let l = Layout {
-                    n: model.modes.count(),
-                    wheels: 1,
-                };
+                let l = model.layout();
                 for i in 0..y0.len() {
                     // Per component scale: the modal coordinates' and velocities' initial size, 1 (m, m/s) for
                     // the masses' positions and velocities.
@@ -716,8 +494,8 @@ mod tests {
             let s = scenario(model_kind, damped);
             let model = Model::new(&s).unwrap();
             let (gap_tolerance, time_tolerance) = (s.solver.atol, s.solver.event_tolerance);
-            let mut finder = LandingFinder::new(&model, gap_tolerance, time_tolerance);
-            let y0 = flight_state(&model, height, fall);
+            let mut finder = LandingFinder::new(&model, gap_tolerance, time_tolerance).unwrap();
+            let y0 = flight_state(&model, model_kind == LoadModel::TwoMass, height, fall);
             let t0 = 0.005;
             let t_max = model.exit_time();
             let FlightEnd::Landing(landing) = finder.first_landing(t0, &y0, t_max) else {
@@ -771,12 +549,9 @@ mod tests {
         let mut s = scenario(LoadModel::MovingMass, false);
         s.oscillator.speed_kmh = 100.0;
         let model = Model::new(&s).unwrap();
-        let l = Layout {
-            n: model.modes.count(),
-            wheels: 1,
-        };
+        let l = model.layout();
         let tolerance = s.solver.atol;
-        let mut finder = LandingFinder::new(&model, tolerance, s.solver.event_tolerance);
+        let mut finder = LandingFinder::new(&model, tolerance, s.solver.event_tolerance).unwrap();
         // A flat arc (it drops 2e-5 m in 2 ms) under mode 10's crests of 1.4e-4 m: the gap's least value is a dip
         // inside the span.
         let (t0, span) = (0.05, 0.004);

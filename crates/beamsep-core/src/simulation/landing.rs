@@ -62,29 +62,31 @@ impl Simulation<'_, '_> {
     fn land_on(&mut self, t: f64, y: &mut DVector<f64>, landing: &[usize]) {
         let l = self.layout;
         let m = self.model;
+        let train = &m.train;
         if m.law == ContactLaw::VelocityMatching {
             for &k in landing {
                 let s = self.dynamics.sums[k];
-                y[l.u(k)] = s.w;
-                y[l.ud(k)] = s.w_dot;
+                y[train.u(k)] = s.w;
+                y[train.u_dot(k)] = s.w_dot;
                 self.end_flight(t, k);
                 self.push_event(EventKind::Reattachment, t, k, Some(0.0));
             }
             return;
         }
-        let impact = |inverse_point_mass: f64| Impact {
+        // Each wheel's mass against the beam's point under it, 1/M = ΣΨₙ²/(ρAL).
+        let impact = |k: usize, inverse_point_mass: f64| Impact {
             law: m.law,
             restitution: m.restitution,
             stick_speed: m.stick_speed,
-            unsprung_mass: m.unsprung_mass,
+            unsprung_mass: train.contact(k).mass,
             inverse_point_mass,
         };
         let bounces: Vec<bool> = landing
             .iter()
             .map(|&k| {
                 let s = self.dynamics.sums[k];
-                impact(s.psi_sq / m.beam_mass)
-                    .landing(y[l.ud(k)], s.w_dot)
+                impact(k, s.psi_sq / m.beam_mass)
+                    .landing(y[train.u_dot(k)], s.w_dot)
                     .bounces
             })
             .collect();
@@ -97,8 +99,8 @@ impl Simulation<'_, '_> {
         if let ([k], []) = (landing, held.as_slice()) {
             // The closed form, as one wheel always had it (q̇⁺ = q̇⁻ − p Ψᵀ/(ρAL), u̇⁺ = u̇⁻ + p/m_u, Eq. 14, 16).
             let s = self.dynamics.sums[*k];
-            let p = impact(s.psi_sq / m.beam_mass)
-                .landing(y[l.ud(*k)], s.w_dot)
+            let p = impact(*k, s.psi_sq / m.beam_mass)
+                .landing(y[train.u_dot(*k)], s.w_dot)
                 .impulse;
             self.finish_landing(t, y, landing, &bounces, &[], &[p]);
             return;
@@ -160,16 +162,17 @@ impl Simulation<'_, '_> {
         bounces: &[bool],
         held: &[usize],
     ) -> Vec<f64> {
-        let l = self.layout;
         let m = self.model;
         let scratch = &mut self.impulses;
         scratch.wheels.clear();
         scratch.values.clear();
         for (&k, &bounce) in landing.iter().zip(bounces) {
             let e = if bounce { m.restitution } else { 0.0 };
-            let relative = y[l.ud(k)] - self.dynamics.sums[k].w_dot;
+            let relative = y[m.train.u_dot(k)] - self.dynamics.sums[k].w_dot;
             scratch.wheels.push(k);
-            scratch.values.push(-m.unsprung_mass * (1.0 + e) * relative);
+            scratch
+                .values
+                .push(-m.train.contact(k).mass * (1.0 + e) * relative);
         }
         scratch.wheels.extend_from_slice(held);
         scratch.values.extend(held.iter().map(|_| 0.0));
@@ -194,17 +197,17 @@ impl Simulation<'_, '_> {
         held: &[usize],
         impulses: &[f64],
     ) {
-        let l = self.layout;
-        let m = self.model;
+        let train = &self.model.train;
         for (r, &k) in landing.iter().chain(held).enumerate() {
             self.dynamics.apply_impulse(y, k, impulses[r]);
         }
         for (r, (&k, &bounce)) in landing.iter().zip(bounces).enumerate() {
             let p = impulses[r];
-            y[l.ud(k)] += p / m.unsprung_mass;
+            let (vehicle, c, state) = train.at_mut(k, y.as_mut_slice());
+            vehicle.apply_impulse(state, c, p);
             let kind = if bounce {
                 // The mass leaves from the beam's surface with the reversed relative velocity.
-                y[l.u(k)] = self.dynamics.sums[k].w;
+                y[train.u(k)] = self.dynamics.sums[k].w;
                 EventKind::Bounce
             } else {
                 self.end_flight(t, k);
@@ -253,7 +256,8 @@ mod tests {
         y[l.u(0)] = before.w;
         y[l.ud(0)] = before.w_dot - 1.5;
         // The spring at its static compression, pressing the unsprung mass down.
-        y[l.z(0)] = before.w - model.sprung_mass * GRAVITY / model.stiffness;
+        y[l.z(0)] =
+            before.w - scenario.oscillator.sprung_mass * GRAVITY / scenario.oscillator.stiffness;
         let psi = sim.dynamics.psi(0).to_vec();
         let y_before = y.clone();
         sim.dynamics.evaluate(t, &y);
@@ -262,7 +266,7 @@ mod tests {
         let event = sim.run.events[0];
         assert_eq!(event.kind, EventKind::Reattachment);
         let p = event.impulse.unwrap();
-        let m_u = model.unsprung_mass;
+        let m_u = model.train.contact(0).mass;
         let beam_mass = model.beam_mass;
         // Momentum: m_u Δu̇ = p and ρAL Δq̇ₙ = −p ψₙ for every mode.
         assert!((m_u * (y[l.ud(0)] - y_before[l.ud(0)]) - p).abs() < 1e-12);
@@ -364,7 +368,7 @@ mod tests {
         );
         sim.dynamics.evaluate(t, &y);
         let after: Vec<f64> = (0..3).map(|k| sim.dynamics.sums[k].w_dot).collect();
-        let m_u = model.unsprung_mass;
+        let m_u = model.train.contact(0).mass;
         let mut impulses = [0.0; 3];
         for k in 0..3 {
             impulses[k] = if k == landing {
@@ -549,7 +553,7 @@ mod tests {
         }
         // The lone landing is the closed form (Eq. 18): p = (ẇ − u̇)/(1/m_u + ΣΨ²/ρAL).
         let psi_sq: f64 = psi.iter().map(|x| x * x).sum();
-        let closed = 1.5 / (1.0 / model.unsprung_mass + psi_sq / model.beam_mass);
+        let closed = 1.5 / (1.0 / model.train.contact(0).mass + psi_sq / model.beam_mass);
         assert!((p - closed).abs() < 1e-12 * closed, "{p} vs {closed}");
     }
 
@@ -576,9 +580,9 @@ mod tests {
         assert_eq!(sim.dynamics.phases[near], Phase::Contact);
         sim.dynamics.evaluate(t, &y);
         // Held, it moves with the beam, whose velocity under it the landing changed by p_near/m_u < 0.
-        let p_near = model.unsprung_mass * (sim.dynamics.sums[near].w_dot - near_before);
+        let p_near = model.train.contact(0).mass * (sim.dynamics.sums[near].w_dot - near_before);
         assert!(
-            p_near < 0.0 && p_near > -model.unsprung_mass * model.stick_speed,
+            p_near < 0.0 && p_near > -model.train.contact(0).mass * model.stick_speed,
             "{p_near}"
         );
         let recorded = sim.run.events.iter().find(|e| e.wheel == near).unwrap();

@@ -19,11 +19,11 @@ use nalgebra::DVector;
 use super::model::Model;
 use crate::contact::Hertz;
 use crate::integrate::{Modal, ModalSystem, Tolerances};
-use crate::scenario::{GRAVITY, SolverMethod};
-use crate::vehicle::{SprungMass, WheelVehicle};
+use crate::scenario::SolverMethod;
+use crate::vehicle::{WeakCoupling, WheelVehicle};
 
 /// What couples a wheel to the beam, for the weakly coupled loads.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 enum Coupling {
     /// The Hertz (Hunt–Crossley) law on the compression w + r − u.
     Hertz(Hertz),
@@ -56,20 +56,29 @@ const AUTO_MIN_MODES_HERTZ_TRAIN: usize = 60;
 const AUTO_MIN_MODES_WEAK: usize = 30;
 
 impl Coupling {
-    fn of(model: &Model) -> Option<Coupling> {
-        if let Some(force) = model.constant_force {
-            Some(Coupling::Force(force))
-        } else if let Some(hertz) = model.hertz {
-            Some(Coupling::Hertz(hertz))
-        } else if model.unsprung_mass == 0.0 && model.has_sprung_mass() {
-            // Validation allows only bilateral contact without an unsprung mass.
-            Some(Coupling::Suspension {
-                stiffness: model.stiffness,
-                damping: model.damping,
-            })
-        } else {
-            None
+    /// The coupling of the model's train and each wheel as the stepper propagates it, asked of each vehicle
+    /// ([`crate::vehicle::Vehicle::modal_form`]): None if a vehicle has no such form, or if they are coupled unlike.
+    fn of(model: &Model) -> Option<(Coupling, Vec<WheelVehicle>)> {
+        let train = &model.train;
+        let mut coupling = None;
+        let mut wheels = Vec::with_capacity(train.contacts().len());
+        for v in 0..train.vehicles() {
+            let form = train.vehicle(v).modal_form(model.hertz.is_some())?;
+            let this = match form.coupling {
+                WeakCoupling::Force(force) => Coupling::Force(force),
+                WeakCoupling::ContactLaw => Coupling::Hertz(model.hertz?),
+                WeakCoupling::Suspension { stiffness, damping } => {
+                    Coupling::Suspension { stiffness, damping }
+                }
+            };
+            if coupling.is_some_and(|c| c != this) {
+                return None;
+            }
+            coupling = Some(this);
+            let first = train.slots(v).start;
+            wheels.extend(form.wheels.into_iter().map(|w| w.shifted(first)));
         }
+        Some((coupling?, wheels))
     }
 
     /// The fewest modes from which `auto` picks the modal stepper, for `wheels` wheels.
@@ -90,7 +99,7 @@ pub(super) fn stepper<'m>(
     tolerances: Tolerances,
     max_step: f64,
 ) -> Option<Modal<ModalModel<'m>>> {
-    let coupling = Coupling::of(model)?;
+    let (coupling, wheels) = Coupling::of(model)?;
     let layout = model.layout();
     let wanted = match method {
         SolverMethod::Modal => true,
@@ -100,35 +109,6 @@ pub(super) fn stepper<'m>(
     if !wanted {
         return None;
     }
-    let wheels = (0..layout.wheels)
-        .map(|k| match coupling {
-            Coupling::Hertz(_) => WheelVehicle {
-                contact_mass: model.unsprung_mass,
-                contact_slot: layout.u(k),
-                sprung: model.has_sprung_mass().then(|| SprungMass {
-                    mass: model.sprung_mass,
-                    stiffness: model.stiffness,
-                    damping: model.damping,
-                    slot: layout.z(k),
-                }),
-                gravity: GRAVITY,
-            },
-            // The sprung mass carries the contact force; the (frozen) u slots are left as they are.
-            Coupling::Suspension { .. } => WheelVehicle {
-                contact_mass: model.sprung_mass,
-                contact_slot: layout.z(k),
-                sprung: None,
-                gravity: GRAVITY,
-            },
-            // Nothing moves (the wheel is held): the mass only scales the force, P/g.
-            Coupling::Force(force) => WheelVehicle {
-                contact_mass: force / GRAVITY,
-                contact_slot: layout.u(k),
-                sprung: None,
-                gravity: GRAVITY,
-            },
-        })
-        .collect();
     let system = ModalModel {
         model,
         coupling,

@@ -1,7 +1,9 @@
-//! The physical model of a run, built once from a validated scenario: the beam's modes and masses, the vehicle of
-//! each wheel, the contact law, the track profile and the train; the wheels' kinematics (where each is, when it enters
-//! and leaves); the state's layout and initial state; and the sums over the modes under a wheel that the equations of
-//! motion ([`super::dynamics`]) need, with the suspension's force, a rigid contact's right-hand side and the energies.
+//! The physical model of a run, built once from a validated scenario: the beam's modes and masses, the train of
+//! vehicles ([`crate::vehicle`]), the contact law and the track profile; the wheels' kinematics (where each is, when it
+//! enters and leaves); the state's layout and initial state; and the sums over the modes under a wheel that the
+//! equations of motion ([`super::dynamics`]) need, with a rigid contact's right-hand side and the energies.
+
+use std::sync::Arc;
 
 use nalgebra::DVector;
 
@@ -9,6 +11,7 @@ use crate::beam::{Basis, ModalBasis};
 use crate::contact::Hertz;
 use crate::scenario::{ContactLaw, GRAVITY, LoadModel, Scenario, ScenarioError, TrackProfile};
 use crate::track::{Coverage, Profile};
+use crate::vehicle::{MovingForce, Train, TwoMass, Vehicle};
 
 /// The physical model, in SI units, built once from a validated scenario.
 #[derive(Clone, Debug)]
@@ -21,13 +24,8 @@ pub struct Model {
     /// ρAL (kg).
     pub(super) beam_mass: f64,
     pub(super) length: f64,
-    /// m_s, m_u (kg), k (N/m), c (N s/m) of each wheel's oscillator as integrated; a moving mass has m_s = k = c = 0.
-    pub(super) sprung_mass: f64,
-    pub(super) unsprung_mass: f64,
-    pub(super) stiffness: f64,
-    pub(super) damping: f64,
-    /// Some(P) for a moving constant force (N).
-    pub(super) constant_force: Option<f64>,
+    /// The vehicles, one at each of `train.offsets`, their slots after the modal part, and their wheels.
+    pub(super) train: Train,
     pub(super) speed: f64,
     pub(super) acceleration: f64,
     pub(super) law: ContactLaw,
@@ -41,17 +39,19 @@ pub struct Model {
     /// Subtracted from r everywhere: a random profile's height at the entry, so that its surface is at 0 there; 0 for
     /// the others, which are used as given.
     pub(super) profile_origin: f64,
-    /// `train.offsets`: each wheel's distance behind the lead wheel (m), the first 0.
+    /// Each wheel's distance behind the lead wheel (m), the first 0: `train.offsets` for vehicles of one wheel.
     pub(super) offsets: Vec<f64>,
     /// `solver.after_exit` (s).
     pub(super) after_exit: f64,
 }
 
-/// State slots: the modal part [q, q̇] at [0, 2N), then (z, ż, u, u̇) for each wheel.
+/// State slots: the modal part [q, q̇] at [0, 2N), then each vehicle's slots ([`Train`]).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Layout {
     pub(super) n: usize,
+    /// The number of wheels (contact points) of the train.
     pub(super) wheels: usize,
+    dimension: usize,
 }
 
 impl Layout {
@@ -61,6 +61,14 @@ impl Layout {
     pub(super) fn qd(self, i: usize) -> usize {
         self.n + i
     }
+    pub(super) fn dimension(self) -> usize {
+        self.dimension
+    }
+}
+
+/// The slots of wheel k for the tests, whose trains are of one-wheel vehicles of four slots each (z, ż, u, u̇).
+#[cfg(test)]
+impl Layout {
     pub(super) fn z(self, k: usize) -> usize {
         2 * self.n + 4 * k
     }
@@ -72,9 +80,6 @@ impl Layout {
     }
     pub(super) fn ud(self, k: usize) -> usize {
         2 * self.n + 4 * k + 3
-    }
-    pub(super) fn dimension(self) -> usize {
-        2 * self.n + 4 * self.wheels
     }
 }
 
@@ -112,22 +117,32 @@ impl Model {
             .sqrt();
         let highest = omega.iter().fold(0.0_f64, |m, w| m.max(*w)) / (2.0 * std::f64::consts::PI);
         let total = o.sprung_mass + o.unsprung_mass;
-        let (sprung_mass, unsprung_mass, stiffness, damping, constant_force) = match o.model {
-            LoadModel::TwoMass => (o.sprung_mass, o.unsprung_mass, o.stiffness, o.damping, None),
-            LoadModel::MovingMass => (0.0, total, 0.0, 0.0, None),
-            LoadModel::MovingForce => (0.0, 0.0, 0.0, 0.0, Some(total * GRAVITY)),
+        let vehicle: Arc<dyn Vehicle> = match o.model {
+            LoadModel::TwoMass => Arc::new(TwoMass::new(
+                o.sprung_mass,
+                o.unsprung_mass,
+                o.stiffness,
+                o.damping,
+            )),
+            LoadModel::MovingMass => Arc::new(TwoMass::moving_mass(total)),
+            LoadModel::MovingForce => Arc::new(MovingForce::new(total * GRAVITY)),
         };
+        let constant_force = vehicle.prescribed_force();
+        let train = Train::new(
+            scenario
+                .train
+                .offsets
+                .iter()
+                .map(|&offset| (vehicle.clone(), offset))
+                .collect(),
+            2 * modes.count(),
+        );
         let mut model = Model {
             omega_sq: omega.iter().map(|w| w * w).collect(),
             two_zeta_omega: omega.iter().map(|w| 2.0 * b.damping_ratio * w).collect(),
             modes,
             beam_mass: b.mass_per_length * b.length,
             length: b.length,
-            sprung_mass,
-            unsprung_mass,
-            stiffness,
-            damping,
-            constant_force,
             speed: scenario.speed(),
             acceleration: o.acceleration,
             law: if constant_force.is_some() {
@@ -145,7 +160,8 @@ impl Model {
                 }),
             profile: Profile::Level,
             profile_origin: 0.0,
-            offsets: scenario.train.offsets.clone(),
+            offsets: train.contacts().iter().map(|c| c.offset).collect(),
+            train,
             after_exit: scenario.solver.after_exit,
         };
         // The stretch of track the run uses: from the rearmost wheel's start on the approach slab to where the lead
@@ -176,6 +192,7 @@ impl Model {
         Layout {
             n: self.modes.count(),
             wheels: self.offsets.len(),
+            dimension: self.train.end_slot(),
         }
     }
 
@@ -239,45 +256,40 @@ impl Model {
         self.exit_time_of(self.wheels() - 1) + self.after_exit
     }
 
-    /// The static load of one wheel (m_s + m_u) g (N).
-    pub(super) fn weight(&self) -> f64 {
-        (self.sprung_mass + self.unsprung_mass) * GRAVITY
+    /// The static load of wheel k on level ground (N) ([`Vehicle::static_load`]).
+    pub(super) fn static_load(&self, k: usize) -> f64 {
+        self.train.contact(k).static_load
     }
 
-    /// The static load of one wheel on level ground (N): (m_s + m_u) g, or P for a moving force.
-    pub(super) fn static_load(&self) -> f64 {
-        self.constant_force.unwrap_or_else(|| self.weight())
-    }
-
-    pub(super) fn has_sprung_mass(&self) -> bool {
-        self.sprung_mass > 0.0
-    }
-
-    /// The level u of a wheel at rest on rigid ground, relative to its surface: 0, or with a Hertz contact −δ₀, the
-    /// static compression δ₀ = ((m_s + m_u) g / k_H)^(1/n).
-    pub(super) fn ground_level(&self) -> f64 {
+    /// The level u of wheel k at rest on rigid ground, relative to its surface: 0, or with a Hertz contact −δ₀, the
+    /// static compression δ₀ = (F / k_H)^(1/n) under its static load F.
+    pub(super) fn ground_level(&self, k: usize) -> f64 {
         self.hertz
-            .map_or(0.0, |h| -h.static_compression(self.weight()))
+            .map_or(0.0, |h| -h.static_compression(self.static_load(k)))
     }
 
     /// Initial state: beam at rest, every wheel standing on the running surface where it starts (the lead wheel at
     /// the entry, the others on the approach slab; docs/model.md "Track profiles", "Start"): u = ground level + r(x_k),
-    /// u̇ = ẋ r′(x_k), the sprung mass at its static offset above it, z = u − m_s g/k, ż = u̇. On level track this is the
+    /// u̇ = ẋ r′(x_k), and each vehicle at rest over its wheels ([`Vehicle::rest_state`]). On level track this is the
     /// static equilibrium.
     pub(super) fn initial_state(&self) -> DVector<f64> {
         let layout = self.layout();
         let mut y = DVector::zeros(layout.dimension());
-        let ground = self.ground_level();
         let xd = self.velocity(0.0);
-        for k in 0..layout.wheels {
-            let r = self.profile.at(self.wheel_travel(k, 0.0));
-            let u = ground + r.r - self.profile_origin;
-            y[layout.u(k)] = u;
-            y[layout.ud(k)] = xd * r.slope;
-            if self.has_sprung_mass() {
-                y[layout.z(k)] = u - self.sprung_mass * GRAVITY / self.stiffness;
-                y[layout.zd(k)] = y[layout.ud(k)];
-            }
+        let mut wheels = Vec::new();
+        for v in 0..self.train.vehicles() {
+            wheels.clear();
+            wheels.extend(self.train.contacts_of(v).map(|k| {
+                let r = self.profile.at(self.wheel_travel(k, 0.0));
+                [
+                    self.ground_level(k) + r.r - self.profile_origin,
+                    xd * r.slope,
+                ]
+            }));
+            let slots = self.train.slots(v);
+            self.train
+                .vehicle(v)
+                .rest_state(&wheels, &mut y.as_mut_slice()[slots]);
         }
         y
     }
@@ -350,31 +362,28 @@ impl Model {
         s.free_accel_deficit -= xd * xd * r.curvature + xdd * r.slope;
     }
 
-    /// Spring + damper force on wheel k's unsprung mass (N), k(z − u) + c(ż − u̇), upward positive.
+    /// The suspension's force on wheel k's mass at (u, u̇) (N, upward positive; [`Vehicle::suspension_force`]).
     pub(super) fn suspension_force(&self, y: &DVector<f64>, k: usize, u: f64, u_dot: f64) -> f64 {
-        let layout = self.layout();
-        if !self.has_sprung_mass() {
-            return 0.0;
-        }
-        self.stiffness * (y[layout.z(k)] - u) + self.damping * (y[layout.zd(k)] - u_dot)
+        self.train.suspension_force(y.as_slice(), k, u, u_dot)
     }
 
-    /// The right-hand side b_k of a rigid contact's force, m_u(−Ψ(Ω²q + 2ζΩq̇) + 2ẋΨ′q̇ + ẋ²Ψ″q + ẍΨ′q) − k(z − u) −
-    /// c(ż − u̇) + m_u g: the force of wheel k alone on a beam of infinite point mass.
+    /// The right-hand side b_k of a rigid contact's force, m(−Ψ(Ω²q + 2ζΩq̇) + 2ẋΨ′q̇ + ẋ²Ψ″q + ẍΨ′q) − s + m g with
+    /// m the wheel's contact mass and s the suspension's force on it (for the two-mass oscillator k(z − u) +
+    /// c(ż − u̇)): the force of wheel k alone on a beam of infinite point mass.
     pub(super) fn rigid_numerator(&self, y: &DVector<f64>, k: usize, s: &PointSums) -> f64 {
-        -self.unsprung_mass * s.free_accel_deficit - self.suspension_force(y, k, s.w, s.w_dot)
-            + self.unsprung_mass * GRAVITY
+        let mass = self.train.contact(k).mass;
+        -mass * s.free_accel_deficit - self.suspension_force(y, k, s.w, s.w_dot) + mass * GRAVITY
     }
 
     /// The force the ground presses wheel k with while it rests off the beam
-    /// ([`super::dynamics::Dynamics::rests_off_beam`]): what balances the unsprung mass held at its level,
-    /// m_u g − k(z − u) − c(ż − u̇) (u̇ = 0); for a moving force, P.
+    /// ([`super::dynamics::Dynamics::rests_off_beam`]): what balances its mass held at its level, m g − s (u̇ = 0);
+    /// for a moving force, P.
     pub(super) fn ground_force(&self, y: &DVector<f64>, k: usize) -> f64 {
-        if let Some(force) = self.constant_force {
+        let contact = self.train.contact(k);
+        if let Some(force) = contact.prescribed_force {
             return force;
         }
-        let l = self.layout();
-        self.unsprung_mass * GRAVITY - self.suspension_force(y, k, y[l.u(k)], 0.0)
+        contact.mass * GRAVITY - self.suspension_force(y, k, y[contact.slot], 0.0)
     }
 
     /// Beam energy ½ρAL Σ(q̇² + ω²q²) (J), with modal mass ρAL.
@@ -389,26 +398,17 @@ impl Model {
     /// The potential energy (J) stored in the lead wheel's Hertz contact, k_H δⁿ⁺¹/(n + 1) for δ = w − u > 0 (0 for
     /// the rigid laws).
     pub fn contact_energy(&self, w: f64, y: &DVector<f64>) -> f64 {
-        let l = self.layout();
+        let u = y[self.train.u(0)];
         match self.hertz {
-            Some(h) if w > y[l.u(0)] => {
-                h.stiffness * (w - y[l.u(0)]).powf(h.exponent + 1.0) / (h.exponent + 1.0)
-            }
+            Some(h) if w > u => h.stiffness * (w - u).powf(h.exponent + 1.0) / (h.exponent + 1.0),
             _ => 0.0,
         }
     }
 
-    /// The lead wheel's oscillator energy in flight (J): kinetic + spring + gravity, with u, u̇ from the state.
+    /// The lead vehicle's energy (J): kinetic + springs + gravity, from the state ([`Vehicle::energy`]).
     pub fn oscillator_energy(&self, y: &DVector<f64>) -> f64 {
-        let l = self.layout();
-        let (z, zd, u, ud) = (y[l.z(0)], y[l.zd(0)], y[l.u(0)], y[l.ud(0)]);
-        let mut e = 0.5 * self.unsprung_mass * ud * ud + self.unsprung_mass * GRAVITY * u;
-        if self.has_sprung_mass() {
-            e += 0.5 * self.sprung_mass * zd * zd
-                + 0.5 * self.stiffness * (z - u).powi(2)
-                + self.sprung_mass * GRAVITY * z;
-        }
-        e
+        let slots = self.train.slots(0);
+        self.train.vehicle(0).energy(&y.as_slice()[slots])
     }
 }
 

@@ -33,26 +33,6 @@ const SDIRK4_MAX_H_PASSAGE: f64 = 0.05;
 /// The fewest integrator steps a traverse takes (the step is capped at 1/MIN_STEPS of the run's time).
 const MIN_STEPS: f64 = 64.0;
 
-/// A bound on the vehicle's own rate (1/s): each mass on its spring and damper, √(k/m) + c/m (a bound on the modulus of
-/// its eigenvalues), for SDIRK4's interpolant ([`StiffModes::others_rate`]): a micro mass on a stiff spring rings far
-/// above the beam (1 kg on 10¹² N/m: 10⁶ rad/s, with the beam's mode at 10⁻³ rad/s), and a step across it must not
-/// interpolate those slots with their slopes.
-fn vehicle_rate(model: &Model) -> f64 {
-    let (k, c) = (model.stiffness, model.damping);
-    let rate = |m: f64| {
-        if m > 0.0 && model.constant_force.is_none() {
-            (k / m).sqrt() + c / m
-        } else {
-            0.0
-        }
-    };
-    if model.has_sprung_mass() {
-        rate(model.sprung_mass).max(rate(model.unsprung_mass))
-    } else {
-        0.0
-    }
-}
-
 /// The highest mode's angular frequency ω_N (rad/s).
 pub(super) fn highest_omega(model: &Model) -> f64 {
     model.omega_sq.last().map_or(0.0, |w2| w2.sqrt())
@@ -66,15 +46,16 @@ pub(super) fn dop853_max_step(t_end: f64, omega_max: f64) -> f64 {
 
 /// Whether the flights on the beam are solved in closed form ([`super::flight::LandingFinder`]): under
 /// `solver.method = "auto"` for a rigid law that separates, with one wheel on a level track, where the finder's gap
-/// (u − w of the state's first wheel block, with no running surface r(x)) is the model's; `dop853` and `dopri5`
-/// integrate them, as cross-checks (docs/model.md "Closed-form flight").
+/// (u − w of the wheel, with no running surface r(x)) is the model's, and a vehicle whose flight has a closed form
+/// ([`crate::vehicle::Vehicle::free_flight`]); `dop853` and `dopri5` integrate them, as cross-checks (docs/model.md
+/// "Closed-form flight").
 pub(super) fn closed_form_flight(scenario: &Scenario, model: &Model) -> bool {
     scenario.solver.method == SolverMethod::Auto
         && model.hertz.is_none()
-        && model.constant_force.is_none()
         && model.law.allows_separation()
         && model.layout().wheels == 1
         && matches!(model.profile, crate::track::Profile::Level)
+        && model.train.vehicle(0).free_flight().is_some()
 }
 
 /// Whether `auto` takes SDIRK4: equations linear in the state (any law but Hertz, whose runs go to the modal
@@ -141,7 +122,10 @@ pub(super) fn stepper(
             let modes = StiffModes {
                 omega_sq: model.omega_sq.clone(),
                 two_zeta_omega: model.two_zeta_omega.clone(),
-                others_rate: vehicle_rate(model),
+                // A bound on the vehicles' own rates (each mass on its spring and damper, √(k/m) + c/m): a micro
+                // mass on a stiff spring rings far above the beam (1 kg on 10¹² N/m: 10⁶ rad/s, with the beam's mode
+                // at 10⁻³ rad/s), and a step across it must not interpolate those slots with their slopes.
+                others_rate: model.train.rate_bound(),
             };
             // The load's passage over the highest mode's shape: its force on mode N turns at Ω_N = Nπv/L.
             let n = model.omega_sq.len() as f64;

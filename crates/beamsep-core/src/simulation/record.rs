@@ -45,18 +45,16 @@ impl Simulation<'_, '_> {
                 self.extremes.a_midspan(),
             );
         }
+        let train = &self.model.train;
         for k in 0..l.wheels {
             let v = self.dynamics.values[k];
             let (u, force) = if self.dynamics.rests_off_beam(k) {
-                (y[l.u(k)], self.model.ground_force(y, k))
+                (y[train.u(k)], self.model.ground_force(y, k))
             } else {
                 (v.w + v.gap, v.force)
             };
-            let z = if self.model.has_sprung_mass() {
-                y[l.z(k)]
-            } else {
-                u
-            };
+            let (vehicle, c, state) = train.at(k, y.as_slice());
+            let z = vehicle.carried_displacement(state, c, u);
             let sample = WheelSample {
                 xi: self.dynamics.wheel_xi(k, t),
                 w_load: v.w,

@@ -71,10 +71,10 @@ impl Simulation<'_, '_> {
 
     /// Wheel k separates at t: position and velocity are continuous (paper Section 3), u = w, u̇ = ẇ.
     pub(super) fn separate(&mut self, t: f64, y: &mut DVector<f64>, k: usize) {
-        let l = self.layout;
+        let train = &self.model.train;
         let s = self.dynamics.sums[k];
-        y[l.u(k)] = s.w;
-        y[l.ud(k)] = s.w_dot;
+        y[train.u(k)] = s.w;
+        y[train.u_dot(k)] = s.w_dot;
         self.start_flight(t, k);
     }
 
@@ -182,10 +182,10 @@ impl Simulation<'_, '_> {
     /// velocity matching (a flight open then ends at the exit, and no event is recorded); it may leave the slab
     /// afterwards. A Hertz wheel over a profile keeps its state, its compression now taken against the slab.
     pub(super) fn transition(&mut self, t: f64, y: &mut DVector<f64>, tr: Transition) {
-        let l = self.layout;
         let k = tr.wheel;
         let m = self.model;
-        let rigid = m.hertz.is_none() && m.constant_force.is_none();
+        let (u, u_dot) = (m.train.u(k), m.train.u_dot(k));
+        let rigid = m.hertz.is_none() && m.train.contact(k).prescribed_force.is_none();
         match tr.to {
             Place::Left => {
                 self.dynamics.places[k] = Place::Left;
@@ -202,8 +202,8 @@ impl Simulation<'_, '_> {
                 self.open[k] = None;
                 self.dynamics.evaluate(t, y);
                 let s = self.dynamics.sums[k];
-                y[l.u(k)] = s.w + m.ground_level();
-                y[l.ud(k)] = s.w_dot;
+                y[u] = s.w + m.ground_level(k);
+                y[u_dot] = s.w_dot;
                 if rigid {
                     self.leave_while_pulling(t, y);
                 }
@@ -214,7 +214,7 @@ impl Simulation<'_, '_> {
                 let before = if self.dynamics.rigidly_held(k) {
                     self.dynamics.sums[k].w_dot
                 } else {
-                    y[l.ud(k)]
+                    y[u_dot]
                 };
                 self.dynamics.places[k] = Place::OnBeam;
                 if !rigid || self.dynamics.phases[k] == Phase::Flight {
@@ -228,8 +228,8 @@ impl Simulation<'_, '_> {
                 if !rate_jumps(before, s.w_dot, m.velocity(t)) {
                     return;
                 }
-                y[l.u(k)] = s.w;
-                y[l.ud(k)] = before;
+                y[u] = s.w;
+                y[u_dot] = before;
                 if s.w_dot < before {
                     self.start_flight(t, k);
                     return;
