@@ -149,3 +149,37 @@ impl Train {
             .fold(0.0, f64::max)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::GRAVITY;
+    use crate::vehicle::{MovingForce, TwoMass};
+
+    /// Vehicles of two degrees of freedom each (four slots) laid out one after another from the first slot, each
+    /// wheel's mass at its vehicle's third slot, at its vehicle's offset, with its vehicle's load.
+    #[test]
+    fn a_train_lays_its_vehicles_out_one_after_another() {
+        let oscillator: Arc<dyn Vehicle> = Arc::new(TwoMass::new(5750.0, 1000.0, 1.595e6, 0.0));
+        let force: Arc<dyn Vehicle> = Arc::new(MovingForce::new(1e5));
+        let train = Train::new(
+            vec![(oscillator.clone(), 0.0), (force, 2.5), (oscillator, 7.0)],
+            20,
+        );
+        assert_eq!(train.vehicles(), 3);
+        assert_eq!(train.end_slot(), 32);
+        for v in 0..3 {
+            assert_eq!(train.slots(v), 20 + 4 * v..24 + 4 * v);
+            assert_eq!(train.contacts_of(v), v..v + 1);
+        }
+        let offsets: Vec<f64> = train.contacts().iter().map(|c| c.offset).collect();
+        assert_eq!(offsets, [0.0, 2.5, 7.0]);
+        let slots: Vec<usize> = (0..3).map(|k| train.u(k)).collect();
+        assert_eq!(slots, [22, 26, 30]);
+        assert_eq!(train.u_dot(1), 27);
+        assert_eq!(train.contact(1).prescribed_force, Some(1e5));
+        assert_eq!(train.contact(2).prescribed_force, None);
+        assert_eq!(train.contact(2).static_load, 6750.0 * GRAVITY);
+        assert_eq!(train.contact(2).mass, 1000.0);
+    }
+}

@@ -269,3 +269,89 @@ impl FreeFlight for TwoMassFlight {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The paper's oscillator (m_s 5 750 kg, m_u 1 000 kg, k 1.595 MN/m), undamped or damped.
+    fn paper(damping: f64) -> TwoMass {
+        TwoMass::new(5750.0, 1000.0, 1.595e6, damping)
+    }
+
+    /// At rest over a held wheel the sprung mass does not accelerate, and the ground carries the whole weight:
+    /// m_u g − k(z − u) = (m_s + m_u) g, the static load.
+    #[test]
+    fn the_rest_state_is_the_static_equilibrium() {
+        let vehicle = paper(2e4);
+        let mut state = [0.0; 4];
+        vehicle.rest_state(&[[0.002, 0.0]], &mut state);
+        let mut rates = [f64::NAN; 4];
+        let held = ContactMotion::Held {
+            u: 0.002,
+            u_dot: 0.0,
+        };
+        vehicle.rates(&state, &[held], &mut rates);
+        // z̈ = k(m_s g/k)/m_s − g: zero up to the rounding of the static offset.
+        assert_eq!([rates[Z], rates[U], rates[UD]], [0.0; 3]);
+        assert!(rates[ZD].abs() < 1e-12 * GRAVITY, "z̈ {}", rates[ZD]);
+        let ground = 1000.0 * GRAVITY - vehicle.suspension_force(&state, 0, 0.002, 0.0);
+        let load = vehicle.static_load(0);
+        assert!((ground - load).abs() < 1e-9 * load, "{ground} vs {load}");
+        assert!((load - 6750.0 * GRAVITY).abs() < 1e-9 * load);
+    }
+
+    /// In flight without damping the oscillator's energy is conserved along its closed-form motion; with damping it
+    /// never grows. The energy is [`Vehicle::energy`], formed from the state alone.
+    #[test]
+    fn the_closed_form_flight_keeps_the_energy_without_damping() {
+        let from = [0.01, 0.4, 0.03, -1.2];
+        for damping in [0.0, 2e4] {
+            let flight = paper(damping).free_flight().unwrap();
+            let vehicle = paper(damping);
+            let start = vehicle.energy(&from);
+            let mut previous = start;
+            for step in 1..=50 {
+                let mut to = [0.0; 4];
+                flight.propagate(&from, 0.002 * step as f64, &mut to);
+                let energy = vehicle.energy(&to);
+                if damping == 0.0 {
+                    assert!(
+                        (energy - start).abs() < 1e-9 * start.abs(),
+                        "{energy} vs {start}"
+                    );
+                } else {
+                    assert!(
+                        energy <= previous + 1e-9 * start.abs(),
+                        "{energy} after {previous}"
+                    );
+                }
+                previous = energy;
+            }
+        }
+    }
+
+    /// The closed-form flight moves as the vehicle's own rates say: its derivative at the start, by central
+    /// differences, is [`Vehicle::rates`] with the contact mass free and no contact force.
+    #[test]
+    fn the_closed_form_flight_starts_with_the_vehicles_rates() {
+        let vehicle = paper(2e4);
+        let flight = vehicle.free_flight().unwrap();
+        let from = [0.01, 0.4, 0.03, -1.2];
+        let mut rates = [0.0; 4];
+        vehicle.rates(&from, &[ContactMotion::Free { force: 0.0 }], &mut rates);
+        let h = 1e-6;
+        let (mut ahead, mut further) = ([0.0; 4], [0.0; 4]);
+        // The flight is propagated forwards only (t ≥ 0), so the derivative is one-sided, at second order.
+        flight.propagate(&from, h, &mut ahead);
+        flight.propagate(&from, 2.0 * h, &mut further);
+        for i in 0..4 {
+            let derivative = (4.0 * ahead[i] - further[i] - 3.0 * from[i]) / (2.0 * h);
+            assert!(
+                (derivative - rates[i]).abs() < 1e-5 * rates[i].abs().max(1.0),
+                "slot {i}: {derivative} vs {}",
+                rates[i]
+            );
+        }
+    }
+}
