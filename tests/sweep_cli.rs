@@ -652,3 +652,89 @@ fn naming_the_presets_own_key_keeps_its_overlay() {
     let other = sweep("oscillator.stiffness");
     assert_eq!(other["scenario"]["sweep"]["overlay"], "");
 }
+
+/// Issue 23 item 1: `--overlay train.model --overlay-values hslm` is a layer per HSLM-A train, A1 to A10 in order,
+/// each run with that train's axles and, as moving forces, its axle load P as the force.
+#[test]
+fn overlaying_hslm_runs_the_ten_trains_each_with_its_axles_and_load() {
+    // EN 1991-2 Annex E, Table E.1: N (intermediate coaches) and P (kN) of A1 … A10; a train has 2N + 14 axles.
+    const TABLE_E1: [(usize, f64); 10] = [
+        (18, 170.0),
+        (17, 200.0),
+        (16, 180.0),
+        (15, 190.0),
+        (14, 170.0),
+        (13, 180.0),
+        (13, 190.0),
+        (12, 190.0),
+        (11, 210.0),
+        (11, 210.0),
+    ];
+    let scratch = Scratch::new("sweep", "hslm");
+    let out = ok(run_beamsep(
+        scratch.path(),
+        &[
+            "sweep",
+            "--preset",
+            "hslm-a1",
+            "--set",
+            "beam.modes=2",
+            "--set",
+            "solver.after_exit=0",
+            "--param",
+            "oscillator.speed_kmh",
+            "--from",
+            "300",
+            "--to",
+            "300",
+            "--steps",
+            "1",
+            "--overlay",
+            "train.model",
+            "--overlay-values",
+            "hslm",
+        ],
+    ));
+    let doc: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    let layers = doc["layers"]
+        .as_array()
+        .expect("an overlaid sweep has layers");
+    assert_eq!(layers.len(), 10);
+    for (i, (layer, (n, p_kn))) in layers.iter().zip(TABLE_E1).enumerate() {
+        let name = format!("hslm-a{}", i + 1);
+        assert_eq!(layer["overlay_value"], name.as_str());
+        let summary = &layer["runs"][0]["summary"];
+        assert_eq!(
+            summary["wheels"].as_array().unwrap().len(),
+            2 * n + 14,
+            "{name}"
+        );
+        let force = summary["max_contact_force"].as_f64().unwrap();
+        assert!(
+            (force - p_kn * 1e3).abs() < 1e-9 * p_kn * 1e3,
+            "{name}: {force} N"
+        );
+    }
+    // Eleven layers (custom and the ten) are more than a sweep overlays, and the error says what `hslm` counts for.
+    let refused = run_beamsep(
+        scratch.path(),
+        &[
+            "sweep",
+            "--preset",
+            "hslm-a1",
+            "--steps",
+            "1",
+            "--overlay",
+            "train.model",
+            "--overlay-values",
+            "hslm-a1,hslm",
+        ],
+    );
+    assert!(!refused.status.success());
+    let error = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        error.contains("sweep.overlay_values")
+            && error.contains("'hslm' counts as the ten HSLM-A trains"),
+        "{error}"
+    );
+}

@@ -2263,3 +2263,69 @@ fn loading_a_preset_over_unsaved_changes_asks_and_u_undoes_the_load() {
     let commands = open_slow(&mut app);
     assert!(!commands.is_empty(), "loads without asking");
 }
+
+/// Issue 23 item 3: the map view starts no separation sweep for a scenario none of whose runs can separate (moving
+/// forces, the bilateral law in every layer), and says why; one layer that can separate is enough to start it.
+#[test]
+fn the_map_view_starts_no_sweep_where_nothing_can_separate_and_says_why() {
+    let (hslm, _) = beamsep::presets::parse(
+        beamsep::presets::built_in_text("hslm-a1").unwrap(),
+        "hslm-a1",
+    )
+    .unwrap();
+    let mut app = app_with(hslm);
+    start(&mut app);
+    let commands = press(&mut app, KeyCode::Char('4'));
+    assert_eq!(app.view(), ViewName::Map);
+    assert!(
+        !solver_jobs(&commands)
+            .iter()
+            .any(|j| j.kind == JobKind::Sweep),
+        "{commands:?}"
+    );
+    assert_eq!(app.sweep.activity, Activity::Idle);
+    let frame = render_text(&app, 120, 40);
+    assert!(
+        frame.contains("moving forces (oscillator.model = moving-force) never")
+            && frame.contains("leave the beam"),
+        "{frame}"
+    );
+    assert!(
+        frame.contains("sweep: none, nothing can separate"),
+        "{frame}"
+    );
+    let commands = press(&mut app, KeyCode::Char('r'));
+    assert!(
+        !solver_jobs(&commands)
+            .iter()
+            .any(|j| j.kind == JobKind::Sweep),
+        "r does not start it either: {commands:?}"
+    );
+
+    // The bilateral law without an overlay: no sweep either.
+    let mut bilateral = Scenario::default();
+    bilateral.sweep.overlay = String::new();
+    bilateral.contact.law = ContactLaw::Bilateral;
+    let mut app = app_with(bilateral);
+    start(&mut app);
+    let commands = press(&mut app, KeyCode::Char('4'));
+    assert!(
+        solver_jobs(&commands)
+            .iter()
+            .all(|j| j.kind != JobKind::Sweep)
+    );
+    assert!(render_text(&app, 120, 40).contains("the bilateral contact law"));
+
+    // The default overlays two unilateral laws on a bilateral scenario: its layers can separate, so the sweep runs.
+    let mut overlaid = Scenario::default();
+    overlaid.contact.law = ContactLaw::Bilateral;
+    let mut app = app_with(overlaid);
+    start(&mut app);
+    let commands = press(&mut app, KeyCode::Char('4'));
+    assert!(
+        solver_jobs(&commands)
+            .iter()
+            .any(|j| j.kind == JobKind::Sweep)
+    );
+    assert_eq!(app.no_separation, None);
+}

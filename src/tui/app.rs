@@ -368,6 +368,9 @@ pub struct App {
     pub x_range: [f64; 2],
     /// The run pinned as a reference (`p`), kept whatever changes until unpinned.
     pub pinned: Option<ShownRun>,
+    /// Why the map view started no sweep for `sweep.inputs`: none of its runs could separate (moving forces, the
+    /// bilateral law), so the map would be empty by construction. None whenever a sweep runs or is shown.
+    pub no_separation: Option<&'static str>,
     pub sweep: SweepMap,
     /// View 6, the events table of the main run, is open over the chart pane. It is app state, not `[view]`: the
     /// core's schema lists the five chart views as `view.open`'s choices (`schema::VIEW_NAMES`).
@@ -416,6 +419,7 @@ impl App {
             x_range: FULL_RANGE,
             pinned: None,
             sweep: SweepMap::default(),
+            no_separation: None,
             events_open: false,
             events_scroll: 0,
             form_folded: false,
@@ -564,7 +568,7 @@ impl App {
         self.main
             .shown
             .as_ref()
-            .map_or(self.scenario.train.offsets.len(), |shown| {
+            .map_or(self.scenario.axle_offsets().len(), |shown| {
                 shown.run.series.wheels.len()
             })
             .max(1)
@@ -575,7 +579,7 @@ impl App {
         self.sweep
             .inputs
             .as_ref()
-            .map_or(1, |inputs| inputs.train.offsets.len())
+            .map_or(1, |inputs| inputs.axle_offsets().len())
             .max(1)
     }
 

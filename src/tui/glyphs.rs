@@ -160,8 +160,8 @@ pub struct Glyph {
     pub sample: &'static str,
 }
 
-/// The glyphs of the layers of a separation map (at most 8 layers; a cell where several fly shows their count).
-pub const LAYER_GLYPHS: [char; 8] = ['o', 'x', '+', '*', '=', '%', '@', '&'];
+/// The glyphs of the layers of a separation map (at most 10 layers; a cell where several fly shows their count).
+pub const LAYER_GLYPHS: [char; 10] = ['o', 'x', '+', '*', '=', '%', '@', '&', '#', '$'];
 
 /// Replaces every character that is not ASCII in a drawn frame by its nearest ASCII look-alike (box lines by `-`, `|`,
 /// `+`; blocks by `#`; arrows by `<`, `>`, `^`, `v`), so that an ASCII frame shows no character the terminal lacks.

@@ -10,7 +10,7 @@ use beamsep_core::output::SavedSweep;
 use beamsep_core::present::labels::{UnitPrefix, layer_labels};
 use beamsep_core::scenario::Scenario;
 use beamsep_core::schema::Kind;
-use beamsep_core::sweep::SweepRun;
+use beamsep_core::sweep::{SweepPlan, SweepRun};
 
 use crate::presets::{LoadedPreset, PresetSource, SaveError, preset_document};
 use crate::view_section::ViewName;
@@ -242,10 +242,39 @@ fn refresh(app: &mut App) -> Vec<Command> {
     if app.showing(ViewName::Map) {
         let inputs = sweep_inputs(&app.scenario);
         if app.sweep.inputs.as_ref() != Some(&inputs) {
-            commands.push(start_sweep(app, inputs));
+            match no_separation(&inputs) {
+                Some(reason) => {
+                    if app.sweep.activity == Activity::Running {
+                        commands.push(Command::Cancel(JobKind::Sweep));
+                    }
+                    skip_sweep(app, inputs, reason);
+                }
+                None => commands.push(start_sweep(app, inputs)),
+            }
         }
     }
     commands
+}
+
+/// Why no run of the scenario's sweep could separate, when none could: then the map view starts no sweep. A sweep
+/// that cannot be planned is started, to report its error as any failed sweep does.
+fn no_separation(inputs: &Scenario) -> Option<&'static str> {
+    SweepPlan::from_scenario(inputs)
+        .ok()
+        .and_then(|plan| plan.why_no_separation())
+}
+
+/// Records that the map of `inputs` is empty by construction, with why, instead of starting its sweep.
+fn skip_sweep(app: &mut App, inputs: Scenario, reason: &'static str) {
+    let generation = app.next_generation();
+    app.sweep = SweepMap {
+        generation,
+        activity: Activity::Idle,
+        param: inputs.sweep.param.clone(),
+        inputs: Some(inputs),
+        ..SweepMap::default()
+    };
+    app.no_separation = Some(reason);
 }
 
 fn start_run(app: &mut App, kind: JobKind, inputs: Scenario) -> Command {
@@ -263,6 +292,7 @@ fn start_run(app: &mut App, kind: JobKind, inputs: Scenario) -> Command {
 }
 
 fn start_sweep(app: &mut App, inputs: Scenario) -> Command {
+    app.no_separation = None;
     let generation = app.next_generation();
     let labels = sweep_labels(&inputs);
     let values = inputs.sweep.values();
@@ -288,6 +318,7 @@ fn start_sweep(app: &mut App, inputs: Scenario) -> Command {
 /// the sweep [`check_saved_sweep`] accepts.
 pub fn show_saved_sweep(app: &mut App, saved: SavedSweep, source: &str) -> Result<(), String> {
     check_saved_sweep(&app.scenario, &saved)?;
+    app.no_separation = None;
     let inputs = sweep_inputs(&app.scenario);
     let labels = sweep_labels(&inputs);
     let values = inputs.sweep.values();

@@ -22,4 +22,5 @@ pub mod simulation;
 pub mod suggest;
 pub mod sweep;
 pub mod track;
+pub mod train_model;
 pub mod vehicle;

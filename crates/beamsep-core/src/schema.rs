@@ -689,6 +689,13 @@ pub static KEYS: &[Key] = &[
         -5.0,
         5.0,
     ),
+    choice(
+        "train.model",
+        "train",
+        "custom",
+        crate::train_model::names,
+        "custom: train.offsets and the oscillator as given; hslm-a1 … hslm-a10: the axles and the axle load P of that HSLM-A train (EN 1991-2 Annex E, Table E.1), each wheel's m_s + m_u = P/g at the preset's m_u/m_s; as a sweep's overlay, hslm stands for all ten",
+    ),
     Key {
         range: Some(Range::at_least(0.0)),
         ..key(
@@ -1024,7 +1031,7 @@ pub static KEYS: &[Key] = &[
         "",
         Kind::List,
         DefaultValue::List(&["velocity-matching", "plastic"]),
-        "1 to 8 values of sweep.overlay, one layer each",
+        "1 to 10 values of sweep.overlay, one layer each",
     ),
     Key {
         in_form: false,

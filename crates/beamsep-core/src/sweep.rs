@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use crate::scenario::{Scenario, ScenarioError, SetValue, format_number};
 use crate::schema;
 use crate::simulation::{Interval, RunOptions, SimError, Summary, simulate};
+use crate::train_model::{ALL_HSLM, TrainModel};
 
 /// One run of a sweep.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -99,6 +100,40 @@ pub struct SweepProgress {
     pub run: SweepRun,
 }
 
+/// A sweep's overlay values with [`ALL_HSLM`] replaced by the ten trains' names, when the overlay is `train.model`;
+/// the values as they are for any other key.
+pub fn expand_overlay_values(key: &str, values: &[SetValue]) -> Vec<SetValue> {
+    if key != "train.model" {
+        return values.to_vec();
+    }
+    values
+        .iter()
+        .flat_map(|value| match value {
+            SetValue::Text(word) if word.trim().eq_ignore_ascii_case(ALL_HSLM) => TrainModel::ALL
+                [1..]
+                .iter()
+                .map(|model| SetValue::Text(model.name().to_string()))
+                .collect(),
+            other => vec![other.clone()],
+        })
+        .collect()
+}
+
+/// The overlay's values with `hslm` spelt out as the ten HSLM-A trains ([`expand_overlay_values`]),
+/// at most [`crate::scenario::MAX_OVERLAY_VALUES`] of them.
+fn expanded_overlay(key: &str, values: &[SetValue]) -> Result<Vec<SetValue>, ScenarioError> {
+    let expanded = expand_overlay_values(key, values);
+    let most = crate::scenario::MAX_OVERLAY_VALUES;
+    if expanded.len() > most {
+        return Err(ScenarioError::BadValue {
+            key: "sweep.overlay_values".into(),
+            value: format!("{} values", expanded.len()),
+            reason: format!("at most {most} layers ('hslm' counts as the ten HSLM-A trains)"),
+        });
+    }
+    Ok(expanded)
+}
+
 impl SweepPlan {
     /// The sweep a scenario's own `[sweep]` section describes.
     pub fn from_scenario(scenario: &Scenario) -> Result<SweepPlan, ScenarioError> {
@@ -125,7 +160,7 @@ impl SweepPlan {
                 value2: None,
                 scenario: base.clone(),
             }],
-            Some((key, overlay_values)) => overlay_values
+            Some((key, overlay_values)) => expanded_overlay(key, overlay_values)?
                 .iter()
                 .map(|value| {
                     let mut layer = base.clone();
@@ -151,6 +186,14 @@ impl SweepPlan {
             layers,
         }
         .checked()
+    }
+
+    /// Why none of the sweep's runs can separate (every layer's scenario says why, [`Scenario::why_no_separation`]):
+    /// the first layer's reason; None when some layer may separate.
+    pub fn why_no_separation(&self) -> Option<&'static str> {
+        let mut reasons = self.layers.iter().map(|l| l.scenario.why_no_separation());
+        let first = reasons.next().flatten()?;
+        reasons.all(|r| r.is_some()).then_some(first)
     }
 
     /// A 2-D sweep: `param` over `values` in every layer, one layer for each of `param2`'s `values2`.

@@ -27,6 +27,14 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let sweep = &app.sweep;
     let title = format!(" 4 Separation map: {} against x/L ", label_of(&sweep.param));
     let inner = panel(frame, area, Line::from(title), theme);
+    if let Some(reason) = app.no_separation {
+        let text = format!(
+            "No sweep runs for this map: {reason}, so no run of the sweep could separate and the map would be \
+             empty."
+        );
+        frame.render_widget(Paragraph::new(text).wrap(Wrap { trim: true }), inner);
+        return;
+    }
     // The legend says how layers are packed, which depends on the grid's width, which depends on the y labels, which
     // depend on the rows the legend leaves: start from the panel's width less an axis and labels of 4 columns, then
     // settle.

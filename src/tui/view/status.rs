@@ -143,6 +143,9 @@ fn sweep_segment(app: &App) -> String {
         Activity::Cancelling => "sweep: cancelling…".to_string(),
         Activity::Cancelled => format!("sweep cancelled at {done}/{total}"),
         Activity::Failed(_) => "sweep: failed".to_string(),
+        Activity::Idle if app.no_separation.is_some() => {
+            "sweep: none, nothing can separate".to_string()
+        }
         Activity::Idle if total == 0 => "sweep: none yet".to_string(),
         Activity::Idle => format!("sweep {total} runs {}", sweep_origin(sweep)),
     }

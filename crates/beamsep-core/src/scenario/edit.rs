@@ -37,7 +37,8 @@ named!(
     SolverMethod,
     Spacing,
     TrackProfile,
-    TrackClass
+    TrackClass,
+    crate::train_model::TrainModel
 );
 
 /// A stored field, read.
@@ -98,6 +99,7 @@ field_table! {
     "oscillator.damping": Number => oscillator.damping;
     "oscillator.speed_kmh": Number => oscillator.speed_kmh;
     "oscillator.acceleration": Number => oscillator.acceleration;
+    "train.model": Choice => train.model;
     "train.offsets": Numbers => train.offsets;
     "contact.law": Choice => contact.law;
     "contact.restitution": Number => contact.restitution;

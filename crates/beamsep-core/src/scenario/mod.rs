@@ -5,10 +5,12 @@
 //! - [`types`]: the serde types, section by section;
 //! - [`error`]: what can be wrong, and where in a file;
 //! - [`edit`]: reading and writing the text, typed edits of one key;
-//! - [`validate`]: the ranges of the schema and the rules between keys.
+//! - [`validate`]: the ranges of the schema and the rules between keys;
+//! - [`train`]: a named train (`train.model`) applied.
 
 mod edit;
 mod error;
+mod train;
 mod types;
 mod validate;
 
@@ -27,6 +29,20 @@ impl Scenario {
     /// Speed at entry (m/s).
     pub fn speed(&self) -> f64 {
         self.oscillator.speed_kmh / 3.6
+    }
+
+    /// Why no wheel of this scenario can ever leave the beam, or None when one may: a moving force has no inertia and
+    /// the bilateral law holds the wheel on, so a separation map of either is empty by construction.
+    pub fn why_no_separation(&self) -> Option<&'static str> {
+        if self.oscillator.model == LoadModel::MovingForce {
+            Some("moving forces (oscillator.model = moving-force) never leave the beam")
+        } else if self.contact.law == ContactLaw::Bilateral {
+            Some(
+                "the bilateral contact law (contact.law = bilateral) never lets a wheel leave the beam",
+            )
+        } else {
+            None
+        }
     }
 
     /// Makes `key` the swept key with its own default sweep range and spacing from the schema (never another key's). A key

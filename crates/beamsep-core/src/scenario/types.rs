@@ -53,6 +53,8 @@ pub struct Oscillator {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Train {
+    /// A train by name (`hslm-a1` …), whose axles and axle load the run takes, or `custom` for `offsets` as given.
+    pub model: crate::train_model::TrainModel,
     /// Distance of each wheel behind the lead wheel (m): the first 0, strictly ascending.
     pub offsets: Vec<f64>,
 }
@@ -299,6 +301,7 @@ impl Scenario {
                 acceleration: 0.0,
             },
             train: Train {
+                model: crate::train_model::TrainModel::Custom,
                 offsets: Vec::new(),
             },
             contact: Contact {

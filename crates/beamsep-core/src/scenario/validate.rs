@@ -69,7 +69,7 @@ fn check_length(key: &str, text: &str, max: usize) -> Result<(), ScenarioError> 
 }
 
 /// The most values a sweep overlay may list.
-pub const MAX_OVERLAY_VALUES: usize = 8;
+pub const MAX_OVERLAY_VALUES: usize = 10;
 
 impl Scenario {
     /// Checks every key against its range (docs/reference/keys.md) and the rules between keys. The first problem found
@@ -250,7 +250,7 @@ impl Scenario {
         }
         let v = self.speed();
         let length = self.beam.length;
-        let last = self.train.offsets.last().copied().unwrap_or(0.0);
+        let last = self.axle_offsets().last().copied().unwrap_or(0.0);
         if last > MAX_TRAIN_SPANS * length {
             return Err(ScenarioError::conflict(
                 &[
@@ -317,6 +317,7 @@ impl Scenario {
             }
         }
         self.check_track()?;
+        self.check_train_model()?;
 
         let w = &self.sweep;
         w.check_order()?;

@@ -174,6 +174,7 @@ pub fn simulate(scenario: &Scenario, options: &RunOptions) -> Result<Run, SimErr
             return Err(SimError::TooManySamples { what, requested });
         }
     }
+    let scenario = &*scenario.with_train_applied();
     let model = Model::new(scenario)?;
     let wheels = model.wheels();
     let per_sample = series_bytes_per_sample(wheels);

@@ -97,6 +97,8 @@ pub(super) struct PointSums {
 impl Model {
     pub fn new(scenario: &Scenario) -> Result<Model, ScenarioError> {
         scenario.validate()?;
+        // A named train's axles and load (docs/model.md "Trains by name").
+        let scenario = &*scenario.with_train_applied();
         let b = &scenario.beam;
         let o = &scenario.oscillator;
         let modes = Basis::new(b);
