@@ -738,3 +738,131 @@ fn overlaying_hslm_runs_the_ten_trains_each_with_its_axles_and_load() {
         "{error}"
     );
 }
+
+/// Issue 23 item 3: the sweep JSON's envelopes hold, per field and layer, the governing value of the layer's runs
+/// and the swept value where it occurred, and the governing layer of all; computed here from the runs' summaries.
+#[test]
+fn the_envelopes_governing_values_are_the_extremes_of_the_runs_summaries() {
+    let scratch = Scratch::new("sweep", "envelopes");
+    let doc: serde_json::Value =
+        serde_json::from_slice(&ok(run_beamsep(scratch.path(), &SWEEP))).unwrap();
+    let layers = doc["layers"].as_array().unwrap();
+    let envelopes = doc["envelopes"]
+        .as_array()
+        .expect("a whole sweep has envelopes");
+    let names: Vec<&str> = envelopes
+        .iter()
+        .map(|e| e["field"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "max_abs_a_midspan",
+            "max_abs_w_midspan",
+            "dynamic_amplification",
+            "min_unloading_ratio"
+        ]
+    );
+    // A run's value of a field: the summary's number, or the least of the wheels' unloading ratios.
+    let value = |run: &serde_json::Value, field: &str| -> f64 {
+        let summary = &run["summary"];
+        match field {
+            "min_unloading_ratio" => summary["wheels"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|w| w["unloading_ratio"].as_f64().unwrap())
+                .fold(f64::INFINITY, f64::min),
+            _ => summary[field].as_f64().unwrap(),
+        }
+    };
+    for envelope in envelopes {
+        let field = envelope["field"].as_str().unwrap();
+        let least = field == "min_unloading_ratio";
+        assert_eq!(envelope["governs"], if least { "least" } else { "largest" });
+        let mut governing: Option<(usize, f64, f64)> = None;
+        for (l, layer) in layers.iter().enumerate() {
+            let runs = layer["runs"].as_array().unwrap();
+            let (mut best, mut at) = (value(&runs[0], field), runs[0]["value"].as_f64().unwrap());
+            for run in &runs[1..] {
+                let v = value(run, field);
+                if (least && v < best) || (!least && v > best) {
+                    (best, at) = (v, run["value"].as_f64().unwrap());
+                }
+            }
+            let recorded = &envelope["layers"][l];
+            assert_eq!(recorded["value"].as_f64(), Some(best), "{field} layer {l}");
+            assert_eq!(recorded["at"].as_f64(), Some(at), "{field} layer {l}");
+            if governing.is_none_or(|(_, g, _)| (least && best < g) || (!least && best > g)) {
+                governing = Some((l, best, at));
+            }
+        }
+        let (l, best, at) = governing.unwrap();
+        let g = &envelope["governing"];
+        assert_eq!(g["layer"].as_u64(), Some(l as u64), "{field}");
+        assert_eq!(g["label"], layers[l]["overlay_value"], "{field}");
+        assert_eq!(
+            (g["value"].as_f64(), g["at"].as_f64()),
+            (Some(best), Some(at)),
+            "{field}"
+        );
+    }
+    // The bilateral layer's least unloading ratio is below the plastic one's, which cannot go below 0.
+    let ratio = &envelopes[3]["layers"];
+    assert!(ratio[1]["value"].as_f64().unwrap() < ratio[0]["value"].as_f64().unwrap());
+}
+
+/// Issue 23 item 3: `plot --view sweep-summary` of the peak deck acceleration draws EN 1990 A2's two limits and marks
+/// the governing point, named by its layer: the layer whose runs' summaries hold the largest value.
+#[test]
+fn the_acceleration_envelope_figure_draws_the_limits_and_the_governing_point() {
+    let scratch = Scratch::new("sweep", "envelope-figure");
+    let dir = scratch.path();
+    ok(run_beamsep(
+        dir,
+        &[&SWEEP[..], &["--output", "s.json"]].concat(),
+    ));
+    ok(run_beamsep(
+        dir,
+        &[
+            "plot",
+            "--sweep",
+            "s.json",
+            "--view",
+            "sweep-summary",
+            "--field",
+            "summary.max_abs_a_midspan",
+            "--output",
+            "a.svg",
+        ],
+    ));
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("s.json")).unwrap()).unwrap();
+    let mut governing = (String::new(), f64::NEG_INFINITY);
+    for layer in doc["layers"].as_array().unwrap() {
+        for run in layer["runs"].as_array().unwrap() {
+            let a = run["summary"]["max_abs_a_midspan"].as_f64().unwrap();
+            if a > governing.1 {
+                governing = (layer["overlay_value"].as_str().unwrap().to_string(), a);
+            }
+        }
+    }
+    let svg = std::fs::read_to_string(dir.join("a.svg")).unwrap();
+    let legend = texts_of(&svg, "legend-label");
+    for limit in [
+        "EN 1990 A2 limit 3.5 m/s² (ballasted track)",
+        "EN 1990 A2 limit 5 m/s² (direct fastening)",
+    ] {
+        assert!(legend.iter().any(|l| l == limit), "{legend:?}");
+    }
+    let marked: Vec<&String> = legend
+        .iter()
+        .filter(|l| l.starts_with("governing: "))
+        .collect();
+    assert_eq!(marked.len(), 1, "{legend:?}");
+    assert!(
+        marked[0].starts_with(&format!("governing: {}, ", governing.0)),
+        "{marked:?} against {governing:?}"
+    );
+    assert!(svg.contains("<circle"), "the governing point is drawn");
+}

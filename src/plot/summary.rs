@@ -1,10 +1,16 @@
 //! A sweep's summaries drawn against the swept value (`beamsep plot --view sweep-summary`): one summary field, e.g.
-//! the peak contact force, as a line per layer; and a 2-D sweep as a map of the field over both swept keys
+//! the peak contact force, as a line per layer, the envelope of a bridge check (the peak deck acceleration with EN
+//! 1990 A2's limits, the peak deflection, the DAF) with its governing point marked; and a 2-D sweep as a map of the field over both swept keys
 //! (`--view sweep-map`), each cell coloured by its value.
 
 use anyhow::bail;
 
+use beamsep_core::design::{
+    DECK_ACCELERATION_LIMIT_BALLASTED, DECK_ACCELERATION_LIMIT_DIRECT_FASTENING,
+};
+use beamsep_core::envelope::{self, Extreme, Governs};
 use beamsep_core::present::labels::{axis_title, unit_of};
+use beamsep_core::present::number::quantity;
 use beamsep_core::simulation::Summary;
 use beamsep_core::sweep::SweepRun;
 
@@ -12,7 +18,7 @@ use beamsep_core::present::axis::is_log_spaced;
 
 use super::axis::{band_of, bands, extent, scaled_unit};
 use super::map::SweepData;
-use super::panel::{Bar, Bars, Curve, Key, LegendEntry, PALETTE, Panel, YAxis};
+use super::panel::{Bar, Bars, Curve, Dot, Key, LegendEntry, PALETTE, Panel, YAxis};
 use super::svg::Stroke;
 
 /// The units of the summary's fields (SI); a field not listed is drawn without a unit.
@@ -103,10 +109,11 @@ pub fn lines(sweep: &SweepData, field: &str, title: String) -> Panel {
     let mut curves = Vec::new();
     let mut legend = Vec::new();
     for (l, layer) in sweep.layers.iter().enumerate() {
+        // The palette's colours again past its end, dashed (ten HSLM-A trains).
         let stroke = Stroke {
             color: PALETTE[l % PALETTE.len()],
             width: 1.6,
-            dash: None,
+            dash: (l >= PALETTE.len()).then_some(REPEAT_DASH),
         };
         let name = sweep.labels.get(l).cloned().unwrap_or_default();
         let points = layer
@@ -130,6 +137,51 @@ pub fn lines(sweep: &SweepData, field: &str, title: String) -> Panel {
         all.filter(|r| value_of(r, field).is_none()).count(),
     ));
     let (lo, hi) = range(sweep.values.iter().map(|v| v * x_scale));
+    let mut dots = Vec::new();
+    if ACCELERATION_FIELDS.contains(&field) {
+        for (limit, what, dash) in [
+            (DECK_ACCELERATION_LIMIT_BALLASTED, "ballasted track", "8 4"),
+            (
+                DECK_ACCELERATION_LIMIT_DIRECT_FASTENING,
+                "direct fastening",
+                "2 3",
+            ),
+        ] {
+            let stroke = Stroke {
+                color: LIMIT_COLOR,
+                width: 1.2,
+                dash: Some(dash),
+            };
+            legend.push(LegendEntry {
+                key: Key::Line(stroke),
+                label: format!("EN 1990 A2 limit {} ({what})", quantity(limit, "m/s²")),
+            });
+            curves.push(Curve {
+                name: format!("limit {limit} m/s²"),
+                points: vec![(lo, limit * y_scale), (hi, limit * y_scale)],
+                stroke,
+            });
+        }
+    }
+    if let Some((layer, at)) = governing(sweep, field) {
+        let color = PALETTE[layer % PALETTE.len()];
+        let name = sweep.labels.get(layer).filter(|n| !n.is_empty());
+        let of = name.map_or_else(String::new, |n| format!("{n}, "));
+        let unit = unit_of_field(field);
+        legend.push(LegendEntry {
+            key: Key::Dot(color),
+            label: format!(
+                "governing: {}{} at {}",
+                of,
+                quantity(at.value, unit),
+                quantity(at.at, unit_of(&sweep.param))
+            ),
+        });
+        dots.push(Dot {
+            at: (at.at * x_scale, at.value * y_scale),
+            color,
+        });
+    }
     Panel {
         title,
         x_title: axis_title(&sweep.param, &x_unit),
@@ -144,9 +196,38 @@ pub fn lines(sweep: &SweepData, field: &str, title: String) -> Panel {
         shaded: Vec::new(),
         bars: Vec::new(),
         curves,
-        dots: Vec::new(),
+        dots,
         legend,
     }
+}
+
+/// The summary fields drawn with the deck-acceleration limits.
+const ACCELERATION_FIELDS: [&str; 2] = ["max_abs_a_midspan", "max_abs_a_beam"];
+
+/// The limits' colour.
+const LIMIT_COLOR: &str = "#B00020";
+
+/// The dash of a layer past the palette's colours.
+const REPEAT_DASH: &str = "6 3";
+
+/// The governing point of an envelope field ([`beamsep_core::envelope`]) over a sweep of one key: the layer and the
+/// value and where; None for another field or a 2-D sweep's map.
+fn governing(sweep: &SweepData, field: &str) -> Option<(usize, Extreme)> {
+    let field = envelope::field(field)?;
+    let mut best: Option<(usize, Extreme)> = None;
+    for (l, layer) in sweep.layers.iter().enumerate() {
+        let Some(e) = envelope::layer_extreme(layer, field) else {
+            continue;
+        };
+        let over = match field.governs {
+            Governs::Largest => |a: f64, b: f64| a > b,
+            Governs::Least => |a: f64, b: f64| a < b,
+        };
+        if best.is_none_or(|(_, b)| over(e.value, b.value)) {
+            best = Some((l, e));
+        }
+    }
+    best
 }
 
 /// A 2-D sweep as a map: the first key across, the second up, each cell coloured by the field's value (in six

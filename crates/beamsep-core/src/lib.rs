@@ -8,6 +8,7 @@ pub mod choices;
 pub mod contact;
 pub mod convergence;
 pub mod design;
+pub mod envelope;
 pub mod hslm;
 pub mod input;
 pub mod integrate;

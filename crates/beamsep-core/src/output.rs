@@ -10,6 +10,7 @@ use std::io::Write;
 use serde::Serialize;
 
 use crate::convergence::ConvergenceRow;
+use crate::envelope::{FieldEnvelope, envelopes};
 use crate::scenario::{Scenario, format_number};
 use crate::simulation::{Run, Summary};
 use crate::sweep::{Shard, SweepLayer, SweepPlan};
@@ -289,13 +290,19 @@ struct SweepDocument<'a> {
     runs: &'a [crate::sweep::SweepRun],
     #[serde(skip_serializing_if = "Option::is_none")]
     layers: Option<&'a [SweepLayer]>,
+    /// The governing value of each envelope field in each layer, and where ([`crate::envelope`]); only in the document
+    /// of a whole sweep (`beamsep merge` adds it from the joined runs).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    envelopes: Option<Vec<FieldEnvelope>>,
     /// Last, so that `beamsep merge` removes it and leaves the document of the whole sweep.
     #[serde(skip_serializing_if = "Option::is_none")]
     shard: Option<Shard>,
 }
 
 /// Writes `{"version", "scenario", "param": KEY, "runs": [{"value", "complete", "separations", "summary"}]}`, plus
-/// `overlay` or `param2` and `layers` when the sweep has layers, and `shard` for one part of a sharded sweep.
+/// `overlay` or `param2` and `layers` when the sweep has layers, then `envelopes` for a whole sweep (`[{"field",
+/// "governs", "layers": [{"value", "at"} or null], "governing": {"layer", "label", "value", "at"} or null}]`), or
+/// `shard` for one part of a sharded sweep.
 pub fn write_sweep_json(
     plan: &SweepPlan,
     layers: &[SweepLayer],
@@ -311,6 +318,7 @@ pub fn write_sweep_json(
         param2: plan.param2.as_deref(),
         runs: layers.first().map_or(&[], |l| l.runs.as_slice()),
         layers: layered.then_some(layers),
+        envelopes: shard.is_none().then(|| envelopes(layers)),
         shard,
     };
     write_json(&doc, out)
@@ -867,10 +875,31 @@ pub fn merge_sweep_parts(parts: &[(String, String)]) -> Result<String, MergeErro
             layer["runs"] = serde_json::Value::Array(runs);
         }
     }
+    let joined = joined_layers(&doc, layered)?;
+    let envelopes =
+        serde_json::to_value(envelopes(&joined)).map_err(|e| MergeError::Parts(e.to_string()))?;
+    doc.insert("envelopes".to_string(), envelopes);
     let mut text =
         serde_json::to_string_pretty(&doc).map_err(|e| MergeError::Parts(e.to_string()))?;
     text.push('\n');
     Ok(text)
+}
+
+/// The layers of a joined sweep document, read back for its envelopes.
+fn joined_layers(
+    doc: &serde_json::Map<String, serde_json::Value>,
+    layered: bool,
+) -> Result<Vec<SweepLayer>, MergeError> {
+    let read = |value: &serde_json::Value| {
+        serde_json::from_value::<SweepLayer>(value.clone())
+            .map_err(|e| MergeError::Parts(format!("a layer that is not one beamsep wrote: {e}")))
+    };
+    match (layered, doc.get("layers").and_then(|l| l.as_array())) {
+        (true, Some(layers)) => layers.iter().map(read).collect(),
+        _ => Ok(vec![read(
+            &serde_json::json!({ "runs": doc["runs"].clone() }),
+        )?]),
+    }
 }
 
 #[derive(serde::Deserialize)]

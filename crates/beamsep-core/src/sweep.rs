@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use crate::scenario::{Scenario, ScenarioError, SetValue, format_number};
 use crate::schema;
 use crate::simulation::{Interval, RunOptions, SimError, Summary, simulate};
-use crate::train_model::{ALL_HSLM, TrainModel};
+use crate::train_model::overlay_expansion;
 
 /// One run of a sweep.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -103,18 +103,14 @@ pub struct SweepProgress {
 /// A sweep's overlay values with [`ALL_HSLM`] replaced by the ten trains' names, when the overlay is `train.model`;
 /// the values as they are for any other key.
 pub fn expand_overlay_values(key: &str, values: &[SetValue]) -> Vec<SetValue> {
-    if key != "train.model" {
-        return values.to_vec();
-    }
     values
         .iter()
-        .flat_map(|value| match value {
-            SetValue::Text(word) if word.trim().eq_ignore_ascii_case(ALL_HSLM) => TrainModel::ALL
-                [1..]
+        .flat_map(|value| match overlay_expansion(key, &value.to_string()) {
+            Some(names) => names
                 .iter()
-                .map(|model| SetValue::Text(model.name().to_string()))
+                .map(|n| SetValue::Text(n.to_string()))
                 .collect(),
-            other => vec![other.clone()],
+            None => vec![value.clone()],
         })
         .collect()
 }

@@ -121,3 +121,9 @@ impl<'de> Deserialize<'de> for TrainModel {
 pub fn names() -> Vec<&'static str> {
     NAMES.to_vec()
 }
+
+/// The values a sweep's overlay value stands for: the ten HSLM-A trains' names for [`ALL_HSLM`] as a value of
+/// `train.model` (in any case), None for any other value or key.
+pub fn overlay_expansion(key: &str, value: &str) -> Option<&'static [&'static str]> {
+    (key == "train.model" && value.trim().eq_ignore_ascii_case(ALL_HSLM)).then_some(&NAMES[1..])
+}

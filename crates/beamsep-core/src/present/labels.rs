@@ -53,17 +53,26 @@ pub fn layer_label(key: &str, value: &SetValue, prefix: UnitPrefix) -> String {
     }
 }
 
-/// The label of each layer of the scenario's sweep ([`layer_label`] of each overlay value), or the scenario's
-/// contact law when there is no overlay.
+/// The label of each layer of the scenario's sweep ([`layer_label`] of each overlay value, `hslm` of `train.model`
+/// as its ten trains), or the scenario's contact law when there is no overlay.
 pub fn layer_labels(scenario: &Scenario, prefix: UnitPrefix) -> Vec<String> {
     let sweep = &scenario.sweep;
     if sweep.overlay.is_empty() {
         return vec![scenario.contact.law.name().to_string()];
     }
+    let key = &sweep.overlay;
     sweep
         .overlay_values
         .iter()
-        .map(|value| layer_label(&sweep.overlay, value, prefix))
+        .flat_map(
+            |value| match crate::train_model::overlay_expansion(key, &value.to_string()) {
+                Some(names) => names
+                    .iter()
+                    .map(|n| layer_label(key, &SetValue::Text(n.to_string()), prefix))
+                    .collect(),
+                None => vec![layer_label(key, value, prefix)],
+            },
+        )
         .collect()
 }
 
