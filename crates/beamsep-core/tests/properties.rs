@@ -956,7 +956,7 @@ fn ranges_that_depend_on_other_fields_name_the_field_that_decides() {
         ("[sweep]\noverlay = \"nothing\"\n", "sweep.overlay"),
         ("[sweep]\noverlay_values = []\n", "sweep.overlay_values"),
         (
-            "[sweep]\noverlay_values = [1, 2, 3, 4, 5, 6, 7, 8, 9]\n",
+            "[sweep]\noverlay_values = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11]\n",
             "sweep.overlay_values",
         ),
     ] {
