@@ -2329,3 +2329,25 @@ fn the_map_view_starts_no_sweep_where_nothing_can_separate_and_says_why() {
     );
     assert_eq!(app.no_separation, None);
 }
+
+/// Issue 23 item 1: on the map, `hslm` as the overlay value of `train.model` is ten layers, named by train, for a
+/// vehicle model that can separate.
+#[test]
+fn the_map_overlays_the_ten_hslm_trains_as_ten_named_layers() {
+    let mut scenario = Scenario::default();
+    scenario.set("sweep.overlay", "train.model").unwrap();
+    scenario.set("sweep.overlay_values", "hslm").unwrap();
+    scenario.set("sweep.steps", "3").unwrap();
+    let mut app = app_with(scenario);
+    start(&mut app);
+    let commands = press(&mut app, KeyCode::Char('4'));
+    assert!(
+        solver_jobs(&commands)
+            .iter()
+            .any(|j| j.kind == JobKind::Sweep)
+    );
+    let names: Vec<String> = (1..=10).map(|i| format!("hslm-a{i}")).collect();
+    assert_eq!(app.sweep.labels, names);
+    assert_eq!(app.sweep.runs.len(), 10);
+    assert_eq!(app.sweep.total(), 30);
+}
