@@ -256,6 +256,28 @@ impl TrackClass {
     }
 }
 
+/// The supports between the spans of a continuous beam, `beam.interior_supports` (docs/model.md "Continuous beams").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum InteriorSupports {
+    /// No deflection, free rotation.
+    #[default]
+    Pinned,
+    /// A vertical spring of stiffness `beam.support_stiffness`, free rotation.
+    Elastic,
+}
+
+impl InteriorSupports {
+    pub const ALL: [InteriorSupports; 2] = [InteriorSupports::Pinned, InteriorSupports::Elastic];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            InteriorSupports::Pinned => "pinned",
+            InteriorSupports::Elastic => "elastic",
+        }
+    }
+}
+
 macro_rules! named_enum_traits {
     ($($ty:ty),*) => {$(
         impl fmt::Display for $ty {
@@ -285,7 +307,8 @@ named_enum_traits!(
     SolverMethod,
     Spacing,
     TrackProfile,
-    TrackClass
+    TrackClass,
+    InteriorSupports
 );
 
 /// Beam supports, entry end first: the end conditions `beam.supports` names.

@@ -65,6 +65,9 @@ pub fn key_json(key: &Key) -> Value {
     })
 }
 
+/// The one list of numbers that is not a train's offsets: it may be empty, and each entry is a length.
+const SPANS_KEY: &str = "beam.spans";
+
 /// Every key a preset may hold, as `beamsep keys --format json` prints them.
 pub fn keys_json() -> Value {
     Value::Array(schema::KEYS.iter().map(key_json).collect())
@@ -118,6 +121,15 @@ fn value_schema(key: &Key) -> Value {
                 "maxItems".into(),
                 json!(crate::scenario::MAX_OVERLAY_VALUES),
             );
+        }
+        Kind::Numbers if key.key == SPANS_KEY => {
+            let r = key.range.expect("the spans have a range");
+            schema.insert("type".into(), json!("array"));
+            schema.insert(
+                "items".into(),
+                json!({"type": "number", "minimum": r.min, "maximum": r.max}),
+            );
+            schema.insert("maxItems".into(), json!(crate::schema::MAX_SPANS));
         }
         Kind::Numbers => {
             schema.insert("type".into(), json!("array"));
@@ -201,6 +213,11 @@ fn allowed_text(key: &Key) -> String {
         }
         Kind::Bool => "`true`, `false`".into(),
         Kind::List => format!("1 to {} values", crate::scenario::MAX_OVERLAY_VALUES),
+        Kind::Numbers if key.key == SPANS_KEY => format!(
+            "none, or 1 to {} lengths, each {}",
+            crate::schema::MAX_SPANS,
+            key.range.map_or_else(String::new, |r| r.to_string())
+        ),
         Kind::Numbers => format!(
             "1 to {} ascending numbers, the first 0",
             crate::schema::MAX_WHEELS

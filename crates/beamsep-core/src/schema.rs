@@ -7,8 +7,8 @@
 
 use std::fmt;
 
-use crate::choices::Supports;
 use crate::choices::{ContactLaw, LoadModel, SolverMethod, Spacing, TrackClass, TrackProfile};
+use crate::choices::{InteriorSupports, Supports};
 use crate::number_text::format_number;
 
 /// What a key holds, which decides how its text is parsed and how it is edited.
@@ -319,6 +319,10 @@ fn supports_names() -> Vec<&'static str> {
     Supports::ALL.iter().map(|s| s.name()).collect()
 }
 
+fn interior_names() -> Vec<&'static str> {
+    InteriorSupports::ALL.iter().map(|s| s.name()).collect()
+}
+
 fn model_names() -> Vec<&'static str> {
     LoadModel::ALL.iter().map(|m| m.name()).collect()
 }
@@ -364,6 +368,9 @@ pub const MAX_MODES: usize = 400;
 /// The most wheels (entries of `train.offsets`) a scenario may have: 256 is eight times the 32 axles of an
 /// 8-coach train and keeps the per-wheel scratch (3 × 256 × N shape values) and the K×K contact system small.
 pub const MAX_WHEELS: usize = 256;
+
+/// The most spans a continuous beam may have (`beam.spans`).
+pub const MAX_SPANS: usize = 32;
 
 /// A key with the facts most keys share; the table below overrides what differs.
 const fn key(
@@ -592,6 +599,68 @@ pub static KEYS: &[Key] = &[
             0.0,
             Range::closed(0.0, 1e6),
             "Deck acceleration keeps the modes up to this frequency; 0: the greater of 30 Hz, 1.5 f₁ and f₃ (EN 1990 A2.4.4.2.1); else at least f₁",
+        )
+    },
+    Key {
+        range: Some(Range::closed(1e-3, 1e4)),
+        in_form: false,
+        ..key(
+            "beam.spans",
+            "spans",
+            "m",
+            Kind::Numbers,
+            DefaultValue::Numbers(&[]),
+            "Span lengths of a continuous beam from the entry, e.g. [15, 20, 15]; empty: one span of beam.length. Given spans, beam.length is their sum; each from 0.001 to 10000 m, at most 32",
+        )
+    },
+    Key {
+        in_form: false,
+        ..choice(
+            "beam.interior_supports",
+            "interior supports",
+            "pinned",
+            interior_names,
+            "Supports between the spans: pinned (no deflection) or elastic (a vertical spring of beam.support_stiffness); both let the beam turn",
+        )
+    },
+    Key {
+        sweepable: false,
+        in_form: false,
+        applies_when: Some(Condition {
+            key: "beam.interior_supports",
+            values: &["elastic"],
+        }),
+        ..number(
+            "beam.support_stiffness",
+            "support k",
+            "N/m",
+            0.0,
+            Range::closed(0.0, 1e15),
+            "Vertical stiffness of each interior support when beam.interior_supports = elastic (then from 1e-3 N/m); 0 with pinned ones",
+        )
+    },
+    Key {
+        sweepable: false,
+        in_form: false,
+        ..number(
+            "beam.foundation_stiffness",
+            "foundation k_f",
+            "N/m²",
+            0.0,
+            Range::closed(0.0, 1e15),
+            "Stiffness k_f of a Winkler foundation under the whole beam; each mode's ω² grows by k_f/ρA, the shapes do not change",
+        )
+    },
+    Key {
+        sweepable: false,
+        in_form: false,
+        ..number(
+            "beam.output_point",
+            "output point",
+            "m",
+            0.0,
+            Range::closed(0.0, 1e6),
+            "Point (from the entry) whose deflection and acceleration the series and summary report and whose influence line defines the DAF; 0: the middle of the longest span (the first of equal ones); else on the beam, up to beam.length",
         )
     },
     choice(

@@ -4,9 +4,12 @@
 //! its supports. [`ModalBasis`] is what every implementation gives; [`Basis`] holds the one a scenario describes.
 //! Each implementation keeps its own closed forms: nothing outside its file knows them.
 
+pub mod continuous;
 pub mod uniform;
 
+use crate::choices::InteriorSupports;
 use crate::scenario;
+pub use continuous::ContinuousBeam;
 pub use uniform::UniformSpan;
 
 /// A beam's normal modes and what is derived from them. The shapes are normalised so that ∫₀ᴸ ψₙ² dx = L, which
@@ -66,6 +69,8 @@ pub enum SupportKind {
     Pinned,
     /// No deflection, no rotation.
     Clamped,
+    /// A vertical spring, free rotation (an interior support of a continuous beam).
+    Elastic,
 }
 
 /// One support of the beam.
@@ -80,8 +85,10 @@ pub struct Support {
 /// evaluates the shapes at every step.
 #[derive(Clone, Debug)]
 pub enum Basis {
-    /// A uniform single span on end supports.
+    /// A uniform single span on end supports, its output point at midspan.
     Uniform(UniformSpan),
+    /// Several spans, elastic supports, a foundation or another output point.
+    Continuous(ContinuousBeam),
 }
 
 impl Basis {
@@ -91,12 +98,36 @@ impl Basis {
     }
 
     /// The beam `[beam]` describes, with `count` modes.
+    /// The single span with midspan as its output point and no foundation keeps the closed forms of
+    /// [`UniformSpan`]; any other beam is a [`ContinuousBeam`].
     pub fn with_modes(beam: &scenario::Beam, count: usize) -> Basis {
-        Basis::Uniform(UniformSpan::new(
-            beam.supports,
-            beam.length,
-            beam.flexural_rigidity,
-            beam.mass_per_length,
+        let spans = beam.span_lengths();
+        let output_point = beam.output_point_used();
+        if spans.len() == 1 && beam.foundation_stiffness == 0.0 && output_point == 0.5 * spans[0] {
+            return Basis::Uniform(UniformSpan::new(
+                beam.supports,
+                beam.length,
+                beam.flexural_rigidity,
+                beam.mass_per_length,
+                count,
+            ));
+        }
+        let interior = match beam.interior_supports {
+            InteriorSupports::Pinned => continuous::InteriorSupport::Pinned,
+            InteriorSupports::Elastic => {
+                continuous::InteriorSupport::Elastic(beam.support_stiffness)
+            }
+        };
+        Basis::Continuous(ContinuousBeam::new(
+            continuous::Layout {
+                spans,
+                supports: beam.supports,
+                interior,
+                flexural_rigidity: beam.flexural_rigidity,
+                mass_per_length: beam.mass_per_length,
+                foundation_stiffness: beam.foundation_stiffness,
+                output_point,
+            },
             count,
         ))
     }
@@ -106,18 +137,21 @@ impl ModalBasis for Basis {
     fn count(&self) -> usize {
         match self {
             Basis::Uniform(beam) => beam.count(),
+            Basis::Continuous(beam) => beam.count(),
         }
     }
 
     fn length(&self) -> f64 {
         match self {
             Basis::Uniform(beam) => beam.length(),
+            Basis::Continuous(beam) => beam.length(),
         }
     }
 
     fn angular_frequencies(&self) -> &[f64] {
         match self {
             Basis::Uniform(beam) => beam.angular_frequencies(),
+            Basis::Continuous(beam) => beam.angular_frequencies(),
         }
     }
 
@@ -125,6 +159,7 @@ impl ModalBasis for Basis {
     fn evaluate(&self, x: f64, psi: &mut [f64], dpsi: &mut [f64], ddpsi: &mut [f64]) {
         match self {
             Basis::Uniform(beam) => beam.evaluate(x, psi, dpsi, ddpsi),
+            Basis::Continuous(beam) => beam.evaluate(x, psi, dpsi, ddpsi),
         }
     }
 
@@ -132,36 +167,42 @@ impl ModalBasis for Basis {
     fn values(&self, x: f64, psi: &mut [f64]) {
         match self {
             Basis::Uniform(beam) => beam.values(x, psi),
+            Basis::Continuous(beam) => beam.values(x, psi),
         }
     }
 
     fn shape_bounds(&self) -> Vec<ShapeBound> {
         match self {
             Basis::Uniform(beam) => beam.shape_bounds(),
+            Basis::Continuous(beam) => beam.shape_bounds(),
         }
     }
 
     fn output_point(&self) -> f64 {
         match self {
             Basis::Uniform(beam) => beam.output_point(),
+            Basis::Continuous(beam) => beam.output_point(),
         }
     }
 
     fn static_influence(&self, x: f64) -> f64 {
         match self {
             Basis::Uniform(beam) => beam.static_influence(x),
+            Basis::Continuous(beam) => beam.static_influence(x),
         }
     }
 
     fn supports(&self) -> Vec<Support> {
         match self {
             Basis::Uniform(beam) => beam.supports(),
+            Basis::Continuous(beam) => beam.supports(),
         }
     }
 
     fn with_count(&self, count: usize) -> Basis {
         match self {
             Basis::Uniform(beam) => Basis::Uniform(beam.with_count(count)),
+            Basis::Continuous(beam) => Basis::Continuous(beam.with_count(count)),
         }
     }
 }

@@ -1051,6 +1051,9 @@ mod tests {
                 match support.kind {
                     SupportKind::Pinned => assert!(turns, "{supports}: {dpsi:?}"),
                     SupportKind::Clamped => assert!(held, "{supports}: {dpsi:?}"),
+                    SupportKind::Elastic => {
+                        panic!("{supports}: a single span has no elastic support")
+                    }
                 }
             }
         }

@@ -1,7 +1,7 @@
 //! Reading and writing a preset's text, and editing one dotted key at a time (`--set`, the explorer's form, sweeps).
 //! An edit parses the value by the key's kind in the schema and assigns the field directly: nothing is re-serialised.
 
-use crate::choices::Supports;
+use crate::choices::{InteriorSupports, Supports};
 use crate::present::number::as_given;
 use crate::schema::{self, DefaultValue, MASS_RATIO_KEY};
 
@@ -32,6 +32,7 @@ macro_rules! named {
 }
 named!(
     Supports,
+    InteriorSupports,
     LoadModel,
     ContactLaw,
     SolverMethod,
@@ -91,6 +92,11 @@ field_table! {
     "beam.modes": Count => beam.modes;
     "beam.damping_ratio": Number => beam.damping_ratio;
     "beam.accel_cutoff": Number => beam.accel_cutoff;
+    "beam.spans": Numbers => beam.spans;
+    "beam.interior_supports": Choice => beam.interior_supports;
+    "beam.support_stiffness": Number => beam.support_stiffness;
+    "beam.foundation_stiffness": Number => beam.foundation_stiffness;
+    "beam.output_point": Number => beam.output_point;
     "oscillator.model": Choice => oscillator.model;
     "oscillator.sprung_mass": Number => oscillator.sprung_mass;
     "oscillator.unsprung_mass": Number => oscillator.unsprung_mass;
@@ -324,7 +330,11 @@ impl Scenario {
     /// so is a `[view]` section: the explorer reads that itself and hands the rest here, its view lines blanked so
     /// that positions still point into the file. The result is validated.
     pub fn from_toml(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
-        let scenario: Scenario = read_preset_toml(text, origin)?;
+        let mut scenario: Scenario = read_preset_toml(text, origin)?;
+        if locate_key(text, "beam.length").is_none() {
+            // Spans without a length: the length is their sum.
+            scenario.beam.length_from_spans();
+        }
         scenario.validate().map_err(|e| {
             // Point at the first key of the error that the file sets; a rule between keys left at their defaults
             // points at line 1.
@@ -399,6 +409,9 @@ impl Scenario {
             FieldMut::Text(text) => *text = value.trim_matches('"').into(),
             FieldMut::List(list) => *list = parse_list(key, value)?,
             FieldMut::Numbers(list) => *list = parse_numbers(key, value)?,
+        }
+        if key == "beam.spans" {
+            self.beam.length_from_spans();
         }
         Ok(())
     }

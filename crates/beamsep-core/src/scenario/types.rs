@@ -4,8 +4,8 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::choices::Supports;
 use crate::choices::{ContactLaw, LoadModel, SolverMethod, Spacing, TrackClass, TrackProfile};
+use crate::choices::{InteriorSupports, Supports};
 use crate::present::number::as_given;
 
 /// Standard gravity (m/s²), docs/model.md "Conventions".
@@ -28,6 +28,44 @@ pub struct Beam {
     pub damping_ratio: f64,
     /// Cut-off frequency (Hz) of the deck acceleration; 0 for the rule of EN 1990 A2.4.4.2.1 ([`crate::design`]).
     pub accel_cutoff: f64,
+    /// The span lengths (m) from the entry; empty for one span of `length` (then `length` is their sum).
+    pub spans: Vec<f64>,
+    /// The supports between the spans.
+    pub interior_supports: InteriorSupports,
+    /// The vertical stiffness (N/m) of each interior support when they are elastic; 0 when they are pinned.
+    pub support_stiffness: f64,
+    /// k_f (N/m²) of a Winkler foundation under the whole beam.
+    pub foundation_stiffness: f64,
+    /// The output point (m from the entry); 0 for the middle of the longest span.
+    pub output_point: f64,
+}
+
+impl Beam {
+    /// Given spans, `length` becomes their sum (nothing changes without spans).
+    pub fn length_from_spans(&mut self) {
+        if !self.spans.is_empty() {
+            self.length = self.spans.iter().sum();
+        }
+    }
+
+    /// The span lengths (m): `spans`, or one span of `length`.
+    pub fn span_lengths(&self) -> Vec<f64> {
+        if self.spans.is_empty() {
+            vec![self.length]
+        } else {
+            self.spans.clone()
+        }
+    }
+
+    /// The output point used (m from the entry): `output_point`, or for 0 the middle of the longest span (the first
+    /// of equal ones).
+    pub fn output_point_used(&self) -> f64 {
+        if self.output_point > 0.0 {
+            self.output_point
+        } else {
+            crate::beam::continuous::Layout::middle_of_longest_span(&self.span_lengths())
+        }
+    }
 }
 
 /// `[oscillator]`: what crosses the beam and how fast.
@@ -288,6 +326,11 @@ impl Scenario {
                 modes: 0,
                 damping_ratio: 0.0,
                 accel_cutoff: 0.0,
+                spans: vec![-1.0],
+                interior_supports: InteriorSupports::Elastic,
+                support_stiffness: -1.0,
+                foundation_stiffness: -1.0,
+                output_point: -1.0,
             },
             oscillator: Oscillator {
                 model: LoadModel::TwoMass,

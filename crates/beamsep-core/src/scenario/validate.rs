@@ -6,10 +6,11 @@ use crate::schema::{self, Kind, Range};
 use super::edit::FieldRef;
 use super::error::ScenarioError;
 use super::types::Scenario;
+use crate::choices::InteriorSupports;
 use crate::choices::{ContactLaw, LoadModel, SolverMethod, TrackProfile};
 use crate::number_text::format_number;
 use crate::present::number::as_given;
-use crate::schema::MAX_WHEELS;
+use crate::schema::{MAX_SPANS, MAX_WHEELS};
 
 /// `train.offsets`: 1 to [`MAX_WHEELS`] finite numbers, the first 0, each above the one before; the error names the
 /// entry and what is wrong with it.
@@ -40,6 +41,31 @@ fn check_offsets(key: &str, offsets: &[f64]) -> Result<(), ScenarioError> {
                 format_number(x),
                 i - 1,
                 format_number(offsets[i - 1])
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `beam.spans`: empty, or 1 to [`MAX_SPANS`] finite lengths within the schema's range; the error names the entry.
+fn check_spans(key: &str, spans: &[f64]) -> Result<(), ScenarioError> {
+    let shown: Vec<String> = spans.iter().take(8).map(|x| format_number(*x)).collect();
+    let more = if spans.len() > 8 { ", …" } else { "" };
+    let value = format!("[{}{more}]", shown.join(", "));
+    let fail = |allowed: String| Err(ScenarioError::range(key, &value, allowed));
+    if spans.len() > MAX_SPANS {
+        return fail(format!(
+            "{} spans: a continuous beam has at most {MAX_SPANS}",
+            spans.len()
+        ));
+    }
+    let range = schema::find(key).and_then(|k| k.range).expect("a range");
+    for (i, &l) in spans.iter().enumerate() {
+        if !l.is_finite() || !range.contains(l) {
+            return fail(format!(
+                "{key}[{i}] = {} : each span must be a finite length {}",
+                format_number(l),
+                range.describe(Kind::Number, "m")
             ));
         }
     }
@@ -115,6 +141,9 @@ impl Scenario {
 
     fn check_key(&self, key: &schema::Key) -> Result<(), ScenarioError> {
         let value = match self.field(key.key) {
+            Some(FieldRef::Numbers(list)) if key.key == "beam.spans" => {
+                return check_spans(key.key, list);
+            }
             Some(FieldRef::Numbers(list)) => return check_offsets(key.key, list),
             Some(FieldRef::Number(x)) => *x,
             Some(FieldRef::Count(n)) => *n as f64,
@@ -152,6 +181,67 @@ impl Scenario {
             )),
             _ => Ok(()),
         }
+    }
+
+    /// The keys of a continuous beam agree: the spans' sum is the length, a spring only on elastic supports and an
+    /// elastic support has one, the output point on the beam.
+    fn check_continuous_beam(&self) -> Result<(), ScenarioError> {
+        let b = &self.beam;
+        let spans = || {
+            (
+                "beam.spans",
+                format!(
+                    "[{}]",
+                    b.spans
+                        .iter()
+                        .map(|x| format_number(*x))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )
+        };
+        if !b.spans.is_empty() {
+            let sum: f64 = b.spans.iter().sum();
+            if (b.length - sum).abs() > 1e-9 * sum {
+                return Err(ScenarioError::conflict(
+                    &[("beam.length", as_given(b.length)), spans()],
+                    format!(
+                        "beam.length must be the sum of beam.spans, {}: give one of them, or both agreeing",
+                        format_number(sum)
+                    ),
+                ));
+            }
+        }
+        let interior = || ("beam.interior_supports", b.interior_supports.to_string());
+        let stiffness = || ("beam.support_stiffness", as_given(b.support_stiffness));
+        match b.interior_supports {
+            InteriorSupports::Pinned if b.support_stiffness != 0.0 => {
+                return Err(ScenarioError::conflict(
+                    &[stiffness(), interior()],
+                    "beam.support_stiffness is the spring of elastic interior supports: set beam.interior_supports = \
+                     elastic, or leave the stiffness at 0 with pinned ones",
+                ));
+            }
+            InteriorSupports::Elastic if b.support_stiffness < 1e-3 => {
+                return Err(ScenarioError::conflict(
+                    &[stiffness(), interior()],
+                    "elastic interior supports need a spring: beam.support_stiffness from 1e-3 N/m (a support \
+                     without a spring is no support: leave that span boundary out of beam.spans)",
+                ));
+            }
+            _ => {}
+        }
+        if b.output_point > b.length {
+            return Err(ScenarioError::conflict(
+                &[
+                    ("beam.output_point", as_given(b.output_point)),
+                    ("beam.length", as_given(b.length)),
+                ],
+                "the output point must lie on the beam: from the entry (0 picks the middle of the longest span) up \
+                 to beam.length",
+            ));
+        }
+        Ok(())
     }
 
     /// `track.file` is given exactly when `track.profile = "file"`; a random profile's wavelength band is not empty.
@@ -297,6 +387,7 @@ impl Scenario {
             ));
         }
 
+        self.check_continuous_beam()?;
         let b = &self.beam;
         if b.accel_cutoff > 0.0 {
             let f1 = crate::design::natural_frequencies(&crate::beam::Basis::with_modes(b, 1))[0];
