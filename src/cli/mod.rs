@@ -4,6 +4,7 @@ mod convergence;
 mod explore;
 mod figure;
 mod info;
+mod modes;
 mod run;
 mod sweep;
 
@@ -33,6 +34,7 @@ use info::{
     CompletionsArgs, KeysArgs, ManArgs, PresetsArgs, TrainCommand, completions, list_keys,
     list_presets, man_page, print_hslm,
 };
+use modes::{ModesArgs, modes};
 use run::{RunArgs, run};
 use sweep::{MergeArgs, SweepArgs, merge, sweep};
 
@@ -81,6 +83,8 @@ enum Command {
     Plot(PlotArgs),
     /// List every key a preset may hold: unit, kind, default, range or choices, default sweep range.
     Keys(KeysArgs),
+    /// Print the beam's natural frequencies in Hz, ascending (and with --shapes N its mode shapes).
+    Modes(ModesArgs),
     /// Print the axle offsets of a standard train, for a preset's `train.offsets`.
     #[command(subcommand)]
     Train(TrainCommand),
@@ -373,6 +377,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Presets(args) => list_presets(args),
         Command::Plot(args) => plot(args),
         Command::Keys(args) => list_keys(args),
+        Command::Modes(args) => modes(args),
         Command::Train(TrainCommand::Hslm(args)) => print_hslm(args),
         Command::Completions(args) => completions(args),
         Command::Man(args) => man_page(args),
