@@ -119,9 +119,17 @@ fn elastic_supports_go_from_one_long_span_to_pinned_supports() {
     }
 }
 
-/// A finite-element model of the beam: Hermite cubic elements of length about `h`, consistent mass, springs and a
-/// foundation; ω² from K φ = ω² M φ by M = LLᵀ (Cholesky) and the symmetric eigen-solver of L⁻¹KL⁻ᵀ.
-fn finite_element_omegas(layout: &Layout, per_span: usize) -> Vec<f64> {
+/// A finite-element model of the beam: Hermite cubic elements, `per_span` to a span, consistent mass, springs and a
+/// foundation. The stiffness and mass matrices on the free degrees of freedom (w, θ at each node, w downward for
+/// the static use), the node positions, and the index among the free ones of each node's w (None where held).
+struct FiniteElements {
+    k: DMatrix<f64>,
+    m: DMatrix<f64>,
+    xs: Vec<f64>,
+    deflection: Vec<Option<usize>>,
+}
+
+fn finite_elements(layout: &Layout, per_span: usize) -> FiniteElements {
     // Nodes: each span divided into `per_span` elements; DOFs (w, θ) per node, then the constrained ones removed.
     let mut xs = vec![0.0];
     let mut support_nodes = vec![0];
@@ -204,18 +212,70 @@ fn finite_element_omegas(layout: &Layout, per_span: usize) -> Vec<f64> {
         }
     }
     let free: Vec<usize> = (0..n).filter(|d| !fixed.contains(d)).collect();
-    let k = k.select_rows(&free).select_columns(&free);
-    let m = m.select_rows(&free).select_columns(&free);
-    let l = m
-        .cholesky()
-        .expect("the mass matrix is positive definite")
-        .l();
+    let deflection = (0..xs.len())
+        .map(|node| free.iter().position(|&d| d == 2 * node))
+        .collect();
+    FiniteElements {
+        k: k.select_rows(&free).select_columns(&free),
+        m: m.select_rows(&free).select_columns(&free),
+        xs,
+        deflection,
+    }
+}
+
+/// ω from K φ = ω² M φ by M = LLᵀ (Cholesky) and the symmetric eigen-solver of L⁻¹KL⁻ᵀ.
+fn finite_element_omegas(layout: &Layout, per_span: usize) -> Vec<f64> {
+    let fe = finite_elements(layout, per_span);
+    let l =
+        fe.m.cholesky()
+            .expect("the mass matrix is positive definite")
+            .l();
     let l_inv = l.try_inverse().expect("invertible");
-    let a = &l_inv * k * l_inv.transpose();
+    let a = &l_inv * fe.k * l_inv.transpose();
     let a = (&a + a.transpose()) * 0.5;
     let mut omega2: Vec<f64> = a.symmetric_eigen().eigenvalues.iter().copied().collect();
     omega2.sort_by(f64::total_cmp);
     omega2.into_iter().map(f64::sqrt).collect()
+}
+
+/// The static influence line of the output point against the finite-element model's: a unit load at the output
+/// point, K u = e; by reciprocity u at node x is the output point's deflection under a unit load at x. Without a
+/// foundation Hermite cubics are exact at the nodes under nodal loads (to rounding); on a foundation they converge.
+#[test]
+fn the_influence_line_agrees_with_the_finite_element_model() {
+    for (foundation, per_span, tolerance) in [(0.0, 12, 1e-9), (2e4, 48, 1e-5)] {
+        let mut beam = layout(
+            &[3.0, 4.5, 2.5],
+            Supports::FixedPinned,
+            InteriorSupport::Elastic(4e5),
+        );
+        beam.foundation_stiffness = foundation;
+        // The output point on a node of the mesh: 3 + 4.5 · 5/12 m.
+        beam.output_point = 3.0 + 4.5 * 5.0 / 12.0;
+        let exact = ContinuousBeam::new(beam.clone(), 1);
+        let fe = finite_elements(&beam, per_span);
+        let output_node = fe
+            .xs
+            .iter()
+            .position(|&x| (x - beam.output_point).abs() < 1e-12)
+            .expect("the output point is a node");
+        let mut load = nalgebra::DVector::zeros(fe.k.nrows());
+        load[fe.deflection[output_node].unwrap()] = 1.0;
+        let u =
+            fe.k.clone()
+                .cholesky()
+                .expect("positive definite")
+                .solve(&load);
+        let scale = exact.static_influence(beam.output_point);
+        for (node, &x) in fe.xs.iter().enumerate() {
+            let want = fe.deflection[node].map_or(0.0, |d| u[d]);
+            let got = exact.static_influence(x);
+            assert!(
+                (got - want).abs() < tolerance * scale,
+                "k_f = {foundation}, x = {x}: {got} vs FE {want}"
+            );
+        }
+    }
 }
 
 /// Three unequal spans on elastic supports: the finite-element frequencies converge to the exact ones at the rate
@@ -609,4 +669,61 @@ fn spans_in_a_file_give_the_length_and_the_output_point() {
         err.contains("beam.length") && err.contains("beam.spans"),
         "{err}"
     );
+}
+
+/// A double root and two close ones. On two equal pinned spans on an elastic middle support the antisymmetric
+/// modes do not move the support (βL = nπ, whatever k), while the first symmetric mode rises from βL = π/2 (k = 0)
+/// to 3.9266 (k → ∞); half the beam, pinned at its end, level at the support, EI ψ‴ = (k/2) ψ there, shows it
+/// crosses βL = π at k* = 4EI(π/L)³ coth π. There both modes have βL = π; with one span longer by 10⁻⁶ they split
+/// into two close roots, both found, both near π, and the next mode where it was.
+#[test]
+fn a_double_root_and_its_split_into_close_roots_are_both_found() {
+    let l = 4.5;
+    let beta = PI / l;
+    let k_star = 4.0 * EI * beta.powi(3) / PI.tanh();
+    let rule = gauss_legendre(12);
+    for (second, close) in [(l, 1e-9), (l * (1.0 + 1e-6), 1e-5)] {
+        let beam = ContinuousBeam::new(
+            layout(
+                &[l, second],
+                Supports::PinnedPinned,
+                InteriorSupport::Elastic(k_star),
+            ),
+            4,
+        );
+        let b = beam.wavenumbers();
+        assert!((b[0] * l - PI).abs() < close * PI, "{second}: {b:?}");
+        assert!((b[1] * l - PI).abs() < close * PI, "{second}: {b:?}");
+        assert!(
+            b[2] * l > 4.0,
+            "{second}: the third mode is the next one: {b:?}"
+        );
+        // The two shapes at (or near) the double root are orthonormal.
+        let total = l + second;
+        let mut gram = [[0.0; 2]; 2];
+        let mut psi = vec![0.0; 4];
+        let panels = 200;
+        let h = total / panels as f64;
+        for panel in 0..panels {
+            for &(node, weight) in &rule {
+                beam.values((panel as f64 + 0.5 + 0.5 * node) * h, &mut psi);
+                for i in 0..2 {
+                    for j in 0..2 {
+                        gram[i][j] += 0.5 * h * weight / total * psi[i] * psi[j];
+                    }
+                }
+            }
+        }
+        for (i, row) in gram.iter().enumerate() {
+            for (j, &g) in row.iter().enumerate() {
+                let want = if i == j { 1.0 } else { 0.0 };
+                assert!(
+                    (g - want).abs() < 1e-8,
+                    "{second}: <ψ{}, ψ{}> = {g}",
+                    i + 1,
+                    j + 1
+                );
+            }
+        }
+    }
 }
