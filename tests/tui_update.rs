@@ -2177,6 +2177,20 @@ fn the_events_view_judges_the_deck_acceleration_against_the_limits() {
     assert!(deck.ends_with(": within 3.5 and 5"), "{deck}");
 }
 
+/// On a continuous beam the events view says where the DAF's output point is; on one span it says nothing more.
+#[test]
+fn the_events_view_names_a_continuous_beams_output_point() {
+    use beamsep::tui::view::design_summary;
+    let mut s = Scenario::default();
+    s.set("beam.spans", "[2, 2.5]").unwrap();
+    let run = simulate(&s, &RunOptions::default()).unwrap();
+    let [_, deck] = design_summary(&run);
+    // The middle of the longer span, 2 + 2.5/2 m.
+    assert!(deck.contains(" at x = 3.25 m, deck "), "{deck}");
+    let one = simulate(&Scenario::default(), &RunOptions::default()).unwrap();
+    assert!(!design_summary(&one)[1].contains(" at x = "));
+}
+
 /// Loading a preset from the picker over unsaved edits asks first, as `q` does; `n` goes back to the picker, `y`
 /// loads, and `u` then undoes the load: the edited scenario comes back, still unsaved against the preset it was
 /// edited from.

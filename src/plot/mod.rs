@@ -242,8 +242,15 @@ fn figure_title(scenario: &Scenario, data: &FigureData) -> String {
 /// a sweep over a key the description pins): its name, the beam, the speed and the contact law unless swept, the
 /// comparison law, the track profile, and the keys `swept` (each said to be swept, none pinned to one value).
 pub fn scenario_title(scenario: &Scenario, swept: &[&str], compare: Option<ContactLaw>) -> String {
+    let spans = &scenario.beam.spans;
+    let over = if spans.len() > 1 {
+        let each: Vec<String> = spans.iter().map(|l| plain(*l)).collect();
+        format!(" over spans of {} m", each.join(", "))
+    } else {
+        String::new()
+    };
     let mut parts = vec![format!(
-        "{} beam {} m",
+        "{} beam {} m{over}",
         scenario.beam.supports,
         plain(scenario.beam.length)
     )];

@@ -1,6 +1,7 @@
 //! The beam's deflection along its length at a few instants of the traverse, each with the oscillator's unsprung
 //! mass marked where it is; the comparison run's shapes at the same instants dashed.
 
+use beamsep_core::beam::{ModalBasis, SupportKind};
 use beamsep_core::simulation::Run;
 
 use super::Runs;
@@ -25,6 +26,53 @@ fn sample_at(run: &Run, xi: f64) -> Option<usize> {
     } else {
         after
     })
+}
+
+/// The grey of the supports drawn under the beam.
+const SUPPORT_GREY: &str = "#777777";
+
+/// The interior supports of a continuous beam, under the beam's axis at their positions (x/L): a triangle for a
+/// pinned one, a spring (a zigzag to the ground) for an elastic one; their height a tenth of the shapes' range, as
+/// the y axis covers the shapes. None on a single span, so that its figure is as before.
+fn interior_supports(run: &Run, shapes: &[Curve], more: &[Curve]) -> Vec<Curve> {
+    let length = run.modes.length();
+    let range = shapes
+        .iter()
+        .chain(more)
+        .flat_map(|c| c.points.iter().map(|p| p.1.abs()))
+        .fold(0.0_f64, f64::max)
+        .max(1e-9);
+    let (h, half) = (0.1 * range, 0.012);
+    let stroke = Stroke {
+        color: SUPPORT_GREY,
+        width: 1.0,
+        dash: None,
+    };
+    run.modes
+        .supports()
+        .into_iter()
+        .filter(|s| s.x > 0.0 && s.x < length)
+        .map(|support| {
+            let x = support.x / length;
+            let points = match support.kind {
+                SupportKind::Elastic => {
+                    let mut zigzag = vec![(x, 0.0)];
+                    for i in 1..=6 {
+                        let side = if i % 2 == 1 { half } else { -half };
+                        zigzag.push((x + side, -2.0 * h * f64::from(i) / 7.0));
+                    }
+                    zigzag.extend([(x, -2.0 * h), (x - half, -2.0 * h), (x + half, -2.0 * h)]);
+                    zigzag
+                }
+                _ => vec![(x - half, -h), (x, 0.0), (x + half, -h), (x - half, -h)],
+            };
+            Curve {
+                name: format!("support at x = {:.3} m", support.x),
+                points,
+                stroke,
+            }
+        })
+        .collect()
 }
 
 pub fn shape(runs: &Runs, title: String) -> Panel {
@@ -85,6 +133,8 @@ pub fn shape(runs: &Runs, title: String) -> Panel {
             }
         }
     }
+    let supports = interior_supports(&runs.main, &curves, &on_top);
+    curves.extend(supports);
     curves.extend(on_top);
     legend.push(LegendEntry {
         key: Key::Dot("#ffffff"),

@@ -8,6 +8,7 @@ use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
 
+use beamsep_core::beam::{Basis, ModalBasis};
 use beamsep_core::design::{
     DECK_ACCELERATION_LIMIT_BALLASTED, DECK_ACCELERATION_LIMIT_DIRECT_FASTENING,
 };
@@ -169,8 +170,13 @@ pub fn design_summary(run: &Run) -> [String; 2] {
     } else {
         format!(": within {} and {}", plain(ballasted), plain(direct))
     };
+    // On a continuous beam, the point whose static deflection the DAF divides by (on one span, midspan).
+    let at = match &run.modes {
+        Basis::Continuous(beam) => format!(" at x = {}", quantity(beam.output_point(), "m")),
+        Basis::Uniform(_) => String::new(),
+    };
     let deck = format!(
-        "DAF {}, deck {}{verdict}",
+        "DAF {}{at}, deck {}{verdict}",
         plain(s.dynamic_amplification),
         quantity(a, "m/s²")
     );

@@ -8,6 +8,7 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::GraphType;
 
+use beamsep_core::beam::{ModalBasis, SupportKind};
 use beamsep_core::present::number::{position, quantity};
 use beamsep_core::simulation::{Run, Series};
 
@@ -187,6 +188,37 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) -> Option<R
             ],
             0,
         ));
+    }
+    // The interior supports of a continuous beam under its axis (a mark at w = 0; a spring's coil below an
+    // elastic one); none on a single span.
+    let length = main.run.modes.length();
+    let (pin, coil) = if marker.is_ascii() {
+        ('^', 'z')
+    } else {
+        ('▲', '≀')
+    };
+    for support in main.run.modes.supports() {
+        if support.x <= 0.0 || support.x >= length {
+            continue;
+        }
+        let x = support.x / length;
+        let dimmed = |curve: Curve| Curve {
+            dimmed: true,
+            ..curve
+        };
+        let below = |depth: f64| (-depth * span).max(low);
+        let mut base = below(0.1);
+        if support.kind == SupportKind::Elastic {
+            let coils = (1..=2).map(|i| (x, below(0.1 * f64::from(i)))).collect();
+            curves.push(dimmed(Curve::marked(coils, 0, GraphType::Scatter, coil)));
+            base = below(0.3);
+        }
+        curves.push(dimmed(Curve::marked(
+            vec![(x, base)],
+            0,
+            GraphType::Scatter,
+            pin,
+        )));
     }
     curves.extend(on_top);
     let plot = Plot {

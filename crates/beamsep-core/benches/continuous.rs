@@ -1,0 +1,49 @@
+//! The continuous beam (docs/performance.md, "Continuous beams"): the modes of a five-span beam, and a run on three
+//! spans beside the same run on one span, both at 10 modes, so that their ratio is read from one bench run.
+//!
+//! `cargo bench -p beamsep-core --bench continuous`
+
+use beamsep_core::beam::Supports;
+use beamsep_core::beam::continuous::{ContinuousBeam, InteriorSupport, Layout};
+use beamsep_core::scenario::Scenario;
+use beamsep_core::simulation::{RunOptions, simulate};
+
+fn main() {
+    divan::main();
+}
+
+/// 200 modes of a five-span beam on elastic supports: roots, shapes and the influence line.
+#[divan::bench(sample_count = 20)]
+fn five_spans_200_modes() -> ContinuousBeam {
+    ContinuousBeam::new(
+        divan::black_box(Layout {
+            spans: vec![15.0, 20.0, 25.0, 20.0, 15.0],
+            supports: Supports::PinnedPinned,
+            interior: InteriorSupport::Elastic(5e8),
+            flexural_rigidity: 7.0e10,
+            mass_per_length: 1.5e4,
+            foundation_stiffness: 0.0,
+            output_point: 47.5,
+        }),
+        200,
+    )
+}
+
+/// The default scenario at 10 modes on one span of 4.5 m, or on three spans of 1.5, 2 and 1 m (the same length).
+#[divan::bench(args = ["one span", "three spans"], sample_count = 20)]
+fn run_at_10_modes(beam: &str) {
+    let mut scenario = Scenario::default();
+    scenario.set("beam.modes", "10").unwrap();
+    if beam == "three spans" {
+        scenario.set("beam.spans", "[1.5, 2, 1]").unwrap();
+    }
+    let run = simulate(
+        divan::black_box(&scenario),
+        &RunOptions {
+            samples: 1001,
+            ..RunOptions::default()
+        },
+    )
+    .unwrap();
+    divan::black_box(run);
+}
