@@ -646,6 +646,18 @@ fn bad_continuous_keys_are_refused_by_name() {
         &["beam.support_stiffness", "beam.interior_supports = elastic"],
     );
     refused(
+        &[("beam.spans", "[2, 2.5]"), ("beam.output_point", "2")],
+        &["beam.output_point = 2", "support at 2 m"],
+    );
+    refused(
+        &[("beam.spans", "[2, 2.5]"), ("beam.output_point", "4.5")],
+        &["beam.output_point = 4.5", "support at 4.5 m"],
+    );
+    refused(
+        &[("beam.output_point", "4.5")],
+        &["beam.output_point = 4.5", "support at 4.5 m"],
+    );
+    refused(
         &[("beam.foundation_stiffness", "-1")],
         &["beam.foundation_stiffness", "-1"],
     );
@@ -653,6 +665,35 @@ fn bad_continuous_keys_are_refused_by_name() {
         &[("beam.interior_supports", "sliding")],
         &["beam.interior_supports", "sliding"],
     );
+}
+
+/// An output point on a support that moves (an elastic one, a free end) is allowed, and its DAF is a number.
+#[test]
+fn an_output_point_on_a_moving_support_is_allowed() {
+    for settings in [
+        [
+            ("beam.interior_supports", "elastic"),
+            ("beam.support_stiffness", "1e6"),
+            ("beam.output_point", "2"),
+        ],
+        [
+            ("beam.supports", "fixed-free"),
+            ("beam.output_point", "4.5"),
+            ("beam.modes", "10"),
+        ],
+    ] {
+        let mut s = Scenario::default();
+        s.set("beam.spans", "[2, 2.5]").unwrap();
+        for (k, v) in settings {
+            s.assign(k, v).unwrap();
+        }
+        s.validate().unwrap();
+        let run = simulate(&s, &RunOptions::default()).unwrap();
+        assert!(
+            run.summary.dynamic_amplification.is_finite(),
+            "{settings:?}"
+        );
+    }
 }
 
 /// A preset file giving spans without a length takes their sum; a default output point is the middle of the longest

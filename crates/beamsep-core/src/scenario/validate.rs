@@ -241,6 +241,40 @@ impl Scenario {
                  to beam.length",
             ));
         }
+        // A support that holds the beam does not deflect under any load: its static deflection, the DAF's
+        // reference, is 0. Pinned interior supports, and the exit unless it is free.
+        if b.output_point > 0.0 {
+            let tolerance = 1e-9 * b.length;
+            let mut held: Vec<f64> = Vec::new();
+            if b.interior_supports == InteriorSupports::Pinned {
+                let spans = b.span_lengths();
+                held.extend(spans.iter().scan(0.0, |x, l| {
+                    *x += l;
+                    Some(*x)
+                }));
+                held.pop();
+            }
+            if b.supports != crate::choices::Supports::FixedFree {
+                held.push(b.length);
+            }
+            if let Some(at) = held
+                .into_iter()
+                .find(|x| (x - b.output_point).abs() <= tolerance)
+            {
+                return Err(ScenarioError::conflict(
+                    &[
+                        ("beam.output_point", as_given(b.output_point)),
+                        ("beam.spans", spans().1),
+                        ("beam.supports", b.supports.to_string()),
+                    ],
+                    format!(
+                        "the output point is on the support at {} m, which does not deflect, so the DAF would divide \
+                         by a static deflection of 0: pick a point between the supports",
+                        format_number(at)
+                    ),
+                ));
+            }
+        }
         Ok(())
     }
 
