@@ -768,3 +768,45 @@ fn a_double_root_and_its_split_into_close_roots_are_both_found() {
         }
     }
 }
+
+/// The beam is linear: on two spans, the deflection at the output point under a train of two moving forces is the
+/// single force's, plus the same shifted by the second force's delay (its offset over the speed).
+#[test]
+fn a_train_of_moving_forces_is_the_superposition_of_its_forces() {
+    let mut single = Scenario::default();
+    single.set("beam.spans", "[4.5, 3]").unwrap();
+    single.oscillator.model = LoadModel::MovingForce;
+    single.oscillator.speed_kmh = 100.0;
+    single.beam.damping_ratio = 0.02;
+    single.beam.modes = 12;
+    let offset = 1.7;
+    let delay = offset / single.speed();
+    let mut train = single.clone();
+    train
+        .set("train.offsets", &format!("[0, {offset}]"))
+        .unwrap();
+    // The single force's run lasts as long as the train's, so that both cover the same instants.
+    train.solver.after_exit = 0.05;
+    single.solver.after_exit = 0.05 + delay;
+    let options = RunOptions {
+        samples: 20_001,
+        ..RunOptions::default()
+    };
+    let a = simulate(&single, &options).unwrap();
+    let b = simulate(&train, &options).unwrap();
+    let (ta, wa) = (&a.series.t, &a.series.w_midspan);
+    let at = |t: f64| -> f64 {
+        if t <= 0.0 {
+            return 0.0;
+        }
+        let i = ta.partition_point(|&s| s < t).clamp(1, ta.len() - 1);
+        let f = (t - ta[i - 1]) / (ta[i] - ta[i - 1]);
+        wa[i - 1] + f * (wa[i] - wa[i - 1])
+    };
+    let peak = wa.iter().fold(0.0_f64, |m, w| m.max(w.abs()));
+    assert!(peak > 0.0);
+    for (t, w) in b.series.t.iter().zip(&b.series.w_midspan) {
+        let want = at(*t) + at(t - delay);
+        assert!((w - want).abs() < 1e-4 * peak, "t = {t}: {w} vs {want}");
+    }
+}
