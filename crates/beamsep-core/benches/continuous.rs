@@ -1,5 +1,6 @@
 //! The continuous beam (docs/performance.md, "Continuous beams"): the modes of a five-span beam, and a run on three
-//! spans beside the same run on one span, both at 10 modes, so that their ratio is read from one bench run.
+//! spans beside the same run on one span, both at 10 modes, so that their ratio is read from one bench run, with
+//! the three spans' 10 modes alone.
 //!
 //! `cargo bench -p beamsep-core --bench continuous`
 
@@ -26,6 +27,23 @@ fn five_spans_200_modes() -> ContinuousBeam {
             output_point: 47.5,
         }),
         200,
+    )
+}
+
+/// The modes alone of the three spans of `run_at_10_modes`, 10 of them: what the run's basis costs to make.
+#[divan::bench(sample_count = 50)]
+fn three_spans_10_modes() -> ContinuousBeam {
+    ContinuousBeam::new(
+        divan::black_box(Layout {
+            spans: vec![1.5, 2.0, 1.0],
+            supports: Supports::PinnedPinned,
+            interior: InteriorSupport::Pinned,
+            flexural_rigidity: 63_000.0,
+            mass_per_length: 20.245,
+            foundation_stiffness: 0.0,
+            output_point: 2.5,
+        }),
+        10,
     )
 }
 
