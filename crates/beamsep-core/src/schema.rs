@@ -642,7 +642,7 @@ pub static KEYS: &[Key] = &[
         sweepable: false,
         in_form: false,
         applies_when: Some(Condition {
-            key: "beam.interior_supports",
+            keys: &["beam.interior_supports"],
             values: &["elastic"],
         }),
         ..number(
