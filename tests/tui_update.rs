@@ -1922,35 +1922,32 @@ fn typing_in_the_picker_narrows_it() {
     assert_eq!(app.overlay, Overlay::None);
 }
 
-/// The keys of the form's Track group as the cursor walks down it from the profile.
-fn track_keys(app: &mut App) -> Vec<&'static str> {
-    select(app, "track.profile");
+/// The keys of the form's group of `first` (the keys of its section) as the cursor walks down it from `first`, which
+/// it is left on.
+fn group_keys(app: &mut App, first: &'static str) -> Vec<&'static str> {
+    let section = &first[..=first.find('.').expect("a key in a section")];
+    select(app, first);
     let mut keys = vec![app.form.field().key];
     loop {
         press(app, KeyCode::Char('j'));
         let key = app.form.field().key;
-        if !key.starts_with("track.") || keys.contains(&key) {
+        if !key.starts_with(section) || keys.contains(&key) {
             break;
         }
         keys.push(key);
     }
-    select(app, "track.profile");
+    select(app, first);
     keys
+}
+
+/// The keys of the form's Track group as the cursor walks down it from the profile.
+fn track_keys(app: &mut App) -> Vec<&'static str> {
+    group_keys(app, "track.profile")
 }
 
 /// The keys of the form's Contact group as the cursor walks down it from the law.
 fn contact_keys(app: &mut App) -> Vec<&'static str> {
-    select(app, "contact.law");
-    let mut keys = vec![app.form.field().key];
-    loop {
-        press(app, KeyCode::Char('j'));
-        let key = app.form.field().key;
-        if !key.starts_with("contact.") || keys.contains(&key) {
-            break;
-        }
-        keys.push(key);
-    }
-    keys
+    group_keys(app, "contact.law")
 }
 
 /// The Hertz contact's k_H, exponent and damping are shown only while the run or the comparison run is Hertz, as the

@@ -196,6 +196,19 @@ impl serde_json::ser::Formatter for Pretty {
     }
 }
 
+/// The columns of a run's CSV table before the wheels' (the lead wheel's, and the deck's at midspan).
+pub const SERIES_COLUMNS: [&str; 9] = [
+    "t",
+    "xi",
+    "w_load",
+    "u",
+    "z",
+    "contact_force",
+    "w_midspan",
+    "a_midspan",
+    "in_contact",
+];
+
 /// The per-wheel quantities of the CSV table of a run with several wheels: column `wheel{k}_{name}` for wheel k
 /// (0-based, the lead wheel included).
 pub const WHEEL_COLUMNS: [&str; 6] = ["xi", "w_load", "u", "z", "contact_force", "in_contact"];
@@ -266,19 +279,7 @@ pub fn write_run_csv(
     provenance.write_csv_comments(&mut out)?;
     writeln!(out, "{}", integrator_comment(&run.summary))?;
     let s = &run.series;
-    let mut columns: Vec<String> = [
-        "t",
-        "xi",
-        "w_load",
-        "u",
-        "z",
-        "contact_force",
-        "w_midspan",
-        "a_midspan",
-        "in_contact",
-    ]
-    .map(String::from)
-    .to_vec();
+    let mut columns: Vec<String> = SERIES_COLUMNS.map(String::from).to_vec();
     for k in 0..s.wheels.len() {
         columns.extend(WHEEL_COLUMNS.map(|name| format!("wheel{k}_{name}")));
     }
@@ -1156,18 +1157,7 @@ mod tests {
         for (key, _) in summary_cells(&Summary::default()) {
             assert_ne!(column_unit(&key), "", "summary.{key}");
         }
-        let series = [
-            "t",
-            "xi",
-            "w_load",
-            "u",
-            "z",
-            "contact_force",
-            "w_midspan",
-            "a_midspan",
-            "in_contact",
-        ];
-        for name in series.iter().copied().chain(WHEEL_COLUMNS) {
+        for name in SERIES_COLUMNS.into_iter().chain(WHEEL_COLUMNS) {
             assert_ne!(column_unit(name), "", "{name}");
         }
         assert_eq!(column_unit("t"), "s");
