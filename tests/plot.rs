@@ -894,3 +894,320 @@ fn a_map_of_four_layers_is_a_panel_per_layer() {
     assert!(frames[1].0 > frames[0].2 && (frames[1].1 - frames[0].1).abs() < 0.5);
     assert!(frames[2].1 > frames[0].3 && (frames[2].0 - frames[0].0).abs() < 0.5);
 }
+
+/// The value → pixel map of one panel's axis, fitted through its tick labels (`class` "tick-x" or "tick-y", the
+/// coordinate "x" or "y"): (pixel of 0, pixels per unit).
+fn axis_map(panel: &roxmltree::Node, class: &str, coordinate: &str) -> (f64, f64) {
+    let ticks: Vec<roxmltree::Node> = panel
+        .descendants()
+        .filter(|n| n.has_tag_name("text") && n.attribute("class") == Some(class))
+        .collect();
+    let placed = check_ticks(&ticks, coordinate);
+    let (first, last) = (placed[0], placed[placed.len() - 1]);
+    let per_unit = (last.1 - first.1) / (last.0 - first.0);
+    (first.1 - first.0 * per_unit, per_unit)
+}
+
+/// A history figure of `scenario` as the command writes it (three panels), checked to be well-formed.
+fn history_svg(scenario: &Scenario) -> String {
+    let (text, _) =
+        plot::history_figure(scenario, "history", 800, 3 * 440).expect("the history figure draws");
+    let doc = roxmltree::Document::parse(&text).expect("the SVG is well-formed XML");
+    assert!(
+        doc.descendants()
+            .flat_map(|n| n.attributes())
+            .all(|a| !a.value().contains("NaN") && !a.value().contains("inf"))
+    );
+    text
+}
+
+/// The x values (by the panel's x axis) of the ticks of a panel's marks group whose tooltip starts with `name`.
+fn mark_times(panel: &roxmltree::Node, name: &str) -> Vec<f64> {
+    let (zero, per_unit) = axis_map(panel, "tick-x", "x");
+    let group = panel
+        .descendants()
+        .find(|n| {
+            n.attribute("class") == Some("marks")
+                && n.children().any(|c| {
+                    c.has_tag_name("title") && c.text().is_some_and(|t| t.starts_with(name))
+                })
+        })
+        .unwrap_or_else(|| panic!("a marks group {name}"));
+    group
+        .children()
+        .filter(|n| n.has_tag_name("line"))
+        .map(|l| (number(&l, "x1") - zero) / per_unit)
+        .collect()
+}
+
+/// The polylines' points of the series whose tooltip is `name`, as drawn (px).
+fn series_points(panel: &roxmltree::Node, name: &str) -> Vec<(f64, f64)> {
+    let group = panel
+        .descendants()
+        .find(|n| {
+            n.attribute("class") == Some("series")
+                && n.children()
+                    .any(|c| c.has_tag_name("title") && c.text() == Some(name))
+        })
+        .unwrap_or_else(|| panic!("a series {name}"));
+    let line = group
+        .children()
+        .find(|n| n.has_tag_name("polyline"))
+        .expect("a polyline");
+    line.attribute("points")
+        .unwrap()
+        .split_whitespace()
+        .map(|p| {
+            let (x, y) = p.split_once(',').unwrap();
+            (x.parse().unwrap(), y.parse().unwrap())
+        })
+        .collect()
+}
+
+/// Issue 23 item 2: `plot --view history` of HSLM-A1 draws w, a and the contact forces against t from 0 to the run's
+/// end, t_end = (L + the train's length) / v + after_exit, with all 2N + 14 = 50 axles' entries (x_k = 0 at
+/// offset / v) and exits ((L + offset) / v) marked, and EN 1990 A2's limits at ± 3.5 and ± 5 m/s².
+#[test]
+fn a_history_figure_draws_the_whole_passage_against_t_with_the_limits_and_the_axles() {
+    let (hslm, _) = scenario("hslm-a1", &[]);
+    let text = history_svg(&hslm);
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let panels = with_class(&doc, "g", "panel");
+    assert_eq!(panels.len(), 3);
+    assert_eq!(frames(&doc).len(), 3);
+    // Table E.1: N = 18 coaches of D = 18 m; the train is 37.525 + (N + 2) D = 397.525 m long.
+    let (length, v, span, after) = (37.525 + 20.0 * 18.0, 324.0 / 3.6, 20.0, 3.0);
+    let t_end = (span + length) / v + after;
+    let titles: Vec<&str> = panels
+        .iter()
+        .filter_map(|p| {
+            p.descendants()
+                .find(|n| n.attribute("class") == Some("panel-title"))?
+                .text()
+        })
+        .collect();
+    assert!(
+        titles[0].starts_with("(a) Deflection at midspan"),
+        "{titles:?}"
+    );
+    assert!(titles[1].starts_with("(b) Deck acceleration"), "{titles:?}");
+    assert!(
+        titles[2].starts_with("(c) Contact force of each of the 50 wheels"),
+        "{titles:?}"
+    );
+    for (panel, frame) in panels.iter().zip(frames(&doc)) {
+        let (zero, per_unit) = axis_map(panel, "tick-x", "x");
+        assert!(
+            (zero - frame.0).abs() < 0.2,
+            "t = 0 at {zero}, the frame at {}",
+            frame.0
+        );
+        let end = (frame.2 - zero) / per_unit;
+        assert!(
+            (end - t_end).abs() < 2e-3,
+            "t ends at {end}, expected {t_end}"
+        );
+        let entries = mark_times(panel, "wheels' entries");
+        let exits = mark_times(panel, "wheels' exits");
+        assert_eq!((entries.len(), exits.len()), (50, 50));
+        let range = |ts: &[f64]| {
+            ts.iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| {
+                    (a.min(t), b.max(t))
+                })
+        };
+        // 1 px of the axis: the marks are written to 0.1 px, the one at t = 0 half its width (0.7 px) inside the
+        // frame.
+        let px = 1.0 / per_unit;
+        let (first, last) = range(&entries);
+        assert!(
+            first.abs() < px && (last - length / v).abs() < px,
+            "{first} {last}"
+        );
+        let (first, last) = range(&exits);
+        assert!((first - span / v).abs() < px && (last - (span + length) / v).abs() < px);
+    }
+    // (b): the limit lines at ± 3.5 and ± 5 m/s², read back through the panel's y axis, and named in the legend.
+    let (zero, per_unit) = axis_map(&panels[1], "tick-y", "y");
+    for (name, value) in [
+        ("limit 3.5 m/s²", 3.5),
+        ("limit −3.5 m/s²", -3.5),
+        ("limit 5 m/s²", 5.0),
+        ("limit −5 m/s²", -5.0),
+    ] {
+        let points = series_points(&panels[1], name);
+        assert_eq!(points.len(), 2, "{name}");
+        for (_, y) in points {
+            let at = (y - zero) / per_unit;
+            assert!((at - value).abs() < 0.15 / per_unit.abs(), "{name} at {at}");
+        }
+    }
+    let labels = legend_labels(&panels[1]);
+    for limit in [
+        "EN 1990 A2 limit ± 3.5 m/s² (ballasted track)",
+        "EN 1990 A2 limit ± 5 m/s² (direct fastening)",
+    ] {
+        assert!(labels.contains(&limit), "{limit} in {labels:?}");
+    }
+    // The legends: the curve, the entries, the exits; (b) the two limits too; (c) one entry for the 50 wheels.
+    let counts: Vec<usize> = panels.iter().map(|p| legend_labels(p).len()).collect();
+    assert_eq!(counts, [3, 5, 3]);
+    let contact = legend_labels(&panels[2]);
+    assert!(
+        contact[0].starts_with("contact force of each of the 50 wheels")
+            && contact[0].ends_with(&format!("max {}", quantity(170e3, "N")))
+            || contact[0].contains(&format!("max {} (wheel", quantity(170e3, "N"))),
+        "{contact:?}"
+    );
+    assert!(
+        contact[1].starts_with("50 wheels' entry") && contact[2].starts_with("50 wheels' exit")
+    );
+    // The a axis covers the data: at resonance |a| reaches far past the limits.
+    let run = beamsep_core::simulation::simulate(&hslm, &Default::default()).unwrap();
+    let ticks: Vec<f64> = panels[1]
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("tick-y"))
+        .map(|n| tick_value(&n))
+        .collect();
+    let peak = run.summary.max_abs_a_midspan;
+    assert!(peak > 10.0, "{peak}");
+    let (lo, hi) = ticks
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &t| {
+            (a.min(t), b.max(t))
+        });
+    assert!(
+        lo <= -peak * 0.9 && hi >= peak * 0.9,
+        "{lo}..{hi} for {peak}"
+    );
+}
+
+/// Below resonance the deck acceleration stays under 2 m/s², yet the a axis still covers ± 5 m/s² to show the
+/// limits; one wheel has one contact curve and one mark each of entry and exit (and the paper's oscillator,
+/// `after_exit` = 0, leaves at the run's end); a run stopped at a bound marks only the axles that entered before it.
+#[test]
+fn a_history_covers_the_limits_one_wheel_and_a_run_stopped_early() {
+    let (slow, _) = scenario("hslm-a1", &[("oscillator.speed_kmh", "150")]);
+    let run = beamsep_core::simulation::simulate(&slow, &Default::default()).unwrap();
+    assert!(run.summary.max_abs_a_midspan < 2.0);
+    let text = history_svg(&slow);
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let panels = with_class(&doc, "g", "panel");
+    let ticks: Vec<f64> = panels[1]
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("tick-y"))
+        .map(|n| tick_value(&n))
+        .collect();
+    assert!(
+        ticks.iter().any(|&t| t <= -5.0) && ticks.iter().any(|&t| t >= 5.0),
+        "{ticks:?}"
+    );
+
+    let (one, _) = scenario("default", &[]);
+    let text = history_svg(&one);
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let panels = with_class(&doc, "g", "panel");
+    assert_eq!(panels.len(), 3);
+    let frame = frames(&doc)[0];
+    // L / v of the default 20 m span at 360 km/h... read from the scenario, not the run.
+    let exit = one.beam.length / (one.oscillator.speed_kmh / 3.6);
+    let (zero, per_unit) = axis_map(&panels[0], "tick-x", "x");
+    assert!(((frame.2 - zero) / per_unit - exit).abs() < 1e-3 * exit);
+    assert_eq!(mark_times(&panels[2], "wheels' entries").len(), 1);
+    assert_eq!(mark_times(&panels[2], "wheels' exits").len(), 1);
+    let contact = legend_labels(&panels[2]);
+    assert_eq!(contact.len(), 3, "{contact:?}");
+    assert!(
+        contact[0].starts_with(&format!("contact force, {}, max", one.contact.law.name())),
+        "{contact:?}"
+    );
+    assert_eq!(series_count(&text), 1 + 4 + 1 + 1);
+
+    let (two, _) = scenario("two-axle", &[]);
+    let text = history_svg(&two);
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let panels = with_class(&doc, "g", "panel");
+    let contact = legend_labels(&panels[2]);
+    assert!(
+        contact[0].starts_with("contact force, wheel 1")
+            && contact[1].starts_with("contact force, wheel 2")
+    );
+    assert_eq!(contact.len(), 4, "{contact:?}");
+
+    // Stopped by the step bound at t_stop: the axles at offsets up to v t_stop have entered, those up to
+    // v t_stop − L have left.
+    let (stopped, _) = scenario("hslm-a1", &[("solver.max_steps", "1500")]);
+    let run = beamsep_core::simulation::simulate(&stopped, &Default::default()).unwrap();
+    assert!(!run.complete);
+    let t_stop = *run.series.t.last().unwrap();
+    let v = stopped.oscillator.speed_kmh / 3.6;
+    let offsets = beamsep_core::hslm::HslmTrain::find("A1")
+        .unwrap()
+        .axle_offsets();
+    let entered = offsets.iter().filter(|&&x| x <= v * t_stop).count();
+    let left = offsets
+        .iter()
+        .filter(|&&x| x + stopped.beam.length <= v * t_stop)
+        .count();
+    assert!(
+        0 < left && left < entered && entered < 50,
+        "{left} {entered}"
+    );
+    let text = history_svg(&stopped);
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    for panel in with_class(&doc, "g", "panel") {
+        assert_eq!(mark_times(&panel, "wheels' entries").len(), entered);
+        assert_eq!(mark_times(&panel, "wheels' exits").len(), left);
+    }
+}
+
+/// `plot --view history` writes the figure; it is drawn alone and needs a run, not a saved sweep.
+#[test]
+fn plot_draws_a_history_alone_from_a_run() {
+    let scratch = Scratch::new("plot", "history");
+    let out = run_beamsep(
+        scratch.path(),
+        &[
+            "plot", "--preset", "two-axle", "--view", "history", "-o", "h.svg",
+        ],
+    );
+    assert!(out.status.success(), "{out:?}");
+    let written = std::fs::read_to_string(scratch.path().join("h.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&written).unwrap();
+    assert_eq!(with_class(&doc, "g", "panel").len(), 3);
+    let svg_root = doc.root_element();
+    assert_eq!(number(&svg_root, "height"), 3.0 * 440.0);
+    for (args, reason) in [
+        (
+            &["--view", "history,contact"][..],
+            "--view: history is drawn alone",
+        ),
+        (
+            &["--view", "history", "--height", "600"][..],
+            "--height 600: 3 panels need at least 660 px",
+        ),
+        (
+            &[
+                "--view",
+                "history",
+                "--param",
+                "oscillator.speed_kmh",
+                "--from",
+                "100",
+                "--to",
+                "200",
+            ][..],
+            "the history view draws one run, not a sweep",
+        ),
+    ] {
+        let out = run_beamsep(
+            scratch.path(),
+            &[&["plot", "--preset", "two-axle", "-o", "x.svg"][..], args].concat(),
+        );
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !out.status.success() && stderr.contains(reason),
+            "{args:?}: {stderr}"
+        );
+    }
+}

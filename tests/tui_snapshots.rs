@@ -138,6 +138,7 @@ fn synthetic_run(amplitude: f64, flight: (f64, f64), impulse: f64) -> Run {
         modal,
         profile: Profile::Level,
         profile_origin: 0.0,
+        passages: Vec::new(),
     }
 }
 

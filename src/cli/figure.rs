@@ -9,18 +9,22 @@ pub(super) enum PlotView {
     Scenario(ViewName),
     SweepSummary,
     SweepMap,
+    /// The run against t: deflection and deck acceleration at midspan, each wheel's contact force.
+    History,
 }
 
 /// The explorer's views and the sweep-summary views by name, listed in the help.
 pub(super) fn plot_view_parser() -> impl clap::builder::TypedValueParser<Value = PlotView> {
     use clap::builder::TypedValueParser;
-    let names = ViewName::ALL
-        .map(ViewName::name)
-        .into_iter()
-        .chain(["sweep-summary", "sweep-map"]);
+    let names = ViewName::ALL.map(ViewName::name).into_iter().chain([
+        "history",
+        "sweep-summary",
+        "sweep-map",
+    ]);
     clap::builder::PossibleValuesParser::new(names).map(|name| match name.as_str() {
         "sweep-summary" => PlotView::SweepSummary,
         "sweep-map" => PlotView::SweepMap,
+        "history" => PlotView::History,
         view => PlotView::Scenario(view.parse().expect("a possible value is a view's name")),
     })
 }
@@ -30,8 +34,11 @@ pub(super) struct PlotArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
     /// The views to draw; several, comma or space separated, are stacked as panels (default: the paper's layout for
-    /// a figure preset, else the preset's view.open). sweep-summary draws --field against the swept value, a line
-    /// per layer; sweep-map draws a 2-D sweep (--param2) as a map of --field; each is drawn alone.
+    /// a figure preset, else the preset's view.open). history draws the run against t over the whole passage and
+    /// solver.after_exit: w and the filtered deck acceleration at midspan (with EN 1990 A2's limits) and each wheel's
+    /// contact force, the wheels' entries and exits marked. sweep-summary draws --field against the swept value, a
+    /// line per layer; sweep-map draws a 2-D sweep (--param2) as a map of --field; each of these three is drawn
+    /// alone.
     #[arg(long, value_parser = plot_view_parser(), value_delimiter = ',', num_args = 1.., value_name = "VIEW[,VIEW...]")]
     view: Vec<PlotView>,
     /// The summary field sweep-summary and sweep-map draw, e.g. summary.min_w_load.
@@ -87,6 +94,30 @@ pub(super) fn plot(args: PlotArgs) -> anyhow::Result<()> {
         return destination.write(|out| Ok(out.write_all(svg.as_bytes())?));
     }
     let (mut scenario, view, _) = args.scenario.scenario_and_text()?;
+    if args.view.contains(&PlotView::History) {
+        if args.view.len() > 1 {
+            bail!(
+                "--view: history is drawn alone (its three panels against t), not as a panel of other views"
+            );
+        }
+        if args.range.is_given() {
+            bail!("--param: the history view draws one run, not a sweep");
+        }
+        let panels = plot::HISTORY_PANELS;
+        let height = args.height.unwrap_or(plot::PANEL_HEIGHT * panels);
+        if height < plot::MIN_PANEL_HEIGHT * panels {
+            bail!(
+                "--height {height}: {panels} panels need at least {} px",
+                plot::MIN_PANEL_HEIGHT * panels
+            );
+        }
+        let title = heading(&args, &scenario, args.scenario.set.is_empty(), &[], None);
+        let (svg, warnings) = plot::history_figure(&scenario, &title, args.width, height)?;
+        for warning in warnings {
+            eprintln!("warning: {warning}");
+        }
+        return destination.write(|out| Ok(out.write_all(svg.as_bytes())?));
+    }
     let sweep_view = args
         .view
         .iter()
@@ -284,6 +315,10 @@ pub(super) fn saved_sweep_figure(path: &Path, args: &PlotArgs) -> anyhow::Result
         (PlotView::Scenario(other), _) => bail!(
             "--sweep {shown}: a saved sweep holds each run's separations and summary, not its series: draw it \
              with --view map, sweep-summary or sweep-map (the {other} view needs a run: beamsep plot --view {other})"
+        ),
+        (PlotView::History, _) => bail!(
+            "--sweep {shown}: a saved sweep holds each run's separations and summary, not its series: draw it \
+             with --view map, sweep-summary or sweep-map (the history view needs a run: beamsep plot --view history)"
         ),
     }
     warn_of_failed_runs(&saved.param, saved.param2.as_deref(), &saved.layers);

@@ -171,6 +171,7 @@ fn chart(
         bars: Vec::new(),
         curves,
         dots: Vec::new(),
+        marks: Vec::new(),
         legend,
     }
 }

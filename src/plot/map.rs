@@ -100,6 +100,7 @@ fn map(sweep: &SweepData, shown: &[usize], title: String) -> Panel {
         bars,
         curves: Vec::new(),
         dots: Vec::new(),
+        marks: Vec::new(),
         legend,
     }
 }

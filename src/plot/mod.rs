@@ -1,8 +1,10 @@
 //! Figures for papers: the explorer's views drawn as SVG (`beamsep plot`), from the same runs and sweeps. Each view
-//! is a panel ([`panel`]) built from the runs by its own file ([`line`], [`map`], [`shape`]); axes take round ticks
+//! is a panel ([`panel`]) built from the runs by its own file ([`line`], [`map`], [`shape`]; the history against t,
+//! [`history`], is a figure of its own); axes take round ticks
 //! ([`axis`]); the document is written by [`svg`].
 
 pub mod axis;
+pub mod history;
 pub mod line;
 pub mod map;
 pub mod panel;
@@ -223,6 +225,36 @@ fn columns(scenario: &Scenario, views: &[ViewName]) -> usize {
 /// The rows of panels a figure of these views has: what its default height is counted in.
 pub fn panel_rows(scenario: &Scenario, views: &[ViewName]) -> u32 {
     panel_count(scenario, views).div_ceil(columns(scenario, views)) as u32
+}
+
+/// Samples of the run a history figure draws (decimated to the pixels when drawn): the whole passage and the free
+/// vibration after it, at a few samples a period of the deck acceleration's cut-off.
+const HISTORY_SAMPLES: usize = 4001;
+/// The panels of a history figure.
+pub const HISTORY_PANELS: u32 = 3;
+
+/// The history figure (`plot --view history`) of the scenario under `title`: its run against t, as an SVG document
+/// of `width` × `height` px, and the run's warnings.
+pub fn history_figure(
+    scenario: &Scenario,
+    title: &str,
+    width: u32,
+    height: u32,
+) -> anyhow::Result<(String, Vec<String>)> {
+    let options = RunOptions {
+        samples: HISTORY_SAMPLES,
+        ..RunOptions::default()
+    };
+    let run = simulate(scenario, &options)?;
+    let mut title = title.to_string();
+    if !run.complete {
+        title.push_str(" (the run stopped at a bound before the exit)");
+    }
+    let panels = history::panels(&run, scenario.contact.law);
+    Ok((
+        render_panels(&title, &panels, 1, width, height),
+        run.warnings.clone(),
+    ))
 }
 
 /// The figure's title: what the preset says it shows, with its name; a note when a run stopped at a bound.

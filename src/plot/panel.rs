@@ -48,6 +48,18 @@ pub struct Dot {
     pub color: &'static str,
 }
 
+/// Short vertical ticks at some x, standing on the plot area's bottom edge or hanging from its top edge (the axles'
+/// entries and exits on a time axis), each group in one stroke; `name` is the group's tooltip.
+pub struct Marks {
+    pub name: String,
+    pub at: Vec<f64>,
+    pub from_top: bool,
+    pub stroke: Stroke,
+}
+
+/// The length of a mark (px).
+const MARK_LENGTH: f64 = 12.0;
+
 /// What a legend entry shows before its label.
 pub enum Key {
     Line(Stroke),
@@ -83,6 +95,8 @@ pub struct Panel {
     pub bars: Vec<Bars>,
     pub curves: Vec<Curve>,
     pub dots: Vec<Dot>,
+    /// Ticks along the top or bottom edge at some x (drawn over the curves).
+    pub marks: Vec<Marks>,
     pub legend: Vec<LegendEntry>,
 }
 
@@ -355,6 +369,22 @@ impl Panel {
         }
         for dot in &self.dots {
             svg.circle((x_px(dot.at.0), y_px(dot.at.1)), 4.0, dot.color);
+        }
+        for marks in self.marks.iter().filter(|m| !m.at.is_empty()) {
+            svg.open("marks");
+            svg.title(&marks.name);
+            let (edge, end) = if marks.from_top {
+                (top, top + MARK_LENGTH)
+            } else {
+                (bottom, bottom - MARK_LENGTH)
+            };
+            // A mark at either end of the axis is drawn just inside the frame, not halved by the clip.
+            let inset = marks.stroke.width / 2.0;
+            for &x in marks.at.iter().filter(|x| x.is_finite()) {
+                let px = x_px(x).clamp(left + inset, right - inset);
+                svg.line((px, edge), (px, end), &marks.stroke);
+            }
+            svg.close();
         }
         svg.close();
 

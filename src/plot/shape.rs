@@ -111,6 +111,7 @@ pub fn shape(runs: &Runs, title: String) -> Panel {
         bars: Vec::new(),
         curves,
         dots,
+        marks: Vec::new(),
         legend,
     }
 }

@@ -197,6 +197,7 @@ pub fn lines(sweep: &SweepData, field: &str, title: String) -> Panel {
         bars: Vec::new(),
         curves,
         dots,
+        marks: Vec::new(),
         legend,
     }
 }
@@ -310,6 +311,7 @@ pub fn map(sweep: &SweepData, param2: &str, values2: &[f64], field: &str, title:
         bars,
         curves: Vec::new(),
         dots: Vec::new(),
+        marks: Vec::new(),
         legend,
     }
 }

@@ -20,8 +20,8 @@ use super::policy::{self, Stepping};
 use super::recorder::Recorder;
 use super::schedule::Schedule;
 use super::{
-    EventKind, ModalSnapshots, PROGRESS_INTERVAL, PROGRESS_STEP, Progress, Run, RunOptions, Series,
-    SimError, Summary, WheelSummary,
+    EventKind, ModalSnapshots, PROGRESS_INTERVAL, PROGRESS_STEP, Passage, Progress, Run,
+    RunOptions, Series, SimError, Summary, WheelSummary,
 };
 use crate::integrate::{DenseOutput, Stats, Stepper, Tolerances};
 use crate::scenario::{ContactLaw, Scenario, SolverMethod};
@@ -124,6 +124,12 @@ impl<'m, 'o> Simulation<'m, 'o> {
                 modal: ModalSnapshots::default(),
                 profile: model.profile.clone(),
                 profile_origin: model.profile_origin,
+                passages: (0..model.wheels())
+                    .map(|k| Passage {
+                        entry: model.entry_time_of(k),
+                        exit: model.exit_time_of(k),
+                    })
+                    .collect(),
             },
             scratch: DVector::zeros(layout.dimension()),
             y_event: DVector::zeros(layout.dimension()),

@@ -52,8 +52,8 @@ mod transition;
 
 pub use model::Model;
 pub use run::{
-    Event, EventKind, Integrator, Interval, ModalSnapshots, Run, Series, Summary, WheelSeries,
-    WheelSummary,
+    Event, EventKind, Integrator, Interval, ModalSnapshots, Passage, Run, Series, Summary,
+    WheelSeries, WheelSummary,
 };
 
 use event_loop::Simulation;

@@ -270,6 +270,17 @@ pub struct Run {
     pub profile: Profile,
     #[serde(skip)]
     pub profile_origin: f64,
+    /// Each wheel's passage over the beam, in train order (one entry for one wheel): the times it enters and leaves,
+    /// as the run's schedule has them (also past a bound that stopped the run early).
+    #[serde(skip)]
+    pub passages: Vec<Passage>,
+}
+
+/// The times (s from the lead wheel's entry) at which one wheel enters the beam (x = 0) and leaves it (x = L).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Passage {
+    pub entry: f64,
+    pub exit: f64,
 }
 
 /// All N modal coordinates q (m) at uniform instants of the traverse, for drawing the whole beam.
