@@ -296,3 +296,51 @@ fn the_events_table_lists_the_chosen_wheels() {
         }
     }
 }
+
+/// Issue 24 item 15: at 80×24 and 60×20 the title still says which wheel is drawn (it read "…under it: wheel" at
+/// 80×24), the pinned run's line still ends on the value now (it was cut after "200 →"), and the Hertz constant keeps
+/// its exponent (it read "1.1… N/m^n" at 60×20): shorter forms drop the view's long name, the key's hint, "then,",
+/// the key's section and the label's first word before any of these.
+#[test]
+fn what_a_small_terminal_cuts_last() {
+    let mut app = settled("two-axle");
+    press(&mut app, KeyCode::Char('W'));
+    press(&mut app, KeyCode::Char('W'));
+    assert_eq!(app.wheel, WheelChoice::One(1));
+    for (width, height) in [(80, 24), (60, 20)] {
+        for view in [ViewName::Trajectory, ViewName::Contact] {
+            show(&mut app, view);
+            let text = render_text(&app, width, height);
+            let title = text.lines().nth(1).expect("a title row");
+            assert!(
+                title.contains(": wheel 2 of 2 "),
+                "{width}×{height}: {text}"
+            );
+        }
+    }
+
+    let mut app = settled_with("default", &[("contact.law", "hertz")]);
+    app.pinned = app.main.shown.clone().map(|mut shown| {
+        shown.pinned = true;
+        shown.inputs.oscillator.speed_kmh = 200.0;
+        shown
+    });
+    while app.form.field().key != "contact.stiffness" {
+        press(&mut app, KeyCode::Down);
+    }
+    assert_eq!(app.scenario.oscillator.speed_kmh, 360.0);
+    assert_eq!(app.scenario.contact.stiffness, 1.15e11);
+    for (width, height) in [(80, 24), (60, 20)] {
+        let text = render_text(&app, width, height);
+        let pin = text
+            .lines()
+            .find(|line| line.contains("pinned") && line.contains('→'))
+            .unwrap_or_else(|| panic!("{width}×{height}: no pin line in {text}"));
+        assert!(pin.contains("200 → 360"), "{width}×{height}: {text}");
+        let k_h = text
+            .lines()
+            .find(|line| line.contains("k_H"))
+            .unwrap_or_else(|| panic!("{width}×{height}: no k_H in {text}"));
+        assert!(k_h.contains("1.15e11 N/m^n"), "{width}×{height}: {text}");
+    }
+}

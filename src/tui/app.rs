@@ -509,6 +509,15 @@ impl App {
 
     /// What differs between the pinned run's scenario and the form's run: `key pinned → now`, in key order.
     pub fn pin_differences(&self) -> Vec<String> {
+        self.pin_changes()
+            .into_iter()
+            .map(|(key, then, current)| format!("{key} {then} → {current}"))
+            .collect()
+    }
+
+    /// The keys whose value differs between the pinned run and the scenario now, as (key, then, now), in the order
+    /// of [`Scenario::keys`].
+    pub fn pin_changes(&self) -> Vec<(String, String, String)> {
         let Some(pinned) = &self.pinned else {
             return Vec::new();
         };
@@ -520,7 +529,7 @@ impl App {
             })
             .filter_map(|key| {
                 let (then, current) = (pinned.inputs.text(key)?, now.text(key)?);
-                (then != current).then(|| format!("{key} {then} → {current}"))
+                (then != current).then(|| (key.to_string(), then, current))
             })
             .collect()
     }

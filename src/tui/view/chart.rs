@@ -13,6 +13,7 @@ use beamsep_core::present::axis::{covering_step, decimals, inside, outside, step
 use beamsep_core::present::number::{Scale, plain, quantity, significant, write};
 
 use super::super::app::{Activity, App, Focus, ShownRun};
+use super::super::form::fields;
 use super::super::glyphs::MarkerSet;
 use super::{STALE_NOTE, Theme, dim_area};
 
@@ -180,12 +181,7 @@ pub fn draw(frame: &mut Frame, area: Rect, plot: Plot, app: &App, theme: &Theme)
         y_floor,
     } = plot;
     if app.pinned.is_some() {
-        let differences = app.pin_differences();
-        let text = if differences.is_empty() {
-            "pinned: the same scenario".to_string()
-        } else {
-            format!("pinned, then → now: {}", differences.join(", "))
-        };
+        let text = pin_line(&app.pin_changes(), usize::from(area.width));
         header.push(Line::styled(text, theme.stale()));
     }
     let cursor = (app.focus == Focus::Chart).then_some(app.cursor);
@@ -218,6 +214,48 @@ pub fn draw(frame: &mut Frame, area: Rect, plot: Plot, app: &App, theme: &Theme)
         dim_area(frame.buffer_mut(), below_note, theme);
     }
     plot_area
+}
+
+/// The line saying what changed since the pinned run, `changes` as (key, then, now), in `room` columns: "pinned,
+/// then → now: oscillator.speed_kmh 300 → 360" where it fits; else shorter, dropping the least useful part first
+/// ("then,", the keys' names for the form's labels, "→ now", the last changes for a count of them). At 80×24 the new
+/// value had been cut off.
+pub fn pin_line(changes: &[(String, String, String)], room: usize) -> String {
+    if changes.is_empty() {
+        return "pinned: the same scenario".to_string();
+    }
+    let full: Vec<String> = changes
+        .iter()
+        .map(|(key, then, now)| format!("{key} {then} → {now}"))
+        .collect();
+    let short: Vec<String> = changes
+        .iter()
+        .map(|(key, then, now)| {
+            let label = fields()
+                .iter()
+                .find(|f| f.key == key)
+                .map_or_else(|| key.rsplit('.').next().unwrap_or(key), |f| f.label);
+            format!("{label} {then} → {now}")
+        })
+        .collect();
+    let mut forms = vec![
+        format!("pinned, then → now: {}", full.join(", ")),
+        format!("pinned → now: {}", full.join(", ")),
+        format!("pinned → now: {}", short.join(", ")),
+        format!("pinned: {}", short.join(", ")),
+    ];
+    for shown in (1..short.len()).rev() {
+        let more = short.len() - shown;
+        forms.push(format!(
+            "pinned: {}, +{more} more",
+            short[..shown].join(", ")
+        ));
+    }
+    let last = forms.pop().unwrap_or_default();
+    forms
+        .into_iter()
+        .find(|form| form.chars().count() <= room)
+        .unwrap_or(last)
 }
 
 /// The axes and the curves of a plot in `chart_area`; returns where the plot is.
@@ -534,6 +572,27 @@ mod tests {
 
     use super::super::super::app::AppConfig;
     use super::*;
+
+    #[test]
+    fn the_pin_line_shortens_to_fit() {
+        let change = |key: &str, then: &str, now: &str| (key.into(), then.into(), now.into());
+        let one = [change("oscillator.speed_kmh", "300", "360")];
+        let full = "pinned, then → now: oscillator.speed_kmh 300 → 360";
+        assert_eq!(pin_line(&one, 80), full);
+        assert_eq!(pin_line(&one, full.chars().count()), full);
+        assert_eq!(
+            pin_line(&one, 46),
+            "pinned → now: oscillator.speed_kmh 300 → 360"
+        );
+        assert_eq!(pin_line(&one, 32), "pinned → now: speed 300 → 360");
+        assert_eq!(pin_line(&one, 24), "pinned: speed 300 → 360");
+        let two = [
+            change("oscillator.speed_kmh", "300", "360"),
+            change("beam.modes", "20", "4"),
+        ];
+        assert_eq!(pin_line(&two, 32), "pinned: speed 300 → 360, +1 more");
+        assert_eq!(pin_line(&[], 10), "pinned: the same scenario");
+    }
 
     /// `plot` drawn over a whole `width` × 40 terminal.
     fn drawn(width: u16, plot: Plot) -> Buffer {

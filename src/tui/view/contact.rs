@@ -13,7 +13,7 @@ use super::chart::{
     self, Curve, Plot, against_xi, extreme, law_label, legend, shown_runs, y_extent,
 };
 use super::wheels;
-use super::{Theme, panel, plural};
+use super::{Theme, fitted_title, panel, plural};
 
 /// The characters that mark the flight intervals of the run and of the comparison run.
 const FLIGHT_MARKS: [char; 3] = ['=', '~', '-'];
@@ -22,11 +22,7 @@ const FLIGHT_MARKS: [char; 3] = ['=', '~', '-'];
 pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) -> Option<Rect> {
     let train = app.wheel_count();
     let choice = app.wheel.describe(train);
-    let title = if choice.is_empty() {
-        " 3 Contact force ".to_string()
-    } else {
-        format!(" 3 Contact force: {choice} (W) ")
-    };
+    let title = fitted_title(&["3 Contact force", "3 Contact"], &choice, area.width);
     let inner = panel(frame, area, Line::from(title), theme);
     let runs = shown_runs(app);
     if runs.is_empty() {

@@ -17,7 +17,7 @@ use beamsep_core::simulation::{Event, EventKind, Run, Series};
 use super::super::app::{App, WheelChoice};
 use super::chart;
 use super::wheels;
-use super::{STALE_NOTE, Theme, dim_area, panel, wrap};
+use super::{STALE_NOTE, Theme, dim_area, fitted_title, panel, wrap};
 
 /// Lines of the pane that are not rows of the table: its borders, the design-code summary (two lines), the header
 /// lines (two at 80 columns) and the column titles.
@@ -179,11 +179,7 @@ pub fn design_summary(run: &Run) -> [String; 2] {
 
 pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let choice = app.wheel.describe(app.wheel_count());
-    let title = if choice.is_empty() {
-        " 6 Events of the run ".to_string()
-    } else {
-        format!(" 6 Events of the run: {choice} (W) ")
-    };
+    let title = fitted_title(&["6 Events of the run", "6 Events"], &choice, area.width);
     let inner = panel(frame, area, Line::from(title), theme);
     let Some(shown) = &app.main.shown else {
         return chart::placeholder(frame, inner, app, theme);

@@ -197,9 +197,25 @@ fn field_line(
     }
     let text = match field.kind {
         FieldKind::Number => {
-            let room = width.saturating_sub(2 + label_width + 2 + UNIT_WIDTH);
-            let value = truncate(raw, room);
-            format!("{head} {value:>room$} {unit:<UNIT_WIDTH$}")
+            // A number is never cut while its label can give room: "contact k_H 1.1… N/m^n" had dropped the
+            // exponent at 60×20, where "k_H 1.15e11 N/m^n" fits.
+            let short = label.rsplit(' ').next().unwrap_or(label);
+            let fits = |label: &str| {
+                let room = width.saturating_sub(2 + label.chars().count() + 2 + UNIT_WIDTH);
+                (raw.chars().count() <= room).then_some(room)
+            };
+            match fits(label).map(|room| (label, room)).or_else(|| {
+                (short != label)
+                    .then(|| fits(short).map(|room| (short, room)))
+                    .flatten()
+            }) {
+                Some((label, room)) => format!("{mark} {label} {raw:>room$} {unit:<UNIT_WIDTH$}"),
+                None => {
+                    let room = width.saturating_sub(2 + label_width + 2 + UNIT_WIDTH);
+                    let value = truncate(raw, room);
+                    format!("{head} {value:>room$} {unit:<UNIT_WIDTH$}")
+                }
+            }
         }
         FieldKind::Choice | FieldKind::Text => {
             let room = width.saturating_sub(2 + label_width + 1);

@@ -398,6 +398,29 @@ pub fn truncate(text: &str, width: usize) -> String {
     }
 }
 
+/// A view's title for a panel `width` columns wide (borders included): the view's name, its longest form first, and
+/// which wheel it draws (`choice`, "" for one wheel) with the key that changes it, " 3 Contact force: wheel 2 of 2
+/// (W) ". Where that is cut, a shorter name, then the key's hint dropped: the wheel drawn is kept longest (at 80×24
+/// "wheel 2 of 2" had been cut off).
+pub fn fitted_title(names: &[&str], choice: &str, width: u16) -> String {
+    let room = usize::from(width.saturating_sub(2));
+    let mut forms: Vec<String> = if choice.is_empty() {
+        names.iter().map(|name| format!(" {name} ")).collect()
+    } else {
+        let mut forms: Vec<String> = names
+            .iter()
+            .map(|name| format!(" {name}: {choice} (W) "))
+            .collect();
+        forms.extend(names.last().map(|name| format!(" {name}: {choice} ")));
+        forms
+    };
+    let last = forms.pop().unwrap_or_default();
+    forms
+        .into_iter()
+        .find(|form| form.chars().count() <= room)
+        .unwrap_or(last)
+}
+
 /// The plural ending of a count's noun: "1 event", "2 events".
 pub fn plural(n: usize) -> &'static str {
     if n == 1 { "" } else { "s" }
@@ -415,6 +438,32 @@ mod tests {
         );
         assert_eq!(wrap("abcdefghij", 4), ["abcd", "efgh", "ij"]);
         assert_eq!(wrap("", 4), [""]);
+    }
+
+    #[test]
+    fn a_title_drops_its_least_useful_part_first() {
+        let names = ["3 Contact force", "3 Contact"];
+        let full = " 3 Contact force: wheel 2 of 2 (W) ";
+        assert_eq!(fitted_title(&names, "wheel 2 of 2", 80), full);
+        // Borders take two columns.
+        assert_eq!(
+            fitted_title(&names, "wheel 2 of 2", full.len() as u16 + 2),
+            full
+        );
+        assert_eq!(
+            fitted_title(&names, "wheel 2 of 2", full.len() as u16 + 1),
+            " 3 Contact: wheel 2 of 2 (W) "
+        );
+        assert_eq!(
+            fitted_title(&names, "wheel 2 of 2", 32),
+            " 3 Contact: wheel 2 of 2 (W) "
+        );
+        assert_eq!(
+            fitted_title(&names, "wheel 2 of 2", 26),
+            " 3 Contact: wheel 2 of 2 "
+        );
+        assert_eq!(fitted_title(&names, "", 16), " 3 Contact ");
+        assert_eq!(fitted_title(&names, "", 19), " 3 Contact force ");
     }
 
     #[test]

@@ -15,7 +15,7 @@ use beamsep_core::simulation::Run;
 use super::super::app::{App, ShownRun, WheelChoice};
 use super::chart::{self, Curve, Plot, against_xi, glyph, legend, shown_runs, y_extent};
 use super::wheels::{self, Trace};
-use super::{Theme, panel, plural};
+use super::{Theme, fitted_title, panel, plural};
 
 /// The points over which the legend finds the profile's largest |r|.
 const PEAK_POINTS: usize = 2001;
@@ -75,16 +75,20 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) -> Option<R
         });
         Some(Track { points, peak })
     });
-    let base = if track.is_some() {
-        " 2 Unsprung mass u and running surface w + r"
+    let names = if track.is_some() {
+        [
+            "2 Unsprung mass u and running surface w + r",
+            "2 u and running surface w + r",
+            "2 u and w + r",
+        ]
     } else {
-        " 2 Unsprung mass u and beam w under it"
+        [
+            "2 Unsprung mass u and beam w under it",
+            "2 u and beam w under it",
+            "2 u and w",
+        ]
     };
-    let title = if choice.is_empty() {
-        format!("{base} ")
-    } else {
-        format!("{base}: {choice} (W) ")
-    };
+    let title = fitted_title(&names, &choice, area.width);
     let inner = panel(frame, area, Line::from(title), theme);
     if runs.is_empty() {
         {
