@@ -196,3 +196,92 @@ fn the_map_cursor_at_80x24() {
     assert!(text.contains("m_u/m_s 1.33"), "{text}");
     assert_snapshot!("fig10_map_cursor_80x24", text);
 }
+
+/// The cells of the map's plot in a frame drawn with the form folded: what lies between the y axis and the panel's
+/// right border, on the rows that have an axis, less the focused chart's cursor lines.
+fn plot_cells(text: &str) -> Vec<char> {
+    text.lines()
+        .filter_map(|line| {
+            let inner = line.strip_prefix('│')?.strip_suffix('│')?;
+            let axis = inner.find(['┤', '│'])?;
+            Some(
+                inner[axis..]
+                    .chars()
+                    .skip(1)
+                    .filter(|c| !matches!(c, '│' | '─' | '┼'))
+                    .collect::<Vec<char>>(),
+            )
+        })
+        .flatten()
+        .collect()
+}
+
+/// Issue 24 item 3: `L` steps the map through fig10's four layers, one at a time (the title says which), then all of
+/// them again. A layer drawn alone marks its own flights with its glyph and nothing else: no other layer's glyph and
+/// no count of layers in flight, and the cursor reads off that layer only.
+#[test]
+fn l_steps_through_the_layers_of_the_map() {
+    const GLYPHS: [char; 4] = ['o', 'x', '+', '*'];
+    let mut app = fig10_map();
+    press(&mut app, KeyCode::Char('f'));
+    assert_eq!(app.focus, Focus::Chart);
+    let all = render_text(&app, 80, 24);
+    assert!(!all.contains("layer 1 of 4"), "{all}");
+    let cells = plot_cells(&all);
+    assert!(cells.iter().any(|c| c.is_ascii_digit()), "counts: {all}");
+    for (layer, glyph) in GLYPHS.into_iter().enumerate() {
+        press(&mut app, KeyCode::Char('L'));
+        assert_eq!(app.shown_layer(), Some(layer));
+        for (width, height) in [(80, 24), (60, 20)] {
+            let text = render_text(&app, width, height);
+            let title = text.lines().nth(1).expect("a title row");
+            assert!(
+                title.contains(&format!("layer {} of 4 (L)", layer + 1)),
+                "{text}"
+            );
+            let cells = plot_cells(&text);
+            assert!(cells.contains(&glyph), "{text}");
+            assert!(
+                cells.iter().all(|&c| c == ' ' || c == glyph),
+                "layer {layer} alone: {text}"
+            );
+        }
+    }
+    // Where all four fly (400 km/h at x/L 0.95, as `flights` has it), layer 4 alone is read off: its label in the
+    // legend and in the read-off, no other's.
+    press(&mut app, KeyCode::Home);
+    for _ in 0..72 {
+        press(&mut app, KeyCode::Char('k'));
+    }
+    app.cursor = 0.95;
+    assert_eq!(app.map_reading().expect("a reading").flying, [0, 1, 2, 3]);
+    let text = render_text(&app, 80, 24);
+    assert_eq!(text.matches("m_u/m_s").count(), 2, "{text}");
+    assert!(text.contains("in flight"), "{text}");
+    press(&mut app, KeyCode::Char('L'));
+    assert_eq!(app.shown_layer(), None);
+    let text = render_text(&app, 80, 24);
+    assert_eq!(text.matches("m_u/m_s").count(), 8, "{text}");
+    assert!(
+        plot_cells(&text).iter().any(|c| c.is_ascii_digit()),
+        "{text}"
+    );
+}
+
+/// A map of one layer has nothing to step through: `L` says so and draws the same map.
+#[test]
+fn one_layer_has_no_layers_to_step() {
+    let mut app = fig10_map();
+    app.sweep.runs.truncate(1);
+    press(&mut app, KeyCode::Char('f'));
+    press(&mut app, KeyCode::Char('L'));
+    assert_eq!(app.shown_layer(), None);
+    assert!(
+        app.notice
+            .as_ref()
+            .is_some_and(|n| n.text.contains("one layer")),
+        "{:?}",
+        app.notice
+    );
+    assert!(!render_text(&app, 80, 24).contains("layer 1"));
+}

@@ -364,6 +364,9 @@ pub struct App {
     pub sweep_cursor: usize,
     /// The wheels of a train the trajectory, contact and map views draw. A choice of the session, like the cursor.
     pub wheel: WheelChoice,
+    /// The one layer of an overlay the map view draws (`L` steps all, 1, …, n, all), None for all of them side by
+    /// side or counted per cell. A choice of the session, like the wheel.
+    pub map_layer: Option<usize>,
     /// The x/L range the line charts show (`+`/`-` zoom around the cursor, `0` resets).
     pub x_range: [f64; 2],
     /// The run pinned as a reference (`p`), kept whatever changes until unpinned.
@@ -416,6 +419,7 @@ impl App {
             cursor: 0.5,
             sweep_cursor: 0,
             wheel: WheelChoice::All,
+            map_layer: None,
             x_range: FULL_RANGE,
             pinned: None,
             sweep: SweepMap::default(),
@@ -584,6 +588,13 @@ impl App {
     }
 
     /// The wheels of the train the map's sweep ran with.
+    /// The layer the map draws alone: [`App::map_layer`] while the sweep has that layer and more than one; None
+    /// (every layer) otherwise.
+    pub fn shown_layer(&self) -> Option<usize> {
+        let layers = self.sweep.runs.len();
+        self.map_layer.filter(|&l| layers > 1 && l < layers)
+    }
+
     pub fn sweep_wheel_count(&self) -> usize {
         self.sweep
             .inputs

@@ -107,6 +107,8 @@ pub enum Action {
     /// The next wheel of a train the trajectory, contact and map views draw and the events table lists: all, 1, …, K,
     /// all.
     CycleWheel,
+    /// The layer of an overlay the map draws: all, 1, …, n, all.
+    CycleLayer,
     /// Moves the focus between the form and the chart.
     ToggleFocus,
     CursorBack,
@@ -434,11 +436,20 @@ pub const BINDINGS: &[Binding] = &[
         "compare",
     ),
     bind(C::Views, &[ch('p')], A::Pin, "pin a reference / unpin"),
+    paired(
+        bind(
+            C::Views,
+            &[ch('W')],
+            A::CycleWheel,
+            "train: all wheels, 1, 2…",
+        ),
+        "step wheels / map layers",
+    ),
     bind(
         C::Views,
-        &[ch('W')],
-        A::CycleWheel,
-        "train: all wheels, 1, 2…",
+        &[ch('L')],
+        A::CycleLayer,
+        "map: all layers, 1, 2…",
     ),
     paired(
         bind(

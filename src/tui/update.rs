@@ -621,6 +621,23 @@ fn act(app: &mut App, action: Action, event: &KeyEvent) -> Vec<Command> {
                 });
             }
         }
+        Action::CycleLayer => {
+            let layers = app.sweep.runs.len();
+            if layers > 1 {
+                app.map_layer = match app.shown_layer() {
+                    None => Some(0),
+                    Some(l) if l + 1 < layers => Some(l + 1),
+                    Some(_) => None,
+                };
+            } else {
+                app.notice = Some(Notice {
+                    level: Level::Info,
+                    text:
+                        "one layer: L steps through the layers of a map's overlay (sweep.overlay)"
+                            .to_string(),
+                });
+            }
+        }
         Action::ToggleCompare => {
             app.view.compare = !app.view.compare;
             app.form.refresh(&app.scenario, &app.view);

@@ -21,11 +21,24 @@ use super::super::form::{label_of, unit_of};
 use super::super::glyphs::LAYER_GLYPHS;
 use super::chart::{Axes, Y_TICK_ROWS, cell, duration, plot_rows, sweep_origin, x_ticks};
 use super::wheels;
-use super::{STALE_NOTE, Theme, dim_area, panel, plural};
+use super::{STALE_NOTE, Theme, dim_area, fitted_title_keyed, panel, plural};
 
 pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     let sweep = &app.sweep;
-    let title = format!(" 4 Separation map: {} against x/L ", label_of(&sweep.param));
+    let param = label_of(&sweep.param);
+    let title = match app.shown_layer() {
+        None => format!(" 4 Separation map: {param} against x/L "),
+        Some(l) => {
+            let long = format!("4 Separation map: {param} against x/L");
+            let layer = format!("layer {} of {}", l + 1, sweep.runs.len());
+            fitted_title_keyed(
+                &[&long, "4 Separation map", "4 Map"],
+                &layer,
+                'L',
+                area.width,
+            )
+        }
+    };
     let inner = panel(frame, area, Line::from(title), theme);
     if let Some(reason) = app.no_separation {
         let text = format!(
@@ -38,7 +51,11 @@ pub fn draw(frame: &mut Frame, area: Rect, app: &App, theme: &Theme) {
     // The legend says how layers are packed, which depends on the grid's width, which depends on the y labels, which
     // depend on the rows the legend leaves: start from the panel's width less an axis and labels of 4 columns, then
     // settle.
-    let layers = sweep.runs.len();
+    let layers = if app.shown_layer().is_some() {
+        1
+    } else {
+        sweep.runs.len()
+    };
     let mut packing = Packing::of(layers, usize::from(inner.width).saturating_sub(5));
     let mut legend;
     let mut areas;
@@ -143,7 +160,13 @@ fn read_off(app: &App, reading: &MapReading, theme: &Theme, width: u16) -> Vec<L
     let labels = layer_labels(sweep);
     let mut entries: Vec<Vec<Span<'static>>> = vec![vec![Span::styled(head, theme.heading())]];
     let train = app.sweep_wheel_count() > 1;
-    for (&layer, wheels_flying) in reading.flying.iter().zip(&reading.flying_wheels) {
+    let drawn = |layer: usize| app.shown_layer().is_none_or(|shown| shown == layer);
+    for (&layer, wheels_flying) in reading
+        .flying
+        .iter()
+        .zip(&reading.flying_wheels)
+        .filter(|(layer, _)| drawn(**layer))
+    {
         let label = labels.get(layer).cloned().unwrap_or_default();
         let which = if train {
             format!(
@@ -159,13 +182,20 @@ fn read_off(app: &App, reading: &MapReading, theme: &Theme, width: u16) -> Vec<L
             Span::raw(format!(" {label}{which}")),
         ]);
     }
-    entries.push(vec![Span::raw(match reading.flying.len() {
-        0 => "none in flight",
-        _ => "in flight",
-    })]);
-    if !reading.pending.is_empty() {
-        let names: Vec<&str> = reading
-            .pending
+    entries.push(vec![Span::raw(
+        match reading.flying.iter().filter(|&&l| drawn(l)).count() {
+            0 => "none in flight",
+            _ => "in flight",
+        },
+    )]);
+    let pending: Vec<usize> = reading
+        .pending
+        .iter()
+        .copied()
+        .filter(|&l| drawn(l))
+        .collect();
+    if !pending.is_empty() {
+        let names: Vec<&str> = pending
             .iter()
             .filter_map(|&l| labels.get(l).map(String::as_str))
             .collect();
@@ -202,10 +232,12 @@ fn pack(entries: Vec<Vec<Span<'static>>>, width: u16, gap: &'static str) -> Vec<
 fn layer_legend(app: &App, packing: Packing, theme: &Theme, width: u16) -> Vec<Line<'static>> {
     let sweep = &app.sweep;
     let labels = layer_labels(sweep);
-    let layers = labels.len();
+    let shown = app.shown_layer();
+    let layers = if shown.is_some() { 1 } else { labels.len() };
     let mut entries: Vec<Vec<Span<'static>>> = labels
         .into_iter()
         .enumerate()
+        .filter(|(i, _)| shown.is_none_or(|l| l == *i))
         .map(|(i, label)| {
             vec![
                 Span::styled(layer_glyph(i).to_string(), theme.curve(i)),
@@ -243,7 +275,9 @@ const SEVERAL_WHEELS: char = '#';
 
 /// Whether the map marks each cell with the wheel in flight there: a train's sweep of one layer, all wheels drawn.
 fn marks_wheels(app: &App) -> bool {
-    app.sweep.runs.len() == 1 && app.sweep_wheel_count() > 1 && app.wheel == WheelChoice::All
+    (app.sweep.runs.len() == 1 || app.shown_layer().is_some())
+        && app.sweep_wheel_count() > 1
+        && app.wheel == WheelChoice::All
 }
 
 /// What the map's marks say about the wheels of a train, for the legend; None for one wheel.
@@ -493,22 +527,26 @@ impl Grid {
             let y = row_y(r);
             let indices = rows.indices(r);
             // The flights of each layer in this row, and whether its runs there have all finished.
+            // A layer not drawn (`L` chose another) has no flights and nothing pending here.
+            let drawn = |l: usize| app.shown_layer().is_none_or(|shown| shown == l);
             let flights: Vec<Vec<Interval>> = sweep
                 .runs
                 .iter()
-                .map(|layer| {
+                .enumerate()
+                .map(|(l, layer)| {
                     layer[indices.clone()]
                         .iter()
                         .flatten()
                         .flat_map(|run| run.separations.iter().copied())
-                        .filter(|f| app.wheel.includes(f.wheel))
+                        .filter(|f| drawn(l) && app.wheel.includes(f.wheel))
                         .collect()
                 })
                 .collect();
             let finished: Vec<bool> = sweep
                 .runs
                 .iter()
-                .map(|layer| layer[indices.clone()].iter().all(Option::is_some))
+                .enumerate()
+                .map(|(l, layer)| !drawn(l) || layer[indices.clone()].iter().all(Option::is_some))
                 .collect();
             for s in 0..x_steps {
                 let (x0, x1) = (s as f64 / x_steps as f64, (s + 1) as f64 / x_steps as f64);

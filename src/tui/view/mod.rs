@@ -403,13 +403,18 @@ pub fn truncate(text: &str, width: usize) -> String {
 /// (W) ". Where that is cut, a shorter name, then the key's hint dropped: the wheel drawn is kept longest (at 80×24
 /// "wheel 2 of 2" had been cut off).
 pub fn fitted_title(names: &[&str], choice: &str, width: u16) -> String {
+    fitted_title_keyed(names, choice, 'W', width)
+}
+
+/// [`fitted_title`] with `key` the key that changes the choice.
+pub fn fitted_title_keyed(names: &[&str], choice: &str, key: char, width: u16) -> String {
     let room = usize::from(width.saturating_sub(2));
     let mut forms: Vec<String> = if choice.is_empty() {
         names.iter().map(|name| format!(" {name} ")).collect()
     } else {
         let mut forms: Vec<String> = names
             .iter()
-            .map(|name| format!(" {name}: {choice} (W) "))
+            .map(|name| format!(" {name}: {choice} ({key}) "))
             .collect();
         forms.extend(names.last().map(|name| format!(" {name}: {choice} ")));
         forms
