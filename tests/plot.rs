@@ -353,8 +353,8 @@ fn plot_refuses_bad_views_sizes_and_formats_with_the_reason() {
             "invalid value 'nope' for '--view <VIEW[,VIEW...]>...'\n  [possible values: deflection, trajectory, contact, map, shape",
         ),
         (
-            &["plot", "--output", "a.png"][..],
-            "--output a.png: figures are written as SVG",
+            &["plot", "--output", "a.pdf"][..],
+            "--output a.pdf: figures are written as SVG or PNG",
         ),
         (
             &[
@@ -377,7 +377,7 @@ fn plot_refuses_bad_views_sizes_and_formats_with_the_reason() {
         assert!(!output.status.success(), "{args:?}");
         let stderr = String::from_utf8_lossy(&output.stderr);
         assert!(stderr.contains(expected), "{args:?}: {stderr}");
-        assert!(!scratch.path().join("a.svg").exists() && !scratch.path().join("a.png").exists());
+        assert!(!scratch.path().join("a.svg").exists() && !scratch.path().join("a.pdf").exists());
     }
 }
 
@@ -1208,6 +1208,50 @@ fn plot_draws_a_history_alone_from_a_run() {
         assert!(
             !out.status.success() && stderr.contains(reason),
             "{args:?}: {stderr}"
+        );
+    }
+}
+
+/// `--output FILE.png` writes the same figure as the SVG, rasterised (issue 24 item 8): the PNG is the SVG's own
+/// rasterisation byte for byte, at --width × the panels' height, white where nothing is drawn, with the title's text
+/// drawn by the bundled font (dark pixels in the title's band), and at the smallest width the legend stays inside the
+/// image (no dark pixel in its last two columns). Another extension is refused
+/// (`plot_refuses_bad_views_sizes_and_formats_with_the_reason`).
+#[test]
+fn a_png_is_the_svg_figure_rasterised_at_its_size() {
+    use resvg::tiny_skia::Pixmap;
+    let scratch = Scratch::new("plot", "png");
+    let dir = scratch.path();
+    for (name, width) in [("fig05", "800"), ("two-axle", "400")] {
+        let svg_file = format!("{name}.svg");
+        let png_file = format!("{name}.png");
+        for file in [&svg_file, &png_file] {
+            let output = run_beamsep(
+                dir,
+                &["plot", "--preset", name, "--width", width, "--output", file],
+            );
+            assert!(output.status.success(), "{}", binary::stderr(&output));
+        }
+        let svg = std::fs::read_to_string(dir.join(&svg_file)).unwrap();
+        let png = std::fs::read(dir.join(&png_file)).unwrap();
+        assert_eq!(png, plot::png::png_of_svg(&svg).unwrap(), "{name}");
+        let image = Pixmap::decode_png(&png).unwrap();
+        let width: u32 = width.parse().unwrap();
+        let panels = if name == "fig05" { 2 } else { 1 };
+        assert_eq!(
+            (image.width(), image.height()),
+            (width, plot::PANEL_HEIGHT * panels),
+            "{name}"
+        );
+        let dark = |x: u32, y: u32| image.pixel(x, y).unwrap().red() < 128;
+        let title_band = (0..width).flat_map(|x| (0..24).map(move |y| (x, y)));
+        assert!(
+            title_band.filter(|&(x, y)| dark(x, y)).count() > 100,
+            "{name}: the title is drawn"
+        );
+        assert!(
+            (0..image.height()).all(|y| !dark(width - 1, y) && !dark(width - 2, y)),
+            "{name}: nothing runs off the right edge"
         );
     }
 }

@@ -51,8 +51,9 @@ pub(super) struct PlotArgs {
     /// The sweep of the map, sweep-summary and sweep-map views (default: the preset's [sweep]).
     #[command(flatten)]
     range: SweepRangeArgs,
-    /// The SVG file to write ("-": standard output), never over an existing file without --force.
-    #[arg(short, long, value_name = "FILE.svg")]
+    /// The figure's file, SVG or PNG by its extension (a PNG of the same figure at --width × --height, drawn with
+    /// a bundled font), "-" for SVG on standard output; never over an existing file without --force.
+    #[arg(short, long, value_name = "FILE.svg|FILE.png")]
     output: PathBuf,
     /// Allow --output to replace an existing file.
     #[arg(long)]
@@ -81,17 +82,20 @@ pub(super) struct PlotArgs {
 pub(super) fn plot(args: PlotArgs) -> anyhow::Result<()> {
     use crate::plot;
     let extension = args.output.extension().and_then(|e| e.to_str());
-    if !is_stdout(&args.output) && !extension.is_some_and(|e| e.eq_ignore_ascii_case("svg")) {
+    let is = |name: &str| extension.is_some_and(|e| e.eq_ignore_ascii_case(name));
+    if !is_stdout(&args.output) && !is("svg") && !is("png") {
         bail!(
-            "--output {}: figures are written as SVG; name the file FILE.svg (convert to PNG or PDF with e.g. \
-             rsvg-convert or Inkscape)",
+            "--output {}: figures are written as SVG or PNG; name the file FILE.svg or FILE.png (convert to PDF \
+             with e.g. rsvg-convert or Inkscape)",
             args.output.display()
         );
     }
+    let png = is("png");
     let destination = Destination::open(Some(&args.output), args.force)?;
+    let destination = Figure { destination, png };
     if let Some(path) = &args.sweep {
         let svg = saved_sweep_figure(path, &args)?;
-        return destination.write(|out| Ok(out.write_all(svg.as_bytes())?));
+        return destination.write(&svg);
     }
     let (mut scenario, view, _) = args.scenario.scenario_and_text()?;
     if args.view.contains(&PlotView::History) {
@@ -116,7 +120,7 @@ pub(super) fn plot(args: PlotArgs) -> anyhow::Result<()> {
         for warning in warnings {
             eprintln!("warning: {warning}");
         }
-        return destination.write(|out| Ok(out.write_all(svg.as_bytes())?));
+        return destination.write(&svg);
     }
     let sweep_view = args
         .view
@@ -130,7 +134,7 @@ pub(super) fn plot(args: PlotArgs) -> anyhow::Result<()> {
             );
         }
         let svg = sweep_figure(scenario, &args, sweep)?;
-        return destination.write(|out| Ok(out.write_all(svg.as_bytes())?));
+        return destination.write(&svg);
     }
     // The map view draws the sweep the flags describe, as `sweep` runs it.
     if args.range.is_given() {
@@ -171,7 +175,25 @@ pub(super) fn plot(args: PlotArgs) -> anyhow::Result<()> {
         eprintln!("warning: {warning}");
     }
     let svg = plot::render(&scenario, &views, &data, args.width, height)?;
-    destination.write(|out| Ok(out.write_all(svg.as_bytes())?))
+    destination.write(&svg)
+}
+
+/// Where a figure goes, and whether as the SVG drawn or rasterised to PNG ([`crate::plot::png`]).
+struct Figure {
+    destination: Destination,
+    png: bool,
+}
+
+impl Figure {
+    fn write(self, svg: &str) -> anyhow::Result<()> {
+        let bytes = match self.png {
+            true => {
+                crate::plot::png::png_of_svg(svg).map_err(|e| anyhow::anyhow!("--output: {e}"))?
+            }
+            false => svg.as_bytes().to_vec(),
+        };
+        self.destination.write(|out| Ok(out.write_all(&bytes)?))
+    }
 }
 
 /// The keys a sweep of `scenario` varies: its `[sweep]` key, the second key of a 2-D sweep, its overlay.

@@ -8,6 +8,7 @@ pub mod history;
 pub mod line;
 pub mod map;
 pub mod panel;
+pub mod png;
 pub mod shape;
 pub mod summary;
 pub mod svg;
