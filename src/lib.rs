@@ -1,5 +1,8 @@
 //! beamsep as a library: the command line, the presets and the terminal explorer, thin layers over `beamsep-core`.
 
+// The docs name private helpers for a reader of `cargo doc --document-private-items` and of the source.
+#![allow(rustdoc::private_intra_doc_links)]
+
 pub mod atomic_file;
 pub mod cli;
 pub mod docgen;

@@ -1,5 +1,5 @@
 //! Figures for papers: the explorer's views drawn as SVG (`beamsep plot`), from the same runs and sweeps. Each view
-//! is a panel ([`panel`]) built from the runs by its own file ([`line`], [`map`], [`shape`]; the history against t,
+//! is a panel ([`panel`]) built from the runs by its own file ([`line`](mod@line), [`map`], [`shape`]; the history against t,
 //! [`history`], is a figure of its own); axes take round ticks
 //! ([`axis`]); the document is written by [`svg`].
 

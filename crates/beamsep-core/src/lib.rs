@@ -3,6 +3,10 @@
 //!
 //! Nothing here knows of a terminal: the explorer and the command line are thin layers over it.
 
+// The module maps in the docs name private modules and helpers, for a reader of `cargo doc --document-private-items`
+// and of the source; without that flag rustdoc shows them as plain text.
+#![allow(rustdoc::private_intra_doc_links)]
+
 pub mod beam;
 pub mod choices;
 pub mod contact;

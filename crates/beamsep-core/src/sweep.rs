@@ -100,7 +100,7 @@ pub struct SweepProgress {
     pub run: SweepRun,
 }
 
-/// A sweep's overlay values with [`ALL_HSLM`] replaced by the ten trains' names, when the overlay is `train.model`;
+/// A sweep's overlay values with [`ALL_HSLM`](crate::train_model::ALL_HSLM) replaced by the ten trains' names, when the overlay is `train.model`;
 /// the values as they are for any other key.
 pub fn expand_overlay_values(key: &str, values: &[SetValue]) -> Vec<SetValue> {
     values

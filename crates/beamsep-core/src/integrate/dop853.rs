@@ -14,9 +14,9 @@
 //! or a sample. The ends of a step need no extra stage: the end state is [`Dop853::y`].
 //!
 //! [`Stepper`] and [`DenseOutput`] describe what an event loop needs of either method, so that it can be written
-//! once for [`Dopri5`] and [`Dop853`].
+//! once for [`Dopri5`](super::Dopri5) and [`Dop853`].
 //!
-//! Like [`Dopri5`], nothing here allocates after [`Dop853::new`].
+//! Like [`Dopri5`](super::Dopri5), nothing here allocates after [`Dop853::new`].
 
 use nalgebra::DVector;
 
@@ -287,7 +287,7 @@ const CONTROL: Control = Control {
 /// Hairer's stiffness detection is left out: it only warns, and the simulation's step bound and step-size underflow
 /// already report a run that stalls.
 ///
-/// Used like [`Dopri5`]: `reset` at the initial state, then `step` repeatedly; after an event, cut the step at the
+/// Used like [`Dopri5`](super::Dopri5): `reset` at the initial state, then `step` repeatedly; after an event, cut the step at the
 /// event time, change the state and `reset` there. Integrates forward in time only.
 #[derive(Clone, Debug)]
 pub struct Dop853 {

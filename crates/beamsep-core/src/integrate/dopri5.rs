@@ -111,7 +111,7 @@ impl Dopri5 {
     }
 
     /// Caps every step at `max_step` (s), so that no feature of an event function shorter than that can hide inside
-    /// one step between the samples of [`find_crossing`].
+    /// one step between the samples of [`find_crossing`](super::find_crossing).
     ///
     /// # Panics
     /// If `max_step` is not positive.

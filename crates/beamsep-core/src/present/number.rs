@@ -1,6 +1,6 @@
 //! How a number is written for a person: significant digits, an SI prefix on the unit where the unit takes one
 //! (`-3.57 mm`, `1.52 kN`, `1 MN/m`), never `-0`, and `—` for a value that is not a number. The explorer's readouts,
-//! axis ticks and legends, the figures' labels and the numbers in error messages all go through [`write`], so one
+//! axis ticks and legends, the figures' labels and the numbers in error messages all go through [`write`](fn@write), so one
 //! value reads the same everywhere.
 
 use crate::number_text::format_number;

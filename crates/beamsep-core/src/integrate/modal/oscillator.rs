@@ -47,7 +47,7 @@ pub struct Propagator {
 }
 
 impl Propagator {
-    /// The state after the propagator's σ from `y0` under p(s) = c[0] + c[1] s + c[2] s².
+    /// The state after the propagator's σ from `y0` under p(s) = `c[0] + c[1] s + c[2] s²`.
     pub fn apply(&self, y0: [f64; 2], c: [f64; 3]) -> [f64; 2] {
         let mut y = [
             self.e[0][0] * y0[0] + self.e[0][1] * y0[1],
