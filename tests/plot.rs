@@ -1255,3 +1255,52 @@ fn a_png_is_the_svg_figure_rasterised_at_its_size() {
         );
     }
 }
+
+/// The legend labels of `text` whose extent, estimated as the layout does (0.56 em a character), runs past the
+/// figure's left or right edge: (label, left, right).
+fn legend_overflows(text: &str) -> Vec<(String, f64, f64)> {
+    let doc = roxmltree::Document::parse(text).expect("the SVG is well-formed XML");
+    let width = number(&doc.root_element(), "width");
+    with_class(&doc, "text", "legend-label")
+        .iter()
+        .filter_map(|node| {
+            let label = node.text().unwrap_or_default();
+            let left = number(node, "x");
+            let right = left + label.chars().count() as f64 * number(node, "font-size") * 0.56;
+            (left < 0.0 || right > width).then(|| (label.to_string(), left, right))
+        })
+        .collect()
+}
+
+/// At the smallest width every legend entry of every built-in preset's figure stays inside it: an entry too wide for
+/// its row wraps onto rows of its own.
+#[test]
+fn at_the_smallest_width_no_legend_runs_past_the_figure() {
+    for preset in presets::built_in() {
+        let (scenario, view) = (preset.scenario, preset.view);
+        let views = default_views(&scenario, &view);
+        let data = plot::compute(&scenario, &view, &views).expect("the runs succeed");
+        let text = plot::render(
+            &scenario,
+            &views,
+            &data,
+            plot::MIN_WIDTH,
+            440 * views.len() as u32,
+        )
+        .expect("the figure renders");
+        let overflows = legend_overflows(&text);
+        assert!(overflows.is_empty(), "{}: {overflows:?}", preset.name);
+        // The labels still say everything they said: the wrapped lines are the label's words.
+        let doc = roxmltree::Document::parse(&text).unwrap();
+        let wide = plot::render(&scenario, &views, &data, 2000, 440 * views.len() as u32).unwrap();
+        let wide_doc = roxmltree::Document::parse(&wide).unwrap();
+        let words = |doc: &roxmltree::Document| -> String { legend_labels(&doc.root()).join(" ") };
+        let (narrow, wide) = (words(&doc), words(&wide_doc));
+        assert_eq!(
+            narrow.split_whitespace().collect::<String>(),
+            wide.split_whitespace().collect::<String>(),
+            "{}",
+            preset.name
+        );
+    }
+}

@@ -140,18 +140,72 @@ pub fn text_width(text: &str, size: f64) -> f64 {
     text.chars().count() as f64 * size * 0.56
 }
 
-/// The legend's entries in rows that fit `width`: (row, x offset) of each.
-fn legend_layout(entries: &[LegendEntry], width: f64) -> Vec<(usize, f64)> {
+/// The room an entry takes besides its label's text: the key, the gap after it, the space before the next entry (px).
+const ENTRY_EXTRA: f64 = 30.0 + 18.0;
+
+/// Where a legend entry goes: its first row, its x offset, and its label's lines (one unless the label is wider than
+/// the legend).
+struct Placed {
+    row: usize,
+    x: f64,
+    lines: Vec<String>,
+}
+
+/// `text` in lines of at most `width` characters, broken at spaces, a word longer than a line cut.
+fn wrap_label(text: &str, width: usize) -> Vec<String> {
+    let width = width.max(1);
+    let mut lines: Vec<String> = Vec::new();
+    for word in text.split_whitespace() {
+        let mut word: Vec<char> = word.chars().collect();
+        match lines.last_mut() {
+            Some(line) if line.chars().count() + 1 + word.len() <= width => {
+                line.push(' ');
+                line.extend(word);
+                continue;
+            }
+            _ => {}
+        }
+        while word.len() > width {
+            lines.push(word.drain(..width).collect());
+        }
+        lines.push(word.into_iter().collect());
+    }
+    if lines.is_empty() {
+        lines.push(String::new());
+    }
+    lines
+}
+
+/// The legend's entries in rows that fit `width`: an entry wider than a whole row has its label wrapped onto rows of
+/// its own, so no text runs past `width`.
+fn legend_layout(entries: &[LegendEntry], width: f64) -> Vec<Placed> {
     let mut placed = Vec::new();
     let (mut row, mut x) = (0, 0.0);
     for entry in entries {
-        let entry_width = 30.0 + text_width(&entry.label, FONT) + 18.0;
-        if x > 0.0 && x + entry_width > width {
+        let mut entry_width = ENTRY_EXTRA + text_width(&entry.label, FONT);
+        let mut lines = vec![entry.label.clone()];
+        // The last entry of a row needs no space after it.
+        if entry_width - 18.0 > width {
+            let chars = ((width - 30.0) / text_width("x", FONT)).floor() as usize;
+            lines = wrap_label(&entry.label, chars);
+            entry_width = ENTRY_EXTRA
+                + lines
+                    .iter()
+                    .map(|l| text_width(l, FONT))
+                    .fold(0.0, f64::max);
+        }
+        if x > 0.0 && (x + entry_width > width || lines.len() > 1) {
             row += 1;
             x = 0.0;
         }
-        placed.push((row, x));
-        x += entry_width;
+        let rows = lines.len();
+        placed.push(Placed { row, x, lines });
+        if rows > 1 {
+            row += rows;
+            x = 0.0;
+        } else {
+            x += entry_width;
+        }
     }
     placed
 }
@@ -267,11 +321,14 @@ impl Panel {
         );
         let plot_width = (width - LEFT - RIGHT).max(10.0);
         let placed = legend_layout(&self.legend, plot_width);
-        let rows = placed.last().map_or(0, |p| p.0 + 1);
+        let rows = placed.last().map_or(0, |p| p.row + p.lines.len());
         let legend_top = y0 + TITLE_FONT + 10.0;
         svg.open("legend");
-        for (entry, &(row, dx)) in self.legend.iter().zip(&placed) {
-            let (kx, ky) = (x0 + LEFT + dx, legend_top + row as f64 * LEGEND_ROW + 8.0);
+        for (entry, place) in self.legend.iter().zip(&placed) {
+            let (kx, ky) = (
+                x0 + LEFT + place.x,
+                legend_top + place.row as f64 * LEGEND_ROW + 8.0,
+            );
             match &entry.key {
                 Key::Line(stroke) => svg.line((kx, ky), (kx + 24.0, ky), stroke),
                 Key::Swatch(fill, opacity) => {
@@ -279,13 +336,15 @@ impl Panel {
                 }
                 Key::Dot(fill) => svg.circle((kx + 12.0, ky), 4.0, fill),
             }
-            svg.text(
-                (kx + 30.0, ky + 4.0),
-                Anchor::Start,
-                FONT,
-                "legend-label",
-                &entry.label,
-            );
+            for (i, line) in place.lines.iter().enumerate() {
+                svg.text(
+                    (kx + 30.0, ky + 4.0 + i as f64 * LEGEND_ROW),
+                    Anchor::Start,
+                    FONT,
+                    "legend-label",
+                    line,
+                );
+            }
         }
         svg.close();
 
@@ -489,8 +548,8 @@ mod tests {
             entry("in flight"),
         ];
         let placed = legend_layout(&entries, 200.0);
-        assert_eq!(placed.iter().map(|p| p.0).collect::<Vec<_>>(), [0, 1, 2]);
+        assert_eq!(placed.iter().map(|p| p.row).collect::<Vec<_>>(), [0, 1, 2]);
         let placed = legend_layout(&entries, 2000.0);
-        assert!(placed.iter().all(|p| p.0 == 0));
+        assert!(placed.iter().all(|p| p.row == 0));
     }
 }
