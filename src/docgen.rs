@@ -122,7 +122,7 @@ pub const GALLERY_HEIGHT: u16 = 30;
 /// The frames of the presets beyond the paper (trains, track profiles): the preset, the view, the playback instant
 /// (s) and what the frame shows. The track presets open on the trajectory view rather than their own (the contact
 /// force, and track-random's 72-run map), which keeps the gallery quick to make.
-const EXTRA_FRAMES: [(&str, ViewName, f64, &str); 5] = [
+const EXTRA_FRAMES: [(&str, ViewName, f64, &str); 7] = [
     (
         "two-axle",
         ViewName::Trajectory,
@@ -152,6 +152,18 @@ const EXTRA_FRAMES: [(&str, ViewName, f64, &str); 5] = [
         ViewName::Trajectory,
         0.0,
         "the wheel's u and the running surface w + r under it, the random profile r(x) dotted",
+    ),
+    (
+        "two-span",
+        ViewName::Trajectory,
+        0.0,
+        "the wheel's u and the beam's w under it over both spans, a flight across the interior support",
+    ),
+    (
+        "viaduct",
+        ViewName::Shape,
+        0.5,
+        "the viaduct at 0.5 s, the three spans and the axles on them, the piers not deflecting",
     ),
 ];
 

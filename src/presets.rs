@@ -48,6 +48,8 @@ const BUILT_IN: &[(&str, &str)] = &[
     ("track-bump", include_str!("../presets/track-bump.toml")),
     ("track-random", include_str!("../presets/track-random.toml")),
     ("two-axle", include_str!("../presets/two-axle.toml")),
+    ("two-span", include_str!("../presets/two-span.toml")),
+    ("viaduct", include_str!("../presets/viaduct.toml")),
 ];
 
 /// The presets built into the binary, in file-name order. They are checked by the tests, so a broken one cannot ship.
