@@ -810,3 +810,75 @@ fn a_train_of_moving_forces_is_the_superposition_of_its_forces() {
         assert!((w - want).abs() < 1e-4 * peak, "t = {t}: {w} vs {want}");
     }
 }
+
+/// The paper's oscillator on two continuous spans of its beam (the `two-span` preset): it lifts off, flies across the
+/// interior support and lands. In every flight the two masses are free of the beam, so their centre of mass falls
+/// freely, (m_s z + m_u u) / (m_s + m_u) = c₀ + c₁ t − g t² / 2 (a closed form independent of the run); the samples
+/// in each flight must lie on that parabola through the flight's first two samples. Each flight starts where the
+/// contact force, sampled just before it, has fallen towards zero rather than jumped from a load.
+#[test]
+fn on_two_spans_the_flights_are_free_falls_and_one_crosses_the_support() {
+    use beamsep_core::scenario::GRAVITY;
+    let mut s = Scenario::default();
+    s.set("beam.spans", "[4.5, 4.5]").unwrap();
+    s.set("beam.length", "9").unwrap();
+    s.validate().unwrap();
+    let run = simulate(
+        &s,
+        &RunOptions {
+            samples: 4001,
+            ..RunOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(run.separations.len() >= 2, "{:?}", run.separations);
+    assert!(
+        run.separations
+            .iter()
+            .any(|f| f.xi_start < 0.5 && f.xi_end > 0.5 && f.xi_end < 1.0),
+        "no flight lands beyond the interior support: {:?}",
+        run.separations
+    );
+    let (ms, mu) = (s.oscillator.sprung_mass, s.oscillator.unsprung_mass);
+    let series = &run.series;
+    let centre = |i: usize| (ms * series.z[i] + mu * series.u[i]) / (ms + mu);
+    let weight = (ms + mu) * GRAVITY;
+    let mut checked = 0;
+    for flight in &run.separations {
+        let inside: Vec<usize> = (0..series.t.len())
+            .filter(|&i| series.t[i] > flight.t_start && series.t[i] < flight.t_end)
+            .collect();
+        assert!(inside.len() >= 3, "{flight:?}");
+        assert!(inside.iter().all(|&i| !series.in_contact[i]));
+        let (a, b) = (inside[0], inside[1]);
+        let (ta, tb) = (series.t[a], series.t[b]);
+        // c(t) = c_a + v (t − t_a) − g (t − t_a)² / 2, v from the second sample.
+        let v = (centre(b) - centre(a) + GRAVITY * (tb - ta).powi(2) / 2.0) / (tb - ta);
+        for &i in &inside {
+            let dt = series.t[i] - ta;
+            let expected = centre(a) + v * dt - GRAVITY * dt * dt / 2.0;
+            assert!(
+                (centre(i) - expected).abs() < 1e-9,
+                "t = {}: centre {} m, free fall {} m",
+                series.t[i],
+                centre(i),
+                expected
+            );
+            checked += 1;
+        }
+        // The last sample before the lift-off carries a small fraction of the weight: the force fell to zero there.
+        let before = inside[0].checked_sub(1).unwrap();
+        if series.t[before] < flight.t_start && series.in_contact[before] && flight.t_start > 0.0 {
+            let step = series.t[1] - series.t[0];
+            let rate =
+                (series.contact_force[before - 1] - series.contact_force[before]).abs() / step;
+            assert!(
+                series.contact_force[before] <= 1.5 * rate * step + 1e-9 * weight,
+                "force {} N just before the lift-off at t = {}",
+                series.contact_force[before],
+                flight.t_start
+            );
+        }
+    }
+    assert!(checked > 100, "{checked} samples in flight");
+}
