@@ -95,6 +95,26 @@ impl Node {
     }
 }
 
+/// The free degrees of freedom of `nodes` numbered in order, node by node (deflection, then rotation): each node's
+/// index of each, None where it is held, and how many there are.
+fn number_dofs(nodes: impl Iterator<Item = Node>) -> (Vec<[Option<usize>; 2]>, usize) {
+    let mut dofs = 0;
+    let mut next = |free: bool| {
+        free.then(|| {
+            dofs += 1;
+            dofs - 1
+        })
+    };
+    let index = nodes
+        .map(|kind| {
+            let (w, theta) = kind.free();
+            let w = next(w);
+            [w, next(theta)]
+        })
+        .collect();
+    (index, dofs)
+}
+
 /// The end supports as node kinds, entry first.
 fn end_nodes(supports: Supports) -> (Node, Node) {
     match supports {
@@ -285,20 +305,7 @@ impl ContinuousBeam {
     pub fn count_below(&self, beta: f64) -> usize {
         let mut clamped = 0;
         // Degrees of freedom, node by node: the band of the matrix is 3 wide on each side.
-        let mut index = Vec::with_capacity(self.nodes.len());
-        let mut dofs = 0;
-        for kind in &self.node_kinds {
-            let (w, theta) = kind.free();
-            let w = w.then(|| {
-                dofs += 1;
-                dofs - 1
-            });
-            let theta = theta.then(|| {
-                dofs += 1;
-                dofs - 1
-            });
-            index.push([w, theta]);
-        }
+        let (index, dofs) = number_dofs(self.node_kinds.iter().copied());
         let mut k = vec![0.0; dofs * dofs];
         let scale = self.layout.flexural_rigidity * beta.powi(3);
         for (node, kind) in self.node_kinds.iter().enumerate() {
@@ -738,20 +745,7 @@ impl InfluenceLine {
             nodes.insert(i, (x0, Node::Free));
             i
         });
-        let mut index = Vec::new();
-        let mut dofs = 0;
-        for (_, kind) in &nodes {
-            let (w, theta) = kind.free();
-            let w = w.then(|| {
-                dofs += 1;
-                dofs - 1
-            });
-            let theta = theta.then(|| {
-                dofs += 1;
-                dofs - 1
-            });
-            index.push([w, theta]);
-        }
+        let (index, dofs) = number_dofs(nodes.iter().map(|&(_, kind)| kind));
         let mut k = DMatrix::<f64>::zeros(dofs, dofs);
         for (node, (_, kind)) in nodes.iter().enumerate() {
             if let (Node::Spring(s), Some(w)) = (kind, index[node][0]) {
